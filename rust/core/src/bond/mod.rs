@@ -1,0 +1,2 @@
+//! Bond laws between cemented bodies.
+pub mod parallel;

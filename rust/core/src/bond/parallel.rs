@@ -1,0 +1,165 @@
+//! Parallel bond (Potyondy & Cundall 2004, PFC "linearpbond"; physics.md section 1, "Parallel bond").
+//!
+//! In 2D a bond of radius Rb = lambda min(R_i, R_j) has area Ab = 2 Rb t and inertia Ib = (2/3) Rb^3 t.
+//! Its forces grow incrementally from zero at installation; it breaks in tension when
+//! Fn/Ab + beta |M| Rb / Ib reaches the tensile strength, else in shear when |Fs|/Ab reaches
+//! c - sigma_n tan(phi_b). Pure functions of one bond; the loop is in `forces`.
+
+use crate::state::THICKNESS;
+
+/// Deformability and geometry of the parallel bond shared by every bond (the user's `ParallelBond`
+/// less its strengths, which are per bond so that soft and hard bonds can mix).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParallelBond {
+    /// Bond effective modulus Eb*, Pa: kbn = Eb* / (R_i + R_j), per unit area.
+    pub modulus: f64,
+    /// Normal-to-shear stiffness ratio kbn/kbs, dimensionless.
+    pub stiffness_ratio: f64,
+    /// Bond radius multiplier lambda, dimensionless.
+    pub radius_multiplier: f64,
+    /// Moment contribution factor beta in the tensile stress, dimensionless.
+    pub moment_factor: f64,
+    /// tan of the bond friction angle phi_b (0 gives a constant shear strength).
+    pub tan_friction: f64,
+}
+
+/// Strengths of one bond, Pa.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BondStrength {
+    /// Tensile strength sigma_c, Pa.
+    pub tensile: f64,
+    /// Cohesion c, Pa.
+    pub cohesion: f64,
+}
+
+/// Geometry and stiffnesses of one bond, fixed at installation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BondGeometry {
+    /// Bond radius Rb, m.
+    pub radius: f64,
+    /// Cross-section area Ab = 2 Rb t, m^2.
+    pub area: f64,
+    /// Second moment of area Ib = (2/3) Rb^3 t, m^4.
+    pub inertia: f64,
+    /// Normal stiffness kbn Ab, N/m.
+    pub kn: f64,
+    /// Shear stiffness kbs Ab, N/m.
+    pub ks: f64,
+    /// Bending stiffness kbn Ib, N m/rad.
+    pub km: f64,
+}
+
+/// Geometry of a bond between disks of radii `ri`, `rj` (m).
+pub fn bond_geometry(b: &ParallelBond, ri: f64, rj: f64) -> BondGeometry {
+    let radius = b.radius_multiplier * ri.min(rj);
+    let area = 2.0 * radius * THICKNESS;
+    let inertia = 2.0 / 3.0 * radius.powi(3) * THICKNESS;
+    let kbn = b.modulus / (ri + rj);
+    let kbs = kbn / b.stiffness_ratio;
+    BondGeometry { radius, area, inertia, kn: kbn * area, ks: kbs * area, km: kbn * inertia }
+}
+
+/// Forces carried by one bond.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BondLoad {
+    /// Normal force, N/m, tension positive (pulls j towards i).
+    pub normal: f64,
+    /// Shear force on j along s, N/m.
+    pub shear: f64,
+    /// Bending moment on j (on i it is the opposite), N m/m.
+    pub moment: f64,
+}
+
+/// One incremental step: `dn`, `ds` the normal and shear relative displacements (m, opening
+/// positive), `dtheta` = (omega_j - omega_i) dt (rad).
+#[inline]
+pub fn update_bond(load: BondLoad, g: &BondGeometry, dn: f64, ds: f64, dtheta: f64) -> BondLoad {
+    BondLoad {
+        normal: load.normal + g.kn * dn,
+        shear: load.shear - g.ks * ds,
+        moment: load.moment - g.km * dtheta,
+    }
+}
+
+/// How a bond failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Failure {
+    Tensile,
+    Shear,
+}
+
+/// Peak tensile stress sigma = Fn/Ab + beta |M| Rb / Ib, Pa.
+#[inline]
+pub fn tensile_stress(load: &BondLoad, g: &BondGeometry, moment_factor: f64) -> f64 {
+    load.normal / g.area + moment_factor * load.moment.abs() * g.radius / g.inertia
+}
+
+/// Shear strength c - sigma_n tan(phi_b), with sigma_n = Fn/Ab capped at the tensile strength, Pa.
+#[inline]
+pub fn shear_strength(load: &BondLoad, g: &BondGeometry, s: &BondStrength, tan_friction: f64) -> f64 {
+    s.cohesion - (load.normal / g.area).min(s.tensile) * tan_friction
+}
+
+/// Break test: tension first, then shear (physics.md section 1).
+#[inline]
+pub fn bond_failure(load: &BondLoad, g: &BondGeometry, s: &BondStrength, b: &ParallelBond) -> Option<Failure> {
+    if tensile_stress(load, g, b.moment_factor) >= s.tensile {
+        Some(Failure::Tensile)
+    } else if load.shear.abs() / g.area >= shear_strength(load, g, s, b.tan_friction) {
+        Some(Failure::Shear)
+    } else {
+        None
+    }
+}
+
+/// Elastic energy stored in a bond, J/m: Fn^2/(2 kn) + Fs^2/(2 ks) + M^2/(2 km).
+#[inline]
+pub fn bond_strain_energy(load: &BondLoad, g: &BondGeometry) -> f64 {
+    0.5 * (load.normal * load.normal / g.kn + load.shear * load.shear / g.ks + load.moment * load.moment / g.km)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BOND: ParallelBond =
+        ParallelBond { modulus: 10e9, stiffness_ratio: 2.0, radius_multiplier: 1.0, moment_factor: 1.0, tan_friction: 0.0 };
+
+    #[test]
+    fn geometry_of_a_2d_bond() {
+        let g = bond_geometry(&BOND, 1e-3, 2e-3);
+        assert_eq!(g.radius, 1e-3);
+        assert_eq!(g.area, 2e-3);
+        assert!((g.inertia - 2.0 / 3.0 * 1e-9).abs() < 1e-24);
+        assert!((g.kn - 10e9 / 3e-3 * 2e-3).abs() < 1e-3);
+        assert!((g.ks - g.kn / 2.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn tension_then_shear_failure() {
+        let g = bond_geometry(&BOND, 1e-3, 1e-3);
+        let s = BondStrength { tensile: 10e6, cohesion: 5e6 };
+        let below = BondLoad { normal: 0.99 * 10e6 * g.area, ..Default::default() };
+        assert_eq!(bond_failure(&below, &g, &s, &BOND), None);
+        let at = BondLoad { normal: 10e6 * g.area, ..Default::default() };
+        assert_eq!(bond_failure(&at, &g, &s, &BOND), Some(Failure::Tensile));
+        // A moment alone reaches the tensile strength at |M| = sigma_c Ib / (beta Rb).
+        let bent = BondLoad { moment: 10e6 * g.inertia / g.radius, ..Default::default() };
+        assert_eq!(bond_failure(&bent, &g, &s, &BOND), Some(Failure::Tensile));
+        let sheared = BondLoad { shear: -5e6 * g.area, ..Default::default() };
+        assert_eq!(bond_failure(&sheared, &g, &s, &BOND), Some(Failure::Shear));
+    }
+
+    #[test]
+    fn compression_strengthens_shear_with_friction_angle() {
+        let b = ParallelBond { tan_friction: 0.5, ..BOND };
+        let g = bond_geometry(&b, 1e-3, 1e-3);
+        let s = BondStrength { tensile: 10e6, cohesion: 5e6 };
+        let load = BondLoad { normal: -4e6 * g.area, shear: 6e6 * g.area, moment: 0.0 };
+        assert!((shear_strength(&load, &g, &s, b.tan_friction) - 7e6).abs() < 1e-6);
+        assert_eq!(bond_failure(&load, &g, &s, &b), None);
+        // Tension weakens it, but never below c - sigma_c tan(phi_b).
+        let pulled = BondLoad { normal: 50e6 * g.area, ..Default::default() };
+        assert!((shear_strength(&pulled, &g, &s, b.tan_friction) - 0.0).abs() < 1e-6);
+    }
+}

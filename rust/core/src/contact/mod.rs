@@ -1,0 +1,2 @@
+//! Contact laws between touching bodies.
+pub mod linear;

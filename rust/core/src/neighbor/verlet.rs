@@ -1,0 +1,94 @@
+//! The Verlet list: particle pairs and particle-wall segments closer than a skin, rebuilt only when
+//! something moved far enough to bring a new pair into contact.
+//!
+//! Two disks that each moved d since the build close their gap by at most 2 d; a disk and a wall by
+//! d + d_wall. The list stays valid while 2 d_max < skin and d_max + d_wall,max < skin.
+
+use rayon::prelude::*;
+
+use crate::neighbor::grid::pairs_within;
+use crate::state::{Contact, Particles};
+use crate::wall::{closest_feature, Wall, WallCandidate};
+
+const CHUNK: usize = 512;
+
+#[derive(Debug, Clone)]
+pub struct Verlet {
+    /// Extra range of the lists beyond touching, m.
+    pub skin: f64,
+    /// Positions at the last build, m.
+    pub reference: Vec<[f64; 2]>,
+    /// Largest squared particle displacement since the build, m^2 (set by the motion stage).
+    pub max_drift2: f64,
+    wall_reference: Vec<[f64; 2]>,
+    stale: bool,
+}
+
+impl Verlet {
+    /// A list that must be built before first use.
+    pub fn new(skin: f64, n: usize) -> Self {
+        Verlet { skin, reference: vec![[0.0; 2]; n], max_drift2: 0.0, wall_reference: Vec::new(), stale: true }
+    }
+
+    /// Forces a rebuild at the next step (a wall was added, say).
+    pub fn invalidate(&mut self) {
+        self.stale = true;
+    }
+
+    pub fn needs_rebuild(&self, walls: &[Wall]) -> bool {
+        let drift = self.max_drift2.sqrt();
+        let wall_drift = walls
+            .iter()
+            .zip(&self.wall_reference)
+            .map(|(w, r)| ((w.displacement[0] - r[0]).powi(2) + (w.displacement[1] - r[1]).powi(2)).sqrt())
+            .fold(0.0, f64::max);
+        self.stale || walls.len() != self.wall_reference.len() || 2.0 * drift >= self.skin || drift + wall_drift >= self.skin
+    }
+
+    /// Rebuilds the pair list, carrying each surviving pair's forces, and the wall candidates.
+    pub fn rebuild(&mut self, p: &Particles, walls: &[Wall], contacts: &mut Vec<Contact>, candidates: &mut Vec<WallCandidate>) {
+        let old = std::mem::take(contacts);
+        *contacts = pairs_within(&p.position, &p.radius, self.skin)
+            .par_iter()
+            .map(|&[i, j]| match old.binary_search_by_key(&(i, j), |c| (c.i, c.j)) {
+                Ok(k) => old[k],
+                Err(_) => Contact { i, j, ..Default::default() },
+            })
+            .collect();
+        *candidates = wall_candidates(p, walls, self.skin);
+        self.reference.clone_from(&p.position);
+        self.wall_reference = walls.iter().map(|w| w.displacement).collect();
+        self.max_drift2 = 0.0;
+        self.stale = false;
+    }
+}
+
+/// Every (particle, wall, segment) with a surface gap below `skin` (m), sorted.
+pub fn wall_candidates(p: &Particles, walls: &[Wall], skin: f64) -> Vec<WallCandidate> {
+    if walls.is_empty() {
+        return Vec::new();
+    }
+    let boxes: Vec<([f64; 2], [f64; 2])> = walls.iter().map(|w| crate::neighbor::grid::bounding_box(&w.vertices)).collect();
+    let chunks: Vec<Vec<WallCandidate>> = (0..p.len())
+        .into_par_iter()
+        .step_by(CHUNK)
+        .map(|start| {
+            let mut out = Vec::new();
+            for q in start..(start + CHUNK).min(p.len()) {
+                let (x, reach) = (p.position[q], p.radius[q] + skin);
+                for (w, (wall, (lo, hi))) in walls.iter().zip(&boxes).enumerate() {
+                    if x[0] < lo[0] - reach || x[0] > hi[0] + reach || x[1] < lo[1] - reach || x[1] > hi[1] + reach {
+                        continue;
+                    }
+                    for s in 0..wall.segment_count() {
+                        if closest_feature(wall, s, x).1 < reach {
+                            out.push(WallCandidate { particle: q as u32, wall: w as u32, segment: s as u32 });
+                        }
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    chunks.concat()
+}

@@ -1,0 +1,343 @@
+//! A simulation: what does not change (the configuration, the laws) next to what does (particles,
+//! bonds, contacts, walls, records). Built from validated input; advanced by `step`.
+
+use std::sync::Arc;
+
+use crate::bond::parallel::{bond_geometry, bond_strain_energy, BondStrength, ParallelBond};
+use crate::contact::linear::{contact_strain_energy, pair_stiffness, wall_stiffness, LinearContact};
+use crate::error::Error;
+use crate::gather::Adjacency;
+use crate::kinematics::PairLoad;
+use crate::neighbor::verlet::Verlet;
+use crate::record::{Crack, Energy, WallHistory};
+use crate::state::{Bond, Contact, Particles};
+use crate::step::StageTimes;
+use crate::timestep::critical_time_step;
+use crate::validate;
+use crate::wall::{Wall, WallCandidate, WallContact};
+
+/// Fraction of the critical time step used when the user gives none.
+pub const DEFAULT_SAFETY: f64 = 0.8;
+
+/// Settings of a simulation, all in SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    /// Particle density, kg/m^3.
+    pub density: f64,
+    pub contact: LinearContact,
+    /// The bond law; needed when bonds are given.
+    pub bond: Option<ParallelBond>,
+    /// PFC local damping coefficient alpha, in [0, 1).
+    pub damping: f64,
+    /// Time step, s; None = `DEFAULT_SAFETY` times the critical estimate.
+    pub dt: Option<f64>,
+    /// Verlet skin, m; None = a quarter of the smallest radius.
+    pub skin: Option<f64>,
+    /// Steps per record of the wall force history (each record is the mean over them).
+    pub record_interval: u64,
+    /// Worker threads; None = rayon's global pool (RAYON_NUM_THREADS or the core count).
+    pub threads: Option<usize>,
+}
+
+/// The particles as given by the user.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ParticleInput {
+    /// Centres, m.
+    pub position: Vec<[f64; 2]>,
+    /// Radii, m.
+    pub radius: Vec<f64>,
+    /// Initial (or, for fixed particles, prescribed) velocities, m/s; None = at rest.
+    pub velocity: Option<Vec<[f64; 2]>>,
+    /// Initial (or prescribed) angular velocities, rad/s; None = zero.
+    pub angular_velocity: Option<Vec<f64>>,
+    /// Particles that keep their prescribed velocity; None = none.
+    pub fixed: Option<Vec<bool>>,
+}
+
+/// Bonds to install, stress-free, with one strength per bond (soft and hard bonds can mix).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BondInput {
+    pub pairs: Vec<[i64; 2]>,
+    pub strength: Vec<BondStrength>,
+}
+
+pub struct Simulation {
+    pub(crate) config: Config,
+    pub(crate) particles: Particles,
+    pub(crate) bonds: Vec<Bond>,
+    pub(crate) bond_adjacency: Adjacency,
+    pub(crate) bond_loads: Vec<PairLoad>,
+    pub(crate) contacts: Vec<Contact>,
+    pub(crate) contact_adjacency: Adjacency,
+    pub(crate) contact_loads: Vec<PairLoad>,
+    pub(crate) walls: Vec<Wall>,
+    pub(crate) wall_candidates: Vec<WallCandidate>,
+    pub(crate) wall_contacts: Vec<WallContact>,
+    pub(crate) wall_history: Vec<WallHistory>,
+    pub(crate) verlet: Verlet,
+    pub(crate) dt: f64,
+    pub(crate) critical_dt: f64,
+    pub(crate) time: f64,
+    pub(crate) steps: u64,
+    pub(crate) cracks: Vec<Crack>,
+    /// Kinetic energy of the last step and the accumulated path-dependent terms.
+    pub(crate) ledger: Energy,
+    pub(crate) timers: StageTimes,
+    pub(crate) pool: Option<Arc<rayon::ThreadPool>>,
+}
+
+fn check_config(c: &Config) -> Result<(), Error> {
+    validate::positive("density", "kg/m^3", c.density)?;
+    validate::positive("contact.modulus", "Pa", c.contact.modulus)?;
+    validate::positive("contact.stiffness_ratio", "-", c.contact.stiffness_ratio)?;
+    validate::non_negative("contact.friction", "-", c.contact.friction)?;
+    if let Some(b) = &c.bond {
+        validate::positive("bond.modulus", "Pa", b.modulus)?;
+        validate::positive("bond.stiffness_ratio", "-", b.stiffness_ratio)?;
+        validate::positive("bond.radius_multiplier", "-", b.radius_multiplier)?;
+        validate::non_negative("bond.moment_factor", "-", b.moment_factor)?;
+        validate::non_negative("bond.friction_angle", "tan of the angle", b.tan_friction)?;
+    }
+    if !(c.damping >= 0.0 && c.damping < 1.0) {
+        return Err(Error::invalid("damping", format!("must be in [0, 1), got {}", c.damping)));
+    }
+    if let Some(skin) = c.skin {
+        validate::positive("skin", "m", skin)?;
+    }
+    if c.record_interval == 0 {
+        return Err(Error::invalid("record_interval", "must be at least 1 step"));
+    }
+    if c.threads == Some(0) {
+        return Err(Error::invalid("threads", "must be at least 1"));
+    }
+    Ok(())
+}
+
+fn check_particles(p: &ParticleInput) -> Result<(), Error> {
+    let n = p.position.len();
+    if n == 0 {
+        return Err(Error::invalid("positions", "at least one particle is needed"));
+    }
+    validate::all_finite("positions", "m", p.position.iter().flatten())?;
+    validate::length("radii", p.radius.len(), n)?;
+    validate::all_positive("radii", "m", &p.radius)?;
+    if let Some(v) = &p.velocity {
+        validate::length("velocities", v.len(), n)?;
+        validate::all_finite("velocities", "m/s", v.iter().flatten())?;
+    }
+    if let Some(w) = &p.angular_velocity {
+        validate::length("angular_velocities", w.len(), n)?;
+        validate::all_finite("angular_velocities", "rad/s", w)?;
+    }
+    if let Some(f) = &p.fixed {
+        validate::length("fixed", f.len(), n)?;
+    }
+    Ok(())
+}
+
+fn install_bonds(input: &BondInput, law: Option<&ParallelBond>, p: &Particles) -> Result<Vec<Bond>, Error> {
+    let pairs = validate::bond_pairs(&input.pairs, p.len())?;
+    if pairs.is_empty() {
+        return Ok(Vec::new());
+    }
+    let Some(law) = law else {
+        return Err(Error::invalid("bond", "bond pairs were given but no bond law (ParallelBond)"));
+    };
+    if input.strength.len() != pairs.len() {
+        return Err(Error::invalid("bond_strengths", format!("{} strengths for {} bonds", input.strength.len(), pairs.len())));
+    }
+    validate::all_finite("bond.tensile_strength", "Pa", input.strength.iter().map(|s| &s.tensile))?;
+    validate::all_finite("bond.cohesion", "Pa", input.strength.iter().map(|s| &s.cohesion))?;
+    if let Some(k) = input.strength.iter().position(|s| s.tensile < 0.0 || s.cohesion < 0.0) {
+        return Err(Error::invalid("bond.tensile_strength", format!("bond {k} has a negative strength (Pa)")));
+    }
+    Ok(pairs
+        .iter()
+        .zip(&input.strength)
+        .map(|(&[i, j], &strength)| Bond {
+            i,
+            j,
+            geometry: bond_geometry(law, p.radius[i as usize], p.radius[j as usize]),
+            strength,
+            load: Default::default(),
+            intact: true,
+        })
+        .collect())
+}
+
+impl Simulation {
+    /// Validates everything, installs the bonds, finds the contacts and the critical time step.
+    pub fn new(config: Config, input: ParticleInput, bonds: BondInput) -> Result<Self, Error> {
+        check_config(&config)?;
+        check_particles(&input)?;
+        let n = input.position.len();
+        let particles = Particles::new(
+            input.position,
+            input.radius,
+            config.density,
+            input.velocity.unwrap_or_else(|| vec![[0.0; 2]; n]),
+            input.angular_velocity.unwrap_or_else(|| vec![0.0; n]),
+            input.fixed.unwrap_or_else(|| vec![false; n]),
+        );
+        let bonds = install_bonds(&bonds, config.bond.as_ref(), &particles)?;
+        let skin = config.skin.unwrap_or(0.25 * particles.radius.iter().cloned().fold(f64::INFINITY, f64::min));
+        let pool = match config.threads {
+            None => None,
+            Some(t) => Some(Arc::new(rayon::ThreadPoolBuilder::new().num_threads(t).build().map_err(|e| Error::invalid("threads", e.to_string()))?)),
+        };
+        let mut sim = Simulation {
+            bond_adjacency: Adjacency::build(n, bonds.len(), |k| (bonds[k].i, bonds[k].j)),
+            bond_loads: vec![PairLoad::default(); bonds.len()],
+            bonds,
+            contacts: Vec::new(),
+            contact_adjacency: Adjacency::default(),
+            contact_loads: Vec::new(),
+            walls: Vec::new(),
+            wall_candidates: Vec::new(),
+            wall_contacts: Vec::new(),
+            wall_history: Vec::new(),
+            verlet: Verlet::new(skin, n),
+            dt: 0.0,
+            critical_dt: 0.0,
+            time: 0.0,
+            steps: 0,
+            cracks: Vec::new(),
+            ledger: Energy::default(),
+            timers: StageTimes::default(),
+            pool,
+            particles,
+            config,
+        };
+        sim.in_pool(|s| s.rebuild_neighbours());
+        sim.critical_dt = critical_time_step(&sim.particles, &sim.contacts, &sim.bonds, &sim.config.contact);
+        sim.dt = match sim.config.dt {
+            None => DEFAULT_SAFETY * sim.critical_dt,
+            Some(dt) => {
+                validate::positive("dt", "s", dt)?;
+                if dt > sim.critical_dt {
+                    return Err(Error::invalid(
+                        "dt",
+                        format!("{dt:.4e} s is above the critical time step {:.4e} s: the run would diverge", sim.critical_dt),
+                    ));
+                }
+                dt
+            }
+        };
+        sim.ledger.kinetic = sim.initial_kinetic_energy();
+        Ok(sim)
+    }
+
+    /// Runs `f` on this simulation's thread pool (or rayon's global one).
+    pub(crate) fn in_pool<R: Send>(&mut self, f: impl FnOnce(&mut Self) -> R + Send) -> R {
+        match self.pool.clone() {
+            Some(pool) => pool.install(|| f(self)),
+            None => f(self),
+        }
+    }
+
+    /// Adds a wall and returns its index. Particles it already overlaps are pushed out from the next
+    /// step on.
+    pub fn add_wall(&mut self, wall: Wall) -> usize {
+        self.walls.push(wall);
+        self.wall_history.push(WallHistory::default());
+        self.verlet.invalidate();
+        self.walls.len() - 1
+    }
+
+    /// Sets the prescribed velocity of wall `k`, m/s.
+    pub fn set_wall_velocity(&mut self, k: usize, velocity: [f64; 2]) -> Result<(), Error> {
+        crate::wall::check_velocity(velocity)?;
+        let n = self.walls.len();
+        let wall = self.walls.get_mut(k).ok_or_else(|| Error::invalid("wall", format!("no wall {k} (there are {n})")))?;
+        wall.velocity = velocity;
+        Ok(())
+    }
+
+    /// Replaces the velocities (m/s): the state of free particles, the prescribed motion of fixed ones.
+    /// The kinetic energy they carry enters the ledger as work done on the assembly.
+    pub fn set_velocities(&mut self, velocity: Vec<[f64; 2]>) -> Result<(), Error> {
+        validate::length("velocities", velocity.len(), self.particles.len())?;
+        validate::all_finite("velocities", "m/s", velocity.iter().flatten())?;
+        let p = &self.particles;
+        let before: f64 = (0..p.len()).map(|q| 0.5 * p.mass[q] * (p.velocity[q][0].powi(2) + p.velocity[q][1].powi(2))).sum();
+        let after: f64 = (0..p.len()).map(|q| 0.5 * p.mass[q] * (velocity[q][0].powi(2) + velocity[q][1].powi(2))).sum();
+        self.ledger.boundary_work += after - before;
+        self.particles.velocity = velocity;
+        Ok(())
+    }
+
+    /// 1/2 m v^2 + 1/2 I omega^2 with the stored half-step velocities, J/m (before the first step).
+    fn initial_kinetic_energy(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len())
+            .map(|q| 0.5 * p.mass[q] * (p.velocity[q][0].powi(2) + p.velocity[q][1].powi(2)) + 0.5 * p.inertia[q] * p.angular_velocity[q].powi(2))
+            .sum()
+    }
+
+    /// The energy ledger now, J/m: stored energies from the current forces, the rest as accumulated.
+    pub fn energy(&self) -> Energy {
+        let p = &self.particles;
+        let law = &self.config.contact;
+        let pairs: f64 = self
+            .contacts
+            .iter()
+            .filter(|c| c.normal > 0.0 || c.shear != 0.0)
+            .map(|c| {
+                let (kn, ks) = pair_stiffness(law, p.radius[c.i as usize], p.radius[c.j as usize]);
+                contact_strain_energy(c.normal, c.shear, kn, ks)
+            })
+            .sum();
+        let walls: f64 = self
+            .wall_contacts
+            .iter()
+            .map(|c| {
+                let (kn, ks) = wall_stiffness(law, p.radius[c.particle as usize]);
+                contact_strain_energy(c.normal, c.shear, kn, ks)
+            })
+            .sum();
+        let bonds = self.bonds.iter().filter(|b| b.intact).map(|b| bond_strain_energy(&b.load, &b.geometry)).sum();
+        Energy { strain_contact: pairs + walls, strain_bond: bonds, ..self.ledger }
+    }
+
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+    pub fn bonds(&self) -> &[Bond] {
+        &self.bonds
+    }
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+    pub fn wall_history(&self, k: usize) -> Option<&WallHistory> {
+        self.wall_history.get(k)
+    }
+    pub fn cracks(&self) -> &[Crack] {
+        &self.cracks
+    }
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+    /// Time step, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// The critical time step estimate at creation, s.
+    pub fn critical_dt(&self) -> f64 {
+        self.critical_dt
+    }
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// Wall-clock time spent in each stage so far.
+    pub fn stage_times(&self) -> &StageTimes {
+        &self.timers
+    }
+}

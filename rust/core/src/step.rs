@@ -1,0 +1,136 @@
+//! One time step: the ordered stages of architecture.md, one line and one comment each. Timing
+//! wraps the stages; the physics is in the modules they call.
+
+use std::time::{Duration, Instant};
+
+use crate::bond::parallel::{bond_failure, bond_strain_energy, Failure};
+use crate::error::Error;
+use crate::forces;
+use crate::gather::{sum_loads, Adjacency};
+use crate::integrate::{motion_pass, MotionTally};
+use crate::kinematics::{disk_pair_frame, PairLoad};
+use crate::record::{Crack, CrackMode};
+use crate::simulation::Simulation;
+
+/// Wall-clock time spent in each stage.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimes {
+    pub neighbours: Duration,
+    pub bonds: Duration,
+    pub contacts: Duration,
+    pub motion: Duration,
+    pub records: Duration,
+}
+
+/// Time since `clock`, which restarts.
+fn lap(clock: &mut Instant) -> Duration {
+    let now = Instant::now();
+    let elapsed = now - *clock;
+    *clock = now;
+    elapsed
+}
+
+impl Simulation {
+    /// Advances `n` steps. On divergence stops at the bad step; what was recorded is kept.
+    pub fn step(&mut self, n: u64) -> Result<(), Error> {
+        self.in_pool(|s| (0..n).try_for_each(|_| s.advance()))
+    }
+
+    /// Advances until the simulated time reaches `time` (s), by whole steps.
+    pub fn run_until(&mut self, time: f64) -> Result<(), Error> {
+        let remaining = ((time - self.time) / self.dt - 1e-9).ceil().max(0.0) as u64;
+        self.step(remaining)
+    }
+
+    fn advance(&mut self) -> Result<(), Error> {
+        let dt = self.dt;
+        let mut clock = Instant::now();
+        // 1. neighbours: rebuild the Verlet lists when a disk or a wall moved more than the skin allows
+        if self.verlet.needs_rebuild(&self.walls) {
+            self.rebuild_neighbours();
+        }
+        self.timers.neighbours += lap(&mut clock);
+        // 2. bonds: incremental forces and moments, break test
+        let broken = match &self.config.bond {
+            Some(law) => forces::bond_pass(&self.particles, &mut self.bonds, law, dt, &mut self.bond_loads),
+            None => Vec::new(),
+        };
+        self.timers.bonds += lap(&mut clock);
+        // 3. contacts: linear law on particle pairs, per-particle sums in a fixed order, then walls
+        let dissipated = self.contact_forces();
+        self.timers.contacts += lap(&mut clock);
+        // 4. motion: local damping, leapfrog update, fixed particles at their prescribed velocity
+        let tally = motion_pass(&mut self.particles, &self.verlet.reference, self.config.damping, dt);
+        self.timers.motion += lap(&mut clock);
+        // 6. records: cracks, wall forces and work, energy ledger, time
+        self.record(&broken, dissipated, &tally);
+        self.timers.records += lap(&mut clock);
+        match tally.diverged {
+            None => Ok(()),
+            Some((particle, why)) => {
+                Err(Error::Diverged { step: self.steps - 1, time: self.time - dt, particle, reason: why.to_string() })
+            }
+        }
+    }
+
+    /// Stage 3: sets every particle's force and moment from its bonds, contacts and walls. Returns
+    /// the energy dissipated by the contacts, J/m.
+    fn contact_forces(&mut self) -> f64 {
+        let law = &self.config.contact;
+        let pairs = forces::contact_pass(&self.particles, &mut self.contacts, law, self.dt, &mut self.contact_loads);
+        let p = &mut self.particles;
+        let sets: [(&Adjacency, &[PairLoad]); 2] =
+            [(&self.bond_adjacency, &self.bond_loads), (&self.contact_adjacency, &self.contact_loads)];
+        sum_loads(&mut p.force, &mut p.torque, &sets);
+        pairs + forces::wall_pass(p, &mut self.walls, &self.wall_candidates, &mut self.wall_contacts, law, self.dt)
+    }
+
+    /// Rebuilds the Verlet lists and the contact adjacency (also used once at creation).
+    pub(crate) fn rebuild_neighbours(&mut self) {
+        self.verlet.rebuild(&self.particles, &self.walls, &mut self.contacts, &mut self.wall_candidates);
+        let c = &self.contacts;
+        self.contact_adjacency = Adjacency::build(self.particles.len(), c.len(), |k| (c[k].i, c[k].j));
+        self.contact_loads.resize(c.len(), PairLoad::default());
+    }
+
+    fn record(&mut self, broken: &[u32], dissipated: f64, tally: &MotionTally) {
+        let dt = self.dt;
+        for &k in broken {
+            let crack = self.crack_event(k as usize);
+            self.cracks.push(crack);
+            let b = &mut self.bonds[k as usize];
+            self.ledger.bond_break += bond_strain_energy(&b.load, &b.geometry);
+            b.load = Default::default();
+        }
+        for (wall, history) in self.walls.iter_mut().zip(&mut self.wall_history) {
+            let supplied = -(wall.force[0] * wall.velocity[0] + wall.force[1] * wall.velocity[1]) * dt;
+            self.ledger.boundary_work += supplied;
+            wall.advance(dt);
+            history.accumulate(wall, self.time + dt, self.config.record_interval);
+        }
+        self.ledger.kinetic = tally.kinetic;
+        self.ledger.damping += tally.damping;
+        self.ledger.friction += dissipated;
+        self.ledger.boundary_work += tally.boundary_work;
+        self.verlet.max_drift2 = tally.max_drift2;
+        self.time += dt;
+        self.steps += 1;
+    }
+
+    /// The crack event of bond `k`, which broke in the step being recorded: its position and normal
+    /// are the bond's contact point and normal at the end of that step.
+    fn crack_event(&self, k: usize) -> Crack {
+        let b = &self.bonds[k];
+        let p = &self.particles;
+        let (i, j) = (b.i as usize, b.j as usize);
+        let law = self.config.bond.as_ref().expect("bonds break only under a bond law");
+        let mode = match bond_failure(&b.load, &b.geometry, &b.strength, law) {
+            Some(Failure::Tensile) => CrackMode::Tensile,
+            _ => CrackMode::Shear,
+        };
+        let frame = disk_pair_frame(p.position[i], p.position[j], p.radius[i], p.radius[j]);
+        let (normal, arm) = frame.map_or(([1.0, 0.0], p.radius[i]), |f| (f.normal, f.arm_i));
+        let position = [p.position[i][0] + arm * normal[0], p.position[i][1] + arm * normal[1]];
+        Crack { time: self.time, step: self.steps, position, normal, mode, i: b.i, j: b.j }
+    }
+}

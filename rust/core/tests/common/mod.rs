@@ -1,0 +1,52 @@
+//! Builders shared by the physics tests: small cases with known answers.
+#![allow(dead_code)]
+
+use smsdem_core::{BondInput, BondStrength, Config, LinearContact, ParallelBond, ParticleInput, Simulation};
+
+pub const DENSITY: f64 = 2650.0;
+
+pub fn contact(modulus: f64) -> LinearContact {
+    LinearContact { modulus, stiffness_ratio: 1.0, friction: 0.5 }
+}
+
+pub fn bond_law(modulus: f64, stiffness_ratio: f64) -> ParallelBond {
+    ParallelBond { modulus, stiffness_ratio, radius_multiplier: 1.0, moment_factor: 1.0, tan_friction: 0.0 }
+}
+
+pub fn config(contact: LinearContact, bond: Option<ParallelBond>, damping: f64) -> Config {
+    Config { density: DENSITY, contact, bond, damping, dt: None, skin: None, record_interval: 1, threads: None }
+}
+
+/// Positions of a hexagonal lattice of `cols` x `rows` disks of radius `r` touching their neighbours,
+/// odd rows shifted by r.
+pub fn hex_lattice(cols: usize, rows: usize, r: f64) -> Vec<[f64; 2]> {
+    let mut x = Vec::with_capacity(cols * rows);
+    for row in 0..rows {
+        for col in 0..cols {
+            let shift = if row % 2 == 1 { r } else { 0.0 };
+            x.push([2.0 * r * col as f64 + shift, 3f64.sqrt() * r * row as f64]);
+        }
+    }
+    x
+}
+
+/// Every pair of disks closer than touching plus `gap`, bonded with one strength.
+pub fn bond_all(x: &[[f64; 2]], r: &[f64], gap: f64, strength: BondStrength) -> BondInput {
+    let pairs = smsdem_core::neighbor::grid::pairs_within(x, r, gap);
+    BondInput { strength: vec![strength; pairs.len()], pairs: pairs.iter().map(|p| [p[0] as i64, p[1] as i64]).collect() }
+}
+
+/// A deterministic generator in [0, 1), so the tests need no random-number crate.
+pub fn lcg(seed: &mut u64) -> f64 {
+    *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    (*seed >> 11) as f64 / (1u64 << 53) as f64
+}
+
+pub fn build(config: Config, particles: ParticleInput, bonds: BondInput) -> Simulation {
+    Simulation::new(config, particles, bonds).expect("valid test case")
+}
+
+pub fn momentum(sim: &Simulation) -> [f64; 2] {
+    let p = sim.particles();
+    (0..p.len()).fold([0.0; 2], |m, q| [m[0] + p.mass[q] * p.velocity[q][0], m[1] + p.mass[q] * p.velocity[q][1]])
+}
