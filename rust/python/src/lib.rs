@@ -1,1 +1,314 @@
+//! pyo3 bindings of the smsdem core as `smsdem._core`: arrays in and out, errors mapped to Python
+//! exceptions, the GIL released around stepping. No physics here; the Python package wraps this
+//! module in the documented API (`smsdem.Simulation`).
 
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use smsdem_core as core;
+
+/// Maps a core error to a Python exception: ValueError for bad input; for a divergence, the
+/// package's `smsdem.errors.DivergenceError` carrying step, time and particle.
+fn to_py(py: Python<'_>, e: core::Error) -> PyErr {
+    match &e {
+        core::Error::InvalidParameter { .. } => PyValueError::new_err(e.to_string()),
+        core::Error::Diverged { step, time, particle, .. } => {
+            match py.import("smsdem.errors").and_then(|m| m.getattr("DivergenceError")).and_then(|c| c.call1((e.to_string(), *step, *time, *particle))) {
+                Ok(err) => PyErr::from_value(err),
+                Err(import_error) => import_error,
+            }
+        }
+    }
+}
+
+fn points(a: &PyReadonlyArray2<'_, f64>, name: &str) -> PyResult<Vec<[f64; 2]>> {
+    let a = a.as_array();
+    if a.ncols() != 2 {
+        return Err(PyValueError::new_err(format!("{name}: expected shape (n, 2), got {:?}", a.shape())));
+    }
+    Ok(a.rows().into_iter().map(|r| [r[0], r[1]]).collect())
+}
+
+fn points_out<'py>(py: Python<'py>, v: &[[f64; 2]]) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = v.iter().flatten().copied().collect();
+    Array2::from_shape_vec((v.len(), 2), flat).expect("n x 2 values").into_pyarray(py)
+}
+
+fn vec_out<'py, T: numpy::Element>(py: Python<'py>, v: Vec<T>) -> Bound<'py, PyArray1<T>> {
+    v.into_pyarray(py)
+}
+
+/// The engine: one simulation of the core. Use `smsdem.Simulation`, which validates and documents.
+#[pyclass(module = "smsdem._core")]
+struct Engine {
+    sim: core::Simulation,
+}
+
+#[pymethods]
+impl Engine {
+    #[new]
+    #[pyo3(signature = (
+        positions, radii, *, density, contact_modulus, contact_stiffness_ratio, contact_friction,
+        bond_modulus=None, bond_stiffness_ratio=1.0, bond_radius_multiplier=1.0, bond_moment_factor=1.0,
+        bond_tan_friction=0.0, bond_pairs=None, bond_tensile=None, bond_cohesion=None, damping=0.0,
+        velocities=None, angular_velocities=None, fixed=None, dt=None, skin=None, record_interval=1,
+        threads=None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        positions: PyReadonlyArray2<'_, f64>,
+        radii: PyReadonlyArray1<'_, f64>,
+        density: f64,
+        contact_modulus: f64,
+        contact_stiffness_ratio: f64,
+        contact_friction: f64,
+        bond_modulus: Option<f64>,
+        bond_stiffness_ratio: f64,
+        bond_radius_multiplier: f64,
+        bond_moment_factor: f64,
+        bond_tan_friction: f64,
+        bond_pairs: Option<PyReadonlyArray2<'_, i64>>,
+        bond_tensile: Option<PyReadonlyArray1<'_, f64>>,
+        bond_cohesion: Option<PyReadonlyArray1<'_, f64>>,
+        damping: f64,
+        velocities: Option<PyReadonlyArray2<'_, f64>>,
+        angular_velocities: Option<PyReadonlyArray1<'_, f64>>,
+        fixed: Option<PyReadonlyArray1<'_, bool>>,
+        dt: Option<f64>,
+        skin: Option<f64>,
+        record_interval: u64,
+        threads: Option<usize>,
+    ) -> PyResult<Self> {
+        let config = core::Config {
+            density,
+            contact: core::LinearContact {
+                modulus: contact_modulus,
+                stiffness_ratio: contact_stiffness_ratio,
+                friction: contact_friction,
+            },
+            bond: bond_modulus.map(|modulus| core::ParallelBond {
+                modulus,
+                stiffness_ratio: bond_stiffness_ratio,
+                radius_multiplier: bond_radius_multiplier,
+                moment_factor: bond_moment_factor,
+                tan_friction: bond_tan_friction,
+            }),
+            damping,
+            dt,
+            skin,
+            record_interval,
+            threads,
+        };
+        let particles = core::ParticleInput {
+            position: points(&positions, "positions")?,
+            radius: radii.as_array().to_vec(),
+            velocity: velocities.map(|v| points(&v, "velocities")).transpose()?,
+            angular_velocity: angular_velocities.map(|w| w.as_array().to_vec()),
+            fixed: fixed.map(|f| f.as_array().to_vec()),
+        };
+        let mut bonds = core::BondInput::default();
+        if let Some(pairs) = bond_pairs {
+            let pairs = pairs.as_array();
+            if pairs.ncols() != 2 {
+                return Err(PyValueError::new_err(format!("bond_pairs: expected shape (m, 2), got {:?}", pairs.shape())));
+            }
+            bonds.pairs = pairs.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+            let tensile = bond_tensile.map(|a| a.as_array().to_vec()).unwrap_or_default();
+            let cohesion = bond_cohesion.map(|a| a.as_array().to_vec()).unwrap_or_default();
+            if tensile.len() != cohesion.len() {
+                return Err(PyValueError::new_err("bond strengths: one tensile strength and one cohesion per bond"));
+            }
+            bonds.strength = tensile.iter().zip(&cohesion).map(|(&t, &c)| core::BondStrength { tensile: t, cohesion: c }).collect();
+        }
+        let sim = py.detach(|| core::Simulation::new(config, particles, bonds)).map_err(|e| to_py(py, e))?;
+        Ok(Engine { sim })
+    }
+
+    /// Advances `n` steps with the GIL released, in chunks so that Ctrl-C is seen between them.
+    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        let chunk = (2_000_000 / self.sim.particles().len().max(1)).clamp(1, 10_000) as u64;
+        let mut left = n;
+        while left > 0 {
+            let k = left.min(chunk);
+            let sim = &mut self.sim;
+            py.detach(|| sim.step(k)).map_err(|e| to_py(py, e))?;
+            left -= k;
+            py.check_signals()?;
+        }
+        Ok(())
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.sim.time()
+    }
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.sim.dt()
+    }
+    #[getter]
+    fn critical_dt(&self) -> f64 {
+        self.sim.critical_dt()
+    }
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.sim.steps()
+    }
+    #[getter]
+    fn len(&self) -> usize {
+        self.sim.particles().len()
+    }
+
+    fn positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        points_out(py, &self.sim.particles().position)
+    }
+    fn velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        points_out(py, &self.sim.particles().velocity)
+    }
+    fn forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        points_out(py, &self.sim.particles().force)
+    }
+    fn angular_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_out(py, self.sim.particles().angular_velocity.clone())
+    }
+    fn rotations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_out(py, self.sim.particles().rotation.clone())
+    }
+    fn torques<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_out(py, self.sim.particles().torque.clone())
+    }
+    fn radii<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_out(py, self.sim.particles().radius.clone())
+    }
+    fn masses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_out(py, self.sim.particles().mass.clone())
+    }
+    fn fixed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        vec_out(py, self.sim.particles().fixed.clone())
+    }
+
+    fn set_velocities(&mut self, py: Python<'_>, velocities: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+        let v = points(&velocities, "velocities")?;
+        self.sim.set_velocities(v).map_err(|e| to_py(py, e))
+    }
+
+    /// Bond arrays: i, j, intact, normal_force, shear_force, moment.
+    fn bonds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let b = self.sim.bonds();
+        let d = PyDict::new(py);
+        d.set_item("i", vec_out(py, b.iter().map(|b| b.i as i64).collect()))?;
+        d.set_item("j", vec_out(py, b.iter().map(|b| b.j as i64).collect()))?;
+        d.set_item("intact", vec_out(py, b.iter().map(|b| b.intact).collect()))?;
+        d.set_item("normal_force", vec_out(py, b.iter().map(|b| b.load.normal).collect()))?;
+        d.set_item("shear_force", vec_out(py, b.iter().map(|b| b.load.shear).collect()))?;
+        d.set_item("moment", vec_out(py, b.iter().map(|b| b.load.moment).collect()))?;
+        Ok(d)
+    }
+
+    /// Crack log arrays: time, step, x, y, nx, ny, tensile (bool), i, j.
+    fn cracks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = self.sim.cracks();
+        let d = PyDict::new(py);
+        d.set_item("time", vec_out(py, c.iter().map(|c| c.time).collect()))?;
+        d.set_item("step", vec_out(py, c.iter().map(|c| c.step as i64).collect()))?;
+        d.set_item("x", vec_out(py, c.iter().map(|c| c.position[0]).collect()))?;
+        d.set_item("y", vec_out(py, c.iter().map(|c| c.position[1]).collect()))?;
+        d.set_item("nx", vec_out(py, c.iter().map(|c| c.normal[0]).collect()))?;
+        d.set_item("ny", vec_out(py, c.iter().map(|c| c.normal[1]).collect()))?;
+        d.set_item("tensile", vec_out(py, c.iter().map(|c| c.mode == core::CrackMode::Tensile).collect()))?;
+        d.set_item("i", vec_out(py, c.iter().map(|c| c.i as i64).collect()))?;
+        d.set_item("j", vec_out(py, c.iter().map(|c| c.j as i64).collect()))?;
+        Ok(d)
+    }
+
+    /// The energy ledger, J/m.
+    fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let e = self.sim.energy();
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("kinetic", e.kinetic),
+            ("strain_contact", e.strain_contact),
+            ("strain_bond", e.strain_bond),
+            ("damping", e.damping),
+            ("friction", e.friction),
+            ("bond_break", e.bond_break),
+            ("boundary_work", e.boundary_work),
+            ("balance", e.balance()),
+        ] {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// Seconds spent in each stage of the step so far.
+    fn stage_times<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let t = self.sim.stage_times();
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("neighbours", t.neighbours),
+            ("bonds", t.bonds),
+            ("contacts", t.contacts),
+            ("motion", t.motion),
+            ("records", t.records),
+        ] {
+            d.set_item(k, v.as_secs_f64())?;
+        }
+        Ok(d)
+    }
+
+    fn add_wall(&mut self, py: Python<'_>, vertices: PyReadonlyArray2<'_, f64>, velocity: (f64, f64), friction: f64) -> PyResult<usize> {
+        let wall = core::Wall::new(points(&vertices, "vertices")?, [velocity.0, velocity.1], friction).map_err(|e| to_py(py, e))?;
+        Ok(self.sim.add_wall(wall))
+    }
+
+    fn set_wall_velocity(&mut self, py: Python<'_>, k: usize, velocity: (f64, f64)) -> PyResult<()> {
+        self.sim.set_wall_velocity(k, [velocity.0, velocity.1]).map_err(|e| to_py(py, e))
+    }
+
+    /// Wall `k`: vertices (m), velocity (m/s), friction, force (N/m), displacement (m).
+    fn wall<'py>(&self, py: Python<'py>, k: usize) -> PyResult<Bound<'py, PyDict>> {
+        let w = self.sim.walls().get(k).ok_or_else(|| PyIndexError::new_err(format!("no wall {k}")))?;
+        let d = PyDict::new(py);
+        d.set_item("vertices", points_out(py, &w.vertices))?;
+        d.set_item("velocity", (w.velocity[0], w.velocity[1]))?;
+        d.set_item("friction", w.friction)?;
+        d.set_item("force", (w.force[0], w.force[1]))?;
+        d.set_item("displacement", (w.displacement[0], w.displacement[1]))?;
+        Ok(d)
+    }
+
+    /// Force history of wall `k`: time (s), displacement (m, 2 columns), force (N/m, 2 columns).
+    fn wall_history<'py>(&self, py: Python<'py>, k: usize) -> PyResult<Bound<'py, PyDict>> {
+        let h = self.sim.wall_history(k).ok_or_else(|| PyIndexError::new_err(format!("no wall {k}")))?;
+        let d = PyDict::new(py);
+        d.set_item("time", vec_out(py, h.time.clone()))?;
+        d.set_item("displacement", points_out(py, &h.displacement))?;
+        d.set_item("force", points_out(py, &h.force))?;
+        Ok(d)
+    }
+}
+
+/// Every pair i < j of disks whose surface gap is below `gap` (m), as an (m, 2) int64 array.
+#[pyfunction]
+fn pairs_within<'py>(py: Python<'py>, positions: PyReadonlyArray2<'_, f64>, radii: PyReadonlyArray1<'_, f64>, gap: f64) -> PyResult<Bound<'py, PyArray2<i64>>> {
+    let x = points(&positions, "positions")?;
+    let r = radii.as_array().to_vec();
+    if r.len() != x.len() {
+        return Err(PyValueError::new_err("radii: one radius per position"));
+    }
+    let pairs = py.detach(|| core::neighbor::grid::pairs_within(&x, &r, gap));
+    let flat: Vec<i64> = pairs.iter().flatten().map(|&k| k as i64).collect();
+    Ok(Array2::from_shape_vec((pairs.len(), 2), flat).expect("m x 2 indices").into_pyarray(py))
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Engine>()?;
+    m.add_function(wrap_pyfunction!(pairs_within, m)?)?;
+    m.add("CORE_VERSION", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,23 @@
+"""smsdem: bonded-particle DEM of seafloor massive sulfide rock cut under water pressure.
+
+A Rust core (PFC-style linear contacts and parallel bonds, rayon in parallel) driven from Python
+with numpy arrays in SI units. See the README for the model's assumptions.
+"""
+
+from . import _core
+from .errors import DivergenceError
+from .materials import LinearContact, ParallelBond
+from .simulation import Simulation, Wall
+from .specimen import hexagonal_lattice
+
+__version__ = _core.CORE_VERSION
+
+__all__ = [
+    "DivergenceError",
+    "LinearContact",
+    "ParallelBond",
+    "Simulation",
+    "Wall",
+    "hexagonal_lattice",
+    "__version__",
+]

@@ -1,0 +1,87 @@
+"""Checks of user input that name the parameter and its unit. Arrays are converted here (shape,
+dtype, contiguity); the core checks their values again, so no caller can build a broken case."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+# Below this a modulus or strength in Pa is almost surely given in MPa or GPa by mistake.
+_SUSPICIOUS_PA = 1e3
+
+
+def number(name: str, value, unit: str) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a number ({unit}), got {value!r}") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{name}: must be a finite number ({unit}), got {v}")
+    return v
+
+
+def positive(name: str, value, unit: str) -> float:
+    v = number(name, value, unit)
+    if v <= 0:
+        raise ValueError(f"{name}: must be > 0 ({unit}), got {v}")
+    return v
+
+
+def non_negative(name: str, value, unit: str) -> float:
+    v = number(name, value, unit)
+    if v < 0:
+        raise ValueError(f"{name}: must be >= 0 ({unit}), got {v}")
+    return v
+
+
+def pascals(name: str, value, *, allow_zero: bool = False) -> float:
+    """A modulus or strength in Pa, refusing values that look like MPa or GPa."""
+    v = non_negative(name, value, "Pa") if allow_zero else positive(name, value, "Pa")
+    if 0 < v < _SUSPICIOUS_PA:
+        raise ValueError(
+            f"{name}: {v} Pa is implausibly small for rock; smsdem takes SI units "
+            f"(3.5 GPa is 3.5e9, 13.4 MPa is 13.4e6)"
+        )
+    return v
+
+
+def in_range(name: str, value, lo: float, hi: float, unit: str, *, hi_open: bool = True) -> float:
+    v = number(name, value, unit)
+    if v < lo or (v >= hi if hi_open else v > hi):
+        closing = ")" if hi_open else "]"
+        raise ValueError(f"{name}: must be in [{lo}, {hi}{closing} ({unit}), got {v}")
+    return v
+
+
+def points(name: str, value, n: int | None = None) -> np.ndarray:
+    """An (n, 2) float64 C-contiguous copy of `value`."""
+    try:
+        a = np.array(value, dtype=np.float64, copy=True, order="C")
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected an (n, 2) array of numbers") from None
+    if a.ndim != 2 or a.shape[1] != 2 or (n is not None and a.shape[0] != n):
+        expected = f"({n}, 2)" if n is not None else "(n, 2)"
+        raise ValueError(f"{name}: expected shape {expected}, got {a.shape}")
+    return a
+
+
+def per_particle(name: str, value, n: int, dtype=np.float64) -> np.ndarray:
+    """An (n,) C-contiguous copy of `value` with the given dtype."""
+    try:
+        a = np.array(value, dtype=dtype, copy=True, order="C")
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected an array of {n} values") from None
+    if a.shape != (n,):
+        raise ValueError(f"{name}: expected shape ({n},), got {a.shape}")
+    return a
+
+
+def index_pairs(name: str, value) -> np.ndarray:
+    """An (m, 2) int64 array of particle index pairs."""
+    a = np.asarray(value)
+    if a.size == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    if a.ndim != 2 or a.shape[1] != 2 or not np.issubdtype(a.dtype, np.integer):
+        raise ValueError(f"{name}: expected an (m, 2) array of integer particle indices, got {a.dtype} {a.shape}")
+    return np.ascontiguousarray(a, dtype=np.int64)

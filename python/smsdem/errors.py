@@ -1,0 +1,21 @@
+"""Exceptions smsdem raises besides ValueError (bad input, raised before any work starts)."""
+
+
+class DivergenceError(RuntimeError):
+    """A run became non-physical and was stopped; everything recorded up to then is kept.
+
+    Attributes
+    ----------
+    step : int
+        The step in which it happened (0 is the first step).
+    time : float
+        Simulated time of that step, s.
+    particle : int
+        Index of the first particle found in a non-physical state.
+    """
+
+    def __init__(self, message: str, step: int, time: float, particle: int):
+        super().__init__(message)
+        self.step = int(step)
+        self.time = float(time)
+        self.particle = int(particle)

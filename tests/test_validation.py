@@ -1,0 +1,94 @@
+"""Bad input is refused with a ValueError naming the parameter before any step; a diverging run
+stops with the step and particle and keeps what it recorded."""
+
+import numpy as np
+import pytest
+
+import smsdem as sd
+from conftest import DENSITY, R, lattice_block
+
+
+def build(contact, **kw):
+    x, r = lattice_block(4, 4)
+    args = dict(positions=x, radii=r, density=DENSITY, contact=contact)
+    args.update(kw)
+    return sd.Simulation.from_particles(args.pop("positions"), args.pop("radii"), **args)
+
+
+@pytest.mark.parametrize(
+    "change, name",
+    [
+        (lambda x, r: {"radii": np.where(np.arange(len(r)) == 3, -R, r)}, "radii"),
+        (lambda x, r: {"radii": np.where(np.arange(len(r)) == 3, np.nan, r)}, "radii"),
+        (lambda x, r: {"positions": np.where(np.arange(len(r))[:, None] == 2, np.nan, x)}, "positions"),
+        (lambda x, r: {"positions": x[:, :1]}, "positions"),
+        (lambda x, r: {"radii": r[:-1]}, "radii"),
+        (lambda x, r: {"density": 0.0}, "density"),
+        (lambda x, r: {"density": -2650.0}, "density"),
+        (lambda x, r: {"dt": 1.0}, "dt"),
+        (lambda x, r: {"damping": 1.0}, "damping"),
+        (lambda x, r: {"velocities": np.full((len(r), 2), np.inf)}, "velocities"),
+        (lambda x, r: {"fixed": [True]}, "fixed"),
+        (lambda x, r: {"threads": 0}, "threads"),
+    ],
+)
+def test_bad_particle_input_names_the_parameter(contact, change, name):
+    x, r = lattice_block(4, 4)
+    with pytest.raises(ValueError, match=rf"^{name}\b"):
+        build(contact, **change(x, r))
+
+
+def test_bond_pairs_past_the_particle_count_are_refused(contact, bond):
+    with pytest.raises(ValueError, match=r"^bond_pairs: pair 1 = \(3, 16\) points past the 16 particles"):
+        build(contact, bond=bond, bond_pairs=[[0, 1], [3, 16]])
+    with pytest.raises(ValueError, match=r"^bond_pairs"):
+        build(contact, bond=bond, bond_pairs=[[0, -1]])
+    with pytest.raises(ValueError, match=r"^bond_pairs"):
+        build(contact, bond=bond, bond_pairs=[[2, 2]])
+    with pytest.raises(ValueError, match=r"^bond:"):
+        build(contact, bond_pairs=[[0, 1]])
+    with pytest.raises(ValueError, match=r"^bond_pairs, bond_gap"):
+        build(contact, bond=bond, bond_pairs=[[0, 1]], bond_gap=0.0)
+
+
+@pytest.mark.parametrize(
+    "make, name",
+    [
+        (lambda: sd.LinearContact(modulus=-1.0), "contact.modulus"),
+        (lambda: sd.LinearContact(modulus=3.5), "contact.modulus"),
+        (lambda: sd.LinearContact(modulus=1e9, friction=np.nan), "contact.friction"),
+        (lambda: sd.LinearContact(modulus=1e9, stiffness_ratio=0), "contact.stiffness_ratio"),
+        (lambda: sd.ParallelBond(modulus=34e9, tensile_strength=13.4, cohesion=9.8e6), "bond.tensile_strength"),
+        (lambda: sd.ParallelBond(modulus=34e9, tensile_strength=13.4e6, cohesion=-1), "bond.cohesion"),
+        (lambda: sd.ParallelBond(modulus=34e9, tensile_strength=1e6, cohesion=1e6, friction_angle=90), "bond.friction_angle"),
+    ],
+)
+def test_bad_laws_are_refused_when_built(make, name):
+    with pytest.raises(ValueError, match=rf"^{name}"):
+        make()
+
+
+def test_a_modulus_in_gpa_by_mistake_gets_a_hint():
+    with pytest.raises(ValueError, match=r"SI units \(3\.5 GPa is 3\.5e9"):
+        sd.LinearContact(modulus=3.5)
+
+
+def test_divergence_names_step_and_particle_and_keeps_records(contact, bond):
+    x, r = lattice_block(10, 6)
+    sim = sd.Simulation.from_particles(
+        x, r, density=DENSITY, contact=contact, bond=bond, bond_gap=1e-9, fixed=x[:, 1] < R
+    )
+    top = x[:, 1].max()
+    sim.add_wall([[-1e-3, top - 3e-3], [-1e-3, top + 5e-3], [-10e-3, top + 5e-3]], velocity=(2.0, 0.0))
+    sim.step(3000)
+    cracks_before, history_before = sim.cracks, sim.walls[0].history
+    assert len(cracks_before) > 0
+    v = sim.velocities.copy()
+    v[7] = [1e7, 0.0]
+    sim.set_velocities(v)
+    with pytest.raises(sd.DivergenceError, match="step 3000.*particle 7") as err:
+        sim.step(10)
+    assert (err.value.step, err.value.particle) == (3000, 7)
+    assert err.value.time == pytest.approx(3000 * sim.dt)
+    assert len(sim.cracks) >= len(cracks_before)
+    assert len(sim.walls[0].history) == len(history_before) + 1
