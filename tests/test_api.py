@@ -93,5 +93,5 @@ def test_stage_times_cover_every_stage(contact):
     sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact)
     sim.step(5)
     t = sim.stage_times
-    assert set(t) == {"neighbours", "bonds", "contacts", "motion", "records"}
+    assert set(t) == {"neighbours", "bonds", "contacts", "gather", "motion", "records"}
     assert all(v >= 0 for v in t.values()) and sum(t.values()) > 0

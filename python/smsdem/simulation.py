@@ -370,6 +370,11 @@ class Simulation:
         return self._engine.energy()
 
     @property
+    def neighbour_rebuilds(self) -> int:
+        """How many times the Verlet lists were built so far."""
+        return self._engine.neighbour_rebuilds
+
+    @property
     def stage_times(self) -> dict[str, float]:
         """Wall-clock seconds spent so far in each stage of the step."""
         return self._engine.stage_times()

@@ -49,7 +49,8 @@ pub struct Energy {
     pub friction: f64,
     /// Elastic energy released by bonds at failure since the start.
     pub bond_break: f64,
-    /// Work done on the assembly by walls and by fixed particles with prescribed velocity.
+    /// Work done on the assembly by walls (their motion, and placing one onto particles), by fixed
+    /// particles with prescribed velocity, and by velocities set between steps.
     pub boundary_work: f64,
 }
 

@@ -7,7 +7,7 @@ use crate::bond::parallel::{bond_geometry, bond_strain_energy, BondStrength, Par
 use crate::contact::linear::{contact_strain_energy, pair_stiffness, wall_stiffness, LinearContact};
 use crate::error::Error;
 use crate::gather::Adjacency;
-use crate::kinematics::PairLoad;
+use crate::kinematics::{disk_pair_frame, PairLoad};
 use crate::neighbor::verlet::Verlet;
 use crate::record::{Crack, Energy, WallHistory};
 use crate::state::{Bond, Contact, Particles};
@@ -209,6 +209,7 @@ impl Simulation {
             config,
         };
         sim.in_pool(|s| s.rebuild_neighbours());
+        sim.load_initial_overlaps();
         sim.critical_dt = critical_time_step(&sim.particles, &sim.contacts, &sim.bonds, &sim.config.contact);
         sim.dt = match sim.config.dt {
             None => DEFAULT_SAFETY * sim.critical_dt,
@@ -227,6 +228,18 @@ impl Simulation {
         Ok(sim)
     }
 
+    /// Overlaps present at creation push from the first step on: book their normal forces now, so
+    /// that the ledger counts the elastic energy they hold from the start.
+    fn load_initial_overlaps(&mut self) {
+        let p = &self.particles;
+        for c in &mut self.contacts {
+            let (i, j) = (c.i as usize, c.j as usize);
+            if let Some(f) = disk_pair_frame(p.position[i], p.position[j], p.radius[i], p.radius[j]) {
+                c.normal = pair_stiffness(&self.config.contact, p.radius[i], p.radius[j]).0 * (-f.gap).max(0.0);
+            }
+        }
+    }
+
     /// Runs `f` on this simulation's thread pool (or rayon's global one).
     pub(crate) fn in_pool<R: Send>(&mut self, f: impl FnOnce(&mut Self) -> R + Send) -> R {
         match self.pool.clone() {
@@ -236,8 +249,15 @@ impl Simulation {
     }
 
     /// Adds a wall and returns its index. Particles it already overlaps are pushed out from the next
-    /// step on.
+    /// step on; the elastic energy of those overlaps enters the ledger as work done on the assembly.
     pub fn add_wall(&mut self, wall: Wall) -> usize {
+        let p = &self.particles;
+        let kn = |q: usize| wall_stiffness(&self.config.contact, p.radius[q]).0;
+        self.ledger.boundary_work += (0..p.len())
+            .map(|q| (p.radius[q] - wall.distance(p.position[q])).max(0.0))
+            .enumerate()
+            .map(|(q, overlap)| 0.5 * kn(q) * overlap * overlap)
+            .sum::<f64>();
         self.walls.push(wall);
         self.wall_history.push(WallHistory::default());
         self.verlet.invalidate();

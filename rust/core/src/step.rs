@@ -18,8 +18,12 @@ pub struct StageTimes {
     pub neighbours: Duration,
     pub bonds: Duration,
     pub contacts: Duration,
+    /// Per-particle sums of the pair loads, and the particle-wall contacts.
+    pub gather: Duration,
     pub motion: Duration,
     pub records: Duration,
+    /// Number of Verlet list builds.
+    pub rebuilds: u64,
 }
 
 /// Time since `clock`, which restarts.
@@ -48,6 +52,7 @@ impl Simulation {
         // 1. neighbours: rebuild the Verlet lists when a disk or a wall moved more than the skin allows
         if self.verlet.needs_rebuild(&self.walls) {
             self.rebuild_neighbours();
+            self.timers.rebuilds += 1;
         }
         self.timers.neighbours += lap(&mut clock);
         // 2. bonds: incremental forces and moments, break test
@@ -56,9 +61,12 @@ impl Simulation {
             None => Vec::new(),
         };
         self.timers.bonds += lap(&mut clock);
-        // 3. contacts: linear law on particle pairs, per-particle sums in a fixed order, then walls
-        let dissipated = self.contact_forces();
+        // 3. contacts: linear law on particle pairs, then per-particle sums in a fixed order, then walls
+        let mut dissipated = forces::contact_pass(&self.particles, &mut self.contacts, &self.config.contact, dt, &mut self.contact_loads);
         self.timers.contacts += lap(&mut clock);
+        self.sum_loads();
+        dissipated += self.wall_contacts_pass();
+        self.timers.gather += lap(&mut clock);
         // 4. motion: local damping, leapfrog update, fixed particles at their prescribed velocity
         let tally = motion_pass(&mut self.particles, &self.verlet.reference, self.config.damping, dt);
         self.timers.motion += lap(&mut clock);
@@ -73,16 +81,18 @@ impl Simulation {
         }
     }
 
-    /// Stage 3: sets every particle's force and moment from its bonds, contacts and walls. Returns
-    /// the energy dissipated by the contacts, J/m.
-    fn contact_forces(&mut self) -> f64 {
-        let law = &self.config.contact;
-        let pairs = forces::contact_pass(&self.particles, &mut self.contacts, law, self.dt, &mut self.contact_loads);
+    /// Sets every particle's force and moment to the sum of its bond and contact loads.
+    fn sum_loads(&mut self) {
         let p = &mut self.particles;
         let sets: [(&Adjacency, &[PairLoad]); 2] =
             [(&self.bond_adjacency, &self.bond_loads), (&self.contact_adjacency, &self.contact_loads)];
         sum_loads(&mut p.force, &mut p.torque, &sets);
-        pairs + forces::wall_pass(p, &mut self.walls, &self.wall_candidates, &mut self.wall_contacts, law, self.dt)
+    }
+
+    /// Adds the particle-wall contact loads; returns the energy they dissipated, J/m.
+    fn wall_contacts_pass(&mut self) -> f64 {
+        let law = &self.config.contact;
+        forces::wall_pass(&mut self.particles, &mut self.walls, &self.wall_candidates, &mut self.wall_contacts, law, self.dt)
     }
 
     /// Rebuilds the Verlet lists and the contact adjacency (also used once at creation).

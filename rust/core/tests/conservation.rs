@@ -63,3 +63,19 @@ fn supplied_work_is_stored_or_dissipated_with_damping_friction_and_breakage() {
     assert!(e.boundary_work > 0.0 && e.damping > 0.0 && e.friction > 0.0 && e.bond_break > 0.0, "{e:?}");
     assert!(e.balance().abs() < 0.01 * e.boundary_work, "balance {:.4e} J/m of {:.4e} supplied: {e:?}", e.balance(), e.boundary_work);
 }
+
+#[test]
+fn a_wall_placed_into_particles_books_their_overlap_energy_as_work() {
+    let x = hex_lattice(10, 4, R);
+    let r = vec![R; x.len()];
+    let particles = ParticleInput { position: x, radius: r, ..Default::default() };
+    let mut sim = build(config(contact(1e9), None, 0.0), particles, Default::default());
+    let e0 = sim.energy().balance();
+    // A floor 0.1 R above the bottom row's lowest point: ten disks overlap it by 0.1 R.
+    sim.add_wall(Wall::new(vec![[-1.0, -0.9 * R], [1.0, -0.9 * R]], [0.0, 0.0], 0.0).unwrap());
+    let kn = 2.0 * 1e9;
+    let supplied = sim.energy().boundary_work;
+    assert!((supplied / (10.0 * 0.5 * kn * (0.1 * R).powi(2)) - 1.0).abs() < 1e-9);
+    sim.step(1).unwrap();
+    assert!((sim.energy().balance() - e0).abs() < 1e-3 * supplied, "{:?}", sim.energy());
+}

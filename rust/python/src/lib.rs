@@ -244,6 +244,12 @@ impl Engine {
         Ok(d)
     }
 
+    /// Number of Verlet list builds so far.
+    #[getter]
+    fn neighbour_rebuilds(&self) -> u64 {
+        self.sim.stage_times().rebuilds
+    }
+
     /// Seconds spent in each stage of the step so far.
     fn stage_times<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let t = self.sim.stage_times();
@@ -252,6 +258,7 @@ impl Engine {
             ("neighbours", t.neighbours),
             ("bonds", t.bonds),
             ("contacts", t.contacts),
+            ("gather", t.gather),
             ("motion", t.motion),
             ("records", t.records),
         ] {

@@ -1,0 +1,16 @@
+"""The examples run in their smoke mode, which asserts physical bounds, and write what they say."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def test_wedge_cut_smoke(tmp_path):
+    subprocess.run([sys.executable, str(EXAMPLES / "wedge_cut.py"), "--smoke", "--out", str(tmp_path)], check=True)
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["mean_force_n_per_m"] > 0 and s["cracks_tensile"] + s["cracks_shear"] > 0
+    forces = (tmp_path / "forces.csv").read_text().splitlines()
+    assert forces[0] == "time_s,distance_m,fx_n_per_m,fy_n_per_m" and len(forces) > 10
