@@ -24,15 +24,6 @@ WIDTH, HEIGHT, R_MIN, R_MAX = 0.30, 0.12, 0.5e-3, 0.75e-3
 BOND_GAP = 2.5e-5  # m: gives about 52,000 bonds on this packing, as in the paper
 
 
-def wedge(tip, length=0.04, rake_deg=15.0, tip_angle_deg=60.0):
-    """Triangle of the cutter moving in +x: the rake face leans back `rake_deg` from the vertical,
-    the clearance face follows at `tip_angle_deg` from it (axis at 45 degrees for 15 and 60)."""
-    rake = np.radians(90.0 + rake_deg)
-    clearance = rake + np.radians(tip_angle_deg)
-    return np.array([tip, tip + length * np.array([np.cos(rake), np.sin(rake)]),
-                     tip + length * np.array([np.cos(clearance), np.sin(clearance)])])
-
-
 def build(x, r, threads):
     soft = np.random.default_rng(1).random(len(x)) < 0.4
     fixed = (x[:, 0] > WIDTH - 2 * R_MAX) | (x[:, 1] < 2 * R_MAX)
@@ -43,7 +34,7 @@ def build(x, r, threads):
         bond_gap=BOND_GAP, soft=soft, fixed=fixed, damping=0.1, threads=threads,
     )
     top = x[:, 1].max() + R_MAX
-    sim.add_wall(wedge(np.array([0.0, top - 0.015])), velocity=(1.0, 0.0), friction=0.5)
+    sim.add_wall(sd.tools.wedge_polygon([0.0, top - 0.015], length=0.04), velocity=(1.0, 0.0), friction=0.5)
     return sim
 
 

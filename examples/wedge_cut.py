@@ -26,14 +26,6 @@ CONTACT = sd.LinearContact(modulus=3.5e9, stiffness_ratio=1.0, friction=0.5)
 BOND = sd.ParallelBond(modulus=34e9, tensile_strength=13.4e6, cohesion=9.8e6, stiffness_ratio=1.0)
 
 
-def wedge(tip, length, rake_deg=15.0, tip_angle_deg=60.0):
-    """Triangle of a cutter moving in +x: rake face `rake_deg` back from the vertical."""
-    rake = np.radians(90.0 + rake_deg)
-    clearance = rake + np.radians(tip_angle_deg)
-    return np.array([tip, tip + length * np.array([np.cos(rake), np.sin(rake)]),
-                     tip + length * np.array([np.cos(clearance), np.sin(clearance)])])
-
-
 def cut(width, height, depth, distance, speed=1.0, seed=1, progress=True):
     x, r = sd.specimen.pack_rectangle(width, height, R_MIN, R_MAX, seed=seed)
     rng = np.random.default_rng(seed)
@@ -46,7 +38,8 @@ def cut(width, height, depth, distance, speed=1.0, seed=1, progress=True):
     # Let the stress locked in by the packing settle under bonds before the tool arrives.
     sim.run(2e-4)
     top = x[:, 1].max() + R_MAX
-    tool = sim.add_wall(wedge(np.array([-R_MAX, top - depth]), length=2 * depth + 0.005), velocity=(speed, 0.0), friction=0.5)
+    cutter = sd.tools.wedge_polygon([-R_MAX, top - depth], length=2 * depth + 0.005)
+    tool = sim.add_wall(cutter, velocity=(speed, 0.0), friction=0.5)
     sim.run(distance / speed, progress=progress)
     return sim, tool, start_balance
 

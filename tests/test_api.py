@@ -95,3 +95,13 @@ def test_stage_times_cover_every_stage(contact):
     t = sim.stage_times
     assert set(t) == {"neighbours", "bonds", "contacts", "gather", "motion", "records"}
     assert all(v >= 0 for v in t.values()) and sum(t.values()) > 0
+
+
+def test_wedge_polygon_has_the_papers_faces():
+    w = sd.tools.wedge_polygon([0.0, 0.0], length=0.04, rake_angle=15, tip_angle=60)
+    rake, clearance = w[1] - w[0], w[2] - w[0]
+    # Rake face 15 degrees back from the vertical, clearance face 15 degrees above the horizontal
+    # behind the tip: the axis between them is at 45 degrees to the surface.
+    assert np.degrees(np.arctan2(-rake[0], rake[1])) == pytest.approx(15)
+    assert np.degrees(np.arctan2(clearance[1], -clearance[0])) == pytest.approx(15)
+    assert np.linalg.norm(rake) == pytest.approx(0.04) and np.linalg.norm(clearance) == pytest.approx(0.04)

@@ -92,3 +92,8 @@ def test_divergence_names_step_and_particle_and_keeps_records(contact, bond):
     assert err.value.time == pytest.approx(3000 * sim.dt)
     assert len(sim.cracks) >= len(cracks_before)
     assert len(sim.walls[0].history) == len(history_before) + 1
+
+
+def test_a_bond_law_without_bonds_asked_for_is_refused(contact, bond):
+    with pytest.raises(ValueError, match=r"^bond: a ParallelBond was given but no bonds asked for"):
+        build(contact, bond=bond)

@@ -4,7 +4,7 @@ A Rust core (PFC-style linear contacts and parallel bonds, rayon in parallel) dr
 with numpy arrays in SI units. See the README for the model's assumptions.
 """
 
-from . import _core
+from . import _core, specimen, tools
 from .errors import DivergenceError
 from .materials import LinearContact, ParallelBond
 from .simulation import Simulation, Wall

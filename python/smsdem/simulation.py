@@ -207,9 +207,9 @@ class Simulation:
         return cls(engine, soft=soft_mask, contact=contact, bond=bond)
 
     @staticmethod
-    def _count(name: str, value) -> int:
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-            raise ValueError(f"{name}: expected a whole number >= 1, got {value!r}")
+    def _count(name: str, value, minimum: int = 1) -> int:
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+            raise ValueError(f"{name}: expected a whole number >= {minimum}, got {value!r}")
         return int(value)
 
     @staticmethod
@@ -220,6 +220,8 @@ class Simulation:
             pairs = _core.pairs_within(x, r, check.non_negative("bond_gap", bond_gap, "m"))
         elif bond_pairs is not None:
             pairs = check.index_pairs("bond_pairs", bond_pairs)
+        elif bond is not None:
+            raise ValueError("bond: a ParallelBond was given but no bonds asked for; pass bond_pairs or bond_gap")
         else:
             pairs = np.zeros((0, 2), dtype=np.int64)
         if len(pairs) and bond is None:
@@ -230,7 +232,7 @@ class Simulation:
 
     def step(self, n: int = 1) -> None:
         """Advance `n` steps. Raises DivergenceError (records kept) if the state becomes non-physical."""
-        self._engine.step(self._count("n", n) if n != 0 else 0)
+        self._engine.step(self._count("n", n, minimum=0))
 
     def run(self, duration: float, progress: bool = False) -> None:
         """Advance by `duration` seconds of simulated time (whole steps), optionally with a

@@ -40,12 +40,6 @@ impl Simulation {
         self.in_pool(|s| (0..n).try_for_each(|_| s.advance()))
     }
 
-    /// Advances until the simulated time reaches `time` (s), by whole steps.
-    pub fn run_until(&mut self, time: f64) -> Result<(), Error> {
-        let remaining = ((time - self.time) / self.dt - 1e-9).ceil().max(0.0) as u64;
-        self.step(remaining)
-    }
-
     fn advance(&mut self) -> Result<(), Error> {
         let dt = self.dt;
         let mut clock = Instant::now();
