@@ -3,9 +3,11 @@
 A bonded block of 300 x 120 mm with radii uniform in [0.5, 0.75] mm (about 24,300 particles and
 52,000 bonds, Dai, Li & Li 2022 section 4.2), right and bottom edges fixed, the paper's black-sample
 micro parameters with 40 % soft particles, and the 60-degree wedge moving into it at 1 m/s.
-Reports particle-steps per second on 1 and 2 threads, the time per stage and the peak memory.
+Reports particle-steps per second on 1 and 2 threads, the time per stage and the peak memory;
+with --yade, the same block in Yade (benchmarks/yade_block.py, Debian's `yade` package) on 1 and 2
+threads for comparison.
 
-    python benchmarks/dem_block.py [--steps 2000] [--out benchmarks/dem_block.json]
+    python benchmarks/dem_block.py [--steps 2000] [--yade] [--out benchmarks/dem_block.json]
 """
 
 from __future__ import annotations
@@ -14,7 +16,11 @@ import argparse
 import json
 import platform
 import resource
+import shutil
+import subprocess
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -40,7 +46,7 @@ def build(x, r, threads):
 
 def measure(x, r, threads, steps):
     sim = build(x, r, threads)
-    sim.step(100)  # warm-up: first neighbour build, caches
+    sim.step(2000)  # warm-up: the stress locked in by the packing settles, caches fill
     before, rebuilds = dict(sim.stage_times), sim.neighbour_rebuilds
     t0 = time.perf_counter()
     sim.step(steps)
@@ -58,9 +64,28 @@ def measure(x, r, threads, steps):
     }
 
 
+def measure_yade(x, r, dt, steps):
+    """Runs yade_block.py on the same packing with 1 and 2 threads; [] when yade is not installed."""
+    if shutil.which("yade") is None:
+        return []
+    runs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        block = Path(tmp) / "block.npz"
+        fixed = (x[:, 0] > WIDTH - 2 * R_MAX) | (x[:, 1] < 2 * R_MAX)
+        np.savez(block, x=x, r=r, fixed=fixed, bond_gap=BOND_GAP, dt=dt)
+        script = Path(__file__).with_name("yade_block.py")
+        for threads in (1, 2):
+            out = Path(tmp) / f"yade{threads}.json"
+            subprocess.run(["yade", f"-j{threads}", "-n", "-x", str(script), str(block), str(steps), str(out)],
+                           check=True, capture_output=True)
+            runs.append(json.loads(out.read_text()))
+    return runs
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--yade", action="store_true", help="also time the same block in Yade, if installed")
     ap.add_argument("--out", default=None, help="write the results as JSON here")
     args = ap.parse_args()
     t0 = time.perf_counter()
@@ -75,6 +100,7 @@ def main():
         "packing_seconds": packing_s,
         "runs": [measure(x, r, t, args.steps) for t in (1, 2)],
         "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "yade": measure_yade(x, r, probe.dt, min(args.steps, 500)) if args.yade else [],
     }
     for run in result["runs"]:
         stages = ", ".join(f"{k} {v:.3f}" for k, v in run["ms_per_step_by_stage"].items())
@@ -82,6 +108,9 @@ def main():
               f"{run['ms_per_step']:.3f} ms/step ({stages} ms), {run['neighbour_rebuilds']} rebuilds")
     print(f"{result['particles']} particles, {result['bonds']} bonds, dt {result['dt_s']:.3e} s, "
           f"packing {packing_s:.1f} s, peak RSS {result['peak_rss_mib']:.0f} MiB")
+    for run in result["yade"]:
+        print(f"yade, {run['threads']} thread(s): {run['particle_steps_per_second'] / 1e6:.2f} M particle-steps/s "
+              f"({run['bonds']} cohesive links)")
     if args.out:
         with open(args.out, "w") as f:
             json.dump(result, f, indent=2)
