@@ -44,23 +44,30 @@ def build(x, r, threads):
     return sim
 
 
-def measure(x, r, threads, steps):
+def measure(x, r, threads, steps, repeats=3):
+    """Times `steps` steps `repeats` times after a warm-up; reports the median repeat."""
     sim = build(x, r, threads)
     sim.step(2000)  # warm-up: the stress locked in by the packing settles, caches fill
-    before, rebuilds = dict(sim.stage_times), sim.neighbour_rebuilds
-    t0 = time.perf_counter()
-    sim.step(steps)
-    wall = time.perf_counter() - t0
-    stages = {k: (v - before[k]) / steps * 1e3 for k, v in sim.stage_times.items()}
+    samples = []
+    for _ in range(repeats):
+        before, rebuilds = dict(sim.stage_times), sim.neighbour_rebuilds
+        t0 = time.perf_counter()
+        sim.step(steps)
+        wall = time.perf_counter() - t0
+        stages = {k: (v - before[k]) / steps * 1e3 for k, v in sim.stage_times.items()}
+        samples.append((wall, stages, sim.neighbour_rebuilds - rebuilds))
+    wall, stages, rebuilds = sorted(samples, key=lambda s: s[0])[len(samples) // 2]
     return {
         "threads": threads,
         "steps": steps,
-        "seconds": wall,
+        "repeats": repeats,
+        "seconds_median": wall,
+        "seconds_all": [s[0] for s in samples],
         "particle_steps_per_second": len(sim) * steps / wall,
         "ms_per_step": wall / steps * 1e3,
         "ms_per_step_by_stage": stages,
+        "neighbour_rebuilds": rebuilds,
         "cracks": len(sim.cracks),
-        "neighbour_rebuilds": sim.neighbour_rebuilds - rebuilds,
     }
 
 

@@ -93,7 +93,7 @@ def test_stage_times_cover_every_stage(contact):
     sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact)
     sim.step(5)
     t = sim.stage_times
-    assert set(t) == {"neighbours", "bonds", "contacts", "gather", "motion", "records"}
+    assert set(t) == {"neighbours", "pairs", "sums", "motion", "records"}
     assert all(v >= 0 for v in t.values()) and sum(t.values()) > 0
 
 
@@ -105,3 +105,9 @@ def test_wedge_polygon_has_the_papers_faces():
     assert np.degrees(np.arctan2(-rake[0], rake[1])) == pytest.approx(15)
     assert np.degrees(np.arctan2(clearance[1], -clearance[0])) == pytest.approx(15)
     assert np.linalg.norm(rake) == pytest.approx(0.04) and np.linalg.norm(clearance) == pytest.approx(0.04)
+
+
+def test_bonds_are_listed_by_pair_whatever_the_input_order(contact, bond):
+    x, r = lattice_block(4, 1)
+    sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, bond=bond, bond_pairs=[[3, 2], [0, 1], [2, 1]])
+    assert sim.bonds[["i", "j"]].tolist() == [(0, 1), (1, 2), (2, 3)]

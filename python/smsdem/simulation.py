@@ -352,8 +352,8 @@ class Simulation:
 
     @property
     def bonds(self) -> np.ndarray:
-        """One record per bond: i, j, intact, normal_force (N/m, tension positive), shear_force
-        (N/m), moment (N m/m)."""
+        """One record per bond, sorted by (i, j) with i < j: i, j, intact, normal_force (N/m, tension
+        positive), shear_force (N/m), moment (N m/m)."""
         return _records(BOND_DTYPE, self._engine.bonds())
 
     @property

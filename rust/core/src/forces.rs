@@ -1,11 +1,12 @@
-//! Stages 2 and 3 of a step: the loops that apply the bond and contact laws to every pair. Pair
-//! passes run in parallel and write one `PairLoad` per pair (summed per particle by `gather`);
-//! particle-wall contacts are few and run serially, adding straight into the particle sums.
+//! Stages 2 and 3 of a step: the loops that apply the bond and contact laws to every pair. The pair
+//! pass runs in parallel and writes one `PairLoad` per pair; particle-wall contacts are few and run
+//! serially. The motion stage sums both per particle (`gather`).
 
 use rayon::prelude::*;
 
 use crate::bond::parallel::{bond_failure, update_bond, ParallelBond};
 use crate::contact::linear::{linear_contact, pair_stiffness, wall_stiffness, LinearContact};
+use crate::gather::ParticleLoad;
 use crate::kinematics::{disk_pair_frame, pair_load, relative_velocity, PairFrame, PairLoad};
 use crate::state::{Bond, Contact, Particles};
 use crate::wall::{closest_feature, Wall, WallCandidate, WallContact};
@@ -13,88 +14,121 @@ use crate::wall::{closest_feature, Wall, WallCandidate, WallContact};
 /// Pairs per parallel work item; fixed, so chunked sums are the same on any thread count.
 pub const CHUNK: usize = 1024;
 
-/// Bonds: incremental forces and moments, then the break test. A bond that breaks carries nothing
-/// from this step on and keeps its failure load for the crack log. Returns the indices of the bonds
-/// that broke, ascending.
-pub fn bond_pass(p: &Particles, bonds: &mut [Bond], law: &ParallelBond, dt: f64, loads: &mut [PairLoad]) -> Vec<u32> {
-    let broken: Vec<Vec<u32>> = bonds
+/// Marks a Verlet pair without a bond.
+pub const NO_BOND: u32 = u32::MAX;
+
+/// What the pair pass found: the bonds that broke (indices, ascending) and the energy dissipated by
+/// slip and by opening contacts, J/m.
+#[derive(Debug, Default)]
+pub struct PairTally {
+    pub broken: Vec<u32>,
+    pub dissipated: f64,
+}
+
+/// Bonds and linear contacts over the Verlet pair list, which holds every intact bond's pair. A
+/// bonded pair's two interfaces share one frame and one load: the bond's incremental forces and
+/// break test first (a bond that breaks carries nothing from this step on and keeps its failure
+/// load for the crack log), then the contact while the disks overlap.
+///
+/// `bond_chunks[c]..bond_chunks[c + 1]` are the bonds of the pairs in chunk c (both lists are sorted
+/// by (i, j)), so each parallel work item owns its bonds.
+pub fn pair_pass(
+    p: &Particles,
+    contacts: &mut [Contact],
+    bonds: &mut [Bond],
+    bond_chunks: &[usize],
+    laws: (&LinearContact, Option<&ParallelBond>),
+    dt: f64,
+    loads: &mut [PairLoad],
+) -> PairTally {
+    let (contact_law, bond_law) = laws;
+    let mut own: Vec<&mut [Bond]> = Vec::with_capacity(bond_chunks.len());
+    let (_, mut rest) = bonds.split_at_mut(bond_chunks.first().copied().unwrap_or(0));
+    for w in bond_chunks.windows(2) {
+        let (mine, later) = rest.split_at_mut(w[1] - w[0]);
+        own.push(mine);
+        rest = later;
+    }
+    let tallies: Vec<PairTally> = contacts
         .par_chunks_mut(CHUNK)
         .zip(loads.par_chunks_mut(CHUNK))
+        .zip(own.into_par_iter())
         .enumerate()
-        .map(|(c, (bonds, loads))| {
-            let mut broken = Vec::new();
-            for (k, (b, load)) in bonds.iter_mut().zip(loads.iter_mut()).enumerate() {
+        .map(|(chunk, ((contacts, loads), bonds))| {
+            let first_bond = bond_chunks[chunk];
+            let mut tally = PairTally::default();
+            for (c, load) in contacts.iter_mut().zip(loads.iter_mut()) {
                 *load = PairLoad::default();
-                if !b.intact {
+                let mut bond = match c.bond {
+                    NO_BOND => None,
+                    k => Some(&mut bonds[k as usize - first_bond]).filter(|b| b.intact),
+                };
+                let (i, j) = (c.i as usize, c.j as usize);
+                if bond.is_none() && c.shear == 0.0 && apart(p, i, j) {
+                    c.normal = 0.0;
                     continue;
                 }
-                let (i, j) = (b.i as usize, b.j as usize);
                 let Some(f) = disk_pair_frame(p.position[i], p.position[j], p.radius[i], p.radius[j]) else {
                     continue;
                 };
                 let (wi, wj) = (p.angular_velocity[i], p.angular_velocity[j]);
                 let (vn, vs) = relative_velocity(&f, p.velocity[i], wi, p.velocity[j], wj);
-                b.load = update_bond(b.load, &b.geometry, vn * dt, vs * dt, (wj - wi) * dt);
-                if bond_failure(&b.load, &b.geometry, &b.strength, law).is_some() {
-                    b.intact = false;
-                    broken.push((c * CHUNK + k) as u32);
+                let (mut normal, mut shear, mut moment) = (0.0, 0.0, 0.0);
+                if let (Some(b), Some(law)) = (bond.as_deref_mut(), bond_law) {
+                    b.load = update_bond(b.load, &b.geometry, vn * dt, vs * dt, (wj - wi) * dt);
+                    if bond_failure(&b.load, &b.geometry, &b.strength, law).is_some() {
+                        b.intact = false;
+                        tally.broken.push(c.bond);
+                    } else {
+                        (normal, shear, moment) = (-b.load.normal, b.load.shear, b.load.moment);
+                    }
+                }
+                if f.gap < 0.0 || c.shear != 0.0 {
+                    let (kn, ks) = pair_stiffness(contact_law, p.radius[i], p.radius[j]);
+                    let r = linear_contact(-f.gap, vs * dt, c.shear, kn, ks, contact_law.friction);
+                    (c.normal, c.shear) = (r.normal, r.shear);
+                    tally.dissipated += r.dissipated;
+                    normal += r.normal;
+                    shear += r.shear;
                 } else {
-                    *load = pair_load(&f, -b.load.normal, b.load.shear, b.load.moment);
-                }
-            }
-            broken
-        })
-        .collect();
-    broken.concat()
-}
-
-/// Particle-particle linear contacts over the Verlet list. Returns the energy dissipated by slip
-/// and by opening contacts, J/m.
-pub fn contact_pass(p: &Particles, contacts: &mut [Contact], law: &LinearContact, dt: f64, loads: &mut [PairLoad]) -> f64 {
-    let partial: Vec<f64> = contacts
-        .par_chunks_mut(CHUNK)
-        .zip(loads.par_chunks_mut(CHUNK))
-        .map(|(contacts, loads)| {
-            let mut dissipated = 0.0;
-            for (c, load) in contacts.iter_mut().zip(loads.iter_mut()) {
-                *load = PairLoad::default();
-                let (i, j) = (c.i as usize, c.j as usize);
-                let Some(f) = disk_pair_frame(p.position[i], p.position[j], p.radius[i], p.radius[j]) else {
-                    continue;
-                };
-                if f.gap >= 0.0 && c.shear == 0.0 {
                     c.normal = 0.0;
-                    continue;
                 }
-                let (kn, ks) = pair_stiffness(law, p.radius[i], p.radius[j]);
-                let (_, vs) = relative_velocity(&f, p.velocity[i], p.angular_velocity[i], p.velocity[j], p.angular_velocity[j]);
-                let r = linear_contact(-f.gap, vs * dt, c.shear, kn, ks, law.friction);
-                (c.normal, c.shear) = (r.normal, r.shear);
-                dissipated += r.dissipated;
-                if r.normal > 0.0 {
-                    *load = pair_load(&f, r.normal, r.shear, 0.0);
-                }
+                *load = pair_load(&f, normal, shear, moment);
             }
-            dissipated
+            tally
         })
         .collect();
-    partial.iter().sum()
+    tallies.into_iter().fold(PairTally::default(), |mut all, t| {
+        all.broken.extend(t.broken);
+        all.dissipated += t.dissipated;
+        all
+    })
 }
 
-/// Particle-wall contacts. Sets each wall's force and adds the reactions to the particle sums in
-/// `p.force` and `p.torque`. `contacts` holds the touching pairs with their shear history, sorted by
-/// key, and is replaced by this step's. Returns the energy dissipated, J/m.
+/// True when disks i and j do not touch (no square root needed).
+#[inline]
+fn apart(p: &Particles, i: usize, j: usize) -> bool {
+    let d = [p.position[j][0] - p.position[i][0], p.position[j][1] - p.position[i][1]];
+    let reach = p.radius[i] + p.radius[j];
+    d[0] * d[0] + d[1] * d[1] >= reach * reach
+}
+
+/// Particle-wall contacts. Sets each wall's force and writes the loads on the particles into
+/// `loads`, sorted by particle. `contacts` holds the touching pairs with their shear history, sorted
+/// by key, and is replaced by this step's. Returns the energy dissipated, J/m.
 pub fn wall_pass(
-    p: &mut Particles,
+    p: &Particles,
     walls: &mut [Wall],
     candidates: &[WallCandidate],
     contacts: &mut Vec<WallContact>,
     law: &LinearContact,
     dt: f64,
+    loads: &mut Vec<ParticleLoad>,
 ) -> f64 {
     for w in walls.iter_mut() {
         w.force = [0.0; 2];
     }
+    loads.clear();
     let mut next: Vec<WallContact> = Vec::with_capacity(contacts.len());
     let mut dissipated = 0.0;
     // Candidates come sorted by (particle, wall, segment): the contacts of one particle with one
@@ -121,9 +155,8 @@ pub fn wall_pass(
         let load = pair_load(&f, res.normal, res.shear, 0.0);
         wall.force[0] += load.force_j[0];
         wall.force[1] += load.force_j[1];
-        p.force[q][0] -= load.force_j[0];
-        p.force[q][1] -= load.force_j[1];
-        p.torque[q] += load.torque_i;
+        let force = [-load.force_j[0], -load.force_j[1]];
+        loads.push(ParticleLoad { particle: c.particle, force, torque: load.torque_i });
         next.push(WallContact { particle: c.particle, wall: c.wall, feature, normal: res.normal, shear: res.shear });
     }
     next.sort_unstable_by_key(WallContact::key);

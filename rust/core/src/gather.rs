@@ -1,8 +1,8 @@
 //! Per-particle sums of pair loads in a fixed order.
 //!
-//! Pair passes write one `PairLoad` per pair; each particle then adds the loads of its pairs in
-//! ascending pair order, read through a compressed adjacency (CSR). No atomics, no scatter races:
-//! the sums are bit-identical for any thread count.
+//! The pair pass writes one `PairLoad` per pair; each particle then adds the loads of its pairs in
+//! ascending pair order, read through a compressed adjacency (CSR), and its wall loads. No atomics,
+//! no scatter races: the sums are bit-identical for any thread count.
 
 use crate::kinematics::PairLoad;
 
@@ -63,23 +63,56 @@ impl Adjacency {
     }
 }
 
+/// A load on one particle from outside the pair list (a wall contact).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ParticleLoad {
+    pub particle: u32,
+    /// Force, N/m.
+    pub force: [f64; 2],
+    /// Moment about the particle's centre, N m/m.
+    pub torque: f64,
+}
+
+/// Everything that loads the particles in one step: the pair loads through the adjacency, and the
+/// extra loads sorted by particle.
+#[derive(Debug, Clone, Copy)]
+pub struct Loads<'a> {
+    pub adjacency: &'a Adjacency,
+    pub pairs: &'a [PairLoad],
+    pub extra: &'a [ParticleLoad],
+}
+
+impl Loads<'_> {
+    /// Position in `extra` of the first load on a particle with index >= `p`.
+    pub fn extra_from(&self, p: usize) -> usize {
+        self.extra.partition_point(|l| (l.particle as usize) < p)
+    }
+
+    /// Total force (N/m) and moment (N m/m) on particle `p`: its pair loads in ascending pair order,
+    /// then its extra loads from `*cursor` on (which moves past them). Call for ascending `p`.
+    #[inline]
+    pub fn sum(&self, p: usize, cursor: &mut usize) -> ([f64; 2], f64) {
+        let (mut f, mut t) = self.adjacency.sum(p, self.pairs);
+        while let Some(l) = self.extra.get(*cursor).filter(|l| l.particle as usize == p) {
+            f[0] += l.force[0];
+            f[1] += l.force[1];
+            t += l.torque;
+            *cursor += 1;
+        }
+        (f, t)
+    }
+}
+
 /// Particles per parallel work item.
 const CHUNK: usize = 1024;
 
-/// Sets each particle's force (N/m) and moment (N m/m) to the sum of its loads over every
-/// (adjacency, loads) set, in the order given and in ascending pair order within a set.
-pub fn sum_loads(force: &mut [[f64; 2]], torque: &mut [f64], sets: &[(&Adjacency, &[PairLoad])]) {
+/// Sets each particle's force (N/m) and moment (N m/m) to the sum of its loads.
+pub fn sum_loads(force: &mut [[f64; 2]], torque: &mut [f64], loads: Loads<'_>) {
     use rayon::prelude::*;
     force.par_chunks_mut(CHUNK).zip(torque.par_chunks_mut(CHUNK)).enumerate().for_each(|(c, (f, t))| {
+        let mut cursor = loads.extra_from(c * CHUNK);
         for k in 0..f.len() {
-            let (mut sf, mut st) = ([0.0, 0.0], 0.0);
-            for (adjacency, loads) in sets {
-                let (a, b) = adjacency.sum(c * CHUNK + k, loads);
-                sf[0] += a[0];
-                sf[1] += a[1];
-                st += b;
-            }
-            (f[k], t[k]) = (sf, st);
+            (f[k], t[k]) = loads.sum(c * CHUNK + k, &mut cursor);
         }
     });
 }

@@ -60,7 +60,7 @@ impl MotionTally {
 fn divergence(x: [f64; 2], v: [f64; 2], w: f64, radius: f64, dt: f64) -> Option<&'static str> {
     if !(x[0].is_finite() && x[1].is_finite() && v[0].is_finite() && v[1].is_finite() && w.is_finite()) {
         Some("its position or velocity is not a finite number")
-    } else if (v[0] * v[0] + v[1] * v[1]).sqrt() * dt > radius {
+    } else if (v[0] * v[0] + v[1] * v[1]) * dt * dt > radius * radius {
         Some("it moved more than its radius in one step")
     } else {
         None

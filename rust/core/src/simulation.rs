@@ -6,7 +6,7 @@ use std::sync::Arc;
 use crate::bond::parallel::{bond_geometry, bond_strain_energy, BondStrength, ParallelBond};
 use crate::contact::linear::{contact_strain_energy, pair_stiffness, wall_stiffness, LinearContact};
 use crate::error::Error;
-use crate::gather::Adjacency;
+use crate::gather::{Adjacency, ParticleLoad};
 use crate::kinematics::{disk_pair_frame, PairLoad};
 use crate::neighbor::verlet::Verlet;
 use crate::record::{Crack, Energy, WallHistory};
@@ -65,14 +65,16 @@ pub struct Simulation {
     pub(crate) config: Config,
     pub(crate) particles: Particles,
     pub(crate) bonds: Vec<Bond>,
-    pub(crate) bond_adjacency: Adjacency,
-    pub(crate) bond_loads: Vec<PairLoad>,
     pub(crate) contacts: Vec<Contact>,
     pub(crate) contact_adjacency: Adjacency,
     pub(crate) contact_loads: Vec<PairLoad>,
+    /// Bond index ranges of the pair pass's chunks (see `forces::pair_pass`).
+    pub(crate) bond_chunks: Vec<usize>,
     pub(crate) walls: Vec<Wall>,
     pub(crate) wall_candidates: Vec<WallCandidate>,
     pub(crate) wall_contacts: Vec<WallContact>,
+    /// This step's wall contact loads on the particles, sorted by particle.
+    pub(crate) wall_loads: Vec<ParticleLoad>,
     pub(crate) wall_history: Vec<WallHistory>,
     pub(crate) verlet: Verlet,
     pub(crate) dt: f64,
@@ -151,10 +153,13 @@ fn install_bonds(input: &BondInput, law: Option<&ParallelBond>, p: &Particles) -
     if let Some(k) = input.strength.iter().position(|s| s.tensile < 0.0 || s.cohesion < 0.0) {
         return Err(Error::invalid("bond.tensile_strength", format!("bond {k} has a negative strength (Pa)")));
     }
-    Ok(pairs
+    // Sorted by pair, as the pair pass needs (see forces::pair_pass).
+    let mut order: Vec<usize> = (0..pairs.len()).collect();
+    order.sort_unstable_by_key(|&k| pairs[k]);
+    Ok(order
         .iter()
-        .zip(&input.strength)
-        .map(|(&[i, j], &strength)| Bond {
+        .map(|&k| (pairs[k], input.strength[k]))
+        .map(|([i, j], strength)| Bond {
             i,
             j,
             geometry: bond_geometry(law, p.radius[i as usize], p.radius[j as usize]),
@@ -186,15 +191,15 @@ impl Simulation {
             Some(t) => Some(Arc::new(rayon::ThreadPoolBuilder::new().num_threads(t).build().map_err(|e| Error::invalid("threads", e.to_string()))?)),
         };
         let mut sim = Simulation {
-            bond_adjacency: Adjacency::build(n, bonds.len(), |k| (bonds[k].i, bonds[k].j)),
-            bond_loads: vec![PairLoad::default(); bonds.len()],
             bonds,
             contacts: Vec::new(),
             contact_adjacency: Adjacency::default(),
             contact_loads: Vec::new(),
+            bond_chunks: Vec::new(),
             walls: Vec::new(),
             wall_candidates: Vec::new(),
             wall_contacts: Vec::new(),
+            wall_loads: Vec::new(),
             wall_history: Vec::new(),
             verlet: Verlet::new(skin, n),
             dt: 0.0,

@@ -88,11 +88,13 @@ pub struct Bond {
     pub intact: bool,
 }
 
-/// One entry of the Verlet pair list (i < j): a linear contact while the disks overlap.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+/// One entry of the Verlet pair list (i < j): a linear contact while the disks overlap, and the
+/// index of the pair's bond (`forces::NO_BOND` for none).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Contact {
     pub i: u32,
     pub j: u32,
+    pub bond: u32,
     /// Normal force, N/m, compression positive.
     pub normal: f64,
     /// Shear force on j along s, N/m (the history carried from step to step).

@@ -1,12 +1,17 @@
 //! One time step: the ordered stages of architecture.md, one line and one comment each. Timing
 //! wraps the stages; the physics is in the modules they call.
+//!
+//! Stages 2 and 3 of architecture.md (bonds, then contacts) run as one pass over the pair list: a
+//! bonded pair is also a contact pair, and evaluating both from one frame and one summed load made
+//! the step 27 % faster on the paper's block (benchmarks/RESULTS.md). The bond still acts before
+//! the contact within each pair, so the physics is that of the two stages in order.
 
 use std::time::{Duration, Instant};
 
 use crate::bond::parallel::{bond_failure, bond_strain_energy, Failure};
 use crate::error::Error;
 use crate::forces;
-use crate::gather::{sum_loads, Adjacency};
+use crate::gather::{sum_loads, Adjacency, Loads};
 use crate::integrate::{motion_pass, MotionTally};
 use crate::kinematics::{disk_pair_frame, PairLoad};
 use crate::record::{Crack, CrackMode};
@@ -16,10 +21,10 @@ use crate::simulation::Simulation;
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StageTimes {
     pub neighbours: Duration,
-    pub bonds: Duration,
-    pub contacts: Duration,
-    /// Per-particle sums of the pair loads, and the particle-wall contacts.
-    pub gather: Duration,
+    /// Bonds and contacts of the particle pairs.
+    pub pairs: Duration,
+    /// Particle-wall contacts and the per-particle sums of all loads.
+    pub sums: Duration,
     pub motion: Duration,
     pub records: Duration,
     /// Number of Verlet list builds.
@@ -49,23 +54,28 @@ impl Simulation {
             self.timers.rebuilds += 1;
         }
         self.timers.neighbours += lap(&mut clock);
-        // 2. bonds: incremental forces and moments, break test
-        let broken = match &self.config.bond {
-            Some(law) => forces::bond_pass(&self.particles, &mut self.bonds, law, dt, &mut self.bond_loads),
-            None => Vec::new(),
-        };
-        self.timers.bonds += lap(&mut clock);
-        // 3. contacts: linear law on particle pairs, then per-particle sums in a fixed order, then walls
-        let mut dissipated = forces::contact_pass(&self.particles, &mut self.contacts, &self.config.contact, dt, &mut self.contact_loads);
-        self.timers.contacts += lap(&mut clock);
-        self.sum_loads();
-        dissipated += self.wall_contacts_pass();
-        self.timers.gather += lap(&mut clock);
+        // 2. pairs: each pair's bond (forces, moment, break test) and linear contact, from one frame
+        let laws = (&self.config.contact, self.config.bond.as_ref());
+        let pairs = forces::pair_pass(
+            &self.particles,
+            &mut self.contacts,
+            &mut self.bonds,
+            &self.bond_chunks,
+            laws,
+            dt,
+            &mut self.contact_loads,
+        );
+        self.timers.pairs += lap(&mut clock);
+        // 3. walls and sums: particle-wall contacts, then every particle's loads in a fixed order
+        let dissipated = pairs.dissipated + self.wall_contacts_pass();
+        let loads = Loads { adjacency: &self.contact_adjacency, pairs: &self.contact_loads, extra: &self.wall_loads };
+        sum_loads(&mut self.particles.force, &mut self.particles.torque, loads);
+        self.timers.sums += lap(&mut clock);
         // 4. motion: local damping, leapfrog update, fixed particles at their prescribed velocity
         let tally = motion_pass(&mut self.particles, &self.verlet.reference, self.config.damping, dt);
         self.timers.motion += lap(&mut clock);
         // 6. records: cracks, wall forces and work, energy ledger, time
-        self.record(&broken, dissipated, &tally);
+        self.record(&pairs.broken, dissipated, &tally);
         self.timers.records += lap(&mut clock);
         match tally.diverged {
             None => Ok(()),
@@ -75,26 +85,23 @@ impl Simulation {
         }
     }
 
-    /// Sets every particle's force and moment to the sum of its bond and contact loads.
-    fn sum_loads(&mut self) {
-        let p = &mut self.particles;
-        let sets: [(&Adjacency, &[PairLoad]); 2] =
-            [(&self.bond_adjacency, &self.bond_loads), (&self.contact_adjacency, &self.contact_loads)];
-        sum_loads(&mut p.force, &mut p.torque, &sets);
-    }
-
-    /// Adds the particle-wall contact loads; returns the energy they dissipated, J/m.
+    /// Particle-wall contacts into `wall_loads`; returns the energy they dissipated, J/m.
     fn wall_contacts_pass(&mut self) -> f64 {
-        let law = &self.config.contact;
-        forces::wall_pass(&mut self.particles, &mut self.walls, &self.wall_candidates, &mut self.wall_contacts, law, self.dt)
+        let (law, dt) = (&self.config.contact, self.dt);
+        forces::wall_pass(&self.particles, &mut self.walls, &self.wall_candidates, &mut self.wall_contacts, law, dt, &mut self.wall_loads)
     }
 
     /// Rebuilds the Verlet lists and the contact adjacency (also used once at creation).
     pub(crate) fn rebuild_neighbours(&mut self) {
-        self.verlet.rebuild(&self.particles, &self.walls, &mut self.contacts, &mut self.wall_candidates);
+        self.verlet.rebuild(&self.particles, &self.walls, &self.bonds, &mut self.contacts, &mut self.wall_candidates);
         let c = &self.contacts;
         self.contact_adjacency = Adjacency::build(self.particles.len(), c.len(), |k| (c[k].i, c[k].j));
         self.contact_loads.resize(c.len(), PairLoad::default());
+        let b = &self.bonds;
+        self.bond_chunks = (0..c.len().div_ceil(forces::CHUNK))
+            .map(|k| b.partition_point(|b| (b.i, b.j) < (c[k * forces::CHUNK].i, c[k * forces::CHUNK].j)))
+            .chain([b.len()])
+            .collect();
     }
 
     fn record(&mut self, broken: &[u32], dissipated: f64, tally: &MotionTally) {

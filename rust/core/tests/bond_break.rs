@@ -74,3 +74,25 @@ fn a_broken_bond_carries_nothing_and_its_energy_is_booked() {
     sim.step(10).unwrap();
     assert_eq!(sim.particles().force[1], [0.0, 0.0]);
 }
+
+#[test]
+fn a_bond_installed_across_a_gap_wider_than_the_skin_still_holds_and_breaks() {
+    // The pair is 4 radii apart, far beyond the default skin (R/4): the bond keeps it in the pair
+    // list, stress-free at installation, and it breaks at the same time as a touching pair's.
+    let v = 1e-3;
+    let particles = ParticleInput {
+        position: vec![[0.0, 0.0], [6.0 * R, 0.0]],
+        radius: vec![R, R],
+        velocity: Some(vec![[0.0, 0.0], [v, 0.0]]),
+        fixed: Some(vec![true, true]),
+        ..Default::default()
+    };
+    let bonds = BondInput { pairs: vec![[1, 0]], strength: vec![STRENGTH] };
+    let mut sim = build(config(contact(1e9), Some(bond_law(MODULUS, 1.0)), 0.0), particles, bonds);
+    assert_eq!((sim.bonds()[0].i, sim.bonds()[0].j), (0, 1), "bonds are stored with i < j");
+    sim.step(100).unwrap();
+    assert!(sim.bonds()[0].load.normal > 0.0 && sim.particles().force[1][0] < 0.0, "the bond pulls j back");
+    run_until_broken(&mut sim);
+    let expected = STRENGTH.tensile * 2.0 * R / (MODULUS * v);
+    assert!((sim.cracks()[0].time - expected).abs() <= sim.dt());
+}

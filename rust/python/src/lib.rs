@@ -256,9 +256,8 @@ impl Engine {
         let d = PyDict::new(py);
         for (k, v) in [
             ("neighbours", t.neighbours),
-            ("bonds", t.bonds),
-            ("contacts", t.contacts),
-            ("gather", t.gather),
+            ("pairs", t.pairs),
+            ("sums", t.sums),
             ("motion", t.motion),
             ("records", t.records),
         ] {

@@ -88,24 +88,17 @@ pub enum Failure {
     Shear,
 }
 
-/// Peak tensile stress sigma = Fn/Ab + beta |M| Rb / Ib, Pa.
-#[inline]
-pub fn tensile_stress(load: &BondLoad, g: &BondGeometry, moment_factor: f64) -> f64 {
-    load.normal / g.area + moment_factor * load.moment.abs() * g.radius / g.inertia
-}
-
-/// Shear strength c - sigma_n tan(phi_b), with sigma_n = Fn/Ab capped at the tensile strength, Pa.
-#[inline]
-pub fn shear_strength(load: &BondLoad, g: &BondGeometry, s: &BondStrength, tan_friction: f64) -> f64 {
-    s.cohesion - (load.normal / g.area).min(s.tensile) * tan_friction
-}
-
-/// Break test: tension first, then shear (physics.md section 1).
+/// Break test: tension first, then shear (physics.md section 1). Both sides of each test are taken
+/// times Ab, so that it runs on forces with one division:
+/// sigma >= sigma_c  <=>  Fn + beta |M| Rb Ab / Ib >= sigma_c Ab, and
+/// tau >= c - sigma_n tan(phi_b), sigma_n = Fn/Ab capped at sigma_c  <=>
+/// |Fs| >= c Ab - min(Fn, sigma_c Ab) tan(phi_b).
 #[inline]
 pub fn bond_failure(load: &BondLoad, g: &BondGeometry, s: &BondStrength, b: &ParallelBond) -> Option<Failure> {
-    if tensile_stress(load, g, b.moment_factor) >= s.tensile {
+    let capacity = s.tensile * g.area;
+    if load.normal + b.moment_factor * load.moment.abs() * (g.radius * g.area / g.inertia) >= capacity {
         Some(Failure::Tensile)
-    } else if load.shear.abs() / g.area >= shear_strength(load, g, s, b.tan_friction) {
+    } else if load.shear.abs() >= s.cohesion * g.area - load.normal.min(capacity) * b.tan_friction {
         Some(Failure::Shear)
     } else {
         None
@@ -144,8 +137,9 @@ mod tests {
         let at = BondLoad { normal: 10e6 * g.area, ..Default::default() };
         assert_eq!(bond_failure(&at, &g, &s, &BOND), Some(Failure::Tensile));
         // A moment alone reaches the tensile strength at |M| = sigma_c Ib / (beta Rb).
-        let bent = BondLoad { moment: 10e6 * g.inertia / g.radius, ..Default::default() };
-        assert_eq!(bond_failure(&bent, &g, &s, &BOND), Some(Failure::Tensile));
+        let bent = |f: f64| BondLoad { moment: f * 10e6 * g.inertia / g.radius, ..Default::default() };
+        assert_eq!(bond_failure(&bent(0.999), &g, &s, &BOND), None);
+        assert_eq!(bond_failure(&bent(1.001), &g, &s, &BOND), Some(Failure::Tensile));
         let sheared = BondLoad { shear: -5e6 * g.area, ..Default::default() };
         assert_eq!(bond_failure(&sheared, &g, &s, &BOND), Some(Failure::Shear));
     }
@@ -155,11 +149,14 @@ mod tests {
         let b = ParallelBond { tan_friction: 0.5, ..BOND };
         let g = bond_geometry(&b, 1e-3, 1e-3);
         let s = BondStrength { tensile: 10e6, cohesion: 5e6 };
-        let load = BondLoad { normal: -4e6 * g.area, shear: 6e6 * g.area, moment: 0.0 };
-        assert!((shear_strength(&load, &g, &s, b.tan_friction) - 7e6).abs() < 1e-6);
-        assert_eq!(bond_failure(&load, &g, &s, &b), None);
-        // Tension weakens it, but never below c - sigma_c tan(phi_b).
-        let pulled = BondLoad { normal: 50e6 * g.area, ..Default::default() };
-        assert!((shear_strength(&pulled, &g, &s, b.tan_friction) - 0.0).abs() < 1e-6);
+        // 4 MPa of compression raises the shear strength to 5 + 0.5 * 4 = 7 MPa.
+        let load = |shear_mpa: f64| BondLoad { normal: -4e6 * g.area, shear: shear_mpa * 1e6 * g.area, moment: 0.0 };
+        assert_eq!(bond_failure(&load(6.9), &g, &s, &b), None);
+        assert_eq!(bond_failure(&load(7.1), &g, &s, &b), Some(Failure::Shear));
+        // Tension weakens it, but never below c - sigma_c tan(phi_b) = 0 here: 9.9 MPa of tension
+        // leaves 0.05 MPa of shear strength.
+        let pulled = |shear_mpa: f64| BondLoad { normal: 9.9e6 * g.area, shear: shear_mpa * 1e6 * g.area, moment: 0.0 };
+        assert_eq!(bond_failure(&pulled(0.04), &g, &s, &b), None);
+        assert_eq!(bond_failure(&pulled(0.06), &g, &s, &b), Some(Failure::Shear));
     }
 }

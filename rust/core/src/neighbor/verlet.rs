@@ -7,7 +7,8 @@
 use rayon::prelude::*;
 
 use crate::neighbor::grid::pairs_within;
-use crate::state::{Contact, Particles};
+use crate::forces::NO_BOND;
+use crate::state::{Bond, Contact, Particles};
 use crate::wall::{closest_feature, Wall, WallCandidate};
 
 const CHUNK: usize = 512;
@@ -45,14 +46,29 @@ impl Verlet {
         self.stale || walls.len() != self.wall_reference.len() || 2.0 * drift >= self.skin || drift + wall_drift >= self.skin
     }
 
-    /// Rebuilds the pair list, carrying each surviving pair's forces, and the wall candidates.
-    pub fn rebuild(&mut self, p: &Particles, walls: &[Wall], contacts: &mut Vec<Contact>, candidates: &mut Vec<WallCandidate>) {
+    /// Rebuilds the pair list (pairs within the skin, and every intact bond's pair however far),
+    /// carrying each surviving pair's forces, and the wall candidates. `bonds` are sorted by (i, j).
+    pub fn rebuild(
+        &mut self,
+        p: &Particles,
+        walls: &[Wall],
+        bonds: &[Bond],
+        contacts: &mut Vec<Contact>,
+        candidates: &mut Vec<WallCandidate>,
+    ) {
         let old = std::mem::take(contacts);
-        *contacts = pairs_within(&p.position, &p.radius, self.skin)
+        let bonded: Vec<[u32; 2]> = bonds.iter().filter(|b| b.intact).map(|b| [b.i, b.j]).collect();
+        *contacts = sorted_union(pairs_within(&p.position, &p.radius, self.skin), bonded)
             .par_iter()
-            .map(|&[i, j]| match old.binary_search_by_key(&(i, j), |c| (c.i, c.j)) {
-                Ok(k) => old[k],
-                Err(_) => Contact { i, j, ..Default::default() },
+            .map(|&[i, j]| {
+                let bond = match bonds.binary_search_by_key(&(i, j), |b| (b.i, b.j)) {
+                    Ok(k) if bonds[k].intact => k as u32,
+                    _ => NO_BOND,
+                };
+                match old.binary_search_by_key(&(i, j), |c| (c.i, c.j)) {
+                    Ok(k) => Contact { bond, ..old[k] },
+                    Err(_) => Contact { i, j, bond, normal: 0.0, shear: 0.0 },
+                }
             })
             .collect();
         *candidates = wall_candidates(p, walls, self.skin);
@@ -60,6 +76,26 @@ impl Verlet {
         self.wall_reference = walls.iter().map(|w| w.displacement).collect();
         self.max_drift2 = 0.0;
         self.stale = false;
+    }
+}
+
+/// The union of two sorted lists of pairs, sorted, each pair once.
+fn sorted_union(a: Vec<[u32; 2]>, b: Vec<[u32; 2]>) -> Vec<[u32; 2]> {
+    let mut out = Vec::with_capacity(a.len().max(b.len()));
+    let (mut x, mut y) = (a.into_iter().peekable(), b.into_iter().peekable());
+    loop {
+        let next = match (x.peek(), y.peek()) {
+            (Some(p), Some(q)) if p < q => x.next(),
+            (Some(p), Some(q)) if p > q => y.next(),
+            (Some(_), Some(_)) => {
+                y.next();
+                x.next()
+            }
+            (Some(_), None) => x.next(),
+            (None, Some(_)) => y.next(),
+            (None, None) => return out,
+        };
+        out.extend(next);
     }
 }
 
@@ -91,4 +127,17 @@ pub fn wall_candidates(p: &Particles, walls: &[Wall], skin: f64) -> Vec<WallCand
         })
         .collect();
     chunks.concat()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sorted_union;
+
+    #[test]
+    fn union_of_sorted_pair_lists() {
+        let a = vec![[0, 1], [0, 3], [2, 5]];
+        let b = vec![[0, 2], [0, 3], [4, 9]];
+        assert_eq!(sorted_union(a, b.clone()), vec![[0, 1], [0, 2], [0, 3], [2, 5], [4, 9]]);
+        assert_eq!(sorted_union(Vec::new(), b.clone()), b);
+    }
 }
