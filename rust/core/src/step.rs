@@ -2,9 +2,9 @@
 //! wraps the stages; the physics is in the modules they call.
 //!
 //! Stages 2 and 3 of architecture.md (bonds, then contacts) run as one pass over the pair list: a
-//! bonded pair is also a contact pair, and evaluating both from one frame and one summed load made
-//! the step 27 % faster on the paper's block (benchmarks/RESULTS.md). The bond still acts before
-//! the contact within each pair, so the physics is that of the two stages in order.
+//! bonded pair is also a contact pair, and evaluating both from one frame with one summed load cut
+//! the time of a step on the paper's block by a quarter (benchmarks/RESULTS.md). Within each pair
+//! the bond still acts before the contact, so the physics is that of the two stages in order.
 
 use std::time::{Duration, Instant};
 
