@@ -73,13 +73,15 @@ pub struct ParticleLoad {
     pub torque: f64,
 }
 
-/// Everything that loads the particles in one step: the pair loads through the adjacency, and the
-/// extra loads sorted by particle.
+/// Everything that loads the particles in one step: the pair loads through the adjacency, the
+/// extra loads sorted by particle, and a force field on every particle (empty for none).
 #[derive(Debug, Clone, Copy)]
 pub struct Loads<'a> {
     pub adjacency: &'a Adjacency,
     pub pairs: &'a [PairLoad],
     pub extra: &'a [ParticleLoad],
+    /// Force on each particle, N/m (the pore-pressure coupling force).
+    pub field: &'a [[f64; 2]],
 }
 
 impl Loads<'_> {
@@ -89,10 +91,15 @@ impl Loads<'_> {
     }
 
     /// Total force (N/m) and moment (N m/m) on particle `p`: its pair loads in ascending pair order,
-    /// then its extra loads from `*cursor` on (which moves past them). Call for ascending `p`.
+    /// then its extra loads from `*cursor` on (which moves past them), then the field. Call for
+    /// ascending `p`.
     #[inline]
     pub fn sum(&self, p: usize, cursor: &mut usize) -> ([f64; 2], f64) {
         let (mut f, mut t) = self.adjacency.sum(p, self.pairs);
+        if let Some(g) = self.field.get(p) {
+            f[0] += g[0];
+            f[1] += g[1];
+        }
         while let Some(l) = self.extra.get(*cursor).filter(|l| l.particle as usize == p) {
             f[0] += l.force[0];
             f[1] += l.force[1];

@@ -36,6 +36,8 @@ pub struct MotionTally {
     pub damping: f64,
     /// Work done in this step on the assembly by fixed particles moving with prescribed velocity, J/m.
     pub boundary_work: f64,
+    /// Work done in this step by the pore-pressure coupling force, J/m.
+    pub fluid_work: f64,
     /// Largest squared displacement from the neighbour-list reference positions, m^2.
     pub max_drift2: f64,
     /// The lowest-index particle whose motion is not physical, and why.
@@ -48,6 +50,7 @@ impl MotionTally {
             kinetic: self.kinetic + o.kinetic,
             damping: self.damping + o.damping,
             boundary_work: self.boundary_work + o.boundary_work,
+            fluid_work: self.fluid_work + o.fluid_work,
             max_drift2: self.max_drift2.max(o.max_drift2),
             diverged: self.diverged.or(o.diverged),
         }
@@ -68,8 +71,9 @@ fn divergence(x: [f64; 2], v: [f64; 2], w: f64, radius: f64, dt: f64) -> Option<
 }
 
 /// Advances every particle by one step from the forces in `p.force` and `p.torque`. `reference` are
-/// the positions at the last neighbour-list build.
-pub fn motion_pass(p: &mut Particles, reference: &[[f64; 2]], alpha: f64, dt: f64) -> MotionTally {
+/// the positions at the last neighbour-list build; `fluid_force` (N/m, empty when dry) is the part of
+/// the forces that the pore fluid exerts, whose work is tallied.
+pub fn motion_pass(p: &mut Particles, reference: &[[f64; 2]], fluid_force: &[[f64; 2]], alpha: f64, dt: f64) -> MotionTally {
     let Particles { position, velocity, rotation, angular_velocity, radius, mass, inertia, fixed, force, torque } = p;
     let partial: Vec<MotionTally> = (
         position.par_chunks_mut(CHUNK),
@@ -90,6 +94,9 @@ pub fn motion_pass(p: &mut Particles, reference: &[[f64; 2]], alpha: f64, dt: f6
                 } else {
                     for d in 0..2 {
                         let (next, lost, kinetic) = leapfrog(v[k][d], f[d], m, alpha, dt);
+                        if let Some(ff) = fluid_force.get(q) {
+                            tally.fluid_work += ff[d] * 0.5 * (v[k][d] + next) * dt;
+                        }
                         v[k][d] = next;
                         tally.damping += lost;
                         tally.kinetic += kinetic;

@@ -12,6 +12,7 @@
 pub mod bond;
 pub mod contact;
 pub mod error;
+pub mod fluid;
 pub mod forces;
 pub mod gather;
 pub mod integrate;

@@ -52,6 +52,8 @@ pub struct Energy {
     /// Work done on the assembly by walls (their motion, and placing one onto particles), by fixed
     /// particles with prescribed velocity, and by velocities set between steps.
     pub boundary_work: f64,
+    /// Work done on the particles by the pore-pressure coupling force.
+    pub fluid_work: f64,
 }
 
 impl Energy {
@@ -59,6 +61,7 @@ impl Energy {
     pub fn balance(&self) -> f64 {
         self.kinetic + self.strain_contact + self.strain_bond + self.damping + self.friction + self.bond_break
             - self.boundary_work
+            - self.fluid_work
     }
 }
 

@@ -6,6 +6,7 @@ use std::sync::Arc;
 use crate::bond::parallel::{bond_geometry, bond_strain_energy, BondStrength, ParallelBond};
 use crate::contact::linear::{contact_strain_energy, pair_stiffness, wall_stiffness, LinearContact};
 use crate::error::Error;
+use crate::fluid::{FluidState, PoreFluid};
 use crate::gather::{Adjacency, ParticleLoad};
 use crate::kinematics::{disk_pair_frame, PairLoad};
 use crate::neighbor::verlet::Verlet;
@@ -37,6 +38,12 @@ pub struct Config {
     pub record_interval: u64,
     /// Worker threads; None = rayon's global pool (RAYON_NUM_THREADS or the core count).
     pub threads: Option<usize>,
+    /// The pore fluid; None = dry.
+    pub fluid: Option<PoreFluid>,
+    /// Ambient (gauge) pore pressure, Pa: the initial pressure and the free-surface value.
+    pub ambient_pressure: f64,
+    /// Initial 2D porosity for the fluid's volumes; None = estimated with the kernel.
+    pub porosity: Option<f64>,
 }
 
 /// The particles as given by the user.
@@ -86,6 +93,7 @@ pub struct Simulation {
     pub(crate) ledger: Energy,
     pub(crate) timers: StageTimes,
     pub(crate) pool: Option<Arc<rayon::ThreadPool>>,
+    pub(crate) fluid: Option<FluidState>,
 }
 
 fn check_config(c: &Config) -> Result<(), Error> {
@@ -210,6 +218,7 @@ impl Simulation {
             ledger: Energy::default(),
             timers: StageTimes::default(),
             pool,
+            fluid: None,
             particles,
             config,
         };
@@ -230,6 +239,14 @@ impl Simulation {
             }
         };
         sim.ledger.kinetic = sim.initial_kinetic_energy();
+        if let Some(fluid) = sim.config.fluid {
+            let (ambient, porosity) = (sim.config.ambient_pressure, sim.config.porosity);
+            let p = &sim.particles;
+            sim.fluid = Some(sim.pool.clone().map_or_else(
+                || FluidState::new(fluid, ambient, porosity, &p.position, &p.radius),
+                |pool| pool.install(|| FluidState::new(fluid, ambient, porosity, &p.position, &p.radius)),
+            )?);
+        }
         Ok(sim)
     }
 
@@ -345,6 +362,20 @@ impl Simulation {
     pub fn config(&self) -> &Config {
         &self.config
     }
+    /// The pore-pressure field, if the simulation has a fluid.
+    pub fn fluid(&self) -> Option<&FluidState> {
+        self.fluid.as_ref()
+    }
+
+    /// Replaces the pore pressures (Pa); free-surface particles stay at the ambient pressure.
+    pub fn set_pore_pressure(&mut self, values: Vec<f64>) -> Result<(), Error> {
+        let p = &self.particles;
+        match &mut self.fluid {
+            Some(f) => f.set_pressure(values, &p.position, &p.radius),
+            None => Err(Error::invalid("pore_pressure", "the simulation has no pore fluid (give fluid=PoreFluid(...))")),
+        }
+    }
+
     /// Time step, s.
     pub fn dt(&self) -> f64 {
         self.dt

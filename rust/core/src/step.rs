@@ -26,6 +26,8 @@ pub struct StageTimes {
     /// Particle-wall contacts and the per-particle sums of all loads.
     pub sums: Duration,
     pub motion: Duration,
+    /// The pore-pressure update.
+    pub fluid: Duration,
     pub records: Duration,
     /// Number of Verlet list builds.
     pub rebuilds: u64,
@@ -68,12 +70,22 @@ impl Simulation {
         self.timers.pairs += lap(&mut clock);
         // 3. walls and sums: particle-wall contacts, then every particle's loads in a fixed order
         let dissipated = pairs.dissipated + self.wall_contacts_pass();
-        let loads = Loads { adjacency: &self.contact_adjacency, pairs: &self.contact_loads, extra: &self.wall_loads };
+        let field = self.fluid.as_ref().map_or(&[][..], |f| &f.force[..]);
+        let loads = Loads { adjacency: &self.contact_adjacency, pairs: &self.contact_loads, extra: &self.wall_loads, field };
         sum_loads(&mut self.particles.force, &mut self.particles.torque, loads);
         self.timers.sums += lap(&mut clock);
         // 4. motion: local damping, leapfrog update, fixed particles at their prescribed velocity
-        let tally = motion_pass(&mut self.particles, &self.verlet.reference, self.config.damping, dt);
+        let tally = motion_pass(&mut self.particles, &self.verlet.reference, field, self.config.damping, dt);
         self.timers.motion += lap(&mut clock);
+        // 5. fluid: boundary flags, strain rate, pressure update, coupling force for the next step
+        if let Some(fluid) = &mut self.fluid {
+            fluid.steps_since += 1;
+            if fluid.steps_since == fluid.fluid.interval {
+                let elapsed = fluid.steps_since as f64 * dt;
+                fluid.update(&self.particles.position, &self.particles.radius, elapsed);
+            }
+        }
+        self.timers.fluid += lap(&mut clock);
         // 6. records: cracks, wall forces and work, energy ledger, time
         self.record(&pairs.broken, dissipated, &tally);
         self.timers.records += lap(&mut clock);
@@ -123,6 +135,7 @@ impl Simulation {
         self.ledger.damping += tally.damping;
         self.ledger.friction += dissipated;
         self.ledger.boundary_work += tally.boundary_work;
+        self.ledger.fluid_work += tally.fluid_work;
         self.verlet.max_drift2 = tally.max_drift2;
         self.time += dt;
         self.steps += 1;

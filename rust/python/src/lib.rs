@@ -41,6 +41,34 @@ fn vec_out<'py, T: numpy::Element>(py: Python<'py>, v: Vec<T>) -> Bound<'py, PyA
     v.into_pyarray(py)
 }
 
+/// The core's pore fluid from the dict `smsdem.PoreFluid` passes (its fields by name).
+fn pore_fluid(d: &Bound<'_, PyDict>) -> PyResult<core::fluid::PoreFluid> {
+    use core::fluid::boundary::BoundaryRule;
+    use core::fluid::pressure::Diffusion;
+    let get = |k: &str| d.get_item(k)?.ok_or_else(|| PyValueError::new_err(format!("fluid: missing {k}")));
+    let boundary = match get("boundary")?.extract::<String>()?.as_str() {
+        "divergence" => BoundaryRule::Divergence { threshold: get("boundary_threshold")?.extract()? },
+        "count" => BoundaryRule::NeighbourCount { fraction: get("boundary_threshold")?.extract()? },
+        other => return Err(PyValueError::new_err(format!("fluid.boundary: \"divergence\" or \"count\", got {other:?}"))),
+    };
+    let diffusion = match get("diffusion")?.extract::<String>()?.as_str() {
+        "consistent" => Diffusion::Consistent,
+        "paper" => Diffusion::Paper,
+        other => return Err(PyValueError::new_err(format!("fluid.diffusion: \"consistent\" or \"paper\", got {other:?}"))),
+    };
+    Ok(core::fluid::PoreFluid {
+        biot_modulus: get("biot_modulus")?.extract()?,
+        permeability: get("permeability")?.extract()?,
+        viscosity: get("viscosity")?.extract()?,
+        biot_coefficient: get("biot_coefficient")?.extract()?,
+        smoothing_length: get("smoothing_length")?.extract()?,
+        cavitation: get("cavitation")?.extract()?,
+        boundary,
+        diffusion,
+        interval: get("interval")?.extract()?,
+    })
+}
+
 /// The engine: one simulation of the core. Use `smsdem.Simulation`, which validates and documents.
 #[pyclass(module = "smsdem._core")]
 struct Engine {
@@ -55,7 +83,7 @@ impl Engine {
         bond_modulus=None, bond_stiffness_ratio=1.0, bond_radius_multiplier=1.0, bond_moment_factor=1.0,
         bond_tan_friction=0.0, bond_pairs=None, bond_tensile=None, bond_cohesion=None, damping=0.0,
         velocities=None, angular_velocities=None, fixed=None, dt=None, skin=None, record_interval=1,
-        threads=None
+        threads=None, fluid=None, ambient_pressure=0.0, porosity=None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -82,6 +110,9 @@ impl Engine {
         skin: Option<f64>,
         record_interval: u64,
         threads: Option<usize>,
+        fluid: Option<&Bound<'_, PyDict>>,
+        ambient_pressure: f64,
+        porosity: Option<f64>,
     ) -> PyResult<Self> {
         let config = core::Config {
             density,
@@ -102,6 +133,9 @@ impl Engine {
             skin,
             record_interval,
             threads,
+            fluid: fluid.map(pore_fluid).transpose()?,
+            ambient_pressure,
+            porosity,
         };
         let particles = core::ParticleInput {
             position: points(&positions, "positions")?,
@@ -191,6 +225,24 @@ impl Engine {
         vec_out(py, self.sim.particles().fixed.clone())
     }
 
+    /// Pore pressure (gauge, Pa), free-surface flags, strain rate (1/s) and coupling force (N/m) on
+    /// each particle; None without a fluid.
+    fn fluid<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(f) = self.sim.fluid() else { return Ok(None) };
+        let d = PyDict::new(py);
+        d.set_item("pressure", vec_out(py, f.pressure.clone()))?;
+        d.set_item("boundary", vec_out(py, f.boundary.clone()))?;
+        d.set_item("strain_rate", vec_out(py, f.strain_rate.clone()))?;
+        d.set_item("force", points_out(py, &f.force))?;
+        d.set_item("porosity", f.porosity)?;
+        d.set_item("typical_neighbours", f.typical_neighbours)?;
+        Ok(Some(d))
+    }
+
+    fn set_pore_pressure(&mut self, py: Python<'_>, values: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        self.sim.set_pore_pressure(values.as_array().to_vec()).map_err(|e| to_py(py, e))
+    }
+
     fn set_velocities(&mut self, py: Python<'_>, velocities: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
         let v = points(&velocities, "velocities")?;
         self.sim.set_velocities(v).map_err(|e| to_py(py, e))
@@ -237,6 +289,7 @@ impl Engine {
             ("friction", e.friction),
             ("bond_break", e.bond_break),
             ("boundary_work", e.boundary_work),
+            ("fluid_work", e.fluid_work),
             ("balance", e.balance()),
         ] {
             d.set_item(k, v)?;
@@ -259,6 +312,7 @@ impl Engine {
             ("pairs", t.pairs),
             ("sums", t.sums),
             ("motion", t.motion),
+            ("fluid", t.fluid),
             ("records", t.records),
         ] {
             d.set_item(k, v.as_secs_f64())?;

@@ -14,7 +14,19 @@ pub fn bond_law(modulus: f64, stiffness_ratio: f64) -> ParallelBond {
 }
 
 pub fn config(contact: LinearContact, bond: Option<ParallelBond>, damping: f64) -> Config {
-    Config { density: DENSITY, contact, bond, damping, dt: None, skin: None, record_interval: 1, threads: None }
+    Config {
+        density: DENSITY,
+        contact,
+        bond,
+        damping,
+        dt: None,
+        skin: None,
+        record_interval: 1,
+        threads: None,
+        fluid: None,
+        ambient_pressure: 0.0,
+        porosity: None,
+    }
 }
 
 /// Positions of a hexagonal lattice of `cols` x `rows` disks of radius `r` touching their neighbours,
@@ -49,4 +61,47 @@ pub fn build(config: Config, particles: ParticleInput, bonds: BondInput) -> Simu
 pub fn momentum(sim: &Simulation) -> [f64; 2] {
     let p = sim.particles();
     (0..p.len()).fold([0.0; 2], |m, q| [m[0] + p.mass[q] * p.velocity[q][0], m[1] + p.mass[q] * p.velocity[q][1]])
+}
+
+/// The paper's pore fluid (physics.md section 2) with a chosen permeability, m^2.
+pub fn pore_fluid(permeability: f64) -> smsdem_core::fluid::PoreFluid {
+    smsdem_core::fluid::PoreFluid {
+        biot_modulus: 2e9,
+        permeability,
+        viscosity: 1e-3,
+        biot_coefficient: 1.0,
+        smoothing_length: 1.4e-3,
+        cavitation: true,
+        boundary: smsdem_core::fluid::boundary::BoundaryRule::Divergence { threshold: 1.5 },
+        diffusion: smsdem_core::fluid::pressure::Diffusion::Consistent,
+        interval: 1,
+    }
+}
+
+/// Particles of a hexagonal lattice block, every one fixed with velocity `velocity(x)`.
+pub fn fixed_lattice(cols: usize, rows: usize, r: f64, velocity: impl Fn([f64; 2]) -> [f64; 2]) -> ParticleInput {
+    let x = hex_lattice(cols, rows, r);
+    let n = x.len();
+    ParticleInput {
+        velocity: Some(x.iter().map(|&p| velocity(p)).collect()),
+        position: x,
+        radius: vec![r; n],
+        fixed: Some(vec![true; n]),
+        ..Default::default()
+    }
+}
+
+/// A hexagonal block with straight sides: odd rows, shifted by r, hold one disk fewer. Returns the
+/// positions and which disks form its outer row (first or last of a row, or in the first or last
+/// row).
+pub fn hex_block(cols: usize, rows: usize, r: f64) -> (Vec<[f64; 2]>, Vec<bool>) {
+    let (mut x, mut outer) = (Vec::new(), Vec::new());
+    for w in 0..rows {
+        let n = if w % 2 == 1 { cols - 1 } else { cols };
+        for c in 0..n {
+            x.push([2.0 * r * c as f64 + r * (w % 2) as f64, 3f64.sqrt() * r * w as f64]);
+            outer.push(c == 0 || c == n - 1 || w == 0 || w == rows - 1);
+        }
+    }
+    (x, outer)
 }

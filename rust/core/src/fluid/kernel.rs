@@ -1,0 +1,65 @@
+//! Wendland C2 kernel in 2D with support 2h (physics.md section 2, "Kernel"; the paper's Sec. 3.2).
+
+use std::f64::consts::PI;
+
+/// W(r) = 7/(4 pi h^2) (1 - q/2)^4 (2 q + 1) for q = r/h <= 2, else 0; 1/m^2.
+#[inline]
+pub fn wendland(r: f64, h: f64) -> f64 {
+    let q = r / h;
+    if q >= 2.0 {
+        return 0.0;
+    }
+    let a = 1.0 - 0.5 * q;
+    7.0 / (4.0 * PI * h * h) * a * a * a * a * (2.0 * q + 1.0)
+}
+
+/// dW/dr = -35/(4 pi h^3) q (1 - q/2)^3 for q <= 2, else 0; 1/m^3.
+#[inline]
+pub fn wendland_derivative(r: f64, h: f64) -> f64 {
+    let q = r / h;
+    if q >= 2.0 {
+        return 0.0;
+    }
+    let a = 1.0 - 0.5 * q;
+    -35.0 / (4.0 * PI * h * h * h) * q * a * a * a
+}
+
+/// -(dW/dr)/r = 35/(4 pi h^4) (1 - q/2)^3, 1/m^4: the gradient of W(x_i - x_j) with respect to x_i
+/// is this factor times (x_j - x_i). Finite at r = 0, so no division by the distance is needed.
+#[inline]
+pub fn gradient_factor(r: f64, h: f64) -> f64 {
+    let q = r / h;
+    if q >= 2.0 {
+        return 0.0;
+    }
+    let a = 1.0 - 0.5 * q;
+    35.0 / (4.0 * PI * h * h * h * h) * a * a * a
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kernel_integrates_to_one() {
+        let h = 1.4e-3;
+        let n = 20_000;
+        let dr = 2.0 * h / n as f64;
+        let integral: f64 = (0..n).map(|k| (k as f64 + 0.5) * dr).map(|r| wendland(r, h) * 2.0 * PI * r * dr).sum();
+        assert!((integral - 1.0).abs() < 1e-8, "{integral}");
+    }
+
+    #[test]
+    fn derivative_and_gradient_factor_agree_with_finite_differences() {
+        let h = 1.4e-3;
+        for q in [0.1, 0.5, 1.0, 1.5, 1.9] {
+            let r = q * h;
+            let e = 1e-9;
+            let fd = (wendland(r + e, h) - wendland(r - e, h)) / (2.0 * e);
+            assert!((wendland_derivative(r, h) / fd - 1.0).abs() < 1e-5);
+            assert!((gradient_factor(r, h) * r + wendland_derivative(r, h)).abs() < 1e-9 * fd.abs());
+        }
+        assert_eq!(wendland(2.0 * h, h), 0.0);
+        assert_eq!(gradient_factor(2.5 * h, h), 0.0);
+    }
+}

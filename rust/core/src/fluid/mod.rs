@@ -1,0 +1,216 @@
+//! The smoothed-particle pore-pressure solver on the DEM particle centres, coupled two-way
+//! (physics.md section 2; the paper's Sec. 3.2-3.3). This is the CPU reference path.
+//!
+//! dp/dt = D lap(p) - alpha_B M d(eps_v)/dt with D = M k / mu, integrated explicitly; boundary
+//! particles held at the ambient pressure; pressures clamped at the cavitation limit; the force
+//! -grad p pi R^2 t on every interior particle acts on the DEM in the next step.
+
+pub mod boundary;
+pub mod kernel;
+pub mod neighbours;
+pub mod pressure;
+
+use rayon::prelude::*;
+
+use crate::error::Error;
+use crate::state::THICKNESS;
+use crate::validate;
+use boundary::{is_boundary, BoundaryRule};
+use neighbours::KernelPairs;
+use pressure::{local_fields, pressure_gradient, Diffusion};
+
+/// Gauge pressure at which water cavitates: its vapour pressure at 20 C (2.34 kPa) less the
+/// atmospheric 101.325 kPa, Pa.
+pub const CAVITATION_PRESSURE: f64 = 2.34e3 - 101.325e3;
+
+/// The pore fluid and its solver settings (the user's `PoreFluid`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoreFluid {
+    /// Biot modulus M, Pa.
+    pub biot_modulus: f64,
+    /// Permeability k, m^2.
+    pub permeability: f64,
+    /// Dynamic viscosity mu, Pa s.
+    pub viscosity: f64,
+    /// Biot coefficient alpha_B, dimensionless.
+    pub biot_coefficient: f64,
+    /// Smoothing length h, m (kernel support 2h).
+    pub smoothing_length: f64,
+    /// Clamp pressures at `CAVITATION_PRESSURE`.
+    pub cavitation: bool,
+    pub boundary: BoundaryRule,
+    pub diffusion: Diffusion,
+    /// DEM steps per fluid update (1 = every step).
+    pub interval: u64,
+}
+
+impl PoreFluid {
+    /// Pressure diffusivity D = M k / mu, m^2/s.
+    pub fn diffusivity(&self) -> f64 {
+        self.biot_modulus * self.permeability / self.viscosity
+    }
+
+    pub fn check(&self) -> Result<(), Error> {
+        validate::positive("fluid.biot_modulus", "Pa", self.biot_modulus)?;
+        validate::non_negative("fluid.permeability", "m^2", self.permeability)?;
+        validate::positive("fluid.viscosity", "Pa s", self.viscosity)?;
+        validate::non_negative("fluid.biot_coefficient", "-", self.biot_coefficient)?;
+        validate::positive("fluid.smoothing_length", "m", self.smoothing_length)?;
+        match self.boundary {
+            BoundaryRule::Divergence { threshold } => validate::positive("fluid.boundary", "threshold", threshold)?,
+            BoundaryRule::NeighbourCount { fraction } => validate::positive("fluid.boundary", "fraction", fraction)?,
+        }
+        if self.interval == 0 {
+            return Err(Error::invalid("fluid.interval", "must be at least 1 step"));
+        }
+        Ok(())
+    }
+}
+
+/// The pore-pressure field and what the solver keeps between updates.
+#[derive(Debug, Clone)]
+pub struct FluidState {
+    pub fluid: PoreFluid,
+    /// Ambient (gauge) pressure p0, Pa: the initial pressure and the boundary value.
+    pub ambient: f64,
+    /// Pore pressure (gauge) on each particle, Pa.
+    pub pressure: Vec<f64>,
+    /// Free-surface flags.
+    pub boundary: Vec<bool>,
+    /// Volumetric strain rate of the last update, 1/s.
+    pub strain_rate: Vec<f64>,
+    /// Coupling force on each particle, applied in the next DEM step, N/m.
+    pub force: Vec<[f64; 2]>,
+    /// Interpolation volumes V_j = pi R_j^2 t / (1 - n0), m^2 per m.
+    pub volume: Vec<f64>,
+    /// Initial 2D porosity n0 of the specimen.
+    pub porosity: f64,
+    /// Median number of kernel neighbours at creation (the count rule's reference).
+    pub typical_neighbours: f64,
+    pairs: KernelPairs,
+    /// Positions at the last update, m: the fluid sees the mean velocity since then.
+    last_position: Vec<[f64; 2]>,
+    /// DEM steps since the last update.
+    pub(crate) steps_since: u64,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_unstable_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
+}
+
+impl FluidState {
+    /// The fluid at rest at `ambient` pressure (Pa) in the particles at `x` (m) with radii `radius`
+    /// (m). `porosity` None = estimated with the kernel: 1 - the median over particles of
+    /// sum_j pi R_j^2 t W_ij, the kernel-weighted solid fraction around each.
+    pub fn new(fluid: PoreFluid, ambient: f64, porosity: Option<f64>, x: &[[f64; 2]], radius: &[f64]) -> Result<Self, Error> {
+        fluid.check()?;
+        validate::finite("ambient_pressure", "Pa", ambient)?;
+        let n = x.len();
+        let pairs = KernelPairs::new(fluid.smoothing_length, x);
+        let solid: Vec<f64> = radius.iter().map(|r| std::f64::consts::PI * r * r * THICKNESS).collect();
+        let h = fluid.smoothing_length;
+        let porosity = match porosity {
+            Some(n0) if (0.0..1.0).contains(&n0) => n0,
+            Some(n0) => return Err(Error::invalid("porosity", format!("must be in [0, 1), got {n0}"))),
+            None => {
+                let w0 = kernel::wendland(0.0, h);
+                let fraction = (0..n)
+                    .into_par_iter()
+                    .map(|i| {
+                        let xi = x[i];
+                        solid[i] * w0 + pairs.of(i).map(|(j, _)| solid[j] * kernel::wendland(distance(xi, x[j]), h)).sum::<f64>()
+                    })
+                    .collect();
+                (1.0 - median(fraction)).clamp(0.0, 0.99)
+            }
+        };
+        let typical = median((0..n).map(|i| pairs.of(i).count() as f64).collect());
+        let mut state = FluidState {
+            fluid,
+            ambient,
+            pressure: vec![ambient; n],
+            boundary: vec![false; n],
+            strain_rate: vec![0.0; n],
+            force: vec![[0.0; 2]; n],
+            volume: solid.iter().map(|v| v / (1.0 - porosity)).collect(),
+            porosity,
+            typical_neighbours: typical,
+            pairs,
+            last_position: x.to_vec(),
+            steps_since: 0,
+        };
+        state.detect_and_push(x, radius, None);
+        Ok(state)
+    }
+
+    /// One fluid update after `elapsed` seconds (the DEM steps since the last one): boundary flags,
+    /// strain rate from the mean velocities over the interval, pressure update with the cavitation
+    /// clamp and the boundary values, then the coupling force for the next step.
+    pub fn update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
+        let v: Vec<[f64; 2]> = x
+            .par_iter()
+            .zip(&self.last_position)
+            .map(|(a, b)| [(a[0] - b[0]) / elapsed, (a[1] - b[1]) / elapsed])
+            .collect();
+        self.pairs.update(x);
+        self.detect_and_push(x, radius, Some((&v, elapsed)));
+        self.last_position.copy_from_slice(x);
+        self.steps_since = 0;
+    }
+
+    /// Replaces the pressures (Pa); boundary particles stay at the ambient pressure. The coupling
+    /// force follows at once.
+    pub fn set_pressure(&mut self, values: Vec<f64>, x: &[[f64; 2]], radius: &[f64]) -> Result<(), Error> {
+        validate::length("pore_pressure", values.len(), self.pressure.len())?;
+        validate::all_finite("pore_pressure", "Pa", &values)?;
+        self.pressure = values;
+        self.detect_and_push(x, radius, None);
+        Ok(())
+    }
+
+    /// Boundary flags from the current positions; with `motion` = (velocities, dt) also the strain
+    /// rates and the pressure update over dt; then boundary values and the coupling force.
+    fn detect_and_push(&mut self, x: &[[f64; 2]], radius: &[f64], motion: Option<(&[[f64; 2]], f64)>) {
+        let f = self.fluid;
+        let still = vec![[0.0; 2]; x.len()];
+        let (v, dt) = motion.unwrap_or((&still, 0.0));
+        let (p, volume, pairs, typical) = (&self.pressure, &self.volume, &self.pairs, self.typical_neighbours);
+        let (diffusivity, source) = (f.diffusivity(), f.biot_coefficient * f.biot_modulus);
+        let floor = if f.cavitation { CAVITATION_PRESSURE } else { f64::NEG_INFINITY };
+        let ambient = self.ambient;
+        let next: Vec<(f64, bool, f64)> = (0..x.len())
+            .into_par_iter()
+            .map(|i| {
+                let local = local_fields(i, x, v, p, volume, pairs, f.diffusion);
+                let boundary = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
+                let updated = p[i] + dt * (diffusivity * local.laplacian - source * local.strain_rate);
+                (if boundary { ambient } else { updated.max(floor) }, boundary, local.strain_rate)
+            })
+            .collect();
+        for (i, (p, b, e)) in next.into_iter().enumerate() {
+            (self.pressure[i], self.boundary[i], self.strain_rate[i]) = (p, b, e);
+        }
+        let (p, boundary) = (&self.pressure, &self.boundary);
+        self.force.par_iter_mut().enumerate().for_each(|(i, force)| {
+            *force = if boundary[i] {
+                [0.0; 2]
+            } else {
+                let g = pressure_gradient(i, x, p, volume, pairs);
+                let area = std::f64::consts::PI * radius[i] * radius[i] * THICKNESS;
+                [-g[0] * area, -g[1] * area]
+            };
+        });
+    }
+
+    /// The local fields of every particle for the given velocities (m/s): the operators the
+    /// update uses, for inspection and tests.
+    pub fn fields(&self, x: &[[f64; 2]], v: &[[f64; 2]]) -> Vec<pressure::LocalFields> {
+        (0..x.len()).into_par_iter().map(|i| local_fields(i, x, v, &self.pressure, &self.volume, &self.pairs, self.fluid.diffusion)).collect()
+    }
+}
+
+#[inline]
+fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
+    ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+}

@@ -1,0 +1,100 @@
+//! The smoothed-particle operators of the pore-pressure equation (physics.md section 2), evaluated
+//! at one particle from its kernel neighbours. With grad_i W_ij = F_ij (x_j - x_i), F the kernel's
+//! gradient factor (`kernel::gradient_factor`), and dx = x_j - x_i, r = |dx|:
+//!
+//! - position divergence  div r_i = sum_j V_j F r^2 (= -sum_j V_j |x_ij| dW/dr);
+//! - corrected strain rate eps_v_dot_i = tr(G M^-1), G = sum_j V_j F (v_j - v_i) (x) dx and
+//!   M = sum_j V_j F dx (x) dx, so that a linear velocity field is exact and a rigid motion gives 0;
+//! - consistent Laplacian: physics.md's lap p_i = sum_j V_j 2 (p_j - p_i) F r^2 / (r^2 + 0.01 h^2),
+//!   renormalised per particle so that it is exact for p = |x - x_i|^2 wherever the particle sits:
+//!   lap p_i = 4 sum_j V_j (p_j - p_i) F s_ij / sum_j V_j r^2 F s_ij with s_ij = r^2/(r^2 + 0.01 h^2).
+//!   Inside a lattice this removes a 2 % bias of the lattice sum, and near a free surface it restores
+//!   the flux lost with the cut support: it halved the consolidation error (tests/fluid_physics.rs).
+//!   The paper's Eq. 11 as printed (`Diffusion::Paper`) is the plain sum without the factor 2, half
+//!   the Laplacian (1.93 instead of 4 for x^2 + y^2 on a lattice);
+//! - difference-form gradient grad p_i = sum_j V_j (p_j - p_i) F dx, exactly zero for uniform p.
+
+use super::neighbours::KernelPairs;
+
+/// The Laplacian operator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Diffusion {
+    /// The renormalised consistent operator (module notes): exact for a quadratic everywhere.
+    Consistent,
+    /// The paper's Eq. 11 as printed: sum_j V_j (p_j - p_i) F r^2 / (r^2 + 0.01 h^2), half the Laplacian.
+    Paper,
+}
+
+/// What the first fluid pass finds at one particle.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LocalFields {
+    /// Position divergence, dimensionless (about 2 inside).
+    pub divergence: f64,
+    /// Neighbours inside the support.
+    pub neighbours: u32,
+    /// Volumetric strain rate, 1/s.
+    pub strain_rate: f64,
+    /// Laplacian of the pore pressure, Pa/m^2.
+    pub laplacian: f64,
+}
+
+/// Divergence tr(G M^-1) of the velocity field whose difference sums are G (see the module notes).
+/// Where M is singular (a particle with collinear or no neighbours) the uncorrected tr(G) is used.
+#[inline]
+pub fn corrected_divergence(g: [[f64; 2]; 2], m: [[f64; 2]; 2]) -> f64 {
+    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    let scale = m[0][0] + m[1][1];
+    if !(det > 1e-6 * scale * scale) {
+        return g[0][0] + g[1][1];
+    }
+    let inv = [[m[1][1] / det, -m[0][1] / det], [-m[1][0] / det, m[0][0] / det]];
+    g[0][0] * inv[0][0] + g[0][1] * inv[1][0] + g[1][0] * inv[0][1] + g[1][1] * inv[1][1]
+}
+
+/// The first pass at particle `i`: positions `x` (m), velocities `v` (m/s), pressures `p` (Pa),
+/// volumes `volume` (m^2 per m).
+#[inline]
+pub fn local_fields(i: usize, x: &[[f64; 2]], v: &[[f64; 2]], p: &[f64], volume: &[f64], k: &KernelPairs, diffusion: Diffusion) -> LocalFields {
+    let (xi, vi, pi) = (x[i], v[i], p[i]);
+    let soft = 0.01 * k.h * k.h;
+    let mut out = LocalFields::default();
+    let (mut g, mut m) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
+    let mut normaliser = 0.0;
+    for (j, f) in k.of(i) {
+        let dx = [x[j][0] - xi[0], x[j][1] - xi[1]];
+        let dv = [v[j][0] - vi[0], v[j][1] - vi[1]];
+        let r2 = dx[0] * dx[0] + dx[1] * dx[1];
+        let w = volume[j] * f;
+        out.divergence += w * r2;
+        out.neighbours += 1;
+        for a in 0..2 {
+            for b in 0..2 {
+                m[a][b] += w * dx[a] * dx[b];
+                g[a][b] += w * dv[a] * dx[b];
+            }
+        }
+        let shape = r2 / (r2 + soft);
+        out.laplacian += w * (p[j] - pi) * shape;
+        normaliser += w * r2 * shape;
+    }
+    out.laplacian = match diffusion {
+        Diffusion::Consistent if normaliser > 0.0 => 4.0 * out.laplacian / normaliser,
+        Diffusion::Consistent => 0.0,
+        Diffusion::Paper => out.laplacian,
+    };
+    out.strain_rate = corrected_divergence(g, m);
+    out
+}
+
+/// Difference-form pressure gradient at particle `i`, Pa/m.
+#[inline]
+pub fn pressure_gradient(i: usize, x: &[[f64; 2]], p: &[f64], volume: &[f64], k: &KernelPairs) -> [f64; 2] {
+    let (xi, pi) = (x[i], p[i]);
+    let mut grad = [0.0; 2];
+    for (j, f) in k.of(i) {
+        let w = volume[j] * f * (p[j] - pi);
+        grad[0] += w * (x[j][0] - xi[0]);
+        grad[1] += w * (x[j][1] - xi[1]);
+    }
+    grad
+}

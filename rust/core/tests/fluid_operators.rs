@@ -1,0 +1,129 @@
+//! The smoothed-particle operators on a hexagonal lattice (physics.md sections 2 and 7): position
+//! divergence near 2 inside, the consistent Laplacian of x^2 + y^2 equal to 4, the corrected strain
+//! rate exact for a linear field and zero for a rigid rotation, and free-surface detection that
+//! flags exactly the outer row and follows a fragment that breaks away.
+
+mod common;
+use common::*;
+use smsdem_core::fluid::boundary::BoundaryRule;
+use smsdem_core::fluid::FluidState;
+use smsdem_core::{BondInput, Simulation};
+
+const R: f64 = 0.5e-3;
+const H: f64 = 1.4e-3;
+
+/// Lattice indices (col, row) of a `cols` x `rows` block.
+fn col_row(k: usize, cols: usize) -> (usize, usize) {
+    (k % cols, k / cols)
+}
+
+/// Particles at least 2h + one spacing from every edge: their kernel support is complete.
+fn deep_inside(x: &[[f64; 2]]) -> Vec<usize> {
+    let (lo, hi) = smsdem_core::neighbor::grid::bounding_box(x);
+    let margin = 2.0 * H + 2.0 * R;
+    (0..x.len())
+        .filter(|&k| x[k][0] > lo[0] + margin && x[k][0] < hi[0] - margin && x[k][1] > lo[1] + margin && x[k][1] < hi[1] - margin)
+        .collect()
+}
+
+fn lattice_fluid(cols: usize, rows: usize) -> (Vec<[f64; 2]>, Vec<f64>, FluidState) {
+    let x = hex_lattice(cols, rows, R);
+    let r = vec![R; x.len()];
+    let state = FluidState::new(pore_fluid(1e-15), 0.0, None, &x, &r).unwrap();
+    (x, r, state)
+}
+
+#[test]
+fn kernel_estimate_of_the_lattice_porosity() {
+    let (_, _, state) = lattice_fluid(40, 40);
+    let exact = 1.0 - std::f64::consts::PI / (2.0 * 3f64.sqrt());
+    assert!((state.porosity - exact).abs() < 0.01, "porosity {} vs {exact}", state.porosity);
+}
+
+#[test]
+fn interior_position_divergence_is_two() {
+    let (x, _, state) = lattice_fluid(40, 40);
+    let fields = state.fields(&x, &vec![[0.0; 2]; x.len()]);
+    for k in deep_inside(&x) {
+        // The lattice sum is 1.978 for h = 1.4 spacings: within 1.5 % of the continuum's 2.
+        assert!((fields[k].divergence - 2.0).abs() < 0.03, "particle {k}: {}", fields[k].divergence);
+    }
+}
+
+#[test]
+fn consistent_laplacian_of_r_squared_is_four() {
+    let (x, r, mut state) = lattice_fluid(40, 40);
+    let p: Vec<f64> = x.iter().map(|q| (q[0] - 0.02).powi(2) + (q[1] - 0.017).powi(2)).collect();
+    state.set_pressure(p, &x, &r).unwrap();
+    let fields = state.fields(&x, &vec![[0.0; 2]; x.len()]);
+    let inside = deep_inside(&x);
+    assert!(inside.len() > 100);
+    for &k in &inside {
+        assert!((fields[k].laplacian / 4.0 - 1.0).abs() < 0.05, "particle {k}: {}", fields[k].laplacian);
+    }
+    // The paper's Eq. 11 as printed gives about half of it (physics.md: 1.93).
+    state.fluid.diffusion = smsdem_core::fluid::pressure::Diffusion::Paper;
+    let paper = state.fields(&x, &vec![[0.0; 2]; x.len()]);
+    for &k in &inside {
+        assert!((paper[k].laplacian / 1.93 - 1.0).abs() < 0.02, "paper's operator at {k}: {}", paper[k].laplacian);
+    }
+}
+
+#[test]
+fn corrected_strain_rate_is_exact_for_linear_fields_and_zero_for_rotation() {
+    let (x, _, state) = lattice_fluid(30, 30);
+    let expansion: Vec<[f64; 2]> = x.iter().map(|q| [q[0], q[1]]).collect();
+    let rotation: Vec<[f64; 2]> = x.iter().map(|q| [-q[1], q[0]]).collect();
+    let sheared: Vec<[f64; 2]> = x.iter().map(|q| [0.3 * q[0] + 2.0 * q[1], -0.5 * q[0] + 0.1 * q[1]]).collect();
+    let (e, w, s) = (state.fields(&x, &expansion), state.fields(&x, &rotation), state.fields(&x, &sheared));
+    // Exact on every particle with at least two non-collinear neighbours, the free surface included.
+    for k in 0..x.len() {
+        assert!((e[k].strain_rate - 2.0).abs() < 1e-9, "particle {k}: {}", e[k].strain_rate);
+        assert!(w[k].strain_rate.abs() < 1e-9, "particle {k}: {}", w[k].strain_rate);
+        assert!((s[k].strain_rate - 0.4).abs() < 1e-9, "particle {k}: {}", s[k].strain_rate);
+    }
+}
+
+#[test]
+fn divergence_rule_flags_exactly_the_outer_row() {
+    // An odd number of rows: top and bottom rows are both full, as are the corners.
+    let (x, outer) = hex_block(30, 21, R);
+    let r = vec![R; x.len()];
+    let state = FluidState::new(pore_fluid(1e-15), 0.0, None, &x, &r).unwrap();
+    for k in 0..x.len() {
+        assert_eq!(state.boundary[k], outer[k], "particle {k} at {:?}", x[k]);
+    }
+    // The paper's neighbour-count rule finds the same outer row, and near the corners a few more.
+    let mut fluid = pore_fluid(1e-15);
+    fluid.boundary = BoundaryRule::NeighbourCount { fraction: 0.75 };
+    let counted = FluidState::new(fluid, 0.0, None, &x, &r).unwrap();
+    let (lo, hi) = smsdem_core::neighbor::grid::bounding_box(&x);
+    let near_corner = |q: [f64; 2]| (q[0] - lo[0]).min(hi[0] - q[0]) < 4.0 * R && (q[1] - lo[1]).min(hi[1] - q[1]) < 4.0 * R;
+    for k in 0..x.len() {
+        assert!(counted.boundary[k] == outer[k] || near_corner(x[k]), "count rule, particle {k} at {:?}", x[k]);
+    }
+}
+
+#[test]
+fn boundary_detection_follows_a_fragment_that_breaks_away() {
+    let (cols, rows) = (30, 20);
+    // The top six rows break away upwards as one slab; the rest of the block stays.
+    let top = 3f64.sqrt() * R * 13.5;
+    let particles = fixed_lattice(cols, rows, R, |q| if q[1] > top { [0.0, 5.0] } else { [0.0, 0.0] });
+    let x0 = particles.position.clone();
+    let mut cfg = config(contact(1e9), None, 0.0);
+    cfg.fluid = Some(pore_fluid(1e-15));
+    let mut sim = Simulation::new(cfg, particles, BondInput::default()).unwrap();
+    // The two rows that face each other across the break, away from the block's sides.
+    let facing: Vec<usize> = (0..x0.len())
+        .filter(|&k| { let (c, w) = col_row(k, cols); (w == 13 || w == 14) && c > 0 && c < cols - 1 })
+        .collect();
+    let before = sim.fluid().unwrap().boundary.clone();
+    assert!(facing.iter().all(|&k| !before[k]), "attached, the rows at the future break are inside");
+    // 3 mm apart: beyond the kernel support 2h = 2.8 mm.
+    sim.step((6e-4 / sim.dt()).ceil() as u64).unwrap();
+    let after = &sim.fluid().unwrap().boundary;
+    for &k in &facing {
+        assert!(after[k], "particle {k} at {:?} faces the new gap but is not flagged", x0[k]);
+    }
+}

@@ -1,0 +1,190 @@
+//! The pore-pressure solver's physics against analytic answers (physics.md sections 2 and 7):
+//! uniform pressure exerts no force, undrained strain gives p - p0 = -alpha M eps_v, a drained
+//! block consolidates as Terzaghi's series, cavitation clamps suction, and the coupling works both
+//! ways in a compressed bonded block.
+
+mod common;
+use common::*;
+use smsdem_core::fluid::{PoreFluid, CAVITATION_PRESSURE};
+use smsdem_core::{BondInput, BondStrength, Config, ParticleInput, Simulation, Wall};
+
+const R: f64 = 0.5e-3;
+
+fn wet(fluid: PoreFluid, ambient: f64, modulus: f64) -> Config {
+    let mut cfg = config(contact(modulus), None, 0.0);
+    (cfg.fluid, cfg.ambient_pressure) = (Some(fluid), ambient);
+    cfg
+}
+
+fn interior(sim: &Simulation) -> Vec<usize> {
+    let f = sim.fluid().unwrap();
+    (0..f.boundary.len()).filter(|&k| !f.boundary[k]).collect()
+}
+
+/// Centre of a set of points.
+fn centre(x: &[[f64; 2]]) -> [f64; 2] {
+    let (lo, hi) = smsdem_core::neighbor::grid::bounding_box(x);
+    [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])]
+}
+
+#[test]
+fn uniform_pressure_on_a_fixed_block_pushes_nothing_and_stays() {
+    let mut sim = Simulation::new(wet(pore_fluid(1e-13), 30e6, 1e9), fixed_lattice(30, 20, R, |_| [0.0; 2]), BondInput::default()).unwrap();
+    sim.step(200).unwrap();
+    let f = sim.fluid().unwrap();
+    assert!(f.pressure.iter().all(|&p| p == 30e6));
+    assert!(f.force.iter().all(|&g| g == [0.0, 0.0]));
+}
+
+#[test]
+fn undrained_compression_raises_pressure_by_alpha_m_eps() {
+    let rate = 1.0; // 1/s in each direction: eps_v = -2 rate t
+    let x0 = hex_lattice(30, 20, R);
+    let c = centre(&x0);
+    let particles = fixed_lattice(30, 20, R, |q| [-rate * (q[0] - c[0]), -rate * (q[1] - c[1])]);
+    let mut sim = Simulation::new(wet(pore_fluid(0.0), 0.0, 1e9), particles, BondInput::default()).unwrap();
+    sim.step((5e-4 / sim.dt()).round() as u64).unwrap();
+    let eps_v = (1.0 - rate * sim.time()).powi(2) - 1.0; // area change of the block, about -1e-3
+    let expected = -1.0 * 2e9 * eps_v;
+    let f = sim.fluid().unwrap();
+    let inside = interior(&sim);
+    assert!(inside.len() > 300);
+    for k in inside {
+        assert!((f.pressure[k] / expected - 1.0).abs() < 0.01, "particle {k}: {:.4e} Pa, expected {expected:.4e}", f.pressure[k]);
+    }
+}
+
+/// Excess pressure of Terzaghi's slab of width `a` (m) drained at both faces, at `xi` from a face,
+/// after `t` s with diffusivity `d` (m^2/s), as a fraction of the initial excess.
+fn slab(xi: f64, a: f64, d: f64, t: f64) -> f64 {
+    (0..400)
+        .map(|k| (2 * k + 1) as f64 * std::f64::consts::PI)
+        .map(|m| 4.0 / m * (m * xi / a).sin() * (-(m / a).powi(2) * d * t).exp())
+        .sum()
+}
+
+fn consolidation(interval: u64) -> Vec<(f64, f64)> {
+    let (x, _) = hex_block(40, 25, R);
+    let n = x.len();
+    let particles = ParticleInput { radius: vec![R; n], fixed: Some(vec![true; n]), position: x.clone(), ..Default::default() };
+    let mut fluid = pore_fluid(2.5e-15); // D = M k / mu = 5e-3 m^2/s
+    fluid.interval = interval;
+    let d = fluid.diffusivity();
+    // A soft contact: the block is held fixed, and a larger time step keeps the test short.
+    let mut sim = Simulation::new(wet(fluid, 1e6, 1e6), particles, BondInput::default()).unwrap();
+    sim.set_pore_pressure(vec![2e6; n]).unwrap();
+    // Drained at the centre lines of the boundary particles.
+    let (lo, hi) = smsdem_core::neighbor::grid::bounding_box(&x);
+    let (a, b) = (hi[0] - lo[0], hi[1] - lo[1]);
+    let mut errors = Vec::new();
+    // From sqrt(D t) = 3.6 h on: before, the drainage front is narrower than the kernel can resolve
+    // and the free surface drains as if half a radius further out (4 % off at sqrt(D t) = 2.3 h).
+    for t in [5e-3, 1e-2, 2e-2] {
+        sim.step(((t - sim.time()) / sim.dt()).round() as u64).unwrap();
+        let f = sim.fluid().unwrap();
+        let worst = interior(&sim)
+            .iter()
+            .map(|&k| {
+                let exact = slab(x[k][0] - lo[0], a, d, sim.time()) * slab(x[k][1] - lo[1], b, d, sim.time());
+                ((f.pressure[k] - 1e6) / 1e6 - exact).abs()
+            })
+            .fold(0.0, f64::max);
+        errors.push((sim.time(), worst));
+    }
+    errors
+}
+
+#[test]
+fn drained_block_consolidates_as_terzaghi() {
+    for (t, worst) in consolidation(1) {
+        assert!(worst < 0.03, "at t = {t:.2e} s the largest error is {:.2} % of the initial excess", 100.0 * worst);
+    }
+}
+
+#[test]
+fn fluid_sub_cycling_leaves_consolidation_unchanged() {
+    // The block does not deform, so updating the fluid every 5 steps with 5 times the step changes
+    // only the explicit integration error of the diffusion.
+    for ((t, every), (_, fifth)) in consolidation(1).into_iter().zip(consolidation(5)) {
+        assert!((every - fifth).abs() < 0.005, "at t = {t:.2e} s: {every:.4} vs {fifth:.4}");
+    }
+}
+
+fn dilated(cavitation: bool) -> Simulation {
+    let rate = 5.0; // eps_v = +2 rate t = +1e-2 after 1 ms
+    let x0 = hex_lattice(30, 20, R);
+    let c = centre(&x0);
+    let particles = fixed_lattice(30, 20, R, |q| [rate * (q[0] - c[0]), rate * (q[1] - c[1])]);
+    let mut fluid = pore_fluid(0.0);
+    fluid.cavitation = cavitation;
+    let mut sim = Simulation::new(wet(fluid, 0.0, 1e9), particles, BondInput::default()).unwrap();
+    sim.step((1e-3 / sim.dt()).round() as u64).unwrap();
+    sim
+}
+
+#[test]
+fn cavitation_clamps_suction_at_the_vapour_pressure() {
+    let clamped = dilated(true);
+    let low = clamped.fluid().unwrap().pressure.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert_eq!(low, CAVITATION_PRESSURE);
+    let free = dilated(false);
+    let low = free.fluid().unwrap().pressure.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(low < -10e6, "without the clamp the suction follows -alpha M eps_v: {low:.3e} Pa");
+}
+
+/// A bonded block pulled outwards by its outer row; returns the lowest interior p - p0 (Pa).
+fn suction_in_dilating_bonded_block(ambient: f64) -> f64 {
+    let (x, outer) = hex_block(30, 21, R);
+    let n = x.len();
+    let c = centre(&x);
+    let rate = 2.0;
+    let v = (0..n).map(|k| if outer[k] { [rate * (x[k][0] - c[0]), rate * (x[k][1] - c[1])] } else { [0.0; 2] }).collect();
+    let particles = ParticleInput { radius: vec![R; n], velocity: Some(v), fixed: Some(outer), position: x.clone(), ..Default::default() };
+    let bonds = bond_all(&x, &vec![R; n], 1e-9, BondStrength { tensile: 1e12, cohesion: 1e12 });
+    let mut cfg = wet(pore_fluid(1e-17), ambient, 1e9);
+    (cfg.bond, cfg.damping) = (Some(bond_law(1e10, 1.0)), 0.7);
+    let mut sim = Simulation::new(cfg, particles, bonds).unwrap();
+    sim.step((5e-4 / sim.dt()).round() as u64).unwrap();
+    let f = sim.fluid().unwrap();
+    interior(&sim).iter().map(|&k| f.pressure[k] - ambient).fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a_dilating_bonded_specimen_develops_suction_only_under_water_pressure() {
+    let deep = suction_in_dilating_bonded_block(30e6);
+    let shallow = suction_in_dilating_bonded_block(0.0);
+    assert!(deep < -1e6, "at 30 MPa the dilating rock sucks the pore pressure down: {deep:.3e} Pa");
+    assert!(shallow >= CAVITATION_PRESSURE, "at 0 MPa suction stops at cavitation: {shallow:.3e} Pa");
+}
+
+#[test]
+fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back() {
+    let (cols, rows) = (30, 13);
+    let (x, _) = hex_block(cols, rows, R);
+    let n = x.len();
+    let fixed = x.iter().map(|q| q[1] < R).collect();
+    let particles = ParticleInput { radius: vec![R; n], fixed: Some(fixed), position: x.clone(), ..Default::default() };
+    let bonds = bond_all(&x, &vec![R; n], 1e-9, BondStrength { tensile: 1e12, cohesion: 1e12 });
+    let mut cfg = wet(pore_fluid(1e-14), 10e6, 1e9); // D = 0.02 m^2/s: drains in about 0.5 ms
+    (cfg.bond, cfg.damping) = (Some(bond_law(1e9, 1.0)), 0.7);
+    let mut sim = Simulation::new(cfg, particles, bonds).unwrap();
+    let top = x.iter().map(|q| q[1]).fold(0.0, f64::max) + R;
+    sim.add_wall(Wall::new(vec![[-1.0, top], [1.0, top]], [0.0, -0.05], 0.0).unwrap());
+    let mean_excess = |sim: &Simulation| {
+        let f = sim.fluid().unwrap();
+        let inside = interior(sim);
+        inside.iter().map(|&k| f.pressure[k] - 10e6).sum::<f64>() / inside.len() as f64
+    };
+    // Squeeze for 0.5 ms (a strain of about 0.25 %), then hold the platen and let the block drain.
+    sim.step((5e-4 / sim.dt()).round() as u64).unwrap();
+    let squeezed = mean_excess(&sim);
+    let pushing: f64 = sim.fluid().unwrap().force.iter().map(|g| g[0].hypot(g[1])).sum();
+    sim.set_wall_velocity(0, [0.0, 0.0]).unwrap();
+    sim.step((5e-3 / sim.dt()).round() as u64).unwrap();
+    let drained = mean_excess(&sim);
+    assert!(squeezed > 0.5e6, "compression must raise the pore pressure: {squeezed:.3e} Pa");
+    assert!(drained < 0.2 * squeezed, "the excess must drain: {squeezed:.3e} -> {drained:.3e} Pa");
+    let e = sim.energy();
+    assert!(pushing > 0.0 && e.fluid_work != 0.0, "the pore pressure must push the particles: {e:?}");
+    assert!(e.balance().abs() < 0.01 * e.boundary_work, "ledger with the fluid's work: {e:?}");
+}
