@@ -84,7 +84,9 @@ def test_energy_ledger_names_every_term(contact):
     x, r = lattice_block(3, 3)
     sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, velocities=np.full((9, 2), 0.01))
     e = sim.energy
-    assert set(e) == {"kinetic", "strain_contact", "strain_bond", "damping", "friction", "bond_break", "boundary_work", "balance"}
+    assert set(e) == {
+        "kinetic", "strain_contact", "strain_bond", "damping", "friction", "bond_break", "boundary_work", "fluid_work", "balance",
+    }
     assert e["kinetic"] == pytest.approx(0.5 * sim.masses.sum() * 2e-4)
 
 
@@ -93,7 +95,7 @@ def test_stage_times_cover_every_stage(contact):
     sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact)
     sim.step(5)
     t = sim.stage_times
-    assert set(t) == {"neighbours", "pairs", "sums", "motion", "records"}
+    assert set(t) == {"neighbours", "pairs", "sums", "motion", "fluid", "records"}
     assert all(v >= 0 for v in t.values()) and sum(t.values()) > 0
 
 

@@ -6,7 +6,7 @@ with numpy arrays in SI units. See the README for the model's assumptions.
 
 from . import _core, specimen, tools
 from .errors import DivergenceError
-from .materials import LinearContact, ParallelBond
+from .materials import SEAWATER, LinearContact, ParallelBond, PoreFluid
 from .simulation import Simulation, Wall
 from .specimen import hexagonal_lattice
 
@@ -16,6 +16,8 @@ __all__ = [
     "DivergenceError",
     "LinearContact",
     "ParallelBond",
+    "PoreFluid",
+    "SEAWATER",
     "Simulation",
     "Wall",
     "hexagonal_lattice",

@@ -84,3 +84,84 @@ class ParallelBond:
     def tan_friction(self) -> float:
         """tan(friction_angle), dimensionless."""
         return math.tan(math.radians(self.friction_angle))
+
+
+_BOUNDARY_DEFAULT_THRESHOLD = {"divergence": 1.5, "count": 0.75}
+
+
+@dataclass(frozen=True)
+class PoreFluid:
+    """Pore water and its smoothed-particle solver (physics.md section 2; the paper's Sec. 3.2-3.3).
+
+    The pressure obeys dp/dt = D lap(p) - biot_coefficient * biot_modulus * d(eps_v)/dt with
+    D = biot_modulus * permeability / viscosity, on the particle centres.
+
+    Parameters
+    ----------
+    biot_modulus : float
+        Biot modulus M, Pa.
+    permeability : float
+        Intrinsic permeability k, m^2 (0 = undrained).
+    viscosity : float
+        Dynamic viscosity of the water mu, Pa s.
+    biot_coefficient : float
+        Biot coefficient alpha_B, dimensionless.
+    smoothing_length : float
+        Kernel smoothing length h, m (Wendland C2, support 2h).
+    cavitation : bool
+        Clamp the pressure at the vapour pressure (about -0.099 MPa gauge).
+    boundary : str
+        Free-surface rule: "divergence" (position divergence below `boundary_threshold`, 1.5 by
+        default) or "count" (fewer than `boundary_threshold`, 0.75 by default, times the typical
+        number of kernel neighbours: the paper's rule).
+    diffusion : str
+        "consistent" (the Laplacian, renormalised to be exact for a quadratic) or "paper" (Eq. 11 as
+        printed, which is half of it).
+    boundary_threshold : float, optional
+        See `boundary`; dimensionless.
+    interval : int
+        DEM steps per fluid update (1 = every step; more sub-cycles the fluid, using the mean
+        velocities over the interval).
+    """
+
+    biot_modulus: float = 2e9
+    permeability: float = 1e-15
+    viscosity: float = 1e-3
+    biot_coefficient: float = 1.0
+    smoothing_length: float = 1.4e-3
+    cavitation: bool = True
+    boundary: str = "divergence"
+    diffusion: str = "consistent"
+    boundary_threshold: float | None = None
+    interval: int = 1
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        set_(self, "biot_modulus", check.pascals("fluid.biot_modulus", self.biot_modulus))
+        set_(self, "permeability", check.non_negative("fluid.permeability", self.permeability, "m^2"))
+        set_(self, "viscosity", check.positive("fluid.viscosity", self.viscosity, "Pa s"))
+        set_(self, "biot_coefficient", check.in_range("fluid.biot_coefficient", self.biot_coefficient, 0.0, 1.0, "-", hi_open=False))
+        set_(self, "smoothing_length", check.positive("fluid.smoothing_length", self.smoothing_length, "m"))
+        if self.boundary not in _BOUNDARY_DEFAULT_THRESHOLD:
+            raise ValueError(f'fluid.boundary: "divergence" or "count", got {self.boundary!r}')
+        if self.diffusion not in ("consistent", "paper"):
+            raise ValueError(f'fluid.diffusion: "consistent" or "paper", got {self.diffusion!r}')
+        threshold = _BOUNDARY_DEFAULT_THRESHOLD[self.boundary] if self.boundary_threshold is None else self.boundary_threshold
+        set_(self, "boundary_threshold", check.positive("fluid.boundary_threshold", threshold, "-"))
+        if isinstance(self.interval, bool) or not isinstance(self.interval, int) or self.interval < 1:
+            raise ValueError(f"fluid.interval: expected a whole number of steps >= 1, got {self.interval!r}")
+        set_(self, "cavitation", bool(self.cavitation))
+
+    @property
+    def diffusivity(self) -> float:
+        """Pressure diffusivity D = M k / mu, m^2/s."""
+        return self.biot_modulus * self.permeability / self.viscosity
+
+    def _core(self) -> dict:
+        """The fields as the compiled core takes them."""
+        return {name: getattr(self, name) for name in self.__dataclass_fields__}
+
+
+#: The paper's pore water (Dai, Li & Li 2022, Sec. 3.2): M = 2 GPa, k = 1e-15 m^2, mu = 1e-3 Pa s
+#: (D = 2e-3 m^2/s), alpha_B = 1, h = 1.4 mm (search radius 2.8 mm).
+SEAWATER = PoreFluid()

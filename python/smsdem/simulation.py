@@ -9,7 +9,7 @@ import numpy as np
 
 from . import _core
 from . import _validate as check
-from .materials import LinearContact, ParallelBond
+from .materials import LinearContact, ParallelBond, PoreFluid
 
 BOND_DTYPE = np.dtype(
     [("i", np.int64), ("j", np.int64), ("intact", np.bool_),
@@ -97,11 +97,15 @@ class Simulation:
     energy, wall histories) accumulate as the run goes and survive an error.
     """
 
-    def __init__(self, engine: _core.Engine, *, soft: np.ndarray, contact: LinearContact, bond: ParallelBond | None):
+    def __init__(
+        self, engine: _core.Engine, *, soft: np.ndarray, contact: LinearContact, bond: ParallelBond | None,
+        fluid: PoreFluid | None,
+    ):
         self._engine = engine
         self._soft = _frozen(soft)
         self.contact = contact
         self.bond = bond
+        self.fluid = fluid
         self._walls: list[Wall] = []
 
     @classmethod
@@ -125,6 +129,9 @@ class Simulation:
         skin: float | None = None,
         record_interval: int = 1,
         threads: int | None = None,
+        fluid: PoreFluid | None = None,
+        ambient_pressure: float = 0.0,
+        porosity: float | None = None,
     ) -> "Simulation":
         """Build a simulation from particle arrays.
 
@@ -158,11 +165,21 @@ class Simulation:
             Steps per record of the wall force histories (each the mean over the interval).
         threads : int, optional
             Worker threads for this simulation; default rayon's pool (RAYON_NUM_THREADS or all cores).
+        fluid : PoreFluid, optional
+            Saturate the particles with this pore fluid (two-way coupled); default dry.
+        ambient_pressure : float
+            Gauge water pressure around the specimen, Pa: the initial pore pressure and the value
+            held on the free surface (0 = atmosphere, 30e6 = about 3,000 m of water).
+        porosity : float, optional
+            Initial 2D porosity n0 for the fluid's volumes pi R^2 t / (1 - n0), dimensionless; default
+            estimated with the kernel.
         """
         if not isinstance(contact, LinearContact):
             raise ValueError(f"contact: expected a LinearContact, got {type(contact).__name__}")
         if bond is not None and not isinstance(bond, ParallelBond):
             raise ValueError(f"bond: expected a ParallelBond or None, got {type(bond).__name__}")
+        if fluid is not None and not isinstance(fluid, PoreFluid):
+            raise ValueError(f"fluid: expected a PoreFluid or None, got {type(fluid).__name__}")
         x = check.points("positions", positions)
         n = len(x)
         r = check.per_particle("radii", radii, n)
@@ -202,9 +219,12 @@ class Simulation:
             skin=None if skin is None else check.number("skin", skin, "m"),
             record_interval=cls._count("record_interval", record_interval),
             threads=None if threads is None else cls._count("threads", threads),
+            fluid=None if fluid is None else fluid._core(),
+            ambient_pressure=check.number("ambient_pressure", ambient_pressure, "Pa"),
+            porosity=None if porosity is None else check.in_range("porosity", porosity, 0.0, 1.0, "-"),
             **kwargs,
         )
-        return cls(engine, soft=soft_mask, contact=contact, bond=bond)
+        return cls(engine, soft=soft_mask, contact=contact, bond=bond, fluid=fluid)
 
     @staticmethod
     def _count(name: str, value, minimum: int = 1) -> int:
@@ -364,11 +384,51 @@ class Simulation:
         c["mode"] = np.where(c.pop("tensile"), "tensile", "shear")
         return _records(CRACK_DTYPE, c)
 
+    # -- pore fluid -------------------------------------------------------------------------------
+
+    def _fluid(self, key: str):
+        f = self._engine.fluid()
+        return None if f is None else f[key]
+
+    @property
+    def pore_pressure(self) -> np.ndarray | None:
+        """Pore pressure (gauge) on each particle, (n,) Pa; None when dry."""
+        p = self._fluid("pressure")
+        return None if p is None else _frozen(p)
+
+    def set_pore_pressure(self, values) -> None:
+        """Replace the pore pressures, (n,) Pa; free-surface particles stay at the ambient pressure."""
+        self._engine.set_pore_pressure(check.per_particle("pore_pressure", values, len(self)))
+
+    @property
+    def boundary(self) -> np.ndarray | None:
+        """Free-surface flags of the pore-pressure solver, (n,) bool; None when dry."""
+        b = self._fluid("boundary")
+        return None if b is None else _frozen(b)
+
+    @property
+    def fluid_force(self) -> np.ndarray | None:
+        """Pore-pressure coupling force on each particle, -grad p pi R^2 t, (n, 2) N/m; None when dry."""
+        f = self._fluid("force")
+        return None if f is None else _frozen(f)
+
+    @property
+    def strain_rate(self) -> np.ndarray | None:
+        """Volumetric strain rate the fluid saw at its last update, (n,) 1/s; None when dry."""
+        e = self._fluid("strain_rate")
+        return None if e is None else _frozen(e)
+
+    @property
+    def porosity(self) -> float | None:
+        """Initial 2D porosity used for the fluid's volumes; None when dry."""
+        return self._fluid("porosity")
+
     @property
     def energy(self) -> dict[str, float]:
         """The energy ledger, J/m: kinetic, strain_contact, strain_bond (stored now); damping,
         friction, bond_break (dissipated or released so far); boundary_work (supplied by walls and
-        fixed particles so far); balance = stored + dissipated - supplied (constant when complete)."""
+        fixed particles so far); fluid_work (done by the pore pressure on the particles so far);
+        balance = stored + dissipated - supplied (constant when complete)."""
         return self._engine.energy()
 
     @property

@@ -23,6 +23,10 @@ use pressure::{local_fields, pressure_gradient, Diffusion};
 /// atmospheric 101.325 kPa, Pa.
 pub const CAVITATION_PRESSURE: f64 = 2.34e3 - 101.325e3;
 
+/// Fewest kernel neighbours of a typical particle for the operators to mean anything (the paper's
+/// packing has about 13 inside its search radius).
+pub const MIN_NEIGHBOURS: f64 = 8.0;
+
 /// The pore fluid and its solver settings (the user's `PoreFluid`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoreFluid {
@@ -126,6 +130,17 @@ impl FluidState {
             }
         };
         let typical = median((0..n).map(|i| pairs.of(i).count() as f64).collect());
+        if typical < MIN_NEIGHBOURS {
+            let mean_radius = radius.iter().sum::<f64>() / n as f64;
+            return Err(Error::invalid(
+                "fluid.smoothing_length",
+                format!(
+                    "h = {h:.3e} m leaves a typical particle {typical} kernel neighbours; the solver needs at least \
+                     {MIN_NEIGHBOURS}: take h of at least 1.2 mean spacings (about {:.2e} m here)",
+                    2.4 * mean_radius
+                ),
+            ));
+        }
         let mut state = FluidState {
             fluid,
             ambient,

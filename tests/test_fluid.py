@@ -1,0 +1,85 @@
+"""The pore fluid through the Python API: parameters with units, the paper's preset, the fields on
+the particles, and the undrained response (the core's tests hold the full analytic set)."""
+
+import numpy as np
+import pytest
+
+import smsdem as sd
+from conftest import DENSITY, lattice_block
+
+R = 0.5e-3  # the paper's smallest radius: the kernel of SEAWATER (2h = 2.8 mm) spans a few particles
+
+
+def test_seawater_is_the_papers_fluid():
+    f = sd.SEAWATER
+    assert (f.biot_modulus, f.permeability, f.viscosity, f.biot_coefficient) == (2e9, 1e-15, 1e-3, 1.0)
+    assert f.smoothing_length == 1.4e-3 and f.diffusivity == pytest.approx(2e-3)
+    assert f.cavitation and f.boundary == "divergence" and f.diffusion == "consistent"
+    assert f.boundary_threshold == 1.5
+    assert sd.PoreFluid(boundary="count").boundary_threshold == 0.75
+
+
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        ({"biot_modulus": 2.0}, "fluid.biot_modulus"),
+        ({"permeability": -1e-15}, "fluid.permeability"),
+        ({"viscosity": 0.0}, "fluid.viscosity"),
+        ({"biot_coefficient": 1.5}, "fluid.biot_coefficient"),
+        ({"smoothing_length": np.nan}, "fluid.smoothing_length"),
+        ({"boundary": "normals"}, "fluid.boundary"),
+        ({"diffusion": "fast"}, "fluid.diffusion"),
+        ({"interval": 0}, "fluid.interval"),
+    ],
+)
+def test_bad_fluid_parameters_are_refused(kw, name):
+    with pytest.raises(ValueError, match=rf"^{name}"):
+        sd.PoreFluid(**kw)
+
+
+def test_dry_simulation_has_no_pore_fields(contact):
+    x, r = lattice_block(4, 4)
+    sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact)
+    assert sim.pore_pressure is None and sim.boundary is None and sim.fluid_force is None
+    with pytest.raises(ValueError, match="^pore_pressure: the simulation has no pore fluid"):
+        sim.set_pore_pressure(np.zeros(len(x)))
+
+
+def test_wet_block_starts_at_ambient_with_its_outer_row_on_the_free_surface(contact):
+    cols, rows = 20, 11
+    x, r = lattice_block(cols, rows, radius=R)
+    sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fluid=sd.SEAWATER, ambient_pressure=20e6, fixed=np.ones(len(x), bool))
+    np.testing.assert_array_equal(sim.pore_pressure, np.full(len(x), 20e6))
+    col, row = np.arange(len(x)) % cols, np.arange(len(x)) // cols
+    assert sim.boundary[(row == 0) | (row == rows - 1) | (col == 0)].all()
+    assert not sim.boundary[(row > 1) & (row < rows - 2) & (col > 1) & (col < cols - 2)].any()
+    assert sim.fluid_force.shape == (len(x), 2) and not sim.fluid_force.any()
+    assert 0.0 < sim.porosity < 0.2
+    # Setting an excess: the free surface stays at ambient, the inside pushes outwards.
+    sim.set_pore_pressure(np.full(len(x), 21e6))
+    p = sim.pore_pressure
+    assert (p[sim.boundary] == 20e6).all() and (p[~sim.boundary] == 21e6).all()
+    left_inner = (col == 1) & (row > 2) & (row < rows - 3)
+    assert (sim.fluid_force[left_inner, 0] < 0).all()
+
+
+def test_undrained_compression_raises_pressure_by_alpha_m_eps(contact):
+    x, r = lattice_block(24, 16, radius=R)
+    c = 0.5 * (x.min(axis=0) + x.max(axis=0))
+    rate = 1.0  # 1/s in each direction
+    sim = sd.Simulation.from_particles(
+        x, r, density=DENSITY, contact=contact, fixed=np.ones(len(x), bool), velocities=-rate * (x - c),
+        fluid=sd.PoreFluid(permeability=0.0),
+    )
+    sim.run(5e-4)
+    eps_v = (1 - rate * sim.time) ** 2 - 1  # about -1e-3
+    inside = ~sim.boundary
+    assert inside.sum() > 150
+    np.testing.assert_allclose(sim.pore_pressure[inside], -2e9 * eps_v, rtol=0.01)
+    assert sim.strain_rate[inside] == pytest.approx(-2 * rate, rel=0.01)
+
+
+def test_a_kernel_too_small_for_the_particles_is_refused(contact):
+    x, r = lattice_block(10, 10, radius=2e-3)
+    with pytest.raises(ValueError, match=r"^fluid.smoothing_length: h = 1.400e-3 m leaves a typical particle 0 kernel neighbours"):
+        sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fluid=sd.SEAWATER)
