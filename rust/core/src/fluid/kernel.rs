@@ -28,12 +28,27 @@ pub fn wendland_derivative(r: f64, h: f64) -> f64 {
 /// is this factor times (x_j - x_i). Finite at r = 0, so no division by the distance is needed.
 #[inline]
 pub fn gradient_factor(r: f64, h: f64) -> f64 {
-    let q = r / h;
-    if q >= 2.0 {
-        return 0.0;
+    if r >= 2.0 * h { 0.0 } else { Wendland::new(h).gradient_factor(r) }
+}
+
+/// The kernel of one smoothing length with its constants worked out once, for the hot loops.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wendland {
+    inv_h: f64,
+    gradient_scale: f64,
+}
+
+impl Wendland {
+    pub fn new(h: f64) -> Self {
+        Wendland { inv_h: 1.0 / h, gradient_scale: 35.0 / (4.0 * PI * h * h * h * h) }
     }
-    let a = 1.0 - 0.5 * q;
-    35.0 / (4.0 * PI * h * h * h * h) * a * a * a
+
+    /// `gradient_factor(r, h)` for r < 2h, without a division.
+    #[inline]
+    pub fn gradient_factor(&self, r: f64) -> f64 {
+        let a = 1.0 - 0.5 * r * self.inv_h;
+        self.gradient_scale * a * a * a
+    }
 }
 
 #[cfg(test)]

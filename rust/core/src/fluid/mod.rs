@@ -17,7 +17,7 @@ use crate::state::THICKNESS;
 use crate::validate;
 use boundary::{is_boundary, BoundaryRule};
 use neighbours::KernelPairs;
-use pressure::{local_fields, pressure_gradient, Diffusion};
+use pressure::{local_fields, pressure_gradient, Diffusion, Site};
 
 /// Gauge pressure at which water cavitates: its vapour pressure at 20 C (2.34 kPa) less the
 /// atmospheric 101.325 kPa, Pa.
@@ -123,13 +123,14 @@ impl FluidState {
                     .into_par_iter()
                     .map(|i| {
                         let xi = x[i];
-                        solid[i] * w0 + pairs.of(i).map(|(j, _)| solid[j] * kernel::wendland(distance(xi, x[j]), h)).sum::<f64>()
+                        solid[i] * w0 + pairs.of(i).map(|j| solid[j] * kernel::wendland(distance(xi, x[j]), h)).sum::<f64>()
                     })
                     .collect();
                 (1.0 - median(fraction)).clamp(0.0, 0.99)
             }
         };
-        let typical = median((0..n).map(|i| pairs.of(i).count() as f64).collect());
+        let inside = |i: usize, j: usize| distance(x[i], x[j]) < 2.0 * h;
+        let typical = median((0..n).map(|i| pairs.of(i).filter(|&j| inside(i, j)).count() as f64).collect());
         if typical < MIN_NEIGHBOURS {
             let mean_radius = radius.iter().sum::<f64>() / n as f64;
             return Err(Error::invalid(
@@ -188,40 +189,48 @@ impl FluidState {
     /// rates and the pressure update over dt; then boundary values and the coupling force.
     fn detect_and_push(&mut self, x: &[[f64; 2]], radius: &[f64], motion: Option<(&[[f64; 2]], f64)>) {
         let f = self.fluid;
-        let still = vec![[0.0; 2]; x.len()];
-        let (v, dt) = motion.unwrap_or((&still, 0.0));
-        let (p, volume, pairs, typical) = (&self.pressure, &self.volume, &self.pairs, self.typical_neighbours);
+        let dt = motion.map_or(0.0, |m| m.1);
+        let mut sites = self.sites(x, motion.map(|m| m.0));
+        let (pairs, typical, ambient) = (&self.pairs, self.typical_neighbours, self.ambient);
         let (diffusivity, source) = (f.diffusivity(), f.biot_coefficient * f.biot_modulus);
         let floor = if f.cavitation { CAVITATION_PRESSURE } else { f64::NEG_INFINITY };
-        let ambient = self.ambient;
         let next: Vec<(f64, bool, f64)> = (0..x.len())
             .into_par_iter()
             .map(|i| {
-                let local = local_fields(i, x, v, p, volume, pairs, f.diffusion);
+                let local = local_fields(i, &sites, pairs, f.diffusion);
                 let boundary = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
-                let updated = p[i] + dt * (diffusivity * local.laplacian - source * local.strain_rate);
+                let updated = sites[i].p + dt * (diffusivity * local.laplacian - source * local.strain_rate);
                 (if boundary { ambient } else { updated.max(floor) }, boundary, local.strain_rate)
             })
             .collect();
         for (i, (p, b, e)) in next.into_iter().enumerate() {
-            (self.pressure[i], self.boundary[i], self.strain_rate[i]) = (p, b, e);
+            (self.pressure[i], self.boundary[i], self.strain_rate[i], sites[i].p) = (p, b, e, p);
         }
-        let (p, boundary) = (&self.pressure, &self.boundary);
+        let boundary = &self.boundary;
         self.force.par_iter_mut().enumerate().for_each(|(i, force)| {
             *force = if boundary[i] {
                 [0.0; 2]
             } else {
-                let g = pressure_gradient(i, x, p, volume, pairs);
+                let g = pressure_gradient(i, &sites, pairs);
                 let area = std::f64::consts::PI * radius[i] * radius[i] * THICKNESS;
                 [-g[0] * area, -g[1] * area]
             };
         });
     }
 
+    /// The particles as the operators read them, at rest when `v` is None.
+    fn sites(&self, x: &[[f64; 2]], v: Option<&[[f64; 2]]>) -> Vec<Site> {
+        (0..x.len())
+            .into_par_iter()
+            .map(|i| Site { x: x[i], v: v.map_or([0.0; 2], |v| v[i]), p: self.pressure[i], volume: self.volume[i] })
+            .collect()
+    }
+
     /// The local fields of every particle for the given velocities (m/s): the operators the
     /// update uses, for inspection and tests.
     pub fn fields(&self, x: &[[f64; 2]], v: &[[f64; 2]]) -> Vec<pressure::LocalFields> {
-        (0..x.len()).into_par_iter().map(|i| local_fields(i, x, v, &self.pressure, &self.volume, &self.pairs, self.fluid.diffusion)).collect()
+        let sites = self.sites(x, Some(v));
+        (0..x.len()).into_par_iter().map(|i| local_fields(i, &sites, &self.pairs, self.fluid.diffusion)).collect()
     }
 }
 

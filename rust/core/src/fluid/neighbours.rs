@@ -1,26 +1,21 @@
-//! Kernel neighbours: particle pairs whose centres are closer than the support 2h plus a skin, with
-//! the kernel's gradient factor of each pair refreshed every fluid step. The list itself is rebuilt
-//! only when a particle moved more than half the skin since the last build.
+//! Kernel neighbours: for each particle, the particles whose centres were closer than the support 2h
+//! plus a skin at the last build. The list is rebuilt only when a particle moved more than half the
+//! skin since; the operators evaluate the kernel of each neighbour as they go (measured faster than
+//! storing a factor per pair: the passes are bound by memory traffic).
 
 use rayon::prelude::*;
 
-use super::kernel::gradient_factor;
-use crate::gather::Adjacency;
 use crate::neighbor::grid::pairs_within;
-
-/// Pairs per parallel work item.
-const CHUNK: usize = 2048;
 
 #[derive(Debug, Clone)]
 pub struct KernelPairs {
     /// Smoothing length h, m (support 2h).
     pub h: f64,
     skin: f64,
-    /// Pairs (i < j) within 2h + skin at the last build.
-    pub pairs: Vec<[u32; 2]>,
-    pub adjacency: Adjacency,
-    /// -(dW/dr)/r of each pair now, 1/m^4 (0 beyond the support).
-    pub factor: Vec<f64>,
+    /// start[i]..start[i + 1] indexes `neighbours` for particle i.
+    start: Vec<u32>,
+    /// Each particle's neighbours within 2h + skin at the last build, ascending.
+    neighbours: Vec<u32>,
     reference: Vec<[f64; 2]>,
 }
 
@@ -29,28 +24,42 @@ impl KernelPairs {
     pub fn new(h: f64, x: &[[f64; 2]]) -> Self {
         let mut k = KernelPairs {
             h,
-            skin: 0.2 * h,
-            pairs: Vec::new(),
-            adjacency: Adjacency::default(),
-            factor: Vec::new(),
+            skin: 0.1 * h,
+            start: Vec::new(),
+            neighbours: Vec::new(),
             reference: Vec::new(),
         };
         k.rebuild(x);
-        k.update_factors(x);
         k
     }
 
     fn rebuild(&mut self, x: &[[f64; 2]]) {
         let centres = vec![0.0; x.len()];
-        self.pairs = pairs_within(x, &centres, 2.0 * self.h + self.skin);
-        let p = &self.pairs;
-        self.adjacency = Adjacency::build(x.len(), p.len(), |k| (p[k][0], p[k][1]));
-        self.factor.resize(p.len(), 0.0);
+        let pairs = pairs_within(x, &centres, 2.0 * self.h + self.skin);
+        // Counting sort of both ends of every pair into per-particle lists, in ascending order.
+        self.start = vec![0; x.len() + 1];
+        for &[i, j] in &pairs {
+            self.start[i as usize + 1] += 1;
+            self.start[j as usize + 1] += 1;
+        }
+        for k in 0..x.len() {
+            self.start[k + 1] += self.start[k];
+        }
+        let mut fill = self.start.clone();
+        self.neighbours = vec![0; 2 * pairs.len()];
+        for &[i, j] in &pairs {
+            for (a, b) in [(i, j), (j, i)] {
+                self.neighbours[fill[a as usize] as usize] = b;
+                fill[a as usize] += 1;
+            }
+        }
+        for i in 0..x.len() {
+            self.neighbours[self.start[i] as usize..self.start[i + 1] as usize].sort_unstable();
+        }
         self.reference = x.to_vec();
     }
 
-    /// Rebuilds the list if a particle moved more than half the skin, then recomputes every pair's
-    /// gradient factor at the positions `x` (m).
+    /// Rebuilds the list if a particle moved more than half the skin since the last build.
     pub fn update(&mut self, x: &[[f64; 2]]) {
         let drift2 = x
             .par_iter()
@@ -60,27 +69,11 @@ impl KernelPairs {
         if 4.0 * drift2 >= self.skin * self.skin {
             self.rebuild(x);
         }
-        self.update_factors(x);
     }
 
-    fn update_factors(&mut self, x: &[[f64; 2]]) {
-        let h = self.h;
-        self.factor.par_chunks_mut(CHUNK).zip(self.pairs.par_chunks(CHUNK)).for_each(|(f, pairs)| {
-            for (f, &[i, j]) in f.iter_mut().zip(pairs) {
-                let (a, b) = (x[i as usize], x[j as usize]);
-                *f = gradient_factor(((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt(), h);
-            }
-        });
-    }
-
-    /// The kernel neighbours j of particle `i` inside the support, with their gradient factors.
+    /// The listed neighbours of particle `i` (some may lie outside the support; the kernel is 0 there).
     #[inline]
-    pub fn of(&self, i: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
-        self.adjacency.of(i).iter().filter_map(move |&e| {
-            let k = (e >> 1) as usize;
-            let j = self.pairs[k][(1 - (e & 1)) as usize] as usize;
-            let f = self.factor[k];
-            (f > 0.0).then_some((j, f))
-        })
+    pub fn of(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        self.neighbours[self.start[i] as usize..self.start[i + 1] as usize].iter().map(|&j| j as usize)
     }
 }

@@ -14,6 +14,7 @@
 //!   the Laplacian (1.93 instead of 4 for x^2 + y^2 on a lattice);
 //! - difference-form gradient grad p_i = sum_j V_j (p_j - p_i) F dx, exactly zero for uniform p.
 
+use super::kernel::Wendland;
 use super::neighbours::KernelPairs;
 
 /// The Laplacian operator.
@@ -51,20 +52,36 @@ pub fn corrected_divergence(g: [[f64; 2]; 2], m: [[f64; 2]; 2]) -> f64 {
     g[0][0] * inv[0][0] + g[0][1] * inv[1][0] + g[1][0] * inv[0][1] + g[1][1] * inv[1][1]
 }
 
-/// The first pass at particle `i`: positions `x` (m), velocities `v` (m/s), pressures `p` (Pa),
-/// volumes `volume` (m^2 per m).
+/// What the operators read of one particle, packed so that a neighbour costs one cache line.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Site {
+    /// Position, m.
+    pub x: [f64; 2],
+    /// Velocity, m/s.
+    pub v: [f64; 2],
+    /// Pore pressure, Pa.
+    pub p: f64,
+    /// Interpolation volume, m^2 per m.
+    pub volume: f64,
+}
+
+/// The first pass at particle `i`.
 #[inline]
-pub fn local_fields(i: usize, x: &[[f64; 2]], v: &[[f64; 2]], p: &[f64], volume: &[f64], k: &KernelPairs, diffusion: Diffusion) -> LocalFields {
-    let (xi, vi, pi) = (x[i], v[i], p[i]);
-    let soft = 0.01 * k.h * k.h;
+pub fn local_fields(i: usize, sites: &[Site], k: &KernelPairs, diffusion: Diffusion) -> LocalFields {
+    let me = sites[i];
+    let (support2, soft, kernel) = (4.0 * k.h * k.h, 0.01 * k.h * k.h, Wendland::new(k.h));
     let mut out = LocalFields::default();
     let (mut g, mut m) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
     let mut normaliser = 0.0;
-    for (j, f) in k.of(i) {
-        let dx = [x[j][0] - xi[0], x[j][1] - xi[1]];
-        let dv = [v[j][0] - vi[0], v[j][1] - vi[1]];
+    for j in k.of(i) {
+        let other = &sites[j];
+        let dx = [other.x[0] - me.x[0], other.x[1] - me.x[1]];
         let r2 = dx[0] * dx[0] + dx[1] * dx[1];
-        let w = volume[j] * f;
+        if r2 >= support2 {
+            continue;
+        }
+        let dv = [other.v[0] - me.v[0], other.v[1] - me.v[1]];
+        let w = other.volume * kernel.gradient_factor(r2.sqrt());
         out.divergence += w * r2;
         out.neighbours += 1;
         for a in 0..2 {
@@ -73,9 +90,9 @@ pub fn local_fields(i: usize, x: &[[f64; 2]], v: &[[f64; 2]], p: &[f64], volume:
                 g[a][b] += w * dv[a] * dx[b];
             }
         }
-        let shape = r2 / (r2 + soft);
-        out.laplacian += w * (p[j] - pi) * shape;
-        normaliser += w * r2 * shape;
+        let damped = w * r2 / (r2 + soft);
+        out.laplacian += damped * (other.p - me.p);
+        normaliser += damped * r2;
     }
     out.laplacian = match diffusion {
         Diffusion::Consistent if normaliser > 0.0 => 4.0 * out.laplacian / normaliser,
@@ -88,13 +105,20 @@ pub fn local_fields(i: usize, x: &[[f64; 2]], v: &[[f64; 2]], p: &[f64], volume:
 
 /// Difference-form pressure gradient at particle `i`, Pa/m.
 #[inline]
-pub fn pressure_gradient(i: usize, x: &[[f64; 2]], p: &[f64], volume: &[f64], k: &KernelPairs) -> [f64; 2] {
-    let (xi, pi) = (x[i], p[i]);
+pub fn pressure_gradient(i: usize, sites: &[Site], k: &KernelPairs) -> [f64; 2] {
+    let me = sites[i];
+    let (support2, kernel) = (4.0 * k.h * k.h, Wendland::new(k.h));
     let mut grad = [0.0; 2];
-    for (j, f) in k.of(i) {
-        let w = volume[j] * f * (p[j] - pi);
-        grad[0] += w * (x[j][0] - xi[0]);
-        grad[1] += w * (x[j][1] - xi[1]);
+    for j in k.of(i) {
+        let other = &sites[j];
+        let dx = [other.x[0] - me.x[0], other.x[1] - me.x[1]];
+        let r2 = dx[0] * dx[0] + dx[1] * dx[1];
+        if r2 >= support2 {
+            continue;
+        }
+        let w = other.volume * kernel.gradient_factor(r2.sqrt()) * (other.p - me.p);
+        grad[0] += w * dx[0];
+        grad[1] += w * dx[1];
     }
     grad
 }
