@@ -30,14 +30,15 @@ WIDTH, HEIGHT, R_MIN, R_MAX = 0.30, 0.12, 0.5e-3, 0.75e-3
 BOND_GAP = 2.5e-5  # m: gives about 52,000 bonds on this packing, as in the paper
 
 
-def build(x, r, threads):
+def build(x, r, threads, **wet):
+    """The cutting block; `wet` passes fluid= and ambient_pressure= on to from_particles."""
     soft = np.random.default_rng(1).random(len(x)) < 0.4
     fixed = (x[:, 0] > WIDTH - 2 * R_MAX) | (x[:, 1] < 2 * R_MAX)
     sim = sd.Simulation.from_particles(
         x, r, density=3050.0,
         contact=sd.LinearContact(modulus=3.5e9, stiffness_ratio=1.0, friction=0.5),
         bond=sd.ParallelBond(modulus=34e9, tensile_strength=13.4e6, cohesion=9.8e6, stiffness_ratio=1.0),
-        bond_gap=BOND_GAP, soft=soft, fixed=fixed, damping=0.1, threads=threads,
+        bond_gap=BOND_GAP, soft=soft, fixed=fixed, damping=0.1, threads=threads, **wet,
     )
     top = x[:, 1].max() + R_MAX
     sim.add_wall(sd.tools.wedge_polygon([0.0, top - 0.015], length=0.04), velocity=(1.0, 0.0), friction=0.5)

@@ -164,13 +164,10 @@ impl FluidState {
     /// strain rate from the mean velocities over the interval, pressure update with the cavitation
     /// clamp and the boundary values, then the coupling force for the next step.
     pub fn update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
-        let v: Vec<[f64; 2]> = x
-            .par_iter()
-            .zip(&self.last_position)
-            .map(|(a, b)| [(a[0] - b[0]) / elapsed, (a[1] - b[1]) / elapsed])
-            .collect();
         self.pairs.update(x);
-        self.detect_and_push(x, radius, Some((&v, elapsed)));
+        let last = std::mem::take(&mut self.last_position);
+        self.detect_and_push(x, radius, Some((&last, elapsed)));
+        self.last_position = last;
         self.last_position.copy_from_slice(x);
         self.steps_since = 0;
     }
@@ -185,27 +182,26 @@ impl FluidState {
         Ok(())
     }
 
-    /// Boundary flags from the current positions; with `motion` = (velocities, dt) also the strain
-    /// rates and the pressure update over dt; then boundary values and the coupling force.
+    /// Boundary flags from the current positions `x`; with `motion` = (positions at the last update,
+    /// time since) also the strain rates from the mean velocities and the pressure update over that
+    /// time; then boundary values and the coupling force.
     fn detect_and_push(&mut self, x: &[[f64; 2]], radius: &[f64], motion: Option<(&[[f64; 2]], f64)>) {
         let f = self.fluid;
         let dt = motion.map_or(0.0, |m| m.1);
-        let mut sites = self.sites(x, motion.map(|m| m.0));
+        let mut sites = self.sites(x, |i| motion.map_or([0.0; 2], |(last, dt)| [(x[i][0] - last[i][0]) / dt, (x[i][1] - last[i][1]) / dt]));
         let (pairs, typical, ambient) = (&self.pairs, self.typical_neighbours, self.ambient);
         let (diffusivity, source) = (f.diffusivity(), f.biot_coefficient * f.biot_modulus);
         let floor = if f.cavitation { CAVITATION_PRESSURE } else { f64::NEG_INFINITY };
-        let next: Vec<(f64, bool, f64)> = (0..x.len())
-            .into_par_iter()
-            .map(|i| {
+        self.pressure.par_iter_mut().zip(self.boundary.par_iter_mut()).zip(self.strain_rate.par_iter_mut()).enumerate().for_each(
+            |(i, ((p, boundary), strain_rate))| {
                 let local = local_fields(i, &sites, pairs, f.diffusion);
-                let boundary = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
+                *boundary = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
                 let updated = sites[i].p + dt * (diffusivity * local.laplacian - source * local.strain_rate);
-                (if boundary { ambient } else { updated.max(floor) }, boundary, local.strain_rate)
-            })
-            .collect();
-        for (i, (p, b, e)) in next.into_iter().enumerate() {
-            (self.pressure[i], self.boundary[i], self.strain_rate[i], sites[i].p) = (p, b, e, p);
-        }
+                *p = if *boundary { ambient } else { updated.max(floor) };
+                *strain_rate = local.strain_rate;
+            },
+        );
+        sites.par_iter_mut().zip(&self.pressure).for_each(|(s, &p)| s.p = p);
         let boundary = &self.boundary;
         self.force.par_iter_mut().enumerate().for_each(|(i, force)| {
             *force = if boundary[i] {
@@ -218,18 +214,15 @@ impl FluidState {
         });
     }
 
-    /// The particles as the operators read them, at rest when `v` is None.
-    fn sites(&self, x: &[[f64; 2]], v: Option<&[[f64; 2]]>) -> Vec<Site> {
-        (0..x.len())
-            .into_par_iter()
-            .map(|i| Site { x: x[i], v: v.map_or([0.0; 2], |v| v[i]), p: self.pressure[i], volume: self.volume[i] })
-            .collect()
+    /// The particles as the operators read them, with velocities `v(i)`, m/s.
+    fn sites(&self, x: &[[f64; 2]], v: impl Fn(usize) -> [f64; 2] + Sync) -> Vec<Site> {
+        (0..x.len()).into_par_iter().map(|i| Site { x: x[i], v: v(i), p: self.pressure[i], volume: self.volume[i] }).collect()
     }
 
     /// The local fields of every particle for the given velocities (m/s): the operators the
     /// update uses, for inspection and tests.
     pub fn fields(&self, x: &[[f64; 2]], v: &[[f64; 2]]) -> Vec<pressure::LocalFields> {
-        let sites = self.sites(x, Some(v));
+        let sites = self.sites(x, |i| v[i]);
         (0..x.len()).into_par_iter().map(|i| local_fields(i, &sites, &self.pairs, self.fluid.diffusion)).collect()
     }
 }
