@@ -55,6 +55,7 @@ def test_wet_block_starts_at_ambient_with_its_outer_row_on_the_free_surface(cont
     assert not sim.boundary[(row > 1) & (row < rows - 2) & (col > 1) & (col < cols - 2)].any()
     assert sim.fluid_force.shape == (len(x), 2) and not sim.fluid_force.any()
     assert 0.0 < sim.porosity < 0.2
+    np.testing.assert_allclose(sim.interpolate(np.full(len(x), 7.0)), 7.0)
     # Setting an excess: the free surface stays at ambient, the inside pushes outwards.
     sim.set_pore_pressure(np.full(len(x), 21e6))
     p = sim.pore_pressure

@@ -418,6 +418,13 @@ class Simulation:
         e = self._fluid("strain_rate")
         return None if e is None else _frozen(e)
 
+    def interpolate(self, values) -> np.ndarray | None:
+        """Shepard interpolation (the paper's Eq. 10) of one value per particle over the fluid's
+        kernel, weighted by the particle volumes: a smoothed field, (n,) in the unit of `values`.
+        None when dry."""
+        out = self._engine.interpolate(check.per_particle("values", values, len(self)))
+        return None if out is None else _frozen(out)
+
     @property
     def porosity(self) -> float | None:
         """Initial 2D porosity used for the fluid's volumes; None when dry."""

@@ -127,3 +127,16 @@ fn boundary_detection_follows_a_fragment_that_breaks_away() {
         assert!(after[k], "particle {k} at {:?} faces the new gap but is not flagged", x0[k]);
     }
 }
+
+#[test]
+fn shepard_interpolation_reproduces_constants_and_interior_linear_fields() {
+    let (x, _, state) = lattice_fluid(30, 30);
+    let constant = state.interpolate(&x, &vec![3.5e6; x.len()]);
+    assert!(constant.iter().all(|&v| (v - 3.5e6).abs() < 1e-6));
+    // A linear field is reproduced where the neighbourhood is symmetric, deep inside.
+    let linear: Vec<f64> = x.iter().map(|q| 1e6 + 2e8 * q[0] - 5e7 * q[1]).collect();
+    let smooth = state.interpolate(&x, &linear);
+    for k in deep_inside(&x) {
+        assert!((smooth[k] - linear[k]).abs() < 1e-6 * linear[k].abs(), "particle {k}: {} vs {}", smooth[k], linear[k]);
+    }
+}

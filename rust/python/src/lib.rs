@@ -239,6 +239,16 @@ impl Engine {
         Ok(Some(d))
     }
 
+    /// Shepard interpolation of one value per particle over the fluid's kernel; None without a fluid.
+    fn interpolate<'py>(&self, py: Python<'py>, values: PyReadonlyArray1<'_, f64>) -> PyResult<Option<Bound<'py, PyArray1<f64>>>> {
+        let Some(f) = self.sim.fluid() else { return Ok(None) };
+        let v = values.as_array().to_vec();
+        if v.len() != self.sim.particles().len() {
+            return Err(PyValueError::new_err(format!("values: {} entries, expected one per particle", v.len())));
+        }
+        Ok(Some(vec_out(py, f.interpolate(&self.sim.particles().position, &v))))
+    }
+
     fn set_pore_pressure(&mut self, py: Python<'_>, values: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         self.sim.set_pore_pressure(values.as_array().to_vec()).map_err(|e| to_py(py, e))
     }
