@@ -156,7 +156,7 @@ impl FluidState {
             last_position: x.to_vec(),
             steps_since: 0,
         };
-        state.detect_and_push(x, radius, None);
+        state.push(state.sites(x, |_| [0.0; 2]), radius, 0.0);
         Ok(state)
     }
 
@@ -164,11 +164,21 @@ impl FluidState {
     /// strain rate from the mean velocities over the interval, pressure update with the cavitation
     /// clamp and the boundary values, then the coupling force for the next step.
     pub fn update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
-        self.pairs.update(x);
-        let last = std::mem::take(&mut self.last_position);
-        self.detect_and_push(x, radius, Some((&last, elapsed)));
-        self.last_position = last;
-        self.last_position.copy_from_slice(x);
+        // One pass: the sites with the mean velocities since the last update, the drift of the
+        // kernel list, and the positions remembered for the next update.
+        let (pairs, pressure, volume) = (&self.pairs, &self.pressure, &self.volume);
+        let (sites, drift2): (Vec<Site>, Vec<f64>) = self
+            .last_position
+            .par_iter_mut()
+            .enumerate()
+            .map(|(i, last)| {
+                let v = [(x[i][0] - last[0]) / elapsed, (x[i][1] - last[1]) / elapsed];
+                *last = x[i];
+                (Site { x: x[i], v, p: pressure[i], volume: volume[i] }, pairs.drift2(i, x[i]))
+            })
+            .unzip();
+        self.pairs.update(x, drift2.into_iter().fold(0.0, f64::max));
+        self.push(sites, radius, elapsed);
         self.steps_since = 0;
     }
 
@@ -178,17 +188,14 @@ impl FluidState {
         validate::length("pore_pressure", values.len(), self.pressure.len())?;
         validate::all_finite("pore_pressure", "Pa", &values)?;
         self.pressure = values;
-        self.detect_and_push(x, radius, None);
+        self.push(self.sites(x, |_| [0.0; 2]), radius, 0.0);
         Ok(())
     }
 
-    /// Boundary flags from the current positions `x`; with `motion` = (positions at the last update,
-    /// time since) also the strain rates from the mean velocities and the pressure update over that
-    /// time; then boundary values and the coupling force.
-    fn detect_and_push(&mut self, x: &[[f64; 2]], radius: &[f64], motion: Option<(&[[f64; 2]], f64)>) {
+    /// From the particles' `sites`: the boundary flags, the strain rates and the pressure update over
+    /// `dt` (s; 0 updates nothing), the boundary values, then the coupling force.
+    fn push(&mut self, mut sites: Vec<Site>, radius: &[f64], dt: f64) {
         let f = self.fluid;
-        let dt = motion.map_or(0.0, |m| m.1);
-        let mut sites = self.sites(x, |i| motion.map_or([0.0; 2], |(last, dt)| [(x[i][0] - last[i][0]) / dt, (x[i][1] - last[i][1]) / dt]));
         let (pairs, typical, ambient) = (&self.pairs, self.typical_neighbours, self.ambient);
         let (diffusivity, source) = (f.diffusivity(), f.biot_coefficient * f.biot_modulus);
         let floor = if f.cavitation { CAVITATION_PRESSURE } else { f64::NEG_INFINITY };

@@ -3,8 +3,6 @@
 //! skin since; the operators evaluate the kernel of each neighbour as they go (measured faster than
 //! storing a factor per pair: the passes are bound by memory traffic).
 
-use rayon::prelude::*;
-
 use crate::neighbor::grid::pairs_within;
 
 #[derive(Debug, Clone)]
@@ -59,14 +57,16 @@ impl KernelPairs {
         self.reference = x.to_vec();
     }
 
-    /// Rebuilds the list if a particle moved more than half the skin since the last build.
-    pub fn update(&mut self, x: &[[f64; 2]]) {
-        let drift2 = x
-            .par_iter()
-            .zip(&self.reference)
-            .map(|(a, b)| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2))
-            .reduce(|| 0.0, f64::max);
-        if 4.0 * drift2 >= self.skin * self.skin {
+    /// Squared displacement of particle `i` at `x` (m) since the last build, m^2.
+    #[inline]
+    pub fn drift2(&self, i: usize, x: [f64; 2]) -> f64 {
+        let r = self.reference[i];
+        (x[0] - r[0]).powi(2) + (x[1] - r[1]).powi(2)
+    }
+
+    /// Rebuilds the list at `x` if the largest squared drift `max_drift2` (m^2) exceeds half the skin.
+    pub fn update(&mut self, x: &[[f64; 2]], max_drift2: f64) {
+        if 4.0 * max_drift2 >= self.skin * self.skin {
             self.rebuild(x);
         }
     }
