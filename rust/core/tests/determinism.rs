@@ -5,7 +5,7 @@ mod common;
 use common::*;
 use smsdem_core::{BondStrength, ParticleInput, Simulation, Wall};
 
-fn cut_block(threads: usize) -> Simulation {
+fn cut_block(threads: usize, wet: bool) -> Simulation {
     let r0 = 1e-3;
     let x = hex_lattice(60, 40, r0);
     let mut seed = 11;
@@ -15,6 +15,11 @@ fn cut_block(threads: usize) -> Simulation {
     let particles = ParticleInput { position: x, radius: r, fixed: Some(fixed), ..Default::default() };
     let mut cfg = config(contact(1e9), Some(bond_law(5e9, 1.5)), 0.2);
     cfg.threads = Some(threads);
+    if wet {
+        let mut fluid = pore_fluid(1e-13);
+        fluid.smoothing_length = 2.8e-3; // these disks are 1 mm: twice the paper's kernel
+        (cfg.fluid, cfg.ambient_pressure) = (Some(fluid), 20e6);
+    }
     let mut sim = build(cfg, particles, bonds);
     let top = 39.0 * 3f64.sqrt() * r0;
     sim.add_wall(Wall::new(vec![[-1e-3, top - 6e-3], [-1e-3, top + 5e-3], [-20e-3, top + 5e-3]], [5.0, 0.0], 0.3).unwrap());
@@ -22,9 +27,7 @@ fn cut_block(threads: usize) -> Simulation {
     sim
 }
 
-#[test]
-fn one_and_two_threads_give_bit_identical_runs() {
-    let (a, b) = (cut_block(1), cut_block(2));
+fn assert_identical(a: &Simulation, b: &Simulation) {
     assert!(a.particles().len() > 2 * 1024, "the case must span several parallel chunks");
     assert!(!a.cracks().is_empty(), "the case must break bonds");
     assert_eq!(a.particles().position, b.particles().position);
@@ -32,4 +35,18 @@ fn one_and_two_threads_give_bit_identical_runs() {
     assert_eq!(a.cracks(), b.cracks());
     assert_eq!(a.walls()[0].force, b.walls()[0].force);
     assert_eq!(a.energy(), b.energy());
+}
+
+#[test]
+fn one_and_two_threads_give_bit_identical_runs() {
+    assert_identical(&cut_block(1, false), &cut_block(2, false));
+}
+
+#[test]
+fn with_the_pore_fluid_one_and_two_threads_give_bit_identical_runs() {
+    let (a, b) = (cut_block(1, true), cut_block(2, true));
+    assert_identical(&a, &b);
+    let (fa, fb) = (a.fluid().unwrap(), b.fluid().unwrap());
+    assert!(fa.pressure.iter().any(|&p| p != 20e6), "the cut must move the pore pressure");
+    assert_eq!((&fa.pressure, &fa.boundary, &fa.force), (&fb.pressure, &fb.boundary, &fb.force));
 }
