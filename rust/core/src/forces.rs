@@ -74,7 +74,7 @@ pub fn pair_pass(
                 let (wi, wj) = (p.angular_velocity[i], p.angular_velocity[j]);
                 let (vn, vs) = relative_velocity(&f, p.velocity[i], wi, p.velocity[j], wj);
                 let (mut normal, mut shear, mut moment) = (0.0, 0.0, 0.0);
-                if let (Some(b), Some(law)) = (bond.as_deref_mut(), bond_law) {
+                if let (Some(b), Some(law)) = (bond.as_mut(), bond_law) {
                     b.load = update_bond(b.load, &b.geometry, vn * dt, vs * dt, (wj - wi) * dt);
                     if bond_failure(&b.load, &b.geometry, &b.strength, law).is_some() {
                         b.intact = false;

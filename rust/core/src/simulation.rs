@@ -241,11 +241,8 @@ impl Simulation {
         sim.ledger.kinetic = sim.initial_kinetic_energy();
         if let Some(fluid) = sim.config.fluid {
             let (ambient, porosity) = (sim.config.ambient_pressure, sim.config.porosity);
-            let p = &sim.particles;
-            sim.fluid = Some(sim.pool.clone().map_or_else(
-                || FluidState::new(fluid, ambient, porosity, &p.position, &p.radius),
-                |pool| pool.install(|| FluidState::new(fluid, ambient, porosity, &p.position, &p.radius)),
-            )?);
+            let state = sim.in_pool(|s| FluidState::new(fluid, ambient, porosity, &s.particles.position, &s.particles.radius))?;
+            sim.fluid = Some(state);
         }
         Ok(sim)
     }

@@ -45,7 +45,7 @@ fn undrained_compression_raises_pressure_by_alpha_m_eps() {
     let mut sim = Simulation::new(wet(pore_fluid(0.0), 0.0, 1e9), particles, BondInput::default()).unwrap();
     sim.step((5e-4 / sim.dt()).round() as u64).unwrap();
     let eps_v = (1.0 - rate * sim.time()).powi(2) - 1.0; // area change of the block, about -1e-3
-    let expected = -1.0 * 2e9 * eps_v;
+    let expected = -2e9 * eps_v; // -alpha_B M eps_v with alpha_B = 1, M = 2 GPa
     let f = sim.fluid().unwrap();
     let inside = interior(&sim);
     assert!(inside.len() > 300);

@@ -45,7 +45,8 @@ pub struct LocalFields {
 pub fn corrected_divergence(g: [[f64; 2]; 2], m: [[f64; 2]; 2]) -> f64 {
     let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
     let scale = m[0][0] + m[1][1];
-    if !(det > 1e-6 * scale * scale) {
+    // NaN-safe: a determinant that is not clearly positive (or not a number) means no correction.
+    if det.is_nan() || det <= 1e-6 * scale * scale {
         return g[0][0] + g[1][1];
     }
     let inv = [[m[1][1] / det, -m[0][1] / det], [-m[1][0] / det, m[0][0] / det]];
@@ -65,23 +66,30 @@ pub struct Site {
     pub volume: f64,
 }
 
+/// The neighbours of particle `i` inside the kernel support, each with its site, dx = x_j - x_i (m),
+/// r^2 (m^2) and the gradient factor F (1/m^4).
+#[inline]
+fn in_support<'a>(i: usize, sites: &'a [Site], k: &'a KernelPairs) -> impl Iterator<Item = (&'a Site, [f64; 2], f64, f64)> + 'a {
+    let (me, support2, kernel) = (sites[i].x, 4.0 * k.h * k.h, Wendland::new(k.h));
+    k.of(i).filter_map(move |j| {
+        let other = &sites[j];
+        let dx = [other.x[0] - me[0], other.x[1] - me[1]];
+        let r2 = dx[0] * dx[0] + dx[1] * dx[1];
+        (r2 < support2).then(|| (other, dx, r2, kernel.gradient_factor(r2.sqrt())))
+    })
+}
+
 /// The first pass at particle `i`.
 #[inline]
 pub fn local_fields(i: usize, sites: &[Site], k: &KernelPairs, diffusion: Diffusion) -> LocalFields {
     let me = sites[i];
-    let (support2, soft, kernel) = (4.0 * k.h * k.h, 0.01 * k.h * k.h, Wendland::new(k.h));
+    let soft = 0.01 * k.h * k.h;
     let mut out = LocalFields::default();
     let (mut g, mut m) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
     let mut normaliser = 0.0;
-    for j in k.of(i) {
-        let other = &sites[j];
-        let dx = [other.x[0] - me.x[0], other.x[1] - me.x[1]];
-        let r2 = dx[0] * dx[0] + dx[1] * dx[1];
-        if r2 >= support2 {
-            continue;
-        }
+    for (other, dx, r2, f) in in_support(i, sites, k) {
         let dv = [other.v[0] - me.v[0], other.v[1] - me.v[1]];
-        let w = other.volume * kernel.gradient_factor(r2.sqrt());
+        let w = other.volume * f;
         out.divergence += w * r2;
         out.neighbours += 1;
         for a in 0..2 {
@@ -106,19 +114,9 @@ pub fn local_fields(i: usize, sites: &[Site], k: &KernelPairs, diffusion: Diffus
 /// Difference-form pressure gradient at particle `i`, Pa/m.
 #[inline]
 pub fn pressure_gradient(i: usize, sites: &[Site], k: &KernelPairs) -> [f64; 2] {
-    let me = sites[i];
-    let (support2, kernel) = (4.0 * k.h * k.h, Wendland::new(k.h));
-    let mut grad = [0.0; 2];
-    for j in k.of(i) {
-        let other = &sites[j];
-        let dx = [other.x[0] - me.x[0], other.x[1] - me.x[1]];
-        let r2 = dx[0] * dx[0] + dx[1] * dx[1];
-        if r2 >= support2 {
-            continue;
-        }
-        let w = other.volume * kernel.gradient_factor(r2.sqrt()) * (other.p - me.p);
-        grad[0] += w * dx[0];
-        grad[1] += w * dx[1];
-    }
-    grad
+    let p = sites[i].p;
+    in_support(i, sites, k).fold([0.0; 2], |grad, (other, dx, _, f)| {
+        let w = other.volume * f * (other.p - p);
+        [grad[0] + w * dx[0], grad[1] + w * dx[1]]
+    })
 }
