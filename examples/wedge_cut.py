@@ -1,7 +1,7 @@
 """A wedge cutting a small bonded block: the DEM core end to end.
 
-A dense packing of disks (radii 0.5-0.75 mm, the paper's) is bonded with the paper's black-sample
-micro parameters and 40 % soft particles, its right and bottom edges fixed; a 60-degree wedge with a
+A specimen of the paper's black sample (its Table 3 micro parameters, radii 0.5-0.75 mm, 40 % soft
+particles) has its right and bottom edges fixed; a 60-degree wedge with a
 15-degree rake face moves into it at 1 m/s. Prints the cutting force (paper's sign: Fx > 0 opposes
 the tool's advance), the crack counts by mode and the energy ledger; writes the force history as CSV.
 
@@ -21,24 +21,19 @@ import numpy as np
 
 import smsdem as sd
 
-R_MIN, R_MAX = 0.5e-3, 0.75e-3
-CONTACT = sd.LinearContact(modulus=3.5e9, stiffness_ratio=1.0, friction=0.5)
-BOND = sd.ParallelBond(modulus=34e9, tensile_strength=13.4e6, cohesion=9.8e6, stiffness_ratio=1.0)
+ROCK = sd.PAPER_BLACK
 
 
 def cut(width, height, depth, distance, speed=1.0, seed=1, progress=True):
-    x, r = sd.specimen.pack_rectangle(width, height, R_MIN, R_MAX, seed=seed)
-    rng = np.random.default_rng(seed)
-    sim = sd.Simulation.from_particles(
-        x, r, density=3050.0, contact=CONTACT, bond=BOND, bond_gap=0.05 * R_MIN,
-        soft=rng.random(len(x)) < 0.4, fixed=(x[:, 0] > width - 2 * R_MAX) | (x[:, 1] < 2 * R_MAX),
-        damping=0.1, record_interval=100,
-    )
+    block = sd.Specimen.rectangle(width, height, ROCK, seed=seed)
+    x = block.positions
+    sim = block.simulation(fixed=(x[:, 0] > width - 2 * ROCK.r_max) | (x[:, 1] < 2 * ROCK.r_max), damping=0.1,
+                           record_interval=100)
     start_balance = sim.energy["balance"]
     # Let the stress locked in by the packing settle under bonds before the tool arrives.
     sim.run(2e-4)
-    top = x[:, 1].max() + R_MAX
-    cutter = sd.tools.wedge_polygon([-R_MAX, top - depth], length=2 * depth + 0.005)
+    top = x[:, 1].max() + ROCK.r_max
+    cutter = sd.tools.wedge_polygon([-ROCK.r_max, top - depth], length=2 * depth + 0.005)
     tool = sim.add_wall(cutter, velocity=(speed, 0.0), friction=0.5)
     sim.run(distance / speed, progress=progress)
     return sim, tool, start_balance

@@ -6,19 +6,23 @@ with numpy arrays in SI units. See the README for the model's assumptions.
 
 from . import _core, specimen, tools
 from .errors import DivergenceError
-from .materials import SEAWATER, LinearContact, ParallelBond, PoreFluid
+from .materials import PAPER_BLACK, PAPER_WHITE, SEAWATER, LinearContact, ParallelBond, PoreFluid, Rock
 from .simulation import Simulation, Wall
-from .specimen import hexagonal_lattice
+from .specimen import Specimen, hexagonal_lattice
 
 __version__ = _core.CORE_VERSION
 
 __all__ = [
     "DivergenceError",
     "LinearContact",
+    "PAPER_BLACK",
+    "PAPER_WHITE",
     "ParallelBond",
     "PoreFluid",
+    "Rock",
     "SEAWATER",
     "Simulation",
+    "Specimen",
     "Wall",
     "hexagonal_lattice",
     "__version__",

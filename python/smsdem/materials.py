@@ -165,3 +165,62 @@ class PoreFluid:
 #: The paper's pore water (Dai, Li & Li 2022, Sec. 3.2): M = 2 GPa, k = 1e-15 m^2, mu = 1e-3 Pa s
 #: (D = 2e-3 m^2/s), alpha_B = 1, h = 1.4 mm (search radius 2.8 mm).
 SEAWATER = PoreFluid()
+
+
+@dataclass(frozen=True)
+class Rock:
+    """A bonded-particle rock: its laws, density, grain sizes and mixed-bond model.
+
+    Parameters
+    ----------
+    name : str
+    density : float
+        Particle density, kg/m^3.
+    contact : LinearContact
+    bond : ParallelBond
+    r_min, r_max : float
+        Particle radii are uniform in [r_min, r_max], m.
+    soft_fraction : float
+        Fraction of particles that are soft (the paper's mixed bonds: 0.4), dimensionless.
+    soft_factor : float
+        Strength factor of a bond touching a soft particle (the paper: 0.05), dimensionless.
+    bond_gap : float
+        Pairs closer than this (surface gap, m) are bonded when a specimen is made.
+    """
+
+    name: str
+    density: float
+    contact: LinearContact
+    bond: ParallelBond
+    r_min: float = 0.5e-3
+    r_max: float = 0.75e-3
+    soft_fraction: float = 0.4
+    soft_factor: float = 0.05
+    bond_gap: float = 2.5e-5
+
+    def __post_init__(self):
+        check.positive("density", self.density, "kg/m^3")
+        check.positive("r_min", self.r_min, "m")
+        if check.positive("r_max", self.r_max, "m") < self.r_min:
+            raise ValueError(f"r_max: must be >= r_min ({self.r_min} m), got {self.r_max} m")
+        check.in_range("soft_fraction", self.soft_fraction, 0.0, 1.0, "-", hi_open=False)
+        check.in_range("soft_factor", self.soft_factor, 0.0, 1.0, "-", hi_open=False)
+        check.non_negative("bond_gap", self.bond_gap, "m")
+
+
+#: The paper's Table 3 micro parameters for the black SMS sample, as printed (stiffness ratios read
+#: as kratio = kratio_b, physics.md section 1). Not calibrated in this model; see smsdem.lab.
+PAPER_BLACK = Rock(
+    name="black (paper's Table 3)",
+    density=3050.0,
+    contact=LinearContact(modulus=3.5e9, stiffness_ratio=1.0, friction=0.5),
+    bond=ParallelBond(modulus=34e9, tensile_strength=13.4e6, cohesion=9.8e6, stiffness_ratio=1.0),
+)
+
+#: The paper's Table 3 micro parameters for the white SMS sample, as printed.
+PAPER_WHITE = Rock(
+    name="white (paper's Table 3)",
+    density=3150.0,
+    contact=LinearContact(modulus=1.2e9, stiffness_ratio=0.8, friction=0.5),
+    bond=ParallelBond(modulus=5e9, tensile_strength=7.8e6, cohesion=6.8e6, stiffness_ratio=0.8),
+)

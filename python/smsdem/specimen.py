@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from . import _validate as check
+from .materials import Rock
 
 
 def hexagonal_lattice(cols: int, rows: int, radius: float) -> np.ndarray:
@@ -28,9 +31,24 @@ def _overlap_strain(x: np.ndarray, r: np.ndarray) -> np.ndarray:
     return 1.0 - d / (r[p[:, 0]] + r[p[:, 1]])
 
 
-def pack_rectangle(
-    width: float,
-    height: float,
+def _inside(outline: np.ndarray, x: np.ndarray, margin: float) -> np.ndarray:
+    """Which points of `x` lie inside the convex polygon `outline` (counter-clockwise) at least
+    `margin` (m) from every side."""
+    ok = np.ones(len(x), bool)
+    for a, b in zip(outline, np.roll(outline, -1, axis=0)):
+        edge = b - a
+        inward = np.array([-edge[1], edge[0]]) / np.linalg.norm(edge)
+        ok &= (x - a) @ inward >= margin
+    return ok
+
+
+def _polygon_area(outline: np.ndarray) -> float:
+    x, y = outline[:, 0], outline[:, 1]
+    return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def pack_polygon(
+    outline,
     r_min: float,
     r_max: float,
     *,
@@ -41,48 +59,195 @@ def pack_rectangle(
     max_overlap: float = 1e-4,
     threads: int | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """A dense random packing of disks in a `width` x `height` rectangle (m) with its lower-left
-    corner at the origin, by radius expansion (PFC's material genesis, first version).
+    """A dense random packing of disks inside the convex polygon `outline` ((k, 2) m,
+    counter-clockwise), by radius expansion (PFC's material genesis).
 
-    Radii are drawn uniform in [r_min, r_max] (m), as many as fill the box to the 2D `porosity`
+    Radii are drawn uniform in [r_min, r_max] (m), as many as fill the polygon to the 2D `porosity`
     (dimensionless); the disks are placed at random with shrunken radii, then grown in `stages`
-    steps back to full size inside four frictionless walls, relaxing `steps_per_stage` steps with
-    local damping after each. Where that over-fills the box, all radii then shrink by a common factor
+    steps back to full size inside the frictionless polygon, relaxing `steps_per_stage` steps with
+    local damping after each. Where that over-fills it, all radii then shrink by a common factor
     until the mean overlap of touching pairs is below `max_overlap` (a fraction of the sum of their
     radii), so that little stress is locked in; the porosity rises by about twice that shrinkage.
     Returns (positions (n, 2) m, radii (n,) m). Seeded and reproducible.
     """
-    from .materials import LinearContact
-    from .simulation import Simulation
-
-    w, h = check.positive("width", width, "m"), check.positive("height", height, "m")
+    outline = check.points("outline", outline)
     lo, hi = check.positive("r_min", r_min, "m"), check.positive("r_max", r_max, "m")
     if hi < lo:
         raise ValueError(f"r_max: must be >= r_min ({lo} m), got {hi} m")
-    if min(w, h) < 4 * hi:
-        raise ValueError(f"width, height: a {w} x {h} m box is too small for disks of radius up to {hi} m")
-    phi = 1.0 - check.in_range("porosity", porosity, 0.1, 1.0, "-")
+    span = outline.max(axis=0) - outline.min(axis=0)
+    if span.min() < 8 * hi:
+        raise ValueError(f"outline: a {span[0]:.4g} x {span[1]:.4g} m shape is too small for disks of radius up to {hi} m "
+                         f"(it needs at least 4 diameters across)")
+    phi = 1.0 - check.in_range("porosity", porosity, 0.1, 0.9, "-", hi_open=False)
     mean_area = np.pi * (hi**3 - lo**3) / (3 * (hi - lo)) if hi > lo else np.pi * lo**2
-    n = int(round(phi * w * h / mean_area))
+    n = int(round(phi * _polygon_area(outline) / mean_area))
     rng = np.random.default_rng(seed)
     radii = rng.uniform(lo, hi, n)
-    x = rng.uniform([hi, hi], [w - hi, h - hi], size=(n, 2))
-    box = [[0, 0], [w, 0], [w, h], [0, h]]
-    contact = LinearContact(modulus=1e8, friction=0.0)
-
-    def relax(x, r):
-        sim = Simulation.from_particles(x, r, density=2650.0, contact=contact, damping=0.7, threads=threads)
-        for k in range(4):
-            sim.add_wall([box[k], box[(k + 1) % 4]])
-        sim.step(steps_per_stage)
-        return np.array(sim.positions)
-
+    x = np.empty((0, 2))
+    while len(x) < n:
+        trial = rng.uniform(outline.min(axis=0), outline.max(axis=0), size=(2 * n, 2))
+        x = np.vstack([x, trial[_inside(outline, trial, hi)]])
+    x = x[:n]
     for scale in np.linspace(0.4, 1.0, stages):
-        x = relax(x, radii * scale)
+        x = _relax(x, radii * scale, outline, steps_per_stage, threads)
+    return _relieve_overlap(x, radii, outline, max_overlap, steps_per_stage, threads)
+
+
+def _relax(x: np.ndarray, r: np.ndarray, outline: np.ndarray, steps: int, threads: int | None) -> np.ndarray:
+    """Positions after `steps` steps of frictionless, heavily damped settling inside `outline`."""
+    from .materials import LinearContact
+    from .simulation import Simulation
+
+    sim = Simulation.from_particles(x, r, density=2650.0, contact=LinearContact(modulus=1e8, friction=0.0), damping=0.7, threads=threads)
+    sim.add_wall(outline)
+    sim.step(steps)
+    return np.array(sim.positions)
+
+
+def _relieve_overlap(x, r, outline, max_overlap, steps, threads):
+    """Shrink all radii by a common factor, and settle, until the mean overlap of touching pairs is
+    below `max_overlap` (a fraction of the sum of their radii): little stress stays locked in."""
     for _ in range(10):
-        overlap = _overlap_strain(x, radii)
+        overlap = _overlap_strain(x, r)
         if len(overlap) == 0 or overlap.mean() < max_overlap:
             break
-        radii = radii * (1.0 - overlap.mean())
-        x = relax(x, radii)
-    return x, radii
+        r = r * (1.0 - overlap.mean())
+        x = _relax(x, r, outline, steps, threads)
+    return x, r
+
+
+def contact_counts(x, r, outline, gap: float) -> np.ndarray:
+    """Contacts of each particle within a surface gap `gap` (m): its neighbours, and each side of the
+    container `outline` it touches, as PFC counts them to find floaters. (n,) int."""
+    from . import _core
+
+    pairs = _core.pairs_within(x, r, gap)
+    counts = np.bincount(pairs.ravel(), minlength=len(x))
+    for a, b in zip(outline, np.roll(outline, -1, axis=0)):
+        edge = b - a
+        inward = np.array([-edge[1], edge[0]]) / np.linalg.norm(edge)
+        counts += (x - a) @ inward - r < gap
+    return counts
+
+
+def eliminate_floaters(x, r, outline, gap: float, r_max: float, *, max_overlap: float = 1e-4, rounds: int = 8,
+                       steps: int = 1000, threads: int | None = None):
+    """PFC's floater elimination: a particle with fewer than 3 contacts within `gap` (m)
+    (`contact_counts`) rattles in a cage and would hold no bonds. Each round grows every floater
+    towards its third-nearest neighbour (by at most 10 % and never beyond `r_max`, m), lets the
+    packing settle for `steps` steps and relieves the overlap it made (`_relieve_overlap`).
+    Particles still floating after `rounds` rounds are removed. Returns (positions, radii)."""
+    from . import _core
+
+    x, r = np.array(x, dtype=float), np.array(r, dtype=float)
+    for _ in range(rounds):
+        floaters = np.flatnonzero(contact_counts(x, r, outline, gap) < 3)
+        if len(floaters) == 0:
+            return x, r
+        pairs = _core.pairs_within(x, r, r_max)
+        gaps = np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1) - r[pairs].sum(axis=1)
+        for i in floaters:
+            ordered = np.sort(gaps[(pairs[:, 0] == i) | (pairs[:, 1] == i)])
+            if len(ordered) >= 3:
+                r[i] = min(r[i] + min(ordered[2] - 0.5 * gap, 0.1 * r[i]), r_max)
+        x = _relax(x, r, outline, steps, threads)
+        x, r = _relieve_overlap(x, r, outline, max_overlap, steps, threads)
+    while (held := contact_counts(x, r, outline, gap) >= 3).sum() < len(x):
+        x, r = x[held], r[held]
+    return x, r
+
+
+def rectangle_outline(width: float, height: float) -> np.ndarray:
+    """Corners of a `width` x `height` rectangle (m) with its lower-left corner at the origin."""
+    w, h = check.positive("width", width, "m"), check.positive("height", height, "m")
+    return np.array([[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]])
+
+
+def disk_outline(diameter: float, sides: int = 64) -> np.ndarray:
+    """A regular polygon of `sides` sides inscribed in a circle of `diameter` (m) centred at the origin."""
+    r = 0.5 * check.positive("diameter", diameter, "m")
+    a = np.linspace(0.0, 2 * np.pi, sides, endpoint=False)
+    return r * np.column_stack([np.cos(a), np.sin(a)])
+
+
+def pack_rectangle(width: float, height: float, r_min: float, r_max: float, **kw) -> tuple[np.ndarray, np.ndarray]:
+    """`pack_polygon` in a `width` x `height` rectangle (m) with its lower-left corner at the origin."""
+    return pack_polygon(rectangle_outline(width, height), r_min, r_max, **kw)
+
+
+@dataclass(frozen=True)
+class Specimen:
+    """A bonded specimen of a rock: its particles, soft flags and bonds, ready to simulate.
+
+    Attributes: positions (n, 2) m, radii (n,) m, soft (n,) bool, bond_pairs (m, 2), outline (k, 2) m
+    (the container it was packed in), porosity (2D, dimensionless), locked_in_stress (mean normal
+    stress held by the contacts as packed, with the rock's contact stiffness, Pa).
+    """
+
+    rock: Rock
+    positions: np.ndarray
+    radii: np.ndarray
+    soft: np.ndarray
+    bond_pairs: np.ndarray
+    outline: np.ndarray
+    porosity: float
+    locked_in_stress: float
+
+    @classmethod
+    def rectangle(cls, width: float, height: float, rock: Rock, seed: int = 0, **packing) -> "Specimen":
+        """A `width` x `height` rectangle (m), lower-left corner at the origin. `packing` goes to
+        `pack_polygon` (porosity=, stages=, ...)."""
+        return cls.pack(rectangle_outline(width, height), rock, seed, **packing)
+
+    @classmethod
+    def disk(cls, diameter: float, rock: Rock, seed: int = 0, **packing) -> "Specimen":
+        """A disk of `diameter` (m) centred at the origin (a 64-sided polygon)."""
+        return cls.pack(disk_outline(diameter), rock, seed, **packing)
+
+    @classmethod
+    def pack(cls, outline, rock: Rock, seed: int = 0, **packing) -> "Specimen":
+        """Pack the convex polygon `outline` (m), eliminate floaters (`eliminate_floaters`), mark
+        the soft particles and bond every pair closer than the rock's bond gap."""
+        from . import _core
+
+        outline = check.points("outline", outline)
+        x, r = pack_polygon(outline, rock.r_min, rock.r_max, seed=seed, **packing)
+        x, r = eliminate_floaters(x, r, outline, rock.bond_gap, rock.r_max, threads=packing.get("threads"))
+        soft = np.random.default_rng([seed, 1]).random(len(x)) < rock.soft_fraction
+        area = _polygon_area(outline)
+        return cls(
+            rock=rock,
+            positions=x,
+            radii=r,
+            soft=soft,
+            bond_pairs=_core.pairs_within(x, r, rock.bond_gap),
+            outline=outline,
+            porosity=1.0 - float(np.pi * (r**2).sum() / area),
+            locked_in_stress=_mean_contact_stress(x, r, rock.contact.modulus, area),
+        )
+
+    def __len__(self) -> int:
+        return len(self.positions)
+
+    def simulation(self, *, fixed=None, damping: float = 0.7, **kw):
+        """A Simulation of this specimen with the rock's laws and mixed bonds. `damping` is PFC's
+        local damping (0.7 for quasi-static lab tests); `kw` goes to Simulation.from_particles."""
+        from .simulation import Simulation
+
+        rock = self.rock
+        return Simulation.from_particles(
+            self.positions, self.radii, density=rock.density, contact=rock.contact, bond=rock.bond,
+            bond_pairs=self.bond_pairs, soft=self.soft, soft_factor=rock.soft_factor, fixed=fixed,
+            damping=damping, **kw,
+        )
+
+
+def _mean_contact_stress(x: np.ndarray, r: np.ndarray, modulus: float, area: float) -> float:
+    """Mean normal stress of the overlapping contacts, (1/2A) sum Fn d, with kn = 2 min(R) E*/(R_i + R_j), Pa."""
+    from . import _core
+
+    p = _core.pairs_within(x, r, 0.0)
+    d = np.linalg.norm(x[p[:, 0]] - x[p[:, 1]], axis=1)
+    rsum = r[p[:, 0]] + r[p[:, 1]]
+    kn = 2.0 * np.minimum(r[p[:, 0]], r[p[:, 1]]) * modulus / rsum
+    return float((kn * (rsum - d) * d).sum() / (2.0 * area))

@@ -1,0 +1,51 @@
+"""Specimens: dense, seeded packings with no floaters and little locked-in stress, bonded with the
+rock's mixed bonds."""
+
+import numpy as np
+import pytest
+
+import smsdem as sd
+
+
+@pytest.fixture(scope="module")
+def block():
+    return sd.Specimen.rectangle(0.012, 0.024, sd.PAPER_BLACK, seed=3)
+
+
+def test_packing_is_seeded(block):
+    again = sd.Specimen.rectangle(0.012, 0.024, sd.PAPER_BLACK, seed=3)
+    np.testing.assert_array_equal(again.positions, block.positions)
+    np.testing.assert_array_equal(again.soft, block.soft)
+    other = sd.Specimen.rectangle(0.012, 0.024, sd.PAPER_BLACK, seed=4)
+    assert len(other) != len(block) or not np.array_equal(other.positions, block.positions)
+
+
+def test_dense_with_no_floaters_and_little_locked_in_stress(block):
+    rock = block.rock
+    contacts = sd.specimen.contact_counts(block.positions, block.radii, block.outline, rock.bond_gap)
+    assert contacts.min() >= 3, "no floaters: every particle has 3 contacts, the container's sides counted"
+    assert 0.12 < block.porosity < 0.25
+    # Overlaps are relieved to a mean strain of 1e-4: the stress they hold is of order E* 1e-4.
+    assert 0 < block.locked_in_stress < 1e-4 * rock.contact.modulus
+    assert block.radii.min() >= 0.97 * rock.r_min and block.radii.max() <= rock.r_max
+    x, r = block.positions, block.radii
+    assert (x - r[:, None] >= -1e-5).all() and (x[:, 0] + r <= 0.012 + 1e-5).all() and (x[:, 1] + r <= 0.024 + 1e-5).all()
+
+
+def test_soft_fraction_and_mixed_bonds(block):
+    assert abs(block.soft.mean() - block.rock.soft_fraction) < 0.08
+    sim = block.simulation()
+    assert len(sim.bonds) == len(block.bond_pairs)
+    np.testing.assert_array_equal(sim.soft, block.soft)
+
+
+def test_disk_specimen_stays_inside_its_circle():
+    disk = sd.Specimen.disk(0.012, sd.PAPER_BLACK, seed=1)
+    reach = np.linalg.norm(disk.positions, axis=1) + disk.radii
+    assert reach.max() <= 0.006 + 1e-5
+    assert sd.specimen.contact_counts(disk.positions, disk.radii, disk.outline, disk.rock.bond_gap).min() >= 3
+
+
+def test_a_specimen_too_small_for_the_grains_is_refused():
+    with pytest.raises(ValueError, match=r"^outline: .* too small for disks of radius up to 0.00075 m"):
+        sd.Specimen.rectangle(0.004, 0.02, sd.PAPER_BLACK)
