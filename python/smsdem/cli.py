@@ -3,9 +3,60 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+from pathlib import Path
+
+import numpy as np
 
 from . import __version__
+from .materials import PAPER_BLACK, PAPER_WHITE
+
+#: The rocks `--rock` names. Until the calibration to the paper's Table 2 is done, these are the
+#: paper's own Table 3 micro parameters (smsdem.PAPER_BLACK, smsdem.PAPER_WHITE).
+ROCKS = {"black": PAPER_BLACK, "white": PAPER_WHITE}
+
+
+def _write_json(path: Path, data: dict) -> None:
+    """Write atomically: a run killed mid-write leaves the old file or the new one, never half."""
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2) + "\n")
+    tmp.replace(path)
+
+
+def _lab_ucs(args) -> int:
+    from .lab import uniaxial_compression
+
+    result = uniaxial_compression(
+        ROCKS[args.rock], width=args.width, height=args.height, seed=args.seed, platen_speed=args.platen_speed,
+        progress=not args.quiet,
+    )
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    curve = np.column_stack([result.axial_strain, result.lateral_strain, result.axial_stress,
+                             result.cracks_tensile, result.cracks_shear])
+    np.savetxt(out / "curve.csv", curve, delimiter=",", comments="",
+               header="axial_strain,lateral_strain,axial_stress_pa,cracks_tensile,cracks_shear")
+    _write_json(out / "summary.json", result.summary())
+    s = result.summary()
+    print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f}; "
+          f"wrote {out / 'summary.json'} and {out / 'curve.csv'}")
+    return 0
+
+
+def _add_lab(commands) -> None:
+    lab = commands.add_parser("lab", help="virtual lab tests on a bonded specimen")
+    tests = lab.add_subparsers(title="tests", metavar="TEST", required=True)
+    ucs = tests.add_parser("ucs", help="uniaxial compression between rigid platens: UCS, E, nu")
+    ucs.add_argument("--rock", choices=sorted(ROCKS), default="black",
+                     help="the paper's sample (its Table 3 micro parameters until calibrated presets exist)")
+    ucs.add_argument("--out", required=True, help="folder for summary.json and curve.csv")
+    ucs.add_argument("--width", type=float, default=0.025, help="specimen width, m (default: the paper's 0.025)")
+    ucs.add_argument("--height", type=float, default=0.05, help="specimen height, m (default: the paper's 0.05)")
+    ucs.add_argument("--seed", type=int, default=0, help="packing seed")
+    ucs.add_argument("--platen-speed", type=float, default=0.05, help="closing speed of the platens, m/s")
+    ucs.add_argument("--quiet", action="store_true", help="no progress line")
+    ucs.set_defaults(run=_lab_ucs)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -15,7 +66,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"smsdem {__version__}")
     # Each command's parser sets `run`, a function of the parsed arguments returning the exit code.
-    parser.add_subparsers(title="commands", metavar="COMMAND")
+    commands = parser.add_subparsers(title="commands", metavar="COMMAND")
+    _add_lab(commands)
     return parser
 
 

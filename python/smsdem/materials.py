@@ -183,7 +183,10 @@ class Rock:
     soft_fraction : float
         Fraction of particles that are soft (the paper's mixed bonds: 0.4), dimensionless.
     soft_factor : float
-        Strength factor of a bond touching a soft particle (the paper: 0.05), dimensionless.
+        Strength factor of a soft bond (the paper: 0.05), dimensionless.
+    soft_rule : str
+        Which bonds are soft: "either" (touching a soft particle, physics.md's reading of the paper)
+        or "both" (joining two soft particles).
     bond_gap : float
         Pairs closer than this (surface gap, m) are bonded when a specimen is made.
     """
@@ -196,6 +199,7 @@ class Rock:
     r_max: float = 0.75e-3
     soft_fraction: float = 0.4
     soft_factor: float = 0.05
+    soft_rule: str = "either"
     bond_gap: float = 2.5e-5
 
     def __post_init__(self):
@@ -206,6 +210,8 @@ class Rock:
         check.in_range("soft_fraction", self.soft_fraction, 0.0, 1.0, "-", hi_open=False)
         check.in_range("soft_factor", self.soft_factor, 0.0, 1.0, "-", hi_open=False)
         check.non_negative("bond_gap", self.bond_gap, "m")
+        if self.soft_rule not in ("either", "both"):
+            raise ValueError(f'soft_rule: "either" or "both", got {self.soft_rule!r}')
 
 
 #: The paper's Table 3 micro parameters for the black SMS sample, as printed (stiffness ratios read

@@ -125,6 +125,7 @@ class Simulation:
         bond_gap: float | None = None,
         soft=None,
         soft_factor: float = 0.05,
+        soft_rule: str = "either",
         dt: float | None = None,
         skin: float | None = None,
         record_interval: int = 1,
@@ -154,9 +155,12 @@ class Simulation:
         bond_gap : float, m, optional
             Instead of `bond_pairs`, bond every pair whose surface gap is below this.
         soft : (n,) bool array, optional
-            Soft particles: a bond touching one has both strengths times `soft_factor` (mixed bonds).
+            Soft particles of the mixed-bond model: soft bonds have both strengths times `soft_factor`.
         soft_factor : float
             Strength factor of soft bonds, dimensionless, in (0, 1].
+        soft_rule : str
+            Which bonds are soft: "either" (touching a soft particle; physics.md's reading of the paper)
+            or "both" (joining two soft particles).
         dt : float, s, optional
             Time step; default 0.8 times the critical estimate. A larger one than the estimate is refused.
         skin : float, m, optional
@@ -189,8 +193,11 @@ class Simulation:
         kwargs = {}
         if len(pairs):
             # "clip": a pair pointing past the particles is refused by the core, naming it.
-            touches_soft = soft_mask.take(pairs, mode="clip").any(axis=1)
-            factor = np.where(touches_soft, soft_factor, 1.0)
+            ends = soft_mask.take(pairs, mode="clip")
+            if soft_rule not in ("either", "both"):
+                raise ValueError(f'soft_rule: "either" or "both", got {soft_rule!r}')
+            is_soft = ends.any(axis=1) if soft_rule == "either" else ends.all(axis=1)
+            factor = np.where(is_soft, soft_factor, 1.0)
             kwargs.update(
                 bond_pairs=pairs,
                 bond_tensile=bond.tensile_strength * factor,

@@ -237,7 +237,7 @@ class Specimen:
         rock = self.rock
         return Simulation.from_particles(
             self.positions, self.radii, density=rock.density, contact=rock.contact, bond=rock.bond,
-            bond_pairs=self.bond_pairs, soft=self.soft, soft_factor=rock.soft_factor, fixed=fixed,
+            bond_pairs=self.bond_pairs, soft=self.soft, soft_factor=rock.soft_factor, soft_rule=rock.soft_rule, fixed=fixed,
             damping=damping, **kw,
         )
 

@@ -1,0 +1,67 @@
+"""Lab tests: the paper's Eq. 1-2, the Mohr-Coulomb fit, and the virtual uniaxial compression test."""
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import smsdem as sd
+from smsdem import lab
+
+
+def test_lab_data_formulas():
+    assert lab.compressive_strength(1.0e5, 1.0e-3) == pytest.approx(1.0e8)
+    # A 25 mm disk failing under 2 kN per metre: 2 F / (pi D) = 50.9 kPa.
+    assert lab.brazilian_tensile_strength(2.0e3, 0.025) == pytest.approx(2 * 2.0e3 / (math.pi * 0.025))
+    with pytest.raises(ValueError, match="^area"):
+        lab.compressive_strength(1.0, 0.0)
+
+
+def test_mohr_coulomb_fit_recovers_the_papers_black_sample():
+    # Table 2 obeys Mohr-Coulomb exactly (physics.md): c = 9.31 MPa, phi = 32.19 deg give UCS 33.73 MPa.
+    c, phi = 9.31e6, math.radians(32.19)
+    ucs = 2 * c * math.cos(phi) / (1 - math.sin(phi))
+    q = (1 + math.sin(phi)) / (1 - math.sin(phi))
+    sigma3 = np.array([2e6, 5e6, 8e6, 10e6])
+    fit = lab.mohr_coulomb_fit(sigma3, ucs + q * sigma3)
+    assert fit.cohesion_pa == pytest.approx(c, rel=1e-9)
+    assert fit.friction_angle_deg == pytest.approx(32.19, rel=1e-9)
+    assert fit.ucs_pa == pytest.approx(33.73e6, rel=1e-3)
+    with pytest.raises(ValueError, match="^sigma3, sigma1"):
+        lab.mohr_coulomb_fit([2e6], [40e6])
+    with pytest.raises(ValueError, match="^sigma1: the peaks rise"):
+        lab.mohr_coulomb_fit([2e6, 5e6], [40e6, 41e6])
+
+
+@pytest.fixture(scope="module")
+def compression():
+    return lab.uniaxial_compression(sd.PAPER_BLACK, width=0.0125, height=0.025, seed=1)
+
+
+def test_uniaxial_compression_rises_peaks_and_fails(compression):
+    r = compression
+    k = int(np.argmax(r.axial_stress))
+    assert r.ucs_pa == r.axial_stress[k] > 0
+    assert r.axial_stress[-1] < 0.7 * r.ucs_pa, "the test runs past the peak until the stress has fallen"
+    assert (np.diff(r.axial_strain) > 0).all()
+    # Secant modulus and Poisson's ratio at half the peak.
+    half = int(np.argmax(r.axial_stress >= 0.5 * r.ucs_pa))
+    assert r.young_modulus_pa == pytest.approx(r.axial_stress[half] / r.axial_strain[half])
+    assert 0.0 < r.poisson_ratio < 0.5
+    assert r.cracks_tensile[-1] + r.cracks_shear[-1] > r.cracks_tensile[k] + r.cracks_shear[k] >= 0
+    s = r.summary()
+    assert {"ucs_pa", "young_modulus_pa", "poisson_ratio", "cracks_tensile", "cracks_shear"} <= set(s)
+
+
+def test_cli_writes_the_ucs_summary(tmp_path):
+    subprocess.run(
+        [sys.executable, "-m", "smsdem", "lab", "ucs", "--rock", "black", "--out", str(tmp_path),
+         "--width", "0.0125", "--height", "0.025", "--seed", "1", "--quiet"],
+        check=True, capture_output=True,
+    )
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["ucs_pa"] > 0 and s["young_modulus_pa"] > 0 and 0 < s["poisson_ratio"] < 0.5
+    assert (tmp_path / "curve.csv").read_text().startswith("axial_strain,lateral_strain,axial_stress_pa")
