@@ -65,3 +65,17 @@ def test_cli_writes_the_ucs_summary(tmp_path):
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["ucs_pa"] > 0 and s["young_modulus_pa"] > 0 and 0 < s["poisson_ratio"] < 0.5
     assert (tmp_path / "curve.csv").read_text().startswith("axial_strain,lateral_strain,axial_stress_pa")
+
+
+def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
+    r = lab.brazilian(sd.PAPER_BLACK, diameter=0.0125, seed=1)
+    assert r.tensile_strength_pa == pytest.approx(2 * r.force.max() / (math.pi * r.diameter))
+    assert r.force[-1] < 0.7 * r.force.max() and r.cracks_tensile[-1] > 0
+    assert 0.0122 < r.diameter < 0.0126
+    subprocess.run(
+        [sys.executable, "-m", "smsdem", "lab", "brazilian", "--out", str(tmp_path), "--diameter", "0.0125",
+         "--seed", "1", "--quiet"],
+        check=True, capture_output=True,
+    )
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["tensile_strength_pa"] == pytest.approx(r.tensile_strength_pa)

@@ -44,19 +44,42 @@ def _lab_ucs(args) -> int:
     return 0
 
 
+def _lab_brazilian(args) -> int:
+    from .lab import brazilian
+
+    result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, platen_speed=args.platen_speed,
+                       progress=not args.quiet)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    curve = np.column_stack([result.closure, result.force, result.cracks_tensile, result.cracks_shear])
+    np.savetxt(out / "curve.csv", curve, delimiter=",", comments="",
+               header="closure_m,force_n_per_m,cracks_tensile,cracks_shear")
+    _write_json(out / "summary.json", result.summary())
+    print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'} and {out / 'curve.csv'}")
+    return 0
+
+
+def _common(parser) -> None:
+    parser.add_argument("--rock", choices=sorted(ROCKS), default="black",
+                        help="the paper's sample (its Table 3 micro parameters until calibrated presets exist)")
+    parser.add_argument("--out", required=True, help="folder for summary.json and curve.csv")
+    parser.add_argument("--seed", type=int, default=0, help="packing seed")
+    parser.add_argument("--platen-speed", type=float, default=0.05, help="closing speed of the platens, m/s")
+    parser.add_argument("--quiet", action="store_true", help="no progress line")
+
+
 def _add_lab(commands) -> None:
     lab = commands.add_parser("lab", help="virtual lab tests on a bonded specimen")
     tests = lab.add_subparsers(title="tests", metavar="TEST", required=True)
     ucs = tests.add_parser("ucs", help="uniaxial compression between rigid platens: UCS, E, nu")
-    ucs.add_argument("--rock", choices=sorted(ROCKS), default="black",
-                     help="the paper's sample (its Table 3 micro parameters until calibrated presets exist)")
-    ucs.add_argument("--out", required=True, help="folder for summary.json and curve.csv")
+    _common(ucs)
     ucs.add_argument("--width", type=float, default=0.025, help="specimen width, m (default: the paper's 0.025)")
     ucs.add_argument("--height", type=float, default=0.05, help="specimen height, m (default: the paper's 0.05)")
-    ucs.add_argument("--seed", type=int, default=0, help="packing seed")
-    ucs.add_argument("--platen-speed", type=float, default=0.05, help="closing speed of the platens, m/s")
-    ucs.add_argument("--quiet", action="store_true", help="no progress line")
     ucs.set_defaults(run=_lab_ucs)
+    split = tests.add_parser("brazilian", help="Brazilian disk between rigid platens: tensile strength 2F/(pi D t)")
+    _common(split)
+    split.add_argument("--diameter", type=float, default=0.025, help="disk diameter, m (default: the paper's 0.025)")
+    split.set_defaults(run=_lab_brazilian)
 
 
 def build_parser() -> argparse.ArgumentParser:

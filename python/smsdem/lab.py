@@ -100,6 +100,43 @@ def _width_at_mid_height(x: np.ndarray, r: np.ndarray, y_mid: float, band: float
     return right - left
 
 
+def _platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
+    """Two frictionless horizontal platens touching the specimen's bottom and top, closing at `speed`
+    (m/s, both together). Returns (bottom, top, initial gap in m)."""
+    bottom_y, top_y = (x[:, 1] - r).min(), (x[:, 1] + r).max()
+    span = x[:, 0].max() - x[:, 0].min()
+    left, right = x[:, 0].min() - span, x[:, 0].max() + span
+    bottom = sim.add_wall([[left, bottom_y], [right, bottom_y]], velocity=(0.0, 0.5 * speed), friction=0.0)
+    top = sim.add_wall([[left, top_y], [right, top_y]], velocity=(0.0, -0.5 * speed), friction=0.0)
+    return bottom, top, top_y - bottom_y
+
+
+def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: float, progress: bool):
+    """Steps `chunk` steps at a time; `measure()` gives (strain, load, extra) after each. Stops when
+    the load has fallen below `stop_fraction` of its peak or the strain reached `max_strain`.
+    Returns the records as arrays: strain, load, extra, cumulative tensile and shear cracks."""
+    rows, peak = [], 0.0
+    while True:
+        sim.step(chunk)
+        strain, load, extra = measure()
+        modes = sim.cracks["mode"]
+        rows.append((strain, load, extra, int((modes == "tensile").sum()), int((modes == "shear").sum())))
+        peak = max(peak, load)
+        if progress:
+            print(f"\rstrain {strain:.2e}  load {load:10.4g}  peak {peak:10.4g}  cracks {rows[-1][3] + rows[-1][4]}", end="")
+        if (peak > 0 and load < stop_fraction * peak) or strain >= max_strain:
+            break
+    if progress:
+        print()
+    return [np.array(column) for column in zip(*rows)]
+
+
+def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float) -> float:
+    check.in_range("stop_fraction", stop_fraction, 0.0, 1.0, "-")
+    check.positive("max_strain", max_strain, "-")
+    return check.positive("platen_speed", platen_speed, "m/s")
+
+
 def uniaxial_compression(
     rock: Rock,
     *,
@@ -117,50 +154,100 @@ def uniaxial_compression(
     closing at `platen_speed` (m/s, both together) until the stress falls below `stop_fraction` of
     its peak or the strain reaches `max_strain`. The paper's specimen is 25 x 50 mm (the default).
     `records` sets the expected number of curve points up to a strain of 1 %."""
-    speed = check.positive("platen_speed", platen_speed, "m/s")
-    check.in_range("stop_fraction", stop_fraction, 0.0, 1.0, "-")
-    check.positive("max_strain", max_strain, "-")
+    speed = _check_loading(platen_speed, stop_fraction, max_strain)
     spec = specimen or Specimen.rectangle(width, height, rock, seed=seed)
     x0, r = spec.positions, spec.radii
     sim = spec.simulation(damping=0.7)
-    bottom_y, top_y = (x0[:, 1] - r).min(), (x0[:, 1] + r).max()
-    left, right = x0[:, 0].min() - width, x0[:, 0].max() + width
-    bottom = sim.add_wall([[left, bottom_y], [right, bottom_y]], velocity=(0.0, 0.5 * speed), friction=0.0)
-    top = sim.add_wall([[left, top_y], [right, top_y]], velocity=(0.0, -0.5 * speed), friction=0.0)
-    gap0 = top_y - bottom_y
-    y_mid, band = 0.5 * (bottom_y + top_y), 0.25 * gap0
+    bottom, top, gap0 = _platens(sim, x0, r, speed)
+    y_mid, band = (x0[:, 1] - r).min() + 0.5 * gap0, 0.25 * gap0
     w0 = _width_at_mid_height(x0, r, y_mid, band)
+
+    def measure():
+        strain = (bottom.displacement[1] - top.displacement[1]) / gap0
+        stress = 0.5 * (top.force[1] - bottom.force[1]) / w0
+        return strain, stress, _width_at_mid_height(sim.positions, r, y_mid, band) / w0 - 1.0
+
     chunk = max(1, round(0.01 * gap0 / speed / records / sim.dt))
-    strain, lateral, stress, tensile, shear = [], [], [], [], []
-    peak = 0.0
-    while True:
-        sim.step(chunk)
-        closed = bottom.displacement[1] - top.displacement[1]
-        s = 0.5 * (top.force[1] - bottom.force[1]) / w0
-        strain.append(closed / gap0)
-        stress.append(s)
-        lateral.append(_width_at_mid_height(sim.positions, r, y_mid, band) / w0 - 1.0)
-        modes = sim.cracks["mode"]
-        tensile.append(int((modes == "tensile").sum()))
-        shear.append(int((modes == "shear").sum()))
-        peak = max(peak, s)
-        if progress:
-            print(f"\rstrain {strain[-1]:.2e}  stress {s / 1e6:8.3f} MPa  peak {peak / 1e6:8.3f} MPa  cracks {tensile[-1] + shear[-1]}", end="")
-        if (peak > 0 and s < stop_fraction * peak) or strain[-1] >= max_strain:
-            break
-    if progress:
-        print()
-    strain, lateral, stress = np.array(strain), np.array(lateral), np.array(stress)
+    strain, stress, lateral, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    peak = float(stress.max())
     half = int(np.argmax(stress >= 0.5 * peak))
     return CompressionResult(
         axial_strain=strain,
         lateral_strain=lateral,
         axial_stress=stress,
-        cracks_tensile=np.array(tensile),
-        cracks_shear=np.array(shear),
-        ucs_pa=float(peak),
+        cracks_tensile=tensile,
+        cracks_shear=shear,
+        ucs_pa=peak,
         young_modulus_pa=float(stress[half] / strain[half]),
         poisson_ratio=float(lateral[half] / strain[half]),
         platen_speed=speed,
+        specimen=spec,
+    )
+
+
+@dataclass(frozen=True)
+class BrazilianResult:
+    """A virtual Brazilian test: platen closure (m) and force (N per metre of thickness) per record,
+    cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa."""
+
+    closure: np.ndarray
+    force: np.ndarray
+    cracks_tensile: np.ndarray
+    cracks_shear: np.ndarray
+    tensile_strength_pa: float
+    platen_speed: float
+    diameter: float
+    specimen: Specimen = field(repr=False)
+
+    def summary(self) -> dict:
+        """The derived values, as `smsdem lab brazilian` writes them to summary.json."""
+        return {
+            "test": "Brazilian",
+            "rock": self.specimen.rock.name,
+            "particles": len(self.specimen),
+            "diameter_m": self.diameter,
+            "platen_speed_m_per_s": self.platen_speed,
+            "peak_force_n_per_m": float(self.force.max()),
+            "tensile_strength_pa": self.tensile_strength_pa,
+            "cracks_tensile": int(self.cracks_tensile[-1]),
+            "cracks_shear": int(self.cracks_shear[-1]),
+        }
+
+
+def brazilian(
+    rock: Rock,
+    *,
+    diameter: float = 0.025,
+    seed: int = 0,
+    platen_speed: float = 0.05,
+    stop_fraction: float = 0.7,
+    max_strain: float = 0.05,
+    records: int = 400,
+    specimen: Specimen | None = None,
+    progress: bool = False,
+) -> BrazilianResult:
+    """Split a disk of `diameter` (m; the paper's 25 mm by default) of `rock` between two rigid
+    frictionless platens closing at `platen_speed` (m/s) until the force falls below `stop_fraction`
+    of its peak or the closure reaches `max_strain` of the diameter. The tensile strength is the
+    paper's Eq. 2 with the peak force per metre, 2 F / (pi D)."""
+    speed = _check_loading(platen_speed, stop_fraction, max_strain)
+    spec = specimen or Specimen.disk(diameter, rock, seed=seed)
+    sim = spec.simulation(damping=0.7)
+    bottom, top, gap0 = _platens(sim, spec.positions, spec.radii, speed)
+
+    def measure():
+        closure = bottom.displacement[1] - top.displacement[1]
+        return closure / gap0, 0.5 * (top.force[1] - bottom.force[1]), closure
+
+    chunk = max(1, round(0.01 * gap0 / speed / records / sim.dt))
+    _, force, closure, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    return BrazilianResult(
+        closure=closure,
+        force=force,
+        cracks_tensile=tensile,
+        cracks_shear=shear,
+        tensile_strength_pa=brazilian_tensile_strength(float(force.max()), float(gap0)),
+        platen_speed=speed,
+        diameter=float(gap0),
         specimen=spec,
     )
