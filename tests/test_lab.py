@@ -79,3 +79,21 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     )
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["tensile_strength_pa"] == pytest.approx(r.tensile_strength_pa)
+
+
+def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
+    subprocess.run(
+        [sys.executable, "-m", "smsdem", "lab", "biaxial", "--out", str(tmp_path), "--confining", "2e6,5e6",
+         "--width", "0.0125", "--height", "0.025", "--seed", "1", "--quiet"],
+        check=True, capture_output=True,
+    )
+    s = json.loads((tmp_path / "summary.json").read_text())
+    low, high = s["peak_stress_pa"]
+    assert high > low > 2e6, "confinement strengthens the rock"
+    assert s["friction_angle_deg"] > 0 and s["cohesion_pa"] > 0
+    fit = lab.mohr_coulomb_fit([2e6, 5e6], [low, high])
+    assert s["cohesion_pa"] == pytest.approx(fit.cohesion_pa)
+    for sigma3 in (2e6, 5e6):
+        curve = np.loadtxt(tmp_path / f"curve_{sigma3:.6g}Pa.csv", delimiter=",", skiprows=1)
+        # The servo holds the side walls at the confining stress while the platens load.
+        assert np.median(curve[:, 2]) == pytest.approx(sigma3, rel=0.05)

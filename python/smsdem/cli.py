@@ -59,6 +59,28 @@ def _lab_brazilian(args) -> int:
     return 0
 
 
+def _lab_biaxial(args) -> int:
+    from .lab import biaxial
+
+    try:
+        confining = [float(v) for v in args.confining.split(",")]
+    except ValueError:
+        raise SystemExit(f"smsdem lab biaxial: --confining takes stresses in Pa separated by commas, got {args.confining!r}")
+    result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
+                     platen_speed=args.platen_speed, progress=not args.quiet)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    for sigma3, curve in zip(result.confining_pa, result.curves):
+        np.savetxt(out / f"curve_{sigma3:.6g}Pa.csv", np.column_stack(curve), delimiter=",", comments="",
+                   header="axial_strain,axial_stress_pa,confining_stress_pa,cracks_tensile,cracks_shear")
+    s = result.summary()
+    _write_json(out / "summary.json", s)
+    peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
+    fit = "no Mohr-Coulomb fit" if s["cohesion_pa"] is None else f"c {s['cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg"
+    print(f"peaks {peaks} MPa; {fit}; wrote {out / 'summary.json'}")
+    return 0
+
+
 def _common(parser) -> None:
     parser.add_argument("--rock", choices=sorted(ROCKS), default="black",
                         help="the paper's sample (its Table 3 micro parameters until calibrated presets exist)")
@@ -76,6 +98,12 @@ def _add_lab(commands) -> None:
     ucs.add_argument("--width", type=float, default=0.025, help="specimen width, m (default: the paper's 0.025)")
     ucs.add_argument("--height", type=float, default=0.05, help="specimen height, m (default: the paper's 0.05)")
     ucs.set_defaults(run=_lab_ucs)
+    bi = tests.add_parser("biaxial", help="biaxial compression with servo-controlled confinement: peaks, c, phi")
+    _common(bi)
+    bi.add_argument("--confining", default="2e6,5e6,8e6,10e6", help="confining stresses, Pa, comma-separated")
+    bi.add_argument("--width", type=float, default=0.025, help="specimen width, m (default: the paper's 0.025)")
+    bi.add_argument("--height", type=float, default=0.05, help="specimen height, m (default: the paper's 0.05)")
+    bi.set_defaults(run=_lab_biaxial)
     split = tests.add_parser("brazilian", help="Brazilian disk between rigid platens: tensile strength 2F/(pi D t)")
     _common(split)
     split.add_argument("--diameter", type=float, default=0.025, help="disk diameter, m (default: the paper's 0.025)")

@@ -251,3 +251,128 @@ def brazilian(
         diameter=float(gap0),
         specimen=spec,
     )
+
+
+@dataclass(frozen=True)
+class BiaxialResult:
+    """Virtual biaxial tests at several confining stresses: each one's peak axial stress, its curves
+    (axial strain, axial stress Pa, confining stress held Pa, cumulative tensile and shear cracks),
+    and the Mohr-Coulomb envelope through the peaks."""
+
+    confining_pa: list
+    peak_stress_pa: list
+    curves: list = field(repr=False)
+    fit: MohrCoulomb | None
+    specimen: Specimen = field(repr=False)
+
+    def summary(self) -> dict:
+        """The derived values, as `smsdem lab biaxial` writes them to summary.json."""
+        return {
+            "test": "biaxial",
+            "rock": self.specimen.rock.name,
+            "particles": len(self.specimen),
+            "confining_pa": self.confining_pa,
+            "peak_stress_pa": self.peak_stress_pa,
+            "cohesion_pa": None if self.fit is None else self.fit.cohesion_pa,
+            "friction_angle_deg": None if self.fit is None else self.fit.friction_angle_deg,
+        }
+
+
+class _Servo:
+    """Moves a wall normal to itself so that the stress on it approaches a target (PFC's servo).
+
+    The gain would remove the whole error in one update if the wall's contacts (stiffness E*/r_mean
+    per unit length) were the only compliance; the specimen behind them is softer, so it removes
+    less and never overshoots: v = (sigma - target) r_mean / (E* steps dt), outwards when over-stressed.
+    An integral term (a fifth of the gain) carries the steady motion a dilating specimen needs, so
+    that the stress does not lag behind the target while the platens load."""
+
+    def __init__(self, wall, outward: np.ndarray, gain: float):
+        self.wall, self.outward, self.gain = wall, outward, gain
+        self.drift = 0.0
+
+    def stress(self, length: float) -> float:
+        return float(np.dot(self.wall.force, self.outward)) / length
+
+    def update(self, target: float, length: float, limit: float) -> float:
+        error = self.stress(length) - target
+        self.drift = float(np.clip(self.drift + 0.2 * self.gain * error, -limit, limit))
+        self.wall.velocity = self.outward * float(np.clip(self.drift + self.gain * error, -limit, limit))
+        return error
+
+
+def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: float, max_strain: float,
+                 records: int, progress: bool):
+    sim = spec.simulation(damping=0.7)
+    x, r = spec.positions, spec.radii
+    lo, hi = (x - r[:, None]).min(axis=0), (x + r[:, None]).max(axis=0)
+    span = hi - lo
+    walls = {
+        "bottom": sim.add_wall([[lo[0] - span[0], lo[1]], [hi[0] + span[0], lo[1]]], friction=0.0),
+        "top": sim.add_wall([[lo[0] - span[0], hi[1]], [hi[0] + span[0], hi[1]]], friction=0.0),
+        "left": sim.add_wall([[lo[0], lo[1] - span[1]], [lo[0], hi[1] + span[1]]], friction=0.0),
+        "right": sim.add_wall([[hi[0], lo[1] - span[1]], [hi[0], hi[1] + span[1]]], friction=0.0),
+    }
+    outward = {"bottom": np.array([0.0, -1.0]), "top": np.array([0.0, 1.0]),
+               "left": np.array([-1.0, 0.0]), "right": np.array([1.0, 0.0])}
+    chunk = max(1, round(0.01 * span[1] / speed / records / sim.dt))
+    gain = float(r.mean()) / (spec.rock.contact.modulus * chunk * sim.dt)
+    servos = {k: _Servo(w, outward[k], gain) for k, w in walls.items()}
+    size = lambda: (span[0] + walls["right"].displacement[0] - walls["left"].displacement[0],
+                    span[1] + walls["top"].displacement[1] - walls["bottom"].displacement[1])
+    # Consolidate: all four walls servo to the confining stress.
+    for _ in range(2000):
+        w, h = size()
+        errors = [servos[k].update(sigma3, h if k in ("left", "right") else w, 10 * speed) for k in servos]
+        sim.step(chunk)
+        if max(abs(e) for e in errors) < 0.01 * sigma3:
+            break
+    # Load: the platens close at `speed`; the side walls hold the confining stress.
+    walls["bottom"].velocity, walls["top"].velocity = (0.0, 0.5 * speed), (0.0, -0.5 * speed)
+    h0 = size()[1]
+    closed0 = walls["bottom"].displacement[1] - walls["top"].displacement[1]
+
+    def measure():
+        w, h = size()
+        lateral = 0.5 * (servos["left"].stress(h) + servos["right"].stress(h))
+        for k in ("left", "right"):
+            servos[k].update(sigma3, h, 10 * speed)
+        axial = 0.5 * (servos["top"].stress(w) + servos["bottom"].stress(w))
+        closed = walls["bottom"].displacement[1] - walls["top"].displacement[1] - closed0
+        return closed / h0, axial, lateral
+
+    return _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+
+
+def biaxial(
+    rock: Rock,
+    confining=(2e6, 5e6, 8e6, 10e6),
+    *,
+    width: float = 0.025,
+    height: float = 0.05,
+    seed: int = 0,
+    platen_speed: float = 0.05,
+    stop_fraction: float = 0.8,
+    max_strain: float = 0.03,
+    records: int = 2000,
+    specimen: Specimen | None = None,
+    progress: bool = False,
+) -> BiaxialResult:
+    """Biaxial compression of a `width` x `height` (m) specimen at each confining stress (Pa, the
+    paper's 2, 5, 8 and 10 MPa by default): rigid frictionless walls servo-controlled to it
+    consolidate the specimen, then the platens close at `platen_speed` (m/s) while the side walls hold
+    it, until the axial stress falls below `stop_fraction` of its peak. The peaks give the
+    Mohr-Coulomb envelope (`mohr_coulomb_fit`; None when it cannot be fitted). The servo acts at
+    every record: `records` per 1 % of strain.""" 
+    speed = _check_loading(platen_speed, stop_fraction, max_strain)
+    confining = [check.positive("confining", s, "Pa") for s in confining]
+    if not confining:
+        raise ValueError("confining: give at least one confining stress (Pa)")
+    spec = specimen or Specimen.rectangle(width, height, rock, seed=seed)
+    curves = [_biaxial_one(spec, s, speed, stop_fraction, max_strain, records, progress) for s in confining]
+    peaks = [float(c[1].max()) for c in curves]
+    try:
+        fit = mohr_coulomb_fit(confining, peaks)
+    except ValueError:
+        fit = None
+    return BiaxialResult(confining_pa=confining, peak_stress_pa=peaks, curves=curves, fit=fit, specimen=spec)
