@@ -97,3 +97,34 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
         curve = np.loadtxt(tmp_path / f"curve_{sigma3:.6g}Pa.csv", delimiter=",", skiprows=1)
         # The servo holds the side walls at the confining stress while the platens load.
         assert np.median(curve[:, 2]) == pytest.approx(sigma3, rel=0.05)
+
+
+def test_calibration_records_every_trial_and_names_what_it_missed(tmp_path):
+    from smsdem.calibrate import Targets, calibrate
+
+    targets = Targets(ucs_pa=33.73e6, tensile_strength_pa=3.84e6, young_modulus_pa=9.85e9)
+    record = tmp_path / "trials.jsonl"
+    result = calibrate(sd.PAPER_BLACK, targets, trials=3, width=0.0125, height=0.025, diameter=0.0125, seed=1,
+                       record=record, progress=False)
+    lines = [json.loads(line) for line in record.read_text().splitlines()]
+    assert [t["trial"] for t in lines] == [0, 1, 2] == [t["trial"] for t in result.trials]
+    best = min(lines, key=lambda t: t["worst_relative_error"])
+    assert result.achieved["ucs_pa"] == best["ucs_pa"]
+    # The uncalibrated start is 20 times too weak; three damped trials move the UCS most of the way.
+    assert lines[0]["ucs_pa"] < 0.1 * targets.ucs_pa < 0.5 * lines[-1]["ucs_pa"]
+    missed = [k for k, e in result.errors.items() if abs(e) > 0.05]
+    assert result.message == ("all targets met" if not missed else "missed " + ", ".join(
+        f"{k} by {100 * result.errors[k]:+.1f} %" for k in missed))
+
+
+def test_calibration_targets_come_from_toml(tmp_path):
+    from smsdem.calibrate import Targets
+
+    f = tmp_path / "black.toml"
+    f.write_text("ucs_pa = 33.73e6\ntensile_strength_pa = 3.84e6\nyoung_modulus_pa = 9.85e9\n")
+    assert Targets.from_toml(f) == Targets(33.73e6, 3.84e6, 9.85e9)
+    f.write_text("ucs_pa = 33.73e6\n")
+    with pytest.raises(ValueError, match="missing tensile_strength_pa, young_modulus_pa"):
+        Targets.from_toml(f)
+    with pytest.raises(ValueError, match="^ucs_pa: 33.73 Pa is implausibly small"):
+        Targets(33.73, 3.84e6, 9.85e9)

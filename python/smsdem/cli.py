@@ -81,6 +81,31 @@ def _lab_biaxial(args) -> int:
     return 0
 
 
+def _calibrate(args) -> int:
+    from .calibrate import Targets, calibrate
+
+    targets = Targets.from_toml(args.targets)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    result = calibrate(ROCKS[args.start], targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
+                       record=out / "trials.jsonl", progress=not args.quiet)
+    _write_json(out / "summary.json", result.summary())
+    print(f"{result.message}; wrote {out / 'summary.json'} and {out / 'trials.jsonl'}")
+    return 0 if result.message == "all targets met" else 3
+
+
+def _add_calibrate(commands) -> None:
+    cal = commands.add_parser("calibrate", help="search micro parameters that meet lab targets (UCS, tensile, E)")
+    cal.add_argument("--targets", required=True, help="TOML file with ucs_pa, tensile_strength_pa, young_modulus_pa")
+    cal.add_argument("--out", required=True, help="folder for summary.json and trials.jsonl (one line a trial)")
+    cal.add_argument("--start", choices=sorted(ROCKS), default="black", help="the rock whose parameters the search starts from")
+    cal.add_argument("--trials", type=int, default=20, help="most trials to run")
+    cal.add_argument("--tolerance", type=float, default=0.05, help="relative error accepted on every target")
+    cal.add_argument("--seed", type=int, default=0, help="packing seed")
+    cal.add_argument("--quiet", action="store_true", help="no line per trial")
+    cal.set_defaults(run=_calibrate)
+
+
 def _common(parser) -> None:
     parser.add_argument("--rock", choices=sorted(ROCKS), default="black",
                         help="the paper's sample (its Table 3 micro parameters until calibrated presets exist)")
@@ -119,6 +144,7 @@ def build_parser() -> argparse.ArgumentParser:
     # Each command's parser sets `run`, a function of the parsed arguments returning the exit code.
     commands = parser.add_subparsers(title="commands", metavar="COMMAND")
     _add_lab(commands)
+    _add_calibrate(commands)
     return parser
 
 
