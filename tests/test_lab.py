@@ -58,7 +58,7 @@ def test_uniaxial_compression_rises_peaks_and_fails(compression):
 
 def test_cli_writes_the_ucs_summary(tmp_path):
     subprocess.run(
-        [sys.executable, "-m", "smsdem", "lab", "ucs", "--rock", "black", "--out", str(tmp_path),
+        [sys.executable, "-m", "smsdem", "lab", "ucs", "--rock", "paper-black", "--out", str(tmp_path),
          "--width", "0.0125", "--height", "0.025", "--seed", "1", "--quiet"],
         check=True, capture_output=True,
     )
@@ -73,7 +73,7 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     assert r.force[-1] < 0.7 * r.force.max() and r.cracks_tensile[-1] > 0
     assert 0.0122 < r.diameter < 0.0126
     subprocess.run(
-        [sys.executable, "-m", "smsdem", "lab", "brazilian", "--out", str(tmp_path), "--diameter", "0.0125",
+        [sys.executable, "-m", "smsdem", "lab", "brazilian", "--rock", "paper-black", "--out", str(tmp_path), "--diameter", "0.0125",
          "--seed", "1", "--quiet"],
         check=True, capture_output=True,
     )
@@ -83,7 +83,7 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
 
 def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
     subprocess.run(
-        [sys.executable, "-m", "smsdem", "lab", "biaxial", "--out", str(tmp_path), "--confining", "2e6,5e6",
+        [sys.executable, "-m", "smsdem", "lab", "biaxial", "--rock", "paper-black", "--out", str(tmp_path), "--confining", "2e6,5e6",
          "--width", "0.0125", "--height", "0.025", "--seed", "1", "--quiet"],
         check=True, capture_output=True,
     )

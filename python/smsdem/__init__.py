@@ -6,13 +6,14 @@ with numpy arrays in SI units. See the README for the model's assumptions.
 
 from . import _core, specimen, tools
 from .errors import DivergenceError
-from .materials import PAPER_BLACK, PAPER_WHITE, SEAWATER, LinearContact, ParallelBond, PoreFluid, Rock
+from .materials import BLACK, PAPER_BLACK, PAPER_WHITE, SEAWATER, LinearContact, ParallelBond, PoreFluid, Rock
 from .simulation import Simulation, Wall
 from .specimen import Specimen, hexagonal_lattice
 
 __version__ = _core.CORE_VERSION
 
 __all__ = [
+    "BLACK",
     "DivergenceError",
     "LinearContact",
     "PAPER_BLACK",

@@ -10,11 +10,11 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .materials import PAPER_BLACK, PAPER_WHITE
+from .materials import BLACK, PAPER_BLACK, PAPER_WHITE
 
-#: The rocks `--rock` names. Until the calibration to the paper's Table 2 is done, these are the
-#: paper's own Table 3 micro parameters (smsdem.PAPER_BLACK, smsdem.PAPER_WHITE).
-ROCKS = {"black": PAPER_BLACK, "white": PAPER_WHITE}
+#: The rocks `--rock` names: the calibrated black sample; the white one is the paper's Table 3 until
+#: its calibration lands; "paper-black" and "paper-white" are Table 3 as printed.
+ROCKS = {"black": BLACK, "white": PAPER_WHITE, "paper-black": PAPER_BLACK, "paper-white": PAPER_WHITE}
 
 
 def _write_json(path: Path, data: dict) -> None:
@@ -24,6 +24,16 @@ def _write_json(path: Path, data: dict) -> None:
     tmp.replace(path)
 
 
+def _save(out_dir, summary: dict, curves: dict) -> Path:
+    """Write each curve (file name -> (CSV header, columns)) and summary.json into `out_dir`."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    for name, (header, columns) in curves.items():
+        np.savetxt(out / name, np.column_stack(columns), delimiter=",", comments="", header=header)
+    _write_json(out / "summary.json", summary)
+    return out
+
+
 def _lab_ucs(args) -> int:
     from .lab import uniaxial_compression
 
@@ -31,14 +41,10 @@ def _lab_ucs(args) -> int:
         ROCKS[args.rock], width=args.width, height=args.height, seed=args.seed, platen_speed=args.platen_speed,
         progress=not args.quiet,
     )
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    curve = np.column_stack([result.axial_strain, result.lateral_strain, result.axial_stress,
-                             result.cracks_tensile, result.cracks_shear])
-    np.savetxt(out / "curve.csv", curve, delimiter=",", comments="",
-               header="axial_strain,lateral_strain,axial_stress_pa,cracks_tensile,cracks_shear")
-    _write_json(out / "summary.json", result.summary())
     s = result.summary()
+    curve = ("axial_strain,lateral_strain,axial_stress_pa,cracks_tensile,cracks_shear",
+             [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear])
+    out = _save(args.out, s, {"curve.csv": curve})
     print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f}; "
           f"wrote {out / 'summary.json'} and {out / 'curve.csv'}")
     return 0
@@ -49,12 +55,9 @@ def _lab_brazilian(args) -> int:
 
     result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, platen_speed=args.platen_speed,
                        progress=not args.quiet)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    curve = np.column_stack([result.closure, result.force, result.cracks_tensile, result.cracks_shear])
-    np.savetxt(out / "curve.csv", curve, delimiter=",", comments="",
-               header="closure_m,force_n_per_m,cracks_tensile,cracks_shear")
-    _write_json(out / "summary.json", result.summary())
+    curve = ("closure_m,force_n_per_m,cracks_tensile,cracks_shear",
+             [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
+    out = _save(args.out, result.summary(), {"curve.csv": curve})
     print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'} and {out / 'curve.csv'}")
     return 0
 
@@ -68,13 +71,9 @@ def _lab_biaxial(args) -> int:
         raise SystemExit(f"smsdem lab biaxial: --confining takes stresses in Pa separated by commas, got {args.confining!r}")
     result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
                      platen_speed=args.platen_speed, progress=not args.quiet)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    for sigma3, curve in zip(result.confining_pa, result.curves):
-        np.savetxt(out / f"curve_{sigma3:.6g}Pa.csv", np.column_stack(curve), delimiter=",", comments="",
-                   header="axial_strain,axial_stress_pa,confining_stress_pa,cracks_tensile,cracks_shear")
+    header = "axial_strain,axial_stress_pa,confining_stress_pa,cracks_tensile,cracks_shear"
     s = result.summary()
-    _write_json(out / "summary.json", s)
+    out = _save(args.out, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
     fit = "no Mohr-Coulomb fit" if s["cohesion_pa"] is None else f"c {s['cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg"
     print(f"peaks {peaks} MPa; {fit}; wrote {out / 'summary.json'}")
@@ -98,7 +97,7 @@ def _add_calibrate(commands) -> None:
     cal = commands.add_parser("calibrate", help="search micro parameters that meet lab targets (UCS, tensile, E)")
     cal.add_argument("--targets", required=True, help="TOML file with ucs_pa, tensile_strength_pa, young_modulus_pa")
     cal.add_argument("--out", required=True, help="folder for summary.json and trials.jsonl (one line a trial)")
-    cal.add_argument("--start", choices=sorted(ROCKS), default="black", help="the rock whose parameters the search starts from")
+    cal.add_argument("--start", choices=sorted(ROCKS), default="paper-black", help="the rock whose parameters the search starts from")
     cal.add_argument("--trials", type=int, default=20, help="most trials to run")
     cal.add_argument("--tolerance", type=float, default=0.05, help="relative error accepted on every target")
     cal.add_argument("--seed", type=int, default=0, help="packing seed")
@@ -108,7 +107,8 @@ def _add_calibrate(commands) -> None:
 
 def _common(parser) -> None:
     parser.add_argument("--rock", choices=sorted(ROCKS), default="black",
-                        help="the paper's sample (its Table 3 micro parameters until calibrated presets exist)")
+                        help="black: calibrated to the paper's Table 2 UCS, tensile strength and E; white: its Table 3 "
+                             "until calibrated; paper-black, paper-white: Table 3 as printed")
     parser.add_argument("--out", required=True, help="folder for summary.json and curve.csv")
     parser.add_argument("--seed", type=int, default=0, help="packing seed")
     parser.add_argument("--platen-speed", type=float, default=0.05, help="closing speed of the platens, m/s")

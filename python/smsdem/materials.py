@@ -6,7 +6,7 @@ Every parameter is in SI units; the docstrings give each unit. Forces are per me
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from . import _validate as check
 
@@ -189,6 +189,9 @@ class Rock:
         or "both" (joining two soft particles).
     bond_gap : float
         Pairs closer than this (surface gap, m) are bonded when a specimen is made.
+    macro : dict
+        What the rock achieved in the virtual lab tests (keys ucs_pa, tensile_strength_pa,
+        young_modulus_pa, cohesion_pa, friction_angle_deg), for a calibrated preset; else empty.
     """
 
     name: str
@@ -201,6 +204,7 @@ class Rock:
     soft_factor: float = 0.05
     soft_rule: str = "either"
     bond_gap: float = 2.5e-5
+    macro: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self):
         check.positive("density", self.density, "kg/m^3")
@@ -229,4 +233,25 @@ PAPER_WHITE = Rock(
     density=3150.0,
     contact=LinearContact(modulus=1.2e9, stiffness_ratio=0.8, friction=0.5),
     bond=ParallelBond(modulus=5e9, tensile_strength=7.8e6, cohesion=6.8e6, stiffness_ratio=0.8),
+)
+
+#: The black SMS sample calibrated in this model to the paper's Table 2 UCS (33.73 MPa), tensile
+#: strength (3.84 MPa) and Young's modulus (9.85 GPa): `smsdem.calibrate` from PAPER_BLACK with 60 %
+#: soft particles ("either" rule), on the paper's specimens (25 x 50 mm, a 25 mm disk), seed 0,
+#: 10 trials (benchmarks/RESULTS.md). Cohesion and friction angle were not calibrated: the biaxial
+#: envelope gives c = 16.1 MPa and phi = 10.2 deg against Table 2's 9.31 MPa and 32.19 deg.
+BLACK = Rock(
+    name="black",
+    density=3050.0,
+    contact=LinearContact(modulus=1279220761.4607785, stiffness_ratio=1.0, friction=0.5),
+    bond=ParallelBond(modulus=12426715968.476133, tensile_strength=261228796.55675325, cohesion=751652000.4444966,
+                      stiffness_ratio=1.0),
+    soft_fraction=0.6,
+    macro={
+        "ucs_pa": 32640493.664200477,
+        "tensile_strength_pa": 3862152.5648455895,
+        "young_modulus_pa": 9849515903.890118,
+        "cohesion_pa": 16059534.812127776,
+        "friction_angle_deg": 10.18612496767193,
+    },
 )
