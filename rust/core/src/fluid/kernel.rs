@@ -13,17 +13,6 @@ pub fn wendland(r: f64, h: f64) -> f64 {
     7.0 / (4.0 * PI * h * h) * a * a * a * a * (2.0 * q + 1.0)
 }
 
-/// dW/dr = -35/(4 pi h^3) q (1 - q/2)^3 for q <= 2, else 0; 1/m^3.
-#[inline]
-pub fn wendland_derivative(r: f64, h: f64) -> f64 {
-    let q = r / h;
-    if q >= 2.0 {
-        return 0.0;
-    }
-    let a = 1.0 - 0.5 * q;
-    -35.0 / (4.0 * PI * h * h * h) * q * a * a * a
-}
-
 /// -(dW/dr)/r = 35/(4 pi h^4) (1 - q/2)^3, 1/m^4: the gradient of W(x_i - x_j) with respect to x_i
 /// is this factor times (x_j - x_i). Finite at r = 0, so no division by the distance is needed.
 #[inline]
@@ -65,14 +54,13 @@ mod tests {
     }
 
     #[test]
-    fn derivative_and_gradient_factor_agree_with_finite_differences() {
+    fn gradient_factor_is_minus_the_derivative_over_r() {
         let h = 1.4e-3;
         for q in [0.1, 0.5, 1.0, 1.5, 1.9] {
             let r = q * h;
             let e = 1e-9;
-            let fd = (wendland(r + e, h) - wendland(r - e, h)) / (2.0 * e);
-            assert!((wendland_derivative(r, h) / fd - 1.0).abs() < 1e-5);
-            assert!((gradient_factor(r, h) * r + wendland_derivative(r, h)).abs() < 1e-9 * fd.abs());
+            let dw_dr = (wendland(r + e, h) - wendland(r - e, h)) / (2.0 * e);
+            assert!((-gradient_factor(r, h) * r / dw_dr - 1.0).abs() < 1e-5);
         }
         assert_eq!(wendland(2.0 * h, h), 0.0);
         assert_eq!(gradient_factor(2.5 * h, h), 0.0);
