@@ -14,6 +14,7 @@ pub mod contact;
 pub mod error;
 pub mod fluid;
 pub mod forces;
+pub mod fragments;
 pub mod gather;
 pub mod integrate;
 pub mod kinematics;
