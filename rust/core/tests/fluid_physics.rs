@@ -188,3 +188,38 @@ fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back() {
     assert!(pushing > 0.0 && e.fluid_work != 0.0, "the pore pressure must push the particles: {e:?}");
     assert!(e.balance().abs() < 0.01 * e.boundary_work, "ledger with the fluid's work: {e:?}");
 }
+
+/// A free bonded block, undrained, with its interior sucked `suction` (Pa) below the ambient 20 MPa;
+/// after settling, the mean normal force (N/m, tension positive) of the bonds joining a boundary
+/// particle to an interior one, and the fraction of boundary particles pushed towards the centre.
+fn confined_surface(suction: f64) -> (f64, f64) {
+    let (x, _) = hex_block(30, 21, R);
+    let n = x.len();
+    let particles = ParticleInput { radius: vec![R; n], position: x.clone(), ..Default::default() };
+    let bonds = bond_all(&x, &vec![R; n], 1e-9, BondStrength { tensile: 1e12, cohesion: 1e12 });
+    let mut cfg = wet(pore_fluid(0.0), 20e6, 1e9);
+    (cfg.bond, cfg.damping) = (Some(bond_law(1e10, 1.0)), 0.7);
+    let mut sim = Simulation::new(cfg, particles, bonds).unwrap();
+    let boundary = sim.fluid().unwrap().boundary.clone();
+    let p = boundary.iter().map(|&b| if b { 20e6 } else { 20e6 - suction }).collect();
+    sim.set_pore_pressure(p).unwrap();
+    let c = centre(&x);
+    let f = sim.fluid().unwrap();
+    let surface: Vec<usize> = (0..n).filter(|&k| boundary[k]).collect();
+    let inward = surface.iter().filter(|&&k| f.force[k][0] * (x[k][0] - c[0]) + f.force[k][1] * (x[k][1] - c[1]) < 0.0).count();
+    sim.step(3000).unwrap();
+    let skin: Vec<f64> = sim.bonds().iter().filter(|b| boundary[b.i as usize] != boundary[b.j as usize]).map(|b| b.load.normal).collect();
+    (skin.iter().sum::<f64>() / skin.len() as f64, inward as f64 / surface.len() as f64)
+}
+
+#[test]
+fn a_suction_inside_confines_the_surface_layer() {
+    // The water outside pushes the surface layer in towards the sucked-down interior, so the bonds
+    // under the surface close (compression) instead of the interior pulling away from its skin.
+    let (skin, inward) = confined_surface(10e6);
+    assert!(inward > 0.95, "suction must pull the surface particles inwards: {:.0} % of them", 100.0 * inward);
+    assert!(skin < 0.0, "the bonds under the surface must be in compression: mean {skin:.3e} N/m");
+    // No suction, no load: the same bonds carry (next to) nothing.
+    let (rest, _) = confined_surface(0.0);
+    assert!(rest.abs() < 1e-3 * skin.abs(), "{rest:.3e} N/m at rest");
+}

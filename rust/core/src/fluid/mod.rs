@@ -209,15 +209,13 @@ impl FluidState {
             },
         );
         sites.par_iter_mut().zip(&self.pressure).for_each(|(s, &p)| s.p = p);
-        let boundary = &self.boundary;
+        // Every particle, boundary ones included, feels the gradient: a free-surface particle held
+        // at the ambient pressure is pushed by the difference to its interior neighbours, which is
+        // how the water outside confines (or, over-pressured inside, pushes off) the surface layer.
         self.force.par_iter_mut().enumerate().for_each(|(i, force)| {
-            *force = if boundary[i] {
-                [0.0; 2]
-            } else {
-                let g = pressure_gradient(i, &sites, pairs);
-                let area = std::f64::consts::PI * radius[i] * radius[i] * THICKNESS;
-                [-g[0] * area, -g[1] * area]
-            };
+            let g = pressure_gradient(i, &sites, pairs);
+            let area = std::f64::consts::PI * radius[i] * radius[i] * THICKNESS;
+            *force = [-g[0] * area, -g[1] * area];
         });
     }
 
