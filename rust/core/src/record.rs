@@ -84,7 +84,8 @@ impl WallHistory {
         self.sum[0] += wall.force[0];
         self.sum[1] += wall.force[1];
         self.count += 1;
-        if self.count == interval {
+        // `>=`: an interval shortened between records closes the current one at once.
+        if self.count >= interval {
             let n = self.count as f64;
             self.time.push(time);
             self.displacement.push(wall.displacement);

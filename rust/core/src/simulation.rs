@@ -292,6 +292,16 @@ impl Simulation {
         Ok(())
     }
 
+    /// Sets the steps per wall-force record (each record is the mean over them); takes effect from
+    /// the record being accumulated now.
+    pub fn set_record_interval(&mut self, steps: u64) -> Result<(), Error> {
+        if steps == 0 {
+            return Err(Error::invalid("record_interval", "must be at least 1 step"));
+        }
+        self.config.record_interval = steps;
+        Ok(())
+    }
+
     /// Replaces the velocities (m/s): the state of free particles, the prescribed motion of fixed ones.
     /// The kinetic energy they carry enters the ledger as work done on the assembly.
     pub fn set_velocities(&mut self, velocity: Vec<[f64; 2]>) -> Result<(), Error> {

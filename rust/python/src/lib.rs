@@ -271,6 +271,15 @@ impl Engine {
         Ok(d)
     }
 
+    /// Fragment label of each particle: connected components of the intact bonds now.
+    fn fragments<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let b = self.sim.bonds();
+        let pairs: Vec<[u32; 2]> = b.iter().map(|b| [b.i, b.j]).collect();
+        let intact: Vec<bool> = b.iter().map(|b| b.intact).collect();
+        let labels = py.detach(|| core::fragments::components(self.sim.particles().len(), &pairs, &intact));
+        vec_out(py, labels.into_iter().map(i64::from).collect())
+    }
+
     /// Crack log arrays: time, step, x, y, nx, ny, tensile (bool), i, j.
     fn cracks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = self.sim.cracks();
@@ -307,6 +316,12 @@ impl Engine {
         Ok(d)
     }
 
+    /// Number of bonds broken so far.
+    #[getter]
+    fn crack_count(&self) -> usize {
+        self.sim.cracks().len()
+    }
+
     /// Number of Verlet list builds so far.
     #[getter]
     fn neighbour_rebuilds(&self) -> u64 {
@@ -333,6 +348,10 @@ impl Engine {
     fn add_wall(&mut self, py: Python<'_>, vertices: PyReadonlyArray2<'_, f64>, velocity: (f64, f64), friction: f64) -> PyResult<usize> {
         let wall = core::Wall::new(points(&vertices, "vertices")?, [velocity.0, velocity.1], friction).map_err(|e| to_py(py, e))?;
         Ok(self.sim.add_wall(wall))
+    }
+
+    fn set_record_interval(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
+        self.sim.set_record_interval(steps).map_err(|e| to_py(py, e))
     }
 
     fn set_wall_velocity(&mut self, py: Python<'_>, k: usize, velocity: (f64, f64)) -> PyResult<()> {
@@ -375,10 +394,35 @@ fn pairs_within<'py>(py: Python<'py>, positions: PyReadonlyArray2<'_, f64>, radi
     Ok(Array2::from_shape_vec((pairs.len(), 2), flat).expect("m x 2 indices").into_pyarray(py))
 }
 
+/// Connected components of `n` particles joined by the `pairs` ((m, 2) indices) whose `intact`
+/// flag is set: one label per particle, numbered by each component's smallest particle index.
+#[pyfunction]
+fn components<'py>(py: Python<'py>, n: usize, pairs: PyReadonlyArray2<'_, i64>, intact: PyReadonlyArray1<'_, bool>) -> PyResult<Bound<'py, PyArray1<i64>>> {
+    let p = pairs.as_array();
+    if p.ncols() != 2 {
+        return Err(PyValueError::new_err(format!("pairs: expected an (m, 2) array, got {} columns", p.ncols())));
+    }
+    let flags = intact.as_array().to_vec();
+    if flags.len() != p.nrows() {
+        return Err(PyValueError::new_err(format!("intact: one flag per pair ({}), got {}", p.nrows(), flags.len())));
+    }
+    let mut bonds = Vec::with_capacity(p.nrows());
+    for (k, row) in p.rows().into_iter().enumerate() {
+        let (i, j) = (row[0], row[1]);
+        if i < 0 || j < 0 || i as usize >= n || j as usize >= n {
+            return Err(PyValueError::new_err(format!("pairs: pair {k} ({i}, {j}) names a particle outside 0..{n}")));
+        }
+        bonds.push([i as u32, j as u32]);
+    }
+    let labels = py.detach(|| core::fragments::components(n, &bonds, &flags));
+    Ok(vec_out(py, labels.into_iter().map(i64::from).collect()))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Engine>()?;
     m.add_function(wrap_pyfunction!(pairs_within, m)?)?;
+    m.add_function(wrap_pyfunction!(components, m)?)?;
     m.add("CORE_VERSION", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
