@@ -1,3 +1,4 @@
+import json
 import subprocess
 import sys
 
@@ -9,3 +10,45 @@ def test_version_and_help():
     assert out.stdout.strip() == f"smsdem {smsdem.__version__}"
     out = subprocess.run(["smsdem", "--help"], capture_output=True, text=True, check=True)
     assert "usage: smsdem" in out.stdout
+
+
+import pytest
+
+from smsdem.cli import main
+from smsdem.units import quantity
+
+
+@pytest.mark.parametrize("text, unit, expected", [
+    ("20MPa", "Pa", 20e6), ("20 MPa", "Pa", 20e6), ("2e7", "Pa", 2e7), (30e6, "Pa", 30e6), ("150bar", "Pa", 15e6),
+    ("15mm", "m", 0.015), ("0.1", "m", 0.1), ("1m/s", "m/s", 1.0), ("500mm/s", "m/s", 0.5), ("5ms", "s", 5e-3),
+])
+def test_quantities_take_si_numbers_or_unit_suffixes(text, unit, expected):
+    assert quantity("x", text, unit) == pytest.approx(expected)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--pressure", "abc"], "pressure: expected a number in Pa"),
+    (["--pressure", "20mm"], "pressure: unknown unit 'mm'"),
+    (["--speed", "-1"], "speed: must be > 0"),
+    (["--scale", "2"], "scale: must be in"),
+    (["--distance", "2m"], "distance: cutting 2.0 m would bring the tool to the fixed right edge"),
+])
+def test_cut_rejects_bad_values_naming_them(argv, message, tmp_path, capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["cut", *argv, "--out", str(tmp_path / "run")])
+    assert message in str(e.value)
+
+
+def test_run_refuses_unknown_keys_in_a_case_file(tmp_path):
+    case = tmp_path / "case.toml"
+    case.write_text('rock = "black"\npresure = "20MPa"\n')
+    with pytest.raises(SystemExit, match="unknown keys presure"):
+        main(["run", str(case)])
+
+
+def test_cut_writes_its_result_folder(tmp_path):
+    out = tmp_path / "run"
+    assert main(["cut", "--scale", "0.1", "--distance", "3mm", "--pressure", "10MPa", "--out", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["case"]["ambient_pressure_pa"] == 10e6 and s["cut_distance_m"] == pytest.approx(3e-3, rel=1e-3)
+    assert s["case"]["depth_m"] == pytest.approx(1.5e-3)

@@ -8,9 +8,10 @@ from pathlib import Path
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 
-def test_wedge_cut_smoke(tmp_path):
-    subprocess.run([sys.executable, str(EXAMPLES / "wedge_cut.py"), "--smoke", "--out", str(tmp_path)], check=True)
+def test_cutting_smoke(tmp_path):
+    subprocess.run([sys.executable, str(EXAMPLES / "cutting.py"), "--smoke", "--out", str(tmp_path)], check=True)
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["mean_force_n_per_m"] > 0 and s["cracks_tensile"] + s["cracks_shear"] > 0
-    forces = (tmp_path / "forces.csv").read_text().splitlines()
-    assert forces[0] == "time_s,distance_m,fx_n_per_m,fy_n_per_m" and len(forces) > 10
+    forces = (tmp_path / "force_history.csv").read_text().splitlines()
+    assert forces[0].startswith("time_s,distance_m,fx_n_per_m,fy_n_per_m") and len(forces) > 10
+    assert (tmp_path / "snapshots.pvd").is_file() and (tmp_path / "figures" / "pore_pressure.png").is_file()

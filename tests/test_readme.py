@@ -6,11 +6,13 @@ from pathlib import Path
 README = Path(__file__).resolve().parent.parent / "README.md"
 
 
-def test_readme_python_example_runs():
+def test_readme_python_example_runs(tmp_path, monkeypatch):
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
     assert blocks, "the README must show how to use smsdem from Python"
+    monkeypatch.chdir(tmp_path)
     scope = {}
     exec(compile(blocks[0], "README.md", "exec"), scope)
-    sim, tool = scope["sim"], scope["tool"]
-    assert sim.time >= 2e-4 and len(tool.history) > 0
-    assert sim.pore_pressure is not None and sim.energy["boundary_work"] > 0
+    result = scope["result"]
+    assert result.cut_distance > 0.0029 and result.mean_force > 0
+    assert result.snapshots[-1].pore_pressure is not None
+    assert (tmp_path / "runs" / "black-20MPa" / "summary.json").is_file()

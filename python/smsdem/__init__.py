@@ -4,25 +4,32 @@ A Rust core (PFC-style linear contacts and parallel bonds, rayon in parallel) dr
 with numpy arrays in SI units. See the README for the model's assumptions.
 """
 
-from . import _core, specimen, tools
+from . import _core, analysis, records, specimen, tools
 from .errors import DivergenceError
+from .cutting import Snapshot
 from .materials import BLACK, PAPER_BLACK, PAPER_WHITE, SEAWATER, LinearContact, ParallelBond, PoreFluid, Rock
-from .simulation import Simulation, Wall
+from .result import Result
+from .simulation import Simulation
+from .tools import Cutter
+from .wall import Wall
 from .specimen import Specimen, hexagonal_lattice
 
 __version__ = _core.CORE_VERSION
 
 __all__ = [
     "BLACK",
+    "Cutter",
     "DivergenceError",
     "LinearContact",
     "PAPER_BLACK",
     "PAPER_WHITE",
     "ParallelBond",
     "PoreFluid",
+    "Result",
     "Rock",
     "SEAWATER",
     "Simulation",
+    "Snapshot",
     "Specimen",
     "Wall",
     "hexagonal_lattice",

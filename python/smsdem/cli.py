@@ -3,25 +3,19 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
+import tomllib
 from pathlib import Path
 
 import numpy as np
 
 from . import __version__
-from .materials import BLACK, PAPER_BLACK, PAPER_WHITE
+from .io import write_json as _write_json
+from .materials import ROCKS
 
-#: The rocks `--rock` names: the calibrated black sample; the white one is the paper's Table 3 until
-#: its calibration lands; "paper-black" and "paper-white" are Table 3 as printed.
-ROCKS = {"black": BLACK, "white": PAPER_WHITE, "paper-black": PAPER_BLACK, "paper-white": PAPER_WHITE}
-
-
-def _write_json(path: Path, data: dict) -> None:
-    """Write atomically: a run killed mid-write leaves the old file or the new one, never half."""
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2) + "\n")
-    tmp.replace(path)
+#: The built-in reduced case `smsdem cut` runs with no arguments: the black sample at 20 MPa, the
+#: paper's geometry at a fifth of its size (60 x 24 mm, 3 mm deep), 20 mm of cut (a few minutes).
+DEFAULT_CUT = {"rock": "black", "pressure": "20MPa", "scale": 0.2, "speed": 1.0}
 
 
 def _save(out_dir, summary: dict, curves: dict) -> Path:
@@ -135,6 +129,92 @@ def _add_lab(commands) -> None:
     split.set_defaults(run=_lab_brazilian)
 
 
+def _report(result, out) -> None:
+    s = result.summary()
+    kn = lambda v: "-" if v is None else f"{v / 1e3:.2f} kN/m"  # noqa: E731
+    state = " (interrupted: the records so far are saved)" if s["interrupted"] else ""
+    print(f"cut {s['cut_distance_m'] * 1e3:.1f} mm{state}: mean force {kn(s['mean_force_n_per_m'])}, mean peak "
+          f"{kn(s['mean_peak_force_n_per_m'])} ({s['peaks']} peaks), cracks {s['cracks_tensile']} tensile / "
+          f"{s['cracks_shear']} shear, {s['fragments']} chips; wrote {out}")
+
+
+def _run_case(case, out) -> int:
+    from .errors import DivergenceError
+
+    try:
+        result = case.run(out, progress=True)
+    except DivergenceError as e:
+        print(f"smsdem: the run diverged: {e}; the records up to then are in {out}", file=sys.stderr)
+        return 4
+    _report(result, out)
+    return 130 if result.run["interrupted"] else 0
+
+
+def _cut(args) -> int:
+    from .case import Case
+
+    given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "distance", "seed", "threads")}
+    values = {**DEFAULT_CUT, **{k: v for k, v in given.items() if v is not None}}
+    if args.dry:
+        values["dry"] = True
+    try:
+        case = Case.from_mapping(values)
+    except ValueError as e:
+        raise SystemExit(f"smsdem cut: {e}")
+    return _run_case(case, Path(args.out))
+
+
+def _run(args) -> int:
+    from .case import Case
+
+    try:
+        case = Case.from_toml(args.case, **({} if args.scale is None else {"scale": args.scale}))
+    except (ValueError, OSError, tomllib.TOMLDecodeError) as e:
+        raise SystemExit(f"smsdem run: {args.case}: {e}")
+    return _run_case(case, Path(args.out or Path(args.case).stem))
+
+
+def _paper(args) -> int:
+    from .paper import study
+    from .units import quantity
+
+    try:
+        scale = quantity("--scale", args.scale, "-")
+        if not 0 < scale <= 1:
+            raise ValueError(f"--scale: must be in (0, 1], got {scale}")
+    except ValueError as e:
+        raise SystemExit(f"smsdem paper: {e}")
+    report = study(scale, args.out, threads=args.threads, progress=not args.quiet)
+    print(f"wrote {report}")
+    return 0
+
+
+def _add_cutting(commands) -> None:
+    cut = commands.add_parser("cut", help="a wedge cutting a rock block under water pressure (no options: a reduced case)",
+                              description="Values take SI numbers or unit suffixes: 20MPa, 15mm, 1m/s.")
+    cut.add_argument("--rock", choices=sorted(ROCKS), help="default black (calibrated to the paper's Table 2)")
+    cut.add_argument("--pressure", help="ambient water pressure, e.g. 20MPa (default 20MPa)")
+    cut.add_argument("--speed", help="cutting speed, e.g. 1m/s (default 1)")
+    cut.add_argument("--scale", help="the paper's 300 x 120 mm block and 15 mm depth shrunk by this (default 0.2)")
+    cut.add_argument("--distance", help="how far to cut, e.g. 100mm (default 0.1 m times the scale)")
+    cut.add_argument("--seed", type=int, help="packing seed (default 1)")
+    cut.add_argument("--threads", type=int, help="worker threads (default all cores)")
+    cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone")
+    cut.add_argument("--out", default="runs/cut", help="result folder (default runs/cut)")
+    cut.set_defaults(run=_cut)
+    run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, distance, seed, dry)")
+    run.add_argument("case", help="the case file")
+    run.add_argument("--scale", help="shrink the block and depth by this (keeps the particle sizes); 1 = the paper")
+    run.add_argument("--out", help="result folder (default: the case file's name)")
+    run.set_defaults(run=_run)
+    paper = commands.add_parser("paper", help="the paper's study: black and white at 0, 10, 20, 30 MPa, and a report")
+    paper.add_argument("--scale", default="0.2", help="geometry scale (default 0.2; 1 = the paper's, hours a run)")
+    paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md")
+    paper.add_argument("--threads", type=int, help="worker threads (default all cores)")
+    paper.add_argument("--quiet", action="store_true", help="no progress bars")
+    paper.set_defaults(run=_paper)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="smsdem",
@@ -143,6 +223,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"smsdem {__version__}")
     # Each command's parser sets `run`, a function of the parsed arguments returning the exit code.
     commands = parser.add_subparsers(title="commands", metavar="COMMAND")
+    _add_cutting(commands)
     _add_lab(commands)
     _add_calibrate(commands)
     return parser

@@ -255,3 +255,7 @@ BLACK = Rock(
         "friction_angle_deg": 10.18612496767193,
     },
 )
+
+#: The rocks the CLI and case files name: the calibrated black sample; the white one is the paper's
+#: Table 3 until its calibration lands; "paper-black" and "paper-white" are Table 3 as printed.
+ROCKS = {"black": BLACK, "white": PAPER_WHITE, "paper-black": PAPER_BLACK, "paper-white": PAPER_WHITE}

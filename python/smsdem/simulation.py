@@ -10,103 +10,89 @@ import numpy as np
 from . import _core
 from . import _validate as check
 from .materials import LinearContact, ParallelBond, PoreFluid
-
-BOND_DTYPE = np.dtype(
-    [("i", np.int64), ("j", np.int64), ("intact", np.bool_),
-     ("normal_force", np.float64), ("shear_force", np.float64), ("moment", np.float64)]
-)
-CRACK_DTYPE = np.dtype(
-    [("time", np.float64), ("step", np.int64), ("x", np.float64), ("y", np.float64), ("mode", "U7"),
-     ("i", np.int64), ("j", np.int64), ("nx", np.float64), ("ny", np.float64)]
-)
-WALL_HISTORY_DTYPE = np.dtype(
-    [("time", np.float64), ("dx", np.float64), ("dy", np.float64), ("fx", np.float64), ("fy", np.float64)]
-)
-
-
-def _frozen(a: np.ndarray) -> np.ndarray:
-    a.flags.writeable = False
-    return a
-
-
-def _records(dtype: np.dtype, columns: dict) -> np.ndarray:
-    n = len(next(iter(columns.values())))
-    out = np.empty(n, dtype=dtype)
-    for name, values in columns.items():
-        out[name] = values
-    return _frozen(out)
-
-
-class Wall:
-    """A rigid polygon wall of a simulation, moving with a prescribed velocity.
-
-    Obtained from :meth:`Simulation.add_wall`. `force` is the force of the particles on the wall
-    during the last step, N/m (its reaction on the particles is the opposite).
-    """
-
-    def __init__(self, engine: _core.Engine, index: int):
-        self._engine = engine
-        self.index = index
-
-    def _state(self) -> dict:
-        return self._engine.wall(self.index)
-
-    @property
-    def force(self) -> np.ndarray:
-        """Force of the particles on the wall in the last step, (2,) N/m."""
-        return _frozen(np.array(self._state()["force"]))
-
-    @property
-    def velocity(self) -> np.ndarray:
-        """Prescribed velocity, (2,) m/s; assign to change it between steps."""
-        return _frozen(np.array(self._state()["velocity"]))
-
-    @velocity.setter
-    def velocity(self, value) -> None:
-        v = check.points("velocity", [value], 1)[0]
-        self._engine.set_wall_velocity(self.index, (float(v[0]), float(v[1])))
-
-    @property
-    def vertices(self) -> np.ndarray:
-        """Current vertices, (k, 2) m."""
-        return _frozen(self._state()["vertices"])
-
-    @property
-    def displacement(self) -> np.ndarray:
-        """Displacement since creation, (2,) m."""
-        return _frozen(np.array(self._state()["displacement"]))
-
-    @property
-    def friction(self) -> float:
-        """Coulomb friction coefficient of particle-wall contacts, dimensionless."""
-        return self._state()["friction"]
-
-    @property
-    def history(self) -> np.ndarray:
-        """Force history: one record per `record_interval` steps with fields time (s), dx, dy
-        (displacement, m) and fx, fy (mean force on the wall over the interval, N/m)."""
-        h = self._engine.wall_history(self.index)
-        d, f = h["displacement"], h["force"]
-        return _records(WALL_HISTORY_DTYPE, {"time": h["time"], "dx": d[:, 0], "dy": d[:, 1], "fx": f[:, 0], "fy": f[:, 1]})
-
+from .records import BOND_DTYPE, CRACK_DTYPE, frozen, structured
+from .wall import Wall
 
 class Simulation:
     """A 2D bonded-particle DEM simulation (PFC linear contacts and parallel bonds).
 
-    Build one with :meth:`from_particles`. State arrays are read-only copies; records (cracks,
+    `Simulation(specimen, cutter, ...)` builds the paper's cutting case; :meth:`from_particles`
+    builds any other from arrays. State arrays are read-only copies; records (cracks,
     energy, wall histories) accumulate as the run goes and survive an error.
     """
 
     def __init__(
-        self, engine: _core.Engine, *, soft: np.ndarray, contact: LinearContact, bond: ParallelBond | None,
-        fluid: PoreFluid | None,
+        self,
+        specimen,
+        cutter=None,
+        *,
+        fluid: PoreFluid | None = None,
+        ambient_pressure: float = 0.0,
+        backend: str = "auto",
+        damping: float | None = None,
+        settle: float = 2e-4,
+        record_spacing: float = 1e-5,
+        snapshot_interval: float = 5e-3,
+        dt: float | None = None,
+        threads: int | None = None,
     ):
+        """The paper's cutting case: `specimen` with its right and bottom edges fixed, cut by
+        `cutter` (a smsdem.Cutter) starting just left of it.
+
+        Parameters
+        ----------
+        specimen : Specimen
+        cutter : Cutter
+        fluid : PoreFluid, optional
+            Saturate the rock with this pore fluid (two-way coupled); default dry.
+        ambient_pressure : float
+            Gauge water pressure around the rock, Pa (30e6 is about 3,000 m of water).
+        backend : str
+            Where the pore-pressure passes run: "auto" or "cpu" (this build has no GPU path yet;
+            "gpu" is refused).
+        damping : float, optional
+            PFC local damping, dimensionless; default CUTTING_DAMPING (0.1).
+        settle : float
+            Simulated time, s, the rock settles with the cutter at rest before the cut starts.
+        record_spacing : float
+            Cut distance per tool-force record, m (each record is the mean over its steps).
+        snapshot_interval : float
+            Simulated time between snapshots of the state, s (the paper: 0.005 s).
+        dt : float, optional
+            Time step, s; default 0.8 times the critical estimate.
+        threads : int, optional
+            Worker threads; default all cores.
+        """
+        from .cutting import CUTTING_DAMPING, CuttingCase
+        from .specimen import Specimen
+
+        if not isinstance(specimen, Specimen):
+            raise ValueError(f"specimen: expected a smsdem.Specimen, got {type(specimen).__name__}")
+        if cutter is None:
+            raise ValueError("cutter: a cutting simulation needs a smsdem.Cutter (Simulation.from_particles builds others)")
+        if backend not in ("auto", "cpu", "gpu"):
+            raise ValueError(f'backend: "auto", "cpu" or "gpu", got {backend!r}')
+        if backend == "gpu":
+            raise ValueError('backend: "gpu" was asked for, but this build of smsdem has no GPU path yet; use "cpu" or "auto"')
+        case = CuttingCase(specimen, cutter, settle=settle, record_spacing=record_spacing,
+                           snapshot_interval=snapshot_interval, ambient_pressure=ambient_pressure, backend="cpu")
+        built = specimen.simulation(
+            fixed=case.fixed, damping=CUTTING_DAMPING if damping is None else damping, fluid=fluid,
+            ambient_pressure=ambient_pressure, porosity=specimen.porosity if fluid is not None else None, dt=dt,
+            threads=threads,
+        )
+        self._attach(built._engine, soft=built.soft, contact=built.contact, bond=built.bond, fluid=fluid, case=case)
+        case.start(self)
+
+    def _attach(self, engine: _core.Engine, *, soft: np.ndarray, contact: LinearContact, bond: ParallelBond | None,
+                fluid: PoreFluid | None, case=None) -> None:
         self._engine = engine
-        self._soft = _frozen(soft)
+        self._soft = frozen(soft)
         self.contact = contact
         self.bond = bond
         self.fluid = fluid
         self._walls: list[Wall] = []
+        self._case = case
 
     @classmethod
     def from_particles(
@@ -231,7 +217,9 @@ class Simulation:
             porosity=None if porosity is None else check.in_range("porosity", porosity, 0.0, 1.0, "-"),
             **kwargs,
         )
-        return cls(engine, soft=soft_mask, contact=contact, bond=bond, fluid=fluid)
+        sim = cls.__new__(cls)
+        sim._attach(engine, soft=soft_mask, contact=contact, bond=bond, fluid=fluid)
+        return sim
 
     @staticmethod
     def _count(name: str, value, minimum: int = 1) -> int:
@@ -261,14 +249,26 @@ class Simulation:
         """Advance `n` steps. Raises DivergenceError (records kept) if the state becomes non-physical."""
         self._engine.step(self._count("n", n, minimum=0))
 
-    def run(self, duration: float, progress: bool = False) -> None:
-        """Advance by `duration` seconds of simulated time (whole steps), optionally with a
-        progress bar showing simulated time, steps per second and the time left."""
+    def run(self, duration: float | None = None, *, distance: float | None = None, progress: bool = False):
+        """Advance by `duration` seconds of simulated time (whole steps), or, in a cutting
+        simulation, by `distance` metres of cut. `progress` shows a bar with the simulated time
+        (the cut distance when cutting), steps per second and the time left.
+
+        A cutting simulation settles first (on the first call) and returns a Result; Ctrl-C stops
+        it between chunks of steps with everything recorded kept (Result.run["interrupted"]), and
+        a DivergenceError carries the Result so far as its `result`. Otherwise returns None.
+        """
+        if self._case is not None:
+            return self._case.run(self, distance, duration, progress)
+        if distance is not None:
+            raise ValueError("distance: only a cutting simulation (built with a Cutter) runs by distance; give duration")
+        if duration is None:
+            raise ValueError("duration: how long to run, s")
         duration = check.non_negative("duration", duration, "s")
         steps = math.ceil(duration / self.dt - 1e-9)
         if not progress:
             self._engine.step(steps)
-            return
+            return None
         from tqdm import tqdm
 
         chunk = max(1, steps // 200)
@@ -280,6 +280,17 @@ class Simulation:
                 done += k
                 bar.set_postfix_str(f"t = {self.time:.4g} s")
                 bar.update(k)
+        return None
+
+    @property
+    def cutter(self) -> Wall | None:
+        """The cutter's wall in a cutting simulation, else None."""
+        return None if self._case is None else self._case.tool
+
+    @property
+    def backend(self) -> str:
+        """Where the pore-pressure passes run: "cpu" (this build has no GPU path yet)."""
+        return "cpu"
 
     # -- walls ------------------------------------------------------------------------------------
 
@@ -326,12 +337,12 @@ class Simulation:
     @property
     def positions(self) -> np.ndarray:
         """Centres, (n, 2) m."""
-        return _frozen(self._engine.positions())
+        return frozen(self._engine.positions())
 
     @property
     def velocities(self) -> np.ndarray:
         """Velocities at the last half step, (n, 2) m/s."""
-        return _frozen(self._engine.velocities())
+        return frozen(self._engine.velocities())
 
     def set_velocities(self, velocities) -> None:
         """Replace all velocities, (n, 2) m/s (for fixed particles: their prescribed motion)."""
@@ -340,37 +351,37 @@ class Simulation:
     @property
     def angular_velocities(self) -> np.ndarray:
         """Angular velocities at the last half step, (n,) rad/s."""
-        return _frozen(self._engine.angular_velocities())
+        return frozen(self._engine.angular_velocities())
 
     @property
     def rotations(self) -> np.ndarray:
         """Rotation angles, (n,) rad, counter-clockwise positive."""
-        return _frozen(self._engine.rotations())
+        return frozen(self._engine.rotations())
 
     @property
     def forces(self) -> np.ndarray:
         """Resultant contact and bond force of the last step, before damping, (n, 2) N/m."""
-        return _frozen(self._engine.forces())
+        return frozen(self._engine.forces())
 
     @property
     def torques(self) -> np.ndarray:
         """Resultant moment of the last step, before damping, (n,) N m/m."""
-        return _frozen(self._engine.torques())
+        return frozen(self._engine.torques())
 
     @property
     def radii(self) -> np.ndarray:
         """Radii, (n,) m."""
-        return _frozen(self._engine.radii())
+        return frozen(self._engine.radii())
 
     @property
     def masses(self) -> np.ndarray:
         """Masses, (n,) kg per metre of thickness."""
-        return _frozen(self._engine.masses())
+        return frozen(self._engine.masses())
 
     @property
     def fixed(self) -> np.ndarray:
         """Fixed-particle flags, (n,) bool."""
-        return _frozen(self._engine.fixed())
+        return frozen(self._engine.fixed())
 
     @property
     def soft(self) -> np.ndarray:
@@ -381,7 +392,7 @@ class Simulation:
     def bonds(self) -> np.ndarray:
         """One record per bond, sorted by (i, j) with i < j: i, j, intact, normal_force (N/m, tension
         positive), shear_force (N/m), moment (N m/m)."""
-        return _records(BOND_DTYPE, self._engine.bonds())
+        return structured(BOND_DTYPE, self._engine.bonds())
 
     @property
     def cracks(self) -> np.ndarray:
@@ -389,7 +400,7 @@ class Simulation:
         "shear"), i, j, and the bond normal nx, ny."""
         c = self._engine.cracks()
         c["mode"] = np.where(c.pop("tensile"), "tensile", "shear")
-        return _records(CRACK_DTYPE, c)
+        return structured(CRACK_DTYPE, c)
 
     # -- pore fluid -------------------------------------------------------------------------------
 
@@ -401,7 +412,7 @@ class Simulation:
     def pore_pressure(self) -> np.ndarray | None:
         """Pore pressure (gauge) on each particle, (n,) Pa; None when dry."""
         p = self._fluid("pressure")
-        return None if p is None else _frozen(p)
+        return None if p is None else frozen(p)
 
     def set_pore_pressure(self, values) -> None:
         """Replace the pore pressures, (n,) Pa; free-surface particles stay at the ambient pressure."""
@@ -411,26 +422,26 @@ class Simulation:
     def boundary(self) -> np.ndarray | None:
         """Free-surface flags of the pore-pressure solver, (n,) bool; None when dry."""
         b = self._fluid("boundary")
-        return None if b is None else _frozen(b)
+        return None if b is None else frozen(b)
 
     @property
     def fluid_force(self) -> np.ndarray | None:
         """Pore-pressure coupling force on each particle, -grad p pi R^2 t, (n, 2) N/m; None when dry."""
         f = self._fluid("force")
-        return None if f is None else _frozen(f)
+        return None if f is None else frozen(f)
 
     @property
     def strain_rate(self) -> np.ndarray | None:
         """Volumetric strain rate the fluid saw at its last update, (n,) 1/s; None when dry."""
         e = self._fluid("strain_rate")
-        return None if e is None else _frozen(e)
+        return None if e is None else frozen(e)
 
     def interpolate(self, values) -> np.ndarray | None:
         """Shepard interpolation (the paper's Eq. 10) of one value per particle over the fluid's
         kernel, weighted by the particle volumes: a smoothed field, (n,) in the unit of `values`.
         None when dry."""
         out = self._engine.interpolate(check.per_particle("values", values, len(self)))
-        return None if out is None else _frozen(out)
+        return None if out is None else frozen(out)
 
     @property
     def porosity(self) -> float | None:

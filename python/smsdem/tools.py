@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
+
 import numpy as np
 
 from . import _validate as check
@@ -24,3 +26,67 @@ def wedge_polygon(tip, length: float, rake_angle: float = 15.0, tip_angle: float
         tip + length * np.array([np.cos(rake), np.sin(rake)]),
         tip + length * np.array([np.cos(clearance), np.sin(clearance)]),
     ])
+
+
+@dataclass(frozen=True)
+class Cutter:
+    """A rigid wedge cutter moving at constant speed in +x (physics.md section 4; the paper's Fig. 6).
+
+    Parameters
+    ----------
+    tip_angle : float
+        Angle between the rake and clearance faces, degrees, in (0, 180).
+    inclination : float
+        Angle of the wedge's axis to the rock surface, degrees, in (0, 90). The rake face leans back
+        90 - inclination - tip_angle/2 degrees from the surface normal (15 for the paper's 60 and 45).
+    depth : float
+        Cutting depth below the rock surface, m.
+    speed : float
+        Cutting speed, m/s.
+    friction : float
+        Coulomb friction coefficient between the cutter and the particles, dimensionless.
+    face_length : float, optional
+        Length of both faces, m; default three cutting depths, so the chips ride on the rake face.
+    """
+
+    tip_angle: float = 60.0
+    inclination: float = 45.0
+    depth: float = 0.015
+    speed: float = 1.0
+    friction: float = 0.5
+    face_length: float | None = None
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        set_(self, "tip_angle", check.in_range("cutter.tip_angle", self.tip_angle, 0.0, 180.0, "degrees"))
+        if self.tip_angle == 0.0:
+            raise ValueError("cutter.tip_angle: must be > 0 (degrees), got 0.0")
+        set_(self, "inclination", check.in_range("cutter.inclination", self.inclination, 0.0, 90.0, "degrees"))
+        set_(self, "depth", check.positive("cutter.depth", self.depth, "m"))
+        set_(self, "speed", check.positive("cutter.speed", self.speed, "m/s"))
+        set_(self, "friction", check.non_negative("cutter.friction", self.friction, "-"))
+        length = 3.0 * self.depth if self.face_length is None else self.face_length
+        set_(self, "face_length", check.positive("cutter.face_length", length, "m"))
+        if not -90.0 < self.rake_angle < 90.0:
+            raise ValueError(f"cutter.inclination, cutter.tip_angle: the rake face would lean {self.rake_angle:.1f} degrees "
+                             f"from the surface normal; it must be within (-90, 90)")
+
+    @classmethod
+    def wedge(cls, tip_angle: float = 60.0, inclination: float = 45.0, depth: float = 0.015, speed: float = 1.0,
+              friction: float = 0.5) -> "Cutter":
+        """The paper's wedge: `tip_angle` and `inclination` in degrees, `depth` in m, `speed` in m/s."""
+        return cls(tip_angle=tip_angle, inclination=inclination, depth=depth, speed=speed, friction=friction)
+
+    @property
+    def rake_angle(self) -> float:
+        """Angle of the rake face from the surface normal, degrees (positive leans back)."""
+        return 90.0 - self.inclination - 0.5 * self.tip_angle
+
+    def polygon(self, tip) -> np.ndarray:
+        """Vertices (3, 2) m of the cutter with its tip at `tip` (m)."""
+        return wedge_polygon(tip, self.face_length, rake_angle=self.rake_angle, tip_angle=self.tip_angle)
+
+    def scaled(self, factor: float) -> "Cutter":
+        """This cutter with its depth and face length multiplied by `factor` (dimensionless)."""
+        f = check.positive("scale", factor, "-")
+        return replace(self, depth=self.depth * f, face_length=self.face_length * f)

@@ -1,0 +1,97 @@
+"""What a cutting run reports (physics.md section 5), as small pure functions of its records.
+
+Forces are per metre of thickness (N/m), areas are per metre (m^2), energies per volume (J/m^3).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _core
+
+#: A local maximum of Fx counts as a force peak (a chip breaking off) when it stands at least this
+#: fraction of the mean cutting force above the troughs on either side (scipy's "prominence").
+PEAK_PROMINENCE = 0.5
+
+PEAK_METHOD = (f"scipy.signal.find_peaks on the engaged Fx records with prominence >= {PEAK_PROMINENCE} "
+               f"times the mean cutting force")
+
+
+def engaged(distance: np.ndarray, engage_distance: float) -> np.ndarray:
+    """Records of the engaged cut: where the tool has advanced at least `engage_distance` (m), the
+    distance at which its tip is one cutting depth inside the block. (n,) bool."""
+    return np.asarray(distance) >= engage_distance
+
+
+def mean_force(fx: np.ndarray, mask: np.ndarray) -> float:
+    """Mean of the cutting force `fx` (N/m) over the records in `mask`; nan if there are none."""
+    return float(np.mean(fx[mask])) if np.any(mask) else float("nan")
+
+
+def force_peaks(fx: np.ndarray, mask: np.ndarray, prominence: float = PEAK_PROMINENCE) -> np.ndarray:
+    """Indices into `fx` of its peaks within the records in `mask` (a contiguous stretch): local
+    maxima standing at least `prominence` times the mean force there above their surroundings."""
+    from scipy.signal import find_peaks
+
+    where = np.flatnonzero(mask)
+    if len(where) < 3:
+        return np.zeros(0, dtype=np.int64)
+    f = fx[where]
+    threshold = prominence * abs(float(f.mean()))
+    if threshold == 0.0:
+        return np.zeros(0, dtype=np.int64)
+    peaks, _ = find_peaks(f, prominence=threshold)
+    return where[peaks].astype(np.int64)
+
+
+def cumulative_cracks(cracks: np.ndarray, times: np.ndarray) -> dict[str, np.ndarray]:
+    """Cracks formed up to each of `times` (s), by mode: {"tensile", "shear", "total"} -> (n,) int."""
+    t = np.sort(cracks["time"][cracks["mode"] == "tensile"])
+    s = np.sort(cracks["time"][cracks["mode"] == "shear"])
+    tensile = np.searchsorted(t, times, side="right")
+    shear = np.searchsorted(s, times, side="right")
+    return {"tensile": tensile, "shear": shear, "total": tensile + shear}
+
+
+def tensile_shear_ratio(tensile: int, shear: int) -> float:
+    """Tensile over shear crack count; nan without shear cracks."""
+    return tensile / shear if shear else float("nan")
+
+
+def fragment_labels(n: int, bond_pairs: np.ndarray, intact: np.ndarray) -> np.ndarray:
+    """Fragment label of each of `n` particles: connected components of the intact bonds,
+    numbered by each component's smallest particle index. (n,) int."""
+    pairs = np.ascontiguousarray(bond_pairs, dtype=np.int64).reshape(-1, 2)
+    return _core.components(int(n), pairs, np.ascontiguousarray(intact, dtype=bool))
+
+
+def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, positions: np.ndarray) -> dict:
+    """The chips of a fragment labelling: every component holding no fixed particle.
+
+    Returns main_body_label (the component with the most fixed particles), main_body_area (m^2, the
+    disks of every component holding a fixed particle), and per chip: label, particles, area (m^2,
+    the sum of its disks' areas) and centroid (m, area-weighted), largest first.
+    """
+    labels = np.asarray(labels)
+    area = np.pi * np.asarray(radii) ** 2
+    count = np.bincount(labels)
+    areas = np.bincount(labels, weights=area)
+    held = np.bincount(labels, weights=np.asarray(fixed, dtype=float), minlength=len(count))
+    cx = np.bincount(labels, weights=area * positions[:, 0])
+    cy = np.bincount(labels, weights=area * positions[:, 1])
+    chip = np.flatnonzero(held == 0)
+    chip = chip[np.argsort(-areas[chip], kind="stable")]
+    return {
+        "main_body_label": int(np.argmax(held)) if held.any() else -1,
+        "main_body_area": float(areas[held > 0].sum()),
+        "label": chip,
+        "particles": count[chip],
+        "area": areas[chip],
+        "centroid": np.column_stack([cx[chip] / areas[chip], cy[chip] / areas[chip]]),
+    }
+
+
+def specific_energy(mean_cutting_force: float, cut_length: float, removed_area: float) -> float:
+    """The paper's Eq. 14: SE = F_mean L / V, J/m^3, with F_mean in N/m, L in m and V the removed
+    area per metre of thickness in m^2 (the original area less the main body's); nan if V = 0."""
+    return mean_cutting_force * cut_length / removed_area if removed_area > 0 else float("nan")

@@ -1,0 +1,134 @@
+"""A cutting case as a user names it (rock, water pressure, speed, scale, distance), built at the
+paper's geometry shrunk by a scale factor, run, and saved: what `smsdem cut`, `smsdem run` and
+`smsdem paper` run. Case files are TOML with the same keys (SI numbers or unit strings)."""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+
+from . import _validate as check
+from .cutting import max_cut
+from .materials import ROCKS, SEAWATER
+from .units import quantity
+
+#: The paper's cutting case (physics.md section 4): block 300 x 120 mm, 15 mm deep cut.
+PAPER_WIDTH, PAPER_HEIGHT, PAPER_DEPTH = 0.30, 0.12, 0.015
+#: Cut distance of a full-scale run, m (shrunk with the scale like the block).
+PAPER_DISTANCE = 0.1
+
+_UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "snapshot_interval": "s"}
+
+
+@dataclass(frozen=True)
+class Case:
+    """One cutting run.
+
+    Parameters
+    ----------
+    rock : str
+        A name in smsdem.materials.ROCKS ("black", "white", "paper-black", "paper-white").
+    pressure : float
+        Ambient (gauge) water pressure, Pa.
+    speed : float
+        Cutting speed, m/s.
+    scale : float
+        Shrinks the block (300 x 120 mm), the cutting depth (15 mm) and the default distance by this
+        factor, dimensionless in (0, 1]; the particle sizes stay the rock's. 1 is the paper's geometry.
+    distance : float, optional
+        How far to cut, m; default 0.1 m times `scale`.
+    seed : int
+        Packing seed.
+    dry : bool
+        Leave out the pore fluid (the DEM alone).
+    snapshot_interval : float
+        Simulated time between snapshots, s.
+    threads : int, optional
+        Worker threads; default all cores.
+    """
+
+    rock: str = "black"
+    pressure: float = 0.0
+    speed: float = 1.0
+    scale: float = 1.0
+    distance: float | None = None
+    seed: int = 1
+    dry: bool = False
+    snapshot_interval: float = 5e-3
+    threads: int | None = None
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        if self.rock not in ROCKS:
+            raise ValueError(f"rock: one of {', '.join(sorted(ROCKS))}, got {self.rock!r}")
+        for name, unit in _UNITS.items():
+            value = getattr(self, name)
+            if value is not None:
+                set_(self, name, quantity(name, value, unit))
+        check.non_negative("pressure", self.pressure, "Pa")
+        check.positive("speed", self.speed, "m/s")
+        check.in_range("scale", self.scale, 0.0, 1.0, "-", hi_open=False)
+        if self.scale == 0.0:
+            raise ValueError("scale: must be > 0, got 0.0")
+        if self.distance is None:
+            set_(self, "distance", PAPER_DISTANCE * self.scale)
+        check.positive("distance", self.distance, "m")
+        r_max = ROCKS[self.rock].r_max
+        # The block's left face is at x = 0 and the tip starts one largest radius clear of it.
+        reach = max_cut(PAPER_WIDTH * self.scale, -r_max, PAPER_DEPTH * self.scale, r_max)
+        if self.distance > reach:
+            raise ValueError(f"distance: cutting {self.distance} m would bring the tool to the fixed right edge of the "
+                             f"{PAPER_WIDTH * self.scale:.4g} m block; at most about {reach:.4g} m at scale {self.scale:g}")
+        check.positive("snapshot_interval", self.snapshot_interval, "s")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ValueError(f"seed: a whole number >= 0, got {self.seed!r}")
+
+    @classmethod
+    def from_mapping(cls, values: dict) -> "Case":
+        """A case from a mapping of the field names (unknown keys are refused, naming them)."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ValueError(f"case: unknown keys {', '.join(unknown)} (known: {', '.join(sorted(known))})")
+        return cls(**values)
+
+    @classmethod
+    def from_toml(cls, path, **overrides) -> "Case":
+        """A case file: TOML with the field names as keys, e.g. rock = "white", pressure = "30MPa";
+        `overrides` replace keys of the file."""
+        with open(path, "rb") as f:
+            return cls.from_mapping({**tomllib.load(f), **overrides})
+
+    def specimen(self):
+        from .specimen import Specimen
+
+        return Specimen.rectangle(PAPER_WIDTH * self.scale, PAPER_HEIGHT * self.scale, ROCKS[self.rock], seed=self.seed,
+                                  threads=self.threads)
+
+    def cutter(self):
+        from .tools import Cutter
+
+        return Cutter.wedge(depth=PAPER_DEPTH * self.scale, speed=self.speed)
+
+    def run(self, out=None, *, progress: bool = True):
+        """Pack, cut and, if `out` is given, save the result folder there. Returns the Result;
+        an interrupted or diverged run is saved too (its summary says which)."""
+        from .errors import DivergenceError
+        from .simulation import Simulation
+
+        sim = Simulation(self.specimen(), self.cutter(), fluid=None if self.dry else SEAWATER,
+                         ambient_pressure=self.pressure, snapshot_interval=self.snapshot_interval, threads=self.threads)
+        try:
+            result = sim.run(distance=self.distance, progress=progress)
+        except DivergenceError as e:
+            if out is not None:
+                self._save(e.result, out)
+            raise
+        if out is not None:
+            self._save(result, out)
+        return result
+
+    def _save(self, result, out) -> Path:
+        result.case["request"] = asdict(self)
+        return result.save(out)

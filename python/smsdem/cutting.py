@@ -1,0 +1,186 @@
+"""The cutting case (physics.md section 4; the paper's Sec. 4.2): a specimen with its right and
+bottom edges fixed, a wedge cutter starting just left of it, and the loop that drives the cut,
+takes snapshots and turns the records into a Result."""
+
+from __future__ import annotations
+
+import math
+import time as clock
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _validate as check
+from .errors import DivergenceError
+from .tools import Cutter
+
+#: PFC local damping for dynamic cutting: low, so chips fly and the force history keeps its
+#: saw-tooth (the lab tests use 0.7, which would hold the chips back); physics.md section 1.
+CUTTING_DAMPING = 0.1
+
+#: Particles whose centres lie within this many largest radii of the right or bottom edge are fixed.
+FIXED_LAYER = 2.0
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """The state at one instant: time (s), distance cut (m), positions (N, 2) m, velocities
+    (N, 2) m/s, pore_pressure (N,) Pa gauge and boundary (N,) bool (None when dry), fragment
+    (N,) int labels, bond_intact (m,) bool, cutter (k, 2) m vertices."""
+
+    time: float
+    distance: float
+    positions: np.ndarray
+    velocities: np.ndarray
+    pore_pressure: np.ndarray | None
+    boundary: np.ndarray | None
+    fragment: np.ndarray
+    bond_intact: np.ndarray
+    cutter: np.ndarray
+
+
+def fixed_edges(positions: np.ndarray, outline: np.ndarray, r_max: float) -> np.ndarray:
+    """The particles held in the cutting case: centres within FIXED_LAYER r_max of the right or
+    bottom edge of the block's `outline` (m). (N,) bool."""
+    right, bottom = outline[:, 0].max(), outline[:, 1].min()
+    layer = FIXED_LAYER * r_max
+    return (positions[:, 0] > right - layer) | (positions[:, 1] < bottom + layer)
+
+
+def max_cut(right_edge: float, start_tip_x: float, depth: float, r_max: float) -> float:
+    """How far (m) a cutter whose tip starts at `start_tip_x` may advance before its rake face
+    comes within one cutting depth of the fixed layer at the block's `right_edge` (m)."""
+    return right_edge - FIXED_LAYER * r_max - start_tip_x - 2.0 * depth
+
+
+class CuttingCase:
+    """Everything a Simulation needs to run a cut besides the engine: the cutter and where it
+    starts, the fixed particles, the record and snapshot schedules, and the case description."""
+
+    def __init__(self, specimen, cutter: Cutter, *, settle: float, record_spacing: float, snapshot_interval: float,
+                 ambient_pressure: float, backend: str):
+        if not isinstance(cutter, Cutter):
+            raise ValueError(f"cutter: expected a smsdem.Cutter, got {type(cutter).__name__}")
+        self.specimen = specimen
+        self.cutter = cutter
+        self.settle = check.non_negative("settle", settle, "s")
+        self.record_spacing = check.positive("record_spacing", record_spacing, "m")
+        self.snapshot_interval = check.positive("snapshot_interval", snapshot_interval, "s")
+        x, r, outline = specimen.positions, specimen.radii, specimen.outline
+        self.fixed = fixed_edges(x, outline, specimen.rock.r_max)
+        left, top = float((x[:, 0] - r).min()), float((x[:, 1] + r).max())
+        height = top - float(outline[:, 1].min())
+        if cutter.depth > 0.5 * height:
+            raise ValueError(f"cutter.depth: {cutter.depth} m is more than half the block's height ({height:.4g} m)")
+        # The tip starts one largest radius clear of the block, so nothing touches before the cut.
+        self.start_tip = np.array([left - specimen.rock.r_max, top - cutter.depth])
+        self.engage_distance = float(left - self.start_tip[0] + cutter.depth)
+        self.max_distance = max_cut(float(outline[:, 0].max()), float(self.start_tip[0]), cutter.depth, specimen.rock.r_max)
+        self.backend = backend
+        self.description = {
+            "rock": specimen.rock.name,
+            "ambient_pressure_pa": float(ambient_pressure),
+            "width_m": float(np.ptp(outline[:, 0])),
+            "height_m": float(np.ptp(outline[:, 1])),
+            "depth_m": cutter.depth,
+            "speed_m_per_s": cutter.speed,
+            "tip_angle_deg": cutter.tip_angle,
+            "inclination_deg": cutter.inclination,
+            "rake_angle_deg": cutter.rake_angle,
+            "cutter_friction": cutter.friction,
+            "engage_distance_m": self.engage_distance,
+            "settle_s": self.settle,
+        }
+        self.snapshots: list[Snapshot] = []
+        self.wall_time = 0.0
+        self.tool = None
+        self.settled_at: float | None = None
+
+    def start(self, sim) -> None:
+        """Place the cutter (at rest) and set the record interval for `sim`'s time step."""
+        self.tool = sim.add_wall(self.cutter.polygon(self.start_tip), velocity=(0.0, 0.0), friction=self.cutter.friction)
+        sim._engine.set_record_interval(max(1, round(self.record_spacing / (self.cutter.speed * sim.dt))))
+
+    def distance(self) -> float:
+        return float(self.tool.displacement[0])
+
+    def snapshot(self, sim) -> None:
+        if self.snapshots and self.snapshots[-1].time == sim.time:
+            return
+        self.snapshots.append(Snapshot(
+            time=sim.time, distance=self.distance(), positions=sim.positions, velocities=sim.velocities,
+            pore_pressure=sim.pore_pressure, boundary=sim.boundary, fragment=sim._engine.fragments(),
+            bond_intact=sim.bonds["intact"].copy(), cutter=self.tool.vertices,
+        ))
+
+    def steps_for(self, sim, distance, duration) -> int:
+        if (distance is None) == (duration is None):
+            raise ValueError("run: give distance (m) or duration (s), not both")
+        if distance is not None:
+            d = check.positive("distance", distance, "m")
+            if self.distance() + d > self.max_distance:
+                raise ValueError(f"distance: cutting {d} m more (to {self.distance() + d:.4g} m) would bring the tool "
+                                 f"to the fixed right edge; at most {self.max_distance:.4g} m in all for this block")
+            duration = d / self.cutter.speed
+        duration = check.non_negative("duration", duration, "s")
+        return math.ceil(duration / sim.dt - 1e-9)
+
+    def run(self, sim, distance, duration, progress):
+        """Settle (first call), then cut; returns a Result. Ctrl-C stops between chunks and the
+        Result says it was interrupted; a divergence raises with the Result so far attached."""
+        from .result import Result
+
+        steps = self.steps_for(sim, distance, duration)
+        begun = clock.perf_counter()
+        interrupted, error = False, None
+        try:
+            if self.settled_at is None:
+                sim.step(math.ceil(self.settle / sim.dt - 1e-9))
+                self.tool.velocity = (self.cutter.speed, 0.0)
+                self.settled_at = sim.time
+                self.snapshot(sim)
+            self._cut(sim, steps, progress)
+        except KeyboardInterrupt:
+            interrupted = True
+        except DivergenceError as e:
+            error = e
+        finally:
+            self.wall_time += clock.perf_counter() - begun
+        self.snapshot(sim)
+        result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
+        if error is not None:
+            error.result = result
+            raise error
+        return result
+
+    def _cut(self, sim, steps: int, progress: bool) -> None:
+        per_snapshot = max(1, round(self.snapshot_interval / sim.dt))
+        chunk = max(1, min(per_snapshot, steps // 200 or 1, 20_000))
+        bar = _progress(steps * sim.dt * self.cutter.speed, progress)
+        since_snapshot = (sim.steps - round(self.settled_at / sim.dt)) % per_snapshot
+        done, started = 0, clock.perf_counter()
+        try:
+            while done < steps:
+                k = min(chunk, steps - done, per_snapshot - since_snapshot)
+                sim.step(k)
+                done += k
+                since_snapshot += k
+                if since_snapshot == per_snapshot:
+                    self.snapshot(sim)
+                    since_snapshot = 0
+                if bar is not None:
+                    rate = done / max(clock.perf_counter() - started, 1e-9)
+                    bar.set_postfix_str(f"{rate:,.0f} steps/s, {sim._engine.crack_count} cracks")
+                    bar.update(k * sim.dt * self.cutter.speed * 1e3)
+        finally:
+            if bar is not None:
+                bar.close()
+
+
+def _progress(distance: float, progress: bool):
+    if not progress:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=round(distance * 1e3, 6), unit="mm", desc="cut", dynamic_ncols=True, mininterval=1.0,
+                bar_format="{desc} {n:.2f}/{total:.2f} mm |{bar}| {elapsed}<{remaining} {postfix}")

@@ -1,0 +1,129 @@
+"""Result folders: what other tools open (JSON, CSV for pandas, VTK for ParaView, PNG) and
+result.npz, from which `Result.load` rebuilds the result exactly.
+
+    DIR/summary.json            the numbers of the run (Result.summary)
+    DIR/force_history.csv       time_s, distance_m, fx_n_per_m, fy_n_per_m, engaged, peak
+    DIR/cracks.csv              one row per broken bond
+    DIR/fragments.csv           one row per chip, largest first
+    DIR/snapshots/*.vtp         particles, bonds, cracks so far and the cutter at each snapshot
+    DIR/snapshots.pvd           the ParaView collection of them (open this one)
+    DIR/figures/*.png           the paper's figures for this run
+    DIR/result.npz              every array, for Result.load
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from dataclasses import fields
+from pathlib import Path
+
+import numpy as np
+
+from . import vtk
+from .cutting import Snapshot
+
+_SNAPSHOT_ARRAYS = ("positions", "velocities", "pore_pressure", "boundary", "fragment", "bond_intact", "cutter")
+
+
+def write_json(path: Path, data: dict) -> None:
+    """Write atomically: a run killed mid-write leaves the old file or the new one, never half."""
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2) + "\n")
+    tmp.replace(path)
+
+
+def write_csv(path: Path, header: list[str], columns: list) -> None:
+    """One column per entry of `columns` (equal lengths), atomically."""
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(zip(*[np.asarray(c).tolist() for c in columns]))
+    tmp.replace(path)
+
+
+def save(result, directory, *, figures: bool = True, snapshots: bool = True) -> Path:
+    """Write `result` into `directory` (created if needed); see the module's docstring."""
+    out = Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    _save_arrays(result, out / "result.npz")
+    _save_tables(result, out)
+    if snapshots:
+        _save_snapshots(result, out)
+    if figures:
+        from . import plot
+
+        plot.save_figures(result, out / "figures")
+    write_json(out / "summary.json", result.summary())
+    return out
+
+
+def _save_tables(result, out: Path) -> None:
+    r, f = result, result.tool_force
+    peak = np.zeros(len(r.time), bool)
+    peak[r.peaks] = True
+    write_csv(out / "force_history.csv", ["time_s", "distance_m", "fx_n_per_m", "fy_n_per_m", "engaged", "peak"],
+              [r.time, r.distance, f[:, 0], f[:, 1], r.engaged.astype(int), peak.astype(int)])
+    c = r.cracks
+    write_csv(out / "cracks.csv", ["time_s", "step", "x_m", "y_m", "mode", "i", "j", "nx", "ny", "distance_m"],
+              [c["time"], c["step"], c["x"], c["y"], c["mode"], c["i"], c["j"], c["nx"], c["ny"],
+               np.interp(c["time"], r.time, r.distance) if len(r.time) else np.zeros(len(c))])
+    chips = r.fragments()
+    write_csv(out / "fragments.csv", ["label", "particles", "area_m2", "centroid_x_m", "centroid_y_m"],
+              [chips["label"], chips["particles"], chips["area"], chips["centroid"][:, 0], chips["centroid"][:, 1]])
+
+
+def _save_snapshots(result, out: Path) -> None:
+    folder = out / "snapshots"
+    folder.mkdir(exist_ok=True)
+    entries = []
+    c = result.cracks
+    for k, s in enumerate(result.snapshots):
+        fields_ = {"velocity": s.velocities, "fragment": s.fragment, "soft": result.soft, "fixed": result.fixed}
+        if s.pore_pressure is not None:
+            fields_.update(pore_pressure=s.pore_pressure, boundary=s.boundary)
+        names = [f"particles_{k:04d}.vtp", f"bonds_{k:04d}.vtp", f"cracks_{k:04d}.vtp", f"cutter_{k:04d}.vtp"]
+        vtk.write_particles(folder / names[0], s.positions, result.radii, fields_)
+        vtk.write_bonds(folder / names[1], s.positions, result.bond_pairs, {"intact": s.bond_intact})
+        so_far = c[c["time"] <= s.time]
+        vtk.write_cracks(folder / names[2], np.column_stack([so_far["x"], so_far["y"]]),
+                         {"tensile": so_far["mode"] == "tensile", "time": so_far["time"], "step": so_far["step"]})
+        vtk.write_polygon(folder / names[3], s.cutter)
+        entries += [(s.time, part, f"snapshots/{name}") for part, name in enumerate(names)]
+    vtk.write_collection(out / "snapshots.pvd", entries)
+
+
+def _save_arrays(result, path: Path) -> None:
+    arrays = {name: getattr(result, name) for name in
+              ("time", "distance", "tool_force", "cracks", "radii", "soft", "fixed", "initial_positions", "bond_pairs")}
+    for k, s in enumerate(result.snapshots):
+        arrays[f"snapshot_{k}_time"] = np.array([s.time, s.distance])
+        for name in _SNAPSHOT_ARRAYS:
+            value = getattr(s, name)
+            if value is not None:
+                arrays[f"snapshot_{k}_{name}"] = value
+    meta = {"case": result.case, "run": result.run, "snapshots": len(result.snapshots)}
+    arrays["meta"] = np.array(json.dumps(meta))
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez_compressed(tmp, **arrays)
+    os.replace(tmp, path)
+
+
+def load(directory):
+    """The Result saved in `directory` by `save`."""
+    from .result import Result
+
+    path = Path(directory) / "result.npz"
+    if not path.exists():
+        raise FileNotFoundError(f"{directory}: no result.npz here; is it a folder written by Result.save?")
+    with np.load(path, allow_pickle=False) as z:
+        meta = json.loads(str(z["meta"]))
+        snapshots = []
+        for k in range(meta["snapshots"]):
+            t, d = z[f"snapshot_{k}_time"]
+            parts = {name: z[f"snapshot_{k}_{name}"] if f"snapshot_{k}_{name}" in z else None for name in _SNAPSHOT_ARRAYS}
+            snapshots.append(Snapshot(time=float(t), distance=float(d), **parts))
+        names = [f.name for f in fields(Result) if f.init and f.name not in ("case", "run", "snapshots")]
+        return Result(case=meta["case"], run=meta["run"], snapshots=snapshots, **{n: z[n] for n in names})

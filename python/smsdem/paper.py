@@ -1,0 +1,162 @@
+"""`smsdem paper`: the paper's study (black and white samples at 0, 10, 20, 30 MPa) at a chosen
+scale, and a markdown report of the trends it plots (Figs. 14, 16, 19) beside its numbers and
+rock-cutting theory. Runs already in the output folder are reused, so an interrupted study resumes."""
+
+from __future__ import annotations
+
+import json
+import math
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__, plot, theory
+from .case import PAPER_DEPTH, Case
+from .materials import BLACK, ROCKS
+
+PRESSURES_MPA = (0, 10, 20, 30)
+ROCK_NAMES = ("black", "white")
+
+#: What the paper reports (physics.md section 6): black mean peak forces (kN/m) at 0-30 MPa, the
+#: linear fits of mean peak force against pressure, and the black mean-force rise over 0 MPa.
+PAPER_BLACK_PEAKS_KN = (57.6, 76.0, 85.2, 102.0)
+PAPER_FITS = {"black": (1.43, 58.7), "white": (0.72, 62.99)}
+PAPER_BLACK_MEAN_RISE = (0.0, 0.308, 0.552, 0.978)
+#: Table 2: the black sample's cohesion (Pa), friction angle (deg) and tensile strength (Pa).
+TABLE2_BLACK = {"cohesion": 9.31e6, "friction_angle": 32.19, "tensile": 3.84e6}
+
+
+def run_study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True) -> list[dict]:
+    """Run (or reuse) the eight cases under `out`/<rock>-<P>MPa and return one summary row each."""
+    out = Path(out)
+    rows = []
+    for rock in ROCK_NAMES:
+        for p in PRESSURES_MPA:
+            folder = out / f"{rock}-{p}MPa"
+            summary = folder / "summary.json"
+            if not summary.exists():
+                print(f"== {rock} at {p} MPa (scale {scale})", flush=True)
+                Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads).run(folder, progress=progress)
+            s = json.loads(summary.read_text())
+            rows.append({"rock": rock, "ambient_pressure_pa": p * 1e6, "folder": folder.name, **s})
+    return rows
+
+
+def _fit(rows, rock, key):
+    x = np.array([r["ambient_pressure_pa"] / 1e6 for r in rows if r["rock"] == rock])
+    y = np.array([np.nan if r[key] is None else r[key] / 1e3 for r in rows if r["rock"] == rock])
+    return plot.fit_line(x, y)
+
+
+def _rises(values) -> bool:
+    v = np.array([np.nan if x is None else x for x in values], dtype=float)
+    return bool(np.all(np.isfinite(v)) and np.all(np.diff(v) > 0))
+
+
+def _verdicts(rows) -> list[str]:
+    lines = []
+    for rock in ROCK_NAMES:
+        mine = [r for r in rows if r["rock"] == rock]
+        checks = {
+            "mean force rises with pressure": _rises([r["mean_force_n_per_m"] for r in mine]),
+            "mean peak force rises with pressure": _rises([r["mean_peak_force_n_per_m"] for r in mine]),
+            "specific energy rises with pressure": _rises([r["specific_energy_j_per_m3"] for r in mine]),
+            "chips finer at 30 MPa than at 0 MPa (median area)": (
+                mine[0]["fragment_area_median_m2"] is not None and mine[-1]["fragment_area_median_m2"] is not None
+                and mine[-1]["fragment_area_median_m2"] < mine[0]["fragment_area_median_m2"]),
+        }
+        lines += [f"- {rock}: {what}: **{'yes' if ok else 'no'}**" for what, ok in checks.items()]
+    return lines
+
+
+def _table(rows, scale) -> list[str]:
+    head = ("| rock | MPa | mean force kN/m | mean peak kN/m | mean peak / scale kN/m | paper mean peak kN/m | "
+            "SE MJ/m^3 | tensile | shear | T/S | chips | median chip mm^2 |")
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in rows:
+        p = r["ambient_pressure_pa"] / 1e6
+        a, b = PAPER_FITS[r["rock"]]
+        paper = PAPER_BLACK_PEAKS_KN[PRESSURES_MPA.index(int(p))] if r["rock"] == "black" else a * p + b
+        kn = lambda v: "-" if v is None else f"{v / 1e3:.2f}"  # noqa: E731
+        peak = r["mean_peak_force_n_per_m"]
+        ratio = r["tensile_shear_ratio"]
+        median = r["fragment_area_median_m2"]
+        lines.append(
+            f"| {r['rock']} | {p:g} | {kn(r['mean_force_n_per_m'])} | {kn(peak)} | "
+            f"{'-' if peak is None else f'{peak / 1e3 / scale:.1f}'} | {paper:.1f}{'' if r['rock'] == 'black' else ' (fit)'} | "
+            f"{'-' if r['specific_energy_j_per_m3'] is None else f'{r['specific_energy_j_per_m3'] / 1e6:.3g}'} | "
+            f"{r['cracks_tensile']} | {r['cracks_shear']} | {'-' if ratio is None else f'{ratio:.2f}'} | {r['fragments']} | "
+            f"{'-' if median is None else f'{median * 1e6:.3g}'} |")
+    return lines
+
+
+def _theory(scale, rows) -> list[str]:
+    psi = math.degrees(math.atan(0.5))
+    depth = PAPER_DEPTH * scale
+    t2 = TABLE2_BLACK
+    own = BLACK.macro
+    lines = ["| formula | c, phi or sigma_t from | tool friction | at 15 mm kN/m | at this depth kN/m |", "|---|---|---|---|---|"]
+    for label, c, phi in (("Table 2", t2["cohesion"], t2["friction_angle"]),
+                          ("the BLACK preset's biaxial tests", own["cohesion_pa"], own["friction_angle_deg"])):
+        for fr, name in ((0.0, "none"), (psi, "mu = 0.5")):
+            full, here = (theory.nishimatsu(c, phi, d, 15.0, fr) / 1e3 for d in (PAPER_DEPTH, depth))
+            lines.append(f"| Nishimatsu | {label} (c {c / 1e6:.2f} MPa, phi {phi:.1f} deg) | {name} | {full:.1f} | {here:.2f} |")
+    for fr, name in ((0.0, "none"), (psi, "mu = 0.5")):
+        full, here = (theory.evans(t2["tensile"], d, 15.0, fr) / 1e3 for d in (PAPER_DEPTH, depth))
+        lines.append(f"| Evans | Table 2 (sigma_t {t2['tensile'] / 1e6:.2f} MPa) | {name} | {full:.1f} | {here:.2f} |")
+    black0 = next(r for r in rows if r["rock"] == "black" and r["ambient_pressure_pa"] == 0)
+    peak = black0["mean_peak_force_n_per_m"]
+    low = theory.nishimatsu(t2["cohesion"], t2["friction_angle"], depth, 15.0, 0.0)
+    high = theory.evans(t2["tensile"], depth, 15.0, 0.0)
+    if peak is None:
+        verdict = "no force peaks were found at 0 MPa, so there is nothing to compare"
+    else:
+        inside = low <= peak <= high
+        verdict = (f"black at 0 MPa: mean peak {peak / 1e3:.2f} kN/m at {depth * 1e3:.1f} mm depth, "
+                   f"{'inside' if inside else 'outside'} the band from Nishimatsu ({low / 1e3:.2f}) to Evans "
+                   f"({high / 1e3:.2f}), both frictionless with Table 2's strengths")
+    return lines + ["", verdict + "."]
+
+
+def write_report(rows, scale, out, wall_time: float) -> Path:
+    """report.md with the trend figures, the table beside the paper, the verdicts and the theory."""
+    out = Path(out)
+    figures = plot.pressure_trends(rows, out / "figures")
+    fits = []
+    for rock in ROCK_NAMES:
+        for key, what in (("mean_force_n_per_m", "mean force"), ("mean_peak_force_n_per_m", "mean peak force")):
+            a, b = _fit(rows, rock, key)
+            fits.append(f"- {rock} {what}: y = {a:.2f} x + {b:.2f} (kN/m, x in MPa)")
+        pa, pb = PAPER_FITS[rock]
+        fits.append(f"- {rock} mean peak force, paper (full scale): y = {pa:.2f} x + {pb:.2f}; "
+                    f"scaled by {scale:g}: y = {pa * scale:.2f} x + {pb * scale:.2f}")
+    text = [
+        f"# smsdem paper study at scale {scale:g}",
+        "",
+        f"smsdem {__version__}, {platform.node()} ({platform.processor() or platform.machine()}), "
+        f"{time.strftime('%Y-%m-%d')}; wall time {wall_time / 60:.1f} min for the runs made now.",
+        f"Block {300 * scale:g} x {120 * scale:g} mm, cutting depth {15 * scale:g} mm, wedge tip 60 deg at 45 deg "
+        f"(rake 15 deg), 1 m/s, seed 1. Rocks: black = {ROCKS['black'].name}; white = {ROCKS['white'].name}.",
+        "Forces scale with the cutting depth in cutting theory, so the column 'mean peak / scale' sets a reduced "
+        "run beside the paper's full-scale numbers.",
+        "",
+        "## Results beside the paper", "", *_table(rows, scale), "",
+        "## Linear fits of force against ambient pressure", "", *fits, "",
+        "## The paper's trends, as this model reproduces them (nothing tuned)", "", *_verdicts(rows), "",
+        "## Rock-cutting theory", "", *_theory(scale, rows), "",
+        "## Figures", "", *[f"![{p.stem}](figures/{p.name})" for p in figures], "",
+        *[f"- [{r['rock']} at {r['ambient_pressure_pa'] / 1e6:g} MPa]({r['folder']}/figures/force_history.png)" for r in rows],
+        "",
+    ]
+    path = out / "report.md"
+    path.write_text("\n".join(text))
+    return path
+
+
+def study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True) -> Path:
+    """Run the study and write its report; returns the report's path."""
+    begun = time.perf_counter()
+    rows = run_study(scale, out, seed=seed, threads=threads, progress=progress)
+    return write_report(rows, scale, out, time.perf_counter() - begun)

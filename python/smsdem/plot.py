@@ -1,0 +1,380 @@
+"""Figures of one cutting run and of a pressure sweep, after Dai, Li & Li (2022).
+
+Every figure function takes a cutting result ``r`` (see :func:`save_figures` for the attributes it
+reads) and returns a :class:`matplotlib.figure.Figure`. Figures are built on ``Figure`` objects
+directly, never through pyplot, so nothing opens a window or lingers in a global registry; saving
+uses matplotlib's Agg renderer.
+
+Inputs are SI (m, s, N/m, Pa, J/m^3, m^2); the figures show the paper's units: positions and cut
+distance in mm, forces in kN/m, pressures in MPa, areas in mm^2 and specific energy in MJ/m^3.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+from matplotlib.collections import EllipseCollection, LineCollection
+from matplotlib.colors import Normalize, to_rgba, to_rgba_array
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Polygon
+
+MM = 1e3  # m -> mm
+KN = 1e-3  # N/m -> kN/m
+MPA = 1e-6  # Pa -> MPa
+DPI = 150
+GREY = "0.85"  # the main body / background particles
+MODE_COLOURS = {"tensile": "tab:red", "shear": "tab:blue"}
+_TAB20 = np.array([c for k, c in enumerate(matplotlib.colormaps["tab20"].colors) if k not in (14, 15)])  # no greys
+
+
+# ----------------------------------------------------------------------------------------- helpers
+
+def _title(r, what: str) -> str:
+    """'<what> - <rock>, <pressure> MPa' from ``r.case``."""
+    rock = r.case.get("rock", "?")
+    p = float(r.case.get("ambient_pressure_pa", 0.0)) * MPA
+    return f"{what} \u2014 {rock}, {p:g} MPa"
+
+
+def _figure(size=(7.0, 4.5)) -> tuple[Figure, object]:
+    fig = Figure(figsize=size, layout="constrained")
+    return fig, fig.add_subplot()
+
+
+def _draw_particles(ax, r, snap, *, colour=GREY, values=None, cmap="viridis", norm=None,
+                    window=None, cutter=True):
+    """Draw the particles of ``snap`` as true-size disks in one EllipseCollection (mm, equal aspect).
+
+    ``colour`` is one colour or one per particle; ``values`` (one per particle) instead colours them
+    through ``cmap``/``norm``. ``window`` = (xmin, xmax, ymin, ymax) in m keeps only the particles
+    touching it and zooms there; otherwise the view spans all particles. The cutter polygon is drawn
+    on top when ``cutter``. Returns the collection (for a colorbar).
+    """
+    x = np.asarray(snap.positions, dtype=float)
+    rad = np.asarray(r.radii, dtype=float)
+    keep = np.ones(len(x), dtype=bool)
+    if window is not None:
+        x0, x1, y0, y1 = window
+        keep = (x[:, 0] + rad > x0) & (x[:, 0] - rad < x1) & (x[:, 1] + rad > y0) & (x[:, 1] - rad < y1)
+    d = 2.0 * rad[keep] * MM
+    coll = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=x[keep] * MM,
+                             offset_transform=ax.transData, linewidths=0)
+    if values is not None:
+        coll.set_array(np.asarray(values, dtype=float)[keep])
+        coll.set_cmap(cmap)
+        coll.set_norm(norm if norm is not None else Normalize())
+        coll.autoscale_None()
+    else:
+        rgba = to_rgba_array(colour)
+        coll.set_facecolor(rgba[keep] if len(rgba) == len(x) else rgba)
+    ax.add_collection(coll, autolim=False)
+    if cutter and getattr(snap, "cutter", None) is not None and len(snap.cutter) >= 3:
+        ax.add_patch(Polygon(np.asarray(snap.cutter) * MM, closed=True, facecolor="0.35",
+                             edgecolor="k", linewidth=0.8, zorder=3))
+    if window is None:
+        lo, hi = (x - rad[:, None]).min(axis=0), (x + rad[:, None]).max(axis=0)
+        pad = 0.03 * (hi - lo).max()
+        window = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
+    ax.set_xlim(window[0] * MM, window[1] * MM)
+    ax.set_ylim(window[2] * MM, window[3] * MM)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    return coll
+
+
+def _cracks(r):
+    """The crack record and its modes as strings."""
+    return r.cracks, np.asarray(r.cracks["mode"]).astype(str)
+
+
+def _tip_window(r, snap, depths: float = 6.0):
+    """A square window (m) ``depths`` cutting depths wide centred on the cutter tip (lowest vertex)."""
+    rad = np.asarray(r.radii, dtype=float)
+    depth = float(r.case.get("depth_m") or 20.0 * np.median(rad))
+    cut = getattr(snap, "cutter", None)
+    if cut is None or len(cut) == 0:
+        return None
+    tip = np.asarray(cut, dtype=float)[np.argmin(np.asarray(cut)[:, 1])]
+    h = 0.5 * depths * depth
+    return (tip[0] - h, tip[0] + h, tip[1] - h, tip[1] + h)
+
+
+def fit_line(x, y) -> tuple[float, float]:
+    """Least-squares slope ``a`` and intercept ``b`` of y = a x + b over the finite points (nan if < 2)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    if ok.sum() < 2 or np.ptp(x[ok]) == 0:
+        return float("nan"), float("nan")
+    a, b = np.polyfit(x[ok], y[ok], 1)
+    return float(a), float(b)
+
+
+def fit_label(a: float, b: float) -> str:
+    """The legend text of a line fit, e.g. ``"y = 1.43x + 58.70"`` (2 decimals)."""
+    return f"y = {a:.2f}x {'-' if b < 0 else '+'} {abs(b):.2f}"
+
+
+# ------------------------------------------------------------------------------- one-run figures
+
+def force_history(r) -> Figure:
+    """Fx and Fy on the tool (kN/m) against cut distance (mm), Fx peaks marked, mean force and mean
+    peak force as dashed lines (paper Figs. 11 and 15). Fx > 0 opposes the tool's advance."""
+    fig, ax = _figure()
+    d = np.asarray(r.distance) * MM
+    f = np.asarray(r.tool_force) * KN
+    ax.plot(d, f[:, 0], color="tab:blue", lw=0.8, label="$F_x$ (cutting)")
+    ax.plot(d, f[:, 1], color="tab:orange", lw=0.8, label="$F_y$ (normal)")
+    peaks = np.asarray(r.peaks, dtype=int)
+    if peaks.size:
+        ax.plot(d[peaks], f[peaks, 0], "v", color="tab:red", ms=4, label=f"peaks ({peaks.size})")
+    ax.axhline(r.mean_force * KN, color="k", ls="--", lw=1, label=f"mean {r.mean_force * KN:.2f} kN/m")
+    if np.isfinite(r.mean_peak_force):
+        ax.axhline(r.mean_peak_force * KN, color="tab:red", ls="--", lw=1,
+                   label=f"mean peak {r.mean_peak_force * KN:.2f} kN/m")
+    ax.set_xlabel("cut distance (mm)")
+    ax.set_ylabel("force (kN/m)")
+    ax.set_title(_title(r, "Cutting force"))
+    ax.legend(fontsize=8, loc="best", framealpha=0.8)
+    return fig
+
+
+def cracks(r) -> Figure:
+    """Final particles (light grey disks) with each crack as a short segment along the broken bond's
+    crack plane, tensile red and shear blue, at the position where it formed (paper Fig. 12)."""
+    fig, ax = _figure((8.0, 5.0))
+    snap = r.snapshots[-1]
+    _draw_particles(ax, r, snap)
+    c, modes = _cracks(r)
+    handles = []
+    for mode, colour in MODE_COLOURS.items():
+        sel = modes == mode
+        if sel.any():
+            nx, ny = c["nx"][sel].astype(float), c["ny"][sel].astype(float)
+            norm = np.hypot(nx, ny)
+            ok = norm > 0  # the crack plane is normal to the bond normal; horizontal if it is unknown
+            t = np.column_stack([np.where(ok, -ny / np.where(ok, norm, 1.0), 1.0),
+                                 np.where(ok, nx / np.where(ok, norm, 1.0), 0.0)])
+            rad = np.asarray(r.radii, dtype=float)
+            half = 0.5 * (rad[c["i"][sel]] + rad[c["j"][sel]])[:, None] * t
+            mid = np.column_stack([c["x"][sel], c["y"][sel]]).astype(float)
+            segs = np.stack([mid - half, mid + half], axis=1) * MM
+            ax.add_collection(LineCollection(segs, colors=colour, linewidths=1.2, zorder=2), autolim=False)
+        handles.append(Line2D([], [], color=colour, lw=2, label=f"{mode} ({int(sel.sum())})"))
+    ax.legend(handles=handles, fontsize=8, loc="lower left")
+    ax.set_title(_title(r, "Cracks"))
+    return fig
+
+
+def cumulative_cracks(r) -> Figure:
+    """Cumulative tensile, shear and total crack counts against cut distance (mm) (paper Fig. 13);
+    a crack's distance is the tool's cut distance at the time it formed."""
+    fig, ax = _figure()
+    d = np.asarray(r.distance, dtype=float)
+    c, modes = _cracks(r)
+    at = np.interp(c["time"], r.time, d)
+    for name, sel, colour in (("tensile", modes == "tensile", MODE_COLOURS["tensile"]),
+                              ("shear", modes == "shear", MODE_COLOURS["shear"]),
+                              ("total", np.ones(len(modes), dtype=bool), "k")):
+        xs = np.concatenate([[d[0]], np.sort(at[sel]), [d[-1]]]) * MM
+        ys = np.concatenate([[0], np.arange(1, sel.sum() + 1), [sel.sum()]])
+        ax.step(xs, ys, where="post", color=colour, label=f"{name} ({int(sel.sum())})")
+    ax.set_xlabel("cut distance (mm)")
+    ax.set_ylabel("cumulative cracks")
+    ax.set_title(_title(r, "Crack growth"))
+    ax.legend(fontsize=8, loc="upper left")
+    return fig
+
+
+def fragment_sizes(r, bins: int = 20) -> Figure:
+    """Histogram of chip areas (mm^2, log-spaced bins) with the cumulative fraction of chips by
+    number on a twin axis (paper Fig. 18). With no chips the figure says so."""
+    fig, ax = _figure()
+    a = np.asarray(getattr(r, "fragment_areas", []), dtype=float) * MM**2
+    a = a[np.isfinite(a) & (a > 0)]
+    ax.set_title(_title(r, "Chip sizes"))
+    if a.size == 0:
+        ax.text(0.5, 0.5, "no chips", ha="center", va="center", transform=ax.transAxes, fontsize=14)
+        ax.set_axis_off()
+        return fig
+    lo, hi = a.min(), a.max()
+    if hi <= lo:
+        lo, hi = lo / 1.5, hi * 1.5
+    ax.hist(a, bins=np.geomspace(lo, hi, bins + 1), color="tab:blue", alpha=0.7, edgecolor="k", lw=0.5)
+    ax.set_xscale("log")
+    ax.set_xlabel("chip area (mm$^2$)")
+    ax.set_ylabel(f"number of chips (of {a.size})")
+    ax2 = ax.twinx()
+    s = np.sort(a)
+    ax2.step(np.concatenate([[lo], s]), np.concatenate([[0.0], np.arange(1, s.size + 1) / s.size]),
+             where="post", color="tab:red")
+    ax2.set_ylim(0, 1.02)
+    ax2.set_ylabel("cumulative fraction", color="tab:red")
+    return fig
+
+
+def pore_pressure(r, depths: float = 6.0) -> Figure:
+    """Particles near the cutter tip coloured by gauge pore pressure (MPa), in a window ``depths``
+    cutting depths wide around the tip, with a colorbar (paper Fig. 10). Needs a wet run."""
+    snap = r.snapshots[-1]
+    if snap.pore_pressure is None:
+        raise ValueError("pore_pressure: the run was dry (snapshot.pore_pressure is None)")
+    fig, ax = _figure((7.0, 6.0))
+    window = _tip_window(r, snap, depths)
+    coll = _draw_particles(ax, r, snap, values=np.asarray(snap.pore_pressure) * MPA, cmap="coolwarm",
+                           window=window)
+    lo, hi = coll.norm.vmin, coll.norm.vmax
+    if lo is None or not np.isfinite([lo, hi]).all() or hi <= lo:
+        mid = lo if lo is not None and np.isfinite(lo) else 0.0
+        coll.set_norm(Normalize(mid - 0.5, mid + 0.5))
+    fig.colorbar(coll, ax=ax, label="pore pressure, gauge (MPa)", shrink=0.85)
+    ax.set_title(_title(r, "Pore pressure"))
+    return fig
+
+
+def boundary(r) -> Figure:
+    """Particles with the fluid-boundary ones highlighted (paper Fig. 8). Needs ``snapshot.boundary``."""
+    snap = r.snapshots[-1]
+    if snap.boundary is None:
+        raise ValueError("boundary: the snapshot has no boundary flags (dry run)")
+    fig, ax = _figure((8.0, 5.0))
+    b = np.asarray(snap.boundary, dtype=bool)
+    _draw_particles(ax, r, snap, colour=np.where(b, "tab:orange", GREY))
+    ax.legend(handles=[Line2D([], [], ls="", marker="o", color="tab:orange", label=f"boundary ({int(b.sum())})"),
+                       Line2D([], [], ls="", marker="o", color=GREY, label="interior")],
+              fontsize=8, loc="lower left")
+    ax.set_title(_title(r, "Boundary particles"))
+    return fig
+
+
+def chips(r) -> Figure:
+    """Particles coloured by fragment: the main body light grey, each chip its own qualitative colour
+    (paper Fig. 17). Labels are the final snapshot's ``fragment``."""
+    fig, ax = _figure((8.0, 5.0))
+    snap = r.snapshots[-1]
+    labels = np.asarray(snap.fragment)
+    main = r.main_body_label
+    chip = labels != main
+    _, rank = np.unique(labels[chip], return_inverse=True)
+    palette = np.concatenate([_TAB20[0::2], _TAB20[1::2]])  # strong colours first, then the pale ones
+    colours = np.tile(to_rgba(GREY)[:3], (len(labels), 1))
+    colours[chip] = palette[rank.ravel() % len(palette)]
+    _draw_particles(ax, r, snap, colour=colours)
+    n = len(np.unique(labels[chip]))
+    ax.set_title(_title(r, f"Chips ({n})"))
+    return fig
+
+
+_RUN_FIGURES = {"force_history": force_history, "cracks": cracks, "cumulative_cracks": cumulative_cracks,
+                "fragment_sizes": fragment_sizes, "pore_pressure": pore_pressure, "boundary": boundary,
+                "chips": chips}
+
+
+def _save(fig: Figure, path: Path) -> Path:
+    fig.savefig(path, dpi=DPI)
+    fig.clear()
+    return path
+
+
+def save_figures(r, out_dir) -> list[Path]:
+    """Write every figure of one cutting result as ``<name>.png`` (150 dpi) into ``out_dir``.
+
+    Names: force_history, cracks, cumulative_cracks, fragment_sizes, pore_pressure, boundary, chips.
+    pore_pressure and boundary are skipped on a dry run (final ``snapshot.pore_pressure is None``);
+    boundary is also skipped when the snapshot has no boundary flags. ``r`` needs: time (n,) s,
+    distance (n,) m, tool_force (n, 2) N/m, peaks (int indices), mean_force and mean_peak_force N/m,
+    cracks (structured: time, x, y, mode, i, j, nx, ny), radii (N,) m, snapshots[-1] with positions
+    (N, 2) m, pore_pressure (N,) Pa or None, boundary (N,) bool or None, fragment (N,) int and cutter
+    (k, 2) m, fragment_areas (c,) m^2, main_body_label and case {rock, ambient_pressure_pa, depth_m}.
+    Returns the paths written, in the order above.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    snap = r.snapshots[-1]
+    wet = snap.pore_pressure is not None
+    paths = []
+    for name, draw in _RUN_FIGURES.items():
+        if name == "pore_pressure" and not wet:
+            continue
+        if name == "boundary" and (not wet or snap.boundary is None):
+            continue
+        paths.append(_save(draw(r), out / f"{name}.png"))
+    return paths
+
+
+# --------------------------------------------------------------------------- pressure-sweep figures
+
+def _by_rock(rows):
+    """{rock: rows sorted by ambient pressure}, rocks in first-seen order."""
+    groups: dict[str, list[dict]] = {}
+    for row in rows:
+        groups.setdefault(str(row["rock"]), []).append(row)
+    return {k: sorted(v, key=lambda row: float(row["ambient_pressure_pa"])) for k, v in groups.items()}
+
+
+def _column(rows, key, scale=1.0) -> np.ndarray:
+    return np.array([float(row[key]) if row.get(key) is not None else np.nan for row in rows]) * scale
+
+
+def _trend_axes(title: str, ylabel: str):
+    fig, ax = _figure((6.5, 4.5))
+    ax.set_xlabel("ambient pressure (MPa)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    return fig, ax
+
+
+def crack_ratio_figure(rows) -> Figure:
+    """Tensile/shear crack ratio against ambient pressure (MPa), one line per rock (paper Fig. 14).
+    A run with no shear cracks has ratio nan (a gap in the line)."""
+    fig, ax = _trend_axes("Tensile / shear crack ratio", "tensile / shear cracks")
+    for rock, rs in _by_rock(rows).items():
+        t, s = _column(rs, "cracks_tensile"), _column(rs, "cracks_shear")
+        ratio = np.divide(t, s, out=np.full_like(t, np.nan), where=s > 0)
+        ax.plot(_column(rs, "ambient_pressure_pa", MPA), ratio, "o-", label=rock)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def force_trend_figure(rows) -> Figure:
+    """Mean force and mean peak force (kN/m) against ambient pressure (MPa) per rock, each with a
+    dashed least-squares line whose equation "y = a x + b" is its legend entry (paper Fig. 16)."""
+    fig, ax = _trend_axes("Cutting force vs pressure", "force (kN/m)")
+    for k, (rock, rs) in enumerate(_by_rock(rows).items()):
+        p = _column(rs, "ambient_pressure_pa", MPA)
+        for key, name, marker, shade in (("mean_force_n_per_m", "mean force", "o", 0),
+                                         ("mean_peak_force_n_per_m", "mean peak force", "s", 1)):
+            colour = _TAB20[(2 * k + shade) % len(_TAB20)]
+            f = _column(rs, key, KN)
+            ax.plot(p, f, marker, color=colour, label=f"{rock}, {name}")
+            a, b = fit_line(p, f)
+            if np.isfinite(a):
+                xs = np.array([np.nanmin(p), np.nanmax(p)])
+                ax.plot(xs, a * xs + b, "--", color=colour, lw=1, label=fit_label(a, b))
+    ax.legend(fontsize=7)
+    return fig
+
+
+def specific_energy_figure(rows) -> Figure:
+    """Specific energy (MJ/m^3) against ambient pressure (MPa), one line per rock (paper Fig. 19)."""
+    fig, ax = _trend_axes("Specific energy vs pressure", "specific energy (MJ/m$^3$)")
+    for rock, rs in _by_rock(rows).items():
+        ax.plot(_column(rs, "ambient_pressure_pa", MPA), _column(rs, "specific_energy_j_per_m3", MPA),
+                "o-", label=rock)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def pressure_trends(rows, out_dir) -> list[Path]:
+    """Write the sweep figures into ``out_dir``: crack_ratio_vs_pressure.png, force_vs_pressure.png,
+    specific_energy_vs_pressure.png (150 dpi). ``rows`` are dicts with rock, ambient_pressure_pa,
+    mean_force_n_per_m, mean_peak_force_n_per_m, specific_energy_j_per_m3, cracks_tensile and
+    cracks_shear (SI). Returns the paths written."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return [_save(crack_ratio_figure(rows), out / "crack_ratio_vs_pressure.png"),
+            _save(force_trend_figure(rows), out / "force_vs_pressure.png"),
+            _save(specific_energy_figure(rows), out / "specific_energy_vs_pressure.png")]

@@ -1,0 +1,201 @@
+"""The result of a cutting run: its records as numpy arrays and what the paper reports from them
+(physics.md section 5). Built by `Simulation.run`, written by `save`, read back by `Result.load`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import analysis
+from .cutting import Snapshot
+
+
+@dataclass
+class Result:
+    """A cutting run's records (SI units, per metre of thickness).
+
+    Attributes
+    ----------
+    case : dict
+        The case: rock, ambient_pressure_pa, width_m, height_m, depth_m, speed_m_per_s, angles,
+        engage_distance_m (cut distance from which the cut counts as engaged), ...
+    time, distance : (n,) s, m
+        One record per `record_spacing` of cut: simulated time and the tool's advance.
+    tool_force : (n, 2) N/m
+        Fx (> 0 opposes the tool's advance) and Fy (> 0 pulls the tool into the rock), each the mean
+        over its record interval.
+    cracks : structured array
+        One record per broken bond: time, step, x, y, mode, i, j, nx, ny.
+    radii, soft, fixed : (N,) m, bool, bool
+    initial_positions : (N, 2) m
+        After packing, before settling.
+    bond_pairs : (m, 2) int
+    snapshots : list of Snapshot
+        The state after settling, every `snapshot_interval`, and at the end.
+    run : dict
+        particles, steps, dt_s, backend, wall_time_s, stage_times_s, energy_j_per_m, interrupted,
+        error (the divergence message, or None), version.
+    """
+
+    case: dict
+    time: np.ndarray
+    distance: np.ndarray
+    tool_force: np.ndarray
+    cracks: np.ndarray
+    radii: np.ndarray
+    soft: np.ndarray
+    fixed: np.ndarray
+    initial_positions: np.ndarray
+    bond_pairs: np.ndarray
+    snapshots: list[Snapshot]
+    run: dict
+    _fragments: dict = field(init=False, repr=False)
+
+    def __post_init__(self):
+        last = self.snapshots[-1]
+        self._fragments = analysis.fragments(last.fragment, self.radii, self.fixed, last.positions)
+
+    @classmethod
+    def from_simulation(cls, sim, case, *, interrupted: bool, error: str | None) -> "Result":
+        from . import __version__
+
+        h = case.tool.history
+        return cls(
+            case=dict(case.description),
+            time=h["time"], distance=h["dx"],
+            # The wall records the particles' force on it; the paper's Fx opposes the advance (-x)
+            # and its Fy pulls the tool down into the rock (-y).
+            tool_force=-np.column_stack([h["fx"], h["fy"]]),
+            cracks=sim.cracks, radii=sim.radii, soft=sim.soft, fixed=sim.fixed,
+            initial_positions=case.specimen.positions, bond_pairs=case.specimen.bond_pairs,
+            snapshots=list(case.snapshots),
+            run={
+                "particles": len(sim), "steps": sim.steps, "dt_s": sim.dt, "backend": case.backend,
+                "wall_time_s": case.wall_time, "stage_times_s": sim.stage_times, "energy_j_per_m": sim.energy,
+                "interrupted": interrupted, "error": error, "version": __version__,
+            },
+        )
+
+    # -- forces ----------------------------------------------------------------------------------
+
+    @property
+    def engaged(self) -> np.ndarray:
+        """Records of the engaged cut (the tip at least one cutting depth inside the block), (n,) bool."""
+        return analysis.engaged(self.distance, self.case["engage_distance_m"])
+
+    @property
+    def mean_force(self) -> float:
+        """Mean cutting force Fx over the engaged cut, N/m (nan before engagement)."""
+        return analysis.mean_force(self.tool_force[:, 0], self.engaged)
+
+    @property
+    def mean_normal_force(self) -> float:
+        """Mean Fy over the engaged cut, N/m."""
+        return analysis.mean_force(self.tool_force[:, 1], self.engaged)
+
+    @property
+    def peaks(self) -> np.ndarray:
+        """Indices of the records at the peaks of Fx (analysis.PEAK_METHOD)."""
+        return analysis.force_peaks(self.tool_force[:, 0], self.engaged)
+
+    @property
+    def mean_peak_force(self) -> float:
+        """Mean of Fx at its peaks, N/m (nan without peaks)."""
+        p = self.peaks
+        return float(self.tool_force[p, 0].mean()) if len(p) else float("nan")
+
+    # -- cracks, fragments, energy ----------------------------------------------------------------
+
+    def crack_counts(self) -> dict[str, np.ndarray]:
+        """Cumulative cracks by mode at each record: {"tensile", "shear", "total"} -> (n,) int."""
+        return analysis.cumulative_cracks(self.cracks, self.time)
+
+    def fragments(self) -> dict:
+        """The chips at the end (analysis.fragments): main_body_label, main_body_area, and per chip
+        label, particles, area (m^2) and centroid (m), largest first."""
+        return self._fragments
+
+    @property
+    def main_body_label(self) -> int:
+        return self._fragments["main_body_label"]
+
+    @property
+    def fragment_areas(self) -> np.ndarray:
+        """Chip areas, m^2, largest first."""
+        return self._fragments["area"]
+
+    @property
+    def removed_area(self) -> float:
+        """Original area less the main body's, m^2 per metre (sums of disk areas)."""
+        return float(np.pi * (self.radii**2).sum() - self._fragments["main_body_area"])
+
+    @property
+    def cut_distance(self) -> float:
+        """How far the tool advanced, m."""
+        return float(self.snapshots[-1].distance)
+
+    def specific_energy(self) -> float:
+        """SE = F_mean L / V (the paper's Eq. 14), J/m^3: mean cutting force times the cut distance
+        over the removed area."""
+        return analysis.specific_energy(self.mean_force, self.cut_distance, self.removed_area)
+
+    @property
+    def positions(self) -> np.ndarray:
+        """Final positions, (N, 2) m."""
+        return self.snapshots[-1].positions
+
+    def summary(self) -> dict:
+        """The run's numbers, JSON-ready (NaN becomes None)."""
+        modes = self.cracks["mode"]
+        tensile, shear = int((modes == "tensile").sum()), int((modes == "shear").sum())
+        areas = self.fragment_areas
+        numbers = {
+            "mean_force_n_per_m": self.mean_force,
+            "mean_normal_force_n_per_m": self.mean_normal_force,
+            "mean_peak_force_n_per_m": self.mean_peak_force,
+            "peaks": int(len(self.peaks)),
+            "peak_method": analysis.PEAK_METHOD,
+            "specific_energy_j_per_m3": self.specific_energy(),
+            "removed_area_m2": self.removed_area,
+            "cracks_tensile": tensile,
+            "cracks_shear": shear,
+            "tensile_shear_ratio": analysis.tensile_shear_ratio(tensile, shear),
+            "fragments": int(len(areas)),
+            "fragment_area_median_m2": float(np.median(areas)) if len(areas) else None,
+            "fragment_area_mean_m2": float(areas.mean()) if len(areas) else None,
+            "fragment_area_largest_m2": float(areas[0]) if len(areas) else None,
+            "cut_distance_m": self.cut_distance,
+        }
+        out = {k: _json(v) for k, v in numbers.items()}
+        out.update({k: _json(v) for k, v in self.run.items()})
+        out["case"] = self.case
+        return out
+
+    # -- files -----------------------------------------------------------------------------------
+
+    def save(self, directory, *, figures: bool = True, snapshots: bool = True):
+        """Write the result folder (io.save): summary.json, CSV tables, VTK snapshots with a .pvd
+        collection (unless `snapshots` is False), PNG figures (unless `figures` is False) and
+        result.npz (what `load` reads). Returns the folder's Path."""
+        from . import io
+
+        return io.save(self, directory, figures=figures, snapshots=snapshots)
+
+    @classmethod
+    def load(cls, directory) -> "Result":
+        """Read a folder written by `save`."""
+        from . import io
+
+        return io.load(directory)
+
+
+def _json(v):
+    """A JSON-ready copy of `v`: numpy scalars as Python numbers, NaN as None."""
+    if isinstance(v, dict):
+        return {k: _json(x) for k, x in v.items()}
+    if isinstance(v, (float, np.floating)):
+        return None if not np.isfinite(v) else float(v)
+    if isinstance(v, np.integer):
+        return int(v)
+    return v

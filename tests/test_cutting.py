@@ -1,0 +1,212 @@
+"""The cutting case end to end and what it reports: force peaks, specific energy, fragments,
+the result folder, and a clean stop on Ctrl-C (physics.md sections 4-5)."""
+
+import json
+
+import numpy as np
+import pytest
+
+import smsdem as sd
+from smsdem import analysis
+from smsdem.cutting import Snapshot
+
+
+def saw_tooth(teeth: int, per_tooth: int = 50, peak: float = 10e3):
+    """A force that ramps from 0.2 peak up to `peak` and drops, `teeth` times (N/m)."""
+    ramp = np.linspace(0.2 * peak, peak, per_tooth)
+    return np.tile(ramp, teeth)
+
+
+def test_peaks_of_a_saw_tooth_are_its_teeth():
+    fx = saw_tooth(7)
+    # A little noise must not add peaks: it is far below the prominence threshold.
+    noisy = fx + 50.0 * np.sin(np.arange(len(fx)) * 2.1)
+    peaks = analysis.force_peaks(noisy, np.ones(len(fx), bool))
+    # The last tooth has no drop after it, so it is not a peak; the other six are.
+    assert len(peaks) == 6
+    assert np.allclose(fx[peaks], 10e3, rtol=0.01)
+
+
+def test_peaks_only_inside_the_engaged_records():
+    fx = saw_tooth(6)
+    mask = np.zeros(len(fx), bool)
+    mask[100:] = True  # the first two teeth happen before engagement
+    peaks = analysis.force_peaks(fx, mask)
+    assert len(peaks) == 3 and peaks.min() >= 100
+
+
+def test_specific_energy_of_a_known_removed_area():
+    # 20 kN/m over 0.1 m of cut removing 1.5e-3 m^2 (15 mm deep): 1.33 MJ/m^3.
+    assert analysis.specific_energy(20e3, 0.1, 1.5e-3) == pytest.approx(20e3 * 0.1 / 1.5e-3)
+    assert np.isnan(analysis.specific_energy(20e3, 0.1, 0.0))
+
+
+def test_fragments_of_a_hand_built_bond_graph():
+    # Particles 0-3 form the main body (3 is fixed); 4-5 a chip; 6 a single loose grain.
+    pairs = np.array([[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 6]])
+    intact = np.array([True, True, True, False, True, False])
+    labels = analysis.fragment_labels(7, pairs, intact)
+    assert labels.tolist() == [0, 0, 0, 0, 1, 1, 2]
+    radii = np.array([1.0, 1.0, 1.0, 1.0, 2.0, 1.0, 0.5]) * 1e-3
+    fixed = np.array([False, False, False, True, False, False, False])
+    x = np.column_stack([np.arange(7) * 2e-3, np.zeros(7)])
+    f = analysis.fragments(labels, radii, fixed, x)
+    assert f["main_body_label"] == 0
+    assert f["main_body_area"] == pytest.approx(4 * np.pi * 1e-6)
+    assert f["label"].tolist() == [1, 2]  # largest first
+    assert f["particles"].tolist() == [2, 1]
+    assert f["area"] == pytest.approx([np.pi * 5e-6, np.pi * 0.25e-6])
+    # The chip's centroid is weighted by the disk areas: 4:1 towards particle 4.
+    assert f["centroid"][0] == pytest.approx([(4 * 8e-3 + 10e-3) / 5, 0.0])
+
+
+def test_fragment_labels_refuse_a_pair_outside_the_particles():
+    with pytest.raises(ValueError, match="pairs: pair 0"):
+        analysis.fragment_labels(2, np.array([[0, 5]]), np.array([True]))
+
+
+def test_cumulative_cracks_count_by_mode():
+    cracks = np.zeros(3, dtype=sd.records.CRACK_DTYPE)
+    cracks["time"] = [1.0, 2.0, 3.0]
+    cracks["mode"] = ["tensile", "shear", "tensile"]
+    c = analysis.cumulative_cracks(cracks, np.array([0.5, 2.0, 5.0]))
+    assert c["tensile"].tolist() == [0, 1, 2]
+    assert c["shear"].tolist() == [0, 1, 1]
+    assert c["total"].tolist() == [0, 2, 3]
+
+
+# -- the cutting case ----------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def block():
+    return sd.Specimen.rectangle(0.024, 0.01, sd.BLACK, seed=3)
+
+
+@pytest.fixture(scope="module")
+def cut(block):
+    sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002), snapshot_interval=1e-3)
+    result = sim.run(distance=0.004)
+    return sim, result
+
+
+def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut):
+    sim, r = cut
+    s = r.summary()
+    assert s["mean_force_n_per_m"] > 0, "the rock must resist the tool's advance"
+    assert s["cracks_tensile"] + s["cracks_shear"] > 0
+    assert s["cut_distance_m"] == pytest.approx(0.004, rel=1e-3)
+    e = r.run["energy_j_per_m"]
+    assert e["boundary_work"] > 0 and abs(e["balance"]) < 0.01 * e["boundary_work"], e
+    # The tool's work is the integral of its force over the advance: at least the mean force times
+    # the engaged stretch of the cut.
+    engaged = r.cut_distance - r.case["engage_distance_m"]
+    assert e["boundary_work"] >= 0.5 * r.mean_force * engaged
+    assert s["backend"] == "cpu" and s["particles"] == len(sim)
+
+
+def test_fixed_particles_are_the_right_and_bottom_edges(cut, block):
+    _, r = cut
+    x = block.positions
+    layer = 2 * block.rock.r_max
+    expected = (x[:, 0] > block.outline[:, 0].max() - layer) | (x[:, 1] < layer)
+    assert np.array_equal(r.fixed, expected)
+    assert np.array_equal(r.snapshots[-1].positions[r.fixed], x[r.fixed]), "fixed particles never move"
+
+
+def test_snapshots_follow_the_cut(cut):
+    _, r = cut
+    times = [s.time for s in r.snapshots]
+    assert times == sorted(times) and len(times) >= 3
+    assert r.snapshots[0].distance == 0.0  # after settling, before the cut
+    assert r.snapshots[-1].distance == pytest.approx(r.cut_distance)
+
+
+def test_the_main_body_and_chips_partition_the_particles(cut):
+    _, r = cut
+    f = r.fragments()
+    total = np.pi * (r.radii**2).sum()
+    assert f["main_body_area"] + f["area"].sum() == pytest.approx(total)
+    assert r.removed_area == pytest.approx(f["area"].sum())
+
+
+def test_a_result_folder_round_trips(cut, tmp_path):
+    _, r = cut
+    out = r.save(tmp_path / "run")
+    for name in ("summary.json", "force_history.csv", "cracks.csv", "fragments.csv", "snapshots.pvd",
+                 "figures/force_history.png", "figures/chips.png"):
+        assert (out / name).is_file(), name
+    assert len(list((out / "snapshots").glob("particles_*.vtp"))) == len(r.snapshots)
+    back = sd.Result.load(out)
+    assert back.summary() == json.loads((out / "summary.json").read_text())
+    assert back.summary() == r.summary()
+    for name in ("time", "distance", "tool_force", "cracks", "radii", "fixed", "bond_pairs"):
+        assert np.array_equal(getattr(back, name), getattr(r, name)), name
+    for a, b in zip(back.snapshots, r.snapshots):
+        assert a.time == b.time and np.array_equal(a.positions, b.positions) and np.array_equal(a.fragment, b.fragment)
+    header = (out / "force_history.csv").read_text().splitlines()[0]
+    assert header == "time_s,distance_m,fx_n_per_m,fy_n_per_m,engaged,peak"
+
+
+def test_ctrl_c_stops_cleanly_and_keeps_the_records(block, monkeypatch):
+    sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002), settle=0.0)
+    calls = {"n": 0}
+    step = sim.step
+
+    def interrupted_step(n=1):
+        calls["n"] += 1
+        if calls["n"] == 5:
+            raise KeyboardInterrupt
+        step(n)
+
+    monkeypatch.setattr(sim, "step", interrupted_step)
+    r = sim.run(distance=0.003)
+    assert r.run["interrupted"] is True
+    assert 0 < r.cut_distance < 0.003
+    assert len(r.time) > 0 and r.snapshots[-1].time == sim.time
+
+
+def test_bad_cutting_input_is_refused_before_any_work(block):
+    with pytest.raises(ValueError, match="cutter.depth"):
+        sd.Cutter.wedge(depth=-0.01)
+    with pytest.raises(ValueError, match="cutter.inclination"):
+        sd.Cutter.wedge(inclination=95)
+    with pytest.raises(ValueError, match="cutter.depth: .* more than half"):
+        sd.Simulation(block, sd.Cutter.wedge(depth=0.008))
+    with pytest.raises(ValueError, match='backend: "gpu"'):
+        sd.Simulation(block, sd.Cutter.wedge(depth=0.002), backend="gpu")
+    sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002))
+    with pytest.raises(ValueError, match="fixed right edge"):
+        sim.run(distance=0.05)
+    with pytest.raises(ValueError, match="not both"):
+        sim.run(distance=0.001, duration=1e-3)
+    assert sim.steps == 0
+
+
+def test_the_paper_wedge_has_a_15_degree_rake():
+    c = sd.Cutter.wedge()
+    assert c.rake_angle == pytest.approx(15.0)
+    tip, rake_end, _ = c.polygon([0.0, 0.0])
+    assert np.degrees(np.arctan2(-rake_end[0], rake_end[1])) == pytest.approx(15.0)
+
+
+def _result_with(snapshot_count=1):
+    """A Result built from arrays (no simulation), for checks on the file format alone."""
+    n = 4
+    snap = Snapshot(time=0.0, distance=0.0, positions=np.zeros((n, 2)), velocities=np.zeros((n, 2)), pore_pressure=None,
+                    boundary=None, fragment=np.arange(n), bond_intact=np.zeros(0, bool), cutter=np.eye(3)[:, :2])
+    return sd.Result(case={"engage_distance_m": 0.0, "rock": "test", "ambient_pressure_pa": 0.0}, time=np.zeros(0),
+                     distance=np.zeros(0), tool_force=np.zeros((0, 2)), cracks=np.zeros(0, sd.records.CRACK_DTYPE),
+                     radii=np.full(n, 1e-3), soft=np.zeros(n, bool), fixed=np.array([1, 0, 0, 0], bool),
+                     initial_positions=np.zeros((n, 2)), bond_pairs=np.zeros((0, 2), np.int64),
+                     snapshots=[snap] * snapshot_count, run={"interrupted": False})
+
+
+def test_an_empty_result_summarises_without_numbers_it_does_not_have():
+    s = _result_with().summary()
+    assert s["mean_force_n_per_m"] is None and s["mean_peak_force_n_per_m"] is None
+    assert s["fragments"] == 3 and s["tensile_shear_ratio"] is None
+
+
+def test_loading_a_folder_that_is_not_a_result_says_so(tmp_path):
+    with pytest.raises(FileNotFoundError, match="result.npz"):
+        sd.Result.load(tmp_path)

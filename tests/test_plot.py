@@ -1,0 +1,172 @@
+"""Figures of a cutting run (smsdem.plot) drawn from a synthetic result; no simulation needed."""
+
+import re
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from smsdem import plot
+
+RUN_FIGURES = ["force_history", "cracks", "cumulative_cracks", "fragment_sizes", "pore_pressure",
+               "boundary", "chips"]
+CRACK_DTYPE = [("time", "f8"), ("step", "i8"), ("x", "f8"), ("y", "f8"), ("mode", "U7"),
+               ("i", "i8"), ("j", "i8"), ("nx", "f8"), ("ny", "f8")]
+
+
+def synthetic_result(*, wet=True, n_cracks=(4, 3), chips=True):
+    """A 20 x 10 block of 0.5 mm disks (200 particles), a wedge at its top-left, a saw-tooth Fx."""
+    rad = 0.5e-3
+    cols, rows = 20, 10
+    gx, gy = np.meshgrid(np.arange(cols), np.arange(rows))
+    x = np.column_stack([(2 * gx + (gy % 2)).ravel() * rad, (np.sqrt(3) * gy).ravel() * rad])
+    n = len(x)
+    radii = np.full(n, rad)
+    top = x[:, 1].max()
+
+    t = np.linspace(0.0, 0.1, 401)
+    d = 0.1 * t  # 0.1 m/s -> 10 mm
+    fx = 500.0 + 1000.0 * ((d * 1e3) % 2.0) / 2.0  # N/m, a saw-tooth of 2 mm period
+    fy = 0.3 * fx
+    peaks = np.flatnonzero(np.diff(fx) < 0)
+
+    nt, ns = n_cracks
+    cr = np.zeros(nt + ns, dtype=CRACK_DTYPE)
+    cr["time"] = np.linspace(0.01, 0.09, nt + ns)
+    cr["step"] = np.arange(nt + ns) * 100
+    cr["mode"] = ["tensile"] * nt + ["shear"] * ns
+    cr["i"] = np.arange(nt + ns) + 150
+    cr["j"] = cr["i"] + 1
+    cr["x"] = 0.5 * (x[cr["i"], 0] + x[cr["j"], 0])
+    cr["y"] = 0.5 * (x[cr["i"], 1] + x[cr["j"], 1])
+    cr["nx"], cr["ny"] = 1.0, 0.0
+
+    fragment = np.zeros(n, dtype=int)
+    areas = np.array([])
+    if chips:
+        upper_right = np.flatnonzero((x[:, 1] > top - 2 * rad) & (x[:, 0] > 0.01))
+        for k, group in enumerate(np.array_split(upper_right, 3), start=1):
+            fragment[group] = k
+        areas = np.array([np.pi * rad**2 * (fragment == k).sum() for k in (1, 2, 3)])
+
+    cutter = np.array([[4e-3, top - 1e-3], [8e-3, top - 1e-3], [8e-3, top + 5e-3], [2e-3, top + 5e-3]])
+    snap = SimpleNamespace(
+        time=t[-1], distance=d[-1], positions=x, velocities=np.zeros_like(x),
+        pore_pressure=(20e6 * x[:, 1] / top - 5e6) if wet else None,
+        boundary=(x[:, 1] > top - rad) if wet else None,
+        fragment=fragment, bond_intact=np.ones(n - 1, dtype=bool), cutter=cutter)
+    return SimpleNamespace(
+        time=t, distance=d, tool_force=np.column_stack([fx, fy]), peaks=peaks,
+        mean_force=float(fx.mean()), mean_peak_force=float(fx[peaks].mean()) if peaks.size else float("nan"),
+        cracks=cr, radii=radii, initial_positions=x.copy(), soft=np.zeros(n, bool), fixed=np.zeros(n, bool),
+        snapshots=[snap], bond_pairs=np.column_stack([np.arange(n - 1), np.arange(1, n)]),
+        fragment_areas=areas, main_body_label=0,
+        case={"rock": "black", "ambient_pressure_pa": 20e6, "speed_m_per_s": 0.1, "depth_m": 2e-3})
+
+
+def assert_pngs(paths, names):
+    assert [p.name for p in paths] == [f"{name}.png" for name in names]
+    for p in paths:
+        data = p.read_bytes()
+        assert data.startswith(b"\x89PNG"), p
+        assert len(data) > 5000, p
+
+
+def test_save_figures_writes_all_seven(tmp_path):
+    out = tmp_path / "figs" / "nested"
+    paths = plot.save_figures(synthetic_result(), out)
+    assert_pngs(paths, RUN_FIGURES)
+    assert sorted(p.name for p in out.iterdir()) == sorted(f"{n}.png" for n in RUN_FIGURES)
+
+
+def test_dry_run_skips_the_fluid_figures(tmp_path):
+    paths = plot.save_figures(synthetic_result(wet=False), tmp_path)
+    assert_pngs(paths, [n for n in RUN_FIGURES if n not in ("pore_pressure", "boundary")])
+    with pytest.raises(ValueError, match="dry"):
+        plot.pore_pressure(synthetic_result(wet=False))
+
+
+def test_no_chips_and_no_cracks_do_not_crash(tmp_path):
+    r = synthetic_result(n_cracks=(0, 0), chips=False)
+    r.cracks = np.zeros(0, dtype=CRACK_DTYPE)
+    r.peaks = np.array([], dtype=int)
+    r.mean_peak_force = float("nan")
+    assert_pngs(plot.save_figures(r, tmp_path), RUN_FIGURES)
+    texts = [t.get_text() for t in plot.fragment_sizes(r).axes[0].texts]
+    assert "no chips" in texts
+
+
+def test_titles_legends_and_units():
+    r = synthetic_result()
+    fig = plot.cracks(r)
+    ax = fig.axes[0]
+    assert "black, 20 MPa" in ax.get_title()
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["tensile (4)", "shear (3)"]
+    assert ax.get_xlabel() == "x (mm)"
+    fh = plot.force_history(r).axes[0]
+    assert fh.get_ylabel() == "force (kN/m)" and fh.get_xlabel() == "cut distance (mm)"
+    # Force lines are in kN/m: the saw-tooth tops out just under 1.5 kN/m.
+    assert fh.get_lines()[0].get_ydata().max() == pytest.approx(1.5, abs=0.02)
+
+
+def test_cumulative_cracks_reach_the_totals():
+    ax = plot.cumulative_cracks(synthetic_result()).axes[0]
+    finals = {line.get_label().split()[0]: line.get_ydata()[-1] for line in ax.get_lines()}
+    assert finals == {"tensile": 4, "shear": 3, "total": 7}
+
+
+def test_pore_pressure_zooms_on_the_tool_tip():
+    r = synthetic_result()
+    ax = plot.pore_pressure(r).axes[0]
+    tip = r.snapshots[-1].cutter[0] * 1e3  # lowest vertex, mm
+    half = 3 * r.case["depth_m"] * 1e3
+    assert ax.get_xlim() == pytest.approx((tip[0] - half, tip[0] + half))
+    assert ax.get_ylim() == pytest.approx((tip[1] - half, tip[1] + half))
+
+
+def test_chips_colours_main_body_grey():
+    r = synthetic_result()
+    coll = plot.chips(r).axes[0].collections[0]
+    faces = coll.get_facecolors()
+    main = r.snapshots[-1].fragment == 0
+    assert np.allclose(faces[main, :3], 0.85)
+    assert len({tuple(c) for c in faces[~main]}) == 3
+
+
+def sweep_rows(zero_shear=False):
+    rows = []
+    for rock, (a, b) in {"black": (1.43, 58.7), "white": (0.8, 30.0)}.items():
+        for p in (0.0, 5.0, 10.0, 20.0):
+            rows.append({"rock": rock, "ambient_pressure_pa": p * 1e6,
+                         "mean_force_n_per_m": (a * p + b) * 1e3,
+                         "mean_peak_force_n_per_m": (2 * a * p + b + 10) * 1e3,
+                         "specific_energy_j_per_m3": (3 + 0.1 * p) * 1e6,
+                         "cracks_tensile": 100 - 2 * p, "cracks_shear": 0 if zero_shear and p == 0 else 10 + p})
+    return rows
+
+
+def test_pressure_trends_writes_three_files_and_fits_lines(tmp_path):
+    paths = plot.pressure_trends(sweep_rows(), tmp_path / "sweep")
+    assert [p.name for p in paths] == ["crack_ratio_vs_pressure.png", "force_vs_pressure.png",
+                                       "specific_energy_vs_pressure.png"]
+    for p in paths:
+        assert p.read_bytes().startswith(b"\x89PNG") and p.stat().st_size > 5000
+    texts = [t.get_text() for t in plot.force_trend_figure(sweep_rows()).axes[0].get_legend().get_texts()]
+    assert "y = 1.43x + 58.70" in texts  # black mean force
+    assert "y = 2.86x + 68.70" in texts  # black mean peak force
+    assert "y = 0.80x + 30.00" in texts  # white mean force
+    fits = [tuple(map(float, m.groups())) for t in texts if (m := re.fullmatch(r"y = (\S+)x \+ (\S+)", t))]
+    assert len(fits) == 4
+
+
+def test_fit_label_and_degenerate_fits():
+    assert plot.fit_label(-0.5, -2.0) == "y = -0.50x - 2.00"
+    assert np.isnan(plot.fit_line([1.0], [2.0])[0])
+    assert plot.fit_line([0, 1, 2, np.nan], [1, 3, 5, 9]) == pytest.approx((2.0, 1.0))
+
+
+def test_zero_shear_cracks_give_nan_ratio(tmp_path):
+    ax = plot.crack_ratio_figure(sweep_rows(zero_shear=True)).axes[0]
+    black = ax.get_lines()[0].get_ydata()
+    assert np.isnan(black[0]) and black[1] == pytest.approx(90 / 15)
+    assert len(plot.pressure_trends(sweep_rows(zero_shear=True), tmp_path)) == 3
