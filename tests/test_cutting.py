@@ -65,6 +65,15 @@ def test_fragment_labels_refuse_a_pair_outside_the_particles():
         analysis.fragment_labels(2, np.array([[0, 5]]), np.array([True]))
 
 
+def test_the_area_weighted_median_chip_is_where_half_the_removed_area_lies():
+    # One 12 mm^2 chip and ten 1 mm^2 grains: the plain median is a grain, d50 the chip.
+    areas = np.array([12.0] + [1.0] * 10) * 1e-6
+    assert np.median(areas) == 1e-6
+    assert analysis.area_median(areas) == 12e-6
+    assert analysis.area_median(np.array([1.0, 1.0, 1.0, 1.0]) * 1e-6) == 1e-6
+    assert np.isnan(analysis.area_median(np.zeros(0)))
+
+
 def test_cumulative_cracks_count_by_mode():
     cracks = np.zeros(3, dtype=sd.records.CRACK_DTYPE)
     cracks["time"] = [1.0, 2.0, 3.0]
@@ -154,7 +163,7 @@ def test_ctrl_c_stops_cleanly_and_keeps_the_records(block, monkeypatch):
 
     def interrupted_step(n=1):
         calls["n"] += 1
-        if calls["n"] == 5:
+        if calls["n"] == 100:
             raise KeyboardInterrupt
         step(n)
 
@@ -210,3 +219,36 @@ def test_an_empty_result_summarises_without_numbers_it_does_not_have():
 def test_loading_a_folder_that_is_not_a_result_says_so(tmp_path):
     with pytest.raises(FileNotFoundError, match="result.npz"):
         sd.Result.load(tmp_path)
+
+
+def test_a_wet_cut_gives_the_same_numbers_on_one_thread_or_two(block):
+    runs = []
+    for threads in (1, 2):
+        sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002), fluid=sd.SEAWATER, ambient_pressure=20e6, threads=threads)
+        runs.append(sim.run(distance=0.002))
+    one, two = runs
+    assert np.array_equal(one.tool_force, two.tool_force)
+    assert np.array_equal(one.cracks, two.cracks)
+    assert np.array_equal(one.snapshots[-1].pore_pressure, two.snapshots[-1].pore_pressure)
+
+
+def test_a_diverged_cut_raises_with_its_records_and_the_case_saves_them(monkeypatch, tmp_path):
+    from smsdem.case import Case
+    from smsdem.simulation import Simulation
+
+    real_step = Simulation.step
+    calls = {"n": 0}
+
+    def diverging_step(self, n=1):
+        calls["n"] += self._case is not None  # the packing steps simulations of its own
+        if calls["n"] == 4:
+            raise sd.DivergenceError("particle 7 left the domain", step=self.steps, time=self.time, particle=7)
+        real_step(self, n)
+
+    monkeypatch.setattr(Simulation, "step", diverging_step)
+    case = Case(scale=0.1, distance=0.003, dry=True)
+    with pytest.raises(sd.DivergenceError) as e:
+        case.run(tmp_path / "run", progress=False)
+    assert e.value.result.run["error"] == "particle 7 left the domain"
+    saved = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert saved["error"] == "particle 7 left the domain" and saved["steps"] > 0

@@ -91,6 +91,16 @@ def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, position
     }
 
 
+def area_median(areas: np.ndarray) -> float:
+    """The area-weighted median chip size d50, m^2: half the removed area lies in chips no larger.
+    Unlike the plain median, it is not swamped by the single loose grains a cut sheds; nan
+    without chips."""
+    a = np.sort(np.asarray(areas, dtype=float))
+    if len(a) == 0:
+        return float("nan")
+    return float(a[np.searchsorted(np.cumsum(a), 0.5 * a.sum())])
+
+
 def specific_energy(mean_cutting_force: float, cut_length: float, removed_area: float) -> float:
     """The paper's Eq. 14: SE = F_mean L / V, J/m^3, with F_mean in N/m, L in m and V the removed
     area per metre of thickness in m^2 (the original area less the main body's); nan if V = 0."""

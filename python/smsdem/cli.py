@@ -184,7 +184,9 @@ def _paper(args) -> int:
             raise ValueError(f"--scale: must be in (0, 1], got {scale}")
     except ValueError as e:
         raise SystemExit(f"smsdem paper: {e}")
-    report = study(scale, args.out, threads=args.threads, progress=not args.quiet)
+    if args.reference is not None and not (Path(args.reference) / "summary.json").is_file():
+        raise SystemExit(f"smsdem paper: --reference: {args.reference} holds no summary.json of a run")
+    report = study(scale, args.out, threads=args.threads, progress=not args.quiet, reference=args.reference)
     print(f"wrote {report}")
     return 0
 
@@ -212,6 +214,8 @@ def _add_cutting(commands) -> None:
     paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md")
     paper.add_argument("--threads", type=int, help="worker threads (default all cores)")
     paper.add_argument("--quiet", action="store_true", help="no progress bars")
+    paper.add_argument("--reference", help="folder of a full-geometry black run at 0 MPa (benchmarks/cutting.py) "
+                                           "to compare with cutting theory")
     paper.set_defaults(run=_paper)
 
 

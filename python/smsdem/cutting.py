@@ -155,7 +155,8 @@ class CuttingCase:
 
     def _cut(self, sim, steps: int, progress: bool) -> None:
         per_snapshot = max(1, round(self.snapshot_interval / sim.dt))
-        chunk = max(1, min(per_snapshot, steps // 200 or 1, 20_000))
+        # Chunks of about a thousandth of the run: the bar moves and Ctrl-C is answered promptly.
+        chunk = max(1, min(per_snapshot, steps // 1000, 20_000))
         bar = _progress(steps * sim.dt * self.cutter.speed, progress)
         since_snapshot = (sim.steps - round(self.settled_at / sim.dt)) % per_snapshot
         done, started = 0, clock.perf_counter()

@@ -15,6 +15,7 @@ import numpy as np
 from . import __version__, plot, theory
 from .case import PAPER_DEPTH, Case
 from .materials import BLACK, ROCKS
+from .result import Result
 
 PRESSURES_MPA = (0, 10, 20, 30)
 ROCK_NAMES = ("black", "white")
@@ -39,7 +40,8 @@ def run_study(scale: float, out, *, seed: int = 1, threads: int | None = None, p
             if not summary.exists():
                 print(f"== {rock} at {p} MPa (scale {scale})", flush=True)
                 Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads).run(folder, progress=progress)
-            s = json.loads(summary.read_text())
+            # Summarised again from the saved arrays, so a reused run is analysed as a new one would be.
+            s = Result.load(folder).summary()
             rows.append({"rock": rock, "ambient_pressure_pa": p * 1e6, "folder": folder.name, **s})
     return rows
 
@@ -63,36 +65,70 @@ def _verdicts(rows) -> list[str]:
             "mean force rises with pressure": _rises([r["mean_force_n_per_m"] for r in mine]),
             "mean peak force rises with pressure": _rises([r["mean_peak_force_n_per_m"] for r in mine]),
             "specific energy rises with pressure": _rises([r["specific_energy_j_per_m3"] for r in mine]),
-            "chips finer at 30 MPa than at 0 MPa (median area)": (
-                mine[0]["fragment_area_median_m2"] is not None and mine[-1]["fragment_area_median_m2"] is not None
-                and mine[-1]["fragment_area_median_m2"] < mine[0]["fragment_area_median_m2"]),
+            "chips finer at 30 MPa than at 0 MPa (area-weighted median chip, d50)": (
+                mine[0]["fragment_area_d50_m2"] is not None and mine[-1]["fragment_area_d50_m2"] is not None
+                and mine[-1]["fragment_area_d50_m2"] < mine[0]["fragment_area_d50_m2"]),
         }
         lines += [f"- {rock}: {what}: **{'yes' if ok else 'no'}**" for what, ok in checks.items()]
     return lines
 
 
+def _number(v, scale: float = 1.0, fmt: str = ".2f") -> str:
+    """`v` times `scale` formatted, or "-" for a missing value."""
+    return "-" if v is None else format(v * scale, fmt)
+
+
 def _table(rows, scale) -> list[str]:
     head = ("| rock | MPa | mean force kN/m | mean peak kN/m | mean peak / scale kN/m | paper mean peak kN/m | "
-            "SE MJ/m^3 | tensile | shear | T/S | chips | median chip mm^2 |")
+            "SE MJ/m^3 | tensile | shear | T/S | chips | of one grain | chip d50 mm^2 |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in rows:
         p = r["ambient_pressure_pa"] / 1e6
         a, b = PAPER_FITS[r["rock"]]
-        paper = PAPER_BLACK_PEAKS_KN[PRESSURES_MPA.index(int(p))] if r["rock"] == "black" else a * p + b
-        kn = lambda v: "-" if v is None else f"{v / 1e3:.2f}"  # noqa: E731
-        peak = r["mean_peak_force_n_per_m"]
-        ratio = r["tensile_shear_ratio"]
-        median = r["fragment_area_median_m2"]
-        lines.append(
-            f"| {r['rock']} | {p:g} | {kn(r['mean_force_n_per_m'])} | {kn(peak)} | "
-            f"{'-' if peak is None else f'{peak / 1e3 / scale:.1f}'} | {paper:.1f}{'' if r['rock'] == 'black' else ' (fit)'} | "
-            f"{'-' if r['specific_energy_j_per_m3'] is None else f'{r['specific_energy_j_per_m3'] / 1e6:.3g}'} | "
-            f"{r['cracks_tensile']} | {r['cracks_shear']} | {'-' if ratio is None else f'{ratio:.2f}'} | {r['fragments']} | "
-            f"{'-' if median is None else f'{median * 1e6:.3g}'} |")
+        paper = (f"{PAPER_BLACK_PEAKS_KN[PRESSURES_MPA.index(int(p))]:.1f}" if r["rock"] == "black"
+                 else f"{a * p + b:.1f} (fit)")
+        cells = [
+            r["rock"], f"{p:g}", _number(r["mean_force_n_per_m"], 1e-3), _number(r["mean_peak_force_n_per_m"], 1e-3),
+            _number(r["mean_peak_force_n_per_m"], 1e-3 / scale, ".1f"), paper,
+            _number(r["specific_energy_j_per_m3"], 1e-6, ".3g"), str(r["cracks_tensile"]), str(r["cracks_shear"]),
+            _number(r["tensile_shear_ratio"]), str(r["fragments"]), str(r["fragments_of_one_grain"]),
+            _number(r["fragment_area_d50_m2"], 1e6, ".3g"),
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
     return lines
 
 
-def _theory(scale, rows) -> list[str]:
+def _disagreements(rows, scale) -> list[str]:
+    """Where this model departs from the paper, with the numbers of this study and the reasons known."""
+    by = {(r["rock"], round(r["ambient_pressure_pa"] / 1e6)): r for r in rows}
+    lines = []
+    for rock in ROCK_NAMES:
+        a, b = PAPER_FITS[rock]
+        paper_rise = (a * 30 + b) / b
+        p0, p30 = by[(rock, 0)]["mean_peak_force_n_per_m"], by[(rock, 30)]["mean_peak_force_n_per_m"]
+        if p0 and p30:
+            lines.append(f"- {rock}: the mean peak force grows {p30 / p0:.1f} times from 0 to 30 MPa; the paper's fit "
+                         f"y = {a} x + {b} grows {paper_rise:.2f} times.")
+    lines += [
+        "- Why the pressure matters so much more here: at 0 MPa the suction a dilating cut zone can draw is capped "
+        "by cavitation at about 0.1 MPa, while at 10 MPa and more it reaches the ambient pressure; with k = 1e-15 "
+        "m^2 the pore pressure cannot diffuse across a kernel length (about 1 ms) while the tool passes, so the "
+        "cut zone stays undrained and the suction confines it (dilatancy hardening, as rock-cutting tests on "
+        "impermeable rock under pressure show). Unlike the paper, free-surface particles here feel the "
+        "pore-pressure gradient too, so the water's confinement reaches the cut surface; with the paper's rule "
+        "every new crack face spalled under suction and the fluid did tens of times the tool's work.",
+        "- Shear cracks in the black sample: its preset was calibrated to UCS, tensile strength and E only; its "
+        f"bond cohesion ({BLACK.bond.cohesion / 1e6:.0f} MPa, soft bonds 5 % of it) leaves almost no bond to fail "
+        "in shear, so its tensile/shear ratio is not comparable with the paper's.",
+        f"- The white sample is the paper's Table 3 as printed ({ROCKS['white'].name}), which in this model is "
+        "far weaker than the paper's Table 2 white rock, so its forces are far below the paper's.",
+        f"- Scale {scale:g}: the cut is {15 * scale:g} mm deep, {15 * scale / 1.25:.1f} mean grain diameters, so chips "
+        "hold a few grains and one packing (seed 1) decides much; the paper's trends are for 15 mm.",
+    ]
+    return lines
+
+
+def _theory(scale, rows, reference=None) -> list[str]:
     psi = math.degrees(math.atan(0.5))
     depth = PAPER_DEPTH * scale
     t2 = TABLE2_BLACK
@@ -107,20 +143,30 @@ def _theory(scale, rows) -> list[str]:
         full, here = (theory.evans(t2["tensile"], d, 15.0, fr) / 1e3 for d in (PAPER_DEPTH, depth))
         lines.append(f"| Evans | Table 2 (sigma_t {t2['tensile'] / 1e6:.2f} MPa) | {name} | {full:.1f} | {here:.2f} |")
     black0 = next(r for r in rows if r["rock"] == "black" and r["ambient_pressure_pa"] == 0)
-    peak = black0["mean_peak_force_n_per_m"]
+    lines += ["", _in_band(black0, depth, f"this study (scale {scale:g})")]
+    if reference is not None:
+        ref = json.loads((Path(reference) / "summary.json").read_text())
+        lines.append(_in_band(ref, ref["case"]["depth_m"], f"the full-geometry run in {reference} "
+                                                           f"({ref['cut_distance_m'] * 1e3:.0f} mm of cut)"))
+    return lines
+
+
+def _in_band(summary: dict, depth: float, what: str) -> str:
+    """Whether a 0 MPa black run's mean peak force lies between Nishimatsu's and Evans's forces
+    (frictionless, Table 2 strengths) at its cutting depth `depth` (m)."""
+    t2 = TABLE2_BLACK
     low = theory.nishimatsu(t2["cohesion"], t2["friction_angle"], depth, 15.0, 0.0)
     high = theory.evans(t2["tensile"], depth, 15.0, 0.0)
+    peak = summary["mean_peak_force_n_per_m"]
     if peak is None:
-        verdict = "no force peaks were found at 0 MPa, so there is nothing to compare"
-    else:
-        inside = low <= peak <= high
-        verdict = (f"black at 0 MPa: mean peak {peak / 1e3:.2f} kN/m at {depth * 1e3:.1f} mm depth, "
-                   f"{'inside' if inside else 'outside'} the band from Nishimatsu ({low / 1e3:.2f}) to Evans "
-                   f"({high / 1e3:.2f}), both frictionless with Table 2's strengths")
-    return lines + ["", verdict + "."]
+        return f"- {what}: no force peaks at 0 MPa, nothing to compare."
+    inside = "inside" if low <= peak <= high else "outside"
+    return (f"- {what}: black at 0 MPa, mean peak {peak / 1e3:.2f} kN/m at {depth * 1e3:.1f} mm depth: {inside} "
+            f"the band from Nishimatsu ({low / 1e3:.2f} kN/m) to Evans ({high / 1e3:.2f} kN/m), both frictionless "
+            f"with Table 2's strengths.")
 
 
-def write_report(rows, scale, out, wall_time: float) -> Path:
+def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
     """report.md with the trend figures, the table beside the paper, the verdicts and the theory."""
     out = Path(out)
     figures = plot.pressure_trends(rows, out / "figures")
@@ -145,7 +191,8 @@ def write_report(rows, scale, out, wall_time: float) -> Path:
         "## Results beside the paper", "", *_table(rows, scale), "",
         "## Linear fits of force against ambient pressure", "", *fits, "",
         "## The paper's trends, as this model reproduces them (nothing tuned)", "", *_verdicts(rows), "",
-        "## Rock-cutting theory", "", *_theory(scale, rows), "",
+        "## Where the model disagrees with the paper, and why", "", *_disagreements(rows, scale), "",
+        "## Rock-cutting theory", "", *_theory(scale, rows, reference), "",
         "## Figures", "", *[f"![{p.stem}](figures/{p.name})" for p in figures], "",
         *[f"- [{r['rock']} at {r['ambient_pressure_pa'] / 1e6:g} MPa]({r['folder']}/figures/force_history.png)" for r in rows],
         "",
@@ -155,8 +202,10 @@ def write_report(rows, scale, out, wall_time: float) -> Path:
     return path
 
 
-def study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True) -> Path:
-    """Run the study and write its report; returns the report's path."""
+def study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True,
+          reference=None) -> Path:
+    """Run the study and write its report; returns the report's path. `reference` is the folder of
+    a full-geometry black run at 0 MPa (benchmarks/cutting.py) to set beside cutting theory."""
     begun = time.perf_counter()
     rows = run_study(scale, out, seed=seed, threads=threads, progress=progress)
-    return write_report(rows, scale, out, time.perf_counter() - begun)
+    return write_report(rows, scale, out, time.perf_counter() - begun, reference)

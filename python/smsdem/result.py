@@ -163,6 +163,8 @@ class Result:
             "tensile_shear_ratio": analysis.tensile_shear_ratio(tensile, shear),
             "fragments": int(len(areas)),
             "fragment_area_median_m2": float(np.median(areas)) if len(areas) else None,
+            "fragment_area_d50_m2": analysis.area_median(areas),
+            "fragments_of_one_grain": int((self._fragments["particles"] == 1).sum()),
             "fragment_area_mean_m2": float(areas.mean()) if len(areas) else None,
             "fragment_area_largest_m2": float(areas[0]) if len(areas) else None,
             "cut_distance_m": self.cut_distance,

@@ -1,0 +1,56 @@
+"""Rock-cutting theory against its closed forms, and the study's report from known rows."""
+
+import pytest
+
+from smsdem import paper, theory
+
+
+def test_nishimatsu_reduces_to_2cd_over_n_plus_1_for_a_frictionless_vertical_tool():
+    # phi = alpha = psi = 0: F = 2 c d / (n + 1) with n = 11.3.
+    assert theory.nishimatsu(10e6, 0.0, 0.01, 0.0, 0.0) == pytest.approx(2 * 10e6 * 0.01 / 12.3)
+
+
+def test_nishimatsu_grows_with_friction_and_depth():
+    base = theory.nishimatsu(9.31e6, 32.19, 0.015, 15.0, 0.0)
+    assert theory.nishimatsu(9.31e6, 32.19, 0.030, 15.0, 0.0) == pytest.approx(2 * base)
+    assert theory.nishimatsu(9.31e6, 32.19, 0.015, 15.0, 20.0) > base
+    # The paper's black sample at 15 mm with a 15 degree rake: a few tens of kN/m (physics.md 6).
+    assert 20e3 < base < 100e3
+
+
+def test_evans_at_theta_30_degrees_is_twice_sigma_t_d():
+    # theta = (90 - alpha)/2 + psi = 30 deg for alpha = 30, psi = 0: sin = 1/2, F = 2 sigma_t d.
+    assert theory.evans(4e6, 0.01, 30.0, 0.0) == pytest.approx(2 * 4e6 * 0.01)
+    assert theory.evans(3.84e6, 0.015, 15.0, 0.0) > theory.nishimatsu(9.31e6, 32.19, 0.015, 15.0, 0.0)
+
+
+def _rows(slope_black=1.5):
+    rows = []
+    for rock, slope in (("black", slope_black), ("white", 0.7)):
+        for k, p in enumerate(paper.PRESSURES_MPA):
+            rows.append({
+                "rock": rock, "ambient_pressure_pa": p * 1e6, "folder": f"{rock}-{p}MPa",
+                "mean_force_n_per_m": (10 + slope * p) * 1e3, "mean_peak_force_n_per_m": (20 + slope * p) * 1e3,
+                "specific_energy_j_per_m3": (1 + 0.1 * p) * 1e6, "cracks_tensile": 100 + k, "cracks_shear": 10,
+                "tensile_shear_ratio": (100 + k) / 10, "fragments": 5 + k, "fragments_of_one_grain": 2, "fragment_area_d50_m2": 1e-5 / (1 + k),
+            })
+    return rows
+
+
+def test_the_report_states_the_trends_the_fits_and_the_theory(tmp_path):
+    path = paper.write_report(_rows(), 0.2, tmp_path, wall_time=60.0)
+    text = path.read_text()
+    assert "black mean peak force: y = 1.50 x + 20.00" in text
+    assert "white mean force: y = 0.70 x + 10.00" in text
+    assert text.count("rises with pressure: **yes**") == 6
+    assert "chips finer at 30 MPa than at 0 MPa (area-weighted median chip, d50): **yes**" in text
+    assert "| black | 10 | 25.00 | 35.00 | 175.0 | 76.0 |" in text
+    assert "Nishimatsu" in text and "Evans" in text
+    for name in ("crack_ratio_vs_pressure", "force_vs_pressure", "specific_energy_vs_pressure"):
+        assert (tmp_path / "figures" / f"{name}.png").is_file()
+
+
+def test_the_report_says_so_when_a_trend_is_missing(tmp_path):
+    text = paper.write_report(_rows(slope_black=-0.5), 0.2, tmp_path, wall_time=1.0).read_text()
+    assert "- black: mean force rises with pressure: **no**" in text
+    assert "- white: mean force rises with pressure: **yes**" in text
