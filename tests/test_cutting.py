@@ -252,3 +252,35 @@ def test_a_diverged_cut_raises_with_its_records_and_the_case_saves_them(monkeypa
     assert e.value.result.run["error"] == "particle 7 left the domain"
     saved = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert saved["error"] == "particle 7 left the domain" and saved["steps"] > 0
+
+
+def test_a_cut_continued_from_a_checkpoint_is_the_uninterrupted_cut(block, tmp_path):
+    def new():
+        return sd.Simulation(block, sd.Cutter.wedge(depth=0.002), fluid=sd.SEAWATER, ambient_pressure=10e6,
+                             snapshot_interval=5e-4)
+
+    straight = new()
+    straight.run(distance=0.002)
+    path = straight.save_checkpoint(tmp_path / "cut.ckpt.npz")
+    whole = straight.run(distance=0.002)
+
+    resumed = sd.Simulation.load_checkpoint(path)
+    continued = resumed.run(distance=0.002)
+    assert continued.summary() | {"wall_time_s": 0, "stage_times_s": 0} == whole.summary() | {"wall_time_s": 0, "stage_times_s": 0}
+    for name in ("time", "tool_force", "cracks", "fixed"):
+        assert np.array_equal(getattr(continued, name), getattr(whole, name)), name
+    assert [s.time for s in continued.snapshots] == [s.time for s in whole.snapshots]
+    assert np.array_equal(continued.snapshots[-1].pore_pressure, whole.snapshots[-1].pore_pressure)
+    assert np.array_equal(resumed.positions, straight.positions)
+
+
+def test_a_damaged_checkpoint_is_refused(block, tmp_path):
+    sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002))
+    path = sim.save_checkpoint(tmp_path / "a.npz")
+    data = bytearray(path.read_bytes())
+    (tmp_path / "half.npz").write_bytes(bytes(data[: len(data) // 2]))
+    with pytest.raises(ValueError, match="not a readable smsdem checkpoint"):
+        sd.Simulation.load_checkpoint(tmp_path / "half.npz")
+    (tmp_path / "other.npz").write_bytes(b"hello")
+    with pytest.raises(ValueError, match="not a readable smsdem checkpoint"):
+        sd.Simulation.load_checkpoint(tmp_path / "other.npz")

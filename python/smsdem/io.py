@@ -95,20 +95,42 @@ def _save_snapshots(result, out: Path) -> None:
     vtk.write_collection(out / "snapshots.pvd", entries)
 
 
-def _save_arrays(result, path: Path) -> None:
-    arrays = {name: getattr(result, name) for name in
-              ("time", "distance", "tool_force", "cracks", "radii", "soft", "fixed", "initial_positions", "bond_pairs")}
-    for k, s in enumerate(result.snapshots):
+def snapshot_arrays(snapshots) -> dict:
+    """The snapshots as named arrays (for an .npz); `read_snapshots` reverses it."""
+    arrays = {}
+    for k, s in enumerate(snapshots):
         arrays[f"snapshot_{k}_time"] = np.array([s.time, s.distance])
         for name in _SNAPSHOT_ARRAYS:
             value = getattr(s, name)
             if value is not None:
                 arrays[f"snapshot_{k}_{name}"] = value
-    meta = {"case": result.case, "run": result.run, "snapshots": len(result.snapshots)}
-    arrays["meta"] = np.array(json.dumps(meta))
+    return arrays
+
+
+def read_snapshots(z, count: int) -> list:
+    """`count` snapshots from the arrays `snapshot_arrays` wrote (an open .npz)."""
+    snapshots = []
+    for k in range(count):
+        t, d = z[f"snapshot_{k}_time"]
+        parts = {name: z[f"snapshot_{k}_{name}"] if f"snapshot_{k}_{name}" in z else None for name in _SNAPSHOT_ARRAYS}
+        snapshots.append(Snapshot(time=float(t), distance=float(d), **parts))
+    return snapshots
+
+
+def write_npz(path: Path, arrays: dict) -> None:
+    """Compressed .npz, atomically."""
     tmp = path.with_name(path.name + ".tmp.npz")
     np.savez_compressed(tmp, **arrays)
     os.replace(tmp, path)
+
+
+def _save_arrays(result, path: Path) -> None:
+    arrays = {name: getattr(result, name) for name in
+              ("time", "distance", "tool_force", "cracks", "radii", "soft", "fixed", "initial_positions", "bond_pairs")}
+    arrays.update(snapshot_arrays(result.snapshots))
+    meta = {"case": result.case, "run": result.run, "snapshots": len(result.snapshots)}
+    arrays["meta"] = np.array(json.dumps(meta))
+    write_npz(path, arrays)
 
 
 def load(directory):
@@ -120,10 +142,6 @@ def load(directory):
         raise FileNotFoundError(f"{directory}: no result.npz here; is it a folder written by Result.save?")
     with np.load(path, allow_pickle=False) as z:
         meta = json.loads(str(z["meta"]))
-        snapshots = []
-        for k in range(meta["snapshots"]):
-            t, d = z[f"snapshot_{k}_time"]
-            parts = {name: z[f"snapshot_{k}_{name}"] if f"snapshot_{k}_{name}" in z else None for name in _SNAPSHOT_ARRAYS}
-            snapshots.append(Snapshot(time=float(t), distance=float(d), **parts))
+        snapshots = read_snapshots(z, meta["snapshots"])
         names = [f.name for f in fields(Result) if f.init and f.name not in ("case", "run", "snapshots")]
         return Result(case=meta["case"], run=meta["run"], snapshots=snapshots, **{n: z[n] for n in names})

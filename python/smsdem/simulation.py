@@ -292,6 +292,22 @@ class Simulation:
         """Where the pore-pressure passes run: "cpu" (this build has no GPU path yet)."""
         return "cpu"
 
+    # -- checkpoints ------------------------------------------------------------------------------
+
+    def save_checkpoint(self, path):
+        """Write the whole state to `path` (.npz): continuing from it with `load_checkpoint` gives
+        bit-identical results to running on. Returns the path."""
+        from . import checkpoint
+
+        return checkpoint.save(self, path)
+
+    @classmethod
+    def load_checkpoint(cls, path) -> "Simulation":
+        """The simulation saved by `save_checkpoint`; a damaged or foreign file raises ValueError."""
+        from . import checkpoint
+
+        return checkpoint.load(path)
+
     # -- walls ------------------------------------------------------------------------------------
 
     def add_wall(self, vertices, velocity=(0.0, 0.0), friction: float | None = None) -> Wall:
@@ -300,8 +316,12 @@ class Simulation:
         v = check.points("vertices", vertices)
         vel = check.points("velocity", [velocity], 1)[0]
         mu = self.contact.friction if friction is None else check.non_negative("friction", friction, "-")
-        index = self._engine.add_wall(v, (float(vel[0]), float(vel[1])), mu)
-        wall = Wall(self._engine, index)
+        self._engine.add_wall(v, (float(vel[0]), float(vel[1])), mu)
+        return self._register_wall()
+
+    def _register_wall(self) -> Wall:
+        """The handle of the core's next unregistered wall."""
+        wall = Wall(self._engine, len(self._walls))
         self._walls.append(wall)
         return wall
 

@@ -7,7 +7,7 @@
 use crate::kinematics::PairLoad;
 
 /// For each particle, the pairs it belongs to, as `pair << 1 | side` (side 1 when it is j).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct Adjacency {
     start: Vec<u32>,
     entries: Vec<u32>,
@@ -64,7 +64,7 @@ impl Adjacency {
 }
 
 /// A load on one particle from outside the pair list (a wall contact).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ParticleLoad {
     pub particle: u32,
     /// Force, N/m.

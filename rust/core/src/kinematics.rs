@@ -48,7 +48,7 @@ pub fn relative_velocity(f: &PairFrame, vi: [f64; 2], wi: f64, vj: [f64; 2], wj:
 
 /// What one interface does to its two bodies: the force on j (the force on i is its opposite) and
 /// the moment on each about its own centre.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PairLoad {
     /// Force on j, N/m.
     pub force_j: [f64; 2],

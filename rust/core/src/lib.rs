@@ -10,6 +10,7 @@
 //! pairs are in `forces`; one time step is `step::Simulation::step`. No Python anywhere.
 
 pub mod bond;
+pub mod checkpoint;
 pub mod contact;
 pub mod error;
 pub mod fluid;

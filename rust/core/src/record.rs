@@ -3,7 +3,7 @@
 
 use crate::wall::Wall;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum CrackMode {
     Tensile,
     Shear,
@@ -19,7 +19,7 @@ impl CrackMode {
 }
 
 /// One broken bond.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Crack {
     /// Time of the step in which the bond broke, s.
     pub time: f64,
@@ -35,7 +35,7 @@ pub struct Crack {
 }
 
 /// The energy ledger, J/m. With no energy lost anywhere, `balance` stays at its initial value.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Energy {
     /// Kinetic energy of translation and rotation.
     pub kinetic: f64,
@@ -66,7 +66,7 @@ impl Energy {
 }
 
 /// Force history of one wall: means over each recording interval.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WallHistory {
     /// Time at the end of each interval, s.
     pub time: Vec<f64>,

@@ -21,7 +21,7 @@ use crate::wall::{Wall, WallCandidate, WallContact};
 pub const DEFAULT_SAFETY: f64 = 0.8;
 
 /// Settings of a simulation, all in SI units.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Config {
     /// Particle density, kg/m^3.
     pub density: f64,
@@ -68,6 +68,7 @@ pub struct BondInput {
     pub strength: Vec<BondStrength>,
 }
 
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct Simulation {
     pub(crate) config: Config,
     pub(crate) particles: Particles,
@@ -92,8 +93,17 @@ pub struct Simulation {
     /// Kinetic energy of the last step and the accumulated path-dependent terms.
     pub(crate) ledger: Energy,
     pub(crate) timers: StageTimes,
+    /// Rebuilt from `config.threads` when a checkpoint is loaded.
+    #[serde(skip)]
     pub(crate) pool: Option<Arc<rayon::ThreadPool>>,
     pub(crate) fluid: Option<FluidState>,
+}
+
+/// The simulation's own pool of `threads` workers; None runs on rayon's global pool.
+pub(crate) fn thread_pool(threads: Option<usize>) -> Result<Option<Arc<rayon::ThreadPool>>, Error> {
+    threads
+        .map(|t| rayon::ThreadPoolBuilder::new().num_threads(t).build().map(Arc::new).map_err(|e| Error::invalid("threads", e.to_string())))
+        .transpose()
 }
 
 fn check_config(c: &Config) -> Result<(), Error> {
@@ -194,10 +204,7 @@ impl Simulation {
         );
         let bonds = install_bonds(&bonds, config.bond.as_ref(), &particles)?;
         let skin = config.skin.unwrap_or(0.25 * particles.radius.iter().cloned().fold(f64::INFINITY, f64::min));
-        let pool = match config.threads {
-            None => None,
-            Some(t) => Some(Arc::new(rayon::ThreadPoolBuilder::new().num_threads(t).build().map_err(|e| Error::invalid("threads", e.to_string()))?)),
-        };
+        let pool = thread_pool(config.threads)?;
         let mut sim = Simulation {
             bonds,
             contacts: Vec::new(),

@@ -6,7 +6,7 @@
 /// Out-of-plane thickness of every disk and wall, m. Forces are N per metre of thickness.
 pub const THICKNESS: f64 = 1.0;
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Particles {
     /// Centre positions, m.
     pub position: Vec<[f64; 2]>,
@@ -77,7 +77,7 @@ impl Particles {
 }
 
 /// One parallel bond: the pair it joins, its fixed geometry and strengths, and what it carries.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Bond {
     pub i: u32,
     pub j: u32,
@@ -90,7 +90,7 @@ pub struct Bond {
 
 /// One entry of the Verlet pair list (i < j): a linear contact while the disks overlap, and the
 /// index of the pair's bond (`forces::NO_BOND` for none).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Contact {
     pub i: u32,
     pub j: u32,

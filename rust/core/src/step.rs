@@ -18,7 +18,7 @@ use crate::record::{Crack, CrackMode};
 use crate::simulation::Simulation;
 
 /// Wall-clock time spent in each stage.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StageTimes {
     pub neighbours: Duration,
     /// Bonds and contacts of the particle pairs.

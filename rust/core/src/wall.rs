@@ -8,7 +8,7 @@
 
 use crate::error::Error;
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Wall {
     /// Polygon vertices, m (they move with the wall).
     pub vertices: Vec<[f64; 2]>,
@@ -94,7 +94,7 @@ pub fn closest_feature(wall: &Wall, k: usize, x: [f64; 2]) -> ([f64; 2], f64, u3
 }
 
 /// A particle-segment pair found by the neighbour search (within the skin).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
 pub struct WallCandidate {
     pub particle: u32,
     pub wall: u32,
@@ -102,7 +102,7 @@ pub struct WallCandidate {
 }
 
 /// A touching particle-wall pair with its carried shear force.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WallContact {
     pub particle: u32,
     pub wall: u32,

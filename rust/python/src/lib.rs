@@ -6,7 +6,7 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 
 use smsdem_core as core;
 
@@ -314,6 +314,20 @@ impl Engine {
             d.set_item(k, v)?;
         }
         Ok(d)
+    }
+
+    /// The whole state as checkpoint bytes (core::checkpoint's format).
+    fn checkpoint<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let mut bytes = Vec::new();
+        py.detach(|| self.sim.save_checkpoint(&mut bytes)).map_err(|e| to_py(py, e))?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// An engine from checkpoint bytes; a damaged or foreign checkpoint raises ValueError.
+    #[staticmethod]
+    fn from_checkpoint(py: Python<'_>, data: &[u8]) -> PyResult<Engine> {
+        let sim = py.detach(|| core::Simulation::load_checkpoint(&mut &data[..])).map_err(|e| to_py(py, e))?;
+        Ok(Engine { sim })
     }
 
     /// Number of bonds broken so far.

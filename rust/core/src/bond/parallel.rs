@@ -9,7 +9,7 @@ use crate::state::THICKNESS;
 
 /// Deformability and geometry of the parallel bond shared by every bond (the user's `ParallelBond`
 /// less its strengths, which are per bond so that soft and hard bonds can mix).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ParallelBond {
     /// Bond effective modulus Eb*, Pa: kbn = Eb* / (R_i + R_j), per unit area.
     pub modulus: f64,
@@ -24,7 +24,7 @@ pub struct ParallelBond {
 }
 
 /// Strengths of one bond, Pa.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BondStrength {
     /// Tensile strength sigma_c, Pa.
     pub tensile: f64,
@@ -33,7 +33,7 @@ pub struct BondStrength {
 }
 
 /// Geometry and stiffnesses of one bond, fixed at installation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BondGeometry {
     /// Bond radius Rb, m.
     pub radius: f64,
@@ -60,7 +60,7 @@ pub fn bond_geometry(b: &ParallelBond, ri: f64, rj: f64) -> BondGeometry {
 }
 
 /// Forces carried by one bond.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BondLoad {
     /// Normal force, N/m, tension positive (pulls j towards i).
     pub normal: f64,

@@ -4,7 +4,7 @@
 use crate::state::THICKNESS;
 
 /// Deformability and friction of the linear contact (the user's `LinearContact`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LinearContact {
     /// Effective modulus E*, Pa: kn = A E* / L.
     pub modulus: f64,

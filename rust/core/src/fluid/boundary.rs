@@ -11,7 +11,7 @@
 //! neighbours inside the support against the typical count.
 
 /// How free-surface particles are found.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum BoundaryRule {
     /// Boundary where the position divergence is below `threshold` (physics.md: 1.5).
     Divergence { threshold: f64 },

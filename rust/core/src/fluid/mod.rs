@@ -28,7 +28,7 @@ pub const CAVITATION_PRESSURE: f64 = 2.34e3 - 101.325e3;
 pub const MIN_NEIGHBOURS: f64 = 8.0;
 
 /// The pore fluid and its solver settings (the user's `PoreFluid`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PoreFluid {
     /// Biot modulus M, Pa.
     pub biot_modulus: f64,
@@ -72,7 +72,7 @@ impl PoreFluid {
 }
 
 /// The pore-pressure field and what the solver keeps between updates.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct FluidState {
     pub fluid: PoreFluid,
     /// Ambient (gauge) pressure p0, Pa: the initial pressure and the boundary value.

@@ -5,7 +5,7 @@
 
 use crate::neighbor::grid::pairs_within;
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct KernelPairs {
     /// Smoothing length h, m (support 2h).
     pub h: f64,

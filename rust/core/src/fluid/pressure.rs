@@ -18,7 +18,7 @@ use super::kernel::Wendland;
 use super::neighbours::KernelPairs;
 
 /// The Laplacian operator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Diffusion {
     /// The renormalised consistent operator (module notes): exact for a quadratic everywhere.
     Consistent,

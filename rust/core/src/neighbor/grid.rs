@@ -10,7 +10,7 @@ use rayon::prelude::*;
 /// Particles per parallel work item in neighbour searches.
 const CHUNK: usize = 512;
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct CellGrid {
     origin: [f64; 2],
     cell_size: f64,

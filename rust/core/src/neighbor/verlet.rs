@@ -13,7 +13,7 @@ use crate::wall::{closest_feature, Wall, WallCandidate};
 
 const CHUNK: usize = 512;
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Verlet {
     /// Extra range of the lists beyond touching, m.
     pub skin: f64,
