@@ -4,6 +4,7 @@ paper's geometry shrunk by a scale factor, run, and saved: what `smsdem cut`, `s
 
 from __future__ import annotations
 
+import json
 import tomllib
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -17,6 +18,9 @@ from .units import quantity
 PAPER_WIDTH, PAPER_HEIGHT, PAPER_DEPTH = 0.30, 0.12, 0.015
 #: Cut distance of a full-scale run, m (shrunk with the scale like the block).
 PAPER_DISTANCE = 0.1
+
+#: What a case run into a folder leaves there besides the result: its request and its checkpoint.
+CASE_FILE, CHECKPOINT = "case.json", "checkpoint.npz"
 
 _UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "snapshot_interval": "s"}
 
@@ -111,16 +115,33 @@ class Case:
 
         return Cutter.wedge(depth=PAPER_DEPTH * self.scale, speed=self.speed)
 
-    def run(self, out=None, *, progress: bool = True):
+    def run(self, out=None, *, progress: bool = True, resume: bool = False, checkpoint_every: float = 600.0):
         """Pack, cut and, if `out` is given, save the result folder there. Returns the Result;
-        an interrupted or diverged run is saved too (its summary says which)."""
+        an interrupted or diverged run is saved too (its summary says which).
+
+        With `out`, every `checkpoint_every` seconds of wall time the run writes out/checkpoint.npz
+        and the records so far (a folder that Result.load reads); `resume` continues from that
+        checkpoint (or starts afresh when there is none yet) and gives the numbers the uninterrupted
+        run would have given."""
         from .errors import DivergenceError
+        from .io import write_json
         from .simulation import Simulation
 
-        sim = Simulation(self.specimen(), self.cutter(), fluid=None if self.dry else SEAWATER,
-                         ambient_pressure=self.pressure, snapshot_interval=self.snapshot_interval, threads=self.threads)
+        out = None if out is None else Path(out)
+        checkpoint = None if out is None else out / CHECKPOINT
+        sim = None
+        if resume and checkpoint is not None and checkpoint.exists():
+            sim = Simulation.load_checkpoint(checkpoint)
+        if sim is None:
+            sim = Simulation(self.specimen(), self.cutter(), fluid=None if self.dry else SEAWATER,
+                             ambient_pressure=self.pressure, snapshot_interval=self.snapshot_interval, threads=self.threads)
+        if out is not None:
+            out.mkdir(parents=True, exist_ok=True)
+            write_json(out / CASE_FILE, asdict(self))
+            sim._case.flush = lambda s: self._flush(s, out)
+            sim._case.flush_every = check.positive("checkpoint_every", checkpoint_every, "s")
         try:
-            result = sim.run(distance=self.distance, progress=progress)
+            result = sim.resume(progress=progress) if sim._case.goal is not None else sim.run(distance=self.distance, progress=progress)
         except DivergenceError as e:
             if out is not None:
                 self._save(e.result, out)
@@ -129,6 +150,22 @@ class Case:
             self._save(result, out)
         return result
 
-    def _save(self, result, out) -> Path:
+    @classmethod
+    def from_folder(cls, out) -> "Case":
+        """The case a result folder was run for (its case.json)."""
+        path = Path(out) / CASE_FILE
+        if not path.exists():
+            raise ValueError(f"{out}: no {CASE_FILE} here; is it a folder a case was run into?")
+        return cls.from_mapping(json.loads(path.read_text()))
+
+    def _flush(self, sim, out: Path) -> None:
+        """The checkpoint and the records so far, so a run killed from here on loses nothing more."""
+        from .result import Result
+
+        sim.save_checkpoint(out / CHECKPOINT)
+        partial = Result.from_simulation(sim, sim._case, interrupted=True, error=None)
+        self._save(partial, out, figures=False)
+
+    def _save(self, result, out, *, figures: bool = True) -> Path:
         result.case["request"] = asdict(self)
-        return result.save(out)
+        return result.save(out, figures=figures, snapshots=figures)

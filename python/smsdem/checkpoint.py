@@ -44,7 +44,7 @@ def save(sim, path) -> Path:
             "cutter": asdict(case.cutter), "settle": case.settle, "record_spacing": case.record_spacing,
             "snapshot_interval": case.snapshot_interval, "ambient_pressure": case.description["ambient_pressure_pa"],
             "backend": case.backend, "snapshots": len(case.snapshots), "wall_time": case.wall_time,
-            "settled_at": case.settled_at,
+            "settled_at": case.settled_at, "goal": case.goal,
         }
     arrays["meta"] = np.array(json.dumps(meta))
     write_npz(path, arrays)
@@ -96,5 +96,5 @@ def _cutting_case(meta: dict, z, sim):
                        backend=meta["backend"])
     case.tool = sim.walls[0]
     case.snapshots = read_snapshots(z, meta["snapshots"])
-    case.wall_time, case.settled_at = meta["wall_time"], meta["settled_at"]
+    case.wall_time, case.settled_at, case.goal = meta["wall_time"], meta["settled_at"], meta["goal"]
     return case

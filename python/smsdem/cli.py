@@ -138,11 +138,21 @@ def _report(result, out) -> None:
           f"{s['cracks_shear']} shear, {s['fragments']} chips; wrote {out}")
 
 
-def _run_case(case, out) -> int:
+def _checkpoint_every(args) -> float:
+    from .units import quantity
+
+    try:
+        return quantity("--checkpoint-every", args.checkpoint_every, "s")
+    except ValueError as e:
+        raise SystemExit(f"smsdem: {e}")
+
+
+def _run_case(case, out, args) -> int:
     from .errors import DivergenceError
 
     try:
-        result = case.run(out, progress=True)
+        result = case.run(out, progress=True, resume=bool(args.resume),
+                          checkpoint_every=_checkpoint_every(args))
     except DivergenceError as e:
         print(f"smsdem: the run diverged: {e}; the records up to then are in {out}", file=sys.stderr)
         return 4
@@ -154,6 +164,13 @@ def _cut(args) -> int:
     from .case import Case
 
     given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "distance", "seed", "threads")}
+    if args.resume is not None:
+        if any(v is not None for v in given.values()) or args.dry:
+            raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options")
+        try:
+            return _run_case(Case.from_folder(args.resume), Path(args.resume), args)
+        except ValueError as e:
+            raise SystemExit(f"smsdem cut: --resume: {e}")
     values = {**DEFAULT_CUT, **{k: v for k, v in given.items() if v is not None}}
     if args.dry:
         values["dry"] = True
@@ -161,7 +178,7 @@ def _cut(args) -> int:
         case = Case.from_mapping(values)
     except ValueError as e:
         raise SystemExit(f"smsdem cut: {e}")
-    return _run_case(case, Path(args.out))
+    return _run_case(case, Path(args.out), args)
 
 
 def _run(args) -> int:
@@ -171,7 +188,7 @@ def _run(args) -> int:
         case = Case.from_toml(args.case, **({} if args.scale is None else {"scale": args.scale}))
     except (ValueError, OSError, tomllib.TOMLDecodeError) as e:
         raise SystemExit(f"smsdem run: {args.case}: {e}")
-    return _run_case(case, Path(args.out or Path(args.case).stem))
+    return _run_case(case, Path(args.out or Path(args.case).stem), args)
 
 
 def _paper(args) -> int:
@@ -203,11 +220,15 @@ def _add_cutting(commands) -> None:
     cut.add_argument("--threads", type=int, help="worker threads (default all cores)")
     cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone")
     cut.add_argument("--out", default="runs/cut", help="result folder (default runs/cut)")
+    cut.add_argument("--resume", metavar="DIR", help="go on with the run in DIR from its last checkpoint")
+    cut.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
     cut.set_defaults(run=_cut)
     run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, distance, seed, dry)")
     run.add_argument("case", help="the case file")
     run.add_argument("--scale", help="shrink the block and depth by this (keeps the particle sizes); 1 = the paper")
     run.add_argument("--out", help="result folder (default: the case file's name)")
+    run.add_argument("--resume", action="store_true", help="go on from the last checkpoint in the result folder")
+    run.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
     run.set_defaults(run=_run)
     paper = commands.add_parser("paper", help="the paper's study: black and white at 0, 10, 20, 30 MPa, and a report")
     paper.add_argument("--scale", default="0.2", help="geometry scale (default 0.2; 1 = the paper's, hours a run)")

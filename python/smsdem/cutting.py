@@ -95,6 +95,12 @@ class CuttingCase:
         self.wall_time = 0.0
         self.tool = None
         self.settled_at: float | None = None
+        # The step the cut in progress aims at (what a resumed run goes on to).
+        self.goal: int | None = None
+        # Called with the simulation every `flush_every` seconds of wall time during a cut (a
+        # checkpoint and the records so far, for a case run into a folder).
+        self.flush = None
+        self.flush_every = 600.0
 
     def start(self, sim) -> None:
         """Place the cutter (at rest) and set the record interval for `sim`'s time step."""
@@ -126,20 +132,35 @@ class CuttingCase:
         return math.ceil(duration / sim.dt - 1e-9)
 
     def run(self, sim, distance, duration, progress):
-        """Settle (first call), then cut; returns a Result. Ctrl-C stops between chunks and the
-        Result says it was interrupted; a divergence raises with the Result so far attached."""
-        from .result import Result
-
+        """Settle (first call), then cut `distance` (m) or for `duration` (s); returns a Result."""
         steps = self.steps_for(sim, distance, duration)
-        begun = clock.perf_counter()
-        interrupted, error = False, None
-        try:
+
+        def plan():
             if self.settled_at is None:
                 sim.step(math.ceil(self.settle / sim.dt - 1e-9))
                 self.tool.velocity = (self.cutter.speed, 0.0)
                 self.settled_at = sim.time
                 self.snapshot(sim)
-            self._cut(sim, steps, progress)
+            self.goal = sim.steps + steps
+
+        return self._drive(sim, plan, progress)
+
+    def resume(self, sim, progress):
+        """Go on with the cut a checkpoint was taken in, to the step it was aiming at."""
+        if self.goal is None:
+            raise ValueError("resume: this simulation has no cut in progress to resume; use run(distance=...)")
+        return self._drive(sim, lambda: None, progress)
+
+    def _drive(self, sim, plan, progress):
+        """`plan`, then step to `goal`. Ctrl-C stops between chunks and the Result says it was
+        interrupted; a divergence raises with the Result so far attached."""
+        from .result import Result
+
+        begun = clock.perf_counter()
+        interrupted, error = False, None
+        try:
+            plan()
+            self._cut(sim, self.goal - sim.steps, progress)
         except KeyboardInterrupt:
             interrupted = True
         except DivergenceError as e:
@@ -160,6 +181,7 @@ class CuttingCase:
         bar = _progress(steps * sim.dt * self.cutter.speed, progress)
         since_snapshot = (sim.steps - round(self.settled_at / sim.dt)) % per_snapshot
         done, started = 0, clock.perf_counter()
+        flushed = started
         try:
             while done < steps:
                 k = min(chunk, steps - done, per_snapshot - since_snapshot)
@@ -169,6 +191,9 @@ class CuttingCase:
                 if since_snapshot == per_snapshot:
                     self.snapshot(sim)
                     since_snapshot = 0
+                if self.flush is not None and clock.perf_counter() - flushed >= self.flush_every:
+                    self.flush(sim)
+                    flushed = clock.perf_counter()
                 if bar is not None:
                     rate = done / max(clock.perf_counter() - started, 1e-9)
                     bar.set_postfix_str(f"{rate:,.0f} steps/s, {sim._engine.crack_count} cracks")

@@ -132,8 +132,10 @@ class Result:
 
     @property
     def cut_distance(self) -> float:
-        """How far the tool advanced, m."""
-        return float(self.snapshots[-1].distance)
+        """How far the tool advanced, m: at the last snapshot (a finished run ends with one), or
+        the last force record of a run flushed between snapshots."""
+        recorded = float(self.distance[-1]) if len(self.distance) else 0.0
+        return max(float(self.snapshots[-1].distance), recorded)
 
     def specific_energy(self) -> float:
         """SE = F_mean L / V (the paper's Eq. 14), J/m^3: mean cutting force times the cut distance

@@ -282,6 +282,13 @@ class Simulation:
                 bar.update(k)
         return None
 
+    def resume(self, *, progress: bool = False):
+        """Go on with the cut this simulation was in when its checkpoint was taken, to the end
+        that run was aiming at; returns the Result (cutting simulations only)."""
+        if self._case is None:
+            raise ValueError("resume: only a cutting simulation (built with a Cutter) has a cut to resume")
+        return self._case.resume(self, progress)
+
     @property
     def cutter(self) -> Wall | None:
         """The cutter's wall in a cutting simulation, else None."""

@@ -1,0 +1,48 @@
+"""Nothing computed is lost: a `smsdem cut` killed (SIGKILL) at random moments leaves a folder that
+loads, and resuming it gives the summary of the run that was never killed."""
+
+import json
+import random
+import signal
+import subprocess
+import sys
+import time
+
+import smsdem as sd
+
+CASE = ["--scale", "0.1", "--distance", "8mm", "--pressure", "10MPa"]
+# Everything but the timings must agree.
+TIMINGS = {"wall_time_s", "stage_times_s", "case"}
+
+
+def smsdem(*args):
+    return [sys.executable, "-m", "smsdem", *args]
+
+
+def kill_after(cmd, seconds):
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(seconds)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    return proc.returncode
+
+
+def test_a_killed_cut_resumes_to_the_uninterrupted_numbers(tmp_path):
+    straight, killed = tmp_path / "straight", tmp_path / "killed"
+    subprocess.run(smsdem("cut", *CASE, "--out", str(straight)), check=True, capture_output=True)
+    rng = random.Random()
+    first = smsdem("cut", *CASE, "--checkpoint-every", "0.5s", "--out", str(killed))
+    again = smsdem("cut", "--resume", str(killed), "--checkpoint-every", "0.5s")
+    # The whole run takes about 12 s here: the first kill comes during the cut, the second soon
+    # after the resumed run has loaded its checkpoint.
+    for cmd, (early, late) in ((first, (3.0, 6.0)), (again, (1.5, 3.0))):
+        moment = rng.uniform(early, late)
+        assert kill_after(cmd, moment) == -signal.SIGKILL, f"the run ended before the kill at {moment:.1f} s"
+        if (killed / "result.npz").exists():
+            partial = sd.Result.load(killed)  # the folder loads after a kill, whenever it came
+            assert partial.run["interrupted"]
+    subprocess.run(again, check=True, capture_output=True)
+    a = json.loads((killed / "summary.json").read_text())
+    b = json.loads((straight / "summary.json").read_text())
+    assert {k: v for k, v in a.items() if k not in TIMINGS} == {k: v for k, v in b.items() if k not in TIMINGS}
+    assert not a["interrupted"] and a["cut_distance_m"] > 0.0079
