@@ -6,15 +6,13 @@ gives bit-identical results to the run that was not interrupted."""
 from __future__ import annotations
 
 import json
-import zipfile
-import zlib
 from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 
 from . import _core
-from .io import read_snapshots, snapshot_arrays, write_npz
+from .io import read_snapshots, reading_npz, snapshot_arrays, write_npz
 from .materials import LinearContact, ParallelBond, PoreFluid, Rock
 
 #: Bumped whenever the Python part of a checkpoint changes shape.
@@ -57,26 +55,21 @@ def load(path):
     from .simulation import Simulation
 
     path = Path(path)
-    if not zipfile.is_zipfile(path):
-        raise ValueError(f"{path}: not a readable smsdem checkpoint (not an .npz archive)")
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            meta = json.loads(str(z["meta"]))
-            if meta.get("format") != FORMAT:
-                raise ValueError(f"{path}: checkpoint format {meta.get('format')!r}; this smsdem reads {FORMAT}")
-            engine = _core.Engine.from_checkpoint(z["core"].tobytes())
-            sim = Simulation.__new__(Simulation)
-            sim._attach(
-                engine, soft=z["soft"], contact=LinearContact(**meta["contact"]),
-                bond=None if meta["bond"] is None else ParallelBond(**meta["bond"]),
-                fluid=None if meta["fluid"] is None else PoreFluid(**meta["fluid"]),
-            )
-            for _ in range(meta["walls"]):
-                sim._register_wall()
-            if "case" in meta:
-                sim._case = _cutting_case(meta["case"], z, sim)
-    except (OSError, zipfile.BadZipFile, zlib.error, KeyError, json.JSONDecodeError) as e:
-        raise ValueError(f"{path}: not a readable smsdem checkpoint ({type(e).__name__}: {e})") from None
+    with reading_npz(path, "smsdem checkpoint") as z:
+        meta = json.loads(str(z["meta"]))
+        if meta.get("format") != FORMAT:
+            raise ValueError(f"checkpoint format {meta.get('format')!r}; this smsdem reads {FORMAT}")
+        engine = _core.Engine.from_checkpoint(z["core"].tobytes())
+        sim = Simulation.__new__(Simulation)
+        sim._attach(
+            engine, soft=z["soft"], contact=LinearContact(**meta["contact"]),
+            bond=None if meta["bond"] is None else ParallelBond(**meta["bond"]),
+            fluid=None if meta["fluid"] is None else PoreFluid(**meta["fluid"]),
+        )
+        for _ in range(meta["walls"]):
+            sim._register_wall()
+        if "case" in meta:
+            sim._case = _cutting_case(meta["case"], z, sim)
     return sim
 
 

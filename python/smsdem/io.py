@@ -13,9 +13,13 @@ result.npz, from which `Result.load` rebuilds the result exactly.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import os
+import tokenize
+import zipfile
+import zlib
 from dataclasses import fields
 from pathlib import Path
 
@@ -117,6 +121,24 @@ def read_snapshots(z, count: int) -> list:
     return snapshots
 
 
+#: What numpy and zipfile raise on a damaged .npz (numpy parses each array's header as Python).
+_DAMAGED = (OSError, EOFError, KeyError, TypeError, ValueError, SyntaxError, tokenize.TokenError, UnicodeDecodeError,
+            zipfile.BadZipFile, zlib.error)
+
+
+@contextlib.contextmanager
+def reading_npz(path: Path, what: str):
+    """Open the .npz at `path`; any damage found while reading it inside the block becomes a
+    ValueError naming the file and `what` it should have been."""
+    if not zipfile.is_zipfile(path):
+        raise ValueError(f"{path}: not a readable {what} (not an .npz archive)")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            yield z
+    except _DAMAGED as e:
+        raise ValueError(f"{path}: not a readable {what} ({type(e).__name__}: {e})") from None
+
+
 def write_npz(path: Path, arrays: dict) -> None:
     """Compressed .npz, atomically."""
     tmp = path.with_name(path.name + ".tmp.npz")
@@ -140,7 +162,7 @@ def load(directory):
     path = Path(directory) / "result.npz"
     if not path.exists():
         raise FileNotFoundError(f"{directory}: no result.npz here; is it a folder written by Result.save?")
-    with np.load(path, allow_pickle=False) as z:
+    with reading_npz(path, "smsdem result") as z:
         meta = json.loads(str(z["meta"]))
         snapshots = read_snapshots(z, meta["snapshots"])
         names = [f.name for f in fields(Result) if f.init and f.name not in ("case", "run", "snapshots")]
