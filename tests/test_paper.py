@@ -54,3 +54,31 @@ def test_the_report_says_so_when_a_trend_is_missing(tmp_path):
     text = paper.write_report(_rows(slope_black=-0.5), 0.2, tmp_path, wall_time=1.0).read_text()
     assert "- black: mean force rises with pressure: **no**" in text
     assert "- white: mean force rises with pressure: **yes**" in text
+
+
+def test_an_interrupted_study_stops_and_goes_on_where_it_stopped(tmp_path, monkeypatch):
+    from smsdem.case import Case
+
+    calls = []
+    real_run = Case.run
+
+    def run(self, out=None, **kw):
+        calls.append((self.rock, self.pressure, kw.get("resume")))
+        if len(calls) == 2:  # the second case is interrupted (Ctrl-C) a little way in
+            self = Case(**{**self.__dict__, "distance": 0.001})
+            result = real_run(self, out, **kw)
+            result.run["interrupted"] = True
+            self._save(result, out, figures=False)
+            return result
+        return real_run(Case(**{**self.__dict__, "distance": 0.001}), out, **kw)
+
+    monkeypatch.setattr(Case, "run", run)
+    with pytest.raises(KeyboardInterrupt):
+        paper.run_study(0.1, tmp_path, progress=False)
+    assert calls == [("black", 0.0, True), ("black", 10e6, True)]
+    calls.clear()
+    monkeypatch.setattr(paper, "PRESSURES_MPA", (0, 10))
+    monkeypatch.setattr(paper, "ROCK_NAMES", ("black",))
+    rows = paper.run_study(0.1, tmp_path, progress=False)
+    # The finished run is reused; the interrupted one is resumed.
+    assert calls == [("black", 10e6, True)] and len(rows) == 2

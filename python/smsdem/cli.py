@@ -203,7 +203,12 @@ def _paper(args) -> int:
         raise SystemExit(f"smsdem paper: {e}")
     if args.reference is not None and not (Path(args.reference) / "summary.json").is_file():
         raise SystemExit(f"smsdem paper: --reference: {args.reference} holds no summary.json of a run")
-    report = study(scale, args.out, threads=args.threads, progress=not args.quiet, reference=args.reference)
+    try:
+        report = study(scale, args.out, threads=args.threads, progress=not args.quiet, reference=args.reference)
+    except KeyboardInterrupt:
+        print(f"smsdem paper: stopped; the runs so far are in {args.out}, and the same command goes on from there",
+              file=sys.stderr)
+        return 130
     print(f"wrote {report}")
     return 0
 

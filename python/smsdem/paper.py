@@ -30,16 +30,21 @@ TABLE2_BLACK = {"cohesion": 9.31e6, "friction_angle": 32.19, "tensile": 3.84e6}
 
 
 def run_study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True) -> list[dict]:
-    """Run (or reuse) the eight cases under `out`/<rock>-<P>MPa and return one summary row each."""
+    """Run (or reuse) the eight cases under `out`/<rock>-<P>MPa and return one summary row each.
+    A run found interrupted is resumed; Ctrl-C stops the study (KeyboardInterrupt) with the run
+    in progress saved, so running it again goes on where it stopped."""
     out = Path(out)
     rows = []
     for rock in ROCK_NAMES:
         for p in PRESSURES_MPA:
             folder = out / f"{rock}-{p}MPa"
             summary = folder / "summary.json"
-            if not summary.exists():
+            if not summary.exists() or json.loads(summary.read_text())["interrupted"]:
                 print(f"== {rock} at {p} MPa (scale {scale})", flush=True)
-                Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads).run(folder, progress=progress)
+                case = Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads)
+                # resume: a run stopped before (Ctrl-C or killed) goes on from its checkpoint.
+                if case.run(folder, progress=progress, resume=True).run["interrupted"]:
+                    raise KeyboardInterrupt(f"{rock} at {p} MPa was interrupted")
             # Summarised again from the saved arrays, so a reused run is analysed as a new one would be.
             s = Result.load(folder).summary()
             rows.append({"rock": rock, "ambient_pressure_pa": p * 1e6, "folder": folder.name, **s})
