@@ -64,7 +64,7 @@ class Case:
 
     def __post_init__(self):
         set_ = object.__setattr__
-        if self.rock not in ROCKS:
+        if not isinstance(self.rock, str) or self.rock not in ROCKS:
             raise ValueError(f"rock: one of {', '.join(sorted(ROCKS))}, got {self.rock!r}")
         for name, unit in _UNITS.items():
             value = getattr(self, name)
