@@ -11,6 +11,7 @@ distance in mm, forces in kN/m, pressures in MPa, areas in mm^2 and specific ene
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import matplotlib
@@ -274,8 +275,11 @@ _RUN_FIGURES = {"force_history": force_history, "cracks": cracks, "cumulative_cr
 
 
 def _save(fig: Figure, path: Path) -> Path:
-    fig.savefig(path, dpi=DPI)
+    """Write the PNG atomically (a run killed mid-write leaves the old file or the new one)."""
+    tmp = path.with_name(path.name + ".tmp")
+    fig.savefig(tmp, dpi=DPI, format="png")
     fig.clear()
+    os.replace(tmp, path)
     return path
 
 
