@@ -30,6 +30,14 @@ WIDTH, HEIGHT, R_MIN, R_MAX = 0.30, 0.12, 0.5e-3, 0.75e-3
 BOND_GAP = 2.5e-5  # m: gives about 52,000 bonds on this packing, as in the paper
 
 
+def paper_block() -> tuple[np.ndarray, np.ndarray]:
+    """The paper's 300 x 120 mm block packed with seed 1, its particles in spatial order as a
+    Specimen lists them (positions m, radii m)."""
+    x, r = sd.specimen.pack_rectangle(WIDTH, HEIGHT, R_MIN, R_MAX, seed=1)
+    order = sd.specimen.spatial_order(x, 4.0 * R_MAX)
+    return x[order], r[order]
+
+
 def build(x, r, threads, **wet):
     """The cutting block; `wet` passes fluid= and ambient_pressure= on to from_particles."""
     soft = np.random.default_rng(1).random(len(x)) < 0.4
@@ -97,7 +105,7 @@ def main():
     ap.add_argument("--out", default=None, help="write the results as JSON here")
     args = ap.parse_args()
     t0 = time.perf_counter()
-    x, r = sd.specimen.pack_rectangle(WIDTH, HEIGHT, R_MIN, R_MAX, seed=1)
+    x, r = paper_block()
     packing_s = time.perf_counter() - t0
     probe = build(x, r, None)
     result = {

@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 import smsdem as sd
-from dem_block import BOND_GAP, HEIGHT, R_MAX, R_MIN, WIDTH, build
+from dem_block import R_MAX, R_MIN, build, paper_block
 
 FLUID = sd.SEAWATER
 AMBIENT = 20e6
@@ -55,7 +55,7 @@ def main():
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
-    block = sd.specimen.pack_rectangle(WIDTH, HEIGHT, R_MIN, R_MAX, seed=1)
+    block = paper_block()
     r_mean = 0.5 * (R_MIN + R_MAX)
     big = sd.hexagonal_lattice(500, 500, r_mean)
     cases = [block, (big, np.full(len(big), r_mean))]

@@ -49,3 +49,12 @@ def test_disk_specimen_stays_inside_its_circle():
 def test_a_specimen_too_small_for_the_grains_is_refused():
     with pytest.raises(ValueError, match=r"^outline: .* too small for disks of radius up to 0.00075 m"):
         sd.Specimen.rectangle(0.004, 0.02, sd.PAPER_BLACK)
+
+
+def test_specimens_list_their_particles_in_spatial_order():
+    spec = sd.Specimen.rectangle(0.04, 0.016, sd.BLACK, seed=2)
+    i, j = spec.bond_pairs.T
+    # Bonded neighbours sit close in memory: a random order would put them n/3 apart on average.
+    assert np.abs(i - j).mean() < 0.05 * len(spec)
+    order = sd.specimen.spatial_order(spec.positions, 0.003)
+    assert sorted(order) == list(range(len(spec)))

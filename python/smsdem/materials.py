@@ -122,6 +122,10 @@ class PoreFluid:
     interval : int
         DEM steps per fluid update (1 = every step; more sub-cycles the fluid, using the mean
         velocities over the interval).
+    boundary_force : bool
+        Free-surface particles feel the pressure-gradient force too (default), so the water outside
+        confines the surface; False is the paper's rule (no coupling force on them), under which
+        a suction inside spalls every new crack face.
     """
 
     biot_modulus: float = 2e9
@@ -134,6 +138,7 @@ class PoreFluid:
     diffusion: str = "consistent"
     boundary_threshold: float | None = None
     interval: int = 1
+    boundary_force: bool = True
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -151,6 +156,7 @@ class PoreFluid:
         if isinstance(self.interval, bool) or not isinstance(self.interval, int) or self.interval < 1:
             raise ValueError(f"fluid.interval: expected a whole number of steps >= 1, got {self.interval!r}")
         set_(self, "cavitation", bool(self.cavitation))
+        set_(self, "boundary_force", bool(self.boundary_force))
 
     @property
     def diffusivity(self) -> float:
@@ -239,7 +245,7 @@ PAPER_WHITE = Rock(
 #: strength (3.84 MPa) and Young's modulus (9.85 GPa): `smsdem.calibrate` from PAPER_BLACK with 60 %
 #: soft particles ("either" rule), on the paper's specimens (25 x 50 mm, a 25 mm disk), seed 0,
 #: 10 trials (benchmarks/RESULTS.md). Cohesion and friction angle were not calibrated: the biaxial
-#: envelope gives c = 16.1 MPa and phi = 10.2 deg against Table 2's 9.31 MPa and 32.19 deg.
+#: envelope gives c = 15.6 MPa and phi = 11.2 deg against Table 2's 9.31 MPa and 32.19 deg.
 BLACK = Rock(
     name="black",
     density=3050.0,
@@ -247,12 +253,15 @@ BLACK = Rock(
     bond=ParallelBond(modulus=12426715968.476133, tensile_strength=261228796.55675325, cohesion=751652000.4444966,
                       stiffness_ratio=1.0),
     soft_fraction=0.6,
+    # Measured again after specimens came to list their particles in spatial order (the same
+    # particles, summed in another order): UCS 32.64 -> 31.22 MPa, tensile strength and E within
+    # 0.5 %, c 16.06 -> 15.60 MPa, phi 10.2 -> 11.2 deg. One specimen's peak is that sensitive.
     macro={
-        "ucs_pa": 32640493.664200477,
-        "tensile_strength_pa": 3862152.5648455895,
-        "young_modulus_pa": 9849515903.890118,
-        "cohesion_pa": 16059534.812127776,
-        "friction_angle_deg": 10.18612496767193,
+        "ucs_pa": 31222904.786208853,
+        "tensile_strength_pa": 3880299.34672462,
+        "young_modulus_pa": 9849041823.043604,
+        "cohesion_pa": 15604458.341440495,
+        "friction_angle_deg": 11.161704273041583,
     },
 )
 

@@ -157,6 +157,24 @@ def eliminate_floaters(x, r, outline, gap: float, r_max: float, *, max_overlap: 
     return x, r
 
 
+def _spread_bits(v: np.ndarray) -> np.ndarray:
+    """The low 16 bits of each of `v` moved to the even bit positions (for a Morton code)."""
+    v = v & 0xFFFF
+    v = (v | (v << 8)) & 0x00FF00FF
+    v = (v | (v << 4)) & 0x0F0F0F0F
+    v = (v | (v << 2)) & 0x33333333
+    return (v | (v << 1)) & 0x55555555
+
+
+def spatial_order(x: np.ndarray, cell: float) -> np.ndarray:
+    """A permutation that lists the points `x` ((n, 2) m) along a Z-order (Morton) curve over cells
+    of `cell` m, so that particles near in space are near in memory. The engine's pair and kernel
+    loops then find their neighbours in cache: on the paper's block this made the coupled step 1.6
+    times faster than a random order (benchmarks/RESULTS.md)."""
+    c = np.floor((x - x.min(axis=0)) / check.positive("cell", cell, "m")).astype(np.int64)
+    return np.argsort(_spread_bits(c[:, 0]) | (_spread_bits(c[:, 1]) << 1), kind="stable")
+
+
 def rectangle_outline(width: float, height: float) -> np.ndarray:
     """Corners of a `width` x `height` rectangle (m) with its lower-left corner at the origin."""
     w, h = check.positive("width", width, "m"), check.positive("height", height, "m")
@@ -207,13 +225,17 @@ class Specimen:
     @classmethod
     def pack(cls, outline, rock: Rock, seed: int = 0, **packing) -> "Specimen":
         """Pack the convex polygon `outline` (m), eliminate floaters (`eliminate_floaters`), mark
-        the soft particles and bond every pair closer than the rock's bond gap."""
+        the soft particles, list the particles in `spatial_order` and bond every pair closer than
+        the rock's bond gap."""
         from . import _core
 
         outline = check.points("outline", outline)
         x, r = pack_polygon(outline, rock.r_min, rock.r_max, seed=seed, **packing)
         x, r = eliminate_floaters(x, r, outline, rock.bond_gap, rock.r_max, threads=packing.get("threads"))
         soft = np.random.default_rng([seed, 1]).random(len(x)) < rock.soft_fraction
+        # Soft flags are drawn first, so each particle keeps its flag whatever the order.
+        order = spatial_order(x, 4.0 * rock.r_max)
+        x, r, soft = x[order], r[order], soft[order]
         area = _polygon_area(outline)
         return cls(
             rock=rock,
