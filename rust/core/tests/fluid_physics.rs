@@ -192,12 +192,14 @@ fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back() {
 /// A free bonded block, undrained, with its interior sucked `suction` (Pa) below the ambient 20 MPa;
 /// after settling, the mean normal force (N/m, tension positive) of the bonds joining a boundary
 /// particle to an interior one, and the fraction of boundary particles pushed towards the centre.
-fn confined_surface(suction: f64) -> (f64, f64) {
+fn confined_surface(suction: f64, boundary_force: bool) -> (f64, f64) {
     let (x, _) = hex_block(30, 21, R);
     let n = x.len();
     let particles = ParticleInput { radius: vec![R; n], position: x.clone(), ..Default::default() };
     let bonds = bond_all(&x, &vec![R; n], 1e-9, BondStrength { tensile: 1e12, cohesion: 1e12 });
-    let mut cfg = wet(pore_fluid(0.0), 20e6, 1e9);
+    let mut fluid = pore_fluid(0.0);
+    fluid.boundary_force = boundary_force;
+    let mut cfg = wet(fluid, 20e6, 1e9);
     (cfg.bond, cfg.damping) = (Some(bond_law(1e10, 1.0)), 0.7);
     let mut sim = Simulation::new(cfg, particles, bonds).unwrap();
     let boundary = sim.fluid().unwrap().boundary.clone();
@@ -216,10 +218,14 @@ fn confined_surface(suction: f64) -> (f64, f64) {
 fn a_suction_inside_confines_the_surface_layer() {
     // The water outside pushes the surface layer in towards the sucked-down interior, so the bonds
     // under the surface close (compression) instead of the interior pulling away from its skin.
-    let (skin, inward) = confined_surface(10e6);
+    let (skin, inward) = confined_surface(10e6, true);
     assert!(inward > 0.95, "suction must pull the surface particles inwards: {:.0} % of them", 100.0 * inward);
     assert!(skin < 0.0, "the bonds under the surface must be in compression: mean {skin:.3e} N/m");
     // No suction, no load: the same bonds carry (next to) nothing.
-    let (rest, _) = confined_surface(0.0);
+    let (rest, _) = confined_surface(0.0, true);
     assert!(rest.abs() < 1e-3 * skin.abs(), "{rest:.3e} N/m at rest");
+    // The paper's rule leaves the surface unpushed, so the skin is not held in compression.
+    let (paper, none) = confined_surface(10e6, false);
+    assert_eq!(none, 0.0, "the paper's rule pushes no surface particle");
+    assert!(paper > 0.5 * skin, "without the surface push the skin carries less compression: {paper:.3e} vs {skin:.3e} N/m");
 }

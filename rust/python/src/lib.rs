@@ -66,6 +66,7 @@ fn pore_fluid(d: &Bound<'_, PyDict>) -> PyResult<core::fluid::PoreFluid> {
         boundary,
         diffusion,
         interval: get("interval")?.extract()?,
+        boundary_force: get("boundary_force")?.extract()?,
     })
 }
 

@@ -46,6 +46,9 @@ pub struct PoreFluid {
     pub diffusion: Diffusion,
     /// DEM steps per fluid update (1 = every step).
     pub interval: u64,
+    /// Free-surface particles feel the pressure gradient too (the default, see `boundary`);
+    /// false is the paper's rule, which gives them no coupling force.
+    pub boundary_force: bool,
 }
 
 impl PoreFluid {
@@ -209,13 +212,19 @@ impl FluidState {
             },
         );
         sites.par_iter_mut().zip(&self.pressure).for_each(|(s, &p)| s.p = p);
-        // Every particle, boundary ones included, feels the gradient: a free-surface particle held
-        // at the ambient pressure is pushed by the difference to its interior neighbours, which is
-        // how the water outside confines (or, over-pressured inside, pushes off) the surface layer.
+        // Every particle, boundary ones included (unless the paper's rule is asked for), feels the
+        // gradient: a free-surface particle held at the ambient pressure is pushed by the
+        // difference to its interior neighbours, which is how the water outside confines (or,
+        // over-pressured inside, pushes off) the surface layer.
+        let (boundary, pushed) = (&self.boundary, f.boundary_force);
         self.force.par_iter_mut().enumerate().for_each(|(i, force)| {
-            let g = pressure_gradient(i, &sites, pairs);
-            let area = std::f64::consts::PI * radius[i] * radius[i] * THICKNESS;
-            *force = [-g[0] * area, -g[1] * area];
+            *force = if boundary[i] && !pushed {
+                [0.0; 2]
+            } else {
+                let g = pressure_gradient(i, &sites, pairs);
+                let area = std::f64::consts::PI * radius[i] * radius[i] * THICKNESS;
+                [-g[0] * area, -g[1] * area]
+            };
         });
     }
 

@@ -75,6 +75,7 @@ pub fn pore_fluid(permeability: f64) -> smsdem_core::fluid::PoreFluid {
         boundary: smsdem_core::fluid::boundary::BoundaryRule::Divergence { threshold: 1.5 },
         diffusion: smsdem_core::fluid::pressure::Diffusion::Consistent,
         interval: 1,
+        boundary_force: true,
     }
 }
 
