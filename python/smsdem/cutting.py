@@ -197,7 +197,8 @@ class CuttingCase:
                 if bar is not None:
                     rate = done / max(clock.perf_counter() - started, 1e-9)
                     bar.set_postfix_str(f"{rate:,.0f} steps/s, {sim._engine.crack_count} cracks")
-                    bar.update(k * sim.dt * self.cutter.speed * 1e3)
+                    # Clamped: the advance in mm, summed in floating point, may pass the rounded total.
+                    bar.update(min(k * sim.dt * self.cutter.speed * 1e3, bar.total - bar.n))
         finally:
             if bar is not None:
                 bar.close()
