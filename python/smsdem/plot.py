@@ -72,7 +72,7 @@ def _draw_particles(ax, r, snap, *, colour=GREY, values=None, cmap="viridis", no
         rgba = to_rgba_array(colour)
         coll.set_facecolor(rgba[keep] if len(rgba) == len(x) else rgba)
     ax.add_collection(coll, autolim=False)
-    if cutter and getattr(snap, "cutter", None) is not None and len(snap.cutter) >= 3:
+    if cutter:
         ax.add_patch(Polygon(np.asarray(snap.cutter) * MM, closed=True, facecolor="0.35",
                              edgecolor="k", linewidth=0.8, zorder=3))
     if window is None:
@@ -94,13 +94,8 @@ def _cracks(r):
 
 def _tip_window(r, snap, depths: float = 6.0):
     """A square window (m) ``depths`` cutting depths wide centred on the cutter tip (lowest vertex)."""
-    rad = np.asarray(r.radii, dtype=float)
-    depth = float(r.case.get("depth_m") or 20.0 * np.median(rad))
-    cut = getattr(snap, "cutter", None)
-    if cut is None or len(cut) == 0:
-        return None
-    tip = np.asarray(cut, dtype=float)[np.argmin(np.asarray(cut)[:, 1])]
-    h = 0.5 * depths * depth
+    tip = snap.cutter[np.argmin(snap.cutter[:, 1])]
+    h = 0.5 * depths * r.case["depth_m"]
     return (tip[0] - h, tip[0] + h, tip[1] - h, tip[1] + h)
 
 
@@ -194,7 +189,7 @@ def fragment_sizes(r, bins: int = 20) -> Figure:
     """Histogram of chip areas (mm^2, log-spaced bins) with the cumulative fraction of chips by
     number on a twin axis (paper Fig. 18). With no chips the figure says so."""
     fig, ax = _figure()
-    a = np.asarray(getattr(r, "fragment_areas", []), dtype=float) * MM**2
+    a = np.asarray(r.fragment_areas, dtype=float) * MM**2
     a = a[np.isfinite(a) & (a > 0)]
     ax.set_title(_title(r, "Chip sizes"))
     if a.size == 0:
