@@ -196,7 +196,8 @@ class CuttingCase:
                     flushed = clock.perf_counter()
                 if bar is not None:
                     rate = done / max(clock.perf_counter() - started, 1e-9)
-                    bar.set_postfix_str(f"{rate:,.0f} steps/s, {sim._engine.crack_count} cracks")
+                    # refresh=False: the bar redraws at its own pace (mininterval), not every chunk.
+                    bar.set_postfix_str(f"{rate:,.0f} steps/s, {sim._engine.crack_count} cracks", refresh=False)
                     # Clamped: the advance in mm, summed in floating point, may pass the rounded total.
                     bar.update(min(k * sim.dt * self.cutter.speed * 1e3, bar.total - bar.n))
         finally:
