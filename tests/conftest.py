@@ -1,3 +1,5 @@
+import os
+
 import numpy as np
 import pytest
 
@@ -15,6 +17,33 @@ def contact():
 @pytest.fixture
 def bond():
     return sd.ParallelBond(modulus=5e9, tensile_strength=2e6, cohesion=2e6, stiffness_ratio=1.5)
+
+
+def gpu_missing() -> str | None:
+    """Why the GPU path cannot run here, or None."""
+    try:
+        sd.backend.adapter()
+    except ValueError as e:
+        return str(e)
+    return None
+
+
+def require_gpu():
+    """Skip the calling test where no GPU adapter exists, unless SMSDEM_REQUIRE_GPU=1 (CI, with
+    Mesa's lavapipe installed) makes that a failure."""
+    reason = gpu_missing()
+    if reason is not None:
+        if os.environ.get("SMSDEM_REQUIRE_GPU") == "1":
+            pytest.fail(f"SMSDEM_REQUIRE_GPU=1 but {reason}")
+        pytest.skip(reason)
+
+
+@pytest.fixture(params=["cpu", "gpu"])
+def backend(request):
+    """Each test taking it runs on both backends ("gpu" on any adapter, lavapipe included)."""
+    if request.param == "gpu":
+        require_gpu()
+    return request.param
 
 
 def lattice_block(cols=30, rows=12, radius=R, jitter=0.0, seed=0):

@@ -181,8 +181,8 @@ def test_bad_cutting_input_is_refused_before_any_work(block):
         sd.Cutter.wedge(inclination=95)
     with pytest.raises(ValueError, match="cutter.depth: .* more than half"):
         sd.Simulation(block, sd.Cutter.wedge(depth=0.008))
-    with pytest.raises(ValueError, match='backend: "gpu"'):
-        sd.Simulation(block, sd.Cutter.wedge(depth=0.002), backend="gpu")
+    with pytest.raises(ValueError, match='backend: "auto", "cpu" or "gpu", got \'cuda\''):
+        sd.Simulation(block, sd.Cutter.wedge(depth=0.002), backend="cuda")
     sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002))
     with pytest.raises(ValueError, match="fixed right edge"):
         sim.run(distance=0.05)

@@ -45,10 +45,12 @@ def test_dry_simulation_has_no_pore_fields(contact):
         sim.set_pore_pressure(np.zeros(len(x)))
 
 
-def test_wet_block_starts_at_ambient_with_its_outer_row_on_the_free_surface(contact):
+def test_wet_block_starts_at_ambient_with_its_outer_row_on_the_free_surface(contact, backend):
     cols, rows = 20, 11
     x, r = lattice_block(cols, rows, radius=R)
-    sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fluid=sd.SEAWATER, ambient_pressure=20e6, fixed=np.ones(len(x), bool))
+    sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fluid=sd.SEAWATER, ambient_pressure=20e6,
+                                       fixed=np.ones(len(x), bool), backend=backend)
+    assert sim.backend.startswith(backend)
     np.testing.assert_array_equal(sim.pore_pressure, np.full(len(x), 20e6))
     col, row = np.arange(len(x)) % cols, np.arange(len(x)) // cols
     assert sim.boundary[(row == 0) | (row == rows - 1) | (col == 0)].all()
@@ -62,15 +64,18 @@ def test_wet_block_starts_at_ambient_with_its_outer_row_on_the_free_surface(cont
     assert (p[sim.boundary] == 20e6).all() and (p[~sim.boundary] == 21e6).all()
     left_inner = (col == 1) & (row > 2) & (row < rows - 3)
     assert (sim.fluid_force[left_inner, 0] < 0).all()
+    # and the next update, on the backend, starts from the pressures set
+    sim.step(1)
+    assert (sim.pore_pressure[~sim.boundary] > 20.9e6).all()
 
 
-def test_undrained_compression_raises_pressure_by_alpha_m_eps(contact):
+def test_undrained_compression_raises_pressure_by_alpha_m_eps(contact, backend):
     x, r = lattice_block(24, 16, radius=R)
     c = 0.5 * (x.min(axis=0) + x.max(axis=0))
     rate = 1.0  # 1/s in each direction
     sim = sd.Simulation.from_particles(
         x, r, density=DENSITY, contact=contact, fixed=np.ones(len(x), bool), velocities=-rate * (x - c),
-        fluid=sd.PoreFluid(permeability=0.0),
+        fluid=sd.PoreFluid(permeability=0.0), backend=backend,
     )
     sim.run(5e-4)
     eps_v = (1 - rate * sim.time) ** 2 - 1  # about -1e-3

@@ -4,7 +4,7 @@ A Rust core (PFC-style linear contacts and parallel bonds, rayon in parallel) dr
 with numpy arrays in SI units. See the README for the model's assumptions.
 """
 
-from . import _core, analysis, records, specimen, tools
+from . import _core, analysis, backend, records, specimen, tools
 from .errors import DivergenceError
 from .cutting import Snapshot
 from .materials import BLACK, PAPER_BLACK, PAPER_WHITE, SEAWATER, LinearContact, ParallelBond, PoreFluid, Rock

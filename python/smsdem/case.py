@@ -10,6 +10,7 @@ from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
 from . import _validate as check
+from . import backend as backends
 from .cutting import max_cut
 from .materials import ROCKS, SEAWATER
 from .units import quantity
@@ -50,6 +51,8 @@ class Case:
         Simulated time between snapshots, s.
     threads : int, optional
         Worker threads; default all cores.
+    backend : str
+        Where the pore-pressure passes run: "auto", "cpu" or "gpu" (smsdem.backend explains).
     """
 
     rock: str = "black"
@@ -61,9 +64,11 @@ class Case:
     dry: bool = False
     snapshot_interval: float = 5e-3
     threads: int | None = None
+    backend: str = "auto"
 
     def __post_init__(self):
         set_ = object.__setattr__
+        backends.check(self.backend)
         if not isinstance(self.rock, str) or self.rock not in ROCKS:
             raise ValueError(f"rock: one of {', '.join(sorted(ROCKS))}, got {self.rock!r}")
         for name, unit in _UNITS.items():
@@ -134,7 +139,8 @@ class Case:
             sim = Simulation.load_checkpoint(checkpoint)
         if sim is None:
             sim = Simulation(self.specimen(), self.cutter(), fluid=None if self.dry else SEAWATER,
-                             ambient_pressure=self.pressure, snapshot_interval=self.snapshot_interval, threads=self.threads)
+                             ambient_pressure=self.pressure, snapshot_interval=self.snapshot_interval, threads=self.threads,
+                             backend=self.backend)
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
             write_json(out / CASE_FILE, asdict(self))

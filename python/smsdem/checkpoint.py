@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core
+from . import backend as backends
 from .io import read_snapshots, reading_npz, snapshot_arrays, write_npz
 from .materials import LinearContact, ParallelBond, PoreFluid, Rock
 
@@ -30,7 +31,7 @@ def save(sim, path) -> Path:
     meta = {
         "format": FORMAT, "smsdem": __version__, "walls": len(sim.walls),
         "contact": asdict(sim.contact), "bond": None if sim.bond is None else asdict(sim.bond),
-        "fluid": None if sim.fluid is None else asdict(sim.fluid),
+        "fluid": None if sim.fluid is None else asdict(sim.fluid), "backend": sim._backend_request,
     }
     case = sim._case
     if case is not None:
@@ -41,7 +42,7 @@ def save(sim, path) -> Path:
             "rock": asdict(specimen.rock), "porosity": specimen.porosity, "locked_in_stress": specimen.locked_in_stress,
             "cutter": asdict(case.cutter), "settle": case.settle, "record_spacing": case.record_spacing,
             "snapshot_interval": case.snapshot_interval, "ambient_pressure": case.description["ambient_pressure_pa"],
-            "backend": case.backend, "snapshots": len(case.snapshots), "wall_time": case.wall_time,
+            "snapshots": len(case.snapshots), "wall_time": case.wall_time,
             "settled_at": case.settled_at, "goal": case.goal,
         }
     arrays["meta"] = np.array(json.dumps(meta))
@@ -49,9 +50,10 @@ def save(sim, path) -> Path:
     return path
 
 
-def load(path):
-    """The Simulation saved in `path` by `save`. A file that is not a checkpoint, or a damaged
-    one, raises ValueError saying which."""
+def load(path, backend: str | None = None):
+    """The Simulation saved in `path` by `save`, its fluid passes on `backend` ("auto", "cpu",
+    "gpu"; default the one the saved simulation asked for). A file that is not a checkpoint, or a
+    damaged one, raises ValueError saying which."""
     from .simulation import Simulation
 
     path = Path(path)
@@ -59,12 +61,16 @@ def load(path):
         meta = json.loads(str(z["meta"]))
         if meta.get("format") != FORMAT:
             raise ValueError(f"checkpoint format {meta.get('format')!r}; this smsdem reads {FORMAT}")
+        request = backends.check(meta.get("backend", "auto") if backend is None else backend)
+        on_gpu = backends.resolve(request, wet=meta["fluid"] is not None)
         engine = _core.Engine.from_checkpoint(z["core"].tobytes())
+        if on_gpu:
+            engine.use_gpu()
         sim = Simulation.__new__(Simulation)
         sim._attach(
             engine, soft=z["soft"], contact=LinearContact(**meta["contact"]),
             bond=None if meta["bond"] is None else ParallelBond(**meta["bond"]),
-            fluid=None if meta["fluid"] is None else PoreFluid(**meta["fluid"]),
+            fluid=None if meta["fluid"] is None else PoreFluid(**meta["fluid"]), backend=request,
         )
         for _ in range(meta["walls"]):
             sim._register_wall()
@@ -85,8 +91,7 @@ def _cutting_case(meta: dict, z, sim):
     specimen = Specimen(rock=rock, porosity=meta["porosity"], locked_in_stress=meta["locked_in_stress"],
                         **{name: z[f"specimen_{name}"] for name in _SPECIMEN_ARRAYS})
     case = CuttingCase(specimen, Cutter(**meta["cutter"]), settle=meta["settle"], record_spacing=meta["record_spacing"],
-                       snapshot_interval=meta["snapshot_interval"], ambient_pressure=meta["ambient_pressure"],
-                       backend=meta["backend"])
+                       snapshot_interval=meta["snapshot_interval"], ambient_pressure=meta["ambient_pressure"])
     case.tool = sim.walls[0]
     case.snapshots = read_snapshots(z, meta["snapshots"])
     case.wall_time, case.settled_at, case.goal = meta["wall_time"], meta["settled_at"], meta["goal"]

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .backend import BACKENDS
 from .io import write_json as _write_json
 from .materials import ROCKS
 
@@ -135,7 +136,8 @@ def _report(result, out) -> None:
     state = " (interrupted: the records so far are saved)" if s["interrupted"] else ""
     print(f"cut {s['cut_distance_m'] * 1e3:.1f} mm{state}: mean force {kn(s['mean_force_n_per_m'])}, mean peak "
           f"{kn(s['mean_peak_force_n_per_m'])} ({s['peaks']} peaks), cracks {s['cracks_tensile']} tensile / "
-          f"{s['cracks_shear']} shear, {s['fragments']} chips; wrote {out}")
+          f"{s['cracks_shear']} shear, {s['fragments']} chips; {s['particles']} particles, fluid on "
+          f"{s['backend']}; wrote {out}")
 
 
 def _checkpoint_every(args) -> float:
@@ -163,7 +165,7 @@ def _run_case(case, out, args) -> int:
 def _cut(args) -> int:
     from .case import Case
 
-    given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "distance", "seed", "threads")}
+    given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "distance", "seed", "threads", "backend")}
     if args.resume is not None:
         if any(v is not None for v in given.values()) or args.dry:
             raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options")
@@ -204,7 +206,8 @@ def _paper(args) -> int:
     if args.reference is not None and not (Path(args.reference) / "summary.json").is_file():
         raise SystemExit(f"smsdem paper: --reference: {args.reference} holds no summary.json of a run")
     try:
-        report = study(scale, args.out, threads=args.threads, progress=not args.quiet, reference=args.reference)
+        report = study(scale, args.out, threads=args.threads, progress=not args.quiet, reference=args.reference,
+                       backend=args.backend)
     except KeyboardInterrupt:
         print(f"smsdem paper: stopped; the runs so far are in {args.out}, and the same command goes on from there",
               file=sys.stderr)
@@ -223,6 +226,7 @@ def _add_cutting(commands) -> None:
     cut.add_argument("--distance", help="how far to cut, e.g. 100mm (default 0.1 m times the scale)")
     cut.add_argument("--seed", type=int, help="packing seed (default 1)")
     cut.add_argument("--threads", type=int, help="worker threads (default all cores)")
+    cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
     cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone")
     cut.add_argument("--out", default="runs/cut", help="result folder (default runs/cut)")
     cut.add_argument("--resume", metavar="DIR", help="go on with the run in DIR from its last checkpoint")
@@ -239,6 +243,7 @@ def _add_cutting(commands) -> None:
     paper.add_argument("--scale", default="0.2", help="geometry scale (default 0.2; 1 = the paper's, hours a run)")
     paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md")
     paper.add_argument("--threads", type=int, help="worker threads (default all cores)")
+    paper.add_argument("--backend", choices=BACKENDS, default="auto", help="where the pore-pressure passes run (default auto)")
     paper.add_argument("--quiet", action="store_true", help="no progress bars")
     paper.add_argument("--reference", help="folder of a full-geometry black run at 0 MPa (benchmarks/cutting.py) "
                                            "to compare with cutting theory")

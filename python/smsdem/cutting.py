@@ -58,7 +58,7 @@ class CuttingCase:
     starts, the fixed particles, the record and snapshot schedules, and the case description."""
 
     def __init__(self, specimen, cutter: Cutter, *, settle: float, record_spacing: float, snapshot_interval: float,
-                 ambient_pressure: float, backend: str):
+                 ambient_pressure: float):
         if not isinstance(cutter, Cutter):
             raise ValueError(f"cutter: expected a smsdem.Cutter, got {type(cutter).__name__}")
         self.specimen = specimen
@@ -76,7 +76,6 @@ class CuttingCase:
         self.start_tip = np.array([left - specimen.rock.r_max, top - cutter.depth])
         self.engage_distance = float(left - self.start_tip[0] + cutter.depth)
         self.max_distance = max_cut(float(outline[:, 0].max()), float(self.start_tip[0]), cutter.depth, specimen.rock.r_max)
-        self.backend = backend
         self.description = {
             "rock": specimen.rock.name,
             "ambient_pressure_pa": float(ambient_pressure),

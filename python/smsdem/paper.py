@@ -29,7 +29,8 @@ PAPER_BLACK_MEAN_RISE = (0.0, 0.308, 0.552, 0.978)
 TABLE2_BLACK = {"cohesion": 9.31e6, "friction_angle": 32.19, "tensile": 3.84e6}
 
 
-def run_study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True) -> list[dict]:
+def run_study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True,
+              backend: str = "auto") -> list[dict]:
     """Run (or reuse) the eight cases under `out`/<rock>-<P>MPa and return one summary row each.
     A run found interrupted is resumed; Ctrl-C stops the study (KeyboardInterrupt) with the run
     in progress saved, so running it again goes on where it stopped."""
@@ -41,7 +42,7 @@ def run_study(scale: float, out, *, seed: int = 1, threads: int | None = None, p
             summary = folder / "summary.json"
             if not summary.exists() or json.loads(summary.read_text())["interrupted"]:
                 print(f"== {rock} at {p} MPa (scale {scale})", flush=True)
-                case = Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads)
+                case = Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads, backend=backend)
                 # resume: a run stopped before (Ctrl-C or killed) goes on from its checkpoint.
                 if case.run(folder, progress=progress, resume=True).run["interrupted"]:
                     raise KeyboardInterrupt(f"{rock} at {p} MPa was interrupted")
@@ -208,9 +209,10 @@ def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
 
 
 def study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True,
-          reference=None) -> Path:
+          reference=None, backend: str = "auto") -> Path:
     """Run the study and write its report; returns the report's path. `reference` is the folder of
-    a full-geometry black run at 0 MPa (benchmarks/cutting.py) to set beside cutting theory."""
+    a full-geometry black run at 0 MPa (benchmarks/cutting.py) to set beside cutting theory;
+    `backend` is where the pore-pressure passes run ("auto", "cpu", "gpu")."""
     begun = time.perf_counter()
-    rows = run_study(scale, out, seed=seed, threads=threads, progress=progress)
+    rows = run_study(scale, out, seed=seed, threads=threads, progress=progress, backend=backend)
     return write_report(rows, scale, out, time.perf_counter() - begun, reference)

@@ -71,7 +71,7 @@ class Result:
             initial_positions=case.specimen.positions, bond_pairs=case.specimen.bond_pairs,
             snapshots=list(case.snapshots),
             run={
-                "particles": len(sim), "steps": sim.steps, "dt_s": sim.dt, "backend": case.backend,
+                "particles": len(sim), "steps": sim.steps, "dt_s": sim.dt, "backend": sim.backend,
                 "wall_time_s": case.wall_time, "stage_times_s": sim.stage_times, "energy_j_per_m": sim.energy,
                 "interrupted": interrupted, "error": error, "version": __version__,
             },

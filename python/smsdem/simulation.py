@@ -9,6 +9,7 @@ import numpy as np
 
 from . import _core
 from . import _validate as check
+from . import backend as backends
 from .materials import LinearContact, ParallelBond, PoreFluid
 from .records import BOND_DTYPE, CRACK_DTYPE, frozen, structured
 from .wall import Wall
@@ -48,8 +49,8 @@ class Simulation:
         ambient_pressure : float
             Gauge water pressure around the rock, Pa (30e6 is about 3,000 m of water).
         backend : str
-            Where the pore-pressure passes run: "auto" or "cpu" (this build has no GPU path yet;
-            "gpu" is refused).
+            Where the pore-pressure passes run: "auto" (a hardware GPU if there is one, else the
+            CPU), "cpu" or "gpu" (any adapter, lavapipe included); smsdem.backend explains.
         damping : float, optional
             PFC local damping, dimensionless; default CUTTING_DAMPING (0.1).
         settle : float
@@ -70,23 +71,21 @@ class Simulation:
             raise ValueError(f"specimen: expected a smsdem.Specimen, got {type(specimen).__name__}")
         if cutter is None:
             raise ValueError("cutter: a cutting simulation needs a smsdem.Cutter (Simulation.from_particles builds others)")
-        if backend not in ("auto", "cpu", "gpu"):
-            raise ValueError(f'backend: "auto", "cpu" or "gpu", got {backend!r}')
-        if backend == "gpu":
-            raise ValueError('backend: "gpu" was asked for, but this build of smsdem has no GPU path yet; use "cpu" or "auto"')
         case = CuttingCase(specimen, cutter, settle=settle, record_spacing=record_spacing,
-                           snapshot_interval=snapshot_interval, ambient_pressure=ambient_pressure, backend="cpu")
+                           snapshot_interval=snapshot_interval, ambient_pressure=ambient_pressure)
         built = specimen.simulation(
             fixed=case.fixed, damping=CUTTING_DAMPING if damping is None else damping, fluid=fluid,
             ambient_pressure=ambient_pressure, porosity=specimen.porosity if fluid is not None else None, dt=dt,
-            threads=threads,
+            threads=threads, backend=backend,
         )
-        self._attach(built._engine, soft=built.soft, contact=built.contact, bond=built.bond, fluid=fluid, case=case)
+        self._attach(built._engine, soft=built.soft, contact=built.contact, bond=built.bond, fluid=fluid, case=case,
+                     backend=backend)
         case.start(self)
 
     def _attach(self, engine: _core.Engine, *, soft: np.ndarray, contact: LinearContact, bond: ParallelBond | None,
-                fluid: PoreFluid | None, case=None) -> None:
+                fluid: PoreFluid | None, case=None, backend: str = "auto") -> None:
         self._engine = engine
+        self._backend_request = backend
         self._soft = frozen(soft)
         self.contact = contact
         self.bond = bond
@@ -119,6 +118,7 @@ class Simulation:
         fluid: PoreFluid | None = None,
         ambient_pressure: float = 0.0,
         porosity: float | None = None,
+        backend: str = "auto",
     ) -> "Simulation":
         """Build a simulation from particle arrays.
 
@@ -163,6 +163,8 @@ class Simulation:
         porosity : float, optional
             Initial 2D porosity n0 for the fluid's volumes pi R^2 t / (1 - n0), dimensionless; default
             estimated with the kernel.
+        backend : str
+            Where the pore-pressure passes run: "auto", "cpu" or "gpu" (smsdem.backend explains).
         """
         if not isinstance(contact, LinearContact):
             raise ValueError(f"contact: expected a LinearContact, got {type(contact).__name__}")
@@ -197,6 +199,7 @@ class Simulation:
                 bond_moment_factor=bond.moment_factor,
                 bond_tan_friction=bond.tan_friction,
             )
+        on_gpu = backends.resolve(backend, wet=fluid is not None)
         engine = _core.Engine(
             x,
             r,
@@ -217,8 +220,10 @@ class Simulation:
             porosity=None if porosity is None else check.in_range("porosity", porosity, 0.0, 1.0, "-"),
             **kwargs,
         )
+        if on_gpu:
+            engine.use_gpu()
         sim = cls.__new__(cls)
-        sim._attach(engine, soft=soft_mask, contact=contact, bond=bond, fluid=fluid)
+        sim._attach(engine, soft=soft_mask, contact=contact, bond=bond, fluid=fluid, backend=backend)
         return sim
 
     @staticmethod
@@ -296,8 +301,8 @@ class Simulation:
 
     @property
     def backend(self) -> str:
-        """Where the pore-pressure passes run: "cpu" (this build has no GPU path yet)."""
-        return "cpu"
+        """Where the pore-pressure passes run: "cpu", or "gpu: " and the adapter."""
+        return self._engine.backend
 
     # -- checkpoints ------------------------------------------------------------------------------
 
@@ -309,11 +314,12 @@ class Simulation:
         return checkpoint.save(self, path)
 
     @classmethod
-    def load_checkpoint(cls, path) -> "Simulation":
-        """The simulation saved by `save_checkpoint`; a damaged or foreign file raises ValueError."""
+    def load_checkpoint(cls, path, backend: str | None = None) -> "Simulation":
+        """The simulation saved by `save_checkpoint`, its fluid passes on `backend` (default: as
+        the saved one asked); a damaged or foreign file raises ValueError."""
         from . import checkpoint
 
-        return checkpoint.load(path)
+        return checkpoint.load(path, backend)
 
     # -- walls ------------------------------------------------------------------------------------
 
@@ -490,5 +496,6 @@ class Simulation:
 
     @property
     def stage_times(self) -> dict[str, float]:
-        """Wall-clock seconds spent so far in each stage of the step."""
+        """Wall-clock seconds spent so far in each stage of the step; on the GPU also the fluid's
+        phases (fluid_upload, fluid_compute, fluid_download)."""
         return self._engine.stage_times()

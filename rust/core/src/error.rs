@@ -9,6 +9,8 @@ pub enum Error {
     InvalidParameter { name: String, message: String },
     /// The state became non-physical during a step; the records up to that step are kept.
     Diverged { step: u64, time: f64, particle: usize, reason: String },
+    /// The GPU failed during a step (lost device, failed readback); the records up to it are kept.
+    Device { message: String },
 }
 
 impl Error {
@@ -27,6 +29,7 @@ impl fmt::Display for Error {
                  likely causes: a time step too close to the critical one, a stiffness far too high \
                  for the mass, or large overlaps at creation"
             ),
+            Error::Device { message } => write!(f, "GPU: {message}"),
         }
     }
 }

@@ -17,6 +17,7 @@ pub mod fluid;
 pub mod forces;
 pub mod fragments;
 pub mod gather;
+pub mod gpu;
 pub mod integrate;
 pub mod kinematics;
 pub mod neighbor;

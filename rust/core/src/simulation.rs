@@ -7,6 +7,7 @@ use crate::bond::parallel::{bond_geometry, bond_strain_energy, BondStrength, Par
 use crate::contact::linear::{contact_strain_energy, pair_stiffness, wall_stiffness, LinearContact};
 use crate::error::Error;
 use crate::fluid::{FluidState, PoreFluid};
+use crate::gpu::GpuFluid;
 use crate::gather::{Adjacency, ParticleLoad};
 use crate::kinematics::{disk_pair_frame, PairLoad};
 use crate::neighbor::verlet::Verlet;
@@ -379,6 +380,27 @@ impl Simulation {
     /// The pore-pressure field, if the simulation has a fluid.
     pub fn fluid(&self) -> Option<&FluidState> {
         self.fluid.as_ref()
+    }
+
+    /// Runs the pore-pressure updates on the process's GPU from now on (`gpu` module), with buffers
+    /// for at least `capacity` (particles, neighbour entries; they grow when needed). Returns the
+    /// adapter; Err names why there is none. A dry simulation has no fluid passes to move: Err.
+    pub fn use_gpu(&mut self, capacity: (usize, usize)) -> Result<String, Error> {
+        let Some(fluid) = &mut self.fluid else {
+            return Err(Error::invalid("backend", "\"gpu\" runs the pore-pressure passes, and this simulation has no pore fluid"));
+        };
+        let gpu = GpuFluid::with_capacity(capacity.0, capacity.1)?;
+        let adapter = gpu.description().to_string();
+        fluid.set_gpu(Some(gpu));
+        Ok(adapter)
+    }
+
+    /// Where the pore-pressure passes run: "cpu", or "gpu: " and the adapter.
+    pub fn backend(&self) -> String {
+        match self.fluid.as_ref().and_then(FluidState::gpu) {
+            Some(gpu) => format!("gpu: {}", gpu.description()),
+            None => "cpu".to_string(),
+        }
     }
 
     /// Replaces the pore pressures (Pa); free-surface particles stay at the ambient pressure.

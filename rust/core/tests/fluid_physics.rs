@@ -1,12 +1,42 @@
 //! The pore-pressure solver's physics against analytic answers (physics.md sections 2 and 7):
 //! uniform pressure exerts no force, undrained strain gives p - p0 = -alpha M eps_v, a drained
 //! block consolidates as Terzaghi's series, cavitation clamps suction, and the coupling works both
-//! ways in a compressed bonded block.
+//! ways in a compressed bonded block. Every test runs on both backends (`name::cpu`, `name::gpu`):
+//! the GPU path must pass the same physics.
 
 mod common;
 use common::*;
 use smsdem_core::fluid::{PoreFluid, CAVITATION_PRESSURE};
 use smsdem_core::{BondInput, BondStrength, Config, ParticleInput, Simulation, Wall};
+
+/// Each named test runs twice: `name::cpu`, and `name::gpu` where an adapter exists.
+macro_rules! on_both_backends {
+    ($($name:ident),* $(,)?) => {
+        $(mod $name {
+            #[test]
+            fn cpu() {
+                super::$name(super::Backend::Cpu)
+            }
+            #[test]
+            fn gpu() {
+                if super::gpu_available() {
+                    super::$name(super::Backend::Gpu)
+                }
+            }
+        })*
+    };
+}
+
+on_both_backends!(
+    uniform_pressure_on_a_fixed_block_pushes_nothing_and_stays,
+    undrained_compression_raises_pressure_by_alpha_m_eps,
+    drained_block_consolidates_as_terzaghi,
+    fluid_sub_cycling_leaves_consolidation_unchanged,
+    cavitation_clamps_suction_at_the_vapour_pressure,
+    a_dilating_bonded_specimen_develops_suction_only_under_water_pressure,
+    a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back,
+    a_suction_inside_confines_the_surface_layer,
+);
 
 const R: f64 = 0.5e-3;
 
@@ -27,22 +57,20 @@ fn centre(x: &[[f64; 2]]) -> [f64; 2] {
     [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])]
 }
 
-#[test]
-fn uniform_pressure_on_a_fixed_block_pushes_nothing_and_stays() {
-    let mut sim = Simulation::new(wet(pore_fluid(1e-13), 30e6, 1e9), fixed_lattice(30, 20, R, |_| [0.0; 2]), BondInput::default()).unwrap();
+fn uniform_pressure_on_a_fixed_block_pushes_nothing_and_stays(backend: Backend) {
+    let mut sim = simulate(backend, wet(pore_fluid(1e-13), 30e6, 1e9), fixed_lattice(30, 20, R, |_| [0.0; 2]), BondInput::default());
     sim.step(200).unwrap();
     let f = sim.fluid().unwrap();
     assert!(f.pressure.iter().all(|&p| p == 30e6));
     assert!(f.force.iter().all(|&g| g == [0.0, 0.0]));
 }
 
-#[test]
-fn undrained_compression_raises_pressure_by_alpha_m_eps() {
+fn undrained_compression_raises_pressure_by_alpha_m_eps(backend: Backend) {
     let rate = 1.0; // 1/s in each direction: eps_v = -2 rate t
     let x0 = hex_lattice(30, 20, R);
     let c = centre(&x0);
     let particles = fixed_lattice(30, 20, R, |q| [-rate * (q[0] - c[0]), -rate * (q[1] - c[1])]);
-    let mut sim = Simulation::new(wet(pore_fluid(0.0), 0.0, 1e9), particles, BondInput::default()).unwrap();
+    let mut sim = simulate(backend, wet(pore_fluid(0.0), 0.0, 1e9), particles, BondInput::default());
     sim.step((5e-4 / sim.dt()).round() as u64).unwrap();
     let eps_v = (1.0 - rate * sim.time()).powi(2) - 1.0; // area change of the block, about -1e-3
     let expected = -2e9 * eps_v; // -alpha_B M eps_v with alpha_B = 1, M = 2 GPa
@@ -63,7 +91,7 @@ fn slab(xi: f64, a: f64, d: f64, t: f64) -> f64 {
         .sum()
 }
 
-fn consolidation(interval: u64) -> Vec<(f64, f64)> {
+fn consolidation(backend: Backend, interval: u64) -> Vec<(f64, f64)> {
     let (x, _) = hex_block(40, 25, R);
     let n = x.len();
     let particles = ParticleInput { radius: vec![R; n], fixed: Some(vec![true; n]), position: x.clone(), ..Default::default() };
@@ -71,7 +99,7 @@ fn consolidation(interval: u64) -> Vec<(f64, f64)> {
     fluid.interval = interval;
     let d = fluid.diffusivity();
     // A soft contact: the block is held fixed, and a larger time step keeps the test short.
-    let mut sim = Simulation::new(wet(fluid, 1e6, 1e6), particles, BondInput::default()).unwrap();
+    let mut sim = simulate(backend, wet(fluid, 1e6, 1e6), particles, BondInput::default());
     sim.set_pore_pressure(vec![2e6; n]).unwrap();
     // Drained at the centre lines of the boundary particles.
     let (lo, hi) = smsdem_core::neighbor::grid::bounding_box(&x);
@@ -94,46 +122,43 @@ fn consolidation(interval: u64) -> Vec<(f64, f64)> {
     errors
 }
 
-#[test]
-fn drained_block_consolidates_as_terzaghi() {
-    for (t, worst) in consolidation(1) {
+fn drained_block_consolidates_as_terzaghi(backend: Backend) {
+    for (t, worst) in consolidation(backend, 1) {
         assert!(worst < 0.03, "at t = {t:.2e} s the largest error is {:.2} % of the initial excess", 100.0 * worst);
     }
 }
 
-#[test]
-fn fluid_sub_cycling_leaves_consolidation_unchanged() {
+fn fluid_sub_cycling_leaves_consolidation_unchanged(backend: Backend) {
     // The block does not deform, so updating the fluid every 5 steps with 5 times the step changes
     // only the explicit integration error of the diffusion.
-    for ((t, every), (_, fifth)) in consolidation(1).into_iter().zip(consolidation(5)) {
+    for ((t, every), (_, fifth)) in consolidation(backend, 1).into_iter().zip(consolidation(backend, 5)) {
         assert!((every - fifth).abs() < 0.005, "at t = {t:.2e} s: {every:.4} vs {fifth:.4}");
     }
 }
 
-fn dilated(cavitation: bool) -> Simulation {
+fn dilated(backend: Backend, cavitation: bool) -> Simulation {
     let rate = 5.0; // eps_v = +2 rate t = +1e-2 after 1 ms
     let x0 = hex_lattice(30, 20, R);
     let c = centre(&x0);
     let particles = fixed_lattice(30, 20, R, |q| [rate * (q[0] - c[0]), rate * (q[1] - c[1])]);
     let mut fluid = pore_fluid(0.0);
     fluid.cavitation = cavitation;
-    let mut sim = Simulation::new(wet(fluid, 0.0, 1e9), particles, BondInput::default()).unwrap();
+    let mut sim = simulate(backend, wet(fluid, 0.0, 1e9), particles, BondInput::default());
     sim.step((1e-3 / sim.dt()).round() as u64).unwrap();
     sim
 }
 
-#[test]
-fn cavitation_clamps_suction_at_the_vapour_pressure() {
-    let clamped = dilated(true);
+fn cavitation_clamps_suction_at_the_vapour_pressure(backend: Backend) {
+    let clamped = dilated(backend, true);
     let low = clamped.fluid().unwrap().pressure.iter().cloned().fold(f64::INFINITY, f64::min);
     assert_eq!(low, CAVITATION_PRESSURE);
-    let free = dilated(false);
+    let free = dilated(backend, false);
     let low = free.fluid().unwrap().pressure.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(low < -10e6, "without the clamp the suction follows -alpha M eps_v: {low:.3e} Pa");
 }
 
 /// A bonded block pulled outwards by its outer row; returns the lowest interior p - p0 (Pa).
-fn suction_in_dilating_bonded_block(ambient: f64) -> f64 {
+fn suction_in_dilating_bonded_block(backend: Backend, ambient: f64) -> f64 {
     let (x, outer) = hex_block(30, 21, R);
     let n = x.len();
     let c = centre(&x);
@@ -143,22 +168,20 @@ fn suction_in_dilating_bonded_block(ambient: f64) -> f64 {
     let bonds = bond_all(&x, &vec![R; n], 1e-9, BondStrength { tensile: 1e12, cohesion: 1e12 });
     let mut cfg = wet(pore_fluid(1e-17), ambient, 1e9);
     (cfg.bond, cfg.damping) = (Some(bond_law(1e10, 1.0)), 0.7);
-    let mut sim = Simulation::new(cfg, particles, bonds).unwrap();
+    let mut sim = simulate(backend, cfg, particles, bonds);
     sim.step((5e-4 / sim.dt()).round() as u64).unwrap();
     let f = sim.fluid().unwrap();
     interior(&sim).iter().map(|&k| f.pressure[k] - ambient).fold(f64::INFINITY, f64::min)
 }
 
-#[test]
-fn a_dilating_bonded_specimen_develops_suction_only_under_water_pressure() {
-    let deep = suction_in_dilating_bonded_block(30e6);
-    let shallow = suction_in_dilating_bonded_block(0.0);
+fn a_dilating_bonded_specimen_develops_suction_only_under_water_pressure(backend: Backend) {
+    let deep = suction_in_dilating_bonded_block(backend, 30e6);
+    let shallow = suction_in_dilating_bonded_block(backend, 0.0);
     assert!(deep < -1e6, "at 30 MPa the dilating rock sucks the pore pressure down: {deep:.3e} Pa");
     assert!(shallow >= CAVITATION_PRESSURE, "at 0 MPa suction stops at cavitation: {shallow:.3e} Pa");
 }
 
-#[test]
-fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back() {
+fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back(backend: Backend) {
     let (cols, rows) = (30, 13);
     let (x, _) = hex_block(cols, rows, R);
     let n = x.len();
@@ -167,7 +190,7 @@ fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back() {
     let bonds = bond_all(&x, &vec![R; n], 1e-9, BondStrength { tensile: 1e12, cohesion: 1e12 });
     let mut cfg = wet(pore_fluid(1e-14), 10e6, 1e9); // D = 0.02 m^2/s: drains in about 0.5 ms
     (cfg.bond, cfg.damping) = (Some(bond_law(1e9, 1.0)), 0.7);
-    let mut sim = Simulation::new(cfg, particles, bonds).unwrap();
+    let mut sim = simulate(backend, cfg, particles, bonds);
     let top = x.iter().map(|q| q[1]).fold(0.0, f64::max) + R;
     sim.add_wall(Wall::new(vec![[-1.0, top], [1.0, top]], [0.0, -0.05], 0.0).unwrap());
     let mean_excess = |sim: &Simulation| {
@@ -192,7 +215,7 @@ fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back() {
 /// A free bonded block, undrained, with its interior sucked `suction` (Pa) below the ambient 20 MPa;
 /// after settling, the mean normal force (N/m, tension positive) of the bonds joining a boundary
 /// particle to an interior one, and the fraction of boundary particles pushed towards the centre.
-fn confined_surface(suction: f64, boundary_force: bool) -> (f64, f64) {
+fn confined_surface(backend: Backend, suction: f64, boundary_force: bool) -> (f64, f64) {
     let (x, _) = hex_block(30, 21, R);
     let n = x.len();
     let particles = ParticleInput { radius: vec![R; n], position: x.clone(), ..Default::default() };
@@ -201,7 +224,7 @@ fn confined_surface(suction: f64, boundary_force: bool) -> (f64, f64) {
     fluid.boundary_force = boundary_force;
     let mut cfg = wet(fluid, 20e6, 1e9);
     (cfg.bond, cfg.damping) = (Some(bond_law(1e10, 1.0)), 0.7);
-    let mut sim = Simulation::new(cfg, particles, bonds).unwrap();
+    let mut sim = simulate(backend, cfg, particles, bonds);
     let boundary = sim.fluid().unwrap().boundary.clone();
     let p = boundary.iter().map(|&b| if b { 20e6 } else { 20e6 - suction }).collect();
     sim.set_pore_pressure(p).unwrap();
@@ -214,18 +237,17 @@ fn confined_surface(suction: f64, boundary_force: bool) -> (f64, f64) {
     (skin.iter().sum::<f64>() / skin.len() as f64, inward as f64 / surface.len() as f64)
 }
 
-#[test]
-fn a_suction_inside_confines_the_surface_layer() {
+fn a_suction_inside_confines_the_surface_layer(backend: Backend) {
     // The water outside pushes the surface layer in towards the sucked-down interior, so the bonds
     // under the surface close (compression) instead of the interior pulling away from its skin.
-    let (skin, inward) = confined_surface(10e6, true);
+    let (skin, inward) = confined_surface(backend, 10e6, true);
     assert!(inward > 0.95, "suction must pull the surface particles inwards: {:.0} % of them", 100.0 * inward);
     assert!(skin < 0.0, "the bonds under the surface must be in compression: mean {skin:.3e} N/m");
     // No suction, no load: the same bonds carry (next to) nothing.
-    let (rest, _) = confined_surface(0.0, true);
+    let (rest, _) = confined_surface(backend, 0.0, true);
     assert!(rest.abs() < 1e-3 * skin.abs(), "{rest:.3e} N/m at rest");
     // The paper's rule leaves the surface unpushed, so the skin is not held in compression.
-    let (paper, none) = confined_surface(10e6, false);
+    let (paper, none) = confined_surface(backend, 10e6, false);
     assert_eq!(none, 0.0, "the paper's rule pushes no surface particle");
     assert!(paper > 0.5 * skin, "without the surface push the skin carries less compression: {paper:.3e} vs {skin:.3e} N/m");
 }

@@ -4,7 +4,7 @@
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
-use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
@@ -15,6 +15,7 @@ use smsdem_core as core;
 fn to_py(py: Python<'_>, e: core::Error) -> PyErr {
     match &e {
         core::Error::InvalidParameter { .. } => PyValueError::new_err(e.to_string()),
+        core::Error::Device { .. } => PyRuntimeError::new_err(e.to_string()),
         core::Error::Diverged { step, time, particle, .. } => {
             match py.import("smsdem.errors").and_then(|m| m.getattr("DivergenceError")).and_then(|c| c.call1((e.to_string(), *step, *time, *particle))) {
                 Ok(err) => PyErr::from_value(err),
@@ -175,6 +176,20 @@ impl Engine {
             py.check_signals()?;
         }
         Ok(())
+    }
+
+    /// Runs the pore-pressure passes on the GPU from now on, with buffers for at least `particles`
+    /// particles and `neighbours` neighbour entries; returns the adapter. ValueError says why not.
+    #[pyo3(signature = (particles = 0, neighbours = 0))]
+    fn use_gpu(&mut self, py: Python<'_>, particles: usize, neighbours: usize) -> PyResult<String> {
+        let sim = &mut self.sim;
+        py.detach(|| sim.use_gpu((particles, neighbours))).map_err(|e| to_py(py, e))
+    }
+
+    /// "cpu", or "gpu: " and the adapter.
+    #[getter]
+    fn backend(&self) -> String {
+        self.sim.backend()
     }
 
     #[getter]
@@ -357,6 +372,13 @@ impl Engine {
         ] {
             d.set_item(k, v.as_secs_f64())?;
         }
+        // On the GPU, the fluid's time by phase: host to device, the stages, device to host.
+        if let Some(gpu) = self.sim.fluid().and_then(|f| f.gpu()) {
+            let g = gpu.timings;
+            for (k, v) in [("fluid_upload", g.upload), ("fluid_compute", g.compute), ("fluid_download", g.download)] {
+                d.set_item(k, v.as_secs_f64())?;
+            }
+        }
         Ok(d)
     }
 
@@ -433,11 +455,19 @@ fn components<'py>(py: Python<'py>, n: usize, pairs: PyReadonlyArray2<'_, i64>, 
     Ok(vec_out(py, labels.into_iter().map(i64::from).collect()))
 }
 
+/// The adapter the GPU path uses and whether it is a software device (Mesa's lavapipe); ValueError
+/// says why there is none. The device is opened on the first call (about half a second).
+#[pyfunction]
+fn gpu_adapter(py: Python<'_>) -> PyResult<(String, bool)> {
+    py.detach(core::gpu::device::adapter).map_err(PyValueError::new_err)
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Engine>()?;
     m.add_function(wrap_pyfunction!(pairs_within, m)?)?;
     m.add_function(wrap_pyfunction!(components, m)?)?;
+    m.add_function(wrap_pyfunction!(gpu_adapter, m)?)?;
     m.add("CORE_VERSION", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -23,8 +23,10 @@ pub fn gradient_factor(r: f64, h: f64) -> f64 {
 /// The kernel of one smoothing length with its constants worked out once, for the hot loops.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wendland {
-    inv_h: f64,
-    gradient_scale: f64,
+    /// 1/h, 1/m.
+    pub inv_h: f64,
+    /// 35/(4 pi h^4), 1/m^4.
+    pub gradient_scale: f64,
 }
 
 impl Wendland {

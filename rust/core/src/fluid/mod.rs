@@ -13,6 +13,7 @@ pub mod pressure;
 use rayon::prelude::*;
 
 use crate::error::Error;
+use crate::gpu::GpuFluid;
 use crate::state::THICKNESS;
 use crate::validate;
 use boundary::{is_boundary, BoundaryRule};
@@ -75,7 +76,7 @@ impl PoreFluid {
 }
 
 /// The pore-pressure field and what the solver keeps between updates.
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
 pub struct FluidState {
     pub fluid: PoreFluid,
     /// Ambient (gauge) pressure p0, Pa: the initial pressure and the boundary value.
@@ -94,11 +95,15 @@ pub struct FluidState {
     pub porosity: f64,
     /// Median number of kernel neighbours at creation (the count rule's reference).
     pub typical_neighbours: f64,
-    pairs: KernelPairs,
+    pub(crate) pairs: KernelPairs,
     /// Positions at the last update, m: the fluid sees the mean velocity since then.
-    last_position: Vec<[f64; 2]>,
+    pub(crate) last_position: Vec<[f64; 2]>,
     /// DEM steps since the last update.
     pub(crate) steps_since: u64,
+    /// Where the updates run: None = this CPU path. Not part of a checkpoint (the loader picks the
+    /// backend again).
+    #[serde(skip)]
+    gpu: Option<GpuFluid>,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -158,15 +163,40 @@ impl FluidState {
             pairs,
             last_position: x.to_vec(),
             steps_since: 0,
+            gpu: None,
         };
         state.push(state.sites(x, |_| [0.0; 2]), radius, 0.0);
         Ok(state)
     }
 
+    /// Runs the updates on `gpu` from now on (None: on the CPU).
+    pub fn set_gpu(&mut self, gpu: Option<GpuFluid>) {
+        self.gpu = gpu;
+    }
+
+    /// The kernel neighbour lists.
+    pub fn kernel_pairs(&self) -> &KernelPairs {
+        &self.pairs
+    }
+
+    /// The GPU the updates run on, if any.
+    pub fn gpu(&self) -> Option<&GpuFluid> {
+        self.gpu.as_ref()
+    }
+
     /// One fluid update after `elapsed` seconds (the DEM steps since the last one): boundary flags,
     /// strain rate from the mean velocities over the interval, pressure update with the cavitation
-    /// clamp and the boundary values, then the coupling force for the next step.
-    pub fn update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
+    /// clamp and the boundary values, then the coupling force for the next step. Only the GPU path
+    /// can fail (a lost device).
+    pub fn update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) -> Result<(), Error> {
+        if let Some(mut gpu) = self.gpu.take() {
+            let drift2 = (0..x.len()).into_par_iter().map(|i| self.pairs.drift2(i, x[i])).reduce(|| 0.0, f64::max);
+            self.pairs.update(x, drift2);
+            let done = gpu.update(self, x, radius, elapsed);
+            self.last_position.copy_from_slice(x);
+            (self.gpu, self.steps_since) = (Some(gpu), 0);
+            return done;
+        }
         // One pass: the sites with the mean velocities since the last update, the drift of the
         // kernel list, and the positions remembered for the next update.
         let (pairs, pressure, volume) = (&self.pairs, &self.pressure, &self.volume);
@@ -183,6 +213,7 @@ impl FluidState {
         self.pairs.update(x, drift2.into_iter().fold(0.0, f64::max));
         self.push(sites, radius, elapsed);
         self.steps_since = 0;
+        Ok(())
     }
 
     /// Replaces the pressures (Pa); boundary particles stay at the ambient pressure. The coupling
@@ -192,6 +223,9 @@ impl FluidState {
         validate::all_finite("pore_pressure", "Pa", &values)?;
         self.pressure = values;
         self.push(self.sites(x, |_| [0.0; 2]), radius, 0.0);
+        if let Some(gpu) = &mut self.gpu {
+            gpu.invalidate();
+        }
         Ok(())
     }
 

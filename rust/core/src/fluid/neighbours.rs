@@ -15,6 +15,9 @@ pub struct KernelPairs {
     /// Each particle's neighbours within 2h + skin at the last build, ascending.
     neighbours: Vec<u32>,
     reference: Vec<[f64; 2]>,
+    /// Builds so far in this process (the GPU path uploads the list when it changes).
+    #[serde(skip)]
+    generation: u64,
 }
 
 impl KernelPairs {
@@ -26,6 +29,7 @@ impl KernelPairs {
             start: Vec::new(),
             neighbours: Vec::new(),
             reference: Vec::new(),
+            generation: 0,
         };
         k.rebuild(x);
         k
@@ -55,6 +59,17 @@ impl KernelPairs {
             self.neighbours[self.start[i] as usize..self.start[i + 1] as usize].sort_unstable();
         }
         self.reference = x.to_vec();
+        self.generation += 1;
+    }
+
+    /// The lists as built: `start[i]..start[i + 1]` indexes particle i's entries of `neighbours`.
+    pub fn lists(&self) -> (&[u32], &[u32]) {
+        (&self.start, &self.neighbours)
+    }
+
+    /// Which build the lists are (it changes at every rebuild).
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// Squared displacement of particle `i` at `x` (m) since the last build, m^2.

@@ -106,3 +106,32 @@ pub fn hex_block(cols: usize, rows: usize, r: f64) -> (Vec<[f64; 2]>, Vec<bool>)
     }
     (x, outer)
 }
+
+/// Where a test's pore fluid runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Backend {
+    Cpu,
+    Gpu,
+}
+
+/// Whether the GPU tests can run here. Without an adapter they are skipped with a note, unless
+/// SMSDEM_REQUIRE_GPU=1 (set by CI, which installs Mesa's lavapipe) makes that a failure.
+pub fn gpu_available() -> bool {
+    match smsdem_core::gpu::GpuFluid::new() {
+        Ok(_) => true,
+        Err(e) if std::env::var("SMSDEM_REQUIRE_GPU").as_deref() == Ok("1") => panic!("SMSDEM_REQUIRE_GPU=1 but {e}"),
+        Err(e) => {
+            eprintln!("skipping a GPU test: {e}");
+            false
+        }
+    }
+}
+
+/// `Simulation::new` with the pore fluid on `backend`.
+pub fn simulate(backend: Backend, config: Config, particles: ParticleInput, bonds: BondInput) -> Simulation {
+    let mut sim = Simulation::new(config, particles, bonds).unwrap();
+    if backend == Backend::Gpu {
+        sim.use_gpu((0, 0)).unwrap();
+    }
+    sim
+}

@@ -1,0 +1,55 @@
+"""Where the pore-pressure passes run: the CPU path in the core, or the GPU path (WGSL compute
+shaders through wgpu) on an adapter with f64 in shaders. The DEM always runs on the CPU.
+
+- "cpu": the CPU path.
+- "gpu": the GPU path on the best adapter found, a software one (Mesa's lavapipe) included;
+  ValueError where there is none.
+- "auto": the GPU path on a hardware adapter, else the CPU with one warning per process. A
+  software adapter runs on the same cores as the CPU path and is slower than it, so "auto" does not
+  pick it.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+from . import _core
+
+BACKENDS = ("auto", "cpu", "gpu")
+
+_warned = False
+
+
+def check(backend) -> str:
+    if backend not in BACKENDS:
+        raise ValueError(f'backend: "auto", "cpu" or "gpu", got {backend!r}')
+    return backend
+
+
+def adapter() -> tuple[str, bool]:
+    """The adapter the GPU path would use and whether it is a software device; ValueError says why
+    there is none."""
+    return _core.gpu_adapter()
+
+
+def resolve(backend: str, wet: bool) -> bool:
+    """Whether a simulation asking for `backend` runs its fluid passes on the GPU; raises
+    ValueError for "gpu" where there is no adapter, and warns once for "auto" falling back to the
+    CPU. A dry simulation has no fluid passes: False whatever is asked."""
+    global _warned
+    if check(backend) == "cpu" or not wet:
+        return False
+    try:
+        name, software = adapter()
+    except ValueError as e:
+        if backend == "gpu":
+            raise ValueError(f'backend: "gpu" was asked for, but {e}') from None
+        reason = str(e)
+    else:
+        if backend == "gpu" or not software:
+            return True
+        reason = f'the only GPU adapter, {name}, is a software device, slower than the CPU path (backend="gpu" uses it)'
+    if not _warned:
+        warnings.warn(f'backend "auto": the pore-pressure passes run on the CPU: {reason}', RuntimeWarning, stacklevel=3)
+        _warned = True
+    return False

@@ -1,0 +1,118 @@
+//! The device buffers of the fluid passes, the `#[repr(C)]` structs mirrored in
+//! shaders/common.wgsl, and the bind groups of the three stages. Buffers are sized for a capacity
+//! of particles and of neighbour-list entries; `fits` tells the owner when a larger system needs
+//! them made again (never a silent truncation).
+
+use bytemuck::{Pod, Zeroable};
+
+/// The uniform parameter block (WGSL `Params`): six u32 then ten f64, 104 bytes, no padding.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
+pub struct Params {
+    pub n: u32,
+    pub rule: u32,
+    pub diffusion: u32,
+    pub cavitation: u32,
+    pub boundary_force: u32,
+    pub moving: u32,
+    pub inv_h: f64,
+    pub gradient_scale: f64,
+    pub support2: f64,
+    pub soft: f64,
+    pub elapsed: f64,
+    pub diffusivity: f64,
+    pub source: f64,
+    pub floor: f64,
+    pub ambient: f64,
+    pub threshold: f64,
+}
+
+/// WGSL `Site`: 48 bytes (vec2<f64> aligns to 16).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
+pub struct Site {
+    pub x: [f64; 2],
+    pub v: [f64; 2],
+    pub p: f64,
+    pub volume: f64,
+}
+
+/// Bytes of the outputs read back per particle: pressure and strain rate (f64), force (2 f64),
+/// boundary flag (u32).
+pub const READBACK_PER_PARTICLE: u64 = 8 + 8 + 16 + 4;
+
+pub struct Buffers {
+    /// Particles and neighbour-list entries the buffers hold.
+    pub particles: usize,
+    pub neighbours: usize,
+    pub params: wgpu::Buffer,
+    pub position: wgpu::Buffer,
+    pub last: wgpu::Buffer,
+    pub pressure: wgpu::Buffer,
+    pub volume: wgpu::Buffer,
+    pub area: wgpu::Buffer,
+    pub sites: wgpu::Buffer,
+    pub start: wgpu::Buffer,
+    pub list: wgpu::Buffer,
+    pub boundary: wgpu::Buffer,
+    pub strain_rate: wgpu::Buffer,
+    pub force: wgpu::Buffer,
+    pub staging: wgpu::Buffer,
+    /// One per stage of `device::STAGES`.
+    pub bind_groups: Vec<wgpu::BindGroup>,
+}
+
+fn buffer(device: &wgpu::Device, label: &str, bytes: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    // Bindings may not be empty: at least one 16-byte element.
+    device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: bytes.max(16), usage, mapped_at_creation: false })
+}
+
+impl Buffers {
+    /// Buffers for `particles` particles and `neighbours` list entries, bound to `pipelines`.
+    pub fn new(device: &wgpu::Device, pipelines: &[wgpu::ComputePipeline], particles: usize, neighbours: usize) -> Self {
+        use wgpu::BufferUsages as U;
+        let (n, m) = (particles as u64, neighbours as u64);
+        let storage = U::STORAGE | U::COPY_DST | U::COPY_SRC;
+        let b = Buffers {
+            particles,
+            neighbours,
+            params: buffer(device, "params", std::mem::size_of::<Params>() as u64, U::UNIFORM | U::COPY_DST),
+            position: buffer(device, "position", 16 * n, storage),
+            last: buffer(device, "last", 16 * n, storage),
+            pressure: buffer(device, "pressure", 8 * n, storage),
+            volume: buffer(device, "volume", 8 * n, storage),
+            area: buffer(device, "area", 8 * n, storage),
+            sites: buffer(device, "sites", std::mem::size_of::<Site>() as u64 * n, U::STORAGE),
+            start: buffer(device, "start", 4 * (n + 1), storage),
+            list: buffer(device, "neighbours", 4 * m, storage),
+            boundary: buffer(device, "boundary", 4 * n, storage),
+            strain_rate: buffer(device, "strain_rate", 8 * n, storage),
+            force: buffer(device, "force", 16 * n, storage),
+            staging: buffer(device, "staging", READBACK_PER_PARTICLE * n, U::MAP_READ | U::COPY_DST),
+            bind_groups: Vec::new(),
+        };
+        let groups = [
+            vec![&b.params, &b.position, &b.last, &b.pressure, &b.volume, &b.sites],
+            vec![&b.params, &b.sites, &b.start, &b.list, &b.pressure, &b.boundary, &b.strain_rate],
+            vec![&b.params, &b.sites, &b.start, &b.list, &b.pressure, &b.boundary, &b.area, &b.force],
+        ];
+        let bind_groups = pipelines
+            .iter()
+            .zip(groups)
+            .map(|(pipeline, buffers)| {
+                let entries: Vec<wgpu::BindGroupEntry> = buffers
+                    .iter()
+                    .enumerate()
+                    .map(|(k, buf)| wgpu::BindGroupEntry { binding: k as u32, resource: buf.as_entire_binding() })
+                    .collect();
+                device.create_bind_group(&wgpu::BindGroupDescriptor { label: None, layout: &pipeline.get_bind_group_layout(0), entries: &entries })
+            })
+            .collect();
+        Buffers { bind_groups, ..b }
+    }
+
+    /// Whether `particles` particles with `neighbours` list entries fit.
+    pub fn fits(&self, particles: usize, neighbours: usize) -> bool {
+        particles <= self.particles && neighbours <= self.neighbours
+    }
+}

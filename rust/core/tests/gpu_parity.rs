@@ -1,0 +1,135 @@
+//! The GPU path gives the CPU path's fluid: identical free-surface flags, and pressures, strain
+//! rates and forces equal but for rounding, after one step and after 1,000 coupled steps of a
+//! cutting-like case; buffers too small for the particles or the neighbour lists are regrown.
+//! Skipped without an adapter unless SMSDEM_REQUIRE_GPU=1.
+//!
+//! Tolerances: both paths work in f64 and gather in the same order, so they differ only where the
+//! device rounds sqrt or fuses a multiply-add differently, a few ulps per term. Pressures are
+//! compared relative to the ambient pressure they sit on; strain rates and forces, which are sums of
+//! cancelling terms, relative to their largest magnitude in the specimen.
+
+mod common;
+use common::*;
+use smsdem_core::fluid::FluidState;
+use smsdem_core::{BondStrength, ParticleInput, Simulation, Wall};
+
+const AMBIENT: f64 = 20e6;
+
+/// A wet bonded block, fixed at its base, cut by a wedge at 5 m/s: bonds break and free surfaces
+/// open while the pore pressure moves (the determinism test's case).
+fn cut_block(backend: Backend) -> Simulation {
+    let r0 = 1e-3;
+    let x = hex_lattice(60, 40, r0);
+    let mut seed = 11;
+    let r: Vec<f64> = x.iter().map(|_| r0 * (0.9 + 0.1 * lcg(&mut seed))).collect();
+    let fixed = x.iter().map(|p| p[1] < r0).collect();
+    let bonds = bond_all(&x, &r, 0.25 * r0, BondStrength { tensile: 1e6, cohesion: 1e6 });
+    let particles = ParticleInput { position: x, radius: r, fixed: Some(fixed), ..Default::default() };
+    let mut cfg = config(contact(1e9), Some(bond_law(5e9, 1.5)), 0.2);
+    let mut fluid = pore_fluid(1e-13);
+    fluid.smoothing_length = 2.8e-3;
+    (cfg.fluid, cfg.ambient_pressure) = (Some(fluid), AMBIENT);
+    let mut sim = simulate(backend, cfg, particles, bonds);
+    let top = 39.0 * 3f64.sqrt() * r0;
+    sim.add_wall(Wall::new(vec![[-1e-3, top - 6e-3], [-1e-3, top + 5e-3], [-20e-3, top + 5e-3]], [5.0, 0.0], 0.3).unwrap());
+    sim
+}
+
+/// Largest difference of `a` and `b` relative to `scale`.
+fn worst(a: impl Iterator<Item = f64>, b: impl Iterator<Item = f64>, scale: f64) -> f64 {
+    a.zip(b).map(|(x, y)| (x - y).abs() / scale).fold(0.0, f64::max)
+}
+
+fn largest(v: impl Iterator<Item = f64>) -> f64 {
+    v.map(f64::abs).fold(0.0, f64::max)
+}
+
+/// Asserts the two fluids agree; returns the (pressure, strain-rate, force) differences.
+fn assert_same_fluid(cpu: &FluidState, gpu: &FluidState, tolerance: f64) -> [f64; 3] {
+    let flipped = cpu.boundary.iter().zip(&gpu.boundary).filter(|(a, b)| a != b).count();
+    assert_eq!(flipped, 0, "free-surface flags must be identical");
+    let pressure = worst(cpu.pressure.iter().copied(), gpu.pressure.iter().copied(), AMBIENT);
+    let rate = worst(cpu.strain_rate.iter().copied(), gpu.strain_rate.iter().copied(), largest(cpu.strain_rate.iter().copied()));
+    let flat = |f: &FluidState| f.force.iter().flatten().copied().collect::<Vec<f64>>();
+    let (fc, fg) = (flat(cpu), flat(gpu));
+    let force = worst(fc.iter().copied(), fg.iter().copied(), largest(fc.iter().copied()));
+    let d = [pressure, rate, force];
+    eprintln!("relative differences: pressure {pressure:.2e}, strain rate {rate:.2e}, force {force:.2e}");
+    assert!(d.iter().all(|&e| e <= tolerance), "GPU vs CPU beyond {tolerance:.0e}: {d:?}");
+    d
+}
+
+#[test]
+fn one_step_gives_the_cpu_fluid() {
+    if !gpu_available() {
+        return;
+    }
+    let (mut cpu, mut gpu) = (cut_block(Backend::Cpu), cut_block(Backend::Gpu));
+    cpu.step(1).unwrap();
+    gpu.step(1).unwrap();
+    assert_same_fluid(cpu.fluid().unwrap(), gpu.fluid().unwrap(), 1e-12);
+}
+
+#[test]
+fn a_thousand_coupled_steps_of_a_cut_give_the_cpu_fluid() {
+    if !gpu_available() {
+        return;
+    }
+    let (mut cpu, mut gpu) = (cut_block(Backend::Cpu), cut_block(Backend::Gpu));
+    cpu.step(1_000).unwrap();
+    gpu.step(1_000).unwrap();
+    assert!(!cpu.cracks().is_empty(), "the case must break bonds");
+    let f = cpu.fluid().unwrap();
+    assert!(f.pressure.iter().any(|&p| (p - AMBIENT).abs() > 1e5), "the cut must move the pore pressure");
+    // The rounding differences feed back through the DEM for 1,000 steps.
+    assert_same_fluid(f, gpu.fluid().unwrap(), 1e-9);
+    assert_eq!(cpu.cracks().len(), gpu.cracks().len());
+}
+
+/// A fixed lattice to be squeezed by 25 % each way in 2.5 ms: its kernel lists are rebuilt with
+/// ever more neighbours, past the headroom of the first allocation.
+fn squeezed(backend: Backend, capacity: (usize, usize)) -> Simulation {
+    let x0 = hex_lattice(30, 20, 0.5e-3);
+    let (lo, hi) = smsdem_core::neighbor::grid::bounding_box(&x0);
+    let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+    let rate = 100.0;
+    let particles = fixed_lattice(30, 20, 0.5e-3, |q| [-rate * (q[0] - c[0]), -rate * (q[1] - c[1])]);
+    let mut cfg = config(contact(1e9), None, 0.0);
+    (cfg.fluid, cfg.ambient_pressure) = (Some(pore_fluid(1e-13)), AMBIENT);
+    let mut sim = Simulation::new(cfg, particles, Default::default()).unwrap();
+    if backend == Backend::Gpu {
+        sim.use_gpu(capacity).unwrap();
+    }
+    sim
+}
+
+/// Steps `sim` on to the end of the squeeze.
+fn squeeze(mut sim: Simulation) -> Simulation {
+    let total = (2.5e-3 / sim.dt()).round() as u64;
+    sim.step(total - sim.steps()).unwrap();
+    sim
+}
+
+fn capacity(sim: &Simulation) -> (usize, usize) {
+    sim.fluid().unwrap().gpu().unwrap().capacity()
+}
+
+#[test]
+fn buffers_too_small_for_the_particles_or_their_neighbours_are_regrown() {
+    if !gpu_available() {
+        return;
+    }
+    let cpu = squeeze(squeezed(Backend::Cpu, (0, 0)));
+    let n = cpu.particles().len();
+    // Room for 16 particles only: the first update must reallocate for all of them.
+    let small = squeeze(squeezed(Backend::Gpu, (16, 16)));
+    assert!(capacity(&small).0 >= n, "{:?} for {n} particles", capacity(&small));
+    assert_same_fluid(cpu.fluid().unwrap(), small.fluid().unwrap(), 1e-9);
+    // Sized by the first lists, the neighbour buffer overflows at a later rebuild and is regrown.
+    let mut grown = squeezed(Backend::Gpu, (0, 0));
+    grown.step(1).unwrap();
+    let first = capacity(&grown).1;
+    let grown = squeeze(grown);
+    assert!(capacity(&grown).1 > first, "the neighbour buffer must have grown: {first} -> {:?}", capacity(&grown));
+    assert_same_fluid(cpu.fluid().unwrap(), grown.fluid().unwrap(), 1e-9);
+}
