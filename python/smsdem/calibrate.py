@@ -87,10 +87,25 @@ class Calibration:
         }
 
 
-def _measure(rock: Rock, ucs_specimen: Specimen, disk: Specimen, platen_speed: float) -> dict:
-    u = uniaxial_compression(rock, specimen=dataclasses.replace(ucs_specimen, rock=rock), platen_speed=platen_speed)
+def _compression(rock: Rock, specimen: Specimen, platen_speed: float) -> dict:
+    u = uniaxial_compression(rock, specimen=dataclasses.replace(specimen, rock=rock), platen_speed=platen_speed)
+    return {"ucs_pa": u.ucs_pa, "young_modulus_pa": u.young_modulus_pa}
+
+
+def _splitting(rock: Rock, disk: Specimen, platen_speed: float) -> dict:
     t = brazilian(rock, specimen=dataclasses.replace(disk, rock=rock), platen_speed=platen_speed)
-    return {"ucs_pa": u.ucs_pa, "tensile_strength_pa": t.tensile_strength_pa, "young_modulus_pa": u.young_modulus_pa}
+    return {"tensile_strength_pa": t.tensile_strength_pa}
+
+
+def _measure(rock: Rock, ucs_specimen: Specimen, disk: Specimen, platen_speed: float, executor) -> dict:
+    """Both lab tests of a trial, side by side on `executor` (any concurrent.futures executor or
+    a Dask client) or here one after the other."""
+    jobs = [(_compression, ucs_specimen), (_splitting, disk)]
+    if executor is None:
+        parts = [test(rock, specimen, platen_speed) for test, specimen in jobs]
+    else:
+        parts = [f.result() for f in [executor.submit(test, rock, specimen, platen_speed) for test, specimen in jobs]]
+    return {**parts[0], **parts[1]}
 
 
 def calibrate(
@@ -107,12 +122,14 @@ def calibrate(
     name: str | None = None,
     record=None,
     progress: bool = True,
+    executor=None,
 ) -> Calibration:
     """Search the moduli and bond strengths of `start` until its virtual UCS, tensile strength and
     Young's modulus are within `tolerance` (relative) of `targets`, or `trials` trials are spent.
     The specimens (`width` x `height` m, a disk of `diameter` m) are packed once with `seed`. Each
-    trial is appended to `record` (a path, one JSON line per trial) when given. Returns the best
-    trial, with a message naming any target it misses and by how much."""
+    trial is appended to `record` (a path, one JSON line per trial) when given; `executor` (a
+    concurrent.futures executor or a Dask client) runs each trial's two lab tests side by side.
+    Returns the best trial, with a message naming any target it misses and by how much."""
     check.in_range("tolerance", tolerance, 0.0, 1.0, "-")
     if trials < 1:
         raise ValueError(f"trials: at least 1, got {trials}")
@@ -125,7 +142,7 @@ def calibrate(
     try:
         for k in range(trials):
             rock = _scaled(start, **factors)
-            got = _measure(rock, ucs_specimen, disk, platen_speed)
+            got = _measure(rock, ucs_specimen, disk, platen_speed, executor)
             errors = {key: got[key] / wanted[key] - 1.0 for key in wanted}
             worst = max(abs(e) for e in errors.values())
             trial = {"trial": k, **factors, **got, "worst_relative_error": worst}

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import tomllib
 from pathlib import Path
@@ -81,8 +82,9 @@ def _calibrate(args) -> int:
     targets = Targets.from_toml(args.targets)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    result = calibrate(ROCKS[args.start], targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
-                       record=out / "trials.jsonl", progress=not args.quiet)
+    with _executor("calibrate", args.scheduler, _workers(args, "calibrate")) as executor:
+        result = calibrate(ROCKS[args.start], targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
+                           record=out / "trials.jsonl", progress=not args.quiet, executor=executor)
     _write_json(out / "summary.json", result.summary())
     print(f"{result.message}; wrote {out / 'summary.json'} and {out / 'trials.jsonl'}")
     return 0 if result.message == "all targets met" else 3
@@ -97,7 +99,40 @@ def _add_calibrate(commands) -> None:
     cal.add_argument("--tolerance", type=float, default=0.05, help="relative error accepted on every target")
     cal.add_argument("--seed", type=int, default=0, help="packing seed")
     cal.add_argument("--quiet", action="store_true", help="no line per trial")
+    _add_workers(cal, "each trial's two lab tests side by side")
     cal.set_defaults(run=_calibrate)
+
+
+def _add_workers(parser, what: str) -> None:
+    parser.add_argument("--workers", type=int, default=1, help=f"local processes ({what}; default 1: here)")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="a Dask scheduler, e.g. tcp://10.0.0.5:8786 (pip install smsdem[dask]); overrides --workers")
+
+
+@contextlib.contextmanager
+def _executor(command: str, scheduler: str | None, pool: int = 1):
+    """A Dask client for `scheduler`, else a pool of `pool` local processes when more than one,
+    else None (run here); closed afterwards."""
+    if scheduler:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise SystemExit(f"smsdem {command}: --scheduler needs Dask: pip install smsdem[dask]") from None
+        with Client(scheduler) as client:
+            yield client
+    elif pool > 1:
+        from .sweep import local_executor
+
+        with local_executor(pool) as executor:
+            yield executor
+    else:
+        yield None
+
+
+def _workers(args, command: str) -> int | None:
+    if args.workers is not None and args.workers < 1:
+        raise SystemExit(f"smsdem {command}: --workers: at least 1, got {args.workers}")
+    return args.workers
 
 
 def _common(parser) -> None:
@@ -206,8 +241,9 @@ def _paper(args) -> int:
     if args.reference is not None and not (Path(args.reference) / "summary.json").is_file():
         raise SystemExit(f"smsdem paper: --reference: {args.reference} holds no summary.json of a run")
     try:
-        report = study(scale, args.out, threads=args.threads, progress=not args.quiet, reference=args.reference,
-                       backend=args.backend)
+        with _executor("paper", args.scheduler) as executor:
+            report = study(scale, args.out, threads=args.threads, progress=not args.quiet, reference=args.reference,
+                           backend=args.backend, executor=executor, workers=_workers(args, "paper"))
     except KeyboardInterrupt:
         print(f"smsdem paper: stopped; the runs so far are in {args.out}, and the same command goes on from there",
               file=sys.stderr)
@@ -247,7 +283,41 @@ def _add_cutting(commands) -> None:
     paper.add_argument("--quiet", action="store_true", help="no progress bars")
     paper.add_argument("--reference", help="folder of a full-geometry black run at 0 MPa (benchmarks/cutting.py) "
                                            "to compare with cutting theory")
+    _add_workers(paper, "the eight cases side by side, one thread each")
     paper.set_defaults(run=_paper)
+    sweep = commands.add_parser("sweep", help="run a sweep file: a product of parameter lists and/or a list of cases",
+                                description="A TOML file: [base] (fields every case shares), [product] (lists: every "
+                                            "combination is a case), [[case]] tables, optional out = DIR.")
+    sweep.add_argument("file", help="the sweep file")
+    sweep.add_argument("--out", help="folder for the cases and sweep.csv (default: the file's out, else runs/<file name>)")
+    sweep.add_argument("--workers", type=int, help="local processes (default the core count)")
+    sweep.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://10.0.0.5:8786; overrides --workers")
+    sweep.add_argument("--retries", type=int, default=1, help="further tries of a failing case (default 1)")
+    sweep.add_argument("--quiet", action="store_true", help="no line per case")
+    sweep.set_defaults(run=_sweep)
+
+
+def _sweep(args) -> int:
+    from .sweep import expand, sweep
+
+    try:
+        with open(args.file, "rb") as f:
+            spec = tomllib.load(f)
+        cases = expand(spec)
+    except (OSError, tomllib.TOMLDecodeError, ValueError) as e:
+        raise SystemExit(f"smsdem sweep: {args.file}: {e}")
+    out = Path(args.out or spec.get("out") or Path("runs") / Path(args.file).stem)
+    workers = _workers(args, "sweep")
+    try:
+        with _executor("sweep", args.scheduler) as executor:
+            result = sweep(cases, out, executor=executor, workers=workers, retries=args.retries, progress=not args.quiet)
+    except KeyboardInterrupt:
+        print(f"smsdem sweep: stopped; the same command goes on from {out}", file=sys.stderr)
+        return 130
+    except ValueError as e:
+        raise SystemExit(f"smsdem sweep: {e}")
+    print(f"{len(result.rows) - len(result.failed)} of {len(result.rows)} cases done; wrote {result.table}")
+    return 3 if result.failed else 0
 
 
 def build_parser() -> argparse.ArgumentParser:

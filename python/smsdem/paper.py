@@ -16,6 +16,7 @@ from . import __version__, plot, theory
 from .case import PAPER_DEPTH, Case
 from .materials import BLACK, ROCKS
 from .result import Result
+from .sweep import sweep
 
 PRESSURES_MPA = (0, 10, 20, 30)
 ROCK_NAMES = ("black", "white")
@@ -30,25 +31,24 @@ TABLE2_BLACK = {"cohesion": 9.31e6, "friction_angle": 32.19, "tensile": 3.84e6}
 
 
 def run_study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True,
-              backend: str = "auto") -> list[dict]:
+              backend: str = "auto", executor=None, workers: int = 1) -> list[dict]:
     """Run (or reuse) the eight cases under `out`/<rock>-<P>MPa and return one summary row each.
-    A run found interrupted is resumed; Ctrl-C stops the study (KeyboardInterrupt) with the run
-    in progress saved, so running it again goes on where it stopped."""
+    They run as a sweep (smsdem.sweep): on `executor` (a Dask client, say) or `workers` local
+    processes, 1 meaning here, one after another. A run found interrupted is resumed; Ctrl-C stops
+    the study (KeyboardInterrupt) with the run in progress saved, so running it again goes on where
+    it stopped."""
     out = Path(out)
+    cases = {f"{rock}-{p}MPa": Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads, backend=backend)
+             for rock in ROCK_NAMES for p in PRESSURES_MPA}
+    done = sweep(cases, out, executor=executor, workers=workers, progress=progress)
+    if done.failed:
+        raise RuntimeError(f"cases {', '.join(done.failed)} failed (their folders hold failed.json); "
+                           "run the study again to retry them")
     rows = []
-    for rock in ROCK_NAMES:
-        for p in PRESSURES_MPA:
-            folder = out / f"{rock}-{p}MPa"
-            summary = folder / "summary.json"
-            if not summary.exists() or json.loads(summary.read_text())["interrupted"]:
-                print(f"== {rock} at {p} MPa (scale {scale})", flush=True)
-                case = Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads, backend=backend)
-                # resume: a run stopped before (Ctrl-C or killed) goes on from its checkpoint.
-                if case.run(folder, progress=progress, resume=True).run["interrupted"]:
-                    raise KeyboardInterrupt(f"{rock} at {p} MPa was interrupted")
-            # Summarised again from the saved arrays, so a reused run is analysed as a new one would be.
-            s = Result.load(folder).summary()
-            rows.append({"rock": rock, "ambient_pressure_pa": p * 1e6, "folder": folder.name, **s})
+    for name, case in cases.items():
+        # Summarised again from the saved arrays, so a reused run is analysed as a new one would be.
+        s = Result.load(out / name).summary()
+        rows.append({"rock": case.rock, "ambient_pressure_pa": case.pressure, "folder": name, **s})
     return rows
 
 
@@ -209,10 +209,12 @@ def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
 
 
 def study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True,
-          reference=None, backend: str = "auto") -> Path:
+          reference=None, backend: str = "auto", executor=None, workers: int = 1) -> Path:
     """Run the study and write its report; returns the report's path. `reference` is the folder of
     a full-geometry black run at 0 MPa (benchmarks/cutting.py) to set beside cutting theory;
-    `backend` is where the pore-pressure passes run ("auto", "cpu", "gpu")."""
+    `backend` is where the pore-pressure passes run ("auto", "cpu", "gpu"); `executor` and
+    `workers` where the cases run (see run_study)."""
     begun = time.perf_counter()
-    rows = run_study(scale, out, seed=seed, threads=threads, progress=progress, backend=backend)
+    rows = run_study(scale, out, seed=seed, threads=threads, progress=progress, backend=backend, executor=executor,
+                     workers=workers)
     return write_report(rows, scale, out, time.perf_counter() - begun, reference)

@@ -1,0 +1,254 @@
+"""Parameter sweeps: many cutting cases, each in its own process and its own folder, on any
+`concurrent.futures.Executor`: a local pool of spawned processes by default, or a Dask cluster
+(`dask.distributed.Client`, or its executor) for several machines.
+
+A sweep can always be run again: a case whose folder holds a finished summary is skipped, an
+interrupted one resumes from its checkpoint (`Case.run(resume=True)`), and a case that fails is
+retried, then recorded as failed with its error while the others go on. The table of all cases
+(`sweep.csv`: one row per case, its parameters, status and summary numbers) is written whenever a
+case ends, so an interrupted sweep leaves the table of what it finished.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import csv
+import itertools
+import json
+import multiprocessing
+import os
+import traceback
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+from .case import Case
+from .io import write_json
+
+TABLE = "sweep.csv"
+FAILURE = "failed.json"
+
+
+def case_name(case: Case) -> str:
+    """The folder name of a case: its parameters, e.g. black-20MPa-1mps-scale0.2-20mm-seed1."""
+    name = (f"{case.rock}-{case.pressure / 1e6:g}MPa-{case.speed:g}mps-scale{case.scale:g}-"
+            f"{case.distance * 1e3:g}mm-seed{case.seed}")
+    return name + ("-dry" if case.dry else "")
+
+
+def expand(spec: dict) -> dict[str, Case]:
+    """The cases of a sweep file's contents: `base` (fields every case shares), `product` (lists
+    of values, every combination a case) and `case` (a list of explicit cases), each case the base
+    updated with its own values."""
+    unknown = sorted(set(spec) - {"base", "product", "case", "out"})
+    if unknown:
+        raise ValueError(f"sweep file: unknown keys {', '.join(unknown)} (known: base, product, case, out)")
+    base = dict(spec.get("base", {}))
+    product = spec.get("product", {})
+    for key, values in product.items():
+        if not isinstance(values, list) or not values:
+            raise ValueError(f"product.{key}: a non-empty list of values, got {values!r}")
+    combos = [dict(zip(product, values)) for values in itertools.product(*product.values())] if product else []
+    explicit = spec.get("case", [])
+    if not isinstance(explicit, list):
+        raise ValueError("case: a list of tables ([[case]] in TOML)")
+    cases = [Case.from_mapping({**base, **values}) for values in combos + explicit]
+    if not cases:
+        raise ValueError("sweep file: no cases (give product lists or [[case]] tables)")
+    return named(cases)
+
+
+def named(cases) -> dict[str, Case]:
+    """`cases` (Case objects, or a mapping of folder names to them) keyed by folder name."""
+    if isinstance(cases, dict):
+        items = list(cases.items())
+    else:
+        items = [(case_name(c), c) for c in cases]
+    out = {}
+    for name, case in items:
+        if not isinstance(case, Case):
+            raise ValueError(f"cases: expected smsdem.case.Case objects, got {type(case).__name__}")
+        if name in out:
+            raise ValueError(f"cases: two cases share the folder {name!r}")
+        out[name] = case
+    return out
+
+
+def finished(folder: Path) -> dict | None:
+    """The summary of a case run to its end into `folder`, else None."""
+    try:
+        s = json.loads((folder / "summary.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return None if s.get("interrupted", True) or s.get("error") else s
+
+
+class CaseInterrupted(RuntimeError):
+    """A case stopped by Ctrl-C (its state saved): the sweep stops too."""
+
+
+def run_case(values: dict, folder: str, attempt: int, progress: bool = False) -> dict:
+    """One case in a worker: run (or resume) it into `folder` and return its summary. `attempt`
+    only makes each try a distinct task (Dask deduplicates identical calls)."""
+    result = Case.from_mapping(values).run(folder, progress=progress, resume=True)
+    if result.run["interrupted"]:
+        raise CaseInterrupted(f"the run into {folder} was interrupted; run the sweep again to go on")
+    return result.summary()
+
+
+class InProcess(cf.Executor):
+    """Runs each case at once in this process (one worker: progress bars, Ctrl-C as in a single
+    run)."""
+
+    def submit(self, fn, /, *args, **kwargs):
+        future = cf.Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except Exception as e:
+            future.set_exception(e)
+        return future
+
+
+@dataclass
+class SweepResult:
+    """One row per case: its folder name, status ("done" or "failed"), attempts, error, the case's
+    parameters and its summary numbers."""
+
+    rows: list[dict]
+    table: Path
+    failed: list[str] = field(default_factory=list)
+
+    def dataframe(self):
+        """The rows as a pandas DataFrame (pandas must be installed)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("SweepResult.dataframe needs pandas: pip install pandas (or read sweep.csv)") from None
+        return pd.DataFrame(self.rows)
+
+
+def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict | None) -> dict:
+    numbers = {k: v for k, v in (summary or {}).items() if isinstance(v, (int, float, str, bool)) or v is None}
+    return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case), **numbers}
+
+
+def write_table(path: Path, rows: list[dict]) -> None:
+    """`rows` as CSV (the union of their keys, in first-seen order), atomically."""
+    header = list(dict.fromkeys(k for r in rows for k in r))
+    tmp = path.with_suffix(".csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, header)
+        w.writeheader()
+        w.writerows(rows)
+    tmp.replace(path)
+
+
+def local_executor(workers: int | None = None) -> cf.Executor:
+    """A pool of `workers` spawned processes (default the core count), a fresh process per case:
+    never fork a process that has started rayon or wgpu threads."""
+    return cf.ProcessPoolExecutor(max_workers=workers or os.cpu_count(), mp_context=multiprocessing.get_context("spawn"),
+                                  max_tasks_per_child=1)
+
+
+def _executor(executor):
+    """A concurrent.futures executor for `executor`: a Dask Client becomes its executor (tasks
+    not deduplicated)."""
+    if hasattr(executor, "get_executor"):
+        return executor.get_executor(pure=False)
+    if not isinstance(executor, cf.Executor) and not hasattr(executor, "submit"):
+        raise ValueError(f"executor: a concurrent.futures.Executor or a dask.distributed.Client, got {type(executor).__name__}")
+    return executor
+
+
+def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int = 1, progress: bool = True) -> SweepResult:
+    """Run `cases` (Case objects, or a mapping of folder names to them) into `out`/<name>/ and
+    collect one table, `out`/sweep.csv.
+
+    Parameters
+    ----------
+    executor : concurrent.futures.Executor or dask.distributed.Client, optional
+        Where the cases run; default a pool of `workers` spawned processes on this machine, each
+        case given cores / workers threads unless it names its own.
+    workers : int, optional
+        Processes of the default pool; default the core count. 1 runs the cases one after another
+        in this process, with all the cores and a progress bar each.
+    retries : int
+        Further tries of a case that raised before it is recorded as failed.
+    progress : bool
+        Print a line as each case ends.
+    """
+    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+        raise ValueError(f"retries: a whole number >= 0, got {retries!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"workers: a whole number >= 1, got {workers!r}")
+    todo = named(cases)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    own = executor is None
+    inline = own and workers == 1
+    if own and not inline:
+        workers = min(workers or os.cpu_count() or 1, len(todo))
+        share = max(1, (os.cpu_count() or 1) // workers)
+        todo = {k: c if c.threads is not None else replace(c, threads=share) for k, c in todo.items()}
+    pool = [InProcess() if inline else local_executor(workers) if own else _executor(executor)]
+    rows: dict[str, dict] = {}
+    attempts = dict.fromkeys(todo, 0)
+    running = {}
+
+    def submit(name):
+        attempts[name] += 1
+        if progress and inline:
+            print(f"== {name}", flush=True)
+        args = (run_case, asdict(todo[name]), str(out / name), attempts[name], progress and inline)
+        try:
+            future = pool[0].submit(*args)
+        except cf.BrokenExecutor:
+            # A worker of our pool died (killed, out of memory): every case it held failed with it;
+            # a new pool runs the retries.
+            if not own or inline:
+                raise
+            pool[0] = local_executor(workers)
+            future = pool[0].submit(*args)
+        running[future] = name
+
+    def record(name, status, error=None, summary=None):
+        rows[name] = _row(name, todo[name], status, attempts[name], error, summary)
+        write_table(out / TABLE, [rows[k] for k in todo if k in rows])
+        if progress:
+            what = f"failed: {error.splitlines()[-1]}" if error else status
+            print(f"[{len(rows)}/{len(todo)}] {name}: {what}", flush=True)
+
+    try:
+        pending = []
+        for name in todo:
+            summary = finished(out / name)
+            if summary is not None:
+                record(name, "done", summary=summary)
+            else:
+                (out / name / FAILURE).unlink(missing_ok=True)
+                pending.append(name)
+        # In this process one case at a time, so that a Ctrl-C stops before the next one starts;
+        # an executor queues them all itself.
+        limit = 1 if inline else len(pending)
+        while pending or running:
+            while pending and len(running) < limit:
+                submit(pending.pop(0))
+            done, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+            for future in done:
+                name = running.pop(future)
+                try:
+                    record(name, "done", summary=future.result())
+                except CaseInterrupted as e:
+                    raise KeyboardInterrupt(str(e)) from None
+                except Exception as e:  # the case's own error, or its worker's death
+                    if attempts[name] <= retries:
+                        pending.insert(0, name)
+                        continue
+                    error = "".join(traceback.format_exception_only(e)).strip()
+                    (out / name).mkdir(parents=True, exist_ok=True)
+                    write_json(out / name / FAILURE, {"error": error, "attempts": attempts[name]})
+                    record(name, "failed", error=error)
+    finally:
+        if own:
+            pool[0].shutdown(wait=True, cancel_futures=True)
+    ordered = [rows[k] for k in todo if k in rows]
+    return SweepResult(rows=ordered, table=out / TABLE, failed=[r["case"] for r in ordered if r["status"] == "failed"])

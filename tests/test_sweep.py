@@ -1,0 +1,117 @@
+"""Sweeps: on a real dask.distributed LocalCluster the cases give the summaries they give run one
+by one; a failing case is retried, recorded as failed and does not stop the others; a sweep run
+again skips what finished; a worker killed mid-sweep costs nothing."""
+
+import dataclasses
+import json
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+from smsdem.case import Case
+from smsdem.sweep import case_name, expand, sweep
+
+distributed = pytest.importorskip("distributed")
+
+#: Numbers that must agree exactly between a sweep and the same case run alone (same seed, one thread).
+SAME = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "cracks_tensile", "cracks_shear", "fragments", "steps")
+
+
+def small(pressure, **kw):
+    return Case(rock="black", pressure=pressure, scale=0.05, distance=0.002, threads=1, backend="cpu", **kw)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
+            distributed.Client(c) as client:
+        yield client
+
+
+def test_a_sweep_on_a_dask_cluster_gives_the_one_by_one_summaries(cluster, tmp_path):
+    cases = [small(p) for p in (0.0, 10e6, 20e6)]
+    result = sweep(cases, tmp_path / "sweep", executor=cluster, progress=False)
+    assert [r["status"] for r in result.rows] == ["done"] * 3 and not result.failed
+    for case, row in zip(cases, result.rows):
+        alone = case.run(tmp_path / "alone" / case_name(case), progress=False).summary()
+        assert {k: row[k] for k in SAME} == {k: alone[k] for k in SAME}
+    table = result.table.read_text().splitlines()
+    assert table[0].startswith("case,status,attempts,error,rock,pressure") and len(table) == 4
+
+
+def test_a_failing_case_is_retried_recorded_and_stops_nothing_and_a_rerun_skips_the_finished(tmp_path, monkeypatch):
+    # Workers that see no GPU: the case asking for "gpu" raises in its worker, the others run.
+    monkeypatch.setenv("WGPU_BACKEND", "gl")
+    good = [small(0.0), small(10e6)]
+    bad = dataclasses.replace(small(20e6), backend="gpu")
+    cases = {"good-0": good[0], "bad": bad, "good-10": good[1]}
+    first = sweep(cases, tmp_path, workers=2, retries=1, progress=False)
+    rows = {r["case"]: r for r in first.rows}
+    assert first.failed == ["bad"]
+    assert rows["bad"]["attempts"] == 2 and 'backend: "gpu" was asked for' in rows["bad"]["error"]
+    assert json.loads((tmp_path / "bad" / "failed.json").read_text())["attempts"] == 2
+    assert rows["good-0"]["status"] == rows["good-10"]["status"] == "done"
+    stamp = (tmp_path / "good-0" / "summary.json").stat().st_mtime_ns
+    again = sweep(cases, tmp_path, workers=2, retries=0, progress=False)
+    rows = {r["case"]: r for r in again.rows}
+    assert rows["good-0"]["attempts"] == rows["good-10"]["attempts"] == 0, "finished cases are skipped"
+    assert (tmp_path / "good-0" / "summary.json").stat().st_mtime_ns == stamp
+    assert rows["bad"]["attempts"] == 1 and again.failed == ["bad"], "the failed case is tried again"
+    assert rows["good-10"]["mean_force_n_per_m"] == first.rows[2]["mean_force_n_per_m"]
+
+
+def test_killing_a_worker_mid_sweep_loses_nothing(cluster, tmp_path):
+    cases = [Case(rock="black", pressure=p, scale=0.1, distance=0.004, threads=1, backend="cpu") for p in (0.0, 10e6)]
+    pids = cluster.run(os.getpid)
+    out = tmp_path / "sweep"
+    box = {}
+    runner = threading.Thread(target=lambda: box.update(result=sweep(cases, out, executor=cluster, progress=False)))
+    runner.start()
+    # Once both cases are under way, kill one worker outright: its nanny starts a new one and the
+    # scheduler runs its case again (resuming from the case's checkpoint if it had flushed one).
+    deadline = time.monotonic() + 60
+    while sum((out / case_name(c) / "case.json").exists() for c in cases) < 2 and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(1.0)
+    victim = next(iter(pids.values()))
+    os.kill(victim, signal.SIGKILL)
+    runner.join(timeout=300)
+    assert victim not in cluster.run(os.getpid).values(), "the killed worker was replaced"
+    result = box["result"]
+    assert [r["status"] for r in result.rows] == ["done", "done"]
+    for case, row in zip(cases, result.rows):
+        alone = case.run(tmp_path / "alone" / case_name(case), progress=False).summary()
+        assert {k: row[k] for k in SAME} == {k: alone[k] for k in SAME}
+
+
+def test_a_sweep_file_expands_to_its_product_and_explicit_cases():
+    spec = {"base": {"scale": 0.05, "distance": "2mm"}, "product": {"rock": ["black", "white"], "pressure": ["0MPa", "10MPa"]},
+            "case": [{"rock": "black", "pressure": "30MPa", "seed": 2}]}
+    cases = expand(spec)
+    assert len(cases) == 5
+    assert "white-10MPa-1mps-scale0.05-2mm-seed1" in cases and "black-30MPa-1mps-scale0.05-2mm-seed2" in cases
+    with pytest.raises(ValueError, match="product.pressure: a non-empty list"):
+        expand({"product": {"pressure": "10MPa"}})
+    with pytest.raises(ValueError, match="unknown keys bases"):
+        expand({"bases": {}})
+    with pytest.raises(ValueError, match="share the folder"):
+        expand({"case": [{"rock": "black"}, {"rock": "black"}]})
+
+
+def test_the_sweep_command_runs_a_sweep_file_and_goes_on_from_where_it_stopped(tmp_path, capsys):
+    from smsdem.cli import main
+
+    spec = tmp_path / "cases.toml"
+    spec.write_text('[base]\nscale = 0.05\ndistance = "2mm"\nbackend = "cpu"\n[product]\npressure = ["0MPa", "10MPa"]\n')
+    out = tmp_path / "out"
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "1"]) == 0
+    assert "2 of 2 cases done" in capsys.readouterr().out
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "1"]) == 0
+    lines = (out / "sweep.csv").read_text().splitlines()
+    assert len(lines) == 3 and all(",done,0," in line for line in lines[1:]), "the second run skips both"
+    spec.write_text("[product]\npressure = 10\n")
+    with pytest.raises(SystemExit, match="product.pressure: a non-empty list"):
+        main(["sweep", str(spec)])
