@@ -103,3 +103,16 @@ print("auto:", sim.backend, len(caught))
     out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True).stdout
     assert 'refused: backend: "gpu" was asked for, but no GPU backend with f64 in shaders is enabled' in out
     assert "auto: cpu 1" in out
+
+
+def test_a_gpu_fault_mid_run_goes_on_on_the_cpu_with_a_warning(block):
+    require_gpu()
+    cpu = sd.Simulation(block, sd.Cutter.wedge(depth=0.002), fluid=sd.SEAWATER, ambient_pressure=AMBIENT, backend="cpu")
+    gpu = sd.Simulation(block, sd.Cutter.wedge(depth=0.002), fluid=sd.SEAWATER, ambient_pressure=AMBIENT, backend="gpu")
+    cpu.step(200)
+    gpu.step(100)
+    assert gpu._engine._inject_gpu_fault()
+    with pytest.warns(RuntimeWarning, match="the GPU path failed and the run goes on on the CPU: GPU: injected fault"):
+        gpu.step(100)
+    assert gpu.backend == "cpu" and gpu.steps == cpu.steps
+    np.testing.assert_allclose(gpu.pore_pressure, cpu.pore_pressure, rtol=0, atol=1e-9 * AMBIENT)

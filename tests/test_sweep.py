@@ -115,3 +115,14 @@ def test_the_sweep_command_runs_a_sweep_file_and_goes_on_from_where_it_stopped(t
     spec.write_text("[product]\npressure = 10\n")
     with pytest.raises(SystemExit, match="product.pressure: a non-empty list"):
         main(["sweep", str(spec)])
+
+
+def test_a_calibration_on_the_cluster_gives_the_trials_it_gives_here(cluster):
+    import smsdem as sd
+    from smsdem.calibrate import Targets, calibrate
+
+    targets = Targets(ucs_pa=33.73e6, tensile_strength_pa=3.84e6, young_modulus_pa=9.85e9)
+    kw = dict(trials=2, width=0.0125, height=0.025, diameter=0.0125, seed=1, progress=False)
+    here = calibrate(sd.PAPER_BLACK, targets, **kw)
+    there = calibrate(sd.PAPER_BLACK, targets, executor=cluster, **kw)
+    assert there.trials == here.trials

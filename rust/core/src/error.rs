@@ -9,7 +9,7 @@ pub enum Error {
     InvalidParameter { name: String, message: String },
     /// The state became non-physical during a step; the records up to that step are kept.
     Diverged { step: u64, time: f64, particle: usize, reason: String },
-    /// The GPU failed during a step (lost device, failed readback); the records up to it are kept.
+    /// The GPU path failed (out of memory, lost device); the fluid falls back to the CPU path.
     Device { message: String },
 }
 

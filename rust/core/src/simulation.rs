@@ -395,6 +395,17 @@ impl Simulation {
         Ok(adapter)
     }
 
+    /// Why the GPU path was given up for the CPU during the run, once (then None).
+    pub fn take_gpu_fault(&mut self) -> Option<String> {
+        self.fluid.as_mut().and_then(FluidState::take_gpu_fault)
+    }
+
+    /// Makes the next GPU update fail as a lost device would (tests of the fallback); false when
+    /// the fluid is not on the GPU.
+    pub fn inject_gpu_fault(&mut self) -> bool {
+        self.fluid.as_mut().and_then(FluidState::gpu_mut).map(GpuFluid::inject_fault).is_some()
+    }
+
     /// Where the pore-pressure passes run: "cpu", or "gpu: " and the adapter.
     pub fn backend(&self) -> String {
         match self.fluid.as_ref().and_then(FluidState::gpu) {

@@ -78,20 +78,17 @@ impl Simulation {
         let tally = motion_pass(&mut self.particles, &self.verlet.reference, field, self.config.damping, dt);
         self.timers.motion += lap(&mut clock);
         // 5. fluid: boundary flags, strain rate, pressure update, coupling force for the next step
-        // (a GPU fault is reported after this step's records, so nothing recorded is lost)
-        let mut fault = Ok(());
         if let Some(fluid) = &mut self.fluid {
             fluid.steps_since += 1;
             if fluid.steps_since == fluid.fluid.interval {
                 let elapsed = fluid.steps_since as f64 * dt;
-                fault = fluid.update(&self.particles.position, &self.particles.radius, elapsed);
+                fluid.update(&self.particles.position, &self.particles.radius, elapsed);
             }
         }
         self.timers.fluid += lap(&mut clock);
         // 6. records: cracks, wall forces and work, energy ledger, time
         self.record(&pairs.broken, dissipated, &tally);
         self.timers.records += lap(&mut clock);
-        fault?;
         match tally.diverged {
             None => Ok(()),
             Some((particle, why)) => {

@@ -7,7 +7,7 @@ mod common;
 use common::*;
 use smsdem_core::fluid::boundary::BoundaryRule;
 use smsdem_core::fluid::FluidState;
-use smsdem_core::{BondInput, Simulation};
+use smsdem_core::BondInput;
 
 const R: f64 = 0.5e-3;
 const H: f64 = 1.4e-3;
@@ -106,6 +106,17 @@ fn divergence_rule_flags_exactly_the_outer_row() {
 
 #[test]
 fn boundary_detection_follows_a_fragment_that_breaks_away() {
+    boundary_follows_a_breaking_fragment(Backend::Cpu);
+}
+
+#[test]
+fn on_the_gpu_boundary_detection_follows_a_fragment_that_breaks_away() {
+    if gpu_available() {
+        boundary_follows_a_breaking_fragment(Backend::Gpu);
+    }
+}
+
+fn boundary_follows_a_breaking_fragment(backend: Backend) {
     let (cols, rows) = (30, 20);
     // The top six rows break away upwards as one slab; the rest of the block stays.
     let top = 3f64.sqrt() * R * 13.5;
@@ -113,7 +124,7 @@ fn boundary_detection_follows_a_fragment_that_breaks_away() {
     let x0 = particles.position.clone();
     let mut cfg = config(contact(1e9), None, 0.0);
     cfg.fluid = Some(pore_fluid(1e-15));
-    let mut sim = Simulation::new(cfg, particles, BondInput::default()).unwrap();
+    let mut sim = simulate(backend, cfg, particles, BondInput::default());
     // The two rows that face each other across the break, away from the block's sides.
     let facing: Vec<usize> = (0..x0.len())
         .filter(|&k| { let (c, w) = col_row(k, cols); (w == 13 || w == 14) && c > 0 && c < cols - 1 })

@@ -1,7 +1,8 @@
 //! The GPU path gives the CPU path's fluid: identical free-surface flags, and pressures, strain
 //! rates and forces equal but for rounding, after one step and after 1,000 coupled steps of a
 //! cutting-like case; buffers too small for the particles or the neighbour lists are regrown.
-//! Skipped without an adapter unless SMSDEM_REQUIRE_GPU=1.
+//! Skipped without an adapter unless SMSDEM_REQUIRE_GPU=1. The cutting-like case is
+//! `common::cut_block`, the determinism test's.
 //!
 //! Tolerances: both paths work in f64 and gather in the same order, so they differ only where the
 //! device rounds sqrt or fuses a multiply-add differently, a few ulps per term. Pressures are
@@ -11,29 +12,9 @@
 mod common;
 use common::*;
 use smsdem_core::fluid::FluidState;
-use smsdem_core::{BondStrength, ParticleInput, Simulation, Wall};
+use smsdem_core::Simulation;
 
 const AMBIENT: f64 = 20e6;
-
-/// A wet bonded block, fixed at its base, cut by a wedge at 5 m/s: bonds break and free surfaces
-/// open while the pore pressure moves (the determinism test's case).
-fn cut_block(backend: Backend) -> Simulation {
-    let r0 = 1e-3;
-    let x = hex_lattice(60, 40, r0);
-    let mut seed = 11;
-    let r: Vec<f64> = x.iter().map(|_| r0 * (0.9 + 0.1 * lcg(&mut seed))).collect();
-    let fixed = x.iter().map(|p| p[1] < r0).collect();
-    let bonds = bond_all(&x, &r, 0.25 * r0, BondStrength { tensile: 1e6, cohesion: 1e6 });
-    let particles = ParticleInput { position: x, radius: r, fixed: Some(fixed), ..Default::default() };
-    let mut cfg = config(contact(1e9), Some(bond_law(5e9, 1.5)), 0.2);
-    let mut fluid = pore_fluid(1e-13);
-    fluid.smoothing_length = 2.8e-3;
-    (cfg.fluid, cfg.ambient_pressure) = (Some(fluid), AMBIENT);
-    let mut sim = simulate(backend, cfg, particles, bonds);
-    let top = 39.0 * 3f64.sqrt() * r0;
-    sim.add_wall(Wall::new(vec![[-1e-3, top - 6e-3], [-1e-3, top + 5e-3], [-20e-3, top + 5e-3]], [5.0, 0.0], 0.3).unwrap());
-    sim
-}
 
 /// Largest difference of `a` and `b` relative to `scale`.
 fn worst(a: impl Iterator<Item = f64>, b: impl Iterator<Item = f64>, scale: f64) -> f64 {
@@ -64,7 +45,7 @@ fn one_step_gives_the_cpu_fluid() {
     if !gpu_available() {
         return;
     }
-    let (mut cpu, mut gpu) = (cut_block(Backend::Cpu), cut_block(Backend::Gpu));
+    let (mut cpu, mut gpu) = (cut_block(None, true, Backend::Cpu), cut_block(None, true, Backend::Gpu));
     cpu.step(1).unwrap();
     gpu.step(1).unwrap();
     assert_same_fluid(cpu.fluid().unwrap(), gpu.fluid().unwrap(), 1e-12);
@@ -75,7 +56,7 @@ fn a_thousand_coupled_steps_of_a_cut_give_the_cpu_fluid() {
     if !gpu_available() {
         return;
     }
-    let (mut cpu, mut gpu) = (cut_block(Backend::Cpu), cut_block(Backend::Gpu));
+    let (mut cpu, mut gpu) = (cut_block(None, true, Backend::Cpu), cut_block(None, true, Backend::Gpu));
     cpu.step(1_000).unwrap();
     gpu.step(1_000).unwrap();
     assert!(!cpu.cracks().is_empty(), "the case must break bonds");
@@ -132,4 +113,40 @@ fn buffers_too_small_for_the_particles_or_their_neighbours_are_regrown() {
     let grown = squeeze(grown);
     assert!(capacity(&grown).1 > first, "the neighbour buffer must have grown: {first} -> {:?}", capacity(&grown));
     assert_same_fluid(cpu.fluid().unwrap(), grown.fluid().unwrap(), 1e-9);
+}
+
+#[test]
+fn a_gpu_fault_mid_run_falls_back_to_the_cpu_and_loses_no_step() {
+    if !gpu_available() {
+        return;
+    }
+    let (mut cpu, mut gpu) = (cut_block(None, true, Backend::Cpu), cut_block(None, true, Backend::Gpu));
+    cpu.step(600).unwrap();
+    gpu.step(300).unwrap();
+    assert!(gpu.inject_gpu_fault());
+    gpu.step(300).unwrap();
+    let fault = gpu.take_gpu_fault().expect("the fault is reported");
+    assert!(fault.contains("injected"), "{fault}");
+    assert_eq!(gpu.take_gpu_fault(), None, "reported once");
+    assert_eq!(gpu.backend(), "cpu");
+    // The failed update was done again on the CPU: the run is the CPU's, step for step.
+    assert_eq!(gpu.steps(), cpu.steps());
+    assert_same_fluid(cpu.fluid().unwrap(), gpu.fluid().unwrap(), 1e-9);
+}
+
+#[test]
+fn the_gpu_path_is_deterministic_on_its_adapter() {
+    if !gpu_available() {
+        return;
+    }
+    let runs: Vec<Simulation> = (0..2)
+        .map(|_| {
+            let mut sim = cut_block(None, true, Backend::Gpu);
+            sim.step(300).unwrap();
+            sim
+        })
+        .collect();
+    let (a, b) = (runs[0].fluid().unwrap(), runs[1].fluid().unwrap());
+    assert_eq!((&a.pressure, &a.boundary, &a.force), (&b.pressure, &b.boundary, &b.force));
+    assert_eq!(runs[0].particles().position, runs[1].particles().position);
 }

@@ -171,7 +171,13 @@ impl Engine {
         while left > 0 {
             let k = left.min(chunk);
             let sim = &mut self.sim;
-            py.detach(|| sim.step(k)).map_err(|e| to_py(py, e))?;
+            let stepped = py.detach(|| sim.step(k));
+            if let Some(fault) = sim.take_gpu_fault() {
+                let message = std::ffi::CString::new(format!("the GPU path failed and the run goes on on the CPU: {fault}"))
+                    .unwrap_or_default();
+                PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyRuntimeWarning>(), &message, 2)?;
+            }
+            stepped.map_err(|e| to_py(py, e))?;
             left -= k;
             py.check_signals()?;
         }
@@ -184,6 +190,12 @@ impl Engine {
     fn use_gpu(&mut self, py: Python<'_>, particles: usize, neighbours: usize) -> PyResult<String> {
         let sim = &mut self.sim;
         py.detach(|| sim.use_gpu((particles, neighbours))).map_err(|e| to_py(py, e))
+    }
+
+    /// Makes the next GPU update fail as a lost device would (tests of the fallback); False when
+    /// the fluid is not on the GPU.
+    fn _inject_gpu_fault(&mut self) -> bool {
+        self.sim.inject_gpu_fault()
     }
 
     /// "cpu", or "gpu: " and the adapter.

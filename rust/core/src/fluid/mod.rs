@@ -104,6 +104,9 @@ pub struct FluidState {
     /// backend again).
     #[serde(skip)]
     gpu: Option<GpuFluid>,
+    /// Why the GPU path was given up for the CPU during the run, until `take_gpu_fault`.
+    #[serde(skip)]
+    gpu_fault: Option<String>,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -164,6 +167,7 @@ impl FluidState {
             last_position: x.to_vec(),
             steps_since: 0,
             gpu: None,
+            gpu_fault: None,
         };
         state.push(state.sites(x, |_| [0.0; 2]), radius, 0.0);
         Ok(state)
@@ -184,18 +188,34 @@ impl FluidState {
         self.gpu.as_ref()
     }
 
+    /// As `gpu`, to change it (`GpuFluid::inject_fault`).
+    pub fn gpu_mut(&mut self) -> Option<&mut GpuFluid> {
+        self.gpu.as_mut()
+    }
+
+    /// Why the GPU path was given up during the run (once; then None).
+    pub fn take_gpu_fault(&mut self) -> Option<String> {
+        self.gpu_fault.take()
+    }
+
     /// One fluid update after `elapsed` seconds (the DEM steps since the last one): boundary flags,
     /// strain rate from the mean velocities over the interval, pressure update with the cavitation
-    /// clamp and the boundary values, then the coupling force for the next step. Only the GPU path
-    /// can fail (a lost device).
-    pub fn update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) -> Result<(), Error> {
+    /// clamp and the boundary values, then the coupling force for the next step. If the GPU path
+    /// fails (out of memory, a lost device), this update and the rest of the run are done on the
+    /// CPU, and `take_gpu_fault` says why.
+    pub fn update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
         if let Some(mut gpu) = self.gpu.take() {
             let drift2 = (0..x.len()).into_par_iter().map(|i| self.pairs.drift2(i, x[i])).reduce(|| 0.0, f64::max);
             self.pairs.update(x, drift2);
-            let done = gpu.update(self, x, radius, elapsed);
-            self.last_position.copy_from_slice(x);
-            (self.gpu, self.steps_since) = (Some(gpu), 0);
-            return done;
+            match gpu.update(self, x, radius, elapsed) {
+                Ok(()) => {
+                    self.last_position.copy_from_slice(x);
+                    (self.gpu, self.steps_since) = (Some(gpu), 0);
+                    return;
+                }
+                // The host's state is untouched by a failed update: the CPU path starts from it.
+                Err(e) => self.gpu_fault = Some(e.to_string()),
+            }
         }
         // One pass: the sites with the mean velocities since the last update, the drift of the
         // kernel list, and the positions remembered for the next update.
@@ -213,7 +233,6 @@ impl FluidState {
         self.pairs.update(x, drift2.into_iter().fold(0.0, f64::max));
         self.push(sites, radius, elapsed);
         self.steps_since = 0;
-        Ok(())
     }
 
     /// Replaces the pressures (Pa); boundary particles stay at the ambient pressure. The coupling

@@ -2,7 +2,9 @@
 //! about half a second (stack.md), so it is made once, on first use, and shared by every
 //! simulation; when none can be made the reason is kept and every request gets it.
 
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
+
+use crate::error::Error;
 
 /// The fluid stages in the order one update runs them, each with its WGSL source (the shared
 /// preamble `common.wgsl` is prepended at load).
@@ -29,6 +31,27 @@ pub struct Context {
     pub software: bool,
     pub limits: wgpu::Limits,
     pub pipelines: Vec<wgpu::ComputePipeline>,
+    /// The first error wgpu reported outside an error scope, or the device's loss: from then on
+    /// every GPU update refuses, and the fluids fall back to the CPU.
+    fault: Arc<Mutex<Option<String>>>,
+}
+
+impl Context {
+    /// Err once the device is lost or reported an error nobody captured.
+    pub fn healthy(&self) -> Result<(), Error> {
+        match self.fault.lock().map(|f| f.clone()) {
+            Ok(None) => Ok(()),
+            Ok(Some(message)) => Err(Error::Device { message }),
+            Err(_) => Err(Error::Device { message: "the GPU's fault record was poisoned by a panic".into() }),
+        }
+    }
+}
+
+/// Records `message` as the context's fault unless one is recorded already.
+fn record(fault: &Mutex<Option<String>>, message: String) {
+    if let Ok(mut f) = fault.lock() {
+        f.get_or_insert(message);
+    }
 }
 
 static CONTEXT: OnceLock<Result<Arc<Context>, String>> = OnceLock::new();
@@ -105,5 +128,10 @@ fn create() -> Result<Context, String> {
         .collect();
     let description = format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type);
     let software = info.device_type == wgpu::DeviceType::Cpu;
-    Ok(Context { device, queue, description, software, limits, pipelines })
+    // wgpu's defaults panic on an uncaptured error; here it is kept, and the fluids fall back.
+    let fault = Arc::new(Mutex::new(None));
+    let (f1, f2) = (fault.clone(), fault.clone());
+    device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| record(&f1, e.to_string())));
+    device.set_device_lost_callback(move |reason, message| record(&f2, format!("device lost ({reason:?}): {message}")));
+    Ok(Context { device, queue, description, software, limits, pipelines, fault })
 }

@@ -42,6 +42,16 @@ pub struct Timings {
     pub download: Duration,
 }
 
+/// What one update reads back, kept between updates and swapped into the fluid's arrays only
+/// once the whole update is known to have succeeded.
+#[derive(Debug, Default)]
+struct Outputs {
+    pressure: Vec<f64>,
+    strain_rate: Vec<f64>,
+    force: Vec<[f64; 2]>,
+    boundary: Vec<bool>,
+}
+
 /// The device buffers of one fluid and what has been uploaded to them.
 pub struct GpuFluid {
     ctx: Arc<Context>,
@@ -52,6 +62,9 @@ pub struct GpuFluid {
     uploaded_pairs: Option<u64>,
     /// The host's pressures, volumes and last positions must be uploaded before the next update.
     stale: bool,
+    outputs: Outputs,
+    /// Fail the next update as a lost device would (`inject_fault`).
+    injected: bool,
     pub timings: Timings,
 }
 
@@ -69,7 +82,16 @@ impl GpuFluid {
     /// entries (they grow past these when needed).
     pub fn with_capacity(particles: usize, neighbours: usize) -> Result<Self, Error> {
         let ctx = device::context().map_err(|e| Error::invalid("backend", format!("\"gpu\" is not available: {e}")))?;
-        Ok(GpuFluid { ctx, buffers: None, capacity: (particles, neighbours), uploaded_pairs: None, stale: true, timings: Timings::default() })
+        Ok(GpuFluid {
+            ctx,
+            buffers: None,
+            capacity: (particles, neighbours),
+            uploaded_pairs: None,
+            stale: true,
+            outputs: Outputs::default(),
+            injected: false,
+            timings: Timings::default(),
+        })
     }
 
     /// The adapter in use, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)".
@@ -87,10 +109,46 @@ impl GpuFluid {
         self.stale = true;
     }
 
+    /// Makes the next update fail as a lost device would: for tests of the fallback to the CPU.
+    pub fn inject_fault(&mut self) {
+        self.injected = true;
+    }
+
     /// The GPU stages of `FluidState::update` for the particles at `x` (m) with radii `radius` (m),
     /// `elapsed` s after the last update; the kernel pairs are already up to date. The outputs land
-    /// in `s`'s pressure, boundary, strain-rate and force arrays.
+    /// in `s`'s pressure, boundary, strain-rate and force arrays, and only if nothing went wrong:
+    /// an out-of-memory, a validation or internal error, a lost device or a panic in wgpu leaves
+    /// `s` as it was and returns Err, so the caller can do the update on the CPU instead.
     pub(crate) fn update(&mut self, s: &mut FluidState, x: &[[f64; 2]], radius: &[f64], elapsed: f64) -> Result<(), Error> {
+        if std::mem::take(&mut self.injected) {
+            return Err(Error::Device { message: "injected fault (a test of the fallback)".into() });
+        }
+        self.ctx.healthy()?;
+        let ctx = self.ctx.clone();
+        let filters = [wgpu::ErrorFilter::OutOfMemory, wgpu::ErrorFilter::Validation, wgpu::ErrorFilter::Internal];
+        let scopes = filters.map(|f| ctx.device.push_error_scope(f));
+        let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.run(s, x, radius, elapsed)));
+        let mut faults: Vec<String> = scopes.into_iter().rev().filter_map(|g| pollster::block_on(g.pop())).map(|e| e.to_string()).collect();
+        match run {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => faults.push(e.to_string()),
+            Err(_) => faults.push("wgpu panicked".into()),
+        }
+        if !faults.is_empty() {
+            // Nothing on the device can be trusted now: a retry would start from fresh buffers.
+            (self.buffers, self.stale) = (None, true);
+            return Err(Error::Device { message: faults.join("; ") });
+        }
+        let o = &mut self.outputs;
+        std::mem::swap(&mut s.pressure, &mut o.pressure);
+        std::mem::swap(&mut s.strain_rate, &mut o.strain_rate);
+        std::mem::swap(&mut s.force, &mut o.force);
+        std::mem::swap(&mut s.boundary, &mut o.boundary);
+        Ok(())
+    }
+
+    /// `update` proper, reading the results back into `self.outputs`.
+    fn run(&mut self, s: &FluidState, x: &[[f64; 2]], radius: &[f64], elapsed: f64) -> Result<(), Error> {
         let n = x.len();
         let clock = Instant::now();
         let (start, list) = s.pairs.lists();
@@ -138,7 +196,7 @@ impl GpuFluid {
         self.wait()?;
         let computed = Instant::now();
 
-        self.read_back(s, n)?;
+        self.read_back(n)?;
         let t = &mut self.timings;
         t.updates += 1;
         t.upload += uploaded - clock;
@@ -170,8 +228,8 @@ impl GpuFluid {
         self.ctx.device.poll(wgpu::PollType::wait_indefinitely()).map(|_| ()).map_err(|e| device_error("waiting for the GPU", e))
     }
 
-    /// Copies the outputs into one staging buffer and from it into `s`.
-    fn read_back(&self, s: &mut FluidState, n: usize) -> Result<(), Error> {
+    /// Copies the outputs into one staging buffer and from it into `self.outputs`.
+    fn read_back(&mut self, n: usize) -> Result<(), Error> {
         let b = self.buffers.as_ref().expect("allocated before any update");
         let n8 = 8 * n as u64;
         let sections: [(&wgpu::Buffer, u64, u64); 4] =
@@ -192,11 +250,16 @@ impl GpuFluid {
         {
             let data = slice.get_mapped_range().map_err(|e| device_error("reading back", e))?;
             let part = |k: usize| &data[sections[k].1 as usize..(sections[k].1 + sections[k].2) as usize];
-            bytemuck::cast_slice_mut(&mut s.pressure).copy_from_slice(part(0));
-            bytemuck::cast_slice_mut(&mut s.strain_rate).copy_from_slice(part(1));
-            bytemuck::cast_slice_mut(&mut s.force).copy_from_slice(part(2));
-            let flags: Vec<u32> = bytemuck::pod_collect_to_vec(part(3));
-            s.boundary.iter_mut().zip(flags).for_each(|(b, f)| *b = f == 1);
+            let o = &mut self.outputs;
+            o.pressure.resize(n, 0.0);
+            o.strain_rate.resize(n, 0.0);
+            o.force.resize(n, [0.0; 2]);
+            o.boundary.resize(n, false);
+            bytemuck::cast_slice_mut(&mut o.pressure).copy_from_slice(part(0));
+            bytemuck::cast_slice_mut(&mut o.strain_rate).copy_from_slice(part(1));
+            bytemuck::cast_slice_mut(&mut o.force).copy_from_slice(part(2));
+            let flags: &[u8] = part(3);
+            o.boundary.iter_mut().zip(flags.chunks_exact(4)).for_each(|(b, f)| *b = u32::from_ne_bytes([f[0], f[1], f[2], f[3]]) == 1);
         }
         b.staging.unmap();
         Ok(())

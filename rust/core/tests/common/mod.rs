@@ -135,3 +135,27 @@ pub fn simulate(backend: Backend, config: Config, particles: ParticleInput, bond
     }
     sim
 }
+
+/// A bonded block of 2,400 disks of about 1 mm, fixed at its base, with a wedge moving in at 5 m/s
+/// (not yet stepped): bonds break and free surfaces open within 1,000 steps. `wet` saturates it at
+/// 20 MPa (kernel twice the paper's, for these larger disks), the fluid on `backend`.
+pub fn cut_block(threads: Option<usize>, wet: bool, backend: Backend) -> Simulation {
+    let r0 = 1e-3;
+    let x = hex_lattice(60, 40, r0);
+    let mut seed = 11;
+    let r: Vec<f64> = x.iter().map(|_| r0 * (0.9 + 0.1 * lcg(&mut seed))).collect();
+    let fixed = x.iter().map(|p| p[1] < r0).collect();
+    let bonds = bond_all(&x, &r, 0.25 * r0, BondStrength { tensile: 1e6, cohesion: 1e6 });
+    let particles = ParticleInput { position: x, radius: r, fixed: Some(fixed), ..Default::default() };
+    let mut cfg = config(contact(1e9), Some(bond_law(5e9, 1.5)), 0.2);
+    cfg.threads = threads;
+    if wet {
+        let mut fluid = pore_fluid(1e-13);
+        fluid.smoothing_length = 2.8e-3;
+        (cfg.fluid, cfg.ambient_pressure) = (Some(fluid), 20e6);
+    }
+    let mut sim = simulate(backend, cfg, particles, bonds);
+    let top = 39.0 * 3f64.sqrt() * r0;
+    sim.add_wall(smsdem_core::Wall::new(vec![[-1e-3, top - 6e-3], [-1e-3, top + 5e-3], [-20e-3, top + 5e-3]], [5.0, 0.0], 0.3).unwrap());
+    sim
+}
