@@ -85,3 +85,46 @@ def test_simulation_from_particles(density, damping, dt, pressure, shift):
 def test_a_modulus_given_in_gpa_is_refused_with_a_hint():
     with pytest.raises(ValueError, match=r"contact.modulus: 3.5 Pa is implausibly small .*3.5 GPa is 3.5e9"):
         sd.LinearContact(modulus=3.5)
+
+
+@SETTINGS
+@given(density=ANYTHING, r_min=ANYTHING, r_max=ANYTHING, fraction=ANYTHING, factor=ANYTHING, rule=ANYTHING, gap=ANYTHING)
+def test_rock(density, r_min, r_max, fraction, factor, rule, gap):
+    builds_or_names(
+        lambda: sd.Rock(name="r", density=density, contact=sd.BLACK.contact, bond=sd.BLACK.bond, r_min=r_min, r_max=r_max,
+                        soft_fraction=fraction, soft_factor=factor, soft_rule=rule, bond_gap=gap),
+        {"density", "r_min", "r_max", "soft_fraction", "soft_factor", "soft_rule", "bond_gap"})
+
+
+# Sizes a user might mean, in m or by mistake in mm, with garbage besides; a valid shape is packed
+# quickly (one stage of 10 steps), a huge one refused before any work.
+SIZES = st.one_of(ANYTHING, st.floats(0.004, 0.012), st.sampled_from([15.0, 1e3, 1e9]))
+
+
+@settings(max_examples=30, deadline=None)
+@given(width=SIZES, height=SIZES, seed=ANYTHING, porosity=ANYTHING)
+def test_specimen(width, height, seed, porosity):
+    builds_or_names(lambda: sd.Specimen.rectangle(width, height, sd.BLACK, seed=seed, porosity=porosity, stages=1,
+                                                  steps_per_stage=10),
+                    {"outline", "seed", "porosity", "width", "height"})
+
+
+_BLOCK = []
+
+
+def small_block():
+    if not _BLOCK:
+        _BLOCK.append(sd.Specimen.rectangle(0.012, 0.006, sd.BLACK, seed=1))
+    return _BLOCK[0]
+
+
+@SETTINGS
+@given(pressure=ANYTHING, backend=ANYTHING, damping=ANYTHING, settle=ANYTHING, spacing=ANYTHING, interval=ANYTHING,
+       dt=ANYTHING, threads=ANYTHING)
+def test_cutting_simulation(pressure, backend, damping, settle, spacing, interval, dt, threads):
+    kw = {"ambient_pressure": pressure, "backend": backend, "damping": damping, "settle": settle, "record_spacing": spacing,
+          "snapshot_interval": interval, "dt": dt, "threads": threads}
+    builds_or_names(
+        lambda: sd.Simulation(small_block(), sd.Cutter.wedge(depth=0.001), fluid=sd.SEAWATER,
+                              **{k: v for k, v in kw.items() if v is not None}),
+        set(kw))

@@ -252,6 +252,10 @@ def test_a_diverged_cut_raises_with_its_records_and_the_case_saves_them(monkeypa
     assert e.value.result.run["error"] == "particle 7 left the domain"
     saved = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert saved["error"] == "particle 7 left the domain" and saved["steps"] > 0
+    # The folder's checkpoint is a state from before the bad step, and it loads.
+    assert e.value.checkpoint == tmp_path / "run" / "checkpoint.npz"
+    before = sd.Simulation.load_checkpoint(e.value.checkpoint)
+    assert 0 < before.steps < saved["steps"]
 
 
 def test_a_cut_continued_from_a_checkpoint_is_the_uninterrupted_cut(block, tmp_path):

@@ -150,7 +150,9 @@ class Case:
             result = sim.resume(progress=progress) if sim._case.goal is not None else sim.run(distance=self.distance, progress=progress)
         except DivergenceError as e:
             if out is not None:
+                # checkpoint.npz stays the last one flushed: the state from before the bad step.
                 self._save(e.result, out)
+                e.checkpoint = checkpoint
             raise
         if out is not None:
             self._save(result, out)

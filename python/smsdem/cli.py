@@ -191,7 +191,8 @@ def _run_case(case, out, args) -> int:
         result = case.run(out, progress=True, resume=bool(args.resume),
                           checkpoint_every=_checkpoint_every(args))
     except DivergenceError as e:
-        print(f"smsdem: the run diverged: {e}; the records up to then are in {out}", file=sys.stderr)
+        before = f", and {e.checkpoint} holds the state from before it" if e.checkpoint else ""
+        print(f"smsdem: the run diverged: {e}; the records up to then are in {out}{before}", file=sys.stderr)
         return 4
     _report(result, out)
     return 130 if result.run["interrupted"] else 0

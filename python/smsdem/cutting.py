@@ -78,7 +78,7 @@ class CuttingCase:
         self.max_distance = max_cut(float(outline[:, 0].max()), float(self.start_tip[0]), cutter.depth, specimen.rock.r_max)
         self.description = {
             "rock": specimen.rock.name,
-            "ambient_pressure_pa": float(ambient_pressure),
+            "ambient_pressure_pa": check.number("ambient_pressure", ambient_pressure, "Pa"),
             "width_m": float(np.ptp(outline[:, 0])),
             "height_m": float(np.ptp(outline[:, 1])),
             "depth_m": cutter.depth,
@@ -180,7 +180,11 @@ class CuttingCase:
         bar = _progress(steps * sim.dt * self.cutter.speed, progress)
         since_snapshot = (sim.steps - round(self.settled_at / sim.dt)) % per_snapshot
         done, started = 0, clock.perf_counter()
-        flushed = started
+        if self.flush is not None:
+            # A checkpoint at once, so that whenever the run diverges or dies the folder holds a
+            # state from before it.
+            self.flush(sim)
+        flushed = clock.perf_counter()
         try:
             while done < steps:
                 k = min(chunk, steps - done, per_snapshot - since_snapshot)

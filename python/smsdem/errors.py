@@ -12,6 +12,11 @@ class DivergenceError(RuntimeError):
         Simulated time of that step, s.
     particle : int
         Index of the first particle found in a non-physical state.
+    result : smsdem.Result or None
+        For a cut, what was recorded up to the divergence.
+    checkpoint : pathlib.Path or None
+        For a case run into a folder, its last checkpoint: the state from before the bad step
+        (Simulation.load_checkpoint reads it).
     """
 
     def __init__(self, message: str, step: int, time: float, particle: int):
@@ -19,3 +24,5 @@ class DivergenceError(RuntimeError):
         self.step = int(step)
         self.time = float(time)
         self.particle = int(particle)
+        self.result = None
+        self.checkpoint = None

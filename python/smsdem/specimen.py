@@ -47,6 +47,10 @@ def _polygon_area(outline: np.ndarray) -> float:
     return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
+#: Most disks `pack_polygon` packs (about 10 GiB of simulation state): a larger shape is refused.
+MAX_PACKED = 10_000_000
+
+
 def pack_polygon(
     outline,
     r_min: float,
@@ -81,6 +85,9 @@ def pack_polygon(
     phi = 1.0 - check.in_range("porosity", porosity, 0.1, 0.9, "-", hi_open=False)
     mean_area = np.pi * (hi**3 - lo**3) / (3 * (hi - lo)) if hi > lo else np.pi * lo**2
     n = int(round(phi * _polygon_area(outline) / mean_area))
+    if n > MAX_PACKED:
+        raise ValueError(f"outline: a {span[0]:.4g} x {span[1]:.4g} m shape holds about {n:.3g} disks of radius "
+                         f"{lo}-{hi} m; at most {MAX_PACKED:.0e} are packed (is a length in mm given as m?)")
     rng = np.random.default_rng(seed)
     radii = rng.uniform(lo, hi, n)
     x = np.empty((0, 2))
