@@ -97,3 +97,17 @@ def test_divergence_names_step_and_particle_and_keeps_records(contact, bond):
 def test_a_bond_law_without_bonds_asked_for_is_refused(contact, bond):
     with pytest.raises(ValueError, match=r"^bond: a ParallelBond was given but no bonds asked for"):
         build(contact, bond=bond)
+
+
+def test_a_panic_in_the_core_is_a_python_exception_not_an_abort():
+    # In a subprocess: were the core built to abort on panic, the interpreter itself would die.
+    import subprocess
+    import sys
+
+    script = ("from smsdem import _core\n"
+              "try:\n    _core._panic('core invariant broken')\n"
+              "except BaseException as e:\n    print(type(e).__name__, e)\n"
+              "print('interpreter alive')\n")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert "PanicException core invariant broken" in out.stdout and "interpreter alive" in out.stdout

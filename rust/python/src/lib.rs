@@ -474,12 +474,20 @@ fn gpu_adapter(py: Python<'_>) -> PyResult<(String, bool)> {
     py.detach(core::gpu::device::adapter).map_err(PyValueError::new_err)
 }
 
+/// Panics with `message`: for the test that a panic in the core reaches Python as an exception
+/// (pyo3's PanicException) instead of aborting the interpreter.
+#[pyfunction]
+fn _panic(message: &str) {
+    panic!("{message}");
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Engine>()?;
     m.add_function(wrap_pyfunction!(pairs_within, m)?)?;
     m.add_function(wrap_pyfunction!(components, m)?)?;
     m.add_function(wrap_pyfunction!(gpu_adapter, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic, m)?)?;
     m.add("CORE_VERSION", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
