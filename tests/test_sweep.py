@@ -12,7 +12,7 @@ import time
 import pytest
 
 from smsdem.case import Case
-from smsdem.sweep import case_name, expand, sweep
+from smsdem.sweeps import case_name, expand, sweep
 
 distributed = pytest.importorskip("distributed")
 

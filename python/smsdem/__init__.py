@@ -13,11 +13,14 @@ from .simulation import Simulation
 from .tools import Cutter
 from .wall import Wall
 from .specimen import Specimen, hexagonal_lattice
+from .case import Case
+from .sweeps import sweep
 
 __version__ = _core.CORE_VERSION
 
 __all__ = [
     "BLACK",
+    "Case",
     "Cutter",
     "DivergenceError",
     "LinearContact",
@@ -33,5 +36,6 @@ __all__ = [
     "Specimen",
     "Wall",
     "hexagonal_lattice",
+    "sweep",
     "__version__",
 ]

@@ -121,7 +121,7 @@ def _executor(command: str, scheduler: str | None, pool: int = 1):
         with Client(scheduler) as client:
             yield client
     elif pool > 1:
-        from .sweep import local_executor
+        from .sweeps import local_executor
 
         with local_executor(pool) as executor:
             yield executor
@@ -299,7 +299,7 @@ def _add_cutting(commands) -> None:
 
 
 def _sweep(args) -> int:
-    from .sweep import expand, sweep
+    from .sweeps import expand, sweep
 
     try:
         with open(args.file, "rb") as f:

@@ -16,7 +16,7 @@ from . import __version__, plot, theory
 from .case import PAPER_DEPTH, Case
 from .materials import BLACK, ROCKS
 from .result import Result
-from .sweep import sweep
+from .sweeps import sweep
 
 PRESSURES_MPA = (0, 10, 20, 30)
 ROCK_NAMES = ("black", "white")

@@ -58,19 +58,26 @@ def expand(spec: dict) -> dict[str, Case]:
 
 
 def named(cases) -> dict[str, Case]:
-    """`cases` (Case objects, or a mapping of folder names to them) keyed by folder name."""
+    """`cases` (Case objects or mappings of Case fields, or a mapping of folder names to either)
+    keyed by folder name."""
     if isinstance(cases, dict):
-        items = list(cases.items())
+        items = [(name, _as_case(c)) for name, c in cases.items()]
     else:
-        items = [(case_name(c), c) for c in cases]
+        items = [(case_name(c), c) for c in map(_as_case, cases)]
     out = {}
     for name, case in items:
-        if not isinstance(case, Case):
-            raise ValueError(f"cases: expected smsdem.case.Case objects, got {type(case).__name__}")
         if name in out:
             raise ValueError(f"cases: two cases share the folder {name!r}")
         out[name] = case
     return out
+
+
+def _as_case(case) -> Case:
+    if isinstance(case, Case):
+        return case
+    if isinstance(case, dict):
+        return Case.from_mapping(case)
+    raise ValueError(f"cases: expected smsdem.Case objects or mappings of their fields, got {type(case).__name__}")
 
 
 def finished(folder: Path) -> dict | None:
@@ -160,8 +167,9 @@ def _executor(executor):
 
 
 def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int = 1, progress: bool = True) -> SweepResult:
-    """Run `cases` (Case objects, or a mapping of folder names to them) into `out`/<name>/ and
-    collect one table, `out`/sweep.csv.
+    """Run `cases` (smsdem.Case objects or mappings of their fields, e.g. {"rock": "white",
+    "pressure": "30MPa"}; or a mapping of folder names to either) into `out`/<name>/ and collect
+    one table, `out`/sweep.csv.
 
     Parameters
     ----------
