@@ -7,7 +7,9 @@ that only the fluid stage runs and the pressures move: milliseconds per fluid up
 download, and the largest GPU-CPU differences after the run (pressure relative to the ambient,
 force relative to the largest force).
 
-    python benchmarks/gpu.py [--threads 2] [--sizes 24300 250000 1000000] [--out benchmarks/gpu-lavapipe.json]
+Then the coupled cut on the paper's block with the fluid on either path (issue 6's speed target).
+
+    python benchmarks/gpu.py [--threads 2] [--sizes 24300 250000 1000000] [--coupled-steps 300] [--out FILE]
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ import numpy as np
 import smsdem as sd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from dem_block import R_MAX, R_MIN, paper_block  # noqa: E402
+from dem_block import R_MAX, R_MIN, build, paper_block  # noqa: E402
 
 AMBIENT = 20e6
 RATE = 1.0  # 1/s squeeze each way
@@ -79,11 +81,34 @@ def compare(size, threads, steps):
     return row
 
 
+def coupled(threads, steps):
+    """The paper-size cutting block (dem_block.py's, wet at 20 MPa) stepped with the fluid on the
+    CPU and on the GPU: ms per coupled step and particle-steps per second, the number issue 6's
+    speed target (about 11 M) is stated in."""
+    x, r = paper_block()
+    rows = []
+    for backend in ("cpu", "gpu"):
+        sim = build(x, r, threads, fluid=sd.SEAWATER, ambient_pressure=AMBIENT, backend=backend)
+        sim.step(200)
+        before = dict(sim.stage_times)
+        t0 = time.perf_counter()
+        sim.step(steps)
+        wall = time.perf_counter() - t0
+        rows.append({"backend": sim.backend, "threads": threads, "steps": steps, "ms_per_step": wall / steps * 1e3,
+                     "particle_steps_per_second": len(sim) * steps / wall,
+                     "ms_per_step_by_stage": {k: (v - before.get(k, 0.0)) / steps * 1e3 for k, v in sim.stage_times.items()}})
+        print(f"coupled cut, {len(sim)} particles, {threads} threads, fluid on {sim.backend}: "
+              f"{rows[-1]['ms_per_step']:.2f} ms/step, {rows[-1]['particle_steps_per_second'] / 1e6:.2f} M particle-steps/s",
+              flush=True)
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--threads", type=int, nargs="+", default=[2])
     ap.add_argument("--sizes", type=int, nargs="+", default=[24_300, 250_000, 1_000_000])
     ap.add_argument("--steps", type=int, default=None, help="fluid updates timed (default 2e6 / particles, at least 5)")
+    ap.add_argument("--coupled-steps", type=int, default=300, help="steps of the coupled cut timed (0: none)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     adapter, software = sd.backend.adapter()
@@ -100,6 +125,8 @@ def main():
               f"speed-up {row['speedup_over_fastest_cpu']:.2f}x, transfers/compute {row['transfer_over_compute']:.2f}; "
               f"differences p {row['max_pressure_difference_of_ambient']:.1e}, F {row['max_force_difference_of_largest']:.1e}, "
               f"flags {row['boundary_flags_differing']}", flush=True)
+    if args.coupled_steps:
+        result["coupled"] = [row for t in args.threads for row in coupled(t, args.coupled_steps)]
     if args.out:
         with open(args.out, "w") as f:
             json.dump(result, f, indent=2)
