@@ -50,6 +50,8 @@ def squeezed(x, r, backend, threads):
 
 
 def timed(sim, steps):
+    # Each GPU phase waited for, so that upload, stages and download are timed apart.
+    sim._engine._gpu_profile(True)
     sim.step(2)  # the first update allocates and uploads everything
     before = dict(sim.stage_times)
     t0 = time.perf_counter()
@@ -83,8 +85,8 @@ def compare(size, threads, steps):
 
 def coupled(threads, steps):
     """The paper-size cutting block (dem_block.py's, wet at 20 MPa) stepped with the fluid on the
-    CPU and on the GPU: ms per coupled step and particle-steps per second, the number issue 6's
-    speed target (about 11 M) is stated in."""
+    CPU and on the GPU (overlapping the DEM, as runs do): ms per coupled step and particle-steps per
+    second, the number issue 6's speed target (about 11 M) is stated in."""
     x, r = paper_block()
     rows = []
     for backend in ("cpu", "gpu"):

@@ -400,6 +400,12 @@ impl Simulation {
         self.fluid.as_mut().and_then(FluidState::take_gpu_fault)
     }
 
+    /// Waits for each phase of every GPU update to time it (`gpu::Timings`; benchmarks), instead
+    /// of overlapping the update with the next DEM step; false when the fluid is not on the GPU.
+    pub fn set_gpu_profile(&mut self, on: bool) -> bool {
+        self.fluid.as_mut().and_then(FluidState::gpu_mut).map(|g| g.profile = on).is_some()
+    }
+
     /// Makes the next GPU update fail as a lost device would (tests of the fallback); false when
     /// the fluid is not on the GPU.
     pub fn inject_gpu_fault(&mut self) -> bool {

@@ -44,7 +44,21 @@ fn lap(clock: &mut Instant) -> Duration {
 impl Simulation {
     /// Advances `n` steps. On divergence stops at the bad step; what was recorded is kept.
     pub fn step(&mut self, n: u64) -> Result<(), Error> {
-        self.in_pool(|s| (0..n).try_for_each(|_| s.advance()))
+        self.in_pool(|s| {
+            let done = (0..n).try_for_each(|_| s.advance());
+            // Nothing outside a step sees a fluid update in flight.
+            let clock = Instant::now();
+            s.collect_fluid();
+            s.timers.fluid += clock.elapsed();
+            done
+        })
+    }
+
+    /// The fluid update begun in the last step, if it is still on the GPU.
+    fn collect_fluid(&mut self) {
+        if let Some(fluid) = &mut self.fluid {
+            fluid.finish_update(&self.particles.position, &self.particles.radius);
+        }
     }
 
     fn advance(&mut self) -> Result<(), Error> {
@@ -68,6 +82,9 @@ impl Simulation {
             &mut self.contact_loads,
         );
         self.timers.pairs += lap(&mut clock);
+        // (the fluid update begun last step ran on the GPU meanwhile; its force is needed now)
+        self.collect_fluid();
+        self.timers.fluid += lap(&mut clock);
         // 3. walls and sums: particle-wall contacts, then every particle's loads in a fixed order
         let dissipated = pairs.dissipated + self.wall_contacts_pass();
         let field = self.fluid.as_ref().map_or(&[][..], |f| &f.force[..]);
@@ -82,7 +99,7 @@ impl Simulation {
             fluid.steps_since += 1;
             if fluid.steps_since == fluid.fluid.interval {
                 let elapsed = fluid.steps_since as f64 * dt;
-                fluid.update(&self.particles.position, &self.particles.radius, elapsed);
+                fluid.begin_update(&self.particles.position, &self.particles.radius, elapsed);
             }
         }
         self.timers.fluid += lap(&mut clock);

@@ -192,6 +192,12 @@ impl Engine {
         py.detach(|| sim.use_gpu((particles, neighbours))).map_err(|e| to_py(py, e))
     }
 
+    /// Times each phase of the GPU updates (waiting for each) instead of overlapping them with
+    /// the DEM: for benchmarks. False when the fluid is not on the GPU.
+    fn _gpu_profile(&mut self, on: bool) -> bool {
+        self.sim.set_gpu_profile(on)
+    }
+
     /// Makes the next GPU update fail as a lost device would (tests of the fallback); False when
     /// the fluid is not on the GPU.
     fn _inject_gpu_fault(&mut self) -> bool {

@@ -107,6 +107,9 @@ pub struct FluidState {
     /// Why the GPU path was given up for the CPU during the run, until `take_gpu_fault`.
     #[serde(skip)]
     gpu_fault: Option<String>,
+    /// The elapsed time (s) of an update submitted to the GPU and not yet collected.
+    #[serde(skip)]
+    in_flight: Option<f64>,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -168,6 +171,7 @@ impl FluidState {
             steps_since: 0,
             gpu: None,
             gpu_fault: None,
+            in_flight: None,
         };
         state.push(state.sites(x, |_| [0.0; 2]), radius, 0.0);
         Ok(state)
@@ -204,19 +208,55 @@ impl FluidState {
     /// fails (out of memory, a lost device), this update and the rest of the run are done on the
     /// CPU, and `take_gpu_fault` says why.
     pub fn update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
+        self.begin_update(x, radius, elapsed);
+        self.finish_update(x, radius);
+    }
+
+    /// `update` in two halves, so that on the GPU the update runs while the caller does other
+    /// work: the CPU path does it all here; the GPU path submits it, and `finish_update`, called
+    /// with the same particles before anything reads the fluid, collects it.
+    pub fn begin_update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
         if let Some(mut gpu) = self.gpu.take() {
             let drift2 = (0..x.len()).into_par_iter().map(|i| self.pairs.drift2(i, x[i])).reduce(|| 0.0, f64::max);
             self.pairs.update(x, drift2);
-            match gpu.update(self, x, radius, elapsed) {
+            let submitted = gpu.submit(self, x, radius, elapsed);
+            self.gpu = Some(gpu);
+            match submitted {
                 Ok(()) => {
-                    self.last_position.copy_from_slice(x);
-                    (self.gpu, self.steps_since) = (Some(gpu), 0);
+                    (self.in_flight, self.steps_since) = (Some(elapsed), 0);
                     return;
                 }
-                // The host's state is untouched by a failed update: the CPU path starts from it.
-                Err(e) => self.gpu_fault = Some(e.to_string()),
+                Err(e) => self.fall_back(e),
             }
         }
+        self.update_on_cpu(x, radius, elapsed);
+    }
+
+    /// Collects an update `begin_update` submitted to the GPU (nothing to do otherwise); if the GPU
+    /// failed meanwhile, the update is done on the CPU now.
+    pub fn finish_update(&mut self, x: &[[f64; 2]], radius: &[f64]) {
+        let Some(elapsed) = self.in_flight.take() else { return };
+        let mut gpu = self.gpu.take().expect("an update in flight has its GPU");
+        match gpu.collect(self) {
+            Ok(()) => {
+                self.last_position.copy_from_slice(x);
+                self.gpu = Some(gpu);
+            }
+            Err(e) => {
+                self.gpu = Some(gpu);
+                self.fall_back(e);
+                // The host's state is untouched by a failed update: the CPU path starts from it.
+                self.update_on_cpu(x, radius, elapsed);
+            }
+        }
+    }
+
+    /// Gives the GPU up for the rest of the run.
+    fn fall_back(&mut self, fault: Error) {
+        (self.gpu, self.gpu_fault) = (None, Some(fault.to_string()));
+    }
+
+    fn update_on_cpu(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
         // One pass: the sites with the mean velocities since the last update, the drift of the
         // kernel list, and the positions remembered for the next update.
         let (pairs, pressure, volume) = (&self.pairs, &self.pressure, &self.volume);

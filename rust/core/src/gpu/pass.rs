@@ -1,0 +1,202 @@
+//! One GPU update, mechanically: buffers sized (and regrown) for the system, uploads, the three
+//! stages dispatched, and the readback through one staging buffer.
+
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use super::buffers::{Buffers, Params, Site, READBACK_PER_PARTICLE};
+use super::GpuFluid;
+use crate::error::Error;
+use crate::fluid::boundary::BoundaryRule;
+use crate::fluid::kernel::Wendland;
+use crate::fluid::pressure::Diffusion;
+use crate::fluid::{FluidState, CAVITATION_PRESSURE};
+use crate::state::THICKNESS;
+
+/// Threads per workgroup (WGSL `WORKGROUP`) and the most workgroups along one dispatch dimension.
+const WORKGROUP: u32 = 64;
+const MAX_GROUPS: u32 = 65_535;
+
+fn device_error(what: &str, e: impl std::fmt::Display) -> Error {
+    Error::Device { message: format!("{what}: {e}") }
+}
+
+/// Byte ranges of the outputs in the staging buffer for `n` particles, in the order pressure,
+/// strain rate, force, boundary flags: (offset, size).
+fn sections(n: usize) -> [(u64, u64); 4] {
+    let n8 = 8 * n as u64;
+    [(0, n8), (n8, n8), (2 * n8, 2 * n8), (4 * n8, 4 * n as u64)]
+}
+
+impl GpuFluid {
+    /// Sizes the buffers, uploads what changed and submits the stages and the copies into the
+    /// staging buffer, whose mapping `receive` waits for.
+    pub(super) fn enqueue(&mut self, s: &FluidState, x: &[[f64; 2]], radius: &[f64], elapsed: f64) -> Result<(), Error> {
+        let n = x.len();
+        let clock = Instant::now();
+        let (start, list) = s.pairs.lists();
+        if !self.buffers.as_ref().is_some_and(|b| b.fits(n, list.len())) {
+            // A quarter of headroom, so that a list growing by a few entries does not reallocate
+            // at every rebuild.
+            let particles = (n + n / 4).max(self.capacity.0);
+            let neighbours = (list.len() + list.len() / 4).max(self.capacity.1);
+            self.check_limits(particles, neighbours)?;
+            self.buffers = Some(Buffers::new(&self.ctx.device, &self.ctx.pipelines, particles, neighbours));
+            (self.stale, self.uploaded_pairs) = (true, None);
+        }
+        let (b, queue) = (self.buffers.as_ref().expect("allocated above"), &self.ctx.queue);
+        if self.stale {
+            let area: Vec<f64> = radius.iter().map(|r| std::f64::consts::PI * r * r * THICKNESS).collect();
+            queue.write_buffer(&b.last, 0, bytemuck::cast_slice(&s.last_position));
+            queue.write_buffer(&b.pressure, 0, bytemuck::cast_slice(&s.pressure));
+            queue.write_buffer(&b.volume, 0, bytemuck::cast_slice(&s.volume));
+            queue.write_buffer(&b.area, 0, bytemuck::cast_slice(&area));
+            self.stale = false;
+        }
+        if self.uploaded_pairs != Some(s.pairs.generation()) {
+            queue.write_buffer(&b.start, 0, bytemuck::cast_slice(start));
+            queue.write_buffer(&b.list, 0, bytemuck::cast_slice(list));
+            self.uploaded_pairs = Some(s.pairs.generation());
+        }
+        queue.write_buffer(&b.position, 0, bytemuck::cast_slice(x));
+        queue.write_buffer(&b.params, 0, bytemuck::bytes_of(&params(s, n, elapsed)));
+        if self.profile {
+            queue.submit([]);
+            self.wait()?;
+        }
+        let uploaded = Instant::now();
+
+        let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            let groups = (n as u32).div_ceil(WORKGROUP);
+            let (gx, gy) = if groups <= MAX_GROUPS { (groups, 1) } else { (MAX_GROUPS, groups.div_ceil(MAX_GROUPS)) };
+            for (pipeline, group) in self.ctx.pipelines.iter().zip(&b.bind_groups) {
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, group, &[]);
+                pass.dispatch_workgroups(gx, gy, 1);
+            }
+        }
+        let copies = |encoder: &mut wgpu::CommandEncoder| {
+            let sources = [&b.pressure, &b.strain_rate, &b.force, &b.boundary];
+            for (source, (offset, size)) in sources.into_iter().zip(sections(n)) {
+                encoder.copy_buffer_to_buffer(source, 0, &b.staging, offset, size);
+            }
+        };
+        if self.profile {
+            queue.submit([encoder.finish()]);
+            self.wait()?;
+            self.timings.compute += uploaded.elapsed();
+            encoder = self.ctx.device.create_command_encoder(&Default::default());
+        }
+        copies(&mut encoder);
+        queue.submit([encoder.finish()]);
+        let outcome = Arc::new(Mutex::new(None));
+        let landing = outcome.clone();
+        b.staging.slice(0..READBACK_PER_PARTICLE * n as u64).map_async(wgpu::MapMode::Read, move |r| {
+            if let Ok(mut slot) = landing.lock() {
+                *slot = Some(r);
+            }
+        });
+        self.in_flight = Some((outcome, n));
+        self.timings.upload += uploaded - clock;
+        Ok(())
+    }
+
+    /// Waits for the submitted update and copies its outputs into `self.outputs`.
+    pub(super) fn receive(&mut self) -> Result<(), Error> {
+        let (outcome, n) = self.in_flight.take().ok_or_else(|| device_error("reading back", "no update was submitted"))?;
+        let clock = Instant::now();
+        self.wait()?;
+        let mapped = outcome.lock().ok().and_then(|mut slot| slot.take());
+        mapped.unwrap_or_else(|| Err(wgpu::BufferAsyncError)).map_err(|e| device_error("reading back", e))?;
+        let mapped = Instant::now();
+        let b = self.buffers.as_ref().expect("allocated before any update");
+        let slice = b.staging.slice(0..READBACK_PER_PARTICLE * n as u64);
+        {
+            let data = slice.get_mapped_range().map_err(|e| device_error("reading back", e))?;
+            let part = |k: usize| {
+                let (offset, size) = sections(n)[k];
+                &data[offset as usize..(offset + size) as usize]
+            };
+            let o = &mut self.outputs;
+            o.pressure.resize(n, 0.0);
+            o.strain_rate.resize(n, 0.0);
+            o.force.resize(n, [0.0; 2]);
+            o.boundary.resize(n, false);
+            bytemuck::cast_slice_mut(&mut o.pressure).copy_from_slice(part(0));
+            bytemuck::cast_slice_mut(&mut o.strain_rate).copy_from_slice(part(1));
+            bytemuck::cast_slice_mut(&mut o.force).copy_from_slice(part(2));
+            let flags = part(3).chunks_exact(4).map(|f| u32::from_ne_bytes([f[0], f[1], f[2], f[3]]) == 1);
+            o.boundary.iter_mut().zip(flags).for_each(|(b, f)| *b = f);
+        }
+        b.staging.unmap();
+        let t = &mut self.timings;
+        t.updates += 1;
+        // Profiled, the stages were timed at submission and this wait was the copies' alone.
+        if self.profile {
+            t.download += clock.elapsed();
+        } else {
+            t.compute += mapped - clock;
+            t.download += mapped.elapsed();
+        }
+        Ok(())
+    }
+
+    /// Refuses, before allocating, a system larger than the adapter can bind or dispatch.
+    fn check_limits(&self, particles: usize, neighbours: usize) -> Result<(), Error> {
+        let limits = &self.ctx.limits;
+        let largest = (std::mem::size_of::<Site>() * particles).max(4 * neighbours) as u64;
+        let groups = (particles as u64).div_ceil(WORKGROUP as u64);
+        if largest > limits.max_storage_buffer_binding_size as u64 || largest > limits.max_buffer_size {
+            return Err(Error::Device {
+                message: format!(
+                    "{particles} particles with {neighbours} kernel neighbours need a {largest}-byte buffer; {} binds at most {} bytes",
+                    self.ctx.description, limits.max_storage_buffer_binding_size
+                ),
+            });
+        }
+        if groups > MAX_GROUPS as u64 * limits.max_compute_workgroups_per_dimension as u64 {
+            return Err(Error::Device { message: format!("{particles} particles exceed what one dispatch covers") });
+        }
+        Ok(())
+    }
+
+    fn wait(&self) -> Result<(), Error> {
+        self.ctx.device.poll(wgpu::PollType::wait_indefinitely()).map(|_| ()).map_err(|e| device_error("waiting for the GPU", e))
+    }
+}
+
+/// The parameter block of one update of `s` with `n` particles, `elapsed` s after the last; every
+/// derived constant is worked out as the CPU path works it out.
+fn params(s: &FluidState, n: usize, elapsed: f64) -> Params {
+    let f = s.fluid;
+    let h = f.smoothing_length;
+    let kernel = Wendland::new(h);
+    let (rule, threshold) = match f.boundary {
+        BoundaryRule::Divergence { threshold } => (0, threshold),
+        BoundaryRule::NeighbourCount { fraction } => (1, fraction * s.typical_neighbours),
+    };
+    Params {
+        n: n as u32,
+        rule,
+        diffusion: match f.diffusion {
+            Diffusion::Consistent => 0,
+            Diffusion::Paper => 1,
+        },
+        cavitation: f.cavitation as u32,
+        boundary_force: f.boundary_force as u32,
+        moving: (elapsed > 0.0) as u32,
+        inv_h: kernel.inv_h,
+        gradient_scale: kernel.gradient_scale,
+        support2: 4.0 * h * h,
+        soft: 0.01 * h * h,
+        elapsed,
+        diffusivity: f.diffusivity(),
+        source: f.biot_coefficient * f.biot_modulus,
+        floor: CAVITATION_PRESSURE,
+        ambient: s.ambient,
+        threshold,
+    }
+}
+
