@@ -11,6 +11,8 @@ shaders through wgpu) on an adapter with f64 in shaders. The DEM always runs on 
 
 from __future__ import annotations
 
+import os
+import sys
 import warnings
 
 from . import _core
@@ -50,6 +52,16 @@ def resolve(backend: str, wet: bool) -> bool:
             return True
         reason = f'the only GPU adapter, {name}, is a software device, slower than the CPU path (backend="gpu" uses it)'
     if not _warned:
-        warnings.warn(f'backend "auto": the pore-pressure passes run on the CPU: {reason}', RuntimeWarning, stacklevel=3)
+        warnings.warn(f'backend "auto": the pore-pressure passes run on the CPU: {reason}', RuntimeWarning,
+                      stacklevel=_callers_level())
         _warned = True
     return False
+
+
+def _callers_level() -> int:
+    """The warnings stack level of the first frame outside this package: the user's line."""
+    package = os.path.dirname(os.path.abspath(__file__))
+    frame, level = sys._getframe(1), 1
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(package + os.sep):
+        frame, level = frame.f_back, level + 1
+    return level
