@@ -92,16 +92,22 @@ def coupled(threads, steps):
     for backend in ("cpu", "gpu"):
         sim = build(x, r, threads, fluid=sd.SEAWATER, ambient_pressure=AMBIENT, backend=backend)
         sim.step(200)
-        before = dict(sim.stage_times)
+        before, lists = dict(sim.stage_times), sim._engine.fluid()
         t0 = time.perf_counter()
         sim.step(steps)
         wall = time.perf_counter() - t0
+        after = sim._engine.fluid()
+        # The kernel lists both paths use are built on the CPU (and uploaded when rebuilt, on the
+        # GPU path): their cost per step, against the fluid stage's.
+        builds = after["kernel_list_builds"] - lists["kernel_list_builds"]
+        build_s = after["kernel_list_build_s"] - lists["kernel_list_build_s"]
         rows.append({"backend": sim.backend, "threads": threads, "steps": steps, "ms_per_step": wall / steps * 1e3,
+                     "kernel_list_builds": builds, "kernel_list_ms_per_step": build_s / steps * 1e3,
                      "particle_steps_per_second": len(sim) * steps / wall,
                      "ms_per_step_by_stage": {k: (v - before.get(k, 0.0)) / steps * 1e3 for k, v in sim.stage_times.items()}})
         print(f"coupled cut, {len(sim)} particles, {threads} threads, fluid on {sim.backend}: "
-              f"{rows[-1]['ms_per_step']:.2f} ms/step, {rows[-1]['particle_steps_per_second'] / 1e6:.2f} M particle-steps/s",
-              flush=True)
+              f"{rows[-1]['ms_per_step']:.2f} ms/step, {rows[-1]['particle_steps_per_second'] / 1e6:.2f} M particle-steps/s; "
+              f"{builds} kernel-list builds, {rows[-1]['kernel_list_ms_per_step']:.3f} ms/step", flush=True)
     return rows
 
 

@@ -270,6 +270,9 @@ impl Engine {
         d.set_item("force", points_out(py, &f.force))?;
         d.set_item("porosity", f.porosity)?;
         d.set_item("typical_neighbours", f.typical_neighbours)?;
+        // The kernel lists (built on the CPU for both paths): builds in this process and their time.
+        d.set_item("kernel_list_builds", f.kernel_pairs().generation())?;
+        d.set_item("kernel_list_build_s", f.kernel_pairs().build_time().as_secs_f64())?;
         Ok(Some(d))
     }
 

@@ -18,6 +18,9 @@ pub struct KernelPairs {
     /// Builds so far in this process (the GPU path uploads the list when it changes).
     #[serde(skip)]
     generation: u64,
+    /// Wall-clock time of those builds.
+    #[serde(skip)]
+    build_time: std::time::Duration,
 }
 
 impl KernelPairs {
@@ -30,12 +33,14 @@ impl KernelPairs {
             neighbours: Vec::new(),
             reference: Vec::new(),
             generation: 0,
+            build_time: Default::default(),
         };
         k.rebuild(x);
         k
     }
 
     fn rebuild(&mut self, x: &[[f64; 2]]) {
+        let clock = std::time::Instant::now();
         let centres = vec![0.0; x.len()];
         let pairs = pairs_within(x, &centres, 2.0 * self.h + self.skin);
         // Counting sort of both ends of every pair into per-particle lists, in ascending order.
@@ -60,6 +65,7 @@ impl KernelPairs {
         }
         self.reference = x.to_vec();
         self.generation += 1;
+        self.build_time += clock.elapsed();
     }
 
     /// The lists as built: `start[i]..start[i + 1]` indexes particle i's entries of `neighbours`.
@@ -67,9 +73,14 @@ impl KernelPairs {
         (&self.start, &self.neighbours)
     }
 
-    /// Which build the lists are (it changes at every rebuild).
+    /// Which build the lists are (it changes at every rebuild): the builds so far in this process.
     pub fn generation(&self) -> u64 {
         self.generation
+    }
+
+    /// Wall-clock time of the builds so far in this process.
+    pub fn build_time(&self) -> std::time::Duration {
+        self.build_time
     }
 
     /// Squared displacement of particle `i` at `x` (m) since the last build, m^2.
