@@ -15,7 +15,11 @@ const CHUNK: usize = 1024;
 /// PFC local damping force on one degree of freedom: F_d = -alpha |F| sign(v).
 #[inline]
 pub fn local_damping(force: f64, velocity: f64, alpha: f64) -> f64 {
-    if velocity == 0.0 { 0.0 } else { -alpha * force.abs() * velocity.signum() }
+    if velocity == 0.0 {
+        0.0
+    } else {
+        -alpha * force.abs() * velocity.signum()
+    }
 }
 
 /// One degree of freedom over one step: (new velocity, work dissipated by damping, kinetic energy).

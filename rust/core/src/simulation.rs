@@ -7,8 +7,8 @@ use crate::bond::parallel::{bond_geometry, bond_strain_energy, BondStrength, Par
 use crate::contact::linear::{contact_strain_energy, pair_stiffness, wall_stiffness, LinearContact};
 use crate::error::Error;
 use crate::fluid::{FluidState, PoreFluid};
-use crate::gpu::GpuFluid;
 use crate::gather::{Adjacency, ParticleLoad};
+use crate::gpu::GpuFluid;
 use crate::kinematics::{disk_pair_frame, PairLoad};
 use crate::neighbor::verlet::Verlet;
 use crate::record::{Crack, Energy, WallHistory};
@@ -327,7 +327,9 @@ impl Simulation {
     fn initial_kinetic_energy(&self) -> f64 {
         let p = &self.particles;
         (0..p.len())
-            .map(|q| 0.5 * p.mass[q] * (p.velocity[q][0].powi(2) + p.velocity[q][1].powi(2)) + 0.5 * p.inertia[q] * p.angular_velocity[q].powi(2))
+            .map(|q| {
+                0.5 * p.mass[q] * (p.velocity[q][0].powi(2) + p.velocity[q][1].powi(2)) + 0.5 * p.inertia[q] * p.angular_velocity[q].powi(2)
+            })
             .sum()
     }
 

@@ -72,15 +72,8 @@ impl Simulation {
         self.timers.neighbours += lap(&mut clock);
         // 2. pairs: each pair's bond (forces, moment, break test) and linear contact, from one frame
         let laws = (&self.config.contact, self.config.bond.as_ref());
-        let pairs = forces::pair_pass(
-            &self.particles,
-            &mut self.contacts,
-            &mut self.bonds,
-            &self.bond_chunks,
-            laws,
-            dt,
-            &mut self.contact_loads,
-        );
+        let pairs =
+            forces::pair_pass(&self.particles, &mut self.contacts, &mut self.bonds, &self.bond_chunks, laws, dt, &mut self.contact_loads);
         self.timers.pairs += lap(&mut clock);
         // (the fluid update begun last step ran on the GPU meanwhile; its force is needed now)
         self.collect_fluid();
@@ -108,9 +101,7 @@ impl Simulation {
         self.timers.records += lap(&mut clock);
         match tally.diverged {
             None => Ok(()),
-            Some((particle, why)) => {
-                Err(Error::Diverged { step: self.steps - 1, time: self.time - dt, particle, reason: why.to_string() })
-            }
+            Some((particle, why)) => Err(Error::Diverged { step: self.steps - 1, time: self.time - dt, particle, reason: why.to_string() }),
         }
     }
 

@@ -39,5 +39,9 @@ pub fn critical_time_step(p: &Particles, contacts: &[Contact], bonds: &[Bond], l
     let dt = |q: usize| (p.mass[q] / k_tran[q]).sqrt().min((p.inertia[q] / k_rot[q]).sqrt());
     let free = (0..n).filter(|&q| !p.fixed[q]).map(dt).fold(f64::INFINITY, f64::min);
     // With every particle fixed nothing is integrated; still give the step their stiffness implies.
-    if free.is_finite() { free } else { (0..n).map(dt).fold(f64::INFINITY, f64::min) }
+    if free.is_finite() {
+        free
+    } else {
+        (0..n).map(dt).fold(f64::INFINITY, f64::min)
+    }
 }

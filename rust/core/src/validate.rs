@@ -4,15 +4,27 @@
 use crate::error::Error;
 
 pub fn finite(name: &str, unit: &str, v: f64) -> Result<(), Error> {
-    if v.is_finite() { Ok(()) } else { Err(Error::invalid(name, format!("must be a finite number ({unit}), got {v}"))) }
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::invalid(name, format!("must be a finite number ({unit}), got {v}")))
+    }
 }
 
 pub fn positive(name: &str, unit: &str, v: f64) -> Result<(), Error> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(Error::invalid(name, format!("must be > 0 ({unit}), got {v}"))) }
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(name, format!("must be > 0 ({unit}), got {v}")))
+    }
 }
 
 pub fn non_negative(name: &str, unit: &str, v: f64) -> Result<(), Error> {
-    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(Error::invalid(name, format!("must be >= 0 ({unit}), got {v}"))) }
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(name, format!("must be >= 0 ({unit}), got {v}")))
+    }
 }
 
 pub fn length(name: &str, got: usize, expected: usize) -> Result<(), Error> {

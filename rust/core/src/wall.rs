@@ -41,7 +41,11 @@ impl Wall {
     }
 
     pub fn segment_count(&self) -> usize {
-        if self.vertices.len() == 2 { 1 } else { self.vertices.len() }
+        if self.vertices.len() == 2 {
+            1
+        } else {
+            self.vertices.len()
+        }
     }
 
     /// End points of segment `k`, and the indices of those vertices.

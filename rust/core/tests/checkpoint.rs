@@ -29,7 +29,8 @@ fn fingerprint(sim: &Simulation) -> Vec<u64> {
     let p = sim.particles();
     let e = sim.energy();
     let ledger = [e.kinetic, e.strain_contact, e.strain_bond, e.damping, e.friction, e.bond_break, e.boundary_work, e.fluid_work];
-    let values = p.position.iter().chain(&p.velocity).flatten().chain(&sim.fluid().unwrap().pressure).chain(&ledger).chain(&sim.walls()[0].force);
+    let values =
+        p.position.iter().chain(&p.velocity).flatten().chain(&sim.fluid().unwrap().pressure).chain(&ledger).chain(&sim.walls()[0].force);
     values.map(|v| v.to_bits()).chain([sim.cracks().len() as u64]).collect()
 }
 

@@ -127,7 +127,10 @@ fn boundary_follows_a_breaking_fragment(backend: Backend) {
     let mut sim = simulate(backend, cfg, particles, BondInput::default());
     // The two rows that face each other across the break, away from the block's sides.
     let facing: Vec<usize> = (0..x0.len())
-        .filter(|&k| { let (c, w) = col_row(k, cols); (w == 13 || w == 14) && c > 0 && c < cols - 1 })
+        .filter(|&k| {
+            let (c, w) = col_row(k, cols);
+            (w == 13 || w == 14) && c > 0 && c < cols - 1
+        })
         .collect();
     let before = sim.fluid().unwrap().boundary.clone();
     assert!(facing.iter().all(|&k| !before[k]), "attached, the rows at the future break are inside");

@@ -17,7 +17,11 @@ fn to_py(py: Python<'_>, e: core::Error) -> PyErr {
         core::Error::InvalidParameter { .. } => PyValueError::new_err(e.to_string()),
         core::Error::Device { .. } => PyRuntimeError::new_err(e.to_string()),
         core::Error::Diverged { step, time, particle, .. } => {
-            match py.import("smsdem.errors").and_then(|m| m.getattr("DivergenceError")).and_then(|c| c.call1((e.to_string(), *step, *time, *particle))) {
+            match py
+                .import("smsdem.errors")
+                .and_then(|m| m.getattr("DivergenceError"))
+                .and_then(|c| c.call1((e.to_string(), *step, *time, *particle)))
+            {
                 Ok(err) => PyErr::from_value(err),
                 Err(import_error) => import_error,
             }
@@ -118,11 +122,7 @@ impl Engine {
     ) -> PyResult<Self> {
         let config = core::Config {
             density,
-            contact: core::LinearContact {
-                modulus: contact_modulus,
-                stiffness_ratio: contact_stiffness_ratio,
-                friction: contact_friction,
-            },
+            contact: core::LinearContact { modulus: contact_modulus, stiffness_ratio: contact_stiffness_ratio, friction: contact_friction },
             bond: bond_modulus.map(|modulus| core::ParallelBond {
                 modulus,
                 stiffness_ratio: bond_stiffness_ratio,
@@ -173,8 +173,8 @@ impl Engine {
             let sim = &mut self.sim;
             let stepped = py.detach(|| sim.step(k));
             if let Some(fault) = sim.take_gpu_fault() {
-                let message = std::ffi::CString::new(format!("the GPU path failed and the run goes on on the CPU: {fault}"))
-                    .unwrap_or_default();
+                let message =
+                    std::ffi::CString::new(format!("the GPU path failed and the run goes on on the CPU: {fault}")).unwrap_or_default();
                 PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyRuntimeWarning>(), &message, 2)?;
             }
             stepped.map_err(|e| to_py(py, e))?;
@@ -441,7 +441,12 @@ impl Engine {
 
 /// Every pair i < j of disks whose surface gap is below `gap` (m), as an (m, 2) int64 array.
 #[pyfunction]
-fn pairs_within<'py>(py: Python<'py>, positions: PyReadonlyArray2<'_, f64>, radii: PyReadonlyArray1<'_, f64>, gap: f64) -> PyResult<Bound<'py, PyArray2<i64>>> {
+fn pairs_within<'py>(
+    py: Python<'py>,
+    positions: PyReadonlyArray2<'_, f64>,
+    radii: PyReadonlyArray1<'_, f64>,
+    gap: f64,
+) -> PyResult<Bound<'py, PyArray2<i64>>> {
     let x = points(&positions, "positions")?;
     let r = radii.as_array().to_vec();
     if r.len() != x.len() {
@@ -455,7 +460,12 @@ fn pairs_within<'py>(py: Python<'py>, positions: PyReadonlyArray2<'_, f64>, radi
 /// Connected components of `n` particles joined by the `pairs` ((m, 2) indices) whose `intact`
 /// flag is set: one label per particle, numbered by each component's smallest particle index.
 #[pyfunction]
-fn components<'py>(py: Python<'py>, n: usize, pairs: PyReadonlyArray2<'_, i64>, intact: PyReadonlyArray1<'_, bool>) -> PyResult<Bound<'py, PyArray1<i64>>> {
+fn components<'py>(
+    py: Python<'py>,
+    n: usize,
+    pairs: PyReadonlyArray2<'_, i64>,
+    intact: PyReadonlyArray1<'_, bool>,
+) -> PyResult<Bound<'py, PyArray1<i64>>> {
     let p = pairs.as_array();
     if p.ncols() != 2 {
         return Err(PyValueError::new_err(format!("pairs: expected an (m, 2) array, got {} columns", p.ncols())));

@@ -74,11 +74,7 @@ pub struct BondLoad {
 /// positive), `dtheta` = (omega_j - omega_i) dt (rad).
 #[inline]
 pub fn update_bond(load: BondLoad, g: &BondGeometry, dn: f64, ds: f64, dtheta: f64) -> BondLoad {
-    BondLoad {
-        normal: load.normal + g.kn * dn,
-        shear: load.shear - g.ks * ds,
-        moment: load.moment - g.km * dtheta,
-    }
+    BondLoad { normal: load.normal + g.kn * dn, shear: load.shear - g.ks * ds, moment: load.moment - g.km * dtheta }
 }
 
 /// How a bond failed.

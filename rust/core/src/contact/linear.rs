@@ -47,14 +47,7 @@ pub struct ContactForce {
 /// slip energy is PFC's (Fs_old + Fs_new)/2 times the slip displacement (Fs_trial - Fs_new)/ks; an
 /// opening contact gives up its stored shear energy Fs^2/(2 ks).
 #[inline]
-pub fn linear_contact(
-    overlap: f64,
-    shear_increment: f64,
-    shear_old: f64,
-    kn: f64,
-    ks: f64,
-    friction: f64,
-) -> ContactForce {
+pub fn linear_contact(overlap: f64, shear_increment: f64, shear_old: f64, kn: f64, ks: f64, friction: f64) -> ContactForce {
     if overlap <= 0.0 {
         return ContactForce { normal: 0.0, shear: 0.0, dissipated: 0.5 * shear_old * shear_old / ks };
     }

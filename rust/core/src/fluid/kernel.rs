@@ -17,7 +17,11 @@ pub fn wendland(r: f64, h: f64) -> f64 {
 /// is this factor times (x_j - x_i). Finite at r = 0, so no division by the distance is needed.
 #[inline]
 pub fn gradient_factor(r: f64, h: f64) -> f64 {
-    if r >= 2.0 * h { 0.0 } else { Wendland::new(h).gradient_factor(r) }
+    if r >= 2.0 * h {
+        0.0
+    } else {
+        Wendland::new(h).gradient_factor(r)
+    }
 }
 
 /// The kernel of one smoothing length with its constants worked out once, for the hot loops.

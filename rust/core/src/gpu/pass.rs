@@ -199,4 +199,3 @@ fn params(s: &FluidState, n: usize, elapsed: f64) -> Params {
         threshold,
     }
 }
-

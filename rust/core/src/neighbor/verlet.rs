@@ -6,8 +6,8 @@
 
 use rayon::prelude::*;
 
-use crate::neighbor::grid::pairs_within;
 use crate::forces::NO_BOND;
+use crate::neighbor::grid::pairs_within;
 use crate::state::{Bond, Contact, Particles};
 use crate::wall::{closest_feature, Wall, WallCandidate};
 
