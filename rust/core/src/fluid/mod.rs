@@ -204,26 +204,19 @@ impl FluidState {
 
     /// One fluid update after `elapsed` seconds (the DEM steps since the last one): boundary flags,
     /// strain rate from the mean velocities over the interval, pressure update with the cavitation
-    /// clamp and the boundary values, then the coupling force for the next step. If the GPU path
-    /// fails (out of memory, a lost device), this update and the rest of the run are done on the
-    /// CPU, and `take_gpu_fault` says why.
-    pub fn update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
-        self.begin_update(x, radius, elapsed);
-        self.finish_update(x, radius);
-    }
-
-    /// `update` in two halves, so that on the GPU the update runs while the caller does other
-    /// work: the CPU path does it all here; the GPU path submits it, and `finish_update`, called
-    /// with the same particles before anything reads the fluid, collects it.
+    /// clamp and the boundary values, then the coupling force for the next step. It comes in two
+    /// halves so that on the GPU the update runs while the caller does other work: the CPU path
+    /// does it all here; the GPU path submits it, and `finish_update`, called with the same
+    /// particles before anything reads the fluid, collects it. If the GPU path fails (out of
+    /// memory, a lost device), this update and the rest of the run are done on the CPU, and
+    /// `take_gpu_fault` says why.
     pub fn begin_update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
         if let Some(mut gpu) = self.gpu.take() {
             let drift2 = (0..x.len()).into_par_iter().map(|i| self.pairs.drift2(i, x[i])).reduce(|| 0.0, f64::max);
             self.pairs.update(x, drift2);
-            let submitted = gpu.submit(self, x, radius, elapsed);
-            self.gpu = Some(gpu);
-            match submitted {
+            match gpu.submit(self, x, radius, elapsed) {
                 Ok(()) => {
-                    (self.in_flight, self.steps_since) = (Some(elapsed), 0);
+                    (self.gpu, self.in_flight, self.steps_since) = (Some(gpu), Some(elapsed), 0);
                     return;
                 }
                 Err(e) => self.fall_back(e),
@@ -236,6 +229,7 @@ impl FluidState {
     /// failed meanwhile, the update is done on the CPU now.
     pub fn finish_update(&mut self, x: &[[f64; 2]], radius: &[f64]) {
         let Some(elapsed) = self.in_flight.take() else { return };
+        // Out of `self` while it collects into `self`'s arrays; put back unless it failed.
         let mut gpu = self.gpu.take().expect("an update in flight has its GPU");
         match gpu.collect(self) {
             Ok(()) => {
@@ -243,7 +237,6 @@ impl FluidState {
                 self.gpu = Some(gpu);
             }
             Err(e) => {
-                self.gpu = Some(gpu);
                 self.fall_back(e);
                 // The host's state is untouched by a failed update: the CPU path starts from it.
                 self.update_on_cpu(x, radius, elapsed);
