@@ -87,6 +87,13 @@ def test_killing_a_worker_mid_sweep_loses_nothing(cluster, tmp_path):
         assert {k: row[k] for k in SAME} == {k: alone[k] for k in SAME}
 
 
+def test_a_sweep_of_nothing_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="^cases: none given"):
+        sweep([], tmp_path)
+    with pytest.raises(ValueError, match="^cases: expected smsdem.Case objects or mappings"):
+        sweep([3], tmp_path)
+
+
 def test_a_sweep_file_expands_to_its_product_and_explicit_cases():
     spec = {"base": {"scale": 0.05, "distance": "2mm"}, "product": {"rock": ["black", "white"], "pressure": ["0MPa", "10MPa"]},
             "case": [{"rock": "black", "pressure": "30MPa", "seed": 2}]}

@@ -189,6 +189,8 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ValueError(f"workers: a whole number >= 1, got {workers!r}")
     todo = named(cases)
+    if not todo:
+        raise ValueError("cases: none given")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     own = executor is None

@@ -108,8 +108,8 @@ impl GpuFluid {
         let (outcome, n) = self.in_flight.take().ok_or_else(|| device_error("reading back", "no update was submitted"))?;
         let clock = Instant::now();
         self.wait()?;
-        let mapped = outcome.lock().ok().and_then(|mut slot| slot.take());
-        mapped.unwrap_or_else(|| Err(wgpu::BufferAsyncError)).map_err(|e| device_error("reading back", e))?;
+        let landed = outcome.lock().ok().and_then(|mut slot| slot.take());
+        landed.unwrap_or(Err(wgpu::BufferAsyncError)).map_err(|e| device_error("reading back", e))?;
         let mapped = Instant::now();
         let b = self.buffers.as_ref().expect("allocated before any update");
         let slice = b.staging.slice(0..READBACK_PER_PARTICLE * n as u64);
