@@ -18,7 +18,7 @@ use crate::state::THICKNESS;
 use crate::validate;
 use boundary::{is_boundary, BoundaryRule};
 use neighbours::KernelPairs;
-use pressure::{local_fields, pressure_gradient, Diffusion, Site};
+use pressure::{local_fields, pressure_gradient, Diffusion, Site, Weighted};
 
 /// Gauge pressure at which water cavitates: its vapour pressure at 20 C (2.34 kPa) less the
 /// atmospheric 101.325 kPa, Pa.
@@ -27,6 +27,9 @@ pub const CAVITATION_PRESSURE: f64 = 2.34e3 - 101.325e3;
 /// Fewest kernel neighbours of a typical particle for the operators to mean anything (the paper's
 /// packing has about 13 inside its search radius).
 pub const MIN_NEIGHBOURS: f64 = 8.0;
+
+/// Particles per parallel task of the CPU passes.
+const BLOCK: usize = 512;
 
 /// The pore fluid and its solver settings (the user's `PoreFluid`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -110,6 +113,15 @@ pub struct FluidState {
     /// The elapsed time (s) of an update submitted to the GPU and not yet collected.
     #[serde(skip)]
     in_flight: Option<f64>,
+    /// What the first CPU pass leaves the second: particle i's neighbours inside the support with
+    /// their weights, `support[start[i]..start[i] + kept[i]]` (`start` of the kernel lists).
+    #[serde(skip)]
+    support: Vec<Weighted>,
+    #[serde(skip)]
+    kept: Vec<u32>,
+    /// The sites of the last update, kept for their allocation.
+    #[serde(skip)]
+    site_buffer: Vec<Site>,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -172,6 +184,9 @@ impl FluidState {
             gpu: None,
             gpu_fault: None,
             in_flight: None,
+            support: Vec::new(),
+            kept: Vec::new(),
+            site_buffer: Vec::new(),
         };
         state.push(state.sites(x, |_| [0.0; 2]), radius, 0.0);
         Ok(state)
@@ -253,17 +268,17 @@ impl FluidState {
         // One pass: the sites with the mean velocities since the last update, the drift of the
         // kernel list, and the positions remembered for the next update.
         let (pairs, pressure, volume) = (&self.pairs, &self.pressure, &self.volume);
-        let (sites, drift2): (Vec<Site>, Vec<f64>) = self
-            .last_position
-            .par_iter_mut()
-            .enumerate()
-            .map(|(i, last)| {
+        let mut sites = std::mem::take(&mut self.site_buffer);
+        sites.resize(x.len(), Site::default());
+        let drift2 = (sites.par_iter_mut().zip(&mut self.last_position).enumerate())
+            .map(|(i, (site, last))| {
                 let v = [(x[i][0] - last[0]) / elapsed, (x[i][1] - last[1]) / elapsed];
                 *last = x[i];
-                (Site { x: x[i], v, p: pressure[i], volume: volume[i] }, pairs.drift2(i, x[i]))
+                *site = Site { x: x[i], v, p: pressure[i], volume: volume[i] };
+                pairs.drift2(i, x[i])
             })
-            .unzip();
-        self.pairs.update(x, drift2.into_iter().fold(0.0, f64::max));
+            .reduce(|| 0.0, f64::max);
+        self.pairs.update(x, drift2);
         self.push(sites, radius, elapsed);
         self.steps_since = 0;
     }
@@ -288,13 +303,32 @@ impl FluidState {
         let (pairs, typical, ambient) = (&self.pairs, self.typical_neighbours, self.ambient);
         let (diffusivity, source) = (f.diffusivity(), f.biot_coefficient * f.biot_modulus);
         let floor = if f.cavitation { CAVITATION_PRESSURE } else { f64::NEG_INFINITY };
-        self.pressure.par_iter_mut().zip(self.boundary.par_iter_mut()).zip(self.strain_rate.par_iter_mut()).enumerate().for_each(
-            |(i, ((p, boundary), strain_rate))| {
-                let local = local_fields(i, &sites, pairs, f.diffusion);
-                *boundary = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
-                let updated = sites[i].p + dt * (diffusivity * local.laplacian - source * local.strain_rate);
-                *p = if *boundary { ambient } else { updated.max(floor) };
-                *strain_rate = local.strain_rate;
+        let (start, listed) = pairs.lists();
+        self.support.resize(listed.len(), Weighted::default());
+        self.kept.resize(sites.len(), 0);
+        // Each block of particles owns the stretch of `support` that its lists span.
+        let mut stretches = Vec::with_capacity(sites.len().div_ceil(BLOCK));
+        let mut rest = &mut self.support[..];
+        for b in (0..sites.len()).step_by(BLOCK) {
+            let (mine, later) = rest.split_at_mut((start[(b + BLOCK).min(sites.len())] - start[b]) as usize);
+            stretches.push(mine);
+            rest = later;
+        }
+        let fields =
+            self.pressure.par_chunks_mut(BLOCK).zip(self.boundary.par_chunks_mut(BLOCK)).zip(self.strain_rate.par_chunks_mut(BLOCK));
+        fields.zip(self.kept.par_chunks_mut(BLOCK)).zip(stretches).enumerate().for_each(
+            |(b, ((((p, boundary), strain_rate), kept), stretch))| {
+                let first = b * BLOCK;
+                for o in 0..p.len() {
+                    let i = first + o;
+                    let mut slots = stretch[(start[i] - start[first]) as usize..].iter_mut();
+                    let local = local_fields(i, &sites, pairs, f.diffusion, |n| *slots.next().expect("a listed neighbour") = n);
+                    kept[o] = local.neighbours;
+                    boundary[o] = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
+                    let updated = sites[i].p + dt * (diffusivity * local.laplacian - source * local.strain_rate);
+                    p[o] = if boundary[o] { ambient } else { updated.max(floor) };
+                    strain_rate[o] = local.strain_rate;
+                }
             },
         );
         sites.par_iter_mut().zip(&self.pressure).for_each(|(s, &p)| s.p = p);
@@ -302,16 +336,18 @@ impl FluidState {
         // gradient: a free-surface particle held at the ambient pressure is pushed by the
         // difference to its interior neighbours, which is how the water outside confines (or,
         // over-pressured inside, pushes off) the surface layer.
-        let (boundary, pushed) = (&self.boundary, f.boundary_force);
+        let (boundary, pushed, support, kept) = (&self.boundary, f.boundary_force, &self.support, &self.kept);
         self.force.par_iter_mut().enumerate().for_each(|(i, force)| {
             *force = if boundary[i] && !pushed {
                 [0.0; 2]
             } else {
-                let g = pressure_gradient(i, &sites, pairs);
+                let s = start[i] as usize;
+                let g = pressure_gradient(i, &sites, &support[s..s + kept[i] as usize]);
                 let area = std::f64::consts::PI * radius[i] * radius[i] * THICKNESS;
                 [-g[0] * area, -g[1] * area]
             };
         });
+        self.site_buffer = sites;
     }
 
     /// The particles as the operators read them, with velocities `v(i)`, m/s.
@@ -343,7 +379,7 @@ impl FluidState {
     /// update uses, for inspection and tests.
     pub fn fields(&self, x: &[[f64; 2]], v: &[[f64; 2]]) -> Vec<pressure::LocalFields> {
         let sites = self.sites(x, |i| v[i]);
-        (0..x.len()).into_par_iter().map(|i| local_fields(i, &sites, &self.pairs, self.fluid.diffusion)).collect()
+        (0..x.len()).into_par_iter().map(|i| local_fields(i, &sites, &self.pairs, self.fluid.diffusion, |_| ())).collect()
     }
 }
 

@@ -67,29 +67,38 @@ pub struct Site {
 }
 
 /// The neighbours of particle `i` inside the kernel support, each with its site, dx = x_j - x_i (m),
-/// r^2 (m^2) and the gradient factor F (1/m^4).
+/// r^2 (m^2) and the gradient factor F (1/m^4), in list order.
 #[inline]
-fn in_support<'a>(i: usize, sites: &'a [Site], k: &'a KernelPairs) -> impl Iterator<Item = (&'a Site, [f64; 2], f64, f64)> + 'a {
+fn in_support<'a>(i: usize, sites: &'a [Site], k: &'a KernelPairs) -> impl Iterator<Item = (usize, &'a Site, [f64; 2], f64, f64)> + 'a {
     let (me, support2, kernel) = (sites[i].x, 4.0 * k.h * k.h, Wendland::new(k.h));
     k.of(i).filter_map(move |j| {
         let other = &sites[j];
         let dx = [other.x[0] - me[0], other.x[1] - me[1]];
         let r2 = dx[0] * dx[0] + dx[1] * dx[1];
-        (r2 < support2).then(|| (other, dx, r2, kernel.gradient_factor(r2.sqrt())))
+        (r2 < support2).then(|| (j, other, dx, r2, kernel.gradient_factor(r2.sqrt())))
     })
 }
 
-/// The first pass at particle `i`.
+/// A neighbour inside the support as the first pass leaves it for the second: its index and its
+/// weight V_j F_ij (m^-2), so that the gradient needs no square root and no support test.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Weighted {
+    pub j: u32,
+    pub w: f64,
+}
+
+/// The first pass at particle `i`; `keep` receives each neighbour inside the support, in list order.
 #[inline]
-pub fn local_fields(i: usize, sites: &[Site], k: &KernelPairs, diffusion: Diffusion) -> LocalFields {
+pub fn local_fields(i: usize, sites: &[Site], k: &KernelPairs, diffusion: Diffusion, mut keep: impl FnMut(Weighted)) -> LocalFields {
     let me = sites[i];
     let soft = 0.01 * k.h * k.h;
     let mut out = LocalFields::default();
     let (mut g, mut m) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
     let mut normaliser = 0.0;
-    for (other, dx, r2, f) in in_support(i, sites, k) {
+    for (j, other, dx, r2, f) in in_support(i, sites, k) {
         let dv = [other.v[0] - me.v[0], other.v[1] - me.v[1]];
         let w = other.volume * f;
+        keep(Weighted { j: j as u32, w });
         out.divergence += w * r2;
         out.neighbours += 1;
         for a in 0..2 {
@@ -111,12 +120,15 @@ pub fn local_fields(i: usize, sites: &[Site], k: &KernelPairs, diffusion: Diffus
     out
 }
 
-/// Difference-form pressure gradient at particle `i`, Pa/m.
+/// Difference-form pressure gradient at particle `i`, Pa/m, over its neighbours inside the support
+/// with their weights as the first pass found them.
 #[inline]
-pub fn pressure_gradient(i: usize, sites: &[Site], k: &KernelPairs) -> [f64; 2] {
-    let p = sites[i].p;
-    in_support(i, sites, k).fold([0.0; 2], |grad, (other, dx, _, f)| {
-        let w = other.volume * f * (other.p - p);
+pub fn pressure_gradient(i: usize, sites: &[Site], support: &[Weighted]) -> [f64; 2] {
+    let (me, p) = (sites[i].x, sites[i].p);
+    support.iter().fold([0.0; 2], |grad, n| {
+        let other = &sites[n.j as usize];
+        let dx = [other.x[0] - me[0], other.x[1] - me[1]];
+        let w = n.w * (other.p - p);
         [grad[0] + w * dx[0], grad[1] + w * dx[1]]
     })
 }
