@@ -2,6 +2,8 @@
 
 use std::f64::consts::PI;
 
+use super::lanes::Real;
+
 /// W(r) = 7/(4 pi h^2) (1 - q/2)^4 (2 q + 1) for q = r/h <= 2, else 0; 1/m^2.
 #[inline]
 pub fn wendland(r: f64, h: f64) -> f64 {
@@ -38,11 +40,11 @@ impl Wendland {
         Wendland { inv_h: 1.0 / h, gradient_scale: 35.0 / (4.0 * PI * h * h * h * h) }
     }
 
-    /// `gradient_factor(r, h)` for r < 2h, without a division.
-    #[inline]
-    pub fn gradient_factor(&self, r: f64) -> f64 {
-        let a = 1.0 - 0.5 * r * self.inv_h;
-        self.gradient_scale * a * a * a
+    /// `gradient_factor(r, h)` for r < 2h, without a division; of one distance or of lanes of them.
+    #[inline(always)]
+    pub fn gradient_factor<T: Real>(&self, r: T) -> T {
+        let a = T::splat(1.0) - T::splat(0.5) * r * T::splat(self.inv_h);
+        T::splat(self.gradient_scale) * a * a * a
     }
 }
 

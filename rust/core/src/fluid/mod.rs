@@ -7,6 +7,7 @@
 
 pub mod boundary;
 pub mod kernel;
+pub mod lanes;
 pub mod neighbours;
 pub mod pressure;
 
@@ -18,7 +19,7 @@ use crate::state::THICKNESS;
 use crate::validate;
 use boundary::{is_boundary, BoundaryRule};
 use neighbours::KernelPairs;
-use pressure::{local_fields, pressure_gradient, Diffusion, Site, Weighted};
+use pressure::{local_fields, pressure_gradient, Diffusion, Site, Weighted, LANES};
 
 /// Gauge pressure at which water cavitates: its vapour pressure at 20 C (2.34 kPa) less the
 /// atmospheric 101.325 kPa, Pa.
@@ -28,8 +29,8 @@ pub const CAVITATION_PRESSURE: f64 = 2.34e3 - 101.325e3;
 /// packing has about 13 inside its search radius).
 pub const MIN_NEIGHBOURS: f64 = 8.0;
 
-/// Particles per parallel task of the CPU passes.
-const BLOCK: usize = 512;
+/// Particles per parallel task of the CPU passes (a multiple of `LANES`).
+const BLOCK: usize = 128 * LANES;
 
 /// The pore fluid and its solver settings (the user's `PoreFluid`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -319,15 +320,21 @@ impl FluidState {
         fields.zip(self.kept.par_chunks_mut(BLOCK)).zip(stretches).enumerate().for_each(
             |(b, ((((p, boundary), strain_rate), kept), stretch))| {
                 let first = b * BLOCK;
-                for o in 0..p.len() {
-                    let i = first + o;
-                    let mut slots = stretch[(start[i] - start[first]) as usize..].iter_mut();
-                    let local = local_fields(i, &sites, pairs, f.diffusion, |n| *slots.next().expect("a listed neighbour") = n);
-                    kept[o] = local.neighbours;
-                    boundary[o] = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
-                    let updated = sites[i].p + dt * (diffusivity * local.laplacian - source * local.strain_rate);
-                    p[o] = if boundary[o] { ambient } else { updated.max(floor) };
-                    strain_rate[o] = local.strain_rate;
+                for group in (0..p.len()).step_by(LANES) {
+                    let mut cursor: [usize; LANES] =
+                        std::array::from_fn(|l| (start[(first + group + l).min(sites.len())] - start[first]) as usize);
+                    let keep = |l: usize, n: Weighted, inside: usize| {
+                        stretch[cursor[l]] = n;
+                        cursor[l] += inside;
+                    };
+                    let fields = local_fields(first + group, &sites, pairs, f.diffusion, keep);
+                    for (o, local) in (group..p.len()).zip(fields) {
+                        kept[o] = local.neighbours;
+                        boundary[o] = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
+                        let updated = sites[first + o].p + dt * (diffusivity * local.laplacian - source * local.strain_rate);
+                        p[o] = if boundary[o] { ambient } else { updated.max(floor) };
+                        strain_rate[o] = local.strain_rate;
+                    }
                 }
             },
         );
@@ -379,7 +386,11 @@ impl FluidState {
     /// update uses, for inspection and tests.
     pub fn fields(&self, x: &[[f64; 2]], v: &[[f64; 2]]) -> Vec<pressure::LocalFields> {
         let sites = self.sites(x, |i| v[i]);
-        (0..x.len()).into_par_iter().map(|i| local_fields(i, &sites, &self.pairs, self.fluid.diffusion, |_| ())).collect()
+        let groups = (0..x.len().div_ceil(LANES)).into_par_iter();
+        let mut all: Vec<_> =
+            groups.flat_map_iter(|g| local_fields(g * LANES, &sites, &self.pairs, self.fluid.diffusion, |_, _, _| ())).collect();
+        all.truncate(x.len());
+        all
     }
 }
 

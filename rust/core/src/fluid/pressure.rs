@@ -15,6 +15,9 @@
 //! - difference-form gradient grad p_i = sum_j V_j (p_j - p_i) F dx, exactly zero for uniform p.
 
 use super::kernel::Wendland;
+#[cfg(target_arch = "x86_64")]
+use super::lanes::Avx2;
+use super::lanes::Lanes;
 use super::neighbours::KernelPairs;
 
 /// The Laplacian operator.
@@ -54,7 +57,8 @@ pub fn corrected_divergence(g: [[f64; 2]; 2], m: [[f64; 2]; 2]) -> f64 {
 }
 
 /// What the operators read of one particle, packed so that a neighbour costs one cache line.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Site {
     /// Position, m.
     pub x: [f64; 2],
@@ -66,19 +70,6 @@ pub struct Site {
     pub volume: f64,
 }
 
-/// The neighbours of particle `i` inside the kernel support, each with its site, dx = x_j - x_i (m),
-/// r^2 (m^2) and the gradient factor F (1/m^4), in list order.
-#[inline]
-fn in_support<'a>(i: usize, sites: &'a [Site], k: &'a KernelPairs) -> impl Iterator<Item = (usize, &'a Site, [f64; 2], f64, f64)> + 'a {
-    let (me, support2, kernel) = (sites[i].x, 4.0 * k.h * k.h, Wendland::new(k.h));
-    k.of(i).filter_map(move |j| {
-        let other = &sites[j];
-        let dx = [other.x[0] - me[0], other.x[1] - me[1]];
-        let r2 = dx[0] * dx[0] + dx[1] * dx[1];
-        (r2 < support2).then(|| (j, other, dx, r2, kernel.gradient_factor(r2.sqrt())))
-    })
-}
-
 /// A neighbour inside the support as the first pass leaves it for the second: its index and its
 /// weight V_j F_ij (m^-2), so that the gradient needs no square root and no support test.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -87,37 +78,137 @@ pub struct Weighted {
     pub w: f64,
 }
 
-/// The first pass at particle `i`; `keep` receives each neighbour inside the support, in list order.
+/// Particles the first pass evaluates side by side, one per SIMD lane (`lanes`). Each lane walks
+/// its own particle's list in order and adds nothing (+0) for what lies outside the support, so
+/// every particle's sums are the ones it would add alone, in the order the GPU adds them: the lanes
+/// change the speed, not the numbers.
+pub const LANES: usize = 4;
+
+/// f64 values per `Site`, in field order: x, y, vx, vy, p, volume.
+const SITE: usize = 6;
+const _: () = assert!(std::mem::size_of::<Site>() == SITE * std::mem::size_of::<f64>());
+
+/// The first pass at particles `first..first + LANES` (lanes past the last particle give zeros).
+/// `keep(lane, neighbour, inside)` is called in list order with each lane's neighbours inside the
+/// support (`inside` = 1) and some of those outside it (`inside` = 0, weight 0, to be dropped): the
+/// caller writes every call to the lane's next slot and moves on by `inside`, with no branch.
 #[inline]
-pub fn local_fields(i: usize, sites: &[Site], k: &KernelPairs, diffusion: Diffusion, mut keep: impl FnMut(Weighted)) -> LocalFields {
-    let me = sites[i];
-    let soft = 0.01 * k.h * k.h;
-    let mut out = LocalFields::default();
-    let (mut g, mut m) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
-    let mut normaliser = 0.0;
-    for (j, other, dx, r2, f) in in_support(i, sites, k) {
-        let dv = [other.v[0] - me.v[0], other.v[1] - me.v[1]];
-        let w = other.volume * f;
-        keep(Weighted { j: j as u32, w });
-        out.divergence += w * r2;
-        out.neighbours += 1;
+pub fn local_fields(
+    first: usize,
+    sites: &[Site],
+    k: &KernelPairs,
+    diffusion: Diffusion,
+    mut keep: impl FnMut(usize, Weighted, usize),
+) -> [LocalFields; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: this CPU has AVX2.
+        return unsafe { local_fields_avx2(first, sites, k, diffusion, keep) };
+    }
+    std::array::from_fn(|l| first_pass::<f64, 1>(first + l, sites, k, diffusion, |_, n, inside| keep(l, n, inside))[0])
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn local_fields_avx2(
+    first: usize,
+    sites: &[Site],
+    k: &KernelPairs,
+    diffusion: Diffusion,
+    keep: impl FnMut(usize, Weighted, usize),
+) -> [LocalFields; LANES] {
+    first_pass::<Avx2, LANES>(first, sites, k, diffusion, keep)
+}
+
+/// Where particles `index` start in the sites as f64; each must be below `n`, the particle count.
+#[inline(always)]
+fn rows<const N: usize>(index: [usize; N], n: usize) -> [usize; N] {
+    let mut rows = [0; N];
+    for l in 0..N {
+        assert!(index[l] < n, "a kernel neighbour outside the particles");
+        rows[l] = SITE * index[l];
+    }
+    rows
+}
+
+/// `local_fields` for particles `first..first + N` in the lanes `V`.
+#[inline(always)]
+fn first_pass<V: Lanes<N>, const N: usize>(
+    first: usize,
+    sites: &[Site],
+    k: &KernelPairs,
+    diffusion: Diffusion,
+    mut keep: impl FnMut(usize, Weighted, usize),
+) -> [LocalFields; N] {
+    let (start, listed) = k.lists();
+    let flat: &[f64] = bytemuck::cast_slice(sites);
+    let (support2, soft, kernel) = (V::splat(4.0 * k.h * k.h), V::splat(0.01 * k.h * k.h), Wendland::new(k.h));
+    let (mut own, mut begin, mut len) = ([0; N], [0; N], [0; N]);
+    for l in 0..N {
+        own[l] = (first + l).min(sites.len() - 1);
+        begin[l] = start[own[l]] as usize;
+        if first + l < sites.len() {
+            len[l] = start[own[l] + 1] as usize - begin[l];
+        }
+    }
+    // SAFETY (both loads): `rows` keeps every row inside `flat`, SITE f64 per particle.
+    let [x, y, vx, vy, p, _] = unsafe { V::load_sites(flat, rows(own, sites.len())) };
+    let zero = V::splat(0.0);
+    let (mut divergence, mut laplacian, mut normaliser, mut m, mut g) = (zero, zero, zero, [[zero; 2]; 2], [[zero; 2]; 2]);
+    let mut neighbours = [0; N];
+    for t in 0..len.into_iter().max().unwrap_or(0) {
+        // A lane whose list has ended reads its own site and adds nothing.
+        let (mut active, mut j) = (0, own);
+        for l in 0..N {
+            if t < len[l] {
+                active |= 1 << l;
+                j[l] = listed[begin[l] + t] as usize;
+            }
+        }
+        let [ox, oy, ovx, ovy, op, volume] = unsafe { V::load_sites(flat, rows(j, sites.len())) };
+        let dx = [ox - x, oy - y];
+        let r2 = dx[0] * dx[0] + dx[1] * dx[1];
+        let inside = r2.below(support2) & active;
+        if inside == 0 {
+            continue;
+        }
+        let w = (volume * kernel.gradient_factor(r2.sqrt())).keep(inside);
+        let weights = w.to_array();
+        for l in 0..N {
+            if active >> l & 1 == 1 {
+                let bit = inside >> l & 1;
+                keep(l, Weighted { j: j[l] as u32, w: weights[l] }, bit as usize);
+                neighbours[l] += bit;
+            }
+        }
+        let dv = [ovx - vx, ovy - vy];
+        divergence = divergence + w * r2;
         for a in 0..2 {
             for b in 0..2 {
-                m[a][b] += w * dx[a] * dx[b];
-                g[a][b] += w * dv[a] * dx[b];
+                m[a][b] = m[a][b] + w * dx[a] * dx[b];
+                g[a][b] = g[a][b] + w * dv[a] * dx[b];
             }
         }
         let damped = w * r2 / (r2 + soft);
-        out.laplacian += damped * (other.p - me.p);
-        normaliser += damped * r2;
+        laplacian = laplacian + damped * (op - p);
+        normaliser = normaliser + damped * r2;
     }
-    out.laplacian = match diffusion {
-        Diffusion::Consistent if normaliser > 0.0 => 4.0 * out.laplacian / normaliser,
-        Diffusion::Consistent => 0.0,
-        Diffusion::Paper => out.laplacian,
-    };
-    out.strain_rate = corrected_divergence(g, m);
-    out
+    let lanes = |m: [[V; 2]; 2]| m.map(|row| row.map(V::to_array));
+    let (divergence, laplacian, normaliser, m, g) =
+        (divergence.to_array(), laplacian.to_array(), normaliser.to_array(), lanes(m), lanes(g));
+    std::array::from_fn(|l| LocalFields {
+        divergence: divergence[l],
+        neighbours: neighbours[l],
+        strain_rate: corrected_divergence(
+            [[g[0][0][l], g[0][1][l]], [g[1][0][l], g[1][1][l]]],
+            [[m[0][0][l], m[0][1][l]], [m[1][0][l], m[1][1][l]]],
+        ),
+        laplacian: match diffusion {
+            Diffusion::Consistent if normaliser[l] > 0.0 => 4.0 * laplacian[l] / normaliser[l],
+            Diffusion::Consistent => 0.0,
+            Diffusion::Paper => laplacian[l],
+        },
+    })
 }
 
 /// Difference-form pressure gradient at particle `i`, Pa/m, over its neighbours inside the support
@@ -131,4 +222,82 @@ pub fn pressure_gradient(i: usize, sites: &[Site], support: &[Weighted]) -> [f64
         let w = n.w * (other.p - p);
         [grad[0] + w * dx[0], grad[1] + w * dx[1]]
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A jittered hexagonal patch (with a hole and a loose particle) whose sites move and carry
+    /// pressures that vary from particle to particle; 103 of them, so the last group is partial.
+    fn patch() -> (Vec<Site>, KernelPairs) {
+        let (spacing, h) = (1.25e-3, 1.4e-3);
+        let mut noise = 12345_u64;
+        let mut next = move || {
+            noise = noise.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (noise >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut sites = Vec::new();
+        for row in 0..10 {
+            for col in 0..11 {
+                let x = [(col as f64 + 0.5 * (row % 2) as f64) * spacing, row as f64 * spacing * 0.866];
+                if (row, col) == (5, 5) || (row, col) == (5, 6) {
+                    continue;
+                }
+                sites.push(Site {
+                    x: [x[0] + 0.2 * spacing * next(), x[1] + 0.2 * spacing * next()],
+                    v: [next(), next()],
+                    p: 2e7 * (1.0 + next()),
+                    volume: 1.3e-6 * (1.0 + 0.1 * next()),
+                });
+            }
+        }
+        sites.truncate(102);
+        sites.push(Site { x: [1.0, 1.0], v: [0.0; 2], p: 0.0, volume: 1e-6 });
+        let x: Vec<[f64; 2]> = sites.iter().map(|s| s.x).collect();
+        (sites, KernelPairs::new(h, &x))
+    }
+
+    /// Every lane's fields and kept neighbours, particle by particle, by the path `pass`.
+    fn run(
+        sites: &[Site],
+        pass: impl Fn(usize, &mut dyn FnMut(usize, Weighted, usize)) -> [LocalFields; LANES],
+    ) -> Vec<(LocalFields, Vec<Weighted>)> {
+        let mut out = Vec::new();
+        for first in (0..sites.len()).step_by(LANES) {
+            let mut kept: [Vec<(Weighted, usize)>; LANES] = Default::default();
+            let fields = pass(first, &mut |l, n, inside| kept[l].push((n, inside)));
+            for (l, f) in fields.into_iter().enumerate().take(sites.len() - first) {
+                out.push((f, kept[l].iter().filter(|(_, inside)| *inside == 1).map(|(n, _)| *n).collect()));
+            }
+        }
+        out
+    }
+
+    fn bits(f: &LocalFields) -> [u64; 4] {
+        [f.divergence.to_bits(), f.neighbours as u64, f.strain_rate.to_bits(), f.laplacian.to_bits()]
+    }
+
+    #[test]
+    fn the_simd_lanes_give_the_bits_of_one_particle_at_a_time() {
+        let (sites, k) = patch();
+        let single = run(&sites, |first, keep| {
+            std::array::from_fn(|l| {
+                first_pass::<f64, 1>(first + l, &sites, &k, Diffusion::Consistent, |_, n, inside| keep(l, n, inside))[0]
+            })
+        });
+        assert!(single.iter().any(|(f, _)| f.neighbours == 0), "the loose particle");
+        assert!(single.iter().map(|(f, _)| f.neighbours).max() > Some(12));
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: this CPU has AVX2.
+            let lanes = run(&sites, |first, keep| unsafe { local_fields_avx2(first, &sites, &k, Diffusion::Consistent, keep) });
+            for (i, (a, b)) in single.iter().zip(&lanes).enumerate() {
+                assert_eq!(bits(&a.0), bits(&b.0), "particle {i}: {:?} against {:?}", a.0, b.0);
+                assert_eq!(a.1, b.1, "particle {i}'s neighbours");
+            }
+            return;
+        }
+        eprintln!("no AVX2 here: only the one-lane path ran");
+    }
 }
