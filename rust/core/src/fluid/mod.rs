@@ -19,7 +19,7 @@ use crate::state::THICKNESS;
 use crate::validate;
 use boundary::{is_boundary, BoundaryRule};
 use neighbours::KernelPairs;
-use pressure::{local_fields, pressure_gradient, Diffusion, Site, Weighted, LANES};
+use pressure::{local_fields, pressure_gradient, Diffusion, Site, LANES};
 
 /// Gauge pressure at which water cavitates: its vapour pressure at 20 C (2.34 kPa) less the
 /// atmospheric 101.325 kPa, Pa.
@@ -114,12 +114,10 @@ pub struct FluidState {
     /// The elapsed time (s) of an update submitted to the GPU and not yet collected.
     #[serde(skip)]
     in_flight: Option<f64>,
-    /// What the first CPU pass leaves the second: particle i's neighbours inside the support with
-    /// their weights, `support[start[i]..start[i] + kept[i]]` (`start` of the kernel lists).
+    /// What the first CPU pass leaves the second: the weight V_j F_ij of each kernel-list entry
+    /// (0 outside the support), m^-2, so that the gradient needs no square root.
     #[serde(skip)]
-    support: Vec<Weighted>,
-    #[serde(skip)]
-    kept: Vec<u32>,
+    weights: Vec<f64>,
     /// The sites of the last update, kept for their allocation.
     #[serde(skip)]
     site_buffer: Vec<Site>,
@@ -185,8 +183,7 @@ impl FluidState {
             gpu: None,
             gpu_fault: None,
             in_flight: None,
-            support: Vec::new(),
-            kept: Vec::new(),
+            weights: Vec::new(),
             site_buffer: Vec::new(),
         };
         state.push(state.sites(x, |_| [0.0; 2]), radius, 0.0);
@@ -305,11 +302,10 @@ impl FluidState {
         let (diffusivity, source) = (f.diffusivity(), f.biot_coefficient * f.biot_modulus);
         let floor = if f.cavitation { CAVITATION_PRESSURE } else { f64::NEG_INFINITY };
         let (start, listed) = pairs.lists();
-        self.support.resize(listed.len(), Weighted::default());
-        self.kept.resize(sites.len(), 0);
-        // Each block of particles owns the stretch of `support` that its lists span.
+        self.weights.resize(listed.len(), 0.0);
+        // Each block of particles owns the stretch of `weights` that its lists span.
         let mut stretches = Vec::with_capacity(sites.len().div_ceil(BLOCK));
-        let mut rest = &mut self.support[..];
+        let mut rest = &mut self.weights[..];
         for b in (0..sites.len()).step_by(BLOCK) {
             let (mine, later) = rest.split_at_mut((start[(b + BLOCK).min(sites.len())] - start[b]) as usize);
             stretches.push(mine);
@@ -317,39 +313,31 @@ impl FluidState {
         }
         let fields =
             self.pressure.par_chunks_mut(BLOCK).zip(self.boundary.par_chunks_mut(BLOCK)).zip(self.strain_rate.par_chunks_mut(BLOCK));
-        fields.zip(self.kept.par_chunks_mut(BLOCK)).zip(stretches).enumerate().for_each(
-            |(b, ((((p, boundary), strain_rate), kept), stretch))| {
-                let first = b * BLOCK;
-                for group in (0..p.len()).step_by(LANES) {
-                    let mut cursor: [usize; LANES] =
-                        std::array::from_fn(|l| (start[(first + group + l).min(sites.len())] - start[first]) as usize);
-                    let keep = |l: usize, n: Weighted, inside: usize| {
-                        stretch[cursor[l]] = n;
-                        cursor[l] += inside;
-                    };
-                    let fields = local_fields(first + group, &sites, pairs, f.diffusion, keep);
-                    for (o, local) in (group..p.len()).zip(fields) {
-                        kept[o] = local.neighbours;
-                        boundary[o] = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
-                        let updated = sites[first + o].p + dt * (diffusivity * local.laplacian - source * local.strain_rate);
-                        p[o] = if boundary[o] { ambient } else { updated.max(floor) };
-                        strain_rate[o] = local.strain_rate;
-                    }
+        fields.zip(stretches).enumerate().for_each(|(b, (((p, boundary), strain_rate), stretch))| {
+            let first = b * BLOCK;
+            for group in (0..p.len()).step_by(LANES) {
+                let keep = |entry: usize, w: f64| stretch[entry - start[first] as usize] = w;
+                let fields = local_fields(first + group, &sites, pairs, f.diffusion, keep);
+                for (o, local) in (group..p.len()).zip(fields) {
+                    boundary[o] = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
+                    let updated = sites[first + o].p + dt * (diffusivity * local.laplacian - source * local.strain_rate);
+                    p[o] = if boundary[o] { ambient } else { updated.max(floor) };
+                    strain_rate[o] = local.strain_rate;
                 }
-            },
-        );
+            }
+        });
         sites.par_iter_mut().zip(&self.pressure).for_each(|(s, &p)| s.p = p);
         // Every particle, boundary ones included (unless the paper's rule is asked for), feels the
         // gradient: a free-surface particle held at the ambient pressure is pushed by the
         // difference to its interior neighbours, which is how the water outside confines (or,
         // over-pressured inside, pushes off) the surface layer.
-        let (boundary, pushed, support, kept) = (&self.boundary, f.boundary_force, &self.support, &self.kept);
+        let (boundary, pushed, weights) = (&self.boundary, f.boundary_force, &self.weights);
         self.force.par_iter_mut().enumerate().for_each(|(i, force)| {
             *force = if boundary[i] && !pushed {
                 [0.0; 2]
             } else {
-                let s = start[i] as usize;
-                let g = pressure_gradient(i, &sites, &support[s..s + kept[i] as usize]);
+                let list = start[i] as usize..start[i + 1] as usize;
+                let g = pressure_gradient(i, &sites, &listed[list.clone()], &weights[list]);
                 let area = std::f64::consts::PI * radius[i] * radius[i] * THICKNESS;
                 [-g[0] * area, -g[1] * area]
             };
@@ -388,7 +376,7 @@ impl FluidState {
         let sites = self.sites(x, |i| v[i]);
         let groups = (0..x.len().div_ceil(LANES)).into_par_iter();
         let mut all: Vec<_> =
-            groups.flat_map_iter(|g| local_fields(g * LANES, &sites, &self.pairs, self.fluid.diffusion, |_, _, _| ())).collect();
+            groups.flat_map_iter(|g| local_fields(g * LANES, &sites, &self.pairs, self.fluid.diffusion, |_, _| ())).collect();
         all.truncate(x.len());
         all
     }

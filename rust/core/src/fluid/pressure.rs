@@ -70,14 +70,6 @@ pub struct Site {
     pub volume: f64,
 }
 
-/// A neighbour inside the support as the first pass leaves it for the second: its index and its
-/// weight V_j F_ij (m^-2), so that the gradient needs no square root and no support test.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Weighted {
-    pub j: u32,
-    pub w: f64,
-}
-
 /// Particles the first pass evaluates side by side, one per SIMD lane (`lanes`). Each lane walks
 /// its own particle's list in order and adds nothing (+0) for what lies outside the support, so
 /// every particle's sums are the ones it would add alone, in the order the GPU adds them: the lanes
@@ -89,23 +81,22 @@ const SITE: usize = 6;
 const _: () = assert!(std::mem::size_of::<Site>() == SITE * std::mem::size_of::<f64>());
 
 /// The first pass at particles `first..first + LANES` (lanes past the last particle give zeros).
-/// `keep(lane, neighbour, inside)` is called in list order with each lane's neighbours inside the
-/// support (`inside` = 1) and some of those outside it (`inside` = 0, weight 0, to be dropped): the
-/// caller writes every call to the lane's next slot and moves on by `inside`, with no branch.
+/// `keep(entry, w)` receives the weight w = V_j F_ij (m^-2; 0 outside the support) of every entry
+/// of these particles' kernel lists (`KernelPairs::lists`), for the second pass.
 #[inline]
 pub fn local_fields(
     first: usize,
     sites: &[Site],
     k: &KernelPairs,
     diffusion: Diffusion,
-    mut keep: impl FnMut(usize, Weighted, usize),
+    mut keep: impl FnMut(usize, f64),
 ) -> [LocalFields; LANES] {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: this CPU has AVX2.
         return unsafe { local_fields_avx2(first, sites, k, diffusion, keep) };
     }
-    std::array::from_fn(|l| first_pass::<f64, 1>(first + l, sites, k, diffusion, |_, n, inside| keep(l, n, inside))[0])
+    std::array::from_fn(|l| first_pass::<f64, 1>(first + l, sites, k, diffusion, &mut keep)[0])
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -115,7 +106,7 @@ fn local_fields_avx2(
     sites: &[Site],
     k: &KernelPairs,
     diffusion: Diffusion,
-    keep: impl FnMut(usize, Weighted, usize),
+    keep: impl FnMut(usize, f64),
 ) -> [LocalFields; LANES] {
     first_pass::<Avx2, LANES>(first, sites, k, diffusion, keep)
 }
@@ -138,7 +129,7 @@ fn first_pass<V: Lanes<N>, const N: usize>(
     sites: &[Site],
     k: &KernelPairs,
     diffusion: Diffusion,
-    mut keep: impl FnMut(usize, Weighted, usize),
+    mut keep: impl FnMut(usize, f64),
 ) -> [LocalFields; N] {
     let (start, listed) = k.lists();
     let flat: &[f64] = bytemuck::cast_slice(sites);
@@ -169,17 +160,16 @@ fn first_pass<V: Lanes<N>, const N: usize>(
         let dx = [ox - x, oy - y];
         let r2 = dx[0] * dx[0] + dx[1] * dx[1];
         let inside = r2.below(support2) & active;
+        let entry: [usize; N] = std::array::from_fn(|l| begin[l] + t);
         if inside == 0 {
+            (0..N).filter(|l| active >> l & 1 == 1).for_each(|l| keep(entry[l], 0.0));
             continue;
         }
         let w = (volume * kernel.gradient_factor(r2.sqrt())).keep(inside);
         let weights = w.to_array();
-        for l in 0..N {
-            if active >> l & 1 == 1 {
-                let bit = inside >> l & 1;
-                keep(l, Weighted { j: j[l] as u32, w: weights[l] }, bit as usize);
-                neighbours[l] += bit;
-            }
+        for l in (0..N).filter(|l| active >> l & 1 == 1) {
+            keep(entry[l], weights[l]);
+            neighbours[l] += inside >> l & 1;
         }
         let dv = [ovx - vx, ovy - vy];
         divergence = divergence + w * r2;
@@ -211,15 +201,15 @@ fn first_pass<V: Lanes<N>, const N: usize>(
     })
 }
 
-/// Difference-form pressure gradient at particle `i`, Pa/m, over its neighbours inside the support
-/// with their weights as the first pass found them.
+/// Difference-form pressure gradient at particle `i`, Pa/m, over its kernel list `listed` with the
+/// weights the first pass found (0 outside the support, which adds nothing).
 #[inline]
-pub fn pressure_gradient(i: usize, sites: &[Site], support: &[Weighted]) -> [f64; 2] {
+pub fn pressure_gradient(i: usize, sites: &[Site], listed: &[u32], weights: &[f64]) -> [f64; 2] {
     let (me, p) = (sites[i].x, sites[i].p);
-    support.iter().fold([0.0; 2], |grad, n| {
-        let other = &sites[n.j as usize];
+    listed.iter().zip(weights).fold([0.0; 2], |grad, (&j, &w)| {
+        let other = &sites[j as usize];
         let dx = [other.x[0] - me[0], other.x[1] - me[1]];
-        let w = n.w * (other.p - p);
+        let w = w * (other.p - p);
         [grad[0] + w * dx[0], grad[1] + w * dx[1]]
     })
 }
@@ -245,7 +235,7 @@ mod tests {
                     continue;
                 }
                 sites.push(Site {
-                    x: [x[0] + 0.2 * spacing * next(), x[1] + 0.2 * spacing * next()],
+                    x: [x[0] + 0.4 * spacing * next(), x[1] + 0.4 * spacing * next()],
                     v: [next(), next()],
                     p: 2e7 * (1.0 + next()),
                     volume: 1.3e-6 * (1.0 + 0.1 * next()),
@@ -258,20 +248,14 @@ mod tests {
         (sites, KernelPairs::new(h, &x))
     }
 
-    /// Every lane's fields and kept neighbours, particle by particle, by the path `pass`.
-    fn run(
-        sites: &[Site],
-        pass: impl Fn(usize, &mut dyn FnMut(usize, Weighted, usize)) -> [LocalFields; LANES],
-    ) -> Vec<(LocalFields, Vec<Weighted>)> {
-        let mut out = Vec::new();
+    /// Every particle's fields and the weights of its list entries, by the path `pass`.
+    fn run(sites: &[Site], pass: impl Fn(usize, &mut dyn FnMut(usize, f64)) -> [LocalFields; LANES]) -> (Vec<LocalFields>, Vec<f64>) {
+        let (mut fields, mut weights) = (Vec::new(), vec![f64::NAN; 4 * sites.len() * sites.len()]);
         for first in (0..sites.len()).step_by(LANES) {
-            let mut kept: [Vec<(Weighted, usize)>; LANES] = Default::default();
-            let fields = pass(first, &mut |l, n, inside| kept[l].push((n, inside)));
-            for (l, f) in fields.into_iter().enumerate().take(sites.len() - first) {
-                out.push((f, kept[l].iter().filter(|(_, inside)| *inside == 1).map(|(n, _)| *n).collect()));
-            }
+            let group = pass(first, &mut |entry, w| weights[entry] = w);
+            fields.extend(group.into_iter().take(sites.len() - first));
         }
-        out
+        (fields, weights)
     }
 
     fn bits(f: &LocalFields) -> [u64; 4] {
@@ -281,21 +265,23 @@ mod tests {
     #[test]
     fn the_simd_lanes_give_the_bits_of_one_particle_at_a_time() {
         let (sites, k) = patch();
-        let single = run(&sites, |first, keep| {
-            std::array::from_fn(|l| {
-                first_pass::<f64, 1>(first + l, &sites, &k, Diffusion::Consistent, |_, n, inside| keep(l, n, inside))[0]
-            })
+        let entries = k.lists().1.len();
+        let (single, weights) = run(&sites, |first, keep| {
+            std::array::from_fn(|l| first_pass::<f64, 1>(first + l, &sites, &k, Diffusion::Consistent, &mut *keep)[0])
         });
-        assert!(single.iter().any(|(f, _)| f.neighbours == 0), "the loose particle");
-        assert!(single.iter().map(|(f, _)| f.neighbours).max() > Some(12));
+        assert!(single.iter().any(|f| f.neighbours == 0), "the loose particle");
+        assert!(single.iter().map(|f| f.neighbours).max() > Some(12));
+        assert!(weights[..entries].iter().all(|w| w.is_finite()), "a weight for every entry");
+        assert!(weights[..entries].contains(&0.0), "entries outside the support");
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: this CPU has AVX2.
             let lanes = run(&sites, |first, keep| unsafe { local_fields_avx2(first, &sites, &k, Diffusion::Consistent, keep) });
-            for (i, (a, b)) in single.iter().zip(&lanes).enumerate() {
-                assert_eq!(bits(&a.0), bits(&b.0), "particle {i}: {:?} against {:?}", a.0, b.0);
-                assert_eq!(a.1, b.1, "particle {i}'s neighbours");
+            for (i, (a, b)) in single.iter().zip(&lanes.0).enumerate() {
+                assert_eq!(bits(a), bits(b), "particle {i}: {a:?} against {b:?}");
             }
+            let same = weights[..entries].iter().zip(&lanes.1).all(|(a, b)| a.to_bits() == b.to_bits());
+            assert!(same, "the weights of the list entries");
             return;
         }
         eprintln!("no AVX2 here: only the one-lane path ran");
