@@ -49,15 +49,12 @@ impl Adjacency {
         let (mut f, mut t) = ([0.0, 0.0], 0.0);
         for &e in self.of(p) {
             let l = &loads[(e >> 1) as usize];
-            if e & 1 == 1 {
-                f[0] += l.force_j[0];
-                f[1] += l.force_j[1];
-                t += l.torque_j;
-            } else {
-                f[0] -= l.force_j[0];
-                f[1] -= l.force_j[1];
-                t += l.torque_i;
-            }
+            // The j end takes +force_j, the i end -force_j: as a sign rather than a branch, which the
+            // mixed order of a particle's ends would mispredict; f + (-1 x) is f - x to the bit.
+            let (j_end, sign) = (e & 1 == 1, (e & 1) as f64 * 2.0 - 1.0);
+            f[0] += sign * l.force_j[0];
+            f[1] += sign * l.force_j[1];
+            t += if j_end { l.torque_j } else { l.torque_i };
         }
         (f, t)
     }
