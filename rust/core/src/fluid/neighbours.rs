@@ -1,7 +1,8 @@
 //! Kernel neighbours: for each particle, the particles whose centres were closer than the support 2h
 //! plus a skin at the last build. The list is rebuilt only when a particle moved more than half the
-//! skin since; the operators evaluate the kernel of each neighbour as they go (measured faster than
-//! storing a factor per pair: the passes are bound by memory traffic).
+//! skin since. The first pass evaluates the kernel of each neighbour as it goes and leaves the
+//! weight of each entry for the gradient pass (a separate pass storing a factor per pair was
+//! measured slower).
 
 use crate::neighbor::grid::pairs_within;
 

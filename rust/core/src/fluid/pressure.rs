@@ -142,7 +142,7 @@ fn first_pass<V: Lanes<N>, const N: usize>(
             len[l] = start[own[l] + 1] as usize - begin[l];
         }
     }
-    // SAFETY (both loads): `rows` keeps every row inside `flat`, SITE f64 per particle.
+    // SAFETY: `rows` keeps every row inside `flat`, SITE f64 per particle.
     let [x, y, vx, vy, p, _] = unsafe { V::load_sites(flat, rows(own, sites.len())) };
     let zero = V::splat(0.0);
     let (mut divergence, mut laplacian, mut normaliser, mut m, mut g) = (zero, zero, zero, [[zero; 2]; 2], [[zero; 2]; 2]);
@@ -156,6 +156,7 @@ fn first_pass<V: Lanes<N>, const N: usize>(
                 j[l] = listed[begin[l] + t] as usize;
             }
         }
+        // SAFETY: as for this lane's own site.
         let [ox, oy, ovx, ovy, op, volume] = unsafe { V::load_sites(flat, rows(j, sites.len())) };
         let dx = [ox - x, oy - y];
         let r2 = dx[0] * dx[0] + dx[1] * dx[1];
