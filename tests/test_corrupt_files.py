@@ -62,3 +62,33 @@ def test_a_damaged_result_folder_loads_or_is_refused(saved, tmp_path, cut, flips
         sd.Result.load(folder)
     except ValueError:
         pass
+
+
+@pytest.mark.parametrize("offset, bits", [(8, 0x01), (8, 0x40), (10, 0x01)],
+                         ids=["marked encrypted", "marked strongly encrypted", "another compression method"])
+@pytest.mark.parametrize("which", ["checkpoint", "result"])
+def test_an_entry_header_damaged_into_one_zipfile_cannot_read_is_refused(saved, tmp_path, which, offset, bits):
+    """A flipped bit in the central-directory record of an entry the loader reads (meta.npy), its
+    flags or its compression method, makes zipfile raise RuntimeError or NotImplementedError rather
+    than BadZipFile, as the property test above found."""
+    import zipfile
+
+    source = saved / "sim.npz" if which == "checkpoint" else saved / "run" / "result.npz"
+    with zipfile.ZipFile(source) as archive:
+        entries = archive.infolist()
+    k = [e.filename for e in entries].index("meta.npy")
+    bad = bytearray(source.read_bytes())
+    end = bad.rfind(b"PK\x05\x06")  # the end record, which says where the central directory starts
+    record = int.from_bytes(bad[end + 16:end + 20], "little")
+    for _ in range(k):
+        record = bad.index(b"PK\x01\x02", record + 4)
+    bad[record + offset] ^= bits
+    if which == "checkpoint":
+        (tmp_path / "bad.npz").write_bytes(bytes(bad))
+        with pytest.raises(ValueError, match="not a readable smsdem checkpoint"):
+            sd.Simulation.load_checkpoint(tmp_path / "bad.npz")
+    else:
+        shutil.copytree(saved / "run", tmp_path / "run")
+        (tmp_path / "run" / "result.npz").write_bytes(bytes(bad))
+        with pytest.raises(ValueError, match="not a readable smsdem result"):
+            sd.Result.load(tmp_path / "run")

@@ -121,9 +121,11 @@ def read_snapshots(z, count: int) -> list:
     return snapshots
 
 
-#: What numpy and zipfile raise on a damaged .npz (numpy parses each array's header as Python).
+#: What numpy and zipfile raise on a damaged .npz (numpy parses each array's header as Python; an
+#: entry whose header a damaged byte marks as encrypted or compressed by another method raises
+#: RuntimeError or NotImplementedError in zipfile).
 _DAMAGED = (OSError, EOFError, KeyError, TypeError, ValueError, SyntaxError, tokenize.TokenError, UnicodeDecodeError,
-            zipfile.BadZipFile, zlib.error)
+            zipfile.BadZipFile, zlib.error, NotImplementedError, RuntimeError)
 
 
 @contextlib.contextmanager
