@@ -89,13 +89,24 @@ pub fn local_fields(
     sites: &[Site],
     k: &KernelPairs,
     diffusion: Diffusion,
-    mut keep: impl FnMut(usize, f64),
+    keep: impl FnMut(usize, f64),
 ) -> [LocalFields; LANES] {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: this CPU has AVX2.
         return unsafe { local_fields_avx2(first, sites, k, diffusion, keep) };
     }
+    local_fields_one_lane(first, sites, k, diffusion, keep)
+}
+
+/// `local_fields` one particle at a time, in plain f64.
+fn local_fields_one_lane(
+    first: usize,
+    sites: &[Site],
+    k: &KernelPairs,
+    diffusion: Diffusion,
+    mut keep: impl FnMut(usize, f64),
+) -> [LocalFields; LANES] {
     std::array::from_fn(|l| first_pass::<f64, 1>(first + l, sites, k, diffusion, &mut keep)[0])
 }
 
@@ -267,9 +278,7 @@ mod tests {
     fn the_simd_lanes_give_the_bits_of_one_particle_at_a_time() {
         let (sites, k) = patch();
         let entries = k.lists().1.len();
-        let (single, weights) = run(&sites, |first, keep| {
-            std::array::from_fn(|l| first_pass::<f64, 1>(first + l, &sites, &k, Diffusion::Consistent, &mut *keep)[0])
-        });
+        let (single, weights) = run(&sites, |first, keep| local_fields_one_lane(first, &sites, &k, Diffusion::Consistent, keep));
         assert!(single.iter().any(|f| f.neighbours == 0), "the loose particle");
         assert!(single.iter().map(|f| f.neighbours).max() > Some(12));
         assert!(weights[..entries].iter().all(|w| w.is_finite()), "a weight for every entry");
