@@ -5,6 +5,10 @@ break in shear). Paper-size specimens, seed 0; biaxial at 2 and 10 MPa, whose tw
 phi; UCS and Brazilian tensile strength beside them, since any change must keep those.
 
     python benchmarks/friction.py [--out benchmarks/friction.json]
+    python benchmarks/friction.py --grid --out benchmarks/friction-grid.json
+
+--grid maps the bond cohesion over its tensile strength against phi_b instead: their ratio and
+angle (not the strength level, which scales the UCS, T and c together) set UCS/T and phi.
 """
 
 import argparse
@@ -23,6 +27,9 @@ VARIANTS = {
     "bond cohesion = 0.5 tensile, phi_b 30": {"bond": {"cohesion": 0.5 * T, "friction_angle": 30.0}},
 }
 
+GRID = {f"cohesion {ratio} tensile, phi_b {phi:g}": {"bond": {"cohesion": ratio * T, "friction_angle": phi}}
+        for ratio in (1.0, 2.9, 5.0) for phi in (0.0, 15.0, 30.0)}
+
 
 def variant(changes):
     parts = {k: dataclasses.replace(getattr(sd.BLACK, k), **v) for k, v in changes.items()}
@@ -32,9 +39,10 @@ def variant(changes):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="benchmarks/friction.json")
+    ap.add_argument("--grid", action="store_true", help="the grid of shear-capable bonds instead of the four variants")
     args = ap.parse_args()
     rows = []
-    for name, changes in VARIANTS.items():
+    for name, changes in (GRID if args.grid else VARIANTS).items():
         rock, begun = variant(changes), time.perf_counter()
         u, b, bi = uniaxial_compression(rock, seed=0), brazilian(rock, seed=0), biaxial(rock, (2e6, 10e6), seed=0)
         rows.append({"variant": name, "ucs_mpa": u.ucs_pa / 1e6, "tensile_mpa": b.tensile_strength_pa / 1e6,
@@ -44,7 +52,8 @@ def main():
                      "wall_s": time.perf_counter() - begun})
         print(json.dumps(rows[-1]), flush=True)
     with open(args.out, "w") as f:
-        json.dump({"command": "python benchmarks/friction.py", "rows": rows}, f, indent=2)
+        command = "python benchmarks/friction.py" + (" --grid" if args.grid else "")
+        json.dump({"command": command, "rows": rows}, f, indent=2)
 
 
 if __name__ == "__main__":

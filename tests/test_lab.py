@@ -30,6 +30,9 @@ def test_mohr_coulomb_fit_recovers_the_papers_black_sample():
     assert fit.cohesion_pa == pytest.approx(c, rel=1e-9)
     assert fit.friction_angle_deg == pytest.approx(32.19, rel=1e-9)
     assert fit.ucs_pa == pytest.approx(33.73e6, rel=1e-3)
+    # Both samples' Table 2 cohesions are the line of slope phi through their UCS, to four digits.
+    assert lab.mohr_coulomb_cohesion(33.73e6, 32.19) == pytest.approx(9.31e6, rel=5e-4)
+    assert lab.mohr_coulomb_cohesion(20.57e6, 29.67) == pytest.approx(5.98e6, rel=5e-4)
     with pytest.raises(ValueError, match="^sigma3, sigma1"):
         lab.mohr_coulomb_fit([2e6], [40e6])
     with pytest.raises(ValueError, match="^sigma1: the peaks rise"):
@@ -123,8 +126,57 @@ def test_calibration_targets_come_from_toml(tmp_path):
     f = tmp_path / "black.toml"
     f.write_text("ucs_pa = 33.73e6\ntensile_strength_pa = 3.84e6\nyoung_modulus_pa = 9.85e9\n")
     assert Targets.from_toml(f) == Targets(33.73e6, 3.84e6, 9.85e9)
+    f.write_text("ucs_pa = 33.73e6\ntensile_strength_pa = 3.84e6\nyoung_modulus_pa = 9.85e9\nfriction_angle_deg = 32.19\n")
+    assert Targets.from_toml(f).wanted() == {"ucs_pa": 33.73e6, "tensile_strength_pa": 3.84e6, "young_modulus_pa": 9.85e9,
+                                             "friction_angle_deg": 32.19}
     f.write_text("ucs_pa = 33.73e6\n")
     with pytest.raises(ValueError, match="missing tensile_strength_pa, young_modulus_pa"):
         Targets.from_toml(f)
+    f.write_text("ucs_pa = 33.73e6\ntensile_strength_pa = 3.84e6\nyoung_modulus_pa = 9.85e9\nfriction_angle = 32\n")
+    with pytest.raises(ValueError, match="unknown keys friction_angle; the targets are ucs_pa, .*friction_angle_deg"):
+        Targets.from_toml(f)
+    with pytest.raises(ValueError, match="^friction_angle_deg: must be in"):
+        Targets(33.73e6, 3.84e6, 9.85e9, friction_angle_deg=95.0)
     with pytest.raises(ValueError, match="^ucs_pa: 33.73 Pa is implausibly small"):
         Targets(33.73, 3.84e6, 9.85e9)
+
+
+def test_the_friction_angle_lever_moves_phi_b_part_of_the_angle_missed_within_its_range():
+    from smsdem.calibrate import BOND_FRICTION_RANGE, DAMPING, _step
+
+    wanted = {"ucs_pa": 30e6, "tensile_strength_pa": 3e6, "young_modulus_pa": 10e9, "friction_angle_deg": 32.0}
+    got = {"ucs_pa": 30e6, "tensile_strength_pa": 3e6, "young_modulus_pa": 10e9, "friction_angle_deg": 22.0}
+    factors = {"stiffness": 1.0, "strength": 1.0, "tension": 1.0, "bond_friction_angle": 30.0}
+    _step(factors, got, wanted)
+    # Every other target met: only phi_b moves, by DAMPING times the 10 degrees missed.
+    assert factors == {"stiffness": 1.0, "strength": 1.0, "tension": 1.0, "bond_friction_angle": 30.0 + DAMPING * 10.0}
+    factors["bond_friction_angle"] = 58.0
+    _step(factors, got, wanted)
+    assert factors["bond_friction_angle"] == BOND_FRICTION_RANGE[1]
+    # No envelope could be fitted (NaN): phi_b stays where it is.
+    _step(factors, {**got, "friction_angle_deg": float("nan")}, wanted)
+    assert factors["bond_friction_angle"] == BOND_FRICTION_RANGE[1]
+
+
+def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_derives(tmp_path):
+    from smsdem.calibrate import Targets, calibrate
+
+    targets = Targets(ucs_pa=33.73e6, tensile_strength_pa=3.84e6, young_modulus_pa=9.85e9, cohesion_pa=9.31e6,
+                      friction_angle_deg=32.19)
+    result = calibrate(sd.BLACK, targets, trials=1, width=0.0125, height=0.025, diameter=0.0125, seed=1, specimens=2,
+                       progress=False)
+    trial = result.trials[0]
+    # Each value is the mean over the packings with seeds 1 and 2, each measured as alone.
+    alone = [lab.uniaxial_compression(sd.BLACK, width=0.0125, height=0.025, seed=k).ucs_pa for k in (1, 2)]
+    assert trial["ucs_pa_by_specimen"] == alone and trial["ucs_pa"] == pytest.approx(sum(alone) / 2)
+    assert len(trial["tensile_strength_pa_by_specimen"]) == 2
+    # The search starts from the rock's own bond friction angle.
+    assert trial["bond_friction_angle"] == sd.BLACK.bond.friction_angle == result.rock.bond.friction_angle
+    assert 0 < trial["friction_angle_deg"] < 90 and trial["envelope_cohesion_pa"] > 0
+    # Table 2's cohesion: the line of slope phi through the uniaxial strength.
+    assert trial["cohesion_pa"] == pytest.approx(lab.mohr_coulomb_cohesion(trial["ucs_pa"], trial["friction_angle_deg"]))
+    assert set(result.errors) == set(targets.wanted())
+    with pytest.raises(ValueError, match="confining: a cohesion or friction-angle target needs biaxial tests at two"):
+        calibrate(sd.BLACK, targets, trials=1, confining=(5e6,), progress=False)
+    with pytest.raises(ValueError, match="specimens: a whole number >= 1"):
+        calibrate(sd.BLACK, targets, trials=1, specimens=0, progress=False)

@@ -6,6 +6,16 @@ UCS with the ratio of the bond tensile strength to its cohesion. Each trial runs
 compression and the Brazilian test and moves every factor part of the way (the measured ratio to
 the power 0.7) towards its fixed point, since the measurements are noisy; the tension factor is
 kept within [0.2, 5] of the start. Every trial is recorded.
+
+With a friction-angle target, each trial also runs biaxial tests, and the bond friction angle phi_b
+is the fourth lever: a steeper bond shear strength steepens the envelope (benchmarks/friction.py
+--grid), so phi_b moves by part of the angle missed, starting from the rock's own. The friction
+angle is the slope's, phi = asin((q - 1)/(q + 1)) for sigma1 = sigma_c + q sigma3 through the
+biaxial peaks. The cohesion is then the one Table 2 gives, c = UCS (1 - sin phi) / (2 cos phi) from
+the uniaxial strength and that phi (Table 2's c, phi and UCS obey it to four digits for both
+samples); the fit's own intercept sigma_c lies above the UCS, since a bonded-particle envelope is
+curved below 2 MPa, and its cohesion is recorded beside it (envelope_cohesion_pa). The cohesion has
+no lever of its own: with the UCS and phi met it is met, so its target is checked, not searched.
 """
 
 from __future__ import annotations
@@ -13,52 +23,74 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .lab import brazilian, uniaxial_compression
+from .lab import biaxial, brazilian, mohr_coulomb_cohesion, mohr_coulomb_fit, uniaxial_compression
 from .materials import Rock
 from .specimen import Specimen
 
 #: Part of the way to each fixed point a trial moves (as a power of the measured ratio).
 DAMPING = 0.7
+#: The bond friction angles the search may try, degrees.
+BOND_FRICTION_RANGE = (0.0, 60.0)
 
 
 @dataclass(frozen=True)
 class Targets:
-    """Macro properties to meet, SI units (Pa)."""
+    """Macro properties to meet: UCS, tensile strength, Young's modulus and, optionally, the
+    Mohr-Coulomb cohesion (all Pa) and friction angle (degrees)."""
 
     ucs_pa: float
     tensile_strength_pa: float
     young_modulus_pa: float
+    cohesion_pa: float | None = None
+    friction_angle_deg: float | None = None
 
     def __post_init__(self):
         check.pascals("ucs_pa", self.ucs_pa)
         check.pascals("tensile_strength_pa", self.tensile_strength_pa)
         check.pascals("young_modulus_pa", self.young_modulus_pa)
+        if self.cohesion_pa is not None:
+            check.pascals("cohesion_pa", self.cohesion_pa)
+        if self.friction_angle_deg is not None:
+            check.in_range("friction_angle_deg", self.friction_angle_deg, 0.0, 90.0, "degrees")
+
+    def wanted(self) -> dict:
+        """The targets given, by name."""
+        return {k: v for k, v in dataclasses.asdict(self).items() if v is not None}
 
     @classmethod
     def from_toml(cls, path) -> "Targets":
-        """Targets from a TOML file with keys ucs_pa, tensile_strength_pa, young_modulus_pa."""
+        """Targets from a TOML file with keys ucs_pa, tensile_strength_pa, young_modulus_pa and
+        optionally cohesion_pa, friction_angle_deg."""
         import tomllib
 
         data = tomllib.loads(Path(path).read_text())
-        missing = {f.name for f in dataclasses.fields(cls)} - set(data)
+        fields = dataclasses.fields(cls)
+        missing = {f.name for f in fields if f.default is dataclasses.MISSING} - set(data)
         if missing:
             raise ValueError(f"{path}: missing {', '.join(sorted(missing))} (Pa)")
-        return cls(**{f.name: data[f.name] for f in dataclasses.fields(cls)})
+        unknown = set(data) - {f.name for f in fields}
+        if unknown:
+            raise ValueError(f"{path}: unknown keys {', '.join(sorted(unknown))}; "
+                             f"the targets are {', '.join(f.name for f in fields)}")
+        return cls(**data)
 
 
-def _scaled(rock: Rock, stiffness: float, strength: float, tension: float) -> Rock:
-    """`rock` with both moduli times `stiffness`, both bond strengths times `strength`, and the bond
-    tensile strength further times `tension`."""
+def _scaled(rock: Rock, stiffness: float, strength: float, tension: float, bond_friction_angle: float | None = None) -> Rock:
+    """`rock` with both moduli times `stiffness`, both bond strengths times `strength`, the bond
+    tensile strength further times `tension`, and the bond friction angle set to
+    `bond_friction_angle` (degrees) when given."""
     b, c = rock.bond, rock.contact
+    phi_b = b.friction_angle if bond_friction_angle is None else bond_friction_angle
     return dataclasses.replace(
         rock,
         contact=dataclasses.replace(c, modulus=c.modulus * stiffness),
         bond=dataclasses.replace(b, modulus=b.modulus * stiffness, tensile_strength=b.tensile_strength * strength * tension,
-                                 cohesion=b.cohesion * strength),
+                                 cohesion=b.cohesion * strength, friction_angle=phi_b),
     )
 
 
@@ -80,6 +112,7 @@ class Calibration:
             "bond_modulus_pa": r.bond.modulus,
             "bond_tensile_strength_pa": r.bond.tensile_strength,
             "bond_cohesion_pa": r.bond.cohesion,
+            "bond_friction_angle_deg": r.bond.friction_angle,
             "achieved": self.achieved,
             "relative_errors": self.errors,
             "trials": len(self.trials),
@@ -97,15 +130,57 @@ def _splitting(rock: Rock, disk: Specimen, platen_speed: float) -> dict:
     return {"tensile_strength_pa": t.tensile_strength_pa}
 
 
-def _measure(rock: Rock, ucs_specimen: Specimen, disk: Specimen, platen_speed: float, executor) -> dict:
-    """Both lab tests of a trial, side by side on `executor` (any concurrent.futures executor or
-    a Dask client) or here one after the other."""
-    jobs = [(_compression, ucs_specimen), (_splitting, disk)]
+def _peaks(rock: Rock, specimen: Specimen, platen_speed: float, confining=()) -> dict:
+    b = biaxial(rock, confining, specimen=dataclasses.replace(specimen, rock=rock), platen_speed=platen_speed)
+    return {"peak_stress_pa": b.peak_stress_pa}
+
+
+#: The values of each lab test that a trial averages over its specimens.
+_AVERAGED = ("ucs_pa", "young_modulus_pa", "tensile_strength_pa")
+
+
+def _measure(rock: Rock, specimens, disks, platen_speed: float, confining, executor) -> dict:
+    """A trial's lab tests on every specimen and disk (the biaxial ones only at `confining`, when
+    given), side by side on `executor` (any concurrent.futures executor or a Dask client) or here
+    one after the other. The UCS, E and tensile strength are the means over the specimens, as a
+    lab's are; the envelope is one Mohr-Coulomb fit through every specimen's peaks (the slope and
+    intercept of the mean peaks), NaN when none fits."""
+    jobs = [(_compression, s) for s in specimens] + [(_splitting, d) for d in disks]
+    if confining:
+        jobs += [(functools.partial(_peaks, confining=tuple(confining)), s) for s in specimens]
     if executor is None:
         parts = [test(rock, specimen, platen_speed) for test, specimen in jobs]
     else:
         parts = [f.result() for f in [executor.submit(test, rock, specimen, platen_speed) for test, specimen in jobs]]
-    return {**parts[0], **parts[1]}
+    got = {}
+    for key in _AVERAGED:
+        each = [part[key] for part in parts if key in part]
+        got[key] = sum(each) / len(each)
+        if len(each) > 1:
+            got[f"{key}_by_specimen"] = each
+    if confining:
+        peaks = [p for part in parts if "peak_stress_pa" in part for p in part["peak_stress_pa"]]
+        try:
+            fit = mohr_coulomb_fit(list(confining) * len(specimens), peaks)
+            got["friction_angle_deg"], got["envelope_cohesion_pa"] = fit.friction_angle_deg, fit.cohesion_pa
+        except ValueError:
+            got["friction_angle_deg"] = got["envelope_cohesion_pa"] = math.nan
+        # Table 2's cohesion: the line of slope phi through the uniaxial strength.
+        got["cohesion_pa"] = mohr_coulomb_cohesion(got["ucs_pa"], got["friction_angle_deg"])
+    return got
+
+
+def _relative_error(got: float, wanted: float) -> float:
+    """got / wanted - 1, infinite for a value that could not be measured (NaN)."""
+    return math.inf if math.isnan(got) else got / wanted - 1.0
+
+
+def _describe(k: int, got: dict) -> str:
+    line = (f"trial {k:2d}: UCS {got['ucs_pa'] / 1e6:7.2f} MPa, tensile {got['tensile_strength_pa'] / 1e6:6.3f} MPa, "
+            f"E {got['young_modulus_pa'] / 1e9:6.2f} GPa")
+    if "friction_angle_deg" in got:
+        line += f", c {got['cohesion_pa'] / 1e6:6.2f} MPa, phi {got['friction_angle_deg']:5.1f} deg"
+    return line
 
 
 def calibrate(
@@ -117,33 +192,49 @@ def calibrate(
     width: float = 0.025,
     height: float = 0.05,
     diameter: float = 0.025,
+    confining=(2e6, 10e6),
     seed: int = 0,
+    specimens: int = 1,
     platen_speed: float = 0.05,
     name: str | None = None,
     record=None,
     progress: bool = True,
     executor=None,
 ) -> Calibration:
-    """Search the moduli and bond strengths of `start` until its virtual UCS, tensile strength and
-    Young's modulus are within `tolerance` (relative) of `targets`, or `trials` trials are spent.
-    The specimens (`width` x `height` m, a disk of `diameter` m) are packed once with `seed`. Each
-    trial is appended to `record` (a path, one JSON line per trial) when given; `executor` (a
-    concurrent.futures executor or a Dask client) runs each trial's two lab tests side by side.
-    Returns the best trial, with a message naming any target it misses and by how much."""
+    """Search the moduli, bond strengths and (with a friction-angle target) the bond friction angle
+    of `start` until its virtual UCS, tensile strength, Young's modulus and the targets' cohesion and
+    friction angle, when given, are within `tolerance` (relative) of `targets`, or `trials` trials
+    are spent. The specimens (`width` x `height` m, a disk of `diameter` m) are packed once, as
+    many of each as `specimens`, with seeds `seed`, `seed` + 1, ..., and every trial averages over
+    them (one packing's strength can be a quarter off another's); the envelope comes from biaxial tests at `confining` (Pa; two stresses fix it) when a
+    cohesion or friction angle is targeted. Each trial is appended to `record` (a path, one JSON line
+    per trial) when given; `executor` (a concurrent.futures executor or a Dask client) runs each
+    trial's lab tests side by side. Returns the best trial, with a message naming any target it
+    misses and by how much."""
     check.in_range("tolerance", tolerance, 0.0, 1.0, "-")
     if trials < 1:
         raise ValueError(f"trials: at least 1, got {trials}")
-    ucs_specimen = Specimen.rectangle(width, height, start, seed=seed)
-    disk = Specimen.disk(diameter, start, seed=seed)
-    wanted = dataclasses.asdict(targets)
+    wanted = targets.wanted()
+    envelope = "cohesion_pa" in wanted or "friction_angle_deg" in wanted
+    if envelope:
+        confining = [check.positive("confining", c, "Pa") for c in confining]
+        if len(set(confining)) < 2:
+            raise ValueError(f"confining: a cohesion or friction-angle target needs biaxial tests at two or more "
+                             f"different confining stresses (Pa), got {confining}")
     factors = {"stiffness": 1.0, "strength": 1.0, "tension": 1.0}
+    if "friction_angle_deg" in wanted:
+        factors["bond_friction_angle"] = start.bond.friction_angle
+    if isinstance(specimens, bool) or not isinstance(specimens, int) or specimens < 1:
+        raise ValueError(f"specimens: a whole number >= 1 of packings to average over, got {specimens!r}")
+    rectangles = [Specimen.rectangle(width, height, start, seed=seed + k) for k in range(specimens)]
+    disks = [Specimen.disk(diameter, start, seed=seed + k) for k in range(specimens)]
     history, best = [], None
     log = open(record, "a") if record else None
     try:
         for k in range(trials):
             rock = _scaled(start, **factors)
-            got = _measure(rock, ucs_specimen, disk, platen_speed, executor)
-            errors = {key: got[key] / wanted[key] - 1.0 for key in wanted}
+            got = _measure(rock, rectangles, disks, platen_speed, confining if envelope else (), executor)
+            errors = {key: _relative_error(got[key], wanted[key]) for key in wanted}
             worst = max(abs(e) for e in errors.values())
             trial = {"trial": k, **factors, **got, "worst_relative_error": worst}
             history.append(trial)
@@ -151,17 +242,12 @@ def calibrate(
                 log.write(json.dumps(trial) + "\n")
                 log.flush()
             if progress:
-                print(f"trial {k:2d}: UCS {got['ucs_pa'] / 1e6:7.2f} MPa, tensile {got['tensile_strength_pa'] / 1e6:6.3f} MPa, "
-                      f"E {got['young_modulus_pa'] / 1e9:6.2f} GPa, worst error {100 * worst:5.1f} %", flush=True)
+                print(f"{_describe(k, got)}, worst error {100 * worst:5.1f} %", flush=True)
             if best is None or worst < best[0]:
                 best = (worst, rock, got, errors)
             if worst <= tolerance:
                 break
-            # The fixed point: each macro value is taken to scale in proportion with its factor.
-            factors["stiffness"] *= (wanted["young_modulus_pa"] / got["young_modulus_pa"]) ** DAMPING
-            factors["strength"] *= (wanted["ucs_pa"] / got["ucs_pa"]) ** DAMPING
-            ratio = (wanted["tensile_strength_pa"] / wanted["ucs_pa"]) / (got["tensile_strength_pa"] / got["ucs_pa"])
-            factors["tension"] = min(max(factors["tension"] * ratio**DAMPING, 0.2), 5.0)
+            _step(factors, got, wanted)
     finally:
         if log:
             log.close()
@@ -170,3 +256,16 @@ def calibrate(
     message = "all targets met" if not missed else "missed " + ", ".join(missed)
     rock = dataclasses.replace(rock, name=name or f"{start.name}, calibrated")
     return Calibration(rock=rock, achieved=got, errors=errors, trials=history, message=message)
+
+
+def _step(factors: dict, got: dict, wanted: dict) -> None:
+    """Move each lever of `factors` part of the way to its fixed point, in place: each macro value
+    is taken to scale in proportion with its factor, and phi to follow phi_b one to one."""
+    factors["stiffness"] *= (wanted["young_modulus_pa"] / got["young_modulus_pa"]) ** DAMPING
+    factors["strength"] *= (wanted["ucs_pa"] / got["ucs_pa"]) ** DAMPING
+    ratio = (wanted["tensile_strength_pa"] / wanted["ucs_pa"]) / (got["tensile_strength_pa"] / got["ucs_pa"])
+    factors["tension"] = min(max(factors["tension"] * ratio**DAMPING, 0.2), 5.0)
+    if "bond_friction_angle" in factors and not math.isnan(got["friction_angle_deg"]):
+        lo, hi = BOND_FRICTION_RANGE
+        moved = factors["bond_friction_angle"] + DAMPING * (wanted["friction_angle_deg"] - got["friction_angle_deg"])
+        factors["bond_friction_angle"] = min(max(moved, lo), hi)

@@ -38,6 +38,13 @@ class MohrCoulomb:
     slope: float
 
 
+def mohr_coulomb_cohesion(sigma_c: float, friction_angle_deg: float) -> float:
+    """c = sigma_c (1 - sin phi) / (2 cos phi), Pa: the cohesion of the Mohr-Coulomb line through a
+    uniaxial strength sigma_c (Pa) with friction angle phi (degrees)."""
+    phi = math.radians(friction_angle_deg)
+    return sigma_c * (1.0 - math.sin(phi)) / (2.0 * math.cos(phi))
+
+
 def mohr_coulomb_fit(sigma3, sigma1) -> MohrCoulomb:
     """Least-squares fit of sigma1 = sigma_c + q sigma3 to triaxial (or biaxial) peaks, Pa; then
     phi = asin((q - 1)/(q + 1)) and c = sigma_c (1 - sin phi) / (2 cos phi) (physics.md section 3)."""
@@ -50,8 +57,8 @@ def mohr_coulomb_fit(sigma3, sigma1) -> MohrCoulomb:
     q, ucs = np.polyfit(s3, s1, 1)
     if q <= 1.0:
         raise ValueError(f"sigma1: the peaks rise with confinement at a slope of {q:.3f} <= 1: no friction angle fits")
-    phi = math.asin((q - 1.0) / (q + 1.0))
-    return MohrCoulomb(ucs * (1.0 - math.sin(phi)) / (2.0 * math.cos(phi)), math.degrees(phi), float(ucs), float(q))
+    phi = math.degrees(math.asin((q - 1.0) / (q + 1.0)))
+    return MohrCoulomb(mohr_coulomb_cohesion(ucs, phi), phi, float(ucs), float(q))
 
 
 @dataclass(frozen=True)
