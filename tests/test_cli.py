@@ -52,3 +52,18 @@ def test_cut_writes_its_result_folder(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     assert s["case"]["ambient_pressure_pa"] == 10e6 and s["cut_distance_m"] == pytest.approx(3e-3, rel=1e-3)
     assert s["case"]["depth_m"] == pytest.approx(1.5e-3)
+
+
+def test_calibrate_refuses_bad_targets_and_options_before_any_trial(tmp_path):
+    targets = tmp_path / "black.toml"
+    targets.write_text("ucs_pa = 33.73e6\ntensile_strength_pa = 3.84e6\nyoung_modulus_pa = 9.85e9\nfriction_angle_deg = 32.19\n")
+    cases = [
+        (["--targets", str(tmp_path / "none.toml")], "smsdem calibrate: --targets: "),
+        (["--targets", str(targets), "--confining", "2MPa,10mm"], "--confining: unknown unit 'mm'"),
+        (["--targets", str(targets), "--specimens", "0"], "--specimens: at least 1, got 0"),
+    ]
+    for argv, message in cases:
+        with pytest.raises(SystemExit) as e:
+            main(["calibrate", *argv, "--out", str(tmp_path / "cal")])
+        assert message in str(e.value)
+    assert not (tmp_path / "cal").exists()

@@ -82,3 +82,34 @@ def test_an_interrupted_study_stops_and_goes_on_where_it_stopped(tmp_path, monke
     rows = paper.run_study(0.1, tmp_path, progress=False)
     # The finished run is reused; the interrupted one is resumed.
     assert calls == [("black", 10e6, True)] and len(rows) == 2
+
+
+def test_several_seeds_give_means_their_spread_and_how_many_seeds_hold_each_trend(tmp_path):
+    # Seed 1 has black's mean force dip from 10 to 20 MPa; seed 2 rises; their mean rises.
+    one, two = _rows(), _rows()
+    for r in one:
+        r["seed"] = 1
+    for r in two:
+        r["seed"] = 2
+        r["mean_force_n_per_m"] += 4e3 * r["ambient_pressure_pa"] / 10e6
+    one[2]["mean_force_n_per_m"] = one[1]["mean_force_n_per_m"] - 1e3  # black, 20 MPa
+    means = {(m["rock"], m["ambient_pressure_pa"]): m for m in paper.mean_rows(one + two)}
+    m = means[("black", 20e6)]
+    assert m["mean_force_n_per_m"] == pytest.approx((24e3 + 48e3) / 2)
+    assert m["mean_force_n_per_m_std"] == pytest.approx(abs(48e3 - 24e3) / 2 ** 0.5)
+    assert m["mean_peak_force_n_per_m_std"] == 0 and m["seeds"] == [1, 2]
+    text = paper.write_report(one + two, 0.2, tmp_path, wall_time=1.0).read_text()
+    assert "- black: mean force rises with pressure: **yes** (alone in 1 of 2 seeds)" in text
+    assert "- white: mean force rises with pressure: **yes** (alone in 2 of 2 seeds)" in text
+    assert "| black | 20 | 36.00 +- 16.97 | 50.00 +- 0.00 |" in text
+    assert "the mean over seeds 1, 2" in text
+
+
+def test_the_study_refuses_seeds_that_are_not_different_whole_numbers(tmp_path):
+    for seeds in ([], [1, 1], [-1], [1.5]):
+        with pytest.raises(ValueError, match="seeds: one or more different whole numbers"):
+            paper.run_study(0.1, tmp_path, seeds=seeds, progress=False)
+    from smsdem.cli import main
+
+    with pytest.raises(SystemExit, match="--seeds: different whole numbers >= 0 separated by commas, got '1,x'"):
+        main(["paper", "--seeds", "1,x", "--out", str(tmp_path)])

@@ -206,8 +206,9 @@ def calibrate(
     friction angle, when given, are within `tolerance` (relative) of `targets`, or `trials` trials
     are spent. The specimens (`width` x `height` m, a disk of `diameter` m) are packed once, as
     many of each as `specimens`, with seeds `seed`, `seed` + 1, ..., and every trial averages over
-    them (one packing's strength can be a quarter off another's); the envelope comes from biaxial tests at `confining` (Pa; two stresses fix it) when a
-    cohesion or friction angle is targeted. Each trial is appended to `record` (a path, one JSON line
+    them (one packing's strength can be a quarter off another's); the envelope comes from biaxial
+    tests at `confining` (Pa; two stresses fix it) when a cohesion or friction angle is targeted.
+    Each trial is appended to `record` (a path, one JSON line
     per trial) when given; `executor` (a concurrent.futures executor or a Dask client) runs each
     trial's lab tests side by side. Returns the best trial, with a message naming any target it
     misses and by how much."""

@@ -14,6 +14,7 @@ from . import __version__
 from .backend import BACKENDS
 from .io import write_json as _write_json
 from .materials import ROCKS
+from .units import quantity
 
 #: The built-in reduced case `smsdem cut` runs with no arguments: the black sample at 20 MPa, the
 #: paper's geometry at a fifth of its size (60 x 24 mm, 3 mm deep), 20 mm of cut (a few minutes).
@@ -61,10 +62,7 @@ def _lab_brazilian(args) -> int:
 def _lab_biaxial(args) -> int:
     from .lab import biaxial
 
-    try:
-        confining = [float(v) for v in args.confining.split(",")]
-    except ValueError:
-        raise SystemExit(f"smsdem lab biaxial: --confining takes stresses in Pa separated by commas, got {args.confining!r}")
+    confining = _stresses("lab biaxial", args.confining)
     result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
                      platen_speed=args.platen_speed, progress=not args.quiet)
     header = "axial_strain,axial_stress_pa,confining_stress_pa,cracks_tensile,cracks_shear"
@@ -76,30 +74,50 @@ def _lab_biaxial(args) -> int:
     return 0
 
 
+def _stresses(command: str, text: str) -> list[float]:
+    """Comma-separated stresses ("2e6,10e6" or "2MPa,10MPa") in Pa."""
+    try:
+        return [quantity("--confining", v, "Pa") for v in text.split(",")]
+    except ValueError as e:
+        raise SystemExit(f"smsdem {command}: {e} (stresses in Pa or with a unit, separated by commas)") from None
+
+
 def _calibrate(args) -> int:
     from .calibrate import Targets, calibrate
 
-    targets = Targets.from_toml(args.targets)
+    try:
+        targets = Targets.from_toml(args.targets)
+    except (OSError, ValueError) as e:
+        raise SystemExit(f"smsdem calibrate: --targets: {e}") from None
+    confining = _stresses("calibrate", args.confining)
+    if args.specimens < 1:
+        raise SystemExit(f"smsdem calibrate: --specimens: at least 1, got {args.specimens}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     with _executor("calibrate", args.scheduler, _workers(args, "calibrate")) as executor:
         result = calibrate(ROCKS[args.start], targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
-                           record=out / "trials.jsonl", progress=not args.quiet, executor=executor)
+                           specimens=args.specimens, confining=confining, record=out / "trials.jsonl",
+                           progress=not args.quiet, executor=executor)
     _write_json(out / "summary.json", result.summary())
     print(f"{result.message}; wrote {out / 'summary.json'} and {out / 'trials.jsonl'}")
     return 0 if result.message == "all targets met" else 3
 
 
 def _add_calibrate(commands) -> None:
-    cal = commands.add_parser("calibrate", help="search micro parameters that meet lab targets (UCS, tensile, E)")
-    cal.add_argument("--targets", required=True, help="TOML file with ucs_pa, tensile_strength_pa, young_modulus_pa")
+    cal = commands.add_parser("calibrate", help="search micro parameters that meet lab targets (UCS, tensile, E, c, phi)")
+    cal.add_argument("--targets", required=True, help="TOML file with ucs_pa, tensile_strength_pa, young_modulus_pa "
+                                                      "and optionally cohesion_pa, friction_angle_deg")
     cal.add_argument("--out", required=True, help="folder for summary.json and trials.jsonl (one line a trial)")
     cal.add_argument("--start", choices=sorted(ROCKS), default="paper-black", help="the rock whose parameters the search starts from")
     cal.add_argument("--trials", type=int, default=20, help="most trials to run")
     cal.add_argument("--tolerance", type=float, default=0.05, help="relative error accepted on every target")
-    cal.add_argument("--seed", type=int, default=0, help="packing seed")
+    cal.add_argument("--seed", type=int, default=0, help="packing seed (of the first specimen)")
+    cal.add_argument("--specimens", type=int, default=1,
+                     help="packings (seeds seed, seed + 1, ...) each trial averages over, as a lab does (default 1)")
+    cal.add_argument("--confining", default="2e6,10e6",
+                     help="biaxial confining stresses for a cohesion or friction-angle target, Pa, comma-separated")
     cal.add_argument("--quiet", action="store_true", help="no line per trial")
-    _add_workers(cal, "each trial's two lab tests side by side")
+    _add_workers(cal, "each trial's lab tests side by side")
     cal.set_defaults(run=_calibrate)
 
 
@@ -137,8 +155,8 @@ def _workers(args, command: str) -> int | None:
 
 def _common(parser) -> None:
     parser.add_argument("--rock", choices=sorted(ROCKS), default="black",
-                        help="black: calibrated to the paper's Table 2 UCS, tensile strength and E; white: its Table 3 "
-                             "until calibrated; paper-black, paper-white: Table 3 as printed")
+                        help="black: calibrated to the paper's Table 2 (UCS, tensile strength, E, c, phi); white: its "
+                             "Table 3 until calibrated; paper-black, paper-white: Table 3 as printed")
     parser.add_argument("--out", required=True, help="folder for summary.json and curve.csv")
     parser.add_argument("--seed", type=int, default=0, help="packing seed")
     parser.add_argument("--platen-speed", type=float, default=0.05, help="closing speed of the platens, m/s")
@@ -176,7 +194,6 @@ def _report(result, out) -> None:
 
 
 def _checkpoint_every(args) -> float:
-    from .units import quantity
 
     try:
         return quantity("--checkpoint-every", args.checkpoint_every, "s")
@@ -230,8 +247,7 @@ def _run(args) -> int:
 
 
 def _paper(args) -> int:
-    from .paper import study
-    from .units import quantity
+    from .paper import check_seeds, study
 
     try:
         scale = quantity("--scale", args.scale, "-")
@@ -239,11 +255,15 @@ def _paper(args) -> int:
             raise ValueError(f"--scale: must be in (0, 1], got {scale}")
     except ValueError as e:
         raise SystemExit(f"smsdem paper: {e}")
+    try:
+        seeds = check_seeds([int(v) for v in args.seeds.split(",")])
+    except ValueError:
+        raise SystemExit(f"smsdem paper: --seeds: different whole numbers >= 0 separated by commas, got {args.seeds!r}") from None
     if args.reference is not None and not (Path(args.reference) / "summary.json").is_file():
         raise SystemExit(f"smsdem paper: --reference: {args.reference} holds no summary.json of a run")
     try:
         with _executor("paper", args.scheduler) as executor:
-            report = study(scale, args.out, threads=args.threads, progress=not args.quiet, reference=args.reference,
+            report = study(scale, args.out, seeds=seeds, threads=args.threads, progress=not args.quiet, reference=args.reference,
                            backend=args.backend, executor=executor, workers=_workers(args, "paper"))
     except KeyboardInterrupt:
         print(f"smsdem paper: stopped; the runs so far are in {args.out}, and the same command goes on from there",
@@ -279,6 +299,8 @@ def _add_cutting(commands) -> None:
     paper = commands.add_parser("paper", help="the paper's study: black and white at 0, 10, 20, 30 MPa, and a report")
     paper.add_argument("--scale", default="0.2", help="geometry scale (default 0.2; 1 = the paper's, hours a run)")
     paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md")
+    paper.add_argument("--seeds", default="1", help="packing seeds, comma-separated (default 1); several give the "
+                                                    "report's means over seeds and their spread")
     paper.add_argument("--threads", type=int, help="worker threads (default all cores)")
     paper.add_argument("--backend", choices=BACKENDS, default="auto", help="where the pore-pressure passes run (default auto)")
     paper.add_argument("--quiet", action="store_true", help="no progress bars")

@@ -30,16 +30,19 @@ PAPER_BLACK_MEAN_RISE = (0.0, 0.308, 0.552, 0.978)
 TABLE2_BLACK = {"cohesion": 9.31e6, "friction_angle": 32.19, "tensile": 3.84e6}
 
 
-def run_study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True,
+def run_study(scale: float, out, *, seeds=(1,), threads: int | None = None, progress: bool = True,
               backend: str = "auto", executor=None, workers: int = 1) -> list[dict]:
-    """Run (or reuse) the eight cases under `out`/<rock>-<P>MPa and return one summary row each.
-    They run as a sweep (smsdem.sweep): on `executor` (a Dask client, say) or `workers` local
-    processes, 1 meaning here, one after another. A run found interrupted is resumed; Ctrl-C stops
-    the study (KeyboardInterrupt) with the run in progress saved, so running it again goes on where
-    it stopped."""
+    """Run (or reuse) the eight cases for each packing seed in `seeds` under `out`/<rock>-<P>MPa
+    (with -seed<N> appended when there are several seeds) and return one summary row each. They run
+    as a sweep (smsdem.sweep): on `executor` (a Dask client, say) or `workers` local processes, 1
+    meaning here, one after another. A run found interrupted is resumed; Ctrl-C stops the study
+    (KeyboardInterrupt) with the run in progress saved, so running it again goes on where it
+    stopped."""
     out = Path(out)
-    cases = {f"{rock}-{p}MPa": Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads, backend=backend)
-             for rock in ROCK_NAMES for p in PRESSURES_MPA}
+    seeds = check_seeds(seeds)
+    cases = {_folder(rock, p, seed, len(seeds) > 1): Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads,
+                                                          backend=backend)
+             for seed in seeds for rock in ROCK_NAMES for p in PRESSURES_MPA}
     done = sweep(cases, out, executor=executor, workers=workers, progress=progress)
     if done.failed:
         raise RuntimeError(f"cases {', '.join(done.failed)} failed (their folders hold failed.json); "
@@ -48,8 +51,43 @@ def run_study(scale: float, out, *, seed: int = 1, threads: int | None = None, p
     for name, case in cases.items():
         # Summarised again from the saved arrays, so a reused run is analysed as a new one would be.
         s = Result.load(out / name).summary()
-        rows.append({"rock": case.rock, "ambient_pressure_pa": case.pressure, "folder": name, **s})
+        rows.append({"rock": case.rock, "ambient_pressure_pa": case.pressure, "seed": case.seed, "folder": name, **s})
     return rows
+
+
+def check_seeds(seeds) -> list[int]:
+    """`seeds` as a list, refused unless they are different whole numbers >= 0."""
+    seeds = list(seeds)
+    if not seeds or len(set(seeds)) != len(seeds) or any(isinstance(s, bool) or not isinstance(s, int) or s < 0 for s in seeds):
+        raise ValueError(f"seeds: one or more different whole numbers >= 0, got {seeds!r}")
+    return seeds
+
+
+def _folder(rock: str, pressure_mpa: int, seed: int, several: bool) -> str:
+    return f"{rock}-{pressure_mpa}MPa" + (f"-seed{seed}" if several else "")
+
+
+#: The summary values the report averages over seeds.
+AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "cracks_tensile", "cracks_shear",
+            "tensile_shear_ratio", "fragments", "fragments_of_one_grain", "fragment_area_d50_m2")
+
+
+def mean_rows(rows) -> list[dict]:
+    """One row per rock and pressure: each AVERAGED value's mean over the seeds (None where a seed
+    has none), with its sample standard deviation under <key>_std and the seeds under "seeds"."""
+    groups: dict = {}
+    for r in rows:
+        groups.setdefault((r["rock"], r["ambient_pressure_pa"]), []).append(r)
+    means = []
+    for (rock, pressure), group in groups.items():
+        row = {"rock": rock, "ambient_pressure_pa": pressure, "seeds": [r.get("seed") for r in group], "folder": group[0]["folder"]}
+        for key in AVERAGED:
+            values = [r[key] for r in group]
+            missing = any(v is None for v in values)
+            row[key] = None if missing else float(np.mean(values))
+            row[f"{key}_std"] = None if missing or len(values) < 2 else float(np.std(values, ddof=1))
+        means.append(row)
+    return means
 
 
 def _fit(rows, rock, key):
@@ -63,19 +101,40 @@ def _rises(values) -> bool:
     return bool(np.all(np.isfinite(v)) and np.all(np.diff(v) > 0))
 
 
-def _verdicts(rows) -> list[str]:
+def _checks(mine) -> dict:
+    """The paper's trends, each True or False, for one rock's rows in order of pressure."""
+    return {
+        "mean force rises with pressure": _rises([r["mean_force_n_per_m"] for r in mine]),
+        "mean peak force rises with pressure": _rises([r["mean_peak_force_n_per_m"] for r in mine]),
+        "specific energy rises with pressure": _rises([r["specific_energy_j_per_m3"] for r in mine]),
+        "chips finer at 30 MPa than at 0 MPa (area-weighted median chip, d50)": (
+            mine[0]["fragment_area_d50_m2"] is not None and mine[-1]["fragment_area_d50_m2"] is not None
+            and mine[-1]["fragment_area_d50_m2"] < mine[0]["fragment_area_d50_m2"]),
+    }
+
+
+def _verdicts(means, rows) -> list[str]:
+    """Each trend in the means over seeds, and in how many seeds it holds on its own."""
     lines = []
+    seeds = sorted({r.get("seed") for r in rows}, key=str)
     for rock in ROCK_NAMES:
-        mine = [r for r in rows if r["rock"] == rock]
-        checks = {
-            "mean force rises with pressure": _rises([r["mean_force_n_per_m"] for r in mine]),
-            "mean peak force rises with pressure": _rises([r["mean_peak_force_n_per_m"] for r in mine]),
-            "specific energy rises with pressure": _rises([r["specific_energy_j_per_m3"] for r in mine]),
-            "chips finer at 30 MPa than at 0 MPa (area-weighted median chip, d50)": (
-                mine[0]["fragment_area_d50_m2"] is not None and mine[-1]["fragment_area_d50_m2"] is not None
-                and mine[-1]["fragment_area_d50_m2"] < mine[0]["fragment_area_d50_m2"]),
-        }
-        lines += [f"- {rock}: {what}: **{'yes' if ok else 'no'}**" for what, ok in checks.items()]
+        overall = _checks([r for r in means if r["rock"] == rock])
+        each = [_checks([r for r in rows if r["rock"] == rock and r.get("seed") == s]) for s in seeds]
+        for what, ok in overall.items():
+            held = f" (alone in {sum(c[what] for c in each)} of {len(seeds)} seeds)" if len(seeds) > 1 else ""
+            lines.append(f"- {rock}: {what}: **{'yes' if ok else 'no'}**{held}")
+    return lines
+
+
+def _spread(means) -> list[str]:
+    """Mean +- sample standard deviation over seeds of the forces and SE, per rock and pressure."""
+    lines = ["| rock | MPa | mean force kN/m | mean peak kN/m | SE MJ/m^3 | chip d50 mm^2 |", "|---|---|---|---|---|---|"]
+    for r in means:
+        cells = [r["rock"], f"{r['ambient_pressure_pa'] / 1e6:g}"]
+        for key, scale, fmt in (("mean_force_n_per_m", 1e-3, ".2f"), ("mean_peak_force_n_per_m", 1e-3, ".2f"),
+                                ("specific_energy_j_per_m3", 1e-6, ".3g"), ("fragment_area_d50_m2", 1e6, ".3g")):
+            cells.append(f"{_number(r[key], scale, fmt)} +- {_number(r[key + '_std'], scale, fmt)}")
+        lines.append("| " + " | ".join(cells) + " |")
     return lines
 
 
@@ -96,15 +155,16 @@ def _table(rows, scale) -> list[str]:
         cells = [
             r["rock"], f"{p:g}", _number(r["mean_force_n_per_m"], 1e-3), _number(r["mean_peak_force_n_per_m"], 1e-3),
             _number(r["mean_peak_force_n_per_m"], 1e-3 / scale, ".1f"), paper,
-            _number(r["specific_energy_j_per_m3"], 1e-6, ".3g"), str(r["cracks_tensile"]), str(r["cracks_shear"]),
-            _number(r["tensile_shear_ratio"]), str(r["fragments"]), str(r["fragments_of_one_grain"]),
+            _number(r["specific_energy_j_per_m3"], 1e-6, ".3g"), _number(r["cracks_tensile"], fmt=".0f"),
+            _number(r["cracks_shear"], fmt=".0f"), _number(r["tensile_shear_ratio"]), _number(r["fragments"], fmt=".0f"),
+            _number(r["fragments_of_one_grain"], fmt=".0f"),
             _number(r["fragment_area_d50_m2"], 1e6, ".3g"),
         ]
         lines.append("| " + " | ".join(cells) + " |")
     return lines
 
 
-def _disagreements(rows, scale) -> list[str]:
+def _disagreements(rows, scale, seeds) -> list[str]:
     """Where this model departs from the paper, with the numbers of this study and the reasons known."""
     by = {(r["rock"], round(r["ambient_pressure_pa"] / 1e6)): r for r in rows}
     lines = []
@@ -123,13 +183,15 @@ def _disagreements(rows, scale) -> list[str]:
         "impermeable rock under pressure show). Unlike the paper, free-surface particles here feel the "
         "pore-pressure gradient too, so the water's confinement reaches the cut surface; with the paper's rule "
         "every new crack face spalled under suction and the fluid did tens of times the tool's work.",
-        "- Shear cracks in the black sample: its preset was calibrated to UCS, tensile strength and E only; its "
-        f"bond cohesion ({BLACK.bond.cohesion / 1e6:.0f} MPa, soft bonds 5 % of it) leaves almost no bond to fail "
-        "in shear, so its tensile/shear ratio is not comparable with the paper's.",
+        "- Shear cracks in the black sample: its bonds' cohesion is "
+        f"{BLACK.bond.cohesion / BLACK.bond.tensile_strength:.1f} times their tensile strength, the ratio at which its "
+        "biaxial peaks rise with confinement as steeply as Table 2's friction angle says (benchmarks/friction.py "
+        "--grid); so nearly every bond breaks in tension, and its tensile/shear ratio is not comparable with the "
+        "paper's.",
         f"- The white sample is the paper's Table 3 as printed ({ROCKS['white'].name}), which in this model is "
         "far weaker than the paper's Table 2 white rock, so its forces are far below the paper's.",
         f"- Scale {scale:g}: the cut is {15 * scale:g} mm deep, {15 * scale / 1.25:.1f} mean grain diameters, so chips "
-        "hold a few grains and one packing (seed 1) decides much; the paper's trends are for 15 mm.",
+        f"hold a few grains and one packing decides much ({_seed_words(seeds)}); the paper's trends are for 15 mm.",
     ]
     return lines
 
@@ -172,14 +234,21 @@ def _in_band(summary: dict, depth: float, what: str) -> str:
             f"with Table 2's strengths.")
 
 
+def _seed_words(seeds) -> str:
+    return f"seed {seeds[0]}" if len(seeds) == 1 else f"the mean over seeds {', '.join(map(str, seeds))}"
+
+
 def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
-    """report.md with the trend figures, the table beside the paper, the verdicts and the theory."""
+    """report.md with the trend figures, the table beside the paper, the verdicts and the theory;
+    with several packing seeds, of the means over them, and their spread."""
     out = Path(out)
-    figures = plot.pressure_trends(rows, out / "figures")
+    seeds = sorted({r.get("seed", 1) for r in rows})
+    means = mean_rows(rows)
+    figures = plot.pressure_trends(means, out / "figures")
     fits = []
     for rock in ROCK_NAMES:
         for key, what in (("mean_force_n_per_m", "mean force"), ("mean_peak_force_n_per_m", "mean peak force")):
-            a, b = _fit(rows, rock, key)
+            a, b = _fit(means, rock, key)
             fits.append(f"- {rock} {what}: y = {a:.2f} x + {b:.2f} (kN/m, x in MPa)")
         pa, pb = PAPER_FITS[rock]
         fits.append(f"- {rock} mean peak force, paper (full scale): y = {pa:.2f} x + {pb:.2f}; "
@@ -190,17 +259,20 @@ def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
         f"smsdem {__version__}, {platform.node()} ({platform.processor() or platform.machine()}), "
         f"{time.strftime('%Y-%m-%d')}; wall time {wall_time / 60:.1f} min for the runs made now.",
         f"Block {300 * scale:g} x {120 * scale:g} mm, cutting depth {15 * scale:g} mm, wedge tip 60 deg at 45 deg "
-        f"(rake 15 deg), 1 m/s, seed 1. Rocks: black = {ROCKS['black'].name}; white = {ROCKS['white'].name}.",
+        f"(rake 15 deg), 1 m/s, {_seed_words(seeds)}. Rocks: black = {ROCKS['black'].name}; "
+        f"white = {ROCKS['white'].name}.",
         "Forces scale with the cutting depth in cutting theory, so the column 'mean peak / scale' sets a reduced "
         "run beside the paper's full-scale numbers.",
         "",
-        "## Results beside the paper", "", *_table(rows, scale), "",
+        "## Results beside the paper", "", *_table(means, scale), "",
+        *(["## Spread over packing seeds (mean +- sample standard deviation)", "", *_spread(means), ""] if len(seeds) > 1 else []),
         "## Linear fits of force against ambient pressure", "", *fits, "",
-        "## The paper's trends, as this model reproduces them (nothing tuned)", "", *_verdicts(rows), "",
-        "## Where the model disagrees with the paper, and why", "", *_disagreements(rows, scale), "",
-        "## Rock-cutting theory", "", *_theory(scale, rows, reference), "",
+        "## The paper's trends, as this model reproduces them (nothing tuned)", "", *_verdicts(means, rows), "",
+        "## Where the model disagrees with the paper, and why", "", *_disagreements(means, scale, seeds), "",
+        "## Rock-cutting theory", "", *_theory(scale, means, reference), "",
         "## Figures", "", *[f"![{p.stem}](figures/{p.name})" for p in figures], "",
-        *[f"- [{r['rock']} at {r['ambient_pressure_pa'] / 1e6:g} MPa]({r['folder']}/figures/force_history.png)" for r in rows],
+        *[f"- [{r['rock']} at {r['ambient_pressure_pa'] / 1e6:g} MPa{'' if len(seeds) == 1 else ', seed ' + str(r['seed'])}]"
+          f"({r['folder']}/figures/force_history.png)" for r in rows],
         "",
     ]
     path = out / "report.md"
@@ -208,13 +280,14 @@ def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
     return path
 
 
-def study(scale: float, out, *, seed: int = 1, threads: int | None = None, progress: bool = True,
+def study(scale: float, out, *, seeds=(1,), threads: int | None = None, progress: bool = True,
           reference=None, backend: str = "auto", executor=None, workers: int = 1) -> Path:
     """Run the study and write its report; returns the report's path. `reference` is the folder of
     a full-geometry black run at 0 MPa (benchmarks/cutting.py) to set beside cutting theory;
-    `backend` is where the pore-pressure passes run ("auto", "cpu", "gpu"); `executor` and
-    `workers` where the cases run (see run_study)."""
+    `seeds` the packing seeds (several give the report's means and spread); `backend` is where the
+    pore-pressure passes run ("auto", "cpu", "gpu"); `executor` and `workers` where the cases run
+    (see run_study)."""
     begun = time.perf_counter()
-    rows = run_study(scale, out, seed=seed, threads=threads, progress=progress, backend=backend, executor=executor,
+    rows = run_study(scale, out, seeds=seeds, threads=threads, progress=progress, backend=backend, executor=executor,
                      workers=workers)
     return write_report(rows, scale, out, time.perf_counter() - begun, reference)
