@@ -196,8 +196,10 @@ class Rock:
     bond_gap : float
         Pairs closer than this (surface gap, m) are bonded when a specimen is made.
     macro : dict
-        What the rock achieved in the virtual lab tests (keys ucs_pa, tensile_strength_pa,
-        young_modulus_pa, cohesion_pa, friction_angle_deg), for a calibrated preset; else empty.
+        What the rock achieved in the virtual lab tests, for a calibrated preset (else empty): keys
+        ucs_pa, tensile_strength_pa, young_modulus_pa (Pa); friction_angle_deg (degrees, the slope
+        of the biaxial peaks); cohesion_pa (Pa, from the UCS and that slope, as the paper's Table 2
+        derives its c); envelope_cohesion_pa (Pa, from the biaxial peaks' intercept).
     """
 
     name: str
@@ -241,27 +243,30 @@ PAPER_WHITE = Rock(
     bond=ParallelBond(modulus=5e9, tensile_strength=7.8e6, cohesion=6.8e6, stiffness_ratio=0.8),
 )
 
-#: The black SMS sample calibrated in this model to the paper's Table 2 UCS (33.73 MPa), tensile
-#: strength (3.84 MPa) and Young's modulus (9.85 GPa): `smsdem.calibrate` from PAPER_BLACK with 60 %
-#: soft particles ("either" rule), on the paper's specimens (25 x 50 mm, a 25 mm disk), seed 0,
-#: 10 trials (benchmarks/RESULTS.md). Cohesion and friction angle were not calibrated: the biaxial
-#: envelope gives c = 15.6 MPa and phi = 11.2 deg against Table 2's 9.31 MPa and 32.19 deg.
+#: The black SMS sample calibrated in this model to the paper's Table 2: UCS 33.73 MPa, tensile
+#: strength 3.84 MPa, Young's modulus 9.85 GPa, cohesion 9.31 MPa, friction angle 32.19 deg, on the
+#: paper's specimens (25 x 50 mm, a 25 mm disk; biaxial at 2, 5, 8, 10 MPa), seed 0, every value within
+#: 10 % (benchmarks/RESULTS.md, "The BLACK preset with its envelope"). `smsdem.calibrate` from
+#: PAPER_BLACK with 60 % soft particles ("either" rule) found the moduli and the bond tensile
+#: strength; the bond cohesion, five times the tensile strength, comes from a map of the envelope
+#: (benchmarks/friction.py --grid): the UCS, tensile strength and E do not depend on it (the bonds
+#: break in tension there), while it sets how steeply the biaxial peaks rise with confinement.
+#: The cohesion is Table 2's kind, c = UCS (1 - sin phi)/(2 cos phi); the envelope's own intercept
+#: gives 11.03 MPa. Other packings differ: seeds 1 and 2 give a UCS of 25.6 and 21.7 MPa.
 BLACK = Rock(
     name="black",
     density=3050.0,
     contact=LinearContact(modulus=1279220761.4607785, stiffness_ratio=1.0, friction=0.5),
-    bond=ParallelBond(modulus=12426715968.476133, tensile_strength=261228796.55675325, cohesion=751652000.4444966,
+    bond=ParallelBond(modulus=12426715968.476133, tensile_strength=261228796.55675325, cohesion=1306143982.7837663,
                       stiffness_ratio=1.0),
     soft_fraction=0.6,
-    # Measured again after specimens came to list their particles in spatial order (the same
-    # particles, summed in another order): UCS 32.64 -> 31.22 MPa, tensile strength and E within
-    # 0.5 %, c 16.06 -> 15.60 MPa, phi 10.2 -> 11.2 deg. One specimen's peak is that sensitive.
     macro={
         "ucs_pa": 31222904.786208853,
         "tensile_strength_pa": 3880299.34672462,
         "young_modulus_pa": 9849041823.043604,
-        "cohesion_pa": 15604458.341440495,
-        "friction_angle_deg": 11.161704273041583,
+        "cohesion_pa": 8695079.703041873,
+        "friction_angle_deg": 31.76718331393341,
+        "envelope_cohesion_pa": 11027383.607823202,
     },
 )
 
