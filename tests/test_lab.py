@@ -180,3 +180,26 @@ def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_der
         calibrate(sd.BLACK, targets, trials=1, confining=(5e6,), progress=False)
     with pytest.raises(ValueError, match="specimens: a whole number >= 1"):
         calibrate(sd.BLACK, targets, trials=1, specimens=0, progress=False)
+
+
+class _ScriptedTest:
+    """A stand-in for a simulation under a platen: each step gives the next load and cracks."""
+
+    def __init__(self, loads, cracks):
+        self.script, self.k = list(zip(loads, cracks)), -1
+        self.cracks = {"mode": np.array([], dtype=object)}
+
+    def step(self, n):
+        self.k += 1
+        self.cracks = {"mode": np.array(["tensile"] * self.script[self.k][1], dtype=object)}
+
+    def measure(self):
+        return 1e-4 * (self.k + 1), self.script[self.k][0], 0.0
+
+
+def test_a_load_drop_with_no_bond_broken_is_settling_not_failure():
+    # The load falls below half at the third record with no crack (a particle slipping under a platen),
+    # rises past it, and falls again once bonds break: the test stops only at the second drop.
+    sim = _ScriptedTest(loads=[1.0, 2.0, 0.8, 3.0, 4.0, 1.5, 9.0], cracks=[0, 0, 0, 0, 2, 5, 5])
+    strain, load, _, tensile, _ = lab._load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False)
+    assert list(load) == [1.0, 2.0, 0.8, 3.0, 4.0, 1.5] and load.max() == 4.0 and tensile[-1] == 5

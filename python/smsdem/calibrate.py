@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .lab import biaxial, brazilian, mohr_coulomb_cohesion, mohr_coulomb_fit, uniaxial_compression
+from .lab import biaxial, brazilian, mohr_coulomb_cohesion, mohr_coulomb_fit, platen_keyword, uniaxial_compression
 from .materials import Rock
 from .specimen import Specimen
 
@@ -120,18 +120,18 @@ class Calibration:
         }
 
 
-def _compression(rock: Rock, specimen: Specimen, platen_speed: float) -> dict:
-    u = uniaxial_compression(rock, specimen=dataclasses.replace(specimen, rock=rock), platen_speed=platen_speed)
+def _compression(rock: Rock, specimen: Specimen, platen_speed: float | None) -> dict:
+    u = uniaxial_compression(rock, specimen=dataclasses.replace(specimen, rock=rock), **platen_keyword(platen_speed))
     return {"ucs_pa": u.ucs_pa, "young_modulus_pa": u.young_modulus_pa}
 
 
-def _splitting(rock: Rock, disk: Specimen, platen_speed: float) -> dict:
-    t = brazilian(rock, specimen=dataclasses.replace(disk, rock=rock), platen_speed=platen_speed)
+def _splitting(rock: Rock, disk: Specimen, platen_speed: float | None) -> dict:
+    t = brazilian(rock, specimen=dataclasses.replace(disk, rock=rock), **platen_keyword(platen_speed))
     return {"tensile_strength_pa": t.tensile_strength_pa}
 
 
-def _peaks(rock: Rock, specimen: Specimen, platen_speed: float, confining=()) -> dict:
-    b = biaxial(rock, confining, specimen=dataclasses.replace(specimen, rock=rock), platen_speed=platen_speed)
+def _peaks(rock: Rock, specimen: Specimen, platen_speed: float | None, confining=()) -> dict:
+    b = biaxial(rock, confining, specimen=dataclasses.replace(specimen, rock=rock), **platen_keyword(platen_speed))
     return {"peak_stress_pa": b.peak_stress_pa}
 
 
@@ -139,7 +139,7 @@ def _peaks(rock: Rock, specimen: Specimen, platen_speed: float, confining=()) ->
 _AVERAGED = ("ucs_pa", "young_modulus_pa", "tensile_strength_pa")
 
 
-def _measure(rock: Rock, specimens, disks, platen_speed: float, confining, executor) -> dict:
+def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining, executor) -> dict:
     """A trial's lab tests on every specimen and disk (the biaxial ones only at `confining`, when
     given), side by side on `executor` (any concurrent.futures executor or a Dask client) or here
     one after the other. The UCS, E and tensile strength are the means over the specimens, as a
@@ -195,7 +195,7 @@ def calibrate(
     confining=(2e6, 10e6),
     seed: int = 0,
     specimens: int = 1,
-    platen_speed: float = 0.05,
+    platen_speed: float | None = None,
     name: str | None = None,
     record=None,
     progress: bool = True,
@@ -208,7 +208,8 @@ def calibrate(
     many of each as `specimens`, with seeds `seed`, `seed` + 1, ..., and every trial averages over
     them (one packing's strength can be a quarter off another's); the envelope comes from biaxial
     tests at `confining` (Pa; two stresses fix it) when a cohesion or friction angle is targeted.
-    Each trial is appended to `record` (a path, one JSON line
+    The platens close at `platen_speed` (m/s), by default each test's own (slow enough that halving
+    it moves the strength by less than 3 %). Each trial is appended to `record` (a path, one JSON line
     per trial) when given; `executor` (a concurrent.futures executor or a Dask client) runs each
     trial's lab tests side by side. Returns the best trial, with a message naming any target it
     misses and by how much."""

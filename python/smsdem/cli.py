@@ -32,10 +32,10 @@ def _save(out_dir, summary: dict, curves: dict) -> Path:
 
 
 def _lab_ucs(args) -> int:
-    from .lab import uniaxial_compression
+    from .lab import platen_keyword, uniaxial_compression
 
     result = uniaxial_compression(
-        ROCKS[args.rock], width=args.width, height=args.height, seed=args.seed, platen_speed=args.platen_speed,
+        ROCKS[args.rock], width=args.width, height=args.height, seed=args.seed, **platen_keyword(args.platen_speed),
         progress=not args.quiet,
     )
     s = result.summary()
@@ -48,9 +48,9 @@ def _lab_ucs(args) -> int:
 
 
 def _lab_brazilian(args) -> int:
-    from .lab import brazilian
+    from .lab import brazilian, platen_keyword
 
-    result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, platen_speed=args.platen_speed,
+    result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, **platen_keyword(args.platen_speed),
                        progress=not args.quiet)
     curve = ("closure_m,force_n_per_m,cracks_tensile,cracks_shear",
              [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
@@ -60,11 +60,11 @@ def _lab_brazilian(args) -> int:
 
 
 def _lab_biaxial(args) -> int:
-    from .lab import biaxial
+    from .lab import biaxial, platen_keyword
 
     confining = _stresses("lab biaxial", args.confining)
     result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
-                     platen_speed=args.platen_speed, progress=not args.quiet)
+                     **platen_keyword(args.platen_speed), progress=not args.quiet)
     header = "axial_strain,axial_stress_pa,confining_stress_pa,cracks_tensile,cracks_shear"
     s = result.summary()
     out = _save(args.out, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
@@ -159,7 +159,9 @@ def _common(parser) -> None:
                              "Table 3 until calibrated; paper-black, paper-white: Table 3 as printed")
     parser.add_argument("--out", required=True, help="folder for summary.json and curve.csv")
     parser.add_argument("--seed", type=int, default=0, help="packing seed")
-    parser.add_argument("--platen-speed", type=float, default=0.05, help="closing speed of the platens, m/s")
+    parser.add_argument("--platen-speed", type=float,
+                        help="closing speed of the platens, m/s (default: the test's own, 0.025 for ucs and brazilian, "
+                             "0.05 for biaxial)")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
 
 

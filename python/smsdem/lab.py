@@ -120,8 +120,10 @@ def _platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
 
 def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: float, progress: bool):
     """Steps `chunk` steps at a time; `measure()` gives (strain, load, extra) after each. Stops when
-    the load has fallen below `stop_fraction` of its peak or the strain reached `max_strain`.
-    Returns the records as arrays: strain, load, extra, cumulative tensile and shear cracks."""
+    the load has fallen below `stop_fraction` of its peak with bonds broken, or the strain reached
+    `max_strain`: a drop before any bond breaks is particles settling under a platen (a slowly
+    loaded disk does it), not failure. Returns the records as arrays: strain, load, extra,
+    cumulative tensile and shear cracks."""
     rows, peak = [], 0.0
     while True:
         sim.step(chunk)
@@ -131,11 +133,17 @@ def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain:
         peak = max(peak, load)
         if progress:
             print(f"\rstrain {strain:.2e}  load {load:10.4g}  peak {peak:10.4g}  cracks {rows[-1][3] + rows[-1][4]}", end="")
-        if (peak > 0 and load < stop_fraction * peak) or strain >= max_strain:
+        broken = rows[-1][3] + rows[-1][4] > 0
+        if (broken and load < stop_fraction * peak) or strain >= max_strain:
             break
     if progress:
         print()
     return [np.array(column) for column in zip(*rows)]
+
+
+def platen_keyword(platen_speed: float | None) -> dict:
+    """`platen_speed` (m/s) as a keyword for a test, or none when None: the test's own default."""
+    return {} if platen_speed is None else {"platen_speed": platen_speed}
 
 
 def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float) -> float:
@@ -150,7 +158,7 @@ def uniaxial_compression(
     width: float = 0.025,
     height: float = 0.05,
     seed: int = 0,
-    platen_speed: float = 0.05,
+    platen_speed: float = 0.025,
     stop_fraction: float = 0.7,
     max_strain: float = 0.03,
     records: int = 400,
@@ -158,7 +166,8 @@ def uniaxial_compression(
     progress: bool = False,
 ) -> CompressionResult:
     """Compress a `width` x `height` (m) specimen of `rock` between two rigid frictionless platens
-    closing at `platen_speed` (m/s, both together) until the stress falls below `stop_fraction` of
+    closing at `platen_speed` (m/s, both together; at the default, halving it moves BLACK's UCS by
+    0.2 %, benchmarks/rates.py) until the stress falls below `stop_fraction` of
     its peak or the strain reaches `max_strain`. The paper's specimen is 25 x 50 mm (the default).
     `records` sets the expected number of curve points up to a strain of 1 %."""
     speed = _check_loading(platen_speed, stop_fraction, max_strain)
@@ -226,17 +235,20 @@ def brazilian(
     *,
     diameter: float = 0.025,
     seed: int = 0,
-    platen_speed: float = 0.05,
-    stop_fraction: float = 0.7,
+    platen_speed: float = 0.025,
+    stop_fraction: float = 0.5,
     max_strain: float = 0.05,
     records: int = 400,
     specimen: Specimen | None = None,
     progress: bool = False,
 ) -> BrazilianResult:
     """Split a disk of `diameter` (m; the paper's 25 mm by default) of `rock` between two rigid
-    frictionless platens closing at `platen_speed` (m/s) until the force falls below `stop_fraction`
-    of its peak or the closure reaches `max_strain` of the diameter. The tensile strength is the
-    paper's Eq. 2 with the peak force per metre, 2 F / (pi D)."""
+    frictionless platens closing at `platen_speed` (m/s; at the default, halving it moves BLACK's
+    tensile strength by 0.2 %, benchmarks/rates.py) until the force falls below `stop_fraction`
+    of its peak (half: a disk loaded at one particle a side can lose a third of its load to local
+    crushing at a platen before it splits, which 0.7 took for the split) or the closure reaches
+    `max_strain` of the diameter. The tensile strength is the paper's Eq. 2 with the peak force per
+    metre, 2 F / (pi D)."""
     speed = _check_loading(platen_speed, stop_fraction, max_strain)
     spec = specimen or Specimen.disk(diameter, rock, seed=seed)
     sim = spec.simulation(damping=0.7)
