@@ -255,31 +255,6 @@ PAPER_WHITE = Rock(
 #: envelope's own intercept gives 11.03 MPa. Other packings are weaker: seeds 1 and 2 give a UCS of
 #: 25.6 and 21.9 MPa.
 BLACK = Rock(
-    name="black (paper's Table 3)",
-    density=3050.0,
-    contact=LinearContact(modulus=3.5e9, stiffness_ratio=1.0, friction=0.5),
-    bond=ParallelBond(modulus=34e9, tensile_strength=13.4e6, cohesion=9.8e6, stiffness_ratio=1.0),
-)
-
-#: The paper's Table 3 micro parameters for the white SMS sample, as printed.
-PAPER_WHITE = Rock(
-    name="white (paper's Table 3)",
-    density=3150.0,
-    contact=LinearContact(modulus=1.2e9, stiffness_ratio=0.8, friction=0.5),
-    bond=ParallelBond(modulus=5e9, tensile_strength=7.8e6, cohesion=6.8e6, stiffness_ratio=0.8),
-)
-
-#: The black SMS sample calibrated in this model to the paper's Table 2: UCS 33.73 MPa, tensile
-#: strength 3.84 MPa, Young's modulus 9.85 GPa, cohesion 9.31 MPa, friction angle 32.19 deg, on the
-#: paper's specimens (25 x 50 mm, a 25 mm disk; biaxial at 2, 5, 8, 10 MPa), seed 0, every value within
-#: 10 % (benchmarks/RESULTS.md, "The BLACK preset with its envelope"). `smsdem.calibrate` from
-#: PAPER_BLACK with 60 % soft particles ("either" rule) found the moduli and the bond tensile
-#: strength; the bond cohesion, five times the tensile strength, comes from a map of the envelope
-#: (benchmarks/friction.py --grid): the UCS, tensile strength and E do not depend on it (the bonds
-#: break in tension there), while it sets how steeply the biaxial peaks rise with confinement.
-#: The cohesion is Table 2's kind, c = UCS (1 - sin phi)/(2 cos phi); the envelope's own intercept
-#: gives 11.03 MPa. Other packings differ: seeds 1 and 2 give a UCS of 25.6 and 21.7 MPa.
-BLACK = Rock(
     name="black",
     density=3050.0,
     contact=LinearContact(modulus=1279220761.4607785, stiffness_ratio=1.0, friction=0.5),

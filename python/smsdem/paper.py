@@ -203,7 +203,7 @@ def _theory(scale, rows, reference=None) -> list[str]:
     own = BLACK.macro
     lines = ["| formula | c, phi or sigma_t from | tool friction | at 15 mm kN/m | at this depth kN/m |", "|---|---|---|---|---|"]
     for label, c, phi in (("Table 2", t2["cohesion"], t2["friction_angle"]),
-                          ("the BLACK preset's biaxial tests", own["cohesion_pa"], own["friction_angle_deg"])):
+                          ("the BLACK preset's lab tests", own["cohesion_pa"], own["friction_angle_deg"])):
         for fr, name in ((0.0, "none"), (psi, "mu = 0.5")):
             full, here = (theory.nishimatsu(c, phi, d, 15.0, fr) / 1e3 for d in (PAPER_DEPTH, depth))
             lines.append(f"| Nishimatsu | {label} (c {c / 1e6:.2f} MPa, phi {phi:.1f} deg) | {name} | {full:.1f} | {here:.2f} |")
