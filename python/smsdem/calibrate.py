@@ -21,9 +21,9 @@ no lever of its own: with the UCS and phi met it is met, so its target is checke
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import math
-import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 
