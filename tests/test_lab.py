@@ -70,6 +70,34 @@ def test_cli_writes_the_ucs_summary(tmp_path):
     assert (tmp_path / "curve.csv").read_text().startswith("axial_strain,lateral_strain,axial_stress_pa")
 
 
+def _segment_distance(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance from each point of `x` to the segment from `a` to `b`."""
+    t = np.clip((x - a) @ (b - a) / ((b - a) @ (b - a)), 0.0, 1.0)
+    return np.linalg.norm(x - (a + t[:, None] * (b - a)), axis=1)
+
+
+def test_the_brazilian_jaws_are_isrm_arcs_touching_the_disk_only_at_its_poles():
+    spec = sd.Specimen.disk(0.0125, sd.PAPER_BLACK, seed=1)
+    x, r = spec.positions, spec.radii
+    bottom_y, top_y = (x[:, 1] - r).min(), (x[:, 1] + r).max()
+    centre_x, radius = 0.5 * ((x[:, 0] - r).min() + (x[:, 0] + r).max()), 0.5 * (top_y - bottom_y)
+    for pole_y, facing in ((bottom_y, +1), (top_y, -1)):
+        face_y = lab.jaw_face(x, r, centre_x, pole_y, radius, 1.5, facing)
+        assert facing * (pole_y - face_y) >= 0, "a jaw only backs off from the pole"
+        jaw = lab.jaw_outline(centre_x, face_y, radius, 1.5, facing)
+        arc = jaw[: lab.JAW_SEGMENTS + 1]
+        # Its segments are tangent to the ISRM circle, the middle one at the pole.
+        centre = np.array([centre_x, face_y + facing * 1.5 * radius])
+        middles = 0.5 * (arc[1:] + arc[:-1])
+        assert np.linalg.norm(middles - centre, axis=1) == pytest.approx(1.5 * radius, rel=1e-12)
+        assert middles[lab.JAW_SEGMENTS // 2] == pytest.approx([centre_x, face_y])
+        # Every particle clears every segment of the jaw (its back included), and one just touches.
+        clearance = np.min([_segment_distance(x, a, b) for a, b in zip(jaw, np.roll(jaw, -1, axis=0))], axis=0) - r
+        assert clearance.min() == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="^jaw_ratio"):
+        lab.brazilian(sd.PAPER_BLACK, diameter=0.0125, jaw_ratio=0.9)
+
+
 def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     r = lab.brazilian(sd.PAPER_BLACK, diameter=0.0125, seed=1)
     assert r.tensile_strength_pa == pytest.approx(2 * r.force.max() / (math.pi * r.diameter))

@@ -47,11 +47,16 @@ def _lab_ucs(args) -> int:
     return 0
 
 
+def _jaw_ratio(text: str) -> float | None:
+    """--jaw-ratio: a number, or 'flat' (None: flat platens)."""
+    return None if text == "flat" else float(text)
+
+
 def _lab_brazilian(args) -> int:
     from .lab import brazilian, platen_keyword
 
-    result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, **platen_keyword(args.platen_speed),
-                       progress=not args.quiet)
+    result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
+                       **platen_keyword(args.platen_speed), progress=not args.quiet)
     curve = ("closure_m,force_n_per_m,cracks_tensile,cracks_shear",
              [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
     out = _save(args.out, result.summary(), {"curve.csv": curve})
@@ -179,9 +184,11 @@ def _add_lab(commands) -> None:
     bi.add_argument("--width", type=float, default=0.025, help="specimen width, m (default: the paper's 0.025)")
     bi.add_argument("--height", type=float, default=0.05, help="specimen height, m (default: the paper's 0.05)")
     bi.set_defaults(run=_lab_biaxial)
-    split = tests.add_parser("brazilian", help="Brazilian disk between rigid platens: tensile strength 2F/(pi D t)")
+    split = tests.add_parser("brazilian", help="Brazilian disk between the ISRM's curved jaws: tensile strength 2F/(pi D t)")
     _common(split)
     split.add_argument("--diameter", type=float, default=0.025, help="disk diameter, m (default: the paper's 0.025)")
+    split.add_argument("--jaw-ratio", type=_jaw_ratio, default=1.5,
+                       help="radius of the curved jaws over the disk's (default: the ISRM's 1.5), or 'flat' for flat platens")
     split.set_defaults(run=_lab_brazilian)
 
 

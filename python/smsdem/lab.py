@@ -1,7 +1,10 @@
 """Lab tests, real and virtual (physics.md section 3; the paper's Sec. 2.2 and 3.1).
 
 The paper's Eq. 1-2 and the Mohr-Coulomb fit turn lab measurements into strengths; the virtual
-uniaxial compression test measures a bonded specimen's UCS, Young's modulus and Poisson's ratio.
+tests load bonded specimens as a rock lab does: uniaxial compression between rigid platens (UCS,
+Young's modulus, Poisson's ratio), biaxial compression with servo-controlled confining walls
+(peaks, Mohr-Coulomb envelope), and the Brazilian disk between the ISRM's curved jaws (tensile
+strength).
 """
 
 from __future__ import annotations
@@ -167,7 +170,7 @@ def uniaxial_compression(
 ) -> CompressionResult:
     """Compress a `width` x `height` (m) specimen of `rock` between two rigid frictionless platens
     closing at `platen_speed` (m/s, both together; at the default, halving it moves BLACK's UCS by
-    0.2 %, benchmarks/rates.py) until the stress falls below `stop_fraction` of
+    0.1 %, benchmarks/rates.py) until the stress falls below `stop_fraction` of
     its peak or the strain reaches `max_strain`. The paper's specimen is 25 x 50 mm (the default).
     `records` sets the expected number of curve points up to a strain of 1 %."""
     speed = _check_loading(platen_speed, stop_fraction, max_strain)
@@ -203,8 +206,9 @@ def uniaxial_compression(
 
 @dataclass(frozen=True)
 class BrazilianResult:
-    """A virtual Brazilian test: platen closure (m) and force (N per metre of thickness) per record,
-    cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa."""
+    """A virtual Brazilian test: jaw closure (m) and force (N per metre of thickness) per record,
+    cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa; jaw_ratio is the jaws'
+    radius over the disk's (None: flat platens)."""
 
     closure: np.ndarray
     force: np.ndarray
@@ -213,6 +217,7 @@ class BrazilianResult:
     tensile_strength_pa: float
     platen_speed: float
     diameter: float
+    jaw_ratio: float | None
     specimen: Specimen = field(repr=False)
 
     def summary(self) -> dict:
@@ -223,11 +228,66 @@ class BrazilianResult:
             "particles": len(self.specimen),
             "diameter_m": self.diameter,
             "platen_speed_m_per_s": self.platen_speed,
+            "jaw_ratio": self.jaw_ratio,
             "peak_force_n_per_m": float(self.force.max()),
             "tensile_strength_pa": self.tensile_strength_pa,
             "cracks_tensile": int(self.cracks_tensile[-1]),
             "cracks_shear": int(self.cracks_shear[-1]),
         }
+
+
+#: The ISRM (1978) jaws: radius 1.5 times the disk's; the arc of each spans this half-angle of its
+#: own circle (deg), far wider than the ~10 deg of disk it touches before the split, in this many
+#: straight segments (each about 2 mm on the paper's disk, longer than a particle, so that few
+#: particles sit at a concave vertex, where one meets both segments; odd, so that a segment's
+#: middle, not a vertex, meets the disk's pole).
+JAW_HALF_ANGLE_DEG = 25.0
+JAW_SEGMENTS = 9
+
+
+def jaw_outline(centre_x: float, face_y: float, disk_radius: float, jaw_ratio: float, facing: int) -> np.ndarray:
+    """A curved loading jaw as a closed polygon (m): segments tangent to a circle of radius
+    `jaw_ratio` * `disk_radius` (so that no chord cuts inside it) touching the disk at
+    (`centre_x`, `face_y`), concave towards the disk, which lies above it for `facing` = +1 (the
+    lower jaw) and below it for -1; closed behind by a back 0.2 disk radii deep."""
+    a = np.radians(np.linspace(-JAW_HALF_ANGLE_DEG, JAW_HALF_ANGLE_DEG, JAW_SEGMENTS + 1))
+    radius = jaw_ratio * disk_radius
+    corner = radius / np.cos(0.5 * (a[1] - a[0]))  # the vertices of the tangent polygon
+    centre_y = face_y + facing * radius
+    arc = np.c_[centre_x + corner * np.sin(a), centre_y - facing * corner * np.cos(a)]
+    back = face_y - facing * 0.2 * disk_radius
+    return np.vstack([arc, [[arc[-1, 0], back], [arc[0, 0], back]]])
+
+
+def _clearance(x: np.ndarray, r: np.ndarray, outline: np.ndarray) -> float:
+    """Smallest gap between the disks (centres `x`, radii `r`, m) and the closed polygon `outline`, m."""
+    a, b = outline, np.roll(outline, -1, axis=0)
+    ab = b - a
+    t = np.clip(np.einsum("pkd,kd->pk", x[:, None, :] - a, ab) / (ab * ab).sum(axis=1), 0.0, 1.0)
+    nearest = a + t[..., None] * ab
+    return float((np.linalg.norm(x[:, None, :] - nearest, axis=2).min(axis=1) - r).min())
+
+
+def jaw_face(x: np.ndarray, r: np.ndarray, centre_x: float, face_y: float, disk_radius: float, jaw_ratio: float,
+             facing: int) -> float:
+    """Where the jaw of `jaw_outline` touching the disk's pole at `face_y` must touch instead (m) to
+    clear every particle (centres `x`, radii `r`, m) with one just touching: a packed disk is not
+    quite round, so a particle beside the pole may reach past the jaw's face."""
+    for _ in range(4):  # a particle off the axis moves away from a sloping segment a little less than the jaw
+        face_y += facing * _clearance(x, r, jaw_outline(centre_x, face_y, disk_radius, jaw_ratio, facing))
+    return face_y
+
+
+def _jaws(sim, x: np.ndarray, r: np.ndarray, speed: float, jaw_ratio: float):
+    """Two frictionless curved jaws just touching the disk's bottom and top, closing at `speed`
+    (m/s, both together). Returns (bottom, top, initial gap between their faces in m)."""
+    bottom_y, top_y = (x[:, 1] - r).min(), (x[:, 1] + r).max()
+    centre_x = 0.5 * ((x[:, 0] - r).min() + (x[:, 0] + r).max())
+    radius = 0.5 * (top_y - bottom_y)
+    faces = [jaw_face(x, r, centre_x, y, radius, jaw_ratio, facing) for y, facing in ((bottom_y, +1), (top_y, -1))]
+    bottom, top = (sim.add_wall(jaw_outline(centre_x, y, radius, jaw_ratio, facing), velocity=(0.0, 0.5 * facing * speed),
+                                friction=0.0) for y, facing in zip(faces, (+1, -1)))
+    return bottom, top, faces[1] - faces[0]
 
 
 def brazilian(
@@ -236,23 +296,32 @@ def brazilian(
     diameter: float = 0.025,
     seed: int = 0,
     platen_speed: float = 0.025,
+    jaw_ratio: float | None = 1.5,
     stop_fraction: float = 0.5,
     max_strain: float = 0.05,
     records: int = 400,
     specimen: Specimen | None = None,
     progress: bool = False,
 ) -> BrazilianResult:
-    """Split a disk of `diameter` (m; the paper's 25 mm by default) of `rock` between two rigid
-    frictionless platens closing at `platen_speed` (m/s; at the default, halving it moves BLACK's
-    tensile strength by 0.2 %, benchmarks/rates.py) until the force falls below `stop_fraction`
-    of its peak (half: a disk loaded at one particle a side can lose a third of its load to local
-    crushing at a platen before it splits, which 0.7 took for the split) or the closure reaches
-    `max_strain` of the diameter. The tensile strength is the paper's Eq. 2 with the peak force per
-    metre, 2 F / (pi D)."""
+    """Split a disk of `diameter` (m; the paper's 25 mm by default) of `rock` between the ISRM's
+    curved jaws, of `jaw_ratio` times the disk's radius (dimensionless; 1.5, ISRM 1978) and
+    frictionless, closing at `platen_speed` (m/s, both together; at the default, halving it moves
+    BLACK's tensile strength by 0.5 %, benchmarks/rates.py), until the force falls below
+    `stop_fraction` of its peak (half: a seating drop at a jaw can take a fifth of the load before
+    the split) or the closure reaches `max_strain` of the diameter.
+
+    `jaw_ratio=None` loads between flat frictionless platens instead, as PFC's own test does. Each
+    platen then meets one particle, which can slide out sideways or let the disk turn, so the load
+    falls before the disk splits: a third to a half below the jaws' value for BLACK
+    (benchmarks/RESULTS.md, "The Brazilian test between curved jaws"). The tensile strength is
+    the paper's Eq. 2 with the peak force per metre, 2 F / (pi D)."""
     speed = _check_loading(platen_speed, stop_fraction, max_strain)
+    if jaw_ratio is not None and not check.positive("jaw_ratio", jaw_ratio, "-") > 1.0:
+        raise ValueError(f"jaw_ratio: the jaws must be wider than the disk, a radius ratio > 1, got {jaw_ratio}")
     spec = specimen or Specimen.disk(diameter, rock, seed=seed)
     sim = spec.simulation(damping=0.7)
-    bottom, top, gap0 = _platens(sim, spec.positions, spec.radii, speed)
+    x, r = spec.positions, spec.radii
+    bottom, top, gap0 = _platens(sim, x, r, speed) if jaw_ratio is None else _jaws(sim, x, r, speed, jaw_ratio)
 
     def measure():
         closure = bottom.displacement[1] - top.displacement[1]
@@ -268,6 +337,7 @@ def brazilian(
         tensile_strength_pa=brazilian_tensile_strength(float(force.max()), float(gap0)),
         platen_speed=speed,
         diameter=float(gap0),
+        jaw_ratio=jaw_ratio,
         specimen=spec,
     )
 
