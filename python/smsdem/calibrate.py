@@ -170,6 +170,20 @@ def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining
     return got
 
 
+def lab_values(rock: Rock, *, seeds=(0, 1, 2), width: float = 0.025, height: float = 0.05, diameter: float = 0.025,
+               confining=(2e6, 5e6, 8e6, 10e6), platen_speed: float | None = None, executor=None) -> dict:
+    """The macro values of `rock` as a calibration trial measures them, on specimens packed with
+    each of `seeds` (`width` x `height` m, disks of `diameter` m; the paper's sizes by default): the
+    mean UCS, Young's modulus and tensile strength (Pa), and the envelope through every specimen's
+    biaxial peaks at `confining` (Pa; the paper's 2, 5, 8, 10 MPa by default): friction_angle_deg,
+    cohesion_pa (Table 2's kind) and envelope_cohesion_pa. `executor` runs the tests side by side (a
+    process pool must spawn its workers, mp_context=multiprocessing.get_context("spawn"): a worker
+    forked after the core's thread pool started waits on its locks for ever)."""
+    specimens = [Specimen.rectangle(width, height, rock, seed=k) for k in seeds]
+    disks = [Specimen.disk(diameter, rock, seed=k) for k in seeds]
+    return _measure(rock, specimens, disks, platen_speed, tuple(confining), executor)
+
+
 def _relative_error(got: float, wanted: float) -> float:
     """got / wanted - 1, infinite for a value that could not be measured (NaN)."""
     return math.inf if math.isnan(got) else got / wanted - 1.0

@@ -244,30 +244,29 @@ PAPER_WHITE = Rock(
 )
 
 #: The black SMS sample calibrated in this model to the paper's Table 2 (UCS 33.73 MPa, tensile
-#: strength 3.84 MPa, Young's modulus 9.85 GPa, cohesion 9.31 MPa, friction angle 32.19 deg) on the
-#: paper's specimens (25 x 50 mm, a 25 mm disk; biaxial at 2, 5, 8, 10 MPa), seed 0: every value
-#: within 10 % but the tensile strength, +14.5 % (benchmarks/RESULTS.md, "The BLACK preset with its
-#: envelope"). `smsdem.calibrate` from PAPER_BLACK with 60 % soft particles ("either" rule) found the
-#: moduli and the bond tensile strength; the bond cohesion, five times the tensile strength, comes
-#: from a map of the envelope (benchmarks/friction.py --grid): the UCS, tensile strength and E do not
-#: depend on it (the bonds break in tension there), while it sets how steeply the biaxial peaks rise
-#: with confinement. The cohesion is Table 2's kind, c = UCS (1 - sin phi)/(2 cos phi); the
-#: envelope's own intercept gives 11.03 MPa. Other packings are weaker: seeds 1 and 2 give a UCS of
-#: 25.6 and 21.9 MPa.
+#: strength 3.84 MPa, Young's modulus 9.85 GPa, cohesion 9.31 MPa, friction angle 32.19 deg), each
+#: value the mean over three packings (seeds 0, 1, 2) of the paper's specimens (25 x 50 mm, a 25 mm
+#: disk between the ISRM's jaws; biaxial at 2, 5, 8, 10 MPa): all five within 2.5 %
+#: (benchmarks/RESULTS.md, "The BLACK preset over three packings"). `smsdem.calibrate` found it
+#: from the earlier preset with the bond gap widened to 0.3 mm, which raises UCS/T (a packing's
+#: bonds then reach past its nearest neighbours), and the bond friction angle as the fourth lever.
+#: The cohesion is Table 2's kind, c = UCS (1 - sin phi)/(2 cos phi). One packing's values scatter
+#: about the mean: its UCS by up to 15 %, its tensile strength by a factor of 2.5.
 BLACK = Rock(
     name="black",
     density=3050.0,
-    contact=LinearContact(modulus=1279220761.4607785, stiffness_ratio=1.0, friction=0.5),
-    bond=ParallelBond(modulus=12426715968.476133, tensile_strength=261228796.55675325, cohesion=1306143982.7837663,
-                      stiffness_ratio=1.0),
+    contact=LinearContact(modulus=1054242103.3201448, stiffness_ratio=1.0, friction=0.5),
+    bond=ParallelBond(modulus=10241209003.681408, tensile_strength=86062753.80064589, cohesion=446864526.7791531,
+                      stiffness_ratio=1.0, friction_angle=20.824598360450903),
     soft_fraction=0.6,
+    bond_gap=3e-4,
     macro={
-        "ucs_pa": 32389898.862717934,
-        "tensile_strength_pa": 4397504.506315145,
-        "young_modulus_pa": 9849558385.36346,
-        "cohesion_pa": 9020068.89215493,
-        "friction_angle_deg": 31.76718331393341,
-        "envelope_cohesion_pa": 11027383.607823202,
+        "ucs_pa": 34251649.550386466,
+        "tensile_strength_pa": 3858517.817488998,
+        "young_modulus_pa": 9847959977.958578,
+        "cohesion_pa": 9542800.872307409,
+        "friction_angle_deg": 31.74540876704931,
+        "envelope_cohesion_pa": 13028512.893547958,
     },
 )
 

@@ -183,11 +183,11 @@ def _disagreements(rows, scale, seeds) -> list[str]:
         "impermeable rock under pressure show). Unlike the paper, free-surface particles here feel the "
         "pore-pressure gradient too, so the water's confinement reaches the cut surface; with the paper's rule "
         "every new crack face spalled under suction and the fluid did tens of times the tool's work.",
-        "- Shear cracks in the black sample: its bonds' cohesion is "
-        f"{BLACK.bond.cohesion / BLACK.bond.tensile_strength:.1f} times their tensile strength, the ratio at which its "
-        "biaxial peaks rise with confinement as steeply as Table 2's friction angle says (benchmarks/friction.py "
-        "--grid); so nearly every bond breaks in tension, and its tensile/shear ratio is not comparable with the "
-        "paper's.",
+        "- Shear cracks: the black preset's bond cohesion is "
+        f"{BLACK.bond.cohesion / BLACK.bond.tensile_strength:.1f} times its tensile strength, with a bond friction "
+        f"angle of {BLACK.bond.friction_angle:.1f} deg; the calibration set both to meet Table 2's friction angle "
+        "(benchmarks/RESULTS.md), not the paper's crack counts, so its tensile/shear ratio is not comparable with "
+        "the paper's.",
         f"- The white sample is the paper's Table 3 as printed ({ROCKS['white'].name}), which in this model is "
         "far weaker than the paper's Table 2 white rock, so its forces are far below the paper's.",
         f"- Scale {scale:g}: the cut is {15 * scale:g} mm deep, {15 * scale / 1.25:.1f} mean grain diameters, so chips "
