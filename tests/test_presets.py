@@ -17,9 +17,10 @@ from smsdem.calibrate import lab_values
 TABLE_2 = {
     "black": {"ucs_pa": 33.73e6, "tensile_strength_pa": 3.84e6, "young_modulus_pa": 9.85e9, "cohesion_pa": 9.31e6,
               "friction_angle_deg": 32.19},
+    "white": {"ucs_pa": 20.57e6, "tensile_strength_pa": 2.25e6, "young_modulus_pa": 1.98e9, "cohesion_pa": 5.98e6,
+              "friction_angle_deg": 29.67},
 }
-#: The white sample is not calibrated yet (benchmarks/RESULTS.md, "The white sample at the black preset's structure").
-PRESETS = {"black": sd.BLACK}
+PRESETS = {"black": sd.BLACK, "white": sd.WHITE}
 
 
 @pytest.fixture(scope="module")

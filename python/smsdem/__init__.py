@@ -7,7 +7,7 @@ with numpy arrays in SI units. See the README for the model's assumptions.
 from . import _core, analysis, backend, records, specimen, tools
 from .errors import DivergenceError
 from .cutting import Snapshot
-from .materials import BLACK, PAPER_BLACK, PAPER_WHITE, SEAWATER, LinearContact, ParallelBond, PoreFluid, Rock
+from .materials import BLACK, PAPER_BLACK, PAPER_WHITE, SEAWATER, WHITE, LinearContact, ParallelBond, PoreFluid, Rock
 from .result import Result
 from .simulation import Simulation
 from .tools import Cutter
@@ -34,6 +34,7 @@ __all__ = [
     "Simulation",
     "Snapshot",
     "Specimen",
+    "WHITE",
     "Wall",
     "hexagonal_lattice",
     "sweep",

@@ -270,6 +270,30 @@ BLACK = Rock(
     },
 )
 
-#: The rocks the CLI and case files name: the calibrated black sample; the white one is the paper's
-#: Table 3 until its calibration lands; "paper-black" and "paper-white" are Table 3 as printed.
-ROCKS = {"black": BLACK, "white": PAPER_WHITE, "paper-black": PAPER_BLACK, "paper-white": PAPER_WHITE}
+#: The white SMS sample calibrated in this model to the paper's Table 2 (UCS 20.57 MPa, tensile
+#: strength 2.25 MPa, Young's modulus 1.98 GPa, cohesion 5.98 MPa, friction angle 29.67 deg),
+#: measured as BLACK is (the mean over packings 0, 1, 2 of the paper's specimens): all five within
+#: 4.3 % (benchmarks/RESULTS.md, "The WHITE preset"). At BLACK's structure scaled to its modulus
+#: the UCS fell 12 % short: the white rock fails at three times the strain, and needs the wider bond
+#: gap of 0.4 mm for its UCS/T of 9.1.
+WHITE = Rock(
+    name="white",
+    density=3150.0,
+    contact=LinearContact(modulus=198565618.2894252, stiffness_ratio=1.0, friction=0.5),
+    bond=ParallelBond(modulus=1928923149.0972736, tensile_strength=39894534.37646916, cohesion=191178610.01970494,
+                      stiffness_ratio=1.0, friction_angle=25.481905174907002),
+    soft_fraction=0.6,
+    bond_gap=4e-4,
+    macro={
+        "ucs_pa": 20759921.046349283,
+        "tensile_strength_pa": 2154149.4297227305,
+        "young_modulus_pa": 1981321368.3194945,
+        "cohesion_pa": 6022073.021987254,
+        "friction_angle_deg": 29.758525100689873,
+        "envelope_cohesion_pa": 7720478.033609363,
+    },
+)
+
+#: The rocks the CLI and case files name: the calibrated black and white samples; "paper-black" and
+#: "paper-white" are Table 3 as printed.
+ROCKS = {"black": BLACK, "white": WHITE, "paper-black": PAPER_BLACK, "paper-white": PAPER_WHITE}

@@ -188,8 +188,8 @@ def _disagreements(rows, scale, seeds) -> list[str]:
         f"angle of {BLACK.bond.friction_angle:.1f} deg; the calibration set both to meet Table 2's friction angle "
         "(benchmarks/RESULTS.md), not the paper's crack counts, so its tensile/shear ratio is not comparable with "
         "the paper's.",
-        f"- The white sample is the paper's Table 3 as printed ({ROCKS['white'].name}), which in this model is "
-        "far weaker than the paper's Table 2 white rock, so its forces are far below the paper's.",
+        "- The white sample is the WHITE preset, calibrated to Table 2's white values as the black one is; the "
+        "paper's own Table 3 gives far weaker rock in this model (benchmarks/RESULTS.md).",
         f"- Scale {scale:g}: the cut is {15 * scale:g} mm deep, {15 * scale / 1.25:.1f} mean grain diameters, so chips "
         f"hold a few grains and one packing decides much ({_seed_words(seeds)}); the paper's trends are for 15 mm.",
     ]
