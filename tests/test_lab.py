@@ -59,6 +59,11 @@ def test_uniaxial_compression_rises_peaks_and_fails(compression):
     assert {"ucs_pa", "young_modulus_pa", "poisson_ratio", "cracks_tensile", "cracks_shear"} <= set(s)
 
 
+def _assert_pngs(folder, *names):
+    for name in names:
+        assert (folder / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+
+
 def test_cli_writes_the_ucs_summary(tmp_path):
     subprocess.run(
         [sys.executable, "-m", "smsdem", "lab", "ucs", "--rock", "paper-black", "--out", str(tmp_path),
@@ -68,6 +73,7 @@ def test_cli_writes_the_ucs_summary(tmp_path):
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["ucs_pa"] > 0 and s["young_modulus_pa"] > 0 and 0 < s["poisson_ratio"] < 0.5
     assert (tmp_path / "curve.csv").read_text().startswith("axial_strain,lateral_strain,axial_stress_pa")
+    _assert_pngs(tmp_path / "figures", "curve", "cracks")
 
 
 def _segment_distance(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -110,6 +116,9 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     )
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["tensile_strength_pa"] == pytest.approx(r.tensile_strength_pa)
+    _assert_pngs(tmp_path / "figures", "curve", "cracks")
+    # The crack log the figure draws is the test's: its count is the curve's last.
+    assert len(r.cracks) == r.cracks_tensile[-1] + r.cracks_shear[-1]
 
 
 def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
@@ -124,6 +133,7 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
     assert s["friction_angle_deg"] > 0 and s["cohesion_pa"] > 0
     fit = lab.mohr_coulomb_fit([2e6, 5e6], [low, high])
     assert s["cohesion_pa"] == pytest.approx(fit.cohesion_pa)
+    _assert_pngs(tmp_path / "figures", "curve", "envelope")
     for sigma3 in (2e6, 5e6):
         curve = np.loadtxt(tmp_path / f"curve_{sigma3:.6g}Pa.csv", delimiter=",", skiprows=1)
         # The servo holds the side walls at the confining stress while the platens load.

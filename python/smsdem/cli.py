@@ -21,13 +21,17 @@ from .units import quantity
 DEFAULT_CUT = {"rock": "black", "pressure": "20MPa", "scale": 0.2, "speed": 1.0}
 
 
-def _save(out_dir, summary: dict, curves: dict) -> Path:
-    """Write each curve (file name -> (CSV header, columns)) and summary.json into `out_dir`."""
+def _save(out_dir, result, summary: dict, curves: dict) -> Path:
+    """Write each curve (file name -> (CSV header, columns)), summary.json and the lab test's figures
+    (figures/*.png) of `result` into `out_dir`."""
+    from .lab_figures import save_lab_figures
+
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     for name, (header, columns) in curves.items():
         np.savetxt(out / name, np.column_stack(columns), delimiter=",", comments="", header=header)
     _write_json(out / "summary.json", summary)
+    save_lab_figures(result, out / "figures")
     return out
 
 
@@ -41,9 +45,9 @@ def _lab_ucs(args) -> int:
     s = result.summary()
     curve = ("axial_strain,lateral_strain,axial_stress_pa,cracks_tensile,cracks_shear",
              [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear])
-    out = _save(args.out, s, {"curve.csv": curve})
+    out = _save(args.out, result, s, {"curve.csv": curve})
     print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f}; "
-          f"wrote {out / 'summary.json'} and {out / 'curve.csv'}")
+          f"wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
 
 
@@ -59,8 +63,8 @@ def _lab_brazilian(args) -> int:
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
     curve = ("closure_m,force_n_per_m,cracks_tensile,cracks_shear",
              [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
-    out = _save(args.out, result.summary(), {"curve.csv": curve})
-    print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'} and {out / 'curve.csv'}")
+    out = _save(args.out, result, result.summary(), {"curve.csv": curve})
+    print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
 
 
@@ -72,10 +76,10 @@ def _lab_biaxial(args) -> int:
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
     header = "axial_strain,axial_stress_pa,confining_stress_pa,cracks_tensile,cracks_shear"
     s = result.summary()
-    out = _save(args.out, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
+    out = _save(args.out, result, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
     fit = "no Mohr-Coulomb fit" if s["cohesion_pa"] is None else f"c {s['cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg"
-    print(f"peaks {peaks} MPa; {fit}; wrote {out / 'summary.json'}")
+    print(f"peaks {peaks} MPa; {fit}; wrote {out / 'summary.json'}, the curves and figures/")
     return 0
 
 

@@ -71,7 +71,7 @@ class CompressionResult:
     axial_strain (shortening positive), lateral_strain (widening positive), axial_stress (Pa),
     cracks_tensile, cracks_shear (cumulative counts); ucs_pa (the peak stress), young_modulus_pa
     (secant at half the peak), poisson_ratio (lateral over axial strain there), platen_speed (m/s, the
-    closing speed of the two platens together).
+    closing speed of the two platens together); cracks, the crack log (Simulation.cracks).
     """
 
     axial_strain: np.ndarray
@@ -84,6 +84,7 @@ class CompressionResult:
     poisson_ratio: float
     platen_speed: float
     specimen: Specimen = field(repr=False)
+    cracks: np.ndarray = field(repr=False, default=None)
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab ucs` writes them to summary.json."""
@@ -201,6 +202,7 @@ def uniaxial_compression(
         poisson_ratio=float(lateral[half] / strain[half]),
         platen_speed=speed,
         specimen=spec,
+        cracks=sim.cracks,
     )
 
 
@@ -208,7 +210,7 @@ def uniaxial_compression(
 class BrazilianResult:
     """A virtual Brazilian test: jaw closure (m) and force (N per metre of thickness) per record,
     cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa; jaw_ratio is the jaws'
-    radius over the disk's (None: flat platens)."""
+    radius over the disk's (None: flat platens); cracks, the crack log (Simulation.cracks)."""
 
     closure: np.ndarray
     force: np.ndarray
@@ -219,6 +221,7 @@ class BrazilianResult:
     diameter: float
     jaw_ratio: float | None
     specimen: Specimen = field(repr=False)
+    cracks: np.ndarray = field(repr=False, default=None)
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab brazilian` writes them to summary.json."""
@@ -339,6 +342,7 @@ def brazilian(
         diameter=float(gap0),
         jaw_ratio=jaw_ratio,
         specimen=spec,
+        cracks=sim.cracks,
     )
 
 

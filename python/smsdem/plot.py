@@ -144,7 +144,16 @@ def cracks(r) -> Figure:
     fig, ax = _figure((8.0, 5.0))
     snap = r.snapshots[-1]
     _draw_particles(ax, r, snap)
-    c, modes = _cracks(r)
+    draw_cracks(ax, r.cracks, r.radii)
+    ax.set_title(_title(r, "Cracks"))
+    return fig
+
+
+def draw_cracks(ax, cracks, radii) -> None:
+    """Each crack of the log `cracks` as a short segment along the broken bond's crack plane, one
+    mean diameter of its two particles (`radii`, m) long, tensile red and shear blue, with a legend
+    of the counts."""
+    c, modes = cracks, np.asarray(cracks["mode"]).astype(str)
     handles = []
     for mode, colour in MODE_COLOURS.items():
         sel = modes == mode
@@ -154,15 +163,13 @@ def cracks(r) -> Figure:
             ok = norm > 0  # the crack plane is normal to the bond normal; horizontal if it is unknown
             t = np.column_stack([np.where(ok, -ny / np.where(ok, norm, 1.0), 1.0),
                                  np.where(ok, nx / np.where(ok, norm, 1.0), 0.0)])
-            rad = np.asarray(r.radii, dtype=float)
+            rad = np.asarray(radii, dtype=float)
             half = 0.5 * (rad[c["i"][sel]] + rad[c["j"][sel]])[:, None] * t
             mid = np.column_stack([c["x"][sel], c["y"][sel]]).astype(float)
             segs = np.stack([mid - half, mid + half], axis=1) * MM
             ax.add_collection(LineCollection(segs, colors=colour, linewidths=1.2, zorder=2), autolim=False)
         handles.append(Line2D([], [], color=colour, lw=2, label=f"{mode} ({int(sel.sum())})"))
     ax.legend(handles=handles, fontsize=8, loc="lower left")
-    ax.set_title(_title(r, "Cracks"))
-    return fig
 
 
 def cumulative_cracks(r) -> Figure:

@@ -1,0 +1,102 @@
+"""Figures of the virtual lab tests (smsdem.lab): the loading curve with the crack counts, the
+specimen with its cracks coloured by mode, and the Mohr-Coulomb envelope through the biaxial peaks.
+
+Each function takes a result of smsdem.lab and returns a matplotlib Figure, built without pyplot
+as in smsdem.plot. Inputs are SI; the figures show MPa, kN/m, mm and percent strain.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .lab import BiaxialResult, BrazilianResult, CompressionResult
+from .plot import KN, MM, MODE_COLOURS, MPA, _draw_particles, _figure, _save, draw_cracks
+
+
+def _crack_axis(ax, x, tensile, shear):
+    """The cumulative crack counts on a second y axis, tensile and shear in their mode colours."""
+    twin = ax.twinx()
+    twin.plot(x, tensile, color=MODE_COLOURS["tensile"], lw=0.9, ls="--", label="tensile cracks")
+    twin.plot(x, shear, color=MODE_COLOURS["shear"], lw=0.9, ls="--", label="shear cracks")
+    twin.set_ylabel("cracks (cumulative)")
+    twin.legend(fontsize=8, loc="center right")
+
+
+def curve(result) -> Figure:
+    """The loading curve with the cumulative cracks: axial stress against axial strain for a
+    uniaxial test (the UCS and the secant modulus marked), force against closure for a Brazilian
+    disk (its tensile strength in the title), one stress-strain curve per confinement for biaxial
+    tests."""
+    fig, ax = _figure()
+    rock = result.specimen.rock.name
+    if isinstance(result, CompressionResult):
+        strain = 100.0 * result.axial_strain
+        ax.plot(strain, result.axial_stress * MPA, color="k", lw=1.2, label="axial stress")
+        ax.plot(strain, strain / 100.0 * result.young_modulus_pa * MPA, color="0.5", lw=0.8, ls=":",
+                label=f"E = {result.young_modulus_pa / 1e9:.2f} GPa (secant at half the peak)")
+        ax.set_ylim(0.0, 1.1 * result.ucs_pa * MPA)
+        ax.set(xlabel="axial strain (%)", ylabel="axial stress (MPa)",
+               title=f"Uniaxial compression \u2014 {rock}: UCS {result.ucs_pa * MPA:.2f} MPa")
+        _crack_axis(ax, strain, result.cracks_tensile, result.cracks_shear)
+    elif isinstance(result, BrazilianResult):
+        closure = result.closure * MM
+        ax.plot(closure, result.force * KN, color="k", lw=1.2, label="force")
+        ax.set(xlabel="closure of the jaws (mm)", ylabel="force (kN/m)",
+               title=f"Brazilian disk \u2014 {rock}: tensile strength {result.tensile_strength_pa * MPA:.2f} MPa")
+        _crack_axis(ax, closure, result.cracks_tensile, result.cracks_shear)
+    elif isinstance(result, BiaxialResult):
+        for sigma3, columns in zip(result.confining_pa, result.curves):
+            ax.plot(100.0 * columns[0], columns[1] * MPA, lw=1.2, label=f"confined at {sigma3 * MPA:g} MPa")
+        ax.set(xlabel="axial strain (%)", ylabel="axial stress (MPa)", title=f"Biaxial compression \u2014 {rock}")
+    else:
+        raise TypeError(f"result: a result of smsdem.lab, got {type(result).__name__}")
+    ax.legend(fontsize=8, loc="upper left")
+    return fig
+
+
+def specimen_cracks(result) -> Figure:
+    """The specimen as packed (light grey disks) with every crack of the test at the place it formed,
+    tensile red and shear blue."""
+    if getattr(result, "cracks", None) is None:
+        raise TypeError(f"result: a uniaxial or Brazilian result with its crack log, got {type(result).__name__}")
+    spec = result.specimen
+    fig, ax = _figure((5.0, 6.0) if isinstance(result, CompressionResult) else (5.5, 5.5))
+    _draw_particles(ax, SimpleNamespace(radii=spec.radii), SimpleNamespace(positions=spec.positions), cutter=False)
+    draw_cracks(ax, result.cracks, spec.radii)
+    ax.set_title(f"Cracks \u2014 {spec.rock.name}")
+    return fig
+
+
+def envelope(result: BiaxialResult) -> Figure:
+    """The biaxial peaks against their confinement with the Mohr-Coulomb line fitted through them
+    (sigma1 = sigma_c + q sigma3), its cohesion and friction angle in the legend."""
+    fig, ax = _figure((6.0, 4.5))
+    s3 = np.asarray(result.confining_pa) * MPA
+    ax.plot(s3, np.asarray(result.peak_stress_pa) * MPA, "o", color="k", label="peak stress")
+    if result.fit is not None:
+        line = np.linspace(0.0, 1.1 * s3.max(), 50)
+        f = result.fit
+        ax.plot(line, f.ucs_pa * MPA + f.slope * line, color="tab:red", lw=1.0,
+                label=f"Mohr-Coulomb: c {f.cohesion_pa * MPA:.2f} MPa, phi {f.friction_angle_deg:.1f} deg")
+    ax.set(xlabel="confining stress sigma3 (MPa)", ylabel="peak axial stress sigma1 (MPa)",
+           title=f"Envelope \u2014 {result.specimen.rock.name}")
+    ax.set_xlim(left=0.0)
+    ax.legend(fontsize=8, loc="upper left")
+    return fig
+
+
+def save_lab_figures(result, out_dir) -> list[Path]:
+    """Write the figures of one lab test as PNGs into `out_dir`: curve.png, and cracks.png (uniaxial,
+    Brazilian) or envelope.png (biaxial)."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    figures = {"curve": curve(result)}
+    if isinstance(result, BiaxialResult):
+        figures["envelope"] = envelope(result)
+    else:
+        figures["cracks"] = specimen_cracks(result)
+    return [_save(fig, out / f"{name}.png") for name, fig in figures.items()]
