@@ -164,9 +164,9 @@ def _workers(args, command: str) -> int | None:
 
 def _common(parser) -> None:
     parser.add_argument("--rock", choices=sorted(ROCKS), default="black",
-                        help="black: calibrated to the paper's Table 2 (UCS, tensile strength, E, c, phi); white: its "
-                             "Table 3 until calibrated; paper-black, paper-white: Table 3 as printed")
-    parser.add_argument("--out", required=True, help="folder for summary.json and curve.csv")
+                        help="black, white: calibrated to the paper's Table 2 (UCS, tensile strength, E, c, phi); "
+                             "paper-black, paper-white: Table 3 as printed")
+    parser.add_argument("--out", required=True, help="folder for summary.json, the curves (CSV) and figures/")
     parser.add_argument("--seed", type=int, default=0, help="packing seed")
     parser.add_argument("--platen-speed", type=float,
                         help="closing speed of the platens, m/s (default: the test's own, 0.025 for ucs and brazilian, "
