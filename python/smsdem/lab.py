@@ -84,7 +84,7 @@ class CompressionResult:
     poisson_ratio: float
     platen_speed: float
     specimen: Specimen = field(repr=False)
-    cracks: np.ndarray = field(repr=False, default=None)
+    cracks: np.ndarray = field(repr=False)
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab ucs` writes them to summary.json."""
@@ -221,7 +221,7 @@ class BrazilianResult:
     diameter: float
     jaw_ratio: float | None
     specimen: Specimen = field(repr=False)
-    cracks: np.ndarray = field(repr=False, default=None)
+    cracks: np.ndarray = field(repr=False)
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab brazilian` writes them to summary.json."""

@@ -61,8 +61,8 @@ def curve(result) -> Figure:
 def specimen_cracks(result) -> Figure:
     """The specimen as packed (light grey disks) with every crack of the test at the place it formed,
     tensile red and shear blue."""
-    if getattr(result, "cracks", None) is None:
-        raise TypeError(f"result: a uniaxial or Brazilian result with its crack log, got {type(result).__name__}")
+    if not isinstance(result, (CompressionResult, BrazilianResult)):
+        raise TypeError(f"result: a uniaxial or Brazilian result (they carry the crack log), got {type(result).__name__}")
     spec = result.specimen
     fig, ax = _figure((5.0, 6.0) if isinstance(result, CompressionResult) else (5.5, 5.5))
     _draw_particles(ax, SimpleNamespace(radii=spec.radii), SimpleNamespace(positions=spec.positions), cutter=False)
