@@ -94,6 +94,25 @@ def test_a_sweep_of_nothing_is_refused(tmp_path):
         sweep([3], tmp_path)
 
 
+def test_a_process_pool_that_forks_is_refused_before_any_work(tmp_path, monkeypatch):
+    """A worker forked after this process ran the core would wait for ever on the core's
+    thread-pool locks: sweep, calibrate and lab_values refuse such a pool before packing a thing."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    import smsdem as sd
+    from smsdem import calibrate as cal
+
+    monkeypatch.setattr(cal, "Specimen", None)  # packing anything would raise AttributeError
+    targets = cal.Targets(ucs_pa=33.73e6, tensile_strength_pa=3.84e6, young_modulus_pa=9.85e9)
+    with ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("fork")) as pool:
+        for call in (lambda: sweep([small(0.0)], tmp_path, executor=pool), lambda: cal.lab_values(sd.BLACK, executor=pool),
+                     lambda: cal.calibrate(sd.BLACK, targets, executor=pool, progress=False)):
+            with pytest.raises(ValueError, match='^executor: a process pool that forks.*get_context\\("spawn"\\)'):
+                call()
+    assert not any(tmp_path.iterdir()), "nothing was written"
+
+
 def test_a_sweep_file_expands_to_its_product_and_explicit_cases():
     spec = {"base": {"scale": 0.05, "distance": "2mm"}, "product": {"rock": ["black", "white"], "pressure": ["0MPa", "10MPa"]},
             "case": [{"rock": "black", "pressure": "30MPa", "seed": 2}]}

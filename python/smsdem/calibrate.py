@@ -31,6 +31,7 @@ from . import _validate as check
 from .lab import biaxial, brazilian, mohr_coulomb_cohesion, mohr_coulomb_fit, platen_keyword, uniaxial_compression
 from .materials import Rock
 from .specimen import Specimen
+from .sweeps import as_executor
 
 #: Part of the way to each fixed point a trial moves (as a power of the measured ratio).
 DAMPING = 0.7
@@ -177,8 +178,8 @@ def lab_values(rock: Rock, *, seeds=(0, 1, 2), width: float = 0.025, height: flo
     mean UCS, Young's modulus and tensile strength (Pa), and the envelope through every specimen's
     biaxial peaks at `confining` (Pa; the paper's 2, 5, 8, 10 MPa by default): friction_angle_deg,
     cohesion_pa (Table 2's kind) and envelope_cohesion_pa. `executor` runs the tests side by side (a
-    process pool must spawn its workers, mp_context=multiprocessing.get_context("spawn"): a worker
-    forked after the core's thread pool started waits on its locks for ever)."""
+    process pool that forks its workers is refused, see smsdem.sweeps.as_executor)."""
+    executor = None if executor is None else as_executor(executor)
     specimens = [Specimen.rectangle(width, height, rock, seed=k) for k in seeds]
     disks = [Specimen.disk(diameter, rock, seed=k) for k in seeds]
     return _measure(rock, specimens, disks, platen_speed, tuple(confining), executor)
@@ -242,6 +243,7 @@ def calibrate(
         factors["bond_friction_angle"] = start.bond.friction_angle
     if isinstance(specimens, bool) or not isinstance(specimens, int) or specimens < 1:
         raise ValueError(f"specimens: a whole number >= 1 of packings to average over, got {specimens!r}")
+    executor = None if executor is None else as_executor(executor)
     rectangles = [Specimen.rectangle(width, height, start, seed=seed + k) for k in range(specimens)]
     disks = [Specimen.disk(diameter, start, seed=seed + k) for k in range(specimens)]
     history, best = [], None

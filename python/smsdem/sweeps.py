@@ -156,13 +156,19 @@ def local_executor(workers: int | None = None) -> cf.Executor:
                                   max_tasks_per_child=1)
 
 
-def _executor(executor):
+def as_executor(executor):
     """A concurrent.futures executor for `executor`: a Dask Client becomes its executor (tasks
-    not deduplicated)."""
+    not deduplicated). A process pool that forks its workers is refused: a child forked after
+    this process ran the core inherits the core's thread-pool locks held by threads it does not
+    have, and waits on them for ever."""
     if hasattr(executor, "get_executor"):
         return executor.get_executor(pure=False)
     if not isinstance(executor, cf.Executor) and not hasattr(executor, "submit"):
         raise ValueError(f"executor: a concurrent.futures.Executor or a dask.distributed.Client, got {type(executor).__name__}")
+    context = getattr(executor, "_mp_context", None)
+    if isinstance(executor, cf.ProcessPoolExecutor) and context is not None and context.get_start_method() == "fork":
+        raise ValueError("executor: a process pool that forks its workers hangs once this process has run the core; "
+                         "make it with mp_context=multiprocessing.get_context(\"spawn\"), or use smsdem.sweeps.local_executor()")
     return executor
 
 
@@ -199,7 +205,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
         workers = min(workers or os.cpu_count() or 1, len(todo))
         share = max(1, (os.cpu_count() or 1) // workers)
         todo = {k: c if c.threads is not None else replace(c, threads=share) for k, c in todo.items()}
-    pool = [InProcess() if inline else local_executor(workers) if own else _executor(executor)]
+    pool = [InProcess() if inline else local_executor(workers) if own else as_executor(executor)]
     rows: dict[str, dict] = {}
     attempts = dict.fromkeys(todo, 0)
     running = {}

@@ -52,6 +52,9 @@ struct Outputs {
     boundary: Vec<bool>,
 }
 
+/// Where a submitted readback's mapping reports its outcome (set by wgpu's callback).
+type Readback = Arc<Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>;
+
 /// The device buffers of one fluid and what has been uploaded to them.
 pub struct GpuFluid {
     ctx: Arc<Context>,
@@ -66,7 +69,7 @@ pub struct GpuFluid {
     /// Fail the next update as a lost device would (`inject_fault`).
     injected: bool,
     /// The readback of a submitted update: where its mapping's outcome lands, its particle count.
-    in_flight: Option<(Arc<Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>, usize)>,
+    in_flight: Option<(Readback, usize)>,
     /// Wait for each phase, to time it (benchmarks); off, the update overlaps the DEM.
     pub profile: bool,
     pub timings: Timings,

@@ -148,7 +148,7 @@ impl GpuFluid {
         let limits = &self.ctx.limits;
         let largest = (std::mem::size_of::<Site>() * particles).max(4 * neighbours) as u64;
         let groups = (particles as u64).div_ceil(WORKGROUP as u64);
-        if largest > limits.max_storage_buffer_binding_size as u64 || largest > limits.max_buffer_size {
+        if largest > limits.max_storage_buffer_binding_size || largest > limits.max_buffer_size {
             return Err(Error::Device {
                 message: format!(
                     "{particles} particles with {neighbours} kernel neighbours need a {largest}-byte buffer; {} binds at most {} bytes",
