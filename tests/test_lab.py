@@ -4,6 +4,7 @@ import json
 import math
 import subprocess
 import sys
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -185,15 +186,63 @@ def test_the_friction_angle_lever_moves_phi_b_part_of_the_angle_missed_within_it
     wanted = {"ucs_pa": 30e6, "tensile_strength_pa": 3e6, "young_modulus_pa": 10e9, "friction_angle_deg": 32.0}
     got = {"ucs_pa": 30e6, "tensile_strength_pa": 3e6, "young_modulus_pa": 10e9, "friction_angle_deg": 22.0}
     factors = {"stiffness": 1.0, "strength": 1.0, "tension": 1.0, "bond_friction_angle": 30.0}
-    _step(factors, got, wanted)
+    _step(factors, [{**factors, **got}], wanted)
     # Every other target met: only phi_b moves, by DAMPING times the 10 degrees missed.
     assert factors == {"stiffness": 1.0, "strength": 1.0, "tension": 1.0, "bond_friction_angle": 30.0 + DAMPING * 10.0}
     factors["bond_friction_angle"] = 58.0
-    _step(factors, got, wanted)
+    _step(factors, [{**factors, **got}], wanted)
     assert factors["bond_friction_angle"] == BOND_FRICTION_RANGE[1]
     # No envelope could be fitted (NaN): phi_b stays where it is.
-    _step(factors, {**got, "friction_angle_deg": float("nan")}, wanted)
+    _step(factors, [{**factors, **got, "friction_angle_deg": float("nan")}], wanted)
     assert factors["bond_friction_angle"] == BOND_FRICTION_RANGE[1]
+
+
+def synthetic_lab(monkeypatch, start, response, ucs_response=0.0):
+    """Replace the lab tests of a calibration with a rock whose E scales with the moduli, UCS with
+    the bond strengths (and with the tension factor to `ucs_response`), and T/UCS with the tension
+    factor to `response`; the start measures E 10 GPa, UCS 30 MPa, T 3 MPa."""
+    from smsdem import calibrate as cal
+
+    def measure(rock, specimens, disks, platen_speed, confining, executor):
+        strength = rock.bond.cohesion / start.bond.cohesion
+        tension = rock.bond.tensile_strength / start.bond.tensile_strength / strength
+        ucs = 30e6 * strength * tension**ucs_response
+        return {"young_modulus_pa": 10e9 * rock.contact.modulus / start.contact.modulus, "ucs_pa": ucs,
+                "tensile_strength_pa": 0.1 * ucs * tension**response}
+
+    monkeypatch.setattr(cal, "_measure", measure)
+    monkeypatch.setattr(cal, "Specimen", mock.Mock())
+
+
+def test_the_tension_step_uses_the_response_it_measured(monkeypatch):
+    from smsdem.calibrate import Targets, calibrate, tension_response
+
+    # T/UCS follows the bond tensile strength to the power 0.5 only: the fixed point assumed
+    # (power 1, damped) would need 8 trials to close a factor 2 to 5 %; the measured response, 4.
+    synthetic_lab(monkeypatch, sd.BLACK, response=0.5)
+    result = calibrate(sd.BLACK, Targets(ucs_pa=30e6, tensile_strength_pa=6e6, young_modulus_pa=10e9), trials=5,
+                       progress=False)
+    assert result.message == "all targets met" and len(result.trials) == 4, result.message
+    assert tension_response(result.trials) == pytest.approx(0.5)
+    assert result.rock.bond.tensile_strength / sd.BLACK.bond.tensile_strength == pytest.approx(4.0, rel=0.05 / 0.5)
+
+
+def test_a_tension_lever_that_moves_nothing_is_held_and_named(monkeypatch):
+    from smsdem.calibrate import DAMPING, TENSION_RESPONSE_MIN, Targets, calibrate, tension_response
+
+    # The white rock's stall: lowering the bond tensile strength weakens the UCS as much as T.
+    synthetic_lab(monkeypatch, sd.BLACK, response=0.0, ucs_response=0.5)
+    result = calibrate(sd.BLACK, Targets(ucs_pa=30e6, tensile_strength_pa=1.5e6, young_modulus_pa=10e9), trials=6,
+                       progress=False)
+    tensions = [t["tension"] for t in result.trials]
+    assert tensions[0] == 1.0 and tensions[1] < 0.7, "the first step is the fixed point's"
+    assert tensions[2:] == [tensions[1]] * 4, "then held: T/UCS did not move"
+    assert abs(tension_response(result.trials)) < 1e-12 < TENSION_RESPONSE_MIN
+    assert "tensile_strength_pa by +" in result.message and f"; the tension factor was held at {0.5**DAMPING:.3g}: " in result.message
+    assert "Rock.bond_gap" in result.message
+    # Held, the strength lever brings the UCS back; T/UCS stays twice the target's.
+    last = result.trials[-1]
+    assert last["ucs_pa"] == pytest.approx(30e6, rel=0.05) and last["tensile_strength_pa"] == pytest.approx(3e6, rel=0.05)
 
 
 def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_derives(tmp_path):

@@ -7,6 +7,12 @@ compression and the Brazilian test and moves every factor part of the way (the m
 the power 0.7) towards its fixed point, since the measurements are noisy; the tension factor is
 kept within [0.2, 5] of the start. Every trial is recorded.
 
+T/UCS does not always follow the bond tensile strength: where the bonds of the uniaxial specimen
+break in tension too, lowering it weakens both tests alike, and the ratio is set by the packing's
+structure (the bond gap) instead. So once the tension factor has moved, its step uses the response
+measured, d ln(T/UCS) / d ln(tension), and the lever is held, and the outcome says so, when that
+response is below TENSION_RESPONSE_MIN: pushing it further only spends trials.
+
 With a friction-angle target, each trial also runs biaxial tests, and the bond friction angle phi_b
 is the fourth lever: a steeper bond shear strength steepens the envelope (benchmarks/friction.py
 --grid), so phi_b moves by part of the angle missed, starting from the rock's own. The friction
@@ -35,6 +41,13 @@ from .sweeps import as_executor
 
 #: Part of the way to each fixed point a trial moves (as a power of the measured ratio).
 DAMPING = 0.7
+#: The response of ln(T/UCS) to ln(tension factor) below which the tension lever is held.
+TENSION_RESPONSE_MIN = 0.2
+#: The least move of ln(tension factor) between two trials that measures a response (smaller ones
+#: drown in the trials' scatter of a few percent).
+TENSION_MOVE_MIN = 0.05
+#: The most a trial multiplies or divides the tension factor by.
+TENSION_STEP_MAX = 2.0
 #: The bond friction angles the search may try, degrees.
 BOND_FRICTION_RANGE = (0.0, 60.0)
 
@@ -265,24 +278,51 @@ def calibrate(
                 best = (worst, rock, got, errors)
             if worst <= tolerance:
                 break
-            _step(factors, got, wanted)
+            _step(factors, history, wanted)
     finally:
         if log:
             log.close()
     worst, rock, got, errors = best
     missed = [f"{key} by {100 * e:+.1f} %" for key, e in errors.items() if abs(e) > tolerance]
     message = "all targets met" if not missed else "missed " + ", ".join(missed)
+    response = tension_response(history)
+    if missed and response is not None and response < TENSION_RESPONSE_MIN:
+        message += (f"; the tension factor was held at {factors['tension']:.3g}: T/UCS responds to it by only {response:.2f} "
+                    f"(d ln(T/UCS) / d ln(bond tensile strength)), so the bond tensile strength does not set T/UCS here; "
+                    f"a wider bond gap (Rock.bond_gap, m) raises UCS/T")
     rock = dataclasses.replace(rock, name=name or f"{start.name}, calibrated")
     return Calibration(rock=rock, achieved=got, errors=errors, trials=history, message=message)
 
 
-def _step(factors: dict, got: dict, wanted: dict) -> None:
-    """Move each lever of `factors` part of the way to its fixed point, in place: each macro value
-    is taken to scale in proportion with its factor, and phi to follow phi_b one to one."""
+def _t_over_ucs(values: dict) -> float:
+    return values["tensile_strength_pa"] / values["ucs_pa"]
+
+
+def tension_response(history: list[dict]) -> float | None:
+    """d ln(T/UCS) / d ln(tension factor) between the last trial of `history` and the latest one
+    before it whose tension factor differs by at least TENSION_MOVE_MIN in its logarithm; None
+    before there are two such trials."""
+    last = history[-1]
+    for earlier in reversed(history[:-1]):
+        moved = math.log(last["tension"] / earlier["tension"])
+        if abs(moved) >= TENSION_MOVE_MIN:
+            return math.log(_t_over_ucs(last) / _t_over_ucs(earlier)) / moved
+    return None
+
+
+def _step(factors: dict, history: list[dict], wanted: dict) -> None:
+    """Move each lever of `factors` part of the way to its fixed point from the last trial of
+    `history`, in place: E and the UCS are taken to scale in proportion with their factors, T/UCS
+    with the tension factor to the power of its measured response (1 until measured; the lever
+    held below TENSION_RESPONSE_MIN), and phi to follow phi_b one to one."""
+    got = history[-1]
     factors["stiffness"] *= (wanted["young_modulus_pa"] / got["young_modulus_pa"]) ** DAMPING
     factors["strength"] *= (wanted["ucs_pa"] / got["ucs_pa"]) ** DAMPING
-    ratio = (wanted["tensile_strength_pa"] / wanted["ucs_pa"]) / (got["tensile_strength_pa"] / got["ucs_pa"])
-    factors["tension"] = min(max(factors["tension"] * ratio**DAMPING, 0.2), 5.0)
+    response = tension_response(history)
+    if response is None or response >= TENSION_RESPONSE_MIN:
+        move = (_t_over_ucs(wanted) / _t_over_ucs(got)) ** (DAMPING / (response or 1.0))
+        move = min(max(move, 1.0 / TENSION_STEP_MAX), TENSION_STEP_MAX)
+        factors["tension"] = min(max(factors["tension"] * move, 0.2), 5.0)
     if "bond_friction_angle" in factors and not math.isnan(got["friction_angle_deg"]):
         lo, hi = BOND_FRICTION_RANGE
         moved = factors["bond_friction_angle"] + DAMPING * (wanted["friction_angle_deg"] - got["friction_angle_deg"])
