@@ -227,6 +227,19 @@ def test_the_tension_step_uses_the_response_it_measured(monkeypatch):
     assert result.rock.bond.tensile_strength / sd.BLACK.bond.tensile_strength == pytest.approx(4.0, rel=0.05 / 0.5)
 
 
+def test_the_tension_response_is_not_measured_across_a_move_of_phi_b():
+    from smsdem.calibrate import tension_response
+
+    def trial(tension, phi_b, ratio):
+        return {"tension": tension, "bond_friction_angle": phi_b, "ucs_pa": 30e6, "tensile_strength_pa": ratio * 30e6}
+
+    # phi_b fell 9 degrees while the tension factor fell: T/UCS rose, but by phi_b, not tension.
+    assert tension_response([trial(1.0, 35.0, 0.144), trial(0.88, 26.0, 0.148)]) is None
+    # Across the earlier trial at the same phi_b, the tension factor's own response.
+    history = [trial(1.0, 26.2, 0.150), trial(0.9, 35.0, 0.160), trial(0.8, 26.0, 0.150 * 0.8**0.5)]
+    assert tension_response(history) == pytest.approx(0.5)
+
+
 def test_a_tension_lever_that_moves_nothing_is_held_and_named(monkeypatch):
     from smsdem.calibrate import DAMPING, TENSION_RESPONSE_MIN, Targets, calibrate, tension_response
 

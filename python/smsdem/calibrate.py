@@ -46,6 +46,9 @@ TENSION_RESPONSE_MIN = 0.2
 #: The least move of ln(tension factor) between two trials that measures a response (smaller ones
 #: drown in the trials' scatter of a few percent).
 TENSION_MOVE_MIN = 0.05
+#: The most the bond friction angle may differ, degrees, between two trials that measure the
+#: tension factor's response: phi_b moves T/UCS too (benchmarks/friction.py --grid).
+TENSION_PHI_B_STEADY = 1.0
 #: The most a trial multiplies or divides the tension factor by.
 TENSION_STEP_MAX = 2.0
 #: The bond friction angles the search may try, degrees.
@@ -300,12 +303,14 @@ def _t_over_ucs(values: dict) -> float:
 
 def tension_response(history: list[dict]) -> float | None:
     """d ln(T/UCS) / d ln(tension factor) between the last trial of `history` and the latest one
-    before it whose tension factor differs by at least TENSION_MOVE_MIN in its logarithm; None
-    before there are two such trials."""
+    before it whose tension factor differs by at least TENSION_MOVE_MIN in its logarithm and whose
+    bond friction angle (when searched) by at most TENSION_PHI_B_STEADY; None before there are two
+    such trials."""
     last = history[-1]
     for earlier in reversed(history[:-1]):
         moved = math.log(last["tension"] / earlier["tension"])
-        if abs(moved) >= TENSION_MOVE_MIN:
+        steady = abs(last.get("bond_friction_angle", 0.0) - earlier.get("bond_friction_angle", 0.0)) <= TENSION_PHI_B_STEADY
+        if abs(moved) >= TENSION_MOVE_MIN and steady:
             return math.log(_t_over_ucs(last) / _t_over_ucs(earlier)) / moved
     return None
 
