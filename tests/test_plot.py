@@ -159,6 +159,21 @@ def test_pressure_trends_writes_three_files_and_fits_lines(tmp_path):
     assert len(fits) == 4
 
 
+def test_the_trend_figures_draw_the_spread_over_seeds_as_error_bars():
+    rows = sweep_rows()
+    ax = plot.force_trend_figure(rows).axes[0]
+    assert not any(c.has_yerr for c in ax.containers), "one seed: no error bars"
+    for row in rows:
+        row["mean_force_n_per_m_std"], row["specific_energy_j_per_m3_std"] = 2e3, 0.5e6
+    ax = plot.force_trend_figure(rows).axes[0]
+    bars = [c for c in ax.containers if c.has_yerr]
+    assert len(bars) == 2, "the mean force of each rock; the mean peak force has no spread"
+    segments = bars[0].lines[2][0].get_segments()
+    assert [seg[1][1] - seg[0][1] for seg in segments] == pytest.approx([4.0] * 4), "+- 2 kN/m"
+    se = plot.specific_energy_figure(rows).axes[0]
+    assert [seg[1][1] - seg[0][1] for seg in se.containers[0].lines[2][0].get_segments()] == pytest.approx([1.0] * 4)
+
+
 def test_fit_label_and_degenerate_fits():
     assert plot.fit_label(-0.5, -2.0) == "y = -0.50x - 2.00"
     assert np.isnan(plot.fit_line([1.0], [2.0])[0])

@@ -325,6 +325,14 @@ def _column(rows, key, scale=1.0) -> np.ndarray:
     return np.array([float(row[key]) if row.get(key) is not None else np.nan for row in rows]) * scale
 
 
+def _spread(rows, key, scale=1.0) -> np.ndarray | None:
+    """The sample standard deviations over packing seeds (`key`_std, as smsdem.paper's means
+    carry them) for error bars; None where the rows have none."""
+    if not any(row.get(f"{key}_std") is not None for row in rows):
+        return None
+    return np.nan_to_num(_column(rows, f"{key}_std", scale))
+
+
 def _trend_axes(title: str, ylabel: str):
     fig, ax = _figure((6.5, 4.5))
     ax.set_xlabel("ambient pressure (MPa)")
@@ -347,7 +355,8 @@ def crack_ratio_figure(rows) -> Figure:
 
 def force_trend_figure(rows) -> Figure:
     """Mean force and mean peak force (kN/m) against ambient pressure (MPa) per rock, each with a
-    dashed least-squares line whose equation "y = a x + b" is its legend entry (paper Fig. 16)."""
+    dashed least-squares line whose equation "y = a x + b" is its legend entry (paper Fig. 16);
+    error bars of one standard deviation over the packing seeds where the rows carry them."""
     fig, ax = _trend_axes("Cutting force vs pressure", "force (kN/m)")
     for k, (rock, rs) in enumerate(_by_rock(rows).items()):
         p = _column(rs, "ambient_pressure_pa", MPA)
@@ -355,7 +364,7 @@ def force_trend_figure(rows) -> Figure:
                                          ("mean_peak_force_n_per_m", "mean peak force", "s", 1)):
             colour = _TAB20[(2 * k + shade) % len(_TAB20)]
             f = _column(rs, key, KN)
-            ax.plot(p, f, marker, color=colour, label=f"{rock}, {name}")
+            ax.errorbar(p, f, yerr=_spread(rs, key, KN), fmt=marker, color=colour, capsize=3, label=f"{rock}, {name}")
             a, b = fit_line(p, f)
             if np.isfinite(a):
                 xs = np.array([np.nanmin(p), np.nanmax(p)])
@@ -365,11 +374,13 @@ def force_trend_figure(rows) -> Figure:
 
 
 def specific_energy_figure(rows) -> Figure:
-    """Specific energy (MJ/m^3) against ambient pressure (MPa), one line per rock (paper Fig. 19)."""
+    """Specific energy (MJ/m^3) against ambient pressure (MPa), one line per rock (paper Fig. 19),
+    with error bars of one standard deviation over the packing seeds where the rows carry them."""
     fig, ax = _trend_axes("Specific energy vs pressure", "specific energy (MJ/m$^3$)")
+    key = "specific_energy_j_per_m3"
     for rock, rs in _by_rock(rows).items():
-        ax.plot(_column(rs, "ambient_pressure_pa", MPA), _column(rs, "specific_energy_j_per_m3", MPA),
-                "o-", label=rock)
+        ax.errorbar(_column(rs, "ambient_pressure_pa", MPA), _column(rs, key, MPA), yerr=_spread(rs, key, MPA), fmt="o-",
+                    capsize=3, label=rock)
     ax.legend(fontsize=8)
     return fig
 
