@@ -1,7 +1,7 @@
 // Stage 3, one thread per particle gathering over its kernel neighbours (the CPU's
-// `pressure_gradient`): the difference-form gradient of the new pressures and the coupling force
-// -grad p pi R^2 t the DEM applies in its next step; none on free-surface particles under the
-// paper's rule.
+// `pressure_gradient`): the symmetric gradient of the new pressures' excess over the ambient
+// pressure and the coupling force -grad p pi R^2 t the DEM applies in its next step; none on
+// free-surface particles under the paper's rule.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> sites: array<Site>;
@@ -23,7 +23,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let me = sites[i].x;
-    let p = pressure[i];
+    let excess = pressure[i] - params.ambient;
     var grad = vec2<f64>(0.0, 0.0);
     for (var k = start[i]; k < start[i + 1u]; k++) {
         let j = neighbours[k];
@@ -33,7 +33,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         if r2 >= params.support2 {
             continue;
         }
-        let w = other.volume * gradient_factor(r2) * (pressure[j] - p);
+        let w = other.volume * gradient_factor(r2) * (excess + (pressure[j] - params.ambient));
         grad = vec2<f64>(grad.x + w * dx.x, grad.y + w * dx.y);
     }
     force[i] = vec2<f64>(-grad.x * area[i], -grad.y * area[i]);

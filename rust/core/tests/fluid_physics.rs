@@ -36,6 +36,8 @@ on_both_backends!(
     a_dilating_bonded_specimen_develops_suction_only_under_water_pressure,
     a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back,
     a_suction_inside_confines_the_surface_layer,
+    the_pore_pressure_exerts_no_net_force_on_a_free_block,
+    a_loose_grain_in_a_pore_is_held_not_flung_by_the_pressure_it_raises,
 );
 
 const R: f64 = 0.5e-3;
@@ -250,4 +252,57 @@ fn a_suction_inside_confines_the_surface_layer(backend: Backend) {
     let (paper, none) = confined_surface(backend, 10e6, false);
     assert_eq!(none, 0.0, "the paper's rule pushes no surface particle");
     assert!(paper > 0.5 * skin, "without the surface push the skin carries less compression: {paper:.3e} vs {skin:.3e} N/m");
+}
+
+fn the_pore_pressure_exerts_no_net_force_on_a_free_block(backend: Backend) {
+    // The water outside is at the ambient pressure, so the pore pressure's net force on the rock,
+    // -integral of grad p over the rock = -(p - p0) on its surface, is zero whatever the pressures
+    // inside: the pairwise forces of the gradient cancel (momentum is conserved).
+    let (x, _) = hex_block(20, 15, R);
+    let n = x.len();
+    let particles = ParticleInput { radius: vec![R; n], position: x, ..Default::default() };
+    let mut sim = simulate(backend, wet(pore_fluid(0.0), 20e6, 1e9), particles, BondInput::default());
+    let mut seed = 7;
+    let p = (0..n).map(|_| 20e6 + 10e6 * (lcg(&mut seed) - 0.5)).collect();
+    sim.set_pore_pressure(p).unwrap();
+    let force = &sim.fluid().unwrap().force;
+    let net = force.iter().fold([0.0; 2], |s, f| [s[0] + f[0], s[1] + f[1]]);
+    let scale: f64 = force.iter().map(|f| f[0].hypot(f[1])).sum();
+    assert!(scale > 0.0);
+    assert!(net[0].hypot(net[1]) < 1e-12 * scale, "net fluid force {net:?} N/m against {scale:.3e} N/m in all");
+}
+
+fn a_loose_grain_in_a_pore_is_held_not_flung_by_the_pressure_it_raises(backend: Backend) {
+    // A small grain loose in a vacancy of a fixed saturated block, in the second row under the free
+    // surface (inside, but its kernel support cut by the surface), undrained at 30 MPa, set moving
+    // into the rock at 1 m/s. The water it squeezes must push it back, as a spring: it stops short
+    // of the grains below and never moves faster than it started. (A gradient whose own-pressure
+    // term pushed a compressed grain towards its neighbours fed on itself: this grain reached
+    // 51 m/s and hit the grains below, and in a cut at 30 MPa one grain reached 1.9 km/s.)
+    let (cols, rows) = (15, 13);
+    let (x, _) = hex_block(cols, rows, R);
+    let row = 3f64.sqrt() * R * (rows - 2) as f64;
+    let middle = 0.5 * x.iter().map(|q| q[0]).fold(0.0, f64::max);
+    let in_row = (0..x.len()).filter(|&k| (x[k][1] - row).abs() < 1e-9);
+    let hole = in_row.min_by(|&a, &b| (x[a][0] - middle).abs().total_cmp(&(x[b][0] - middle).abs())).unwrap();
+    let (n, centre, r) = (x.len(), x[hole], 0.3 * R);
+    let mut radius = vec![R; n];
+    radius[hole] = r;
+    let mut velocity = vec![[0.0; 2]; n];
+    velocity[hole] = [0.0, -1.0];
+    let fixed = (0..n).map(|k| k != hole).collect();
+    let particles = ParticleInput { radius, position: x, velocity: Some(velocity), fixed: Some(fixed), ..Default::default() };
+    let mut sim = simulate(backend, wet(pore_fluid(0.0), 30e6, 1e9), particles, BondInput::default());
+    assert!(!sim.fluid().unwrap().boundary[hole], "the grain's pore is inside the rock");
+    let gap = R - r; // to the grains around it
+    let (mut reach, mut fastest) = (0.0_f64, 0.0_f64);
+    for _ in 0..2000 {
+        sim.step(5).unwrap();
+        let p = sim.particles();
+        reach = reach.max((p.position[hole][0] - centre[0]).hypot(p.position[hole][1] - centre[1]));
+        fastest = fastest.max(p.velocity[hole][0].hypot(p.velocity[hole][1]));
+    }
+    assert!(reach > 0.005 * R, "the grain moves: {reach:.3e} m");
+    assert!(reach < 0.5 * gap, "the pressure must stop it well before it touches: reach {reach:.3e} m, gap {gap:.3e} m");
+    assert!(fastest < 1.0 + 1e-3, "the fluid must not speed it up: {fastest:.4} m/s");
 }

@@ -337,7 +337,7 @@ impl FluidState {
                 [0.0; 2]
             } else {
                 let list = start[i] as usize..start[i + 1] as usize;
-                let g = pressure_gradient(i, &sites, &listed[list.clone()], &weights[list]);
+                let g = pressure_gradient(i, &sites, &listed[list.clone()], &weights[list], ambient);
                 let area = std::f64::consts::PI * radius[i] * radius[i] * THICKNESS;
                 [-g[0] * area, -g[1] * area]
             };

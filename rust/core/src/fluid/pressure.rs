@@ -12,7 +12,18 @@
 //!   the flux lost with the cut support: it halved the consolidation error (tests/fluid_physics.rs).
 //!   The paper's Eq. 11 as printed (`Diffusion::Paper`) is the plain sum without the factor 2, half
 //!   the Laplacian (1.93 instead of 4 for x^2 + y^2 on a lattice);
-//! - difference-form gradient grad p_i = sum_j V_j (p_j - p_i) F dx, exactly zero for uniform p.
+//! - symmetric gradient of the excess over the ambient pressure p0,
+//!   grad p_i = sum_j V_j ((p_i - p0) + (p_j - p0)) F dx: exactly zero at the ambient pressure, and
+//!   the forces -grad p_i pi R_i^2 t it gives are pairwise equal and opposite (pi R^2 t / V is the
+//!   same 1 - n0 for every particle), so the pore pressure's net force on the rock is zero, as it
+//!   is in the continuum with the water outside at p0. Not physics.md's difference form
+//!   sum_j V_j (p_j - p_i) F dx: where a particle's support is cut (near a free surface, in a
+//!   crack) that form's own-pressure term, -(p_i - p0) sum_j V_j F dx, pushes a compressed
+//!   particle towards its neighbours, compressing it further. That fed on itself: in a cut of the
+//!   white rock at 30 MPa one grain reached 1.9 km/s and the fluid did 126 times the tool's work
+//!   (benchmarks/RESULTS.md, "A grain flung by its own pressure"). Here the own-pressure term
+//!   pushes it back, a spring (tests/fluid_physics.rs, `a_loose_grain_in_a_pore_...`). In a full,
+//!   symmetric support the two forms agree (sum_j V_j F dx = 0).
 
 use super::kernel::Wendland;
 #[cfg(target_arch = "x86_64")]
@@ -213,15 +224,16 @@ fn first_pass<V: Lanes<N>, const N: usize>(
     })
 }
 
-/// Difference-form pressure gradient at particle `i`, Pa/m, over its kernel list `listed` with the
-/// weights the first pass found (0 outside the support, which adds nothing).
+/// Pressure gradient at particle `i`, Pa/m, in the symmetric form of the excess over `ambient` (Pa;
+/// module notes), over its kernel list `listed` with the weights the first pass found (0 outside
+/// the support, which adds nothing).
 #[inline]
-pub fn pressure_gradient(i: usize, sites: &[Site], listed: &[u32], weights: &[f64]) -> [f64; 2] {
-    let (me, p) = (sites[i].x, sites[i].p);
+pub fn pressure_gradient(i: usize, sites: &[Site], listed: &[u32], weights: &[f64], ambient: f64) -> [f64; 2] {
+    let (me, excess) = (sites[i].x, sites[i].p - ambient);
     listed.iter().zip(weights).fold([0.0; 2], |grad, (&j, &w)| {
         let other = &sites[j as usize];
         let dx = [other.x[0] - me[0], other.x[1] - me[1]];
-        let w = w * (other.p - p);
+        let w = w * (excess + (other.p - ambient));
         [grad[0] + w * dx[0], grad[1] + w * dx[1]]
     })
 }
