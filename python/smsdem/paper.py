@@ -184,7 +184,7 @@ def _disagreements(rows, scale, seeds) -> list[str]:
         "pore-pressure gradient too, so the water's confinement reaches the cut surface; with the paper's rule "
         "every new crack face spalled under suction and the fluid did tens of times the tool's work; and the "
         "gradient is the symmetric form of the excess over the ambient pressure, whose forces are pairwise equal "
-        "and opposite, where the paper's difference form flung single grains near crack faces at up to km/s.",
+        "and opposite, where the difference form (p_j - p_i) flung single grains near crack faces at up to km/s.",
         "- Shear cracks: the black preset's bond cohesion is "
         f"{BLACK.bond.cohesion / BLACK.bond.tensile_strength:.1f} times its tensile strength, with a bond friction "
         f"angle of {BLACK.bond.friction_angle:.1f} deg; the calibration set both to meet Table 2's friction angle "
