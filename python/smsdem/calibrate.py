@@ -292,7 +292,7 @@ def calibrate(
     if missed and response is not None and response < TENSION_RESPONSE_MIN:
         message += (f"; the tension factor was held at {factors['tension']:.3g}: T/UCS responds to it by only {response:.2f} "
                     f"(d ln(T/UCS) / d ln(bond tensile strength)), so the bond tensile strength does not set T/UCS here; "
-                    f"a wider bond gap (Rock.bond_gap, m) raises UCS/T")
+                    f"the packing's structure does: the bond gap (Rock.bond_gap, m; a wider one raises UCS/T)")
     rock = dataclasses.replace(rock, name=name or f"{start.name}, calibrated")
     return Calibration(rock=rock, achieved=got, errors=errors, trials=history, message=message)
 
