@@ -9,7 +9,7 @@ use crate::contact::linear::{linear_contact, pair_stiffness, wall_stiffness, Lin
 use crate::gather::ParticleLoad;
 use crate::kinematics::{disk_pair_frame, pair_load, relative_velocity, PairFrame, PairLoad};
 use crate::state::{Bond, Contact, Particles};
-use crate::wall::{closest_feature, Wall, WallCandidate, WallContact};
+use crate::wall::{closest_feature, vertex_is_closest, Wall, WallCandidate, WallContact};
 
 /// Pairs per parallel work item; fixed, so chunked sums are the same on any thread count.
 pub const CHUNK: usize = 1024;
@@ -141,7 +141,12 @@ pub fn wall_pass(
         let (q, wall) = (c.particle as usize, &mut walls[c.wall as usize]);
         let (x, r) = (p.position[q], p.radius[q]);
         let (point, d, feature) = closest_feature(wall, c.segment as usize, x);
-        if d >= r || d == 0.0 || next[group..].iter().any(|o| o.feature == feature) {
+        let is_vertex = feature % 2 == 0;
+        if d >= r
+            || d == 0.0
+            || next[group..].iter().any(|o| o.feature == feature)
+            || is_vertex && !vertex_is_closest(wall, feature as usize / 2, x)
+        {
             continue;
         }
         let normal = [(point[0] - x[0]) / d, (point[1] - x[1]) / d];

@@ -370,6 +370,9 @@ impl Simulation {
     pub fn walls(&self) -> &[Wall] {
         &self.walls
     }
+    pub fn wall_contacts(&self) -> &[WallContact] {
+        &self.wall_contacts
+    }
     pub fn wall_history(&self, k: usize) -> Option<&WallHistory> {
         self.wall_history.get(k)
     }

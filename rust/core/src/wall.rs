@@ -4,7 +4,10 @@
 //! A wall of two vertices is one segment; of three or more, a closed polygon. A disk touching a wall
 //! meets its closest feature, a segment's interior or a vertex, with a linear contact of
 //! particle-wall stiffness. A vertex shared by two segments is one feature, so a disk at a corner
-//! gets one contact, not two.
+//! gets one contact, not two; and a vertex is met only where it is the closest point of both
+//! segments, so a disk beside a convex corner whose centre projects onto one face is pushed by
+//! that face alone, not by the face and the corner at once (which doubled the force and made
+//! energy as the disk passed from the corner to the face).
 
 use crate::error::Error;
 
@@ -85,7 +88,7 @@ pub fn check_velocity(velocity: [f64; 2]) -> Result<(), Error> {
 pub fn closest_feature(wall: &Wall, k: usize, x: [f64; 2]) -> ([f64; 2], f64, u32) {
     let (a, b, va, vb) = wall.segment(k);
     let ab = [b[0] - a[0], b[1] - a[1]];
-    let t = ((x[0] - a[0]) * ab[0] + (x[1] - a[1]) * ab[1]) / (ab[0] * ab[0] + ab[1] * ab[1]);
+    let t = projection(a, b, x);
     let (point, feature) = if t <= 0.0 {
         (a, 2 * va as u32)
     } else if t >= 1.0 {
@@ -95,6 +98,27 @@ pub fn closest_feature(wall: &Wall, k: usize, x: [f64; 2]) -> ([f64; 2], f64, u3
     };
     let d = ((x[0] - point[0]).powi(2) + (x[1] - point[1]).powi(2)).sqrt();
     (point, d, feature)
+}
+
+/// Where `x` projects on the line through `a` and `b`: 0 at `a`, 1 at `b`.
+#[inline]
+fn projection(a: [f64; 2], b: [f64; 2], x: [f64; 2]) -> f64 {
+    let ab = [b[0] - a[0], b[1] - a[1]];
+    ((x[0] - a[0]) * ab[0] + (x[1] - a[1]) * ab[1]) / (ab[0] * ab[0] + ab[1] * ab[1])
+}
+
+/// Whether vertex `v` is the closest point to `x` of every segment meeting at it. Where `x`
+/// projects inside one of them, that segment's face is nearer than the vertex and is the feature
+/// the disk meets.
+pub fn vertex_is_closest(wall: &Wall, v: usize, x: [f64; 2]) -> bool {
+    let n = wall.vertices.len();
+    let after = (n > 2 || v == 0).then_some(v);
+    let before = (n > 2 || v == 1).then(|| (v + n - 1) % n);
+    [after, before].into_iter().flatten().all(|k| {
+        let (a, b, _, _) = wall.segment(k);
+        let t = projection(a, b, x);
+        t <= 0.0 || t >= 1.0
+    })
 }
 
 /// A particle-segment pair found by the neighbour search (within the skin).
