@@ -283,15 +283,23 @@ def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_der
 
 
 class _ScriptedTest:
-    """A stand-in for a simulation under a platen: each step gives the next load and cracks."""
+    """A stand-in for a simulation under a platen: each step gives the next load and the cracks so
+    far, each at a distance from the specimen's centre (m)."""
 
     def __init__(self, loads, cracks):
         self.script, self.k = list(zip(loads, cracks)), -1
-        self.cracks = {"mode": np.array([], dtype=object)}
+        self.cracks = self._log([])
+
+    @staticmethod
+    def _log(distances):
+        log = np.zeros(len(distances), dtype=[("mode", object), ("x", float), ("y", float)])
+        log["mode"], log["x"] = "tensile", distances
+        return log
 
     def step(self, n):
         self.k += 1
-        self.cracks = {"mode": np.array(["tensile"] * self.script[self.k][1], dtype=object)}
+        cracks = self.script[self.k][1]
+        self.cracks = self._log(cracks if isinstance(cracks, list) else [0.0] * cracks)
 
     def measure(self):
         return 1e-4 * (self.k + 1), self.script[self.k][0], 0.0
@@ -303,3 +311,17 @@ def test_a_load_drop_with_no_bond_broken_is_settling_not_failure():
     sim = _ScriptedTest(loads=[1.0, 2.0, 0.8, 3.0, 4.0, 1.5, 9.0], cracks=[0, 0, 0, 0, 2, 5, 5])
     strain, load, _, tensile, _ = lab._load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False)
     assert list(load) == [1.0, 2.0, 0.8, 3.0, 4.0, 1.5] and load.max() == 4.0 and tensile[-1] == 5
+
+
+def test_a_brazilian_drop_with_bonds_broken_only_under_a_jaw_is_seating_not_the_split():
+    # Cracks 10 mm from the centre of a 25 mm disk (under a jaw) drop the load by more than half;
+    # it climbs past that peak and drops again with a crack at the centre: the test stops there,
+    # its peak the split's.
+    near_jaw, centre = [0.010] * 3, [0.010] * 3 + [0.001]
+    sim = _ScriptedTest(loads=[1.0, 2.0, 0.5, 3.0, 4.0, 1.0, 9.0], cracks=[0, 0, near_jaw, near_jaw, near_jaw, centre, centre])
+
+    def split(cracks):
+        return bool((np.hypot(cracks["x"], cracks["y"]) < 0.25 * 0.025).any())
+
+    strain, load, _, tensile, _ = lab._load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False, split)
+    assert list(load) == [1.0, 2.0, 0.5, 3.0, 4.0, 1.0] and tensile[-1] == 4

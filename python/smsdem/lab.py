@@ -122,23 +122,29 @@ def _platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
     return bottom, top, top_y - bottom_y
 
 
-def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: float, progress: bool):
+def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: float, progress: bool,
+                     is_failure=None):
     """Steps `chunk` steps at a time; `measure()` gives (strain, load, extra) after each. Stops when
     the load has fallen below `stop_fraction` of its peak with bonds broken, or the strain reached
     `max_strain`: a drop before any bond breaks is particles settling under a platen (a slowly
-    loaded disk does it), not failure. Returns the records as arrays: strain, load, extra,
+    loaded disk does it), not failure. With `is_failure`, a drop counts only where
+    `is_failure(cracks)` says the bonds broken since the peak (Simulation.cracks rows) are the
+    specimen's failure, not a local one. Returns the records as arrays: strain, load, extra,
     cumulative tensile and shear cracks."""
-    rows, peak = [], 0.0
+    rows, peak, cracks_at_peak = [], 0.0, 0
     while True:
         sim.step(chunk)
         strain, load, extra = measure()
-        modes = sim.cracks["mode"]
-        rows.append((strain, load, extra, int((modes == "tensile").sum()), int((modes == "shear").sum())))
-        peak = max(peak, load)
+        cracks = sim.cracks
+        count = len(cracks["mode"])
+        tensile = int((cracks["mode"] == "tensile").sum())
+        rows.append((strain, load, extra, tensile, count - tensile))
+        if load > peak:
+            peak, cracks_at_peak = load, count
         if progress:
-            print(f"\rstrain {strain:.2e}  load {load:10.4g}  peak {peak:10.4g}  cracks {rows[-1][3] + rows[-1][4]}", end="")
-        broken = rows[-1][3] + rows[-1][4] > 0
-        if (broken and load < stop_fraction * peak) or strain >= max_strain:
+            print(f"\rstrain {strain:.2e}  load {load:10.4g}  peak {peak:10.4g}  cracks {count}", end="")
+        dropped = count > 0 and load < stop_fraction * peak
+        if dropped and (is_failure is None or is_failure(cracks[cracks_at_peak:])) or strain >= max_strain:
             break
     if progress:
         print()
@@ -281,11 +287,16 @@ def jaw_face(x: np.ndarray, r: np.ndarray, centre_x: float, face_y: float, disk_
     return face_y
 
 
+def _box_centre(x: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """Centre of the box around the disks (centres `x`, radii `r`, m), m."""
+    return 0.5 * ((x - r[:, None]).min(axis=0) + (x + r[:, None]).max(axis=0))
+
+
 def _jaws(sim, x: np.ndarray, r: np.ndarray, speed: float, jaw_ratio: float):
     """Two frictionless curved jaws just touching the disk's bottom and top, closing at `speed`
     (m/s, both together). Returns (bottom, top, initial gap between their faces in m)."""
     bottom_y, top_y = (x[:, 1] - r).min(), (x[:, 1] + r).max()
-    centre_x = 0.5 * ((x[:, 0] - r).min() + (x[:, 0] + r).max())
+    centre_x = _box_centre(x, r)[0]
     radius = 0.5 * (top_y - bottom_y)
     faces = [jaw_face(x, r, centre_x, y, radius, jaw_ratio, facing) for y, facing in ((bottom_y, +1), (top_y, -1))]
     bottom, top = (sim.add_wall(jaw_outline(centre_x, y, radius, jaw_ratio, facing), velocity=(0.0, 0.5 * facing * speed),
@@ -309,9 +320,12 @@ def brazilian(
     """Split a disk of `diameter` (m; the paper's 25 mm by default) of `rock` between the ISRM's
     curved jaws, of `jaw_ratio` times the disk's radius (dimensionless; 1.5, ISRM 1978) and
     frictionless, closing at `platen_speed` (m/s, both together; at the default, halving it moves
-    BLACK's tensile strength by 0.5 %, benchmarks/rates.py), until the force falls below
-    `stop_fraction` of its peak (half: a seating drop at a jaw can take a fifth of the load before
-    the split) or the closure reaches `max_strain` of the diameter.
+    BLACK's tensile strength by 0.5 %, benchmarks/rates.py), until the disk splits: the force falls
+    below `stop_fraction` of its peak with bonds broken since the peak within a quarter of the
+    diameter of the centre, where the split begins. A drop with bonds broken only nearer the jaws
+    is a jaw seating on a grain; the load climbs again, three times past it for BLACK's packing 0
+    (benchmarks/RESULTS.md, "A seating drop is not the split"). The test also stops when the
+    closure reaches `max_strain` of the diameter.
 
     `jaw_ratio=None` loads between flat frictionless platens instead, as PFC's own test does. Each
     platen then meets one particle, which can slide out sideways or let the disk turn, so the load
@@ -331,7 +345,12 @@ def brazilian(
         return closure / gap0, 0.5 * (top.force[1] - bottom.force[1]), closure
 
     chunk = max(1, round(0.01 * gap0 / speed / records / sim.dt))
-    _, force, closure, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    centre = _box_centre(x, r)
+
+    def split(cracks) -> bool:
+        return bool((np.hypot(cracks["x"] - centre[0], cracks["y"] - centre[1]) < 0.25 * gap0).any())
+
+    _, force, closure, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress, split)
     return BrazilianResult(
         closure=closure,
         force=force,
