@@ -8,6 +8,7 @@ c = UCS (1 - sin phi)/(2 cos phi) to four digits), so the preset's is measured t
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
 
+import numpy as np
 import pytest
 
 import smsdem as sd
@@ -44,7 +45,15 @@ def test_preset_meets_table_2_within_10_percent(name, key, measured):
 
 def test_the_lab_tests_are_slow_enough_that_halving_the_rate_moves_the_strengths_less_than_3_percent():
     rock = sd.BLACK
-    for test, key in ((lab.uniaxial_compression, "ucs_pa"), (lab.brazilian, "tensile_strength_pa")):
-        default = test.__kwdefaults__["platen_speed"]
-        at_default, at_half = (getattr(test(rock, seed=0, platen_speed=v), key) for v in (default, default / 2))
-        assert at_half == pytest.approx(at_default, rel=0.03), key
+    default = lab.uniaxial_compression.__kwdefaults__["platen_speed"]
+    at_default, at_half = (lab.uniaxial_compression(rock, seed=0, platen_speed=v).ucs_pa for v in (default, default / 2))
+    assert at_half == pytest.approx(at_default, rel=0.03)
+    # The tensile strength as the preset carries it, the mean over its three packings: one disk's
+    # is not rate-independent but chaotic. Which grain a jaw seats on and where the split runs
+    # change with any perturbation, the rate among them, and packing 0's strength moves by up to
+    # 80 % either way, not monotonically, at every rate tried (benchmarks/RESULTS.md, "A seating
+    # drop is not the split").
+    default = lab.brazilian.__kwdefaults__["platen_speed"]
+    at_default, at_half = (np.mean([lab.brazilian(rock, seed=k, platen_speed=v).tensile_strength_pa for k in (0, 1, 2)])
+                           for v in (default, default / 2))
+    assert at_half == pytest.approx(at_default, rel=0.03)

@@ -246,12 +246,14 @@ PAPER_WHITE = Rock(
 #: The black SMS sample calibrated in this model to the paper's Table 2 (UCS 33.73 MPa, tensile
 #: strength 3.84 MPa, Young's modulus 9.85 GPa, cohesion 9.31 MPa, friction angle 32.19 deg), each
 #: value the mean over three packings (seeds 0, 1, 2) of the paper's specimens (25 x 50 mm, a 25 mm
-#: disk between the ISRM's jaws; biaxial at 2, 5, 8, 10 MPa): all five within 2.5 %
-#: (benchmarks/RESULTS.md, "The BLACK preset over three packings"). `smsdem.calibrate` found it
-#: from the earlier preset with the bond gap widened to 0.3 mm, which raises UCS/T (a packing's
-#: bonds then reach past its nearest neighbours), and the bond friction angle as the fourth lever.
-#: The cohesion is Table 2's kind, c = UCS (1 - sin phi)/(2 cos phi). One packing's values scatter
-#: about the mean: its UCS by up to 15 %, its tensile strength by a factor of 2.5.
+#: disk between the ISRM's jaws; biaxial at 2, 5, 8, 10 MPa): all five within 10 %, the tensile
+#: strength at the edge, +9.9 % (benchmarks/RESULTS.md, "The BLACK preset over three packings" and
+#: "A seating drop is not the split"). `smsdem.calibrate` found it from the earlier preset with the
+#: bond gap widened to 0.3 mm, which raises UCS/T (a packing's bonds then reach past its nearest
+#: neighbours), and the bond friction angle as the fourth lever; it was within 2.5 % while the
+#: Brazilian test stopped at a jaw's seating drop, which measured two packings' tensile strength
+#: low. The cohesion is Table 2's kind, c = UCS (1 - sin phi)/(2 cos phi). One packing's values
+#: scatter about the mean: its UCS by up to 15 %, its tensile strength by a factor of 1.9.
 BLACK = Rock(
     name="black",
     density=3050.0,
@@ -262,7 +264,7 @@ BLACK = Rock(
     bond_gap=3e-4,
     macro={
         "ucs_pa": 34251649.550386466,
-        "tensile_strength_pa": 3858517.817488998,
+        "tensile_strength_pa": 4220666.1161572365,
         "young_modulus_pa": 9847959977.958578,
         "cohesion_pa": 9542800.872307409,
         "friction_angle_deg": 31.74540876704931,
@@ -273,24 +275,25 @@ BLACK = Rock(
 #: The white SMS sample calibrated in this model to the paper's Table 2 (UCS 20.57 MPa, tensile
 #: strength 2.25 MPa, Young's modulus 1.98 GPa, cohesion 5.98 MPa, friction angle 29.67 deg),
 #: measured as BLACK is (the mean over packings 0, 1, 2 of the paper's specimens): all five within
-#: 4.3 % (benchmarks/RESULTS.md, "The WHITE preset"). At BLACK's structure scaled to its modulus
-#: the UCS fell 12 % short: the white rock fails at three times the strain, and needs the wider bond
-#: gap of 0.4 mm for its UCS/T of 9.1.
+#: 2.8 % (benchmarks/RESULTS.md, "A seating drop is not the split"). Its UCS/T of 9.1 needs a bond
+#: gap of 0.5 mm and bonds weak in tension: their cohesion is 8.7 times their tensile strength. (At
+#: BLACK's structure scaled to its modulus the UCS fell 12 % short: the white rock fails at three
+#: times the strain.)
 WHITE = Rock(
     name="white",
     density=3150.0,
-    contact=LinearContact(modulus=198565618.2894252, stiffness_ratio=1.0, friction=0.5),
-    bond=ParallelBond(modulus=1928923149.0972736, tensile_strength=39894534.37646916, cohesion=191178610.01970494,
+    contact=LinearContact(modulus=188637337.37495393, stiffness_ratio=1.0, friction=0.5),
+    bond=ParallelBond(modulus=1832476991.6424098, tensile_strength=21941993.907058038, cohesion=191178610.01970494,
                       stiffness_ratio=1.0, friction_angle=25.481905174907002),
     soft_fraction=0.6,
-    bond_gap=4e-4,
+    bond_gap=5e-4,
     macro={
-        "ucs_pa": 20759921.046349283,
-        "tensile_strength_pa": 2154149.4297227305,
-        "young_modulus_pa": 1981321368.3194945,
-        "cohesion_pa": 6022073.021987254,
-        "friction_angle_deg": 29.758525100689873,
-        "envelope_cohesion_pa": 7720478.033609363,
+        "ucs_pa": 20984985.991429158,
+        "tensile_strength_pa": 2265819.016071781,
+        "young_modulus_pa": 1942978927.7303648,
+        "cohesion_pa": 6142454.783928085,
+        "friction_angle_deg": 29.30937291935306,
+        "envelope_cohesion_pa": 8516890.045094913,
     },
 )
 
