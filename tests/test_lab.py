@@ -142,7 +142,7 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
 
 
 def test_calibration_records_every_trial_and_names_what_it_missed(tmp_path):
-    from smsdem.calibrate import Targets, calibrate
+    from smsdem.calibrate import TENSION_RESPONSE_MIN, Targets, calibrate, tension_response
 
     targets = Targets(ucs_pa=33.73e6, tensile_strength_pa=3.84e6, young_modulus_pa=9.85e9)
     record = tmp_path / "trials.jsonl"
@@ -155,8 +155,11 @@ def test_calibration_records_every_trial_and_names_what_it_missed(tmp_path):
     # The uncalibrated start is 20 times too weak; three damped trials move the UCS most of the way.
     assert lines[0]["ucs_pa"] < 0.1 * targets.ucs_pa < 0.5 * lines[-1]["ucs_pa"]
     missed = [k for k, e in result.errors.items() if abs(e) > 0.05]
-    assert result.message == ("all targets met" if not missed else "missed " + ", ".join(
-        f"{k} by {100 * result.errors[k]:+.1f} %" for k in missed))
+    named = "all targets met" if not missed else "missed " + ", ".join(f"{k} by {100 * result.errors[k]:+.1f} %" for k in missed)
+    # A miss with a tension lever that moved nothing says so too (see the held-lever test below).
+    response = tension_response(result.trials)
+    held = bool(missed) and response is not None and response < TENSION_RESPONSE_MIN
+    assert result.message.startswith(named) and ("the tension factor was held" in result.message) == held
 
 
 def test_calibration_targets_come_from_toml(tmp_path):

@@ -320,10 +320,11 @@ def brazilian(
     """Split a disk of `diameter` (m; the paper's 25 mm by default) of `rock` between the ISRM's
     curved jaws, of `jaw_ratio` times the disk's radius (dimensionless; 1.5, ISRM 1978) and
     frictionless, closing at `platen_speed` (m/s, both together; at the default, halving it moves
-    BLACK's tensile strength by 0.5 %, benchmarks/rates.py), until the disk splits: the force falls
+    BLACK's tensile strength, the mean over packings 0-2, by 0.7 %, and one disk's by up to 36 %:
+    where the split runs is chaotic), until the disk splits: the force falls
     below `stop_fraction` of its peak with bonds broken since the peak within a quarter of the
     diameter of the centre, where the split begins. A drop with bonds broken only nearer the jaws
-    is a jaw seating on a grain; the load climbs again, three times past it for BLACK's packing 0
+    is a jaw seating on a grain; the load climbs again, to 3.6 times it for BLACK's packing 0
     (benchmarks/RESULTS.md, "A seating drop is not the split"). The test also stops when the
     closure reaches `max_strain` of the diameter.
 
