@@ -33,9 +33,10 @@ fn force_after_one_step(x: [f64; 2]) -> [f64; 2] {
 #[test]
 fn a_disk_beside_a_convex_corner_is_pushed_by_the_face_alone() {
     let overlap = 0.01 * R;
-    let kn = 2.0 * MODULUS; // particle-wall: kn = 2 t E*
-                            // Centre just below the corner's height, so the left face's foot is inside that face and the
-                            // corner is only as close as the face: the face alone must push, with kn times the overlap.
+    // Particle-wall stiffness, kn = 2 t E*.
+    let kn = 2.0 * MODULUS;
+    // Centre just below the corner's height, so the left face's foot is inside that face and the
+    // corner is only as close as the face: the face alone must push, with kn times the overlap.
     for y in [-1e-9, -1e-6, -0.1 * R] {
         let f = force_after_one_step([-(R - overlap), y]);
         assert!((f[0] / (-kn * overlap) - 1.0).abs() < 1e-6 && f[1].abs() < 1e-9 * kn * overlap, "y = {y}: force {f:?}");
