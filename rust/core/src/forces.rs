@@ -9,7 +9,7 @@ use crate::contact::linear::{linear_contact, pair_stiffness, wall_stiffness, Lin
 use crate::gather::ParticleLoad;
 use crate::kinematics::{disk_pair_frame, pair_load, relative_velocity, PairFrame, PairLoad};
 use crate::state::{Bond, Contact, Particles};
-use crate::wall::{closest_feature, vertex_is_closest, Wall, WallCandidate, WallContact};
+use crate::wall::{closest_feature, features_adjacent, vertex_is_closest, Wall, WallCandidate, WallContact};
 
 /// Pairs per parallel work item; fixed, so chunked sums are the same on any thread count.
 pub const CHUNK: usize = 1024;
@@ -129,30 +129,22 @@ pub fn wall_pass(
         w.force = [0.0; 2];
     }
     loads.clear();
-    let mut next: Vec<WallContact> = Vec::with_capacity(contacts.len());
+    let touching = touching_features(p, walls, candidates);
+    let mut taken = vec![false; contacts.len()];
+    let mut next: Vec<WallContact> = Vec::with_capacity(touching.len());
     let mut dissipated = 0.0;
-    // Candidates come sorted by (particle, wall, segment): the contacts of one particle with one
-    // wall are the tail of `next` from `group`, where a vertex met twice is skipped.
-    let (mut group, mut group_key) = (0, None);
-    for c in candidates {
-        if group_key != Some((c.particle, c.wall)) {
-            (group, group_key) = (next.len(), Some((c.particle, c.wall)));
-        }
-        let (q, wall) = (c.particle as usize, &mut walls[c.wall as usize]);
+    for t in &touching {
+        let (q, wall) = (t.particle as usize, &mut walls[t.wall as usize]);
         let (x, r) = (p.position[q], p.radius[q]);
-        let (point, d, feature) = closest_feature(wall, c.segment as usize, x);
-        let is_vertex = feature % 2 == 0;
-        if d >= r
-            || d == 0.0
-            || next[group..].iter().any(|o| o.feature == feature)
-            || is_vertex && !vertex_is_closest(wall, feature as usize / 2, x)
-        {
-            continue;
-        }
-        let normal = [(point[0] - x[0]) / d, (point[1] - x[1]) / d];
-        let f = PairFrame { normal, gap: d - r, arm_i: 0.5 * (d + r), arm_j: 0.0 };
-        let key = (c.particle, c.wall, feature);
-        let shear_old = contacts.binary_search_by_key(&key, WallContact::key).map_or(0.0, |m| contacts[m].shear);
+        let normal = [(t.point[0] - x[0]) / t.distance, (t.point[1] - x[1]) / t.distance];
+        let f = PairFrame { normal, gap: t.distance - r, arm_i: 0.5 * (t.distance + r), arm_j: 0.0 };
+        let pair = (t.particle, t.wall);
+        let lo = touching.partition_point(|u| (u.particle, u.wall) < pair);
+        let hi = touching.partition_point(|u| (u.particle, u.wall) <= pair);
+        let shear_old = shear_source(contacts, &taken, wall, t, &touching[lo..hi]).map_or(0.0, |m| {
+            taken[m] = true;
+            contacts[m].shear
+        });
         let (kn, ks) = wall_stiffness(law, r);
         let (_, vs) = relative_velocity(&f, p.velocity[q], p.angular_velocity[q], wall.velocity, 0.0);
         let res = linear_contact(-f.gap, vs * dt, shear_old, kn, ks, wall.friction);
@@ -161,22 +153,67 @@ pub fn wall_pass(
         wall.force[0] += load.force_j[0];
         wall.force[1] += load.force_j[1];
         let force = [-load.force_j[0], -load.force_j[1]];
-        loads.push(ParticleLoad { particle: c.particle, force, torque: load.torque_i });
-        next.push(WallContact { particle: c.particle, wall: c.wall, feature, normal: res.normal, shear: res.shear });
+        loads.push(ParticleLoad { particle: t.particle, force, torque: load.torque_i });
+        next.push(WallContact { particle: t.particle, wall: t.wall, feature: t.feature, normal: res.normal, shear: res.shear });
+    }
+    // The shear springs of contacts that ended, and were not carried on, give up their energy.
+    for (o, _) in contacts.iter().zip(&taken).filter(|(_, &t)| !t) {
+        dissipated += 0.5 * o.shear * o.shear / wall_stiffness(law, p.radius[o.particle as usize]).1;
     }
     next.sort_unstable_by_key(WallContact::key);
-    dissipated += released_shear_energy(contacts, &next, p, law);
     *contacts = next;
     dissipated
 }
 
-/// Shear energy given up by wall contacts that ended this step (present in `old`, not in `new`).
-fn released_shear_energy(old: &[WallContact], new: &[WallContact], p: &Particles, law: &LinearContact) -> f64 {
-    old.iter()
-        .filter(|o| new.binary_search_by_key(&o.key(), WallContact::key).is_err())
-        .map(|o| {
-            let ks = wall_stiffness(law, p.radius[o.particle as usize]).1;
-            0.5 * o.shear * o.shear / ks
-        })
-        .sum()
+/// A feature of a wall a disk overlaps this step: its closest point and the distance to it, m.
+struct Touch {
+    particle: u32,
+    wall: u32,
+    feature: u32,
+    point: [f64; 2],
+    distance: f64,
+}
+
+/// The features the disks overlap, in the candidates' order (by particle, wall, segment). A vertex
+/// shared by two candidate segments is one feature, met once, and only where it is the closest
+/// point of both (`vertex_is_closest`).
+fn touching_features(p: &Particles, walls: &[Wall], candidates: &[WallCandidate]) -> Vec<Touch> {
+    let mut touching: Vec<Touch> = Vec::with_capacity(candidates.len());
+    let mut group = 0;
+    for c in candidates {
+        if touching.last().is_some_and(|t| (t.particle, t.wall) != (c.particle, c.wall)) {
+            group = touching.len();
+        }
+        let (wall, x, r) = (&walls[c.wall as usize], p.position[c.particle as usize], p.radius[c.particle as usize]);
+        let (point, distance, feature) = closest_feature(wall, c.segment as usize, x);
+        let is_vertex = feature % 2 == 0;
+        if distance >= r
+            || distance == 0.0
+            || touching[group..].iter().any(|t| (t.particle, t.wall, t.feature) == (c.particle, c.wall, feature))
+            || is_vertex && !vertex_is_closest(wall, feature as usize / 2, x)
+        {
+            continue;
+        }
+        touching.push(Touch { particle: c.particle, wall: c.wall, feature, point, distance });
+    }
+    touching
+}
+
+/// Index in `old` (last step's contacts, sorted by key) of the contact whose shear force the contact
+/// `t` carries on: its own feature's; else, where the disk has just passed onto `t`'s feature from
+/// an adjacent one (a face to its end vertex, or back), that feature's contact, if it ended
+/// (`group` is what the disk touches on this wall now) and was not carried on already. The
+/// closest point moved continuously, and the normal with it, so it is the same contact and keeps
+/// its shear spring: without this, a grain sliding round the cutter's tip lost its friction at
+/// each passage and built it up again.
+fn shear_source(old: &[WallContact], taken: &[bool], wall: &Wall, t: &Touch, group: &[Touch]) -> Option<usize> {
+    let pair = (t.particle, t.wall);
+    let from = old.partition_point(|o| (o.particle, o.wall) < pair);
+    let same_pair = (from..old.len()).take_while(|&m| (old[m].particle, old[m].wall) == pair);
+    let own = same_pair.clone().find(|&m| old[m].feature == t.feature);
+    own.or_else(|| {
+        same_pair
+            .into_iter()
+            .find(|&m| !taken[m] && group.iter().all(|u| u.feature != old[m].feature) && features_adjacent(wall, old[m].feature, t.feature))
+    })
 }

@@ -121,6 +121,14 @@ pub fn vertex_is_closest(wall: &Wall, v: usize, x: [f64; 2]) -> bool {
     })
 }
 
+/// Whether features `a` and `b` of `wall` (numbered as `closest_feature` does) meet: a segment's
+/// interior and one of its end vertices. A closed polygon's last segment meets vertex 0.
+pub fn features_adjacent(wall: &Wall, a: u32, b: u32) -> bool {
+    let count = if wall.vertices.len() == 2 { 3 } else { 2 * wall.vertices.len() as u32 };
+    let (lo, hi) = (a.min(b), a.max(b));
+    hi - lo == 1 || wall.vertices.len() > 2 && lo == 0 && hi == count - 1
+}
+
 /// A particle-segment pair found by the neighbour search (within the skin).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
 pub struct WallCandidate {
@@ -162,6 +170,18 @@ mod tests {
         assert_eq!(closest_feature(&w, 0, [1.5, -0.5]).2, 2);
         assert_eq!(closest_feature(&w, 1, [1.5, -0.5]).2, 2);
         assert!((w.distance([2.0, 0.0]) - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn adjacent_features_meet_at_a_vertex() {
+        let triangle = Wall::new(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], [0.0; 2], 0.3).unwrap();
+        // Segment 0 (feature 1) runs from vertex 0 (feature 0) to vertex 1 (feature 2); the last
+        // segment (feature 5) closes the triangle at vertex 0.
+        assert!(features_adjacent(&triangle, 1, 0) && features_adjacent(&triangle, 1, 2));
+        assert!(features_adjacent(&triangle, 5, 0) && features_adjacent(&triangle, 0, 5));
+        assert!(!features_adjacent(&triangle, 1, 3) && !features_adjacent(&triangle, 0, 2) && !features_adjacent(&triangle, 1, 1));
+        let segment = Wall::new(vec![[0.0, 0.0], [1.0, 0.0]], [0.0; 2], 0.3).unwrap();
+        assert!(features_adjacent(&segment, 0, 1) && features_adjacent(&segment, 1, 2) && !features_adjacent(&segment, 0, 2));
     }
 
     #[test]

@@ -73,3 +73,52 @@ fn a_disk_sliding_off_a_corner_onto_the_face_keeps_its_energy() {
     }
     assert!(on_corner && on_face, "the disk must touch the corner and then the face (on the corner {on_corner}, on the face {on_face})");
 }
+
+#[test]
+fn a_disk_sliding_round_a_corner_keeps_its_friction() {
+    // A disk held to a prescribed velocity slides left along the top face, pressed into it by
+    // 1 % of its radius, and on round the corner at the origin: it passes from the face to the
+    // vertex within one contact. Sliding all the way, the friction on it must stay at mu times the
+    // normal force and oppose the slide; a shear spring that started afresh on the vertex gave
+    // nearly none there.
+    let (overlap, v, mu) = (0.01 * R, 0.1, 0.5);
+    let particles = ParticleInput {
+        position: vec![[0.2 * R, R - overlap]],
+        radius: vec![R],
+        velocity: Some(vec![[-v, 0.0]]),
+        fixed: Some(vec![true]),
+        ..Default::default()
+    };
+    let mut sim = build(config(contact(MODULUS), None, 0.0), particles, BondInput::default());
+    let square = vec![[0.0, 0.0], [SIDE, 0.0], [SIDE, -SIDE], [0.0, -SIDE]];
+    sim.add_wall(Wall::new(square, [0.0, 0.0], mu).unwrap());
+    let (mut on_face, mut on_vertex) = (0, 0);
+    while sim.particles().position[0][0] > -0.2 * R {
+        let x = sim.particles().position[0]; // where this step's forces are found
+        sim.step(1).unwrap();
+        if sim.wall_contacts().is_empty() || x[0] > 0.15 * R {
+            continue; // not touching, or the slide has not yet built up the friction
+        }
+        // Force on the disk, and its normal and tangential parts about the closest point.
+        let w = sim.walls()[0].force;
+        let f = [-w[0], -w[1]];
+        let c = if x[0] > 0.0 { [x[0], 0.0] } else { [0.0, 0.0] };
+        let d = ((x[0] - c[0]).powi(2) + (x[1] - c[1]).powi(2)).sqrt();
+        let n = [(x[0] - c[0]) / d, (x[1] - c[1]) / d];
+        let fn_ = f[0] * n[0] + f[1] * n[1];
+        let ft = [f[0] - fn_ * n[0], f[1] - fn_ * n[1]];
+        let slide = [-v - (-v * n[0]) * n[0], -(-v * n[0]) * n[1]]; // the disk's tangential velocity
+        assert!(
+            (ft[0].hypot(ft[1]) / (mu * fn_) - 1.0).abs() < 1e-6 && ft[0] * slide[0] + ft[1] * slide[1] < 0.0,
+            "at x = {:.4e} m (on the {}): friction {ft:?} N/m, normal {fn_:.4e} N/m",
+            x[0],
+            if x[0] > 0.0 { "face" } else { "vertex" }
+        );
+        if x[0] > 0.0 {
+            on_face += 1;
+        } else {
+            on_vertex += 1;
+        }
+    }
+    assert!(on_face > 10 && on_vertex > 10, "steps on the face {on_face}, on the vertex {on_vertex}");
+}
