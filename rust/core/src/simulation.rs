@@ -250,6 +250,7 @@ impl Simulation {
         if let Some(fluid) = sim.config.fluid {
             let (ambient, porosity) = (sim.config.ambient_pressure, sim.config.porosity);
             let state = sim.in_pool(|s| FluidState::new(fluid, ambient, porosity, &s.particles.position, &s.particles.radius))?;
+            state.check_stable(sim.dt)?;
             sim.fluid = Some(state);
         }
         Ok(sim)

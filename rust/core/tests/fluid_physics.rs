@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use smsdem_core::fluid::{PoreFluid, CAVITATION_PRESSURE};
+use smsdem_core::fluid::{PoreFluid, CAVITATION_PRESSURE, DIFFUSION_MARGIN};
 use smsdem_core::{BondInput, BondStrength, Config, ParticleInput, Simulation, Wall};
 
 /// Each named test runs twice: `name::cpu`, and `name::gpu` where an adapter exists.
@@ -38,6 +38,7 @@ on_both_backends!(
     a_suction_inside_confines_the_surface_layer,
     the_pore_pressure_exerts_no_net_force_on_a_free_block,
     a_loose_grain_in_a_pore_is_held_not_flung_by_the_pressure_it_raises,
+    diffusion_at_the_largest_permeability_allowed_keeps_every_pressure_within_the_initial_range,
 );
 
 const R: f64 = 0.5e-3;
@@ -305,4 +306,56 @@ fn a_loose_grain_in_a_pore_is_held_not_flung_by_the_pressure_it_raises(backend: 
     assert!(reach > 0.005 * R, "the grain moves: {reach:.3e} m");
     assert!(reach < 0.5 * gap, "the pressure must stop it well before it touches: reach {reach:.3e} m, gap {gap:.3e} m");
     assert!(fastest < 1.0 + 1e-3, "the fluid must not speed it up: {fastest:.4} m/s");
+}
+
+/// A fixed block with the pore fluid of permeability `k` (m^2) and pressures scattered between 1
+/// and 3 MPa about an ambient 2 MPa.
+fn scattered_pressures(backend: Backend, k: f64) -> Result<Simulation, smsdem_core::Error> {
+    let (x, _) = hex_block(30, 20, R);
+    let n = x.len();
+    let particles = ParticleInput { radius: vec![R; n], fixed: Some(vec![true; n]), position: x, ..Default::default() };
+    let mut sim = Simulation::new(wet(pore_fluid(k), 2e6, 1e6), particles, BondInput::default())?;
+    if backend == Backend::Gpu {
+        sim.use_gpu((0, 0)).unwrap();
+    }
+    let mut seed = 7;
+    sim.set_pore_pressure((0..n).map(|_| 1e6 + 2e6 * lcg(&mut seed)).collect()).unwrap();
+    Ok(sim)
+}
+
+/// The permeability (m^2) that puts the diffusion at `fraction` of its stability limit,
+/// D dt max_i a_i = fraction, in `scattered_pressures`' block.
+fn permeability_at(fraction: f64) -> f64 {
+    let probe = scattered_pressures(Backend::Cpu, 0.0).unwrap();
+    let f = probe.fluid().unwrap();
+    fraction / (probe.dt() * f.laplacian_weight_max()) * f.fluid.viscosity / f.fluid.biot_modulus
+}
+
+fn diffusion_at_the_largest_permeability_allowed_keeps_every_pressure_within_the_initial_range(backend: Backend) {
+    // Each explicit update makes a pressure a weighted mean of its old value and its neighbours'
+    // while D dt a_i <= 1, so nothing can leave the initial range; a random field excites the
+    // shortest waves, the first to grow past the limit.
+    let mut sim = scattered_pressures(backend, permeability_at(0.999 * DIFFUSION_MARGIN)).unwrap();
+    let spread = |sim: &Simulation| {
+        let p = &sim.fluid().unwrap().pressure;
+        (p.iter().copied().fold(f64::INFINITY, f64::min), p.iter().copied().fold(0.0, f64::max))
+    };
+    let (lo, hi) = spread(&sim);
+    for _ in 0..20 {
+        sim.step(10).unwrap();
+        let (a, b) = spread(&sim);
+        assert!(a >= lo * (1.0 - 1e-12) && b <= hi * (1.0 + 1e-12), "pressures {a:.6e}..{b:.6e} Pa left {lo:.6e}..{hi:.6e}");
+    }
+    // And it diffuses: the interior has evened out towards the ambient pressure.
+    let f = sim.fluid().unwrap();
+    let worst = interior(&sim).iter().map(|&k| (f.pressure[k] - 2e6).abs()).fold(0.0, f64::max);
+    assert!(worst < 0.5e6, "the largest interior excess after 200 updates is {worst:.3e} Pa");
+}
+
+#[test]
+fn a_permeability_beyond_the_explicit_diffusion_limit_is_refused_before_the_run() {
+    let k = permeability_at(1.01 * DIFFUSION_MARGIN);
+    let e = scattered_pressures(Backend::Cpu, k).err().expect("refused").to_string();
+    assert!(e.contains("fluid.permeability") && e.contains("m^2"), "{e}");
+    assert!(scattered_pressures(Backend::Cpu, permeability_at(0.99 * DIFFUSION_MARGIN)).is_ok());
 }

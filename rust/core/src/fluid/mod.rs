@@ -19,7 +19,7 @@ use crate::state::THICKNESS;
 use crate::validate;
 use boundary::{is_boundary, BoundaryRule};
 use neighbours::KernelPairs;
-use pressure::{local_fields, pressure_gradient, Diffusion, Site, LANES};
+use pressure::{laplacian_weight, local_fields, pressure_gradient, Diffusion, Site, LANES};
 
 /// Gauge pressure at which water cavitates: its vapour pressure at 20 C (2.34 kPa) less the
 /// atmospheric 101.325 kPa, Pa.
@@ -28,6 +28,10 @@ pub const CAVITATION_PRESSURE: f64 = 2.34e3 - 101.325e3;
 /// Fewest kernel neighbours of a typical particle for the operators to mean anything (the paper's
 /// packing has about 13 inside its search radius).
 pub const MIN_NEIGHBOURS: f64 = 8.0;
+
+/// The most of its stability limit the explicit diffusion may use at creation: as the rock is cut
+/// its grains come closer and the Laplacian's weights grow, so half of it is kept in reserve.
+pub const DIFFUSION_MARGIN: f64 = 0.5;
 
 /// Particles per parallel task of the CPU passes (a multiple of `LANES`).
 const BLOCK: usize = 128 * LANES;
@@ -188,6 +192,37 @@ impl FluidState {
         };
         state.push(state.sites(x, |_| [0.0; 2]), radius, 0.0);
         Ok(state)
+    }
+
+    /// The largest sum of a particle's Laplacian weights, max_i a_i (m^-2; `pressure::laplacian_weight`),
+    /// on the particles as they were at the last update: an explicit update over dt (s) is stable
+    /// while D dt max_i a_i <= 1.
+    pub fn laplacian_weight_max(&self) -> f64 {
+        let (x, v, k, d) = (&self.last_position, &self.volume, &self.pairs, self.fluid.diffusion);
+        (0..x.len()).into_par_iter().map(|i| laplacian_weight(i, x, v, k, d)).reduce(|| 0.0, f64::max)
+    }
+
+    /// Refuses a fluid whose explicit diffusion, over one update of `dt` (s) times the interval, would
+    /// use more than DIFFUSION_MARGIN of its stability limit: D dt max_i a_i <= 1
+    /// (`laplacian_weight_max`). Beyond it the pressures oscillate and grow without bound.
+    pub fn check_stable(&self, dt: f64) -> Result<(), Error> {
+        let f = &self.fluid;
+        let update = dt * f.interval as f64;
+        let allowed = DIFFUSION_MARGIN / (update * self.laplacian_weight_max());
+        if f.diffusivity() <= allowed {
+            return Ok(());
+        }
+        Err(Error::invalid(
+            "fluid.permeability",
+            format!(
+                "k = {:.3e} m^2 gives a pressure diffusivity D = M k / mu = {:.3e} m^2/s, too high for the explicit \
+                 diffusion over one fluid update of {update:.3e} s: D must stay below {allowed:.3e} m^2/s here (half \
+                 its stability limit), so k below {:.3e} m^2, or take a smaller dt or fluid interval",
+                f.permeability,
+                f.diffusivity(),
+                allowed * f.viscosity / f.biot_modulus
+            ),
+        ))
     }
 
     /// Runs the updates on `gpu` from now on (None: on the CPU).

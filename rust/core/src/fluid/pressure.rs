@@ -224,6 +224,30 @@ fn first_pass<V: Lanes<N>, const N: usize>(
     })
 }
 
+/// The sum a_i of the weights of particle `i`'s Laplacian, m^-2, for particles at `x` with
+/// interpolation volumes `volume`: the operator is lap p_i = sum_j c_ij (p_j - p_i) with every
+/// c_ij >= 0 (the kernel's gradient factor is never negative), and a_i = sum_j c_ij. An explicit
+/// update p_i += D dt lap p_i makes the new p_i a weighted mean of the old p_i and its
+/// neighbours' while D dt a_i <= 1, so no pressure overshoots and none grows: the diffusion's
+/// stability limit.
+pub fn laplacian_weight(i: usize, x: &[[f64; 2]], volume: &[f64], k: &KernelPairs, diffusion: Diffusion) -> f64 {
+    let (h2, kernel) = (k.h * k.h, Wendland::new(k.h));
+    let (mut sum, mut normaliser) = (0.0, 0.0);
+    for j in k.of(i) {
+        let r2 = (x[j][0] - x[i][0]).powi(2) + (x[j][1] - x[i][1]).powi(2);
+        if r2 < 4.0 * h2 {
+            let damped = volume[j] * kernel.gradient_factor(r2.sqrt()) * r2 / (r2 + 0.01 * h2);
+            sum += damped;
+            normaliser += damped * r2;
+        }
+    }
+    match diffusion {
+        Diffusion::Consistent if normaliser > 0.0 => 4.0 * sum / normaliser,
+        Diffusion::Consistent => 0.0,
+        Diffusion::Paper => sum,
+    }
+}
+
 /// Pressure gradient at particle `i`, Pa/m, in the symmetric form of the excess over `ambient` (Pa;
 /// module notes), over its kernel list `listed` with the weights the first pass found (0 outside
 /// the support, which adds nothing).
@@ -307,5 +331,21 @@ mod tests {
             return;
         }
         eprintln!("no AVX2 here: only the one-lane path ran");
+    }
+    #[test]
+    fn the_laplacian_weight_is_minus_the_laplacian_of_a_unit_spike() {
+        // lap p_i = sum_j c_ij (p_j - p_i): with p = 1 at i and 0 elsewhere it is -a_i.
+        let (mut sites, k) = patch();
+        let x: Vec<[f64; 2]> = sites.iter().map(|s| s.x).collect();
+        let volume: Vec<f64> = sites.iter().map(|s| s.volume).collect();
+        for diffusion in [Diffusion::Consistent, Diffusion::Paper] {
+            for i in [0, 17, 50, 101] {
+                sites.iter_mut().enumerate().for_each(|(j, s)| s.p = if j == i { 1.0 } else { 0.0 });
+                let first = i - i % LANES;
+                let lap = local_fields_one_lane(first, &sites, &k, diffusion, |_, _| {})[i - first].laplacian;
+                let a = laplacian_weight(i, &x, &volume, &k, diffusion);
+                assert!(a > 0.0 && (lap + a).abs() <= 1e-12 * a, "{diffusion:?}, particle {i}: lap {lap:.6e}, a {a:.6e}");
+            }
+        }
     }
 }
