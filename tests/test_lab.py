@@ -262,7 +262,7 @@ def test_a_tension_lever_that_moves_nothing_is_held_and_named(monkeypatch):
 
 
 def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_derives(tmp_path):
-    from smsdem.calibrate import Targets, calibrate
+    from smsdem.calibrate import DISKS_PER_SPECIMEN, Targets, calibrate
 
     targets = Targets(ucs_pa=33.73e6, tensile_strength_pa=3.84e6, young_modulus_pa=9.85e9, cohesion_pa=9.31e6,
                       friction_angle_deg=32.19)
@@ -272,7 +272,9 @@ def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_der
     # Each value is the mean over the packings with seeds 1 and 2, each measured as alone.
     alone = [lab.uniaxial_compression(sd.BLACK, width=0.0125, height=0.025, seed=k).ucs_pa for k in (1, 2)]
     assert trial["ucs_pa_by_specimen"] == alone and trial["ucs_pa"] == pytest.approx(sum(alone) / 2)
-    assert len(trial["tensile_strength_pa_by_specimen"]) == 2
+    # The tensile strength is the mean over DISKS_PER_SPECIMEN disks a specimen (seeds 1 to 8), each as alone.
+    assert trial["tensile_strength_pa_by_specimen"][-1] == lab.brazilian(sd.BLACK, diameter=0.0125, seed=8).tensile_strength_pa
+    assert len(trial["tensile_strength_pa_by_specimen"]) == 2 * DISKS_PER_SPECIMEN
     # The search starts from the rock's own bond friction angle.
     assert trial["bond_friction_angle"] == sd.BLACK.bond.friction_angle == result.rock.bond.friction_angle
     assert 0 < trial["friction_angle_deg"] < 90 and trial["envelope_cohesion_pa"] > 0
@@ -283,6 +285,8 @@ def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_der
         calibrate(sd.BLACK, targets, trials=1, confining=(5e6,), progress=False)
     with pytest.raises(ValueError, match="specimens: a whole number >= 1"):
         calibrate(sd.BLACK, targets, trials=1, specimens=0, progress=False)
+    with pytest.raises(ValueError, match="disks: a whole number >= 1 of Brazilian disks"):
+        calibrate(sd.BLACK, targets, trials=1, disks=0, progress=False)
 
 
 class _ScriptedTest:

@@ -1,6 +1,7 @@
 """The calibrated presets on the specimens they were calibrated on (the paper's sizes, packings
-0, 1, 2, each value the mean over them, as a lab averages its specimens): they reproduce the macro
-values they carry, and meet the paper's Table 2 within 10 % (issue 3).
+0, 1, 2, and Brazilian disks 0 to 11, each value the mean over them, as a lab averages its
+specimens): they reproduce the macro values they carry, and meet the paper's Table 2 within 10 %
+(issue 3).
 
 Table 2's cohesion is the Mohr-Coulomb line of slope phi through the UCS (its c, phi and UCS obey
 c = UCS (1 - sin phi)/(2 cos phi) to four digits), so the preset's is measured the same way."""
@@ -13,7 +14,7 @@ import pytest
 
 import smsdem as sd
 from smsdem import lab
-from smsdem.calibrate import lab_values
+from smsdem.calibrate import DISKS_PER_SPECIMEN, lab_values
 
 TABLE_2 = {
     "black": {"ucs_pa": 33.73e6, "tensile_strength_pa": 3.84e6, "young_modulus_pa": 9.85e9, "cohesion_pa": 9.31e6,
@@ -48,12 +49,13 @@ def test_the_lab_tests_are_slow_enough_that_halving_the_rate_moves_the_strengths
     default = lab.uniaxial_compression.__kwdefaults__["platen_speed"]
     at_default, at_half = (lab.uniaxial_compression(rock, seed=0, platen_speed=v).ucs_pa for v in (default, default / 2))
     assert at_half == pytest.approx(at_default, rel=0.03)
-    # The tensile strength as the preset carries it, the mean over its three packings: one disk's
-    # is not rate-independent but chaotic. Which grain a jaw seats on and where the split runs
-    # change with any perturbation, the rate among them, and packing 0's strength moves by up to
-    # 80 % either way, not monotonically, at every rate tried (benchmarks/RESULTS.md, "A seating
-    # drop is not the split").
+    # The tensile strength as the preset carries it, the mean over its twelve disks: one disk's is
+    # not rate-independent but chaotic. Which grain a jaw seats on and where the split runs change
+    # with any perturbation, the rate among them, and packing 0's strength moves by up to 80 %
+    # either way, not monotonically, at every rate tried (benchmarks/RESULTS.md, "A seating drop
+    # is not the split").
     default = lab.brazilian.__kwdefaults__["platen_speed"]
-    at_default, at_half = (np.mean([lab.brazilian(rock, seed=k, platen_speed=v).tensile_strength_pa for k in (0, 1, 2)])
+    disks = range(3 * DISKS_PER_SPECIMEN)
+    at_default, at_half = (np.mean([lab.brazilian(rock, seed=k, platen_speed=v).tensile_strength_pa for k in disks])
                            for v in (default, default / 2))
     assert at_half == pytest.approx(at_default, rel=0.03)

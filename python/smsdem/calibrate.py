@@ -53,6 +53,12 @@ TENSION_PHI_B_STEADY = 1.0
 TENSION_STEP_MAX = 2.0
 #: The bond friction angles the search may try, degrees.
 BOND_FRICTION_RANGE = (0.0, 60.0)
+#: Brazilian disks split for each specimen compressed. A 25 mm disk of the presets holds about 330
+#: grains, and its tensile strength scatters by about 40 % (the standard deviation over packings
+#: 0-11, both presets; benchmarks/RESULTS.md, "How many disks measure a tensile strength"), so the
+#: mean of three has a standard error near 24 %, which cannot resolve a 10 % band. A disk splits in
+#: about 2 s, so four per specimen halve that error for less time than one uniaxial test takes.
+DISKS_PER_SPECIMEN = 4
 
 
 @dataclass(frozen=True)
@@ -187,17 +193,23 @@ def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining
     return got
 
 
-def lab_values(rock: Rock, *, seeds=(0, 1, 2), width: float = 0.025, height: float = 0.05, diameter: float = 0.025,
-               confining=(2e6, 5e6, 8e6, 10e6), platen_speed: float | None = None, executor=None) -> dict:
-    """The macro values of `rock` as a calibration trial measures them, on specimens packed with
-    each of `seeds` (`width` x `height` m, disks of `diameter` m; the paper's sizes by default): the
-    mean UCS, Young's modulus and tensile strength (Pa), and the envelope through every specimen's
-    biaxial peaks at `confining` (Pa; the paper's 2, 5, 8, 10 MPa by default): friction_angle_deg,
-    cohesion_pa (Table 2's kind) and envelope_cohesion_pa. `executor` runs the tests side by side (a
-    process pool that forks its workers is refused, see smsdem.sweeps.as_executor)."""
+def lab_values(rock: Rock, *, seeds=(0, 1, 2), disk_seeds=None, width: float = 0.025, height: float = 0.05,
+               diameter: float = 0.025, confining=(2e6, 5e6, 8e6, 10e6), platen_speed: float | None = None,
+               executor=None) -> dict:
+    """The macro values of `rock` as a calibration trial measures them, on specimens (`width` x
+    `height` m) packed with each of `seeds` and disks (of `diameter` m; the paper's sizes by default)
+    packed with each of `disk_seeds` (by default DISKS_PER_SPECIMEN per specimen, the seeds from the
+    first of `seeds` on: 0 to 11): the mean UCS, Young's modulus and tensile strength (Pa), and the
+    envelope through every specimen's biaxial peaks at `confining` (Pa; the paper's 2, 5, 8, 10 MPa by
+    default): friction_angle_deg, cohesion_pa (Table 2's kind) and envelope_cohesion_pa. `executor`
+    runs the tests side by side (a process pool that forks its workers is refused, see
+    smsdem.sweeps.as_executor)."""
     executor = None if executor is None else as_executor(executor)
+    seeds = list(seeds)
+    if disk_seeds is None:
+        disk_seeds = range(seeds[0], seeds[0] + DISKS_PER_SPECIMEN * len(seeds))
     specimens = [Specimen.rectangle(width, height, rock, seed=k) for k in seeds]
-    disks = [Specimen.disk(diameter, rock, seed=k) for k in seeds]
+    disks = [Specimen.disk(diameter, rock, seed=k) for k in disk_seeds]
     return _measure(rock, specimens, disks, platen_speed, tuple(confining), executor)
 
 
@@ -226,6 +238,7 @@ def calibrate(
     confining=(2e6, 10e6),
     seed: int = 0,
     specimens: int = 1,
+    disks: int | None = None,
     platen_speed: float | None = None,
     name: str | None = None,
     record=None,
@@ -235,9 +248,11 @@ def calibrate(
     """Search the moduli, bond strengths and (with a friction-angle target) the bond friction angle
     of `start` until its virtual UCS, tensile strength, Young's modulus and the targets' cohesion and
     friction angle, when given, are within `tolerance` (relative) of `targets`, or `trials` trials
-    are spent. The specimens (`width` x `height` m, a disk of `diameter` m) are packed once, as
-    many of each as `specimens`, with seeds `seed`, `seed` + 1, ..., and every trial averages over
-    them (one packing's strength can be a quarter off another's); the envelope comes from biaxial
+    are spent. The specimens (`width` x `height` m) are packed once, as many as `specimens`, with
+    seeds `seed`, `seed` + 1, ..., and the Brazilian disks (of `diameter` m) likewise, as many as
+    `disks` (DISKS_PER_SPECIMEN per specimen by default: one disk's tensile strength scatters by
+    about 40 %); every trial averages over them (one packing's strength can be a quarter off
+    another's); the envelope comes from biaxial
     tests at `confining` (Pa; two stresses fix it) when a cohesion or friction angle is targeted.
     The platens close at `platen_speed` (m/s), by default each test's own (slow enough that halving
     it moves the strength by less than 3 %). Each trial is appended to `record` (a path, one JSON line
@@ -259,9 +274,12 @@ def calibrate(
         factors["bond_friction_angle"] = start.bond.friction_angle
     if isinstance(specimens, bool) or not isinstance(specimens, int) or specimens < 1:
         raise ValueError(f"specimens: a whole number >= 1 of packings to average over, got {specimens!r}")
+    disks = DISKS_PER_SPECIMEN * specimens if disks is None else disks
+    if isinstance(disks, bool) or not isinstance(disks, int) or disks < 1:
+        raise ValueError(f"disks: a whole number >= 1 of Brazilian disks to average over, got {disks!r}")
     executor = None if executor is None else as_executor(executor)
     rectangles = [Specimen.rectangle(width, height, start, seed=seed + k) for k in range(specimens)]
-    disks = [Specimen.disk(diameter, start, seed=seed + k) for k in range(specimens)]
+    disks = [Specimen.disk(diameter, start, seed=seed + k) for k in range(disks)]
     history, best = [], None
     log = open(record, "a") if record else None
     try:

@@ -101,11 +101,13 @@ def _calibrate(args) -> int:
     confining = _stresses("calibrate", args.confining)
     if args.specimens < 1:
         raise SystemExit(f"smsdem calibrate: --specimens: at least 1, got {args.specimens}")
+    if args.disks is not None and args.disks < 1:
+        raise SystemExit(f"smsdem calibrate: --disks: at least 1, got {args.disks}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     with _executor("calibrate", args.scheduler, _workers(args, "calibrate")) as executor:
         result = calibrate(ROCKS[args.start], targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
-                           specimens=args.specimens, confining=confining, record=out / "trials.jsonl",
+                           specimens=args.specimens, disks=args.disks, confining=confining, record=out / "trials.jsonl",
                            progress=not args.quiet, executor=executor)
     _write_json(out / "summary.json", result.summary())
     print(f"{result.message}; wrote {out / 'summary.json'} and {out / 'trials.jsonl'}")
@@ -123,6 +125,9 @@ def _add_calibrate(commands) -> None:
     cal.add_argument("--seed", type=int, default=0, help="packing seed (of the first specimen)")
     cal.add_argument("--specimens", type=int, default=1,
                      help="packings (seeds seed, seed + 1, ...) each trial averages over, as a lab does (default 1)")
+    cal.add_argument("--disks", type=int, default=None,
+                     help="Brazilian disks (seeds seed, seed + 1, ...) each trial averages over (default 4 per specimen: "
+                          "one disk's tensile strength scatters by about 40 %%)")
     cal.add_argument("--confining", default="2e6,10e6",
                      help="biaxial confining stresses for a cohesion or friction-angle target, Pa, comma-separated")
     cal.add_argument("--quiet", action="store_true", help="no line per trial")

@@ -245,15 +245,17 @@ PAPER_WHITE = Rock(
 
 #: The black SMS sample calibrated in this model to the paper's Table 2 (UCS 33.73 MPa, tensile
 #: strength 3.84 MPa, Young's modulus 9.85 GPa, cohesion 9.31 MPa, friction angle 32.19 deg), each
-#: value the mean over three packings (seeds 0, 1, 2) of the paper's specimens (25 x 50 mm, a 25 mm
-#: disk between the ISRM's jaws; biaxial at 2, 5, 8, 10 MPa): all five within 10 %, the tensile
-#: strength at the edge, +9.9 % (benchmarks/RESULTS.md, "The BLACK preset over three packings" and
-#: "A seating drop is not the split"). `smsdem.calibrate` found it from the earlier preset with the
+#: value the mean over three packings (seeds 0, 1, 2) of the paper's specimens (25 x 50 mm; biaxial at
+#: 2, 5, 8, 10 MPa) and, for the tensile strength, over twelve 25 mm disks (seeds 0 to 11) between
+#: the ISRM's jaws: UCS +1.5 %, T +1.4 %, E 0.0 %, c +2.5 %, phi -1.4 % (benchmarks/RESULTS.md, "The
+#: BLACK preset over three packings", "A seating drop is not the split" and "How many disks measure
+#: a tensile strength"). `smsdem.calibrate` found it from the earlier preset with the
 #: bond gap widened to 0.3 mm, which raises UCS/T (a packing's bonds then reach past its nearest
 #: neighbours), and the bond friction angle as the fourth lever; it was within 2.5 % while the
 #: Brazilian test stopped at a jaw's seating drop, which measured two packings' tensile strength
 #: low. The cohesion is Table 2's kind, c = UCS (1 - sin phi)/(2 cos phi). One packing's values
-#: scatter about the mean: its UCS by up to 15 %, its tensile strength by a factor of 1.9.
+#: scatter about the mean: its UCS by 17 %, its tensile strength by 41 % (standard deviations over
+#: packings 0-11; over those twelve the UCS is 31.95 MPa, -5.3 %).
 BLACK = Rock(
     name="black",
     density=3050.0,
@@ -264,7 +266,7 @@ BLACK = Rock(
     bond_gap=3e-4,
     macro={
         "ucs_pa": 34251649.550386466,
-        "tensile_strength_pa": 4220666.1161572365,
+        "tensile_strength_pa": 3895726.8668725136,
         "young_modulus_pa": 9847959977.958578,
         "cohesion_pa": 9542800.872307409,
         "friction_angle_deg": 31.74540876704931,
@@ -274,9 +276,12 @@ BLACK = Rock(
 
 #: The white SMS sample calibrated in this model to the paper's Table 2 (UCS 20.57 MPa, tensile
 #: strength 2.25 MPa, Young's modulus 1.98 GPa, cohesion 5.98 MPa, friction angle 29.67 deg),
-#: measured as BLACK is (the mean over packings 0, 1, 2 of the paper's specimens): all five within
-#: 2.8 % (benchmarks/RESULTS.md, "A seating drop is not the split"). Its UCS/T of 9.1 needs a bond
-#: gap of 0.5 mm and bonds weak in tension: their cohesion is 8.7 times their tensile strength. (At
+#: measured as BLACK is (the mean over packings 0, 1, 2 of the paper's specimens and disks 0 to 11):
+#: UCS +2.0 %, T -7.3 %, E -1.9 %, c +2.7 %, phi -1.2 % (benchmarks/RESULTS.md, "A seating drop is
+#: not the split" and "How many disks measure a tensile strength"; calibrated on disks 0, 1, 2,
+#: whose mean T was +0.7 %). One packing's UCS scatters by 22 %, one disk's T by 37 %. Table 2's
+#: UCS/T of 9.1 needs a bond gap of 0.5 mm and bonds weak in tension: their cohesion is 8.7 times
+#: their tensile strength. (At
 #: BLACK's structure scaled to its modulus the UCS fell 12 % short: the white rock fails at three
 #: times the strain.)
 WHITE = Rock(
@@ -289,7 +294,7 @@ WHITE = Rock(
     bond_gap=5e-4,
     macro={
         "ucs_pa": 20984985.991429158,
-        "tensile_strength_pa": 2265819.016071781,
+        "tensile_strength_pa": 2086470.9386767646,
         "young_modulus_pa": 1942978927.7303648,
         "cohesion_pa": 6142454.783928085,
         "friction_angle_deg": 29.30937291935306,
