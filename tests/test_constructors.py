@@ -62,12 +62,13 @@ def test_cutter(tip, inclination, depth, speed, friction):
 
 
 @SETTINGS
-@given(rock=ANYTHING, pressure=ANYTHING, speed=ANYTHING, scale=ANYTHING, distance=ANYTHING, seed=ANYTHING)
-def test_case(rock, pressure, speed, scale, distance, seed):
+@given(rock=ANYTHING, pressure=ANYTHING, speed=ANYTHING, scale=ANYTHING, distance=ANYTHING, seed=ANYTHING,
+       permeability=ANYTHING)
+def test_case(rock, pressure, speed, scale, distance, seed, permeability):
     values = {"rock": "black" if rock is None else rock, "pressure": pressure, "speed": speed, "scale": scale,
-              "distance": distance, "seed": seed}
+              "distance": distance, "seed": seed, "permeability": permeability}
     builds_or_names(lambda: Case.from_mapping({k: v for k, v in values.items() if v is not None}),
-                    {"rock", "pressure", "speed", "scale", "distance", "seed"})
+                    {"rock", "pressure", "speed", "scale", "distance", "seed", "permeability"})
 
 
 @SETTINGS

@@ -89,3 +89,25 @@ def test_a_kernel_too_small_for_the_particles_is_refused(contact):
     x, r = lattice_block(10, 10, radius=2e-3)
     with pytest.raises(ValueError, match=r"^fluid.smoothing_length: h = 1.400e-3 m leaves a typical particle 0 kernel neighbours"):
         sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fluid=sd.SEAWATER)
+
+
+def test_a_permeability_too_high_for_the_explicit_diffusion_is_refused_before_any_step(contact):
+    # D = M k / mu = 2e3 m^2/s, orders of magnitude past what the explicit update takes at this step.
+    x, r = lattice_block(20, 11, radius=R)
+    with pytest.raises(ValueError, match=r"^fluid.permeability: k = 1.000e-9 m\^2 gives a pressure diffusivity D = M k / mu = "
+                                         r"2.000e3 m\^2/s, too high for the explicit diffusion .* so k below \S+ m\^2"):
+        sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fluid=sd.PoreFluid(permeability=1e-9))
+
+
+def test_a_case_takes_the_rocks_permeability_in_m2_or_darcies():
+    from smsdem.case import Case
+
+    assert Case(scale=0.1).fluid() == sd.SEAWATER
+    fluid = Case(scale=0.1, permeability="1mD").fluid()
+    assert fluid.permeability == pytest.approx(9.869233e-16) and fluid.biot_modulus == sd.SEAWATER.biot_modulus
+    assert Case(scale=0.1, permeability=1e-13).fluid().diffusivity == pytest.approx(0.2)
+    assert Case(scale=0.1, dry=True).fluid() is None
+    with pytest.raises(ValueError, match=r"^permeability: a dry case has no pore fluid"):
+        Case(scale=0.1, dry=True, permeability=1e-15)
+    with pytest.raises(ValueError, match=r"^permeability: unknown unit 'mm' for a quantity in m\^2"):
+        Case(scale=0.1, permeability="1mm")

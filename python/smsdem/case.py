@@ -4,6 +4,7 @@ paper's geometry shrunk by a scale factor, run, and saved: what `smsdem cut`, `s
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import tomllib
 from dataclasses import asdict, dataclass, fields
@@ -23,7 +24,7 @@ PAPER_DISTANCE = 0.1
 #: What a case run into a folder leaves there besides the result: its request and its checkpoint.
 CASE_FILE, CHECKPOINT = "case.json", "checkpoint.npz"
 
-_UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "snapshot_interval": "s"}
+_UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "snapshot_interval": "s", "permeability": "m^2"}
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,11 @@ class Case:
         Packing seed.
     dry : bool
         Leave out the pore fluid (the DEM alone).
+    permeability : float, optional
+        Intrinsic permeability of the rock, m^2 (or "1mD"); default SEAWATER's, the paper's 1e-15.
+        It sets how fast the pore pressure drains, D = M k / mu: at the paper's the cut zone stays
+        undrained while the tool passes. Above about 1e-12 m^2 the explicit diffusion would need a
+        smaller time step, and the case is refused.
     snapshot_interval : float
         Simulated time between snapshots, s.
     threads : int, optional
@@ -62,6 +68,7 @@ class Case:
     distance: float | None = None
     seed: int = 1
     dry: bool = False
+    permeability: float | None = None
     snapshot_interval: float = 5e-3
     threads: int | None = None
     backend: str = "auto"
@@ -90,6 +97,10 @@ class Case:
             raise ValueError(f"distance: cutting {self.distance} m would bring the tool to the fixed right edge of the "
                              f"{PAPER_WIDTH * self.scale:.4g} m block; at most about {reach:.4g} m at scale {self.scale:g}")
         check.positive("snapshot_interval", self.snapshot_interval, "s")
+        if self.permeability is not None:
+            check.non_negative("permeability", self.permeability, "m^2")
+            if self.dry:
+                raise ValueError("permeability: a dry case has no pore fluid; give one or the other")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ValueError(f"seed: a whole number >= 0, got {self.seed!r}")
 
@@ -115,6 +126,12 @@ class Case:
         return Specimen.rectangle(PAPER_WIDTH * self.scale, PAPER_HEIGHT * self.scale, ROCKS[self.rock], seed=self.seed,
                                   threads=self.threads)
 
+    def fluid(self):
+        """The pore water of the case: None when dry, else SEAWATER with the case's permeability."""
+        if self.dry:
+            return None
+        return SEAWATER if self.permeability is None else dataclasses.replace(SEAWATER, permeability=self.permeability)
+
     def cutter(self):
         from .tools import Cutter
 
@@ -138,7 +155,7 @@ class Case:
         if resume and checkpoint is not None and checkpoint.exists():
             sim = Simulation.load_checkpoint(checkpoint)
         if sim is None:
-            sim = Simulation(self.specimen(), self.cutter(), fluid=None if self.dry else SEAWATER,
+            sim = Simulation(self.specimen(), self.cutter(), fluid=self.fluid(),
                              ambient_pressure=self.pressure, snapshot_interval=self.snapshot_interval, threads=self.threads,
                              backend=self.backend)
         if out is not None:

@@ -229,6 +229,10 @@ def _run_case(case, out, args) -> int:
         before = f", and {e.checkpoint} holds the state from before it" if e.checkpoint else ""
         print(f"smsdem: the run diverged: {e}; the records up to then are in {out}{before}", file=sys.stderr)
         return 4
+    except ValueError as e:
+        # Refused when the simulation was built, from the packed specimen (a permeability too high
+        # for its explicit diffusion): before any step, and before the folder is written.
+        raise SystemExit(f"smsdem: {e}") from None
     _report(result, out)
     return 130 if result.run["interrupted"] else 0
 
@@ -236,7 +240,8 @@ def _run_case(case, out, args) -> int:
 def _cut(args) -> int:
     from .case import Case
 
-    given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "distance", "seed", "threads", "backend")}
+    given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "distance", "seed", "permeability", "threads",
+                                           "backend")}
     if args.resume is not None:
         if any(v is not None for v in given.values()) or args.dry:
             raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options")
@@ -300,6 +305,7 @@ def _add_cutting(commands) -> None:
     cut.add_argument("--scale", help="the paper's 300 x 120 mm block and 15 mm depth shrunk by this (default 0.2)")
     cut.add_argument("--distance", help="how far to cut, e.g. 100mm (default 0.1 m times the scale)")
     cut.add_argument("--seed", type=int, help="packing seed (default 1)")
+    cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 1mD (default the paper's 1e-15 m^2)")
     cut.add_argument("--threads", type=int, help="worker threads (default all cores)")
     cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
     cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone")
@@ -307,7 +313,8 @@ def _add_cutting(commands) -> None:
     cut.add_argument("--resume", metavar="DIR", help="go on with the run in DIR from its last checkpoint")
     cut.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
     cut.set_defaults(run=_cut)
-    run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, distance, seed, dry)")
+    run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, distance, seed, dry, "
+                                           "permeability)")
     run.add_argument("case", help="the case file")
     run.add_argument("--scale", help="shrink the block and depth by this (keeps the particle sizes); 1 = the paper")
     run.add_argument("--out", help="result folder (default: the case file's name)")

@@ -101,7 +101,9 @@ class PoreFluid:
     biot_modulus : float
         Biot modulus M, Pa.
     permeability : float
-        Intrinsic permeability k, m^2 (0 = undrained).
+        Intrinsic permeability k, m^2 (0 = undrained). The diffusion is explicit: a Simulation
+        refuses, when built, a k whose update over one time step would use more than half of its
+        stability limit (for the presets' grains at the cutting case's step, k above about 1e-12).
     viscosity : float
         Dynamic viscosity of the water mu, Pa s.
     biot_coefficient : float

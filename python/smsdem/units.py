@@ -12,6 +12,7 @@ UNITS = {
     "m": {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6},
     "m/s": {"m/s": 1.0, "mm/s": 1e-3, "cm/s": 1e-2},
     "s": {"s": 1.0, "ms": 1e-3, "us": 1e-6, "min": 60.0, "h": 3600.0},
+    "m^2": {"darcy": 9.869233e-13, "md": 9.869233e-16},
     "-": {},
 }
 
@@ -40,4 +41,4 @@ def quantity(name: str, value, unit: str) -> float:
 
 
 def _example(unit: str) -> str:
-    return {"Pa": "20MPa", "m": "15mm", "m/s": "1m/s", "s": "5ms", "-": "0.5"}[unit]
+    return {"Pa": "20MPa", "m": "15mm", "m/s": "1m/s", "s": "5ms", "m^2": "1e-15 or 1mD", "-": "0.5"}[unit]
