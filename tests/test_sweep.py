@@ -125,6 +125,9 @@ def test_a_sweep_file_expands_to_its_product_and_explicit_cases():
         expand({"bases": {}})
     with pytest.raises(ValueError, match="share the folder"):
         expand({"case": [{"rock": "black"}, {"rock": "black"}]})
+    # A permeability of its own names the folder too.
+    drained = expand({"base": {"scale": 0.05, "distance": "2mm"}, "product": {"permeability": [1e-15, "1mD"]}})
+    assert set(drained) == {"black-0MPa-1mps-scale0.05-2mm-seed1-k1e-15", "black-0MPa-1mps-scale0.05-2mm-seed1-k9.86923e-16"}
 
 
 def test_the_sweep_command_runs_a_sweep_file_and_goes_on_from_where_it_stopped(tmp_path, capsys):

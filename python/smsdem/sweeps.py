@@ -29,9 +29,12 @@ FAILURE = "failed.json"
 
 
 def case_name(case: Case) -> str:
-    """The folder name of a case: its parameters, e.g. black-20MPa-1mps-scale0.2-20mm-seed1."""
+    """The folder name of a case: its parameters, e.g. black-20MPa-1mps-scale0.2-20mm-seed1, with
+    -k1e-13 for a permeability (m^2) of its own and -dry without pore fluid."""
     name = (f"{case.rock}-{case.pressure / 1e6:g}MPa-{case.speed:g}mps-scale{case.scale:g}-"
             f"{case.distance * 1e3:g}mm-seed{case.seed}")
+    if case.permeability is not None:
+        name += f"-k{case.permeability:g}"
     return name + ("-dry" if case.dry else "")
 
 
