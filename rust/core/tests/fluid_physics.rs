@@ -132,10 +132,11 @@ fn drained_block_consolidates_as_terzaghi(backend: Backend) {
 }
 
 fn fluid_sub_cycling_leaves_consolidation_unchanged(backend: Backend) {
-    // The block does not deform, so updating the fluid every 5 steps with 5 times the step changes
-    // only the explicit integration error of the diffusion.
-    for ((t, every), (_, fifth)) in consolidation(backend, 1).into_iter().zip(consolidation(backend, 5)) {
-        assert!((every - fifth).abs() < 0.005, "at t = {t:.2e} s: {every:.4} vs {fifth:.4}");
+    // The block does not deform, so updating the fluid every 3 steps with 3 times the step changes
+    // only the explicit integration error of the diffusion. (Every 5 steps would use 80 % of the
+    // diffusion's stability limit here, more than the DIFFUSION_MARGIN a simulation accepts.)
+    for ((t, every), (_, third)) in consolidation(backend, 1).into_iter().zip(consolidation(backend, 3)) {
+        assert!((every - third).abs() < 0.005, "at t = {t:.2e} s: {every:.4} vs {third:.4}");
     }
 }
 
