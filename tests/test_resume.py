@@ -29,18 +29,22 @@ def kill_after(cmd, seconds):
 
 def test_a_killed_cut_resumes_to_the_uninterrupted_numbers(tmp_path):
     straight, killed = tmp_path / "straight", tmp_path / "killed"
+    begun = time.perf_counter()
     subprocess.run(smsdem("cut", *CASE, "--out", str(straight)), check=True, capture_output=True)
+    whole = time.perf_counter() - begun  # 7-12 s here, start-up and files included
     rng = random.Random()
     first = smsdem("cut", *CASE, "--checkpoint-every", "0.5s", "--out", str(killed))
     again = smsdem("cut", "--resume", str(killed), "--checkpoint-every", "0.5s")
-    # The whole run takes about 12 s here: the first kill comes during the cut, the second soon
-    # after the resumed run has loaded its checkpoint.
-    for cmd, (early, late) in ((first, (3.0, 6.0)), (again, (1.5, 3.0))):
-        moment = rng.uniform(early, late)
+    # The first kill comes during the cut, the second soon after the resumed run has loaded its
+    # checkpoint: moments in proportion to the whole run, so a faster machine kills as early.
+    for cmd, (early, late) in ((first, (0.3, 0.6)), (again, (0.15, 0.3))):
+        moment = rng.uniform(early, late) * whole
         assert kill_after(cmd, moment) == -signal.SIGKILL, f"the run ended before the kill at {moment:.1f} s"
         if (killed / "result.npz").exists():
             partial = sd.Result.load(killed)  # the folder loads after a kill, whenever it came
-            assert partial.run["interrupted"]
+            # Killed during the cut, it holds the records so far; killed once the cut was saved
+            # (drawing the figures), the whole run.
+            assert partial.run["interrupted"] or partial.distance[-1] > 0.0079
     subprocess.run(again, check=True, capture_output=True)
     a = json.loads((killed / "summary.json").read_text())
     b = json.loads((straight / "summary.json").read_text())
