@@ -283,9 +283,8 @@ BLACK = Rock(
 #: not the split" and "How many disks measure a tensile strength"; calibrated on disks 0, 1, 2,
 #: whose mean T was +0.7 %). One packing's UCS scatters by 22 %, one disk's T by 37 %. Table 2's
 #: UCS/T of 9.1 needs a bond gap of 0.5 mm and bonds weak in tension: their cohesion is 8.7 times
-#: their tensile strength. (At
-#: BLACK's structure scaled to its modulus the UCS fell 12 % short: the white rock fails at three
-#: times the strain.)
+#: their tensile strength. (At BLACK's structure scaled to its modulus the UCS fell 12 % short: the
+#: white rock fails at three times the strain.)
 WHITE = Rock(
     name="white",
     density=3150.0,

@@ -40,6 +40,21 @@ pub enum Diffusion {
     Paper,
 }
 
+impl Diffusion {
+    /// The operator from its sums over a particle's support: `sum` of the damped weights V_j F s_ij
+    /// times whatever they weigh (p_j - p_i, or 1 for the weights' own sum) and `normaliser` of
+    /// those weights times r^2. The consistent operator renormalises by the normaliser (module
+    /// notes); the paper's is the plain sum.
+    #[inline]
+    pub fn scaled(self, sum: f64, normaliser: f64) -> f64 {
+        match self {
+            Diffusion::Consistent if normaliser > 0.0 => 4.0 * sum / normaliser,
+            Diffusion::Consistent => 0.0,
+            Diffusion::Paper => sum,
+        }
+    }
+}
+
 /// What the first fluid pass finds at one particle.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct LocalFields {
@@ -216,11 +231,7 @@ fn first_pass<V: Lanes<N>, const N: usize>(
             [[g[0][0][l], g[0][1][l]], [g[1][0][l], g[1][1][l]]],
             [[m[0][0][l], m[0][1][l]], [m[1][0][l], m[1][1][l]]],
         ),
-        laplacian: match diffusion {
-            Diffusion::Consistent if normaliser[l] > 0.0 => 4.0 * laplacian[l] / normaliser[l],
-            Diffusion::Consistent => 0.0,
-            Diffusion::Paper => laplacian[l],
-        },
+        laplacian: diffusion.scaled(laplacian[l], normaliser[l]),
     })
 }
 
@@ -241,11 +252,7 @@ pub fn laplacian_weight(i: usize, x: &[[f64; 2]], volume: &[f64], k: &KernelPair
             normaliser += damped * r2;
         }
     }
-    match diffusion {
-        Diffusion::Consistent if normaliser > 0.0 => 4.0 * sum / normaliser,
-        Diffusion::Consistent => 0.0,
-        Diffusion::Paper => sum,
-    }
+    diffusion.scaled(sum, normaliser)
 }
 
 /// Pressure gradient at particle `i`, Pa/m, in the symmetric form of the excess over `ambient` (Pa;
