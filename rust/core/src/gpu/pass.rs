@@ -5,7 +5,7 @@ use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use super::buffers::{Buffers, Params, Site, READBACK_PER_PARTICLE};
-use super::GpuFluid;
+use super::{GpuFluid, Readback};
 use crate::error::Error;
 use crate::fluid::boundary::BoundaryRule;
 use crate::fluid::kernel::Wendland;
@@ -107,9 +107,7 @@ impl GpuFluid {
     pub(super) fn receive(&mut self) -> Result<(), Error> {
         let (outcome, n) = self.in_flight.take().ok_or_else(|| device_error("reading back", "no update was submitted"))?;
         let clock = Instant::now();
-        self.wait()?;
-        let landed = outcome.lock().ok().and_then(|mut slot| slot.take());
-        landed.unwrap_or(Err(wgpu::BufferAsyncError)).map_err(|e| device_error("reading back", e))?;
+        self.landed(&outcome)?.map_err(|e| device_error("reading back", e))?;
         let mapped = Instant::now();
         let b = self.buffers.as_ref().expect("allocated before any update");
         let slice = b.staging.slice(0..READBACK_PER_PARTICLE * n as u64);
@@ -141,6 +139,24 @@ impl GpuFluid {
             t.download += mapped.elapsed();
         }
         Ok(())
+    }
+
+    /// The outcome of the mapping `outcome` watches, once the device has finished. The callback that
+    /// sets it runs inside whichever thread polls the device next: with simulations on several
+    /// threads, another thread's poll may be running it when this one's returns, so this polls
+    /// again, for up to a second, before it takes the mapping for failed.
+    fn landed(&self, outcome: &Readback) -> Result<Result<(), wgpu::BufferAsyncError>, Error> {
+        let deadline = Instant::now() + std::time::Duration::from_secs(1);
+        loop {
+            self.wait()?;
+            if let Some(result) = outcome.lock().ok().and_then(|mut slot| slot.take()) {
+                return Ok(result);
+            }
+            if Instant::now() > deadline {
+                return Ok(Err(wgpu::BufferAsyncError));
+            }
+            std::thread::yield_now();
+        }
     }
 
     /// Refuses, before allocating, a system larger than the adapter can bind or dispatch.
