@@ -24,8 +24,10 @@ struct Params {
     gradient_scale: f64,
     support2: f64,
     soft: f64,
-    // Seconds since the last update (the fluid time step).
+    // Seconds since the last update (the fluid time step), and the length of each of the explicit
+    // steps the pressure equation is integrated in over it (`FluidState::plan_diffusion`).
     elapsed: f64,
+    step: f64,
     // D = M k / mu (m^2/s) and alpha_B M (Pa).
     diffusivity: f64,
     source: f64,

@@ -1,8 +1,9 @@
 // Stage 2, one thread per particle gathering over its kernel neighbours (the CPU's `local_fields`
 // and the pressure update of `FluidState::push`): the position divergence and the neighbour count
 // (free-surface detection), the corrected volumetric strain rate, the Laplacian, then the new
-// pressure: the ambient value on the free surface, else p + dt (D lap p - alpha_B M eps_v_dot),
-// clamped at the cavitation pressure.
+// pressure after the first explicit step: the ambient value on the free surface, else
+// p + dt (D lap p - alpha_B M eps_v_dot), clamped at the cavitation pressure (the CPU's
+// `pressure::Advance`).
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> sites: array<Site>;
@@ -76,7 +77,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     } else {
         free_surface = f64(count) < params.threshold;
     }
-    let updated = me.p + params.elapsed * (params.diffusivity * laplacian - params.source * rate);
+    let updated = me.p + params.step * (params.diffusivity * laplacian - params.source * rate);
     if free_surface {
         pressure[i] = params.ambient;
     } else if params.cavitation == 1u {

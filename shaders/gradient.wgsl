@@ -1,4 +1,4 @@
-// Stage 3, one thread per particle gathering over its kernel neighbours (the CPU's
+// Stage 4, one thread per particle gathering over its kernel neighbours (the CPU's
 // `pressure_gradient`): the symmetric gradient of the new pressures' excess over the ambient
 // pressure and the coupling force -grad p pi R^2 t the DEM applies in its next step; none on
 // free-surface particles under the paper's rule.

@@ -91,12 +91,22 @@ def test_a_kernel_too_small_for_the_particles_is_refused(contact):
         sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fluid=sd.SEAWATER)
 
 
-def test_a_permeability_too_high_for_the_explicit_diffusion_is_refused_before_any_step(contact):
-    # D = M k / mu = 2e3 m^2/s, orders of magnitude past what the explicit update takes at this step.
+def test_a_fast_draining_rock_is_integrated_in_sub_steps_and_one_too_fast_is_refused_before_any_step(contact):
     x, r = lattice_block(20, 11, radius=R)
+    make = lambda k: sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact,  # noqa: E731
+                                                  fluid=sd.PoreFluid(permeability=k))
+    slow = make(sd.SEAWATER.permeability)
+    assert slow.diffusion_substeps == 1
+    # Each step at most half the explicit limit: the steps needed grow in proportion to k.
+    fast = make(1e-11)
+    assert fast.diffusion_substeps > 1
+    assert make(2e-11).diffusion_substeps in (2 * fast.diffusion_substeps - 1, 2 * fast.diffusion_substeps)
+    fast.step(20)
+    assert np.all(np.isfinite(fast.pore_pressure))
+    # D = M k / mu = 2e3 m^2/s: the pressure would drain across a grain many times a step.
     with pytest.raises(ValueError, match=r"^fluid.permeability: k = 1.000e-9 m\^2 gives a pressure diffusivity D = M k / mu = "
-                                         r"2.000e3 m\^2/s, too high for the explicit diffusion .* so k below \S+ m\^2"):
-        sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fluid=sd.PoreFluid(permeability=1e-9))
+                                         r"2.000e3 m\^2/s, which would take \d+ diffusion sub-steps .* run the case dry"):
+        make(1e-9)
 
 
 def test_a_case_takes_the_rocks_permeability_in_m2_or_darcies():

@@ -205,10 +205,12 @@ def _report(result, out) -> None:
     s = result.summary()
     kn = lambda v: "-" if v is None else f"{v / 1e3:.2f} kN/m"  # noqa: E731
     state = " (interrupted: the records so far are saved)" if s["interrupted"] else ""
+    steps = s.get("diffusion_substeps") or 1
+    diffusion = f" ({steps} diffusion steps an update)" if steps > 1 else ""
     print(f"cut {s['cut_distance_m'] * 1e3:.1f} mm{state}: mean force {kn(s['mean_force_n_per_m'])}, mean peak "
           f"{kn(s['mean_peak_force_n_per_m'])} ({s['peaks']} peaks), cracks {s['cracks_tensile']} tensile / "
           f"{s['cracks_shear']} shear, {s['fragments']} chips; {s['particles']} particles, fluid on "
-          f"{s['backend']}; wrote {out}")
+          f"{s['backend']}{diffusion}; wrote {out}")
 
 
 def _checkpoint_every(args) -> float:

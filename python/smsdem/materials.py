@@ -101,9 +101,11 @@ class PoreFluid:
     biot_modulus : float
         Biot modulus M, Pa.
     permeability : float
-        Intrinsic permeability k, m^2 (0 = undrained). The diffusion is explicit: a Simulation
-        refuses, when built, a k whose update over one time step would use more than half of its
-        stability limit (for the presets' grains at the cutting case's step, k above about 1e-12).
+        Intrinsic permeability k, m^2 (0 = undrained). The diffusion is explicit: where one step
+        per fluid update would use more than half of its stability limit (for the presets' grains
+        at the cutting case's step, k above about 9e-13), a Simulation integrates each update in
+        as many equal steps as keep each within it (Simulation.diffusion_substeps; the fluid's
+        cost grows with them), and refuses a k that would need more than 1,000.
     viscosity : float
         Dynamic viscosity of the water mu, Pa s.
     biot_coefficient : float

@@ -34,7 +34,7 @@ class Result:
     snapshots : list of Snapshot
         The state after settling, every `snapshot_interval`, and at the end.
     run : dict
-        particles, steps, dt_s, backend, wall_time_s, stage_times_s, energy_j_per_m, interrupted,
+        particles, steps, dt_s, backend, diffusion_substeps, wall_time_s, stage_times_s, energy_j_per_m, interrupted,
         error (the divergence message, or None), version.
     """
 
@@ -72,6 +72,7 @@ class Result:
             snapshots=list(case.snapshots),
             run={
                 "particles": len(sim), "steps": sim.steps, "dt_s": sim.dt, "backend": sim.backend,
+                "diffusion_substeps": sim.diffusion_substeps,
                 "wall_time_s": case.wall_time, "stage_times_s": sim.stage_times, "energy_j_per_m": sim.energy,
                 "interrupted": interrupted, "error": error, "version": __version__,
             },

@@ -304,6 +304,12 @@ class Simulation:
         """Where the pore-pressure passes run: "cpu", or "gpu: " and the adapter."""
         return self._engine.backend
 
+    @property
+    def diffusion_substeps(self) -> int | None:
+        """Explicit steps each fluid update integrates the pore pressure in (None without a fluid):
+        1, unless the rock drains too fast for one step to stay stable (PoreFluid's permeability)."""
+        return self._engine.diffusion_substeps
+
     # -- checkpoints ------------------------------------------------------------------------------
 
     def save_checkpoint(self, path):

@@ -249,8 +249,8 @@ impl Simulation {
         sim.ledger.kinetic = sim.initial_kinetic_energy();
         if let Some(fluid) = sim.config.fluid {
             let (ambient, porosity) = (sim.config.ambient_pressure, sim.config.porosity);
-            let state = sim.in_pool(|s| FluidState::new(fluid, ambient, porosity, &s.particles.position, &s.particles.radius))?;
-            state.check_stable(sim.dt)?;
+            let mut state = sim.in_pool(|s| FluidState::new(fluid, ambient, porosity, &s.particles.position, &s.particles.radius))?;
+            state.plan_diffusion(sim.dt)?;
             sim.fluid = Some(state);
         }
         Ok(sim)

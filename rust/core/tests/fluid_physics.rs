@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use smsdem_core::fluid::{PoreFluid, CAVITATION_PRESSURE, DIFFUSION_MARGIN};
+use smsdem_core::fluid::{PoreFluid, CAVITATION_PRESSURE, DIFFUSION_MARGIN, MAX_SUBSTEPS};
 use smsdem_core::{BondInput, BondStrength, Config, ParticleInput, Simulation, Wall};
 
 /// Each named test runs twice: `name::cpu`, and `name::gpu` where an adapter exists.
@@ -31,6 +31,7 @@ on_both_backends!(
     uniform_pressure_on_a_fixed_block_pushes_nothing_and_stays,
     undrained_compression_raises_pressure_by_alpha_m_eps,
     drained_block_consolidates_as_terzaghi,
+    a_ten_times_more_permeable_block_consolidates_as_terzaghi_in_sub_steps,
     fluid_sub_cycling_leaves_consolidation_unchanged,
     cavitation_clamps_suction_at_the_vapour_pressure,
     a_dilating_bonded_specimen_develops_suction_only_under_water_pressure,
@@ -38,7 +39,8 @@ on_both_backends!(
     a_suction_inside_confines_the_surface_layer,
     the_pore_pressure_exerts_no_net_force_on_a_free_block,
     a_loose_grain_in_a_pore_is_held_not_flung_by_the_pressure_it_raises,
-    diffusion_at_the_largest_permeability_allowed_keeps_every_pressure_within_the_initial_range,
+    one_diffusion_step_at_its_margin_keeps_every_pressure_within_the_initial_range,
+    a_diffusion_six_times_past_one_steps_limit_keeps_every_pressure_within_the_initial_range,
 );
 
 const R: f64 = 0.5e-3;
@@ -94,11 +96,14 @@ fn slab(xi: f64, a: f64, d: f64, t: f64) -> f64 {
         .sum()
 }
 
-fn consolidation(backend: Backend, interval: u64) -> Vec<(f64, f64)> {
+/// The largest interior errors of a fixed block of permeability `k` (m^2) draining from 2 to 1 MPa
+/// against Terzaghi's series, at sqrt(D t) of 3.6, 5 and 7 h, updated every `interval` steps;
+/// with its number of explicit steps per update.
+fn consolidation(backend: Backend, k: f64, interval: u64) -> (Vec<(f64, f64)>, u32) {
     let (x, _) = hex_block(40, 25, R);
     let n = x.len();
     let particles = ParticleInput { radius: vec![R; n], fixed: Some(vec![true; n]), position: x.clone(), ..Default::default() };
-    let mut fluid = pore_fluid(2.5e-15); // D = M k / mu = 5e-3 m^2/s
+    let mut fluid = pore_fluid(k);
     fluid.interval = interval;
     let d = fluid.diffusivity();
     // A soft contact: the block is held fixed, and a larger time step keeps the test short.
@@ -110,7 +115,7 @@ fn consolidation(backend: Backend, interval: u64) -> Vec<(f64, f64)> {
     let mut errors = Vec::new();
     // From sqrt(D t) = 3.6 h on: before, the drainage front is narrower than the kernel can resolve
     // and the free surface drains as if half a radius further out (4 % off at sqrt(D t) = 2.3 h).
-    for t in [5e-3, 1e-2, 2e-2] {
+    for t in [5e-3, 1e-2, 2e-2].map(|t| t * 2.5e-15 / k) {
         sim.step(((t - sim.time()) / sim.dt()).round() as u64).unwrap();
         let f = sim.fluid().unwrap();
         let worst = interior(&sim)
@@ -122,21 +127,42 @@ fn consolidation(backend: Backend, interval: u64) -> Vec<(f64, f64)> {
             .fold(0.0, f64::max);
         errors.push((sim.time(), worst));
     }
-    errors
+    (errors, sim.fluid().unwrap().substeps())
 }
 
-fn drained_block_consolidates_as_terzaghi(backend: Backend) {
-    for (t, worst) in consolidation(backend, 1) {
-        assert!(worst < 0.03, "at t = {t:.2e} s the largest error is {:.2} % of the initial excess", 100.0 * worst);
+/// D = M k / mu = 5e-3 m^2/s: one explicit step a DEM step uses 16 % of the diffusion's limit.
+const DRAINING: f64 = 2.5e-15;
+
+fn assert_terzaghi(errors: &[(f64, f64)]) {
+    for (t, worst) in errors {
+        assert!(*worst < 0.03, "at t = {t:.2e} s the largest error is {:.2} % of the initial excess", 100.0 * worst);
     }
 }
 
+fn drained_block_consolidates_as_terzaghi(backend: Backend) {
+    let (errors, substeps) = consolidation(backend, DRAINING, 1);
+    assert_eq!(substeps, 1);
+    assert_terzaghi(&errors);
+}
+
+fn a_ten_times_more_permeable_block_consolidates_as_terzaghi_in_sub_steps(backend: Backend) {
+    // One step would use 1.6 times the diffusion's limit: the update takes four.
+    let (errors, substeps) = consolidation(backend, 10.0 * DRAINING, 1);
+    assert_eq!(substeps, 4);
+    assert_terzaghi(&errors);
+}
+
 fn fluid_sub_cycling_leaves_consolidation_unchanged(backend: Backend) {
-    // The block does not deform, so updating the fluid every 3 steps with 3 times the step changes
-    // only the explicit integration error of the diffusion. (Every 5 steps would use 80 % of the
-    // diffusion's stability limit here, more than the DIFFUSION_MARGIN a simulation accepts.)
-    for ((t, every), (_, third)) in consolidation(backend, 1).into_iter().zip(consolidation(backend, 3)) {
-        assert!((every - third).abs() < 0.005, "at t = {t:.2e} s: {every:.4} vs {third:.4}");
+    // The block does not deform, so updating the fluid every 3 or 10 steps with 3 or 10 times the
+    // step changes only the explicit integration error of the diffusion; every 10 takes 4 explicit
+    // steps an update.
+    let (every, _) = consolidation(backend, DRAINING, 1);
+    for interval in [3, 10] {
+        let (errors, substeps) = consolidation(backend, DRAINING, interval);
+        assert_eq!(substeps, if interval == 3 { 1 } else { 4 });
+        for ((t, a), (_, b)) in every.iter().zip(errors) {
+            assert!((a - b).abs() < 0.005, "every {interval} steps, at t = {t:.2e} s: {a:.4} vs {b:.4}");
+        }
     }
 }
 
@@ -324,19 +350,18 @@ fn scattered_pressures(backend: Backend, k: f64) -> Result<Simulation, smsdem_co
     Ok(sim)
 }
 
-/// The permeability (m^2) that puts the diffusion at `fraction` of its stability limit,
-/// D dt max_i a_i = fraction, in `scattered_pressures`' block.
-fn permeability_at(fraction: f64) -> f64 {
-    let probe = scattered_pressures(Backend::Cpu, 0.0).unwrap();
-    let f = probe.fluid().unwrap();
-    fraction / (probe.dt() * f.laplacian_weight_max()) * f.fluid.viscosity / f.fluid.biot_modulus
+/// The permeability (m^2) that puts one explicit diffusion step at `fraction` of its stability
+/// limit, D dt max_i a_i = fraction, in `scattered_pressures`' block.
+fn permeability_for(fraction: f64) -> f64 {
+    permeability_at(&scattered_pressures(Backend::Cpu, 0.0).unwrap(), fraction)
 }
 
-fn diffusion_at_the_largest_permeability_allowed_keeps_every_pressure_within_the_initial_range(backend: Backend) {
-    // Each explicit update makes a pressure a weighted mean of its old value and its neighbours'
-    // while D dt a_i <= 1, so nothing can leave the initial range; a random field excites the
-    // shortest waves, the first to grow past the limit.
-    let mut sim = scattered_pressures(backend, permeability_at(0.999 * DIFFUSION_MARGIN)).unwrap();
+/// Each explicit step makes a pressure a weighted mean of its old value and its neighbours' while
+/// D dt a_i <= 1, so nothing can leave the initial range; a random field excites the shortest
+/// waves, the first to grow past the limit. At `fraction` of one step's limit, 200 updates.
+fn stays_in_range(backend: Backend, fraction: f64, substeps: u32) {
+    let mut sim = scattered_pressures(backend, permeability_for(fraction)).unwrap();
+    assert_eq!(sim.fluid().unwrap().substeps(), substeps);
     let spread = |sim: &Simulation| {
         let p = &sim.fluid().unwrap().pressure;
         (p.iter().copied().fold(f64::INFINITY, f64::min), p.iter().copied().fold(0.0, f64::max))
@@ -353,10 +378,26 @@ fn diffusion_at_the_largest_permeability_allowed_keeps_every_pressure_within_the
     assert!(worst < 0.5e6, "the largest interior excess after 200 updates is {worst:.3e} Pa");
 }
 
+fn one_diffusion_step_at_its_margin_keeps_every_pressure_within_the_initial_range(backend: Backend) {
+    stays_in_range(backend, 0.999 * DIFFUSION_MARGIN, 1);
+}
+
+fn a_diffusion_six_times_past_one_steps_limit_keeps_every_pressure_within_the_initial_range(backend: Backend) {
+    // Taken in one step, half of this (D dt a_i = 3) reached 121 MPa from pressures of at most
+    // 3 MPa; in twelve steps an update, each just within its margin, none leaves the range.
+    stays_in_range(backend, 0.999 * 6.0, 12);
+}
+
 #[test]
-fn a_permeability_beyond_the_explicit_diffusion_limit_is_refused_before_the_run() {
-    let k = permeability_at(1.01 * DIFFUSION_MARGIN);
-    let e = scattered_pressures(Backend::Cpu, k).err().expect("refused").to_string();
-    assert!(e.contains("fluid.permeability") && e.contains("m^2"), "{e}");
-    assert!(scattered_pressures(Backend::Cpu, permeability_at(0.99 * DIFFUSION_MARGIN)).is_ok());
+fn the_diffusion_takes_the_fewest_sub_steps_within_its_margin_and_refuses_more_than_the_most() {
+    let substeps = |fraction: f64| scattered_pressures(Backend::Cpu, permeability_for(fraction)).map(|s| s.fluid().unwrap().substeps());
+    assert_eq!(substeps(0.0).unwrap(), 1);
+    assert_eq!(substeps(0.99 * DIFFUSION_MARGIN).unwrap(), 1);
+    assert_eq!(substeps(1.01 * DIFFUSION_MARGIN).unwrap(), 2);
+    assert_eq!(substeps(2.99 * DIFFUSION_MARGIN).unwrap(), 3);
+    let most = MAX_SUBSTEPS as f64 * DIFFUSION_MARGIN;
+    assert_eq!(substeps(0.99 * most).unwrap(), 990);
+    assert_eq!(substeps(0.9999 * most).unwrap(), MAX_SUBSTEPS);
+    let e = substeps(1.01 * most).expect_err("refused").to_string();
+    assert!(e.contains("fluid.permeability") && e.contains("m^2") && e.contains("dry"), "{e}");
 }

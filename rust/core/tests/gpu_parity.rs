@@ -1,6 +1,6 @@
 //! The GPU path gives the CPU path's fluid: identical free-surface flags, and pressures, strain
 //! rates and forces equal but for rounding, after one step and after 1,000 coupled steps of a
-//! cutting-like case; buffers too small for the particles or the neighbour lists are regrown.
+//! cutting-like case, and with the diffusion in sub-steps; buffers too small for the particles or the neighbour lists are regrown.
 //! Skipped without an adapter unless SMSDEM_REQUIRE_GPU=1. The cutting-like case is
 //! `common::cut_block`, the determinism test's.
 //!
@@ -65,6 +65,24 @@ fn a_thousand_coupled_steps_of_a_cut_give_the_cpu_fluid() {
     // The rounding differences feed back through the DEM for 1,000 steps.
     assert_same_fluid(f, gpu.fluid().unwrap(), 1e-9);
     assert_eq!(cpu.cracks().len(), gpu.cracks().len());
+}
+
+#[test]
+fn a_diffusion_in_sub_steps_gives_the_cpu_fluid() {
+    if !gpu_available() {
+        return;
+    }
+    // Two explicit steps an update (the last in the second pressure buffer, copied back) and three
+    // (back in the first), over 300 coupled steps of the cut.
+    let probe = cut_block(None, true, Backend::Cpu);
+    for (fraction, substeps) in [(0.75, 2), (1.25, 3)] {
+        let k = Some(permeability_at(&probe, fraction));
+        let (mut cpu, mut gpu) = (cut_block_draining(None, k, Backend::Cpu), cut_block_draining(None, k, Backend::Gpu));
+        assert_eq!(cpu.fluid().unwrap().substeps(), substeps);
+        cpu.step(300).unwrap();
+        gpu.step(300).unwrap();
+        assert_same_fluid(cpu.fluid().unwrap(), gpu.fluid().unwrap(), 1e-9);
+    }
 }
 
 /// A fixed lattice to be squeezed by 25 % each way in 2.5 ms: its kernel lists are rebuilt with

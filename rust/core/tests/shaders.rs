@@ -40,6 +40,7 @@ fn the_host_structs_match_their_wgsl_mirrors() {
         ("support2", offset_of!(Params, support2)),
         ("soft", offset_of!(Params, soft)),
         ("elapsed", offset_of!(Params, elapsed)),
+        ("step", offset_of!(Params, step)),
         ("diffusivity", offset_of!(Params, diffusivity)),
         ("source", offset_of!(Params, source)),
         ("floor", offset_of!(Params, floor)),

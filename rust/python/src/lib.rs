@@ -210,6 +210,12 @@ impl Engine {
         self.sim.backend()
     }
 
+    /// Explicit steps each fluid update integrates the pressure in; None without a fluid.
+    #[getter]
+    fn diffusion_substeps(&self) -> Option<u32> {
+        self.sim.fluid().map(|f| f.substeps())
+    }
+
     #[getter]
     fn time(&self) -> f64 {
         self.sim.time()

@@ -19,7 +19,7 @@ use crate::state::THICKNESS;
 use crate::validate;
 use boundary::{is_boundary, BoundaryRule};
 use neighbours::KernelPairs;
-use pressure::{laplacian_weight, local_fields, pressure_gradient, Diffusion, Site, LANES};
+use pressure::{laplacian, laplacian_weight, local_fields, pressure_gradient, Advance, Diffusion, Site, LANES};
 
 /// Gauge pressure at which water cavitates: its vapour pressure at 20 C (2.34 kPa) less the
 /// atmospheric 101.325 kPa, Pa.
@@ -29,9 +29,15 @@ pub const CAVITATION_PRESSURE: f64 = 2.34e3 - 101.325e3;
 /// packing has about 13 inside its search radius).
 pub const MIN_NEIGHBOURS: f64 = 8.0;
 
-/// The most of its stability limit the explicit diffusion may use at creation: as the rock is cut
-/// its grains come closer and the Laplacian's weights grow, so half of it is kept in reserve.
+/// The most of its stability limit one explicit diffusion step may use, judged on the particles as
+/// they are at creation: as the rock is cut its grains come closer and the Laplacian's weights
+/// grow, so half of it is kept in reserve.
 pub const DIFFUSION_MARGIN: f64 = 0.5;
+
+/// The most diffusion sub-steps one fluid update may take (`FluidState::plan_diffusion`). A rock
+/// that needs more drains across a grain faster than the DEM moves one: its pore pressure stays at
+/// the ambient value, which exerts no force (`pressure` module notes), as in a dry case.
+pub const MAX_SUBSTEPS: u32 = 1000;
 
 /// Particles per parallel task of the CPU passes (a multiple of `LANES`).
 const BLOCK: usize = 128 * LANES;
@@ -108,6 +114,10 @@ pub struct FluidState {
     pub(crate) last_position: Vec<[f64; 2]>,
     /// DEM steps since the last update.
     pub(crate) steps_since: u64,
+    /// Equal explicit steps each update's pressure equation is integrated in
+    /// (`plan_diffusion`); 1 unless the diffusion is too fast for one.
+    #[serde(default = "one")]
+    substeps: u32,
     /// Where the updates run: None = this CPU path. Not part of a checkpoint (the loader picks the
     /// backend again).
     #[serde(skip)]
@@ -125,6 +135,10 @@ pub struct FluidState {
     /// The sites of the last update, kept for their allocation.
     #[serde(skip)]
     site_buffer: Vec<Site>,
+}
+
+fn one() -> u32 {
+    1
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -184,6 +198,7 @@ impl FluidState {
             pairs,
             last_position: x.to_vec(),
             steps_since: 0,
+            substeps: 1,
             gpu: None,
             gpu_fault: None,
             in_flight: None,
@@ -202,27 +217,37 @@ impl FluidState {
         (0..x.len()).into_par_iter().map(|i| laplacian_weight(i, x, v, k, d)).reduce(|| 0.0, f64::max)
     }
 
-    /// Refuses a fluid whose explicit diffusion, over one update of `dt` (s) times the interval, would
-    /// use more than DIFFUSION_MARGIN of its stability limit: D dt max_i a_i <= 1
-    /// (`laplacian_weight_max`). Beyond it the pressures oscillate and grow without bound.
-    pub fn check_stable(&self, dt: f64) -> Result<(), Error> {
+    /// Splits each update of the pressure equation, over `dt` (s) times the interval, into the
+    /// fewest equal explicit steps that each use at most DIFFUSION_MARGIN of the diffusion's
+    /// stability limit, D dt max_i a_i <= 1 (`laplacian_weight_max`); past the limit the pressures
+    /// oscillate and grow without bound. The particles stay where the update found them, the
+    /// strain rate is spread evenly over the steps, and one step gives the plain update, bit for
+    /// bit. Refuses a fluid that would need more than MAX_SUBSTEPS.
+    pub fn plan_diffusion(&mut self, dt: f64) -> Result<(), Error> {
         let f = &self.fluid;
         let update = dt * f.interval as f64;
-        let allowed = DIFFUSION_MARGIN / (update * self.laplacian_weight_max());
-        if f.diffusivity() <= allowed {
+        let used = f.diffusivity() * update * self.laplacian_weight_max() / DIFFUSION_MARGIN;
+        if used <= MAX_SUBSTEPS as f64 {
+            self.substeps = used.ceil().max(1.0) as u32;
             return Ok(());
         }
+        let largest = MAX_SUBSTEPS as f64 / used * f.permeability;
         Err(Error::invalid(
             "fluid.permeability",
             format!(
-                "k = {:.3e} m^2 gives a pressure diffusivity D = M k / mu = {:.3e} m^2/s, too high for the explicit \
-                 diffusion over one fluid update of {update:.3e} s: D must stay below {allowed:.3e} m^2/s here (half \
-                 its stability limit), so k below {:.3e} m^2, or take a smaller dt or fluid interval",
+                "k = {:.3e} m^2 gives a pressure diffusivity D = M k / mu = {:.3e} m^2/s, which would take {used:.0} \
+                 diffusion sub-steps per fluid update of {update:.3e} s, more than the {MAX_SUBSTEPS} allowed (k below \
+                 {largest:.3e} m^2): the pressure drains across a grain faster than the grains move, stays at the ambient \
+                 pressure and pushes nothing; run the case dry, which is the same",
                 f.permeability,
                 f.diffusivity(),
-                allowed * f.viscosity / f.biot_modulus
             ),
         ))
+    }
+
+    /// Explicit steps per fluid update (`plan_diffusion`).
+    pub fn substeps(&self) -> u32 {
+        self.substeps
     }
 
     /// Runs the updates on `gpu` from now on (None: on the CPU).
@@ -330,12 +355,18 @@ impl FluidState {
     }
 
     /// From the particles' `sites`: the boundary flags, the strain rates and the pressure update over
-    /// `dt` (s; 0 updates nothing), the boundary values, then the coupling force.
+    /// `dt` (s; 0 updates nothing) in `substeps` steps, the boundary values, then the coupling
+    /// force.
     fn push(&mut self, mut sites: Vec<Site>, radius: &[f64], dt: f64) {
         let f = self.fluid;
         let (pairs, typical, ambient) = (&self.pairs, self.typical_neighbours, self.ambient);
-        let (diffusivity, source) = (f.diffusivity(), f.biot_coefficient * f.biot_modulus);
-        let floor = if f.cavitation { CAVITATION_PRESSURE } else { f64::NEG_INFINITY };
+        let advance = Advance {
+            dt: dt / self.substeps as f64,
+            diffusivity: f.diffusivity(),
+            source: f.biot_coefficient * f.biot_modulus,
+            floor: if f.cavitation { CAVITATION_PRESSURE } else { f64::NEG_INFINITY },
+            ambient,
+        };
         let (start, listed) = pairs.lists();
         self.weights.resize(listed.len(), 0.0);
         // Each block of particles owns the stretch of `weights` that its lists span.
@@ -355,12 +386,15 @@ impl FluidState {
                 let fields = local_fields(first + group, &sites, pairs, f.diffusion, keep);
                 for (o, local) in (group..p.len()).zip(fields) {
                     boundary[o] = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
-                    let updated = sites[first + o].p + dt * (diffusivity * local.laplacian - source * local.strain_rate);
-                    p[o] = if boundary[o] { ambient } else { updated.max(floor) };
+                    p[o] = advance.pressure(sites[first + o].p, local.laplacian, local.strain_rate, boundary[o]);
                     strain_rate[o] = local.strain_rate;
                 }
             }
         });
+        if dt > 0.0 {
+            let lap = |i: usize, p: &[f64]| laplacian(i, &sites, p, pairs, f.diffusion);
+            diffuse(&mut self.pressure, &self.boundary, &self.strain_rate, advance, self.substeps - 1, lap);
+        }
         sites.par_iter_mut().zip(&self.pressure).for_each(|(s, &p)| s.p = p);
         // Every particle, boundary ones included (unless the paper's rule is asked for), feels the
         // gradient: a free-surface particle held at the ambient pressure is pushed by the
@@ -414,6 +448,31 @@ impl FluidState {
             groups.flat_map_iter(|g| local_fields(g * LANES, &sites, &self.pairs, self.fluid.diffusion, |_, _| ())).collect();
         all.truncate(x.len());
         all
+    }
+}
+
+/// `steps` more explicit steps `advance` of the `pressure` (Pa) after an update's first, with the
+/// free-surface flags and strain rates (1/s) it found and `lap(i, p)`, the Laplacian of pressures
+/// p at particle i (Pa/m^2) on the particles where the update found them.
+fn diffuse(
+    pressure: &mut Vec<f64>,
+    boundary: &[bool],
+    strain_rate: &[f64],
+    advance: Advance,
+    steps: u32,
+    lap: impl Fn(usize, &[f64]) -> f64 + Sync,
+) {
+    if steps == 0 {
+        return;
+    }
+    let mut next = vec![0.0; pressure.len()];
+    for _ in 0..steps {
+        let p = &pressure[..];
+        next.par_iter_mut().enumerate().for_each(|(i, q)| {
+            let l = if boundary[i] { 0.0 } else { lap(i, p) };
+            *q = advance.pressure(p[i], l, strain_rate[i], boundary[i]);
+        });
+        std::mem::swap(pressure, &mut next);
     }
 }
 

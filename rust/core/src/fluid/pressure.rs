@@ -235,6 +235,28 @@ fn first_pass<V: Lanes<N>, const N: usize>(
     })
 }
 
+/// Particle `i`'s two Laplacian sums over its kernel list, formed as the first pass forms them
+/// (the same operations in the same order, so the same bits): sum_j d_ij weigh(j) and the
+/// normaliser sum_j d_ij r^2, with the damped weights d_ij = V_j F_ij s_ij (module notes) of the
+/// neighbours inside the support. `site(j)` is particle j's position (m) and interpolation volume.
+#[inline]
+fn damped_sums(i: usize, k: &KernelPairs, site: impl Fn(usize) -> ([f64; 2], f64), weigh: impl Fn(usize) -> f64) -> (f64, f64) {
+    let (support2, soft, kernel) = (4.0 * k.h * k.h, 0.01 * k.h * k.h, Wendland::new(k.h));
+    let me = site(i).0;
+    let (mut sum, mut normaliser) = (0.0, 0.0);
+    for j in k.of(i) {
+        let (x, volume) = site(j);
+        let dx = [x[0] - me[0], x[1] - me[1]];
+        let r2 = dx[0] * dx[0] + dx[1] * dx[1];
+        if r2 < support2 {
+            let damped = volume * kernel.gradient_factor(r2.sqrt()) * r2 / (r2 + soft);
+            sum += damped * weigh(j);
+            normaliser += damped * r2;
+        }
+    }
+    (sum, normaliser)
+}
+
 /// The sum a_i of the weights of particle `i`'s Laplacian, m^-2, for particles at `x` with
 /// interpolation volumes `volume`: the operator is lap p_i = sum_j c_ij (p_j - p_i) with every
 /// c_ij >= 0 (the kernel's gradient factor is never negative), and a_i = sum_j c_ij. An explicit
@@ -242,17 +264,43 @@ fn first_pass<V: Lanes<N>, const N: usize>(
 /// neighbours' while D dt a_i <= 1, so no pressure overshoots and none grows: the diffusion's
 /// stability limit.
 pub fn laplacian_weight(i: usize, x: &[[f64; 2]], volume: &[f64], k: &KernelPairs, diffusion: Diffusion) -> f64 {
-    let (h2, kernel) = (k.h * k.h, Wendland::new(k.h));
-    let (mut sum, mut normaliser) = (0.0, 0.0);
-    for j in k.of(i) {
-        let r2 = (x[j][0] - x[i][0]).powi(2) + (x[j][1] - x[i][1]).powi(2);
-        if r2 < 4.0 * h2 {
-            let damped = volume[j] * kernel.gradient_factor(r2.sqrt()) * r2 / (r2 + 0.01 * h2);
-            sum += damped;
-            normaliser += damped * r2;
-        }
-    }
+    let (sum, normaliser) = damped_sums(i, k, |j| (x[j], volume[j]), |_| 1.0);
     diffusion.scaled(sum, normaliser)
+}
+
+/// The Laplacian of the pressures `p` (Pa/m^2) at particle `i` of `sites` (their own pressures are
+/// not read): what the first pass finds for the same pressures, bit for bit. The diffusion's
+/// sub-steps use it, the particles fixed where the update's first pass found them.
+pub fn laplacian(i: usize, sites: &[Site], p: &[f64], k: &KernelPairs, diffusion: Diffusion) -> f64 {
+    let (sum, normaliser) = damped_sums(i, k, |j| (sites[j].x, sites[j].volume), |j| p[j] - p[i]);
+    diffusion.scaled(sum, normaliser)
+}
+
+/// One explicit step of the pressure equation at a particle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Advance {
+    /// Length of the step, s.
+    pub dt: f64,
+    /// D = M k / mu, m^2/s.
+    pub diffusivity: f64,
+    /// alpha_B M, Pa.
+    pub source: f64,
+    /// Lowest pressure (the cavitation clamp, or -inf), Pa.
+    pub floor: f64,
+    /// The free surface's pressure, Pa.
+    pub ambient: f64,
+}
+
+impl Advance {
+    /// p + dt (D lap p - alpha_B M eps_v_dot) clamped at the floor, from pressure `p` (Pa), its
+    /// Laplacian (Pa/m^2) and the strain rate (1/s); the ambient pressure on the free surface.
+    #[inline]
+    pub fn pressure(&self, p: f64, laplacian: f64, strain_rate: f64, boundary: bool) -> f64 {
+        if boundary {
+            return self.ambient;
+        }
+        (p + self.dt * (self.diffusivity * laplacian - self.source * strain_rate)).max(self.floor)
+    }
 }
 
 /// Pressure gradient at particle `i`, Pa/m, in the symmetric form of the excess over `ambient` (Pa;
@@ -339,6 +387,19 @@ mod tests {
         }
         eprintln!("no AVX2 here: only the one-lane path ran");
     }
+    #[test]
+    fn a_sub_steps_laplacian_is_the_first_pass_laplacian_bit_for_bit() {
+        let (sites, k) = patch();
+        let p: Vec<f64> = sites.iter().map(|s| s.p).collect();
+        for diffusion in [Diffusion::Consistent, Diffusion::Paper] {
+            let (first, _) = run(&sites, |first, keep| local_fields_one_lane(first, &sites, &k, diffusion, keep));
+            for (i, f) in first.iter().enumerate() {
+                let again = laplacian(i, &sites, &p, &k, diffusion);
+                assert_eq!(again.to_bits(), f.laplacian.to_bits(), "{diffusion:?}, particle {i}: {again:e} vs {:e}", f.laplacian);
+            }
+        }
+    }
+
     #[test]
     fn the_laplacian_weight_is_minus_the_laplacian_of_a_unit_spike() {
         // lap p_i = sum_j c_ij (p_j - p_i): with p = 1 at i and 0 elsewhere it is -a_i.

@@ -5,7 +5,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-/// The uniform parameter block (WGSL `Params`): six u32 then ten f64, 104 bytes, no padding.
+/// The uniform parameter block (WGSL `Params`): six u32 then eleven f64, 112 bytes, no padding.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
 pub struct Params {
@@ -20,6 +20,7 @@ pub struct Params {
     pub support2: f64,
     pub soft: f64,
     pub elapsed: f64,
+    pub step: f64,
     pub diffusivity: f64,
     pub source: f64,
     pub floor: f64,
@@ -49,6 +50,8 @@ pub struct Buffers {
     pub position: wgpu::Buffer,
     pub last: wgpu::Buffer,
     pub pressure: wgpu::Buffer,
+    /// The pressures of an explicit step after the first, which alternates with `pressure`.
+    pub next: wgpu::Buffer,
     pub volume: wgpu::Buffer,
     pub area: wgpu::Buffer,
     pub sites: wgpu::Buffer,
@@ -58,8 +61,12 @@ pub struct Buffers {
     pub strain_rate: wgpu::Buffer,
     pub force: wgpu::Buffer,
     pub staging: wgpu::Buffer,
-    /// One per stage of `device::STAGES`.
-    pub bind_groups: Vec<wgpu::BindGroup>,
+    /// Of the stages sites, fields and gradient.
+    pub sites_group: wgpu::BindGroup,
+    pub fields_group: wgpu::BindGroup,
+    pub gradient_group: wgpu::BindGroup,
+    /// Of the diffuse stage: from `pressure` to `next`, and back.
+    pub diffuse_groups: [wgpu::BindGroup; 2],
 }
 
 fn buffer(device: &wgpu::Device, label: &str, bytes: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
@@ -67,52 +74,62 @@ fn buffer(device: &wgpu::Device, label: &str, bytes: u64, usage: wgpu::BufferUsa
     device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: bytes.max(16), usage, mapped_at_creation: false })
 }
 
+/// A bind group of `pipeline` with `buffers` at bindings 0, 1, ...
+fn bind(device: &wgpu::Device, pipeline: &wgpu::ComputePipeline, buffers: &[&wgpu::Buffer]) -> wgpu::BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry> =
+        buffers.iter().enumerate().map(|(k, buf)| wgpu::BindGroupEntry { binding: k as u32, resource: buf.as_entire_binding() }).collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor { label: None, layout: &pipeline.get_bind_group_layout(0), entries: &entries })
+}
+
 impl Buffers {
-    /// Buffers for `particles` particles and `neighbours` list entries, bound to `pipelines`.
+    /// Buffers for `particles` particles and `neighbours` list entries, bound to `pipelines` (those
+    /// of `device::STAGES`, in its order).
     pub fn new(device: &wgpu::Device, pipelines: &[wgpu::ComputePipeline], particles: usize, neighbours: usize) -> Self {
         use wgpu::BufferUsages as U;
         let (n, m) = (particles as u64, neighbours as u64);
         let storage = U::STORAGE | U::COPY_DST | U::COPY_SRC;
-        let b = Buffers {
+        let params = buffer(device, "params", std::mem::size_of::<Params>() as u64, U::UNIFORM | U::COPY_DST);
+        let position = buffer(device, "position", 16 * n, storage);
+        let last = buffer(device, "last", 16 * n, storage);
+        let pressure = buffer(device, "pressure", 8 * n, storage);
+        let next = buffer(device, "next", 8 * n, storage);
+        let volume = buffer(device, "volume", 8 * n, storage);
+        let area = buffer(device, "area", 8 * n, storage);
+        let sites = buffer(device, "sites", std::mem::size_of::<Site>() as u64 * n, U::STORAGE);
+        let start = buffer(device, "start", 4 * (n + 1), storage);
+        let list = buffer(device, "neighbours", 4 * m, storage);
+        let boundary = buffer(device, "boundary", 4 * n, storage);
+        let strain_rate = buffer(device, "strain_rate", 8 * n, storage);
+        let force = buffer(device, "force", 16 * n, storage);
+        let staging = buffer(device, "staging", READBACK_PER_PARTICLE * n, U::MAP_READ | U::COPY_DST);
+        let [sites_stage, fields_stage, diffuse_stage, gradient_stage] = pipelines else {
+            panic!("the four fluid stages, got {} pipelines", pipelines.len())
+        };
+        let diffuse = |from: &wgpu::Buffer, to: &wgpu::Buffer| {
+            bind(device, diffuse_stage, &[&params, &sites, &start, &list, &boundary, &strain_rate, from, to])
+        };
+        Buffers {
+            sites_group: bind(device, sites_stage, &[&params, &position, &last, &pressure, &volume, &sites]),
+            fields_group: bind(device, fields_stage, &[&params, &sites, &start, &list, &pressure, &boundary, &strain_rate]),
+            gradient_group: bind(device, gradient_stage, &[&params, &sites, &start, &list, &pressure, &boundary, &area, &force]),
+            diffuse_groups: [diffuse(&pressure, &next), diffuse(&next, &pressure)],
             particles,
             neighbours,
-            params: buffer(device, "params", std::mem::size_of::<Params>() as u64, U::UNIFORM | U::COPY_DST),
-            position: buffer(device, "position", 16 * n, storage),
-            last: buffer(device, "last", 16 * n, storage),
-            pressure: buffer(device, "pressure", 8 * n, storage),
-            volume: buffer(device, "volume", 8 * n, storage),
-            area: buffer(device, "area", 8 * n, storage),
-            sites: buffer(device, "sites", std::mem::size_of::<Site>() as u64 * n, U::STORAGE),
-            start: buffer(device, "start", 4 * (n + 1), storage),
-            list: buffer(device, "neighbours", 4 * m, storage),
-            boundary: buffer(device, "boundary", 4 * n, storage),
-            strain_rate: buffer(device, "strain_rate", 8 * n, storage),
-            force: buffer(device, "force", 16 * n, storage),
-            staging: buffer(device, "staging", READBACK_PER_PARTICLE * n, U::MAP_READ | U::COPY_DST),
-            bind_groups: Vec::new(),
-        };
-        let groups = [
-            vec![&b.params, &b.position, &b.last, &b.pressure, &b.volume, &b.sites],
-            vec![&b.params, &b.sites, &b.start, &b.list, &b.pressure, &b.boundary, &b.strain_rate],
-            vec![&b.params, &b.sites, &b.start, &b.list, &b.pressure, &b.boundary, &b.area, &b.force],
-        ];
-        let bind_groups = pipelines
-            .iter()
-            .zip(groups)
-            .map(|(pipeline, buffers)| {
-                let entries: Vec<wgpu::BindGroupEntry> = buffers
-                    .iter()
-                    .enumerate()
-                    .map(|(k, buf)| wgpu::BindGroupEntry { binding: k as u32, resource: buf.as_entire_binding() })
-                    .collect();
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: None,
-                    layout: &pipeline.get_bind_group_layout(0),
-                    entries: &entries,
-                })
-            })
-            .collect();
-        Buffers { bind_groups, ..b }
+            params,
+            position,
+            last,
+            pressure,
+            next,
+            volume,
+            area,
+            sites,
+            start,
+            list,
+            boundary,
+            strain_rate,
+            force,
+            staging,
+        }
     }
 
     /// Whether `particles` particles with `neighbours` list entries fit.

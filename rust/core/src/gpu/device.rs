@@ -8,9 +8,10 @@ use crate::error::Error;
 
 /// The fluid stages in the order one update runs them, each with its WGSL source (the shared
 /// preamble `common.wgsl` is prepended at load).
-pub const STAGES: [(&str, &str); 3] = [
+pub const STAGES: [(&str, &str); 4] = [
     ("sites", include_str!("../../../../shaders/sites.wgsl")),
     ("fields", include_str!("../../../../shaders/fields.wgsl")),
+    ("diffuse", include_str!("../../../../shaders/diffuse.wgsl")),
     ("gradient", include_str!("../../../../shaders/gradient.wgsl")),
 ];
 

@@ -1,10 +1,11 @@
-//! The GPU path of the pore-pressure solver: the fluid update of `fluid::FluidState` as three WGSL
+//! The GPU path of the pore-pressure solver: the fluid update of `fluid::FluidState` as four WGSL
 //! compute stages through wgpu (shaders/), while the DEM stays on the CPU (architecture.md).
 //!
 //! One update uploads the positions (and, when they changed, the kernel neighbour lists the CPU
 //! builds: rebuilt only after a drift of half the skin, they are uploaded rarely), runs the stages
 //! `sites` (mean velocities), `fields` (free-surface flags, corrected strain rate, Laplacian,
-//! pressure update with the clamp and the boundary values) and `gradient` (coupling force), each one
+//! pressure update with the clamp and the boundary values), `diffuse` (once for each further
+//! explicit step of an update that takes several) and `gradient` (coupling force), each one
 //! thread per particle gathering over its neighbours in the CPU's order, and reads back the
 //! pressures, flags, strain rates and forces. Everything is f64, so the GPU gives the CPU's numbers
 //! but for the device's rounding (tests/gpu_parity.rs); an adapter without f64 in shaders is not
@@ -36,7 +37,7 @@ pub struct Timings {
     pub updates: u64,
     /// Host to device: positions, parameters, neighbour lists when rebuilt.
     pub upload: Duration,
-    /// The three stages.
+    /// The stages.
     pub compute: Duration,
     /// Device to host: pressures, flags, strain rates, forces.
     pub download: Duration,

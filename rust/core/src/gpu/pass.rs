@@ -1,5 +1,5 @@
-//! One GPU update, mechanically: buffers sized (and regrown) for the system, uploads, the three
-//! stages dispatched, and the readback through one staging buffer.
+//! One GPU update, mechanically: buffers sized (and regrown) for the system, uploads, the four
+//! stages dispatched (the third once per explicit step after the first), and the readback through one staging buffer.
 
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
@@ -67,16 +67,27 @@ impl GpuFluid {
         let uploaded = Instant::now();
 
         let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
-        {
+        let groups = (n as u32).div_ceil(WORKGROUP);
+        let (gx, gy) = if groups <= MAX_GROUPS { (groups, 1) } else { (MAX_GROUPS, groups.div_ceil(MAX_GROUPS)) };
+        let [sites, fields, diffuse, gradient] = &self.ctx.pipelines[..] else { unreachable!("device::STAGES has four") };
+        let dispatch = |encoder: &mut wgpu::CommandEncoder, stages: &[(&wgpu::ComputePipeline, &wgpu::BindGroup)]| {
             let mut pass = encoder.begin_compute_pass(&Default::default());
-            let groups = (n as u32).div_ceil(WORKGROUP);
-            let (gx, gy) = if groups <= MAX_GROUPS { (groups, 1) } else { (MAX_GROUPS, groups.div_ceil(MAX_GROUPS)) };
-            for (pipeline, group) in self.ctx.pipelines.iter().zip(&b.bind_groups) {
+            for (pipeline, group) in stages {
                 pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, group, &[]);
+                pass.set_bind_group(0, *group, &[]);
                 pass.dispatch_workgroups(gx, gy, 1);
             }
+        };
+        // The explicit steps after the first go from `pressure` to `next` and back; an odd number
+        // leaves the last in `next`, copied back for the gradient and the readback.
+        let steps = if elapsed > 0.0 { s.substeps() - 1 } else { 0 };
+        let mut stages = vec![(sites, &b.sites_group), (fields, &b.fields_group)];
+        stages.extend((0..steps).map(|k| (diffuse, &b.diffuse_groups[k as usize % 2])));
+        dispatch(&mut encoder, &stages);
+        if steps % 2 == 1 {
+            encoder.copy_buffer_to_buffer(&b.next, 0, &b.pressure, 0, 8 * n as u64);
         }
+        dispatch(&mut encoder, &[(gradient, &b.gradient_group)]);
         let copies = |encoder: &mut wgpu::CommandEncoder| {
             let sources = [&b.pressure, &b.strain_rate, &b.force, &b.boundary];
             for (source, (offset, size)) in sources.into_iter().zip(sections(n)) {
@@ -208,6 +219,7 @@ fn params(s: &FluidState, n: usize, elapsed: f64) -> Params {
         support2: 4.0 * h * h,
         soft: 0.01 * h * h,
         elapsed,
+        step: elapsed / s.substeps() as f64,
         diffusivity: f.diffusivity(),
         source: f.biot_coefficient * f.biot_modulus,
         floor: CAVITATION_PRESSURE,

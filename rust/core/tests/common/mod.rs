@@ -64,6 +64,13 @@ pub fn momentum(sim: &Simulation) -> [f64; 2] {
 }
 
 /// The paper's pore fluid (physics.md section 2) with a chosen permeability, m^2.
+/// The permeability (m^2) that puts one explicit diffusion step of `sim`'s fluid at `fraction` of
+/// its stability limit, D dt max_i a_i = fraction.
+pub fn permeability_at(sim: &Simulation, fraction: f64) -> f64 {
+    let f = sim.fluid().expect("a fluid");
+    fraction / (sim.dt() * f.fluid.interval as f64 * f.laplacian_weight_max()) * f.fluid.viscosity / f.fluid.biot_modulus
+}
+
 pub fn pore_fluid(permeability: f64) -> smsdem_core::fluid::PoreFluid {
     smsdem_core::fluid::PoreFluid {
         biot_modulus: 2e9,
@@ -140,6 +147,11 @@ pub fn simulate(backend: Backend, config: Config, particles: ParticleInput, bond
 /// (not yet stepped): bonds break and free surfaces open within 1,000 steps. `wet` saturates it at
 /// 20 MPa (kernel twice the paper's, for these larger disks), the fluid on `backend`.
 pub fn cut_block(threads: Option<usize>, wet: bool, backend: Backend) -> Simulation {
+    cut_block_draining(threads, wet.then_some(1e-13), backend)
+}
+
+/// `cut_block` saturated with a fluid of `permeability` (m^2; None: dry).
+pub fn cut_block_draining(threads: Option<usize>, permeability: Option<f64>, backend: Backend) -> Simulation {
     let r0 = 1e-3;
     let x = hex_lattice(60, 40, r0);
     let mut seed = 11;
@@ -149,8 +161,8 @@ pub fn cut_block(threads: Option<usize>, wet: bool, backend: Backend) -> Simulat
     let particles = ParticleInput { position: x, radius: r, fixed: Some(fixed), ..Default::default() };
     let mut cfg = config(contact(1e9), Some(bond_law(5e9, 1.5)), 0.2);
     cfg.threads = threads;
-    if wet {
-        let mut fluid = pore_fluid(1e-13);
+    if let Some(k) = permeability {
+        let mut fluid = pore_fluid(k);
         fluid.smoothing_length = 2.8e-3;
         (cfg.fluid, cfg.ambient_pressure) = (Some(fluid), 20e6);
     }
