@@ -33,7 +33,7 @@ def test_quantities_take_si_numbers_or_unit_suffixes(text, unit, expected):
     (["--scale", "2"], "scale: must be in"),
     (["--distance", "2m"], "distance: cutting 2.0 m would bring the tool to the fixed right edge"),
     (["--permeability", "1mm"], "permeability: unknown unit 'mm'"),
-    (["--scale", "0.05", "--permeability", "1e-9"], "fluid.permeability: k = 1.000e-9 m^2 gives a pressure diffusivity"),
+    (["--scale", "0.05", "--permeability", "1e-8"], "fluid.permeability: k = 1.000e-8 m^2 gives a pressure diffusivity"),
 ])
 def test_cut_rejects_bad_values_naming_them(argv, message, tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
