@@ -132,6 +132,13 @@ pub struct FluidState {
     /// (0 outside the support), m^-2, so that the gradient needs no square root.
     #[serde(skip)]
     weights: Vec<f64>,
+    /// What it leaves the diffusion's later steps, when an update takes several: the damped
+    /// weight of each entry (m^-2, `pressure::local_fields`; else empty) and each particle's
+    /// Laplacian normaliser.
+    #[serde(skip)]
+    damped: Vec<f64>,
+    #[serde(skip)]
+    normaliser: Vec<f64>,
     /// The sites of the last update, kept for their allocation.
     #[serde(skip)]
     site_buffer: Vec<Site>,
@@ -203,6 +210,8 @@ impl FluidState {
             gpu_fault: None,
             in_flight: None,
             weights: Vec::new(),
+            damped: Vec::new(),
+            normaliser: Vec::new(),
             site_buffer: Vec::new(),
         };
         state.push(state.sites(x, |_| [0.0; 2]), radius, 0.0);
@@ -368,33 +377,37 @@ impl FluidState {
             ambient,
         };
         let (start, listed) = pairs.lists();
+        let later_steps = if dt > 0.0 { self.substeps - 1 } else { 0 };
         self.weights.resize(listed.len(), 0.0);
-        // Each block of particles owns the stretch of `weights` that its lists span.
-        let mut stretches = Vec::with_capacity(sites.len().div_ceil(BLOCK));
-        let mut rest = &mut self.weights[..];
-        for b in (0..sites.len()).step_by(BLOCK) {
-            let (mine, later) = rest.split_at_mut((start[(b + BLOCK).min(sites.len())] - start[b]) as usize);
-            stretches.push(mine);
-            rest = later;
-        }
-        let fields =
-            self.pressure.par_chunks_mut(BLOCK).zip(self.boundary.par_chunks_mut(BLOCK)).zip(self.strain_rate.par_chunks_mut(BLOCK));
-        fields.zip(stretches).enumerate().for_each(|(b, (((p, boundary), strain_rate), stretch))| {
-            let first = b * BLOCK;
+        self.damped.resize(if later_steps > 0 { listed.len() } else { 0 }, 0.0);
+        self.normaliser.resize(sites.len(), 0.0);
+        let (weights, damped) = (stretches(&mut self.weights, start), stretches(&mut self.damped, start));
+        let fields = (self.pressure.par_chunks_mut(BLOCK).zip(self.boundary.par_chunks_mut(BLOCK)))
+            .zip(self.strain_rate.par_chunks_mut(BLOCK).zip(self.normaliser.par_chunks_mut(BLOCK)));
+        fields.zip(weights.into_par_iter().zip(damped)).enumerate().for_each(|(b, (((p, boundary), (rate, norm)), (w, d)))| {
+            let (first, keeping) = (b * BLOCK, !d.is_empty());
             for group in (0..p.len()).step_by(LANES) {
-                let keep = |entry: usize, w: f64| stretch[entry - start[first] as usize] = w;
+                let keep = |entry: usize, weight: f64, damped: f64| {
+                    let e = entry - start[first] as usize;
+                    w[e] = weight;
+                    if keeping {
+                        d[e] = damped;
+                    }
+                };
                 let fields = local_fields(first + group, &sites, pairs, f.diffusion, keep);
                 for (o, local) in (group..p.len()).zip(fields) {
                     boundary[o] = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
                     p[o] = advance.pressure(sites[first + o].p, local.laplacian, local.strain_rate, boundary[o]);
-                    strain_rate[o] = local.strain_rate;
+                    (rate[o], norm[o]) = (local.strain_rate, local.normaliser);
                 }
             }
         });
-        if dt > 0.0 {
-            let lap = |i: usize, p: &[f64]| laplacian(i, &sites, p, pairs, f.diffusion);
-            diffuse(&mut self.pressure, &self.boundary, &self.strain_rate, advance, self.substeps - 1, lap);
-        }
+        let (damped, normaliser) = (&self.damped, &self.normaliser);
+        let lap = |i: usize, p: &[f64]| {
+            let list = start[i] as usize..start[i + 1] as usize;
+            laplacian(i, p, &listed[list.clone()], &damped[list], normaliser[i], f.diffusion)
+        };
+        diffuse(&mut self.pressure, &self.boundary, &self.strain_rate, advance, later_steps, lap);
         sites.par_iter_mut().zip(&self.pressure).for_each(|(s, &p)| s.p = p);
         // Every particle, boundary ones included (unless the paper's rule is asked for), feels the
         // gradient: a free-surface particle held at the ambient pressure is pushed by the
@@ -445,10 +458,25 @@ impl FluidState {
         let sites = self.sites(x, |i| v[i]);
         let groups = (0..x.len().div_ceil(LANES)).into_par_iter();
         let mut all: Vec<_> =
-            groups.flat_map_iter(|g| local_fields(g * LANES, &sites, &self.pairs, self.fluid.diffusion, |_, _| ())).collect();
+            groups.flat_map_iter(|g| local_fields(g * LANES, &sites, &self.pairs, self.fluid.diffusion, |_, _, _| ())).collect();
         all.truncate(x.len());
         all
     }
+}
+
+/// The stretch of `buffer` (one value per kernel-list entry, or empty) that each block of BLOCK
+/// particles' lists span, the lists starting at `start`; all empty for an empty buffer.
+fn stretches<'a>(buffer: &'a mut [f64], start: &[u32]) -> Vec<&'a mut [f64]> {
+    let n = start.len() - 1;
+    let mut rest = buffer;
+    let mut out = Vec::with_capacity(n.div_ceil(BLOCK));
+    for b in (0..n).step_by(BLOCK) {
+        let size = if rest.is_empty() { 0 } else { (start[(b + BLOCK).min(n)] - start[b]) as usize };
+        let (mine, later) = std::mem::take(&mut rest).split_at_mut(size);
+        out.push(mine);
+        rest = later;
+    }
+    out
 }
 
 /// `steps` more explicit steps `advance` of the `pressure` (Pa) after an update's first, with the

@@ -66,6 +66,9 @@ pub struct LocalFields {
     pub strain_rate: f64,
     /// Laplacian of the pore pressure, Pa/m^2.
     pub laplacian: f64,
+    /// The Laplacian's normaliser sum_j d_ij r^2 (dimensionless; module notes), for the
+    /// diffusion's later steps (`laplacian`).
+    pub normaliser: f64,
 }
 
 /// Divergence tr(G M^-1) of the velocity field whose difference sums are G (see the module notes).
@@ -107,15 +110,16 @@ const SITE: usize = 6;
 const _: () = assert!(std::mem::size_of::<Site>() == SITE * std::mem::size_of::<f64>());
 
 /// The first pass at particles `first..first + LANES` (lanes past the last particle give zeros).
-/// `keep(entry, w)` receives the weight w = V_j F_ij (m^-2; 0 outside the support) of every entry
-/// of these particles' kernel lists (`KernelPairs::lists`), for the second pass.
+/// `keep(entry, w, d)` receives the weight w = V_j F_ij and the Laplacian's damped weight
+/// d = w s_ij (both m^-2; 0 outside the support) of every entry of these particles' kernel lists
+/// (`KernelPairs::lists`), for the gradient pass and the diffusion's later steps.
 #[inline]
 pub fn local_fields(
     first: usize,
     sites: &[Site],
     k: &KernelPairs,
     diffusion: Diffusion,
-    keep: impl FnMut(usize, f64),
+    keep: impl FnMut(usize, f64, f64),
 ) -> [LocalFields; LANES] {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
@@ -131,7 +135,7 @@ fn local_fields_one_lane(
     sites: &[Site],
     k: &KernelPairs,
     diffusion: Diffusion,
-    mut keep: impl FnMut(usize, f64),
+    mut keep: impl FnMut(usize, f64, f64),
 ) -> [LocalFields; LANES] {
     std::array::from_fn(|l| first_pass::<f64, 1>(first + l, sites, k, diffusion, &mut keep)[0])
 }
@@ -143,7 +147,7 @@ fn local_fields_avx2(
     sites: &[Site],
     k: &KernelPairs,
     diffusion: Diffusion,
-    keep: impl FnMut(usize, f64),
+    keep: impl FnMut(usize, f64, f64),
 ) -> [LocalFields; LANES] {
     first_pass::<Avx2, LANES>(first, sites, k, diffusion, keep)
 }
@@ -166,7 +170,7 @@ fn first_pass<V: Lanes<N>, const N: usize>(
     sites: &[Site],
     k: &KernelPairs,
     diffusion: Diffusion,
-    mut keep: impl FnMut(usize, f64),
+    mut keep: impl FnMut(usize, f64, f64),
 ) -> [LocalFields; N] {
     let (start, listed) = k.lists();
     let flat: &[f64] = bytemuck::cast_slice(sites);
@@ -200,13 +204,14 @@ fn first_pass<V: Lanes<N>, const N: usize>(
         let inside = r2.below(support2) & active;
         let entry: [usize; N] = std::array::from_fn(|l| begin[l] + t);
         if inside == 0 {
-            (0..N).filter(|l| active >> l & 1 == 1).for_each(|l| keep(entry[l], 0.0));
+            (0..N).filter(|l| active >> l & 1 == 1).for_each(|l| keep(entry[l], 0.0, 0.0));
             continue;
         }
         let w = (volume * kernel.gradient_factor(r2.sqrt())).keep(inside);
-        let weights = w.to_array();
+        let damped = w * r2 / (r2 + soft);
+        let (weights, damped_weights) = (w.to_array(), damped.to_array());
         for l in (0..N).filter(|l| active >> l & 1 == 1) {
-            keep(entry[l], weights[l]);
+            keep(entry[l], weights[l], damped_weights[l]);
             neighbours[l] += inside >> l & 1;
         }
         let dv = [ovx - vx, ovy - vy];
@@ -217,7 +222,6 @@ fn first_pass<V: Lanes<N>, const N: usize>(
                 g[a][b] = g[a][b] + w * dv[a] * dx[b];
             }
         }
-        let damped = w * r2 / (r2 + soft);
         laplacian = laplacian + damped * (op - p);
         normaliser = normaliser + damped * r2;
     }
@@ -232,29 +236,8 @@ fn first_pass<V: Lanes<N>, const N: usize>(
             [[m[0][0][l], m[0][1][l]], [m[1][0][l], m[1][1][l]]],
         ),
         laplacian: diffusion.scaled(laplacian[l], normaliser[l]),
+        normaliser: normaliser[l],
     })
-}
-
-/// Particle `i`'s two Laplacian sums over its kernel list, formed as the first pass forms them
-/// (the same operations in the same order, so the same bits): sum_j d_ij weigh(j) and the
-/// normaliser sum_j d_ij r^2, with the damped weights d_ij = V_j F_ij s_ij (module notes) of the
-/// neighbours inside the support. `site(j)` is particle j's position (m) and interpolation volume.
-#[inline]
-fn damped_sums(i: usize, k: &KernelPairs, site: impl Fn(usize) -> ([f64; 2], f64), weigh: impl Fn(usize) -> f64) -> (f64, f64) {
-    let (support2, soft, kernel) = (4.0 * k.h * k.h, 0.01 * k.h * k.h, Wendland::new(k.h));
-    let me = site(i).0;
-    let (mut sum, mut normaliser) = (0.0, 0.0);
-    for j in k.of(i) {
-        let (x, volume) = site(j);
-        let dx = [x[0] - me[0], x[1] - me[1]];
-        let r2 = dx[0] * dx[0] + dx[1] * dx[1];
-        if r2 < support2 {
-            let damped = volume * kernel.gradient_factor(r2.sqrt()) * r2 / (r2 + soft);
-            sum += damped * weigh(j);
-            normaliser += damped * r2;
-        }
-    }
-    (sum, normaliser)
 }
 
 /// The sum a_i of the weights of particle `i`'s Laplacian, m^-2, for particles at `x` with
@@ -264,15 +247,27 @@ fn damped_sums(i: usize, k: &KernelPairs, site: impl Fn(usize) -> ([f64; 2], f64
 /// neighbours' while D dt a_i <= 1, so no pressure overshoots and none grows: the diffusion's
 /// stability limit.
 pub fn laplacian_weight(i: usize, x: &[[f64; 2]], volume: &[f64], k: &KernelPairs, diffusion: Diffusion) -> f64 {
-    let (sum, normaliser) = damped_sums(i, k, |j| (x[j], volume[j]), |_| 1.0);
+    let (h2, kernel) = (k.h * k.h, Wendland::new(k.h));
+    let (mut sum, mut normaliser) = (0.0, 0.0);
+    for j in k.of(i) {
+        let r2 = (x[j][0] - x[i][0]).powi(2) + (x[j][1] - x[i][1]).powi(2);
+        if r2 < 4.0 * h2 {
+            let damped = volume[j] * kernel.gradient_factor(r2.sqrt()) * r2 / (r2 + 0.01 * h2);
+            sum += damped;
+            normaliser += damped * r2;
+        }
+    }
     diffusion.scaled(sum, normaliser)
 }
 
-/// The Laplacian of the pressures `p` (Pa/m^2) at particle `i` of `sites` (their own pressures are
-/// not read): what the first pass finds for the same pressures, bit for bit. The diffusion's
-/// sub-steps use it, the particles fixed where the update's first pass found them.
-pub fn laplacian(i: usize, sites: &[Site], p: &[f64], k: &KernelPairs, diffusion: Diffusion) -> f64 {
-    let (sum, normaliser) = damped_sums(i, k, |j| (sites[j].x, sites[j].volume), |j| p[j] - p[i]);
+/// The Laplacian of the pressures `p` (Pa/m^2) at particle `i`, from the damped weights `damped`
+/// (m^-2) of its kernel list `listed` and its `normaliser` as the first pass found them (`keep` of
+/// `local_fields`, `LocalFields::normaliser`): the first pass's Laplacian of the same pressures,
+/// bit for bit (an entry outside the support weighs 0 and adds nothing). The diffusion's later
+/// steps use it, on the particles where the update's first pass found them.
+#[inline]
+pub fn laplacian(i: usize, p: &[f64], listed: &[u32], damped: &[f64], normaliser: f64, diffusion: Diffusion) -> f64 {
+    let sum = listed.iter().zip(damped).fold(0.0, |sum, (&j, &d)| sum + d * (p[j as usize] - p[i]));
     diffusion.scaled(sum, normaliser)
 }
 
@@ -351,50 +346,61 @@ mod tests {
         (sites, KernelPairs::new(h, &x))
     }
 
-    /// Every particle's fields and the weights of its list entries, by the path `pass`.
-    fn run(sites: &[Site], pass: impl Fn(usize, &mut dyn FnMut(usize, f64)) -> [LocalFields; LANES]) -> (Vec<LocalFields>, Vec<f64>) {
-        let (mut fields, mut weights) = (Vec::new(), vec![f64::NAN; 4 * sites.len() * sites.len()]);
+    type Pass<'a> = &'a dyn Fn(usize, &mut dyn FnMut(usize, f64, f64)) -> [LocalFields; LANES];
+
+    /// Every particle's fields, and the weights and damped weights of its list entries, by `pass`.
+    fn run(sites: &[Site], pass: Pass) -> (Vec<LocalFields>, Vec<f64>, Vec<f64>) {
+        let entries = 4 * sites.len() * sites.len();
+        let (mut fields, mut weights, mut damped) = (Vec::new(), vec![f64::NAN; entries], vec![f64::NAN; entries]);
         for first in (0..sites.len()).step_by(LANES) {
-            let group = pass(first, &mut |entry, w| weights[entry] = w);
+            let group = pass(first, &mut |entry, w, d| (weights[entry], damped[entry]) = (w, d));
             fields.extend(group.into_iter().take(sites.len() - first));
         }
-        (fields, weights)
+        (fields, weights, damped)
     }
 
-    fn bits(f: &LocalFields) -> [u64; 4] {
-        [f.divergence.to_bits(), f.neighbours as u64, f.strain_rate.to_bits(), f.laplacian.to_bits()]
+    fn bits(f: &LocalFields) -> [u64; 5] {
+        [f.divergence.to_bits(), f.neighbours as u64, f.strain_rate.to_bits(), f.laplacian.to_bits(), f.normaliser.to_bits()]
     }
 
     #[test]
     fn the_simd_lanes_give_the_bits_of_one_particle_at_a_time() {
         let (sites, k) = patch();
         let entries = k.lists().1.len();
-        let (single, weights) = run(&sites, |first, keep| local_fields_one_lane(first, &sites, &k, Diffusion::Consistent, keep));
+        let (single, weights, damped) = run(&sites, &|first, keep| local_fields_one_lane(first, &sites, &k, Diffusion::Consistent, keep));
         assert!(single.iter().any(|f| f.neighbours == 0), "the loose particle");
         assert!(single.iter().map(|f| f.neighbours).max() > Some(12));
-        assert!(weights[..entries].iter().all(|w| w.is_finite()), "a weight for every entry");
+        assert!(weights[..entries].iter().chain(&damped[..entries]).all(|w| w.is_finite()), "weights for every entry");
         assert!(weights[..entries].contains(&0.0), "entries outside the support");
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: this CPU has AVX2.
-            let lanes = run(&sites, |first, keep| unsafe { local_fields_avx2(first, &sites, &k, Diffusion::Consistent, keep) });
+            let lanes = run(&sites, &|first, keep| unsafe { local_fields_avx2(first, &sites, &k, Diffusion::Consistent, keep) });
             for (i, (a, b)) in single.iter().zip(&lanes.0).enumerate() {
                 assert_eq!(bits(a), bits(b), "particle {i}: {a:?} against {b:?}");
             }
-            let same = weights[..entries].iter().zip(&lanes.1).all(|(a, b)| a.to_bits() == b.to_bits());
-            assert!(same, "the weights of the list entries");
+            let same = |a: &[f64], b: &[f64]| a[..entries].iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits());
+            assert!(same(&weights, &lanes.1), "the weights of the list entries");
+            assert!(same(&damped, &lanes.2), "the damped weights of the list entries");
             return;
         }
         eprintln!("no AVX2 here: only the one-lane path ran");
     }
     #[test]
-    fn a_sub_steps_laplacian_is_the_first_pass_laplacian_bit_for_bit() {
+    fn a_later_steps_laplacian_from_the_kept_weights_is_the_first_pass_laplacian_bit_for_bit() {
+        // The weights kept from a pass over one pressure field, applied to another, give what a
+        // first pass over that other field gives.
         let (sites, k) = patch();
-        let p: Vec<f64> = sites.iter().map(|s| s.p).collect();
+        let (start, listed) = k.lists();
+        let mut moved = sites.clone();
+        moved.iter_mut().enumerate().for_each(|(i, s)| s.p = 1e6 * ((i * 7919) % 101) as f64);
+        let p: Vec<f64> = moved.iter().map(|s| s.p).collect();
         for diffusion in [Diffusion::Consistent, Diffusion::Paper] {
-            let (first, _) = run(&sites, |first, keep| local_fields_one_lane(first, &sites, &k, diffusion, keep));
-            for (i, f) in first.iter().enumerate() {
-                let again = laplacian(i, &sites, &p, &k, diffusion);
+            let (kept, _, damped) = run(&sites, &|first, keep| local_fields_one_lane(first, &sites, &k, diffusion, keep));
+            let (fresh, _, _) = run(&moved, &|first, keep| local_fields_one_lane(first, &moved, &k, diffusion, keep));
+            for (i, f) in fresh.iter().enumerate() {
+                let list = start[i] as usize..start[i + 1] as usize;
+                let again = laplacian(i, &p, &listed[list.clone()], &damped[list], kept[i].normaliser, diffusion);
                 assert_eq!(again.to_bits(), f.laplacian.to_bits(), "{diffusion:?}, particle {i}: {again:e} vs {:e}", f.laplacian);
             }
         }
@@ -410,7 +416,7 @@ mod tests {
             for i in [0, 17, 50, 101] {
                 sites.iter_mut().enumerate().for_each(|(j, s)| s.p = if j == i { 1.0 } else { 0.0 });
                 let first = i - i % LANES;
-                let lap = local_fields_one_lane(first, &sites, &k, diffusion, |_, _| {})[i - first].laplacian;
+                let lap = local_fields_one_lane(first, &sites, &k, diffusion, |_, _, _| {})[i - first].laplacian;
                 let a = laplacian_weight(i, &x, &volume, &k, diffusion);
                 assert!(a > 0.0 && (lap + a).abs() <= 1e-12 * a, "{diffusion:?}, particle {i}: lap {lap:.6e}, a {a:.6e}");
             }
