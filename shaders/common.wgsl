@@ -54,6 +54,28 @@ fn gradient_factor(r2: f64) -> f64 {
     return params.gradient_scale * a * a * a;
 }
 
+// The Laplacian from its two sums over a particle's support, the damped weights times p_j - p_i
+// and times r^2 (the CPU's `Diffusion::scaled`): renormalised, or the paper's plain sum.
+fn scaled_laplacian(sum: f64, normaliser: f64) -> f64 {
+    if params.diffusion == 1u {
+        return sum;
+    }
+    if normaliser > 0.0 {
+        return 4.0 * sum / normaliser;
+    }
+    return 0.0;
+}
+
+// One explicit step of an interior particle's pressure p (Pa) with its Laplacian (Pa/m^2) and
+// strain rate (1/s), clamped at the cavitation pressure (the CPU's `pressure::Advance`).
+fn advanced(p: f64, laplacian: f64, rate: f64) -> f64 {
+    let updated = p + params.step * (params.diffusivity * laplacian - params.source * rate);
+    if params.cavitation == 1u {
+        return max(updated, params.floor);
+    }
+    return updated;
+}
+
 // The particle of a global invocation id laid out in 2D (rows of 65,535 workgroups).
 fn particle(id: vec3<u32>) -> u32 {
     return id.x + id.y * 65535u * WORKGROUP;

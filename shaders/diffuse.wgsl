@@ -39,17 +39,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         laplacian += damped * (current[j] - p);
         normaliser += damped * r2;
     }
-    if params.diffusion == 0u {
-        if normaliser > 0.0 {
-            laplacian = 4.0 * laplacian / normaliser;
-        } else {
-            laplacian = 0.0;
-        }
-    }
-    let updated = p + params.step * (params.diffusivity * laplacian - params.source * strain_rate[i]);
-    if params.cavitation == 1u {
-        next[i] = max(updated, params.floor);
-    } else {
-        next[i] = updated;
-    }
+    next[i] = advanced(p, scaled_laplacian(laplacian, normaliser), strain_rate[i]);
 }

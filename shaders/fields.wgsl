@@ -63,13 +63,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         laplacian += damped * (other.p - me.p);
         normaliser += damped * r2;
     }
-    if params.diffusion == 0u {
-        if normaliser > 0.0 {
-            laplacian = 4.0 * laplacian / normaliser;
-        } else {
-            laplacian = 0.0;
-        }
-    }
     let rate = corrected_divergence(g, m);
     var free_surface = false;
     if params.rule == 0u {
@@ -77,13 +70,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     } else {
         free_surface = f64(count) < params.threshold;
     }
-    let updated = me.p + params.step * (params.diffusivity * laplacian - params.source * rate);
     if free_surface {
         pressure[i] = params.ambient;
-    } else if params.cavitation == 1u {
-        pressure[i] = max(updated, params.floor);
     } else {
-        pressure[i] = updated;
+        pressure[i] = advanced(me.p, scaled_laplacian(laplacian, normaliser), rate);
     }
     boundary[i] = select(0u, 1u, free_surface);
     strain_rate[i] = rate;
