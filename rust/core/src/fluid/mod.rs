@@ -386,15 +386,17 @@ impl FluidState {
             .zip(self.strain_rate.par_chunks_mut(BLOCK).zip(self.normaliser.par_chunks_mut(BLOCK)));
         fields.zip(weights.into_par_iter().zip(damped)).enumerate().for_each(|(b, (((p, boundary), (rate, norm)), (w, d)))| {
             let (first, keeping) = (b * BLOCK, !d.is_empty());
+            let base = start[first] as usize;
             for group in (0..p.len()).step_by(LANES) {
-                let keep = |entry: usize, weight: f64, damped: f64| {
-                    let e = entry - start[first] as usize;
-                    w[e] = weight;
-                    if keeping {
-                        d[e] = damped;
-                    }
+                // Two instances of the pass: the one that keeps no damped weights (one step an
+                // update) does not form their lanes' arrays at all; asking at each entry cost 13 %.
+                let fields = if keeping {
+                    local_fields(first + group, &sites, pairs, f.diffusion, |e, weight, damped| {
+                        (w[e - base], d[e - base]) = (weight, damped)
+                    })
+                } else {
+                    local_fields(first + group, &sites, pairs, f.diffusion, |e, weight, _| w[e - base] = weight)
                 };
-                let fields = local_fields(first + group, &sites, pairs, f.diffusion, keep);
                 for (o, local) in (group..p.len()).zip(fields) {
                     boundary[o] = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
                     p[o] = advance.pressure(sites[first + o].p, local.laplacian, local.strain_rate, boundary[o]);
