@@ -24,17 +24,18 @@ FLUID = sd.SEAWATER
 AMBIENT = 20e6
 
 
-def fluid_only(x, r, threads, steps):
+def fluid_only(x, r, threads, steps, fluid=FLUID):
     """Seconds of the fluid stage per step with every particle fixed (the DEM stages do next to nothing)."""
     sim = sd.Simulation.from_particles(
         x, r, density=3050.0, contact=sd.LinearContact(modulus=3.5e9), fixed=np.ones(len(x), bool),
-        fluid=FLUID, ambient_pressure=AMBIENT, threads=threads,
+        fluid=fluid, ambient_pressure=AMBIENT, threads=threads,
     )
     sim.step(5)
     before = sim.stage_times["fluid"]
     sim.step(steps)
     per_step = (sim.stage_times["fluid"] - before) / steps
-    return {"particles": len(x), "threads": threads, "steps": steps, "ms_per_step": per_step * 1e3,
+    return {"particles": len(x), "threads": threads, "steps": steps, "diffusion_substeps": sim.diffusion_substeps,
+            "ms_per_step": per_step * 1e3,
             "ns_per_particle_step": per_step / len(x) * 1e9}
 
 
