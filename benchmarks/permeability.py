@@ -5,6 +5,8 @@ means and sample standard deviations over the seeds) and one figure.
 
     smsdem sweep runs/perm.toml --workers 2       # the cases: see the RESULTS.md section
     python benchmarks/permeability.py runs/permeability --out benchmarks/permeability
+
+Several sweep folders (or their sweep.csv tables) may be given; their rows are read together.
 """
 
 import argparse
@@ -15,7 +17,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from smsdem import SEAWATER
-from smsdem.paper import PAPER_BLACK_PEAKS_KN
+from smsdem.paper import PAPER_BLACK_MEAN_RISE, PAPER_BLACK_PEAKS_KN
 
 #: What the table reports of each group of runs: (column, sweep.csv key, factor to the unit).
 COLUMNS = (("mean force kN/m", "mean_force_n_per_m", 1e-3), ("mean peak force kN/m", "mean_peak_force_n_per_m", 1e-3),
@@ -47,38 +49,45 @@ def table(by) -> str:
 
 
 def figure(by) -> Figure:
-    fig = Figure(figsize=(6.5, 4.2))
-    ax = fig.subplots()
-    for pressure, style in ((30e6, "o-"), (0.0, "s--")):
-        points = [(k, *stats(rows, "mean_peak_force_n_per_m", 1e-3)) for (p, k), rows in by.items() if p == pressure]
-        if points:
-            k, mean, sd = map(np.array, zip(*points))
-            ax.errorbar(k, mean, yerr=sd, fmt=style, capsize=3, label=f"{pressure / 1e6:g} MPa")
-    zero = [stats(rows, "mean_peak_force_n_per_m", 1e-3)[0] for (p, _), rows in by.items() if p == 0.0]
-    if zero:
-        rise = PAPER_BLACK_PEAKS_KN[-1] / PAPER_BLACK_PEAKS_KN[0]
-        ax.axhline(rise * np.mean(zero), ls=":", color="grey", label=f"0 MPa x {rise:.2f}: the paper's rise to 30 MPa")
-    ax.set_xscale("log")
-    ax.set_xlabel("rock permeability k, m$^2$ (the paper: 1e-15)")
-    ax.set_ylabel("mean peak cutting force, kN/m")
-    ax.set_title("Black sample, 3 mm deep at 1 m/s: the pressure effect drains away", fontsize=10)
-    ax.legend()
-    ax.grid(alpha=0.3)
+    """The mean force and the mean peak force against k at 30 and 0 MPa, each beside the paper's
+    rise from 0 to 30 MPa applied to this model's 0 MPa value."""
+    fig = Figure(figsize=(10, 4.2))
+    panels = (("mean_force_n_per_m", "mean cutting force", 1.0 + PAPER_BLACK_MEAN_RISE[-1]),
+              ("mean_peak_force_n_per_m", "mean peak cutting force", PAPER_BLACK_PEAKS_KN[-1] / PAPER_BLACK_PEAKS_KN[0]))
+    for ax, (key, name, rise) in zip(fig.subplots(1, 2), panels):
+        for pressure, style in ((30e6, "o-"), (0.0, "s--")):
+            points = [(k, *stats(rows, key, 1e-3)) for (p, k), rows in by.items() if p == pressure]
+            if points:
+                k, mean, sd = map(np.array, zip(*points))
+                ax.errorbar(k, mean, yerr=sd, fmt=style, capsize=3, label=f"{pressure / 1e6:g} MPa")
+        zero = [stats(rows, key, 1e-3)[0] for (p, _), rows in by.items() if p == 0.0]
+        if zero:
+            ax.axhline(rise * np.mean(zero), ls=":", color="grey", label=f"0 MPa x {rise:.2f}: the paper's rise to 30 MPa")
+        ax.set_xscale("log")
+        ax.set_xlabel("rock permeability k, m$^2$ (the paper: 1e-15)")
+        ax.set_ylabel(f"{name}, kN/m")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.suptitle("Black sample, 3 mm deep at 1 m/s, means +- SD over three packings: the pressure effect drains away",
+                 fontsize=10)
     fig.tight_layout()
     return fig
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("sweep", help="the sweep folder (its sweep.csv)")
+    ap.add_argument("sweep", nargs="+", help="sweep folders (their sweep.csv) or sweep.csv files")
     ap.add_argument("--out", default="benchmarks/permeability")
     args = ap.parse_args()
-    with open(Path(args.sweep) / "sweep.csv") as f:
-        by = groups(list(csv.DictReader(f)))
+    rows = []
+    for sweep in map(Path, args.sweep):
+        with open(sweep if sweep.is_file() else sweep / "sweep.csv") as f:
+            rows += list(csv.DictReader(f))
+    by = groups(rows)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "table.md").write_text(table(by))
-    figure(by).savefig(out / "peak_force_vs_permeability.png", dpi=120)
+    figure(by).savefig(out / "force_vs_permeability.png", dpi=120)
     print(table(by))
 
 
