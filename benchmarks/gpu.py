@@ -3,7 +3,7 @@
 At 24,300 particles (the paper's block, packed as in dem_block.py), 250,000 and 1,000,000 (hexagonal
 lattices of the paper's mean radius), every particle fixed and squeezed slowly (1/s each way) so
 that only the fluid stage runs and the pressures move: milliseconds per fluid update on the CPU
-(the given thread counts) and on the GPU, the GPU's time split into upload, the three stages and
+(the given thread counts) and on the GPU, the GPU's time split into upload, the stages and
 download, and the largest GPU-CPU differences after the run (pressure relative to the ambient,
 force relative to the largest force).
 

@@ -1,5 +1,5 @@
 //! The device buffers of the fluid passes, the `#[repr(C)]` structs mirrored in
-//! shaders/common.wgsl, and the bind groups of the three stages. Buffers are sized for a capacity
+//! shaders/common.wgsl, and the bind groups of the four stages. Buffers are sized for a capacity
 //! of particles and of neighbour-list entries; `fits` tells the owner when a larger system needs
 //! them made again (never a silent truncation).
 
