@@ -6,16 +6,16 @@ use smsdem_core::{BondStrength, ParticleInput, Simulation, Wall};
 
 const R: f64 = 0.5e-3;
 
-/// A wet bonded block, fixed at its base, cut by a wedge: contacts with shear history, bonds
-/// breaking, the fluid and the wall all in play.
-fn cutting_block() -> Simulation {
+/// A wet bonded block of permeability `k` (m^2), fixed at its base, cut by a wedge: contacts with
+/// shear history, bonds breaking, the fluid and the wall all in play.
+fn cutting_block(k: f64) -> Simulation {
     let (x, _) = hex_block(40, 15, R);
     let n = x.len();
     let fixed = x.iter().map(|q| q[1] < R).collect();
     let particles = ParticleInput { radius: vec![R; n], fixed: Some(fixed), position: x.clone(), ..Default::default() };
     let bonds = bond_all(&x, &vec![R; n], 1e-9, BondStrength { tensile: 5e6, cohesion: 5e6 });
     let mut cfg = config(contact(1e9), Some(bond_law(1e10, 1.0)), 0.1);
-    (cfg.fluid, cfg.ambient_pressure, cfg.record_interval) = (Some(pore_fluid(1e-15)), 20e6, 10);
+    (cfg.fluid, cfg.ambient_pressure, cfg.record_interval) = (Some(pore_fluid(k)), 20e6, 10);
     let mut sim = Simulation::new(cfg, particles, bonds).unwrap();
     let top = x.iter().map(|q| q[1]).fold(0.0, f64::max) + R;
     let tip = [-R, top - 3.0 * R];
@@ -36,7 +36,20 @@ fn fingerprint(sim: &Simulation) -> Vec<u64> {
 
 #[test]
 fn a_run_continued_from_a_checkpoint_is_bit_identical() {
-    let mut straight = cutting_block();
+    continues_bit_identically(1e-15, 1);
+}
+
+#[test]
+fn a_run_whose_diffusion_takes_several_steps_an_update_continues_bit_identically() {
+    // The damped weights the later steps reuse are not saved: the first pass after loading
+    // forms them again.
+    let k = permeability_at(&cutting_block(0.0), 1.2);
+    continues_bit_identically(k, 3);
+}
+
+fn continues_bit_identically(k: f64, substeps: u32) {
+    let mut straight = cutting_block(k);
+    assert_eq!(straight.fluid().unwrap().substeps(), substeps);
     straight.step(1500).unwrap();
     let mut bytes = Vec::new();
     straight.save_checkpoint(&mut bytes).unwrap();
@@ -44,6 +57,7 @@ fn a_run_continued_from_a_checkpoint_is_bit_identical() {
 
     let mut resumed = Simulation::load_checkpoint(&mut bytes.as_slice()).unwrap();
     assert_eq!(resumed.steps(), 1500);
+    assert_eq!(resumed.fluid().unwrap().substeps(), substeps);
     resumed.step(1500).unwrap();
     assert_eq!(fingerprint(&resumed), fingerprint(&straight));
     assert!(!straight.cracks().is_empty(), "the case must break bonds to test the crack log");
@@ -52,7 +66,7 @@ fn a_run_continued_from_a_checkpoint_is_bit_identical() {
 
 #[test]
 fn a_damaged_checkpoint_is_refused_with_a_reason() {
-    let sim = cutting_block();
+    let sim = cutting_block(1e-15);
     let mut bytes = Vec::new();
     sim.save_checkpoint(&mut bytes).unwrap();
     let refused = |b: &[u8]| Simulation::load_checkpoint(&mut &b[..]).err().expect("must be refused").to_string();
