@@ -6,7 +6,10 @@ use common::*;
 use smsdem_core::Simulation;
 
 fn cut_block_run(threads: usize, wet: bool) -> Simulation {
-    let mut sim = cut_block(Some(threads), wet, Backend::Cpu);
+    run(cut_block(Some(threads), wet, Backend::Cpu))
+}
+
+fn run(mut sim: Simulation) -> Simulation {
     sim.step(1_000).unwrap();
     sim
 }
@@ -28,7 +31,19 @@ fn one_and_two_threads_give_bit_identical_runs() {
 
 #[test]
 fn with_the_pore_fluid_one_and_two_threads_give_bit_identical_runs() {
-    let (a, b) = (cut_block_run(1, true), cut_block_run(2, true));
+    assert_same_fluid_runs(cut_block_run(1, true), cut_block_run(2, true));
+}
+
+#[test]
+fn with_the_diffusion_in_three_steps_an_update_one_and_two_threads_give_bit_identical_runs() {
+    let k = Some(permeability_at(&cut_block(None, true, Backend::Cpu), 1.2));
+    let on = |threads| run(cut_block_draining(Some(threads), k, Backend::Cpu));
+    let (a, b) = (on(1), on(2));
+    assert_eq!(a.fluid().unwrap().substeps(), 3);
+    assert_same_fluid_runs(a, b);
+}
+
+fn assert_same_fluid_runs(a: Simulation, b: Simulation) {
     assert_identical(&a, &b);
     let (fa, fb) = (a.fluid().unwrap(), b.fluid().unwrap());
     assert!(fa.pressure.iter().any(|&p| p != 20e6), "the cut must move the pore pressure");
