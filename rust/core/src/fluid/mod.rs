@@ -35,8 +35,9 @@ pub const MIN_NEIGHBOURS: f64 = 8.0;
 pub const DIFFUSION_MARGIN: f64 = 0.5;
 
 /// The most diffusion sub-steps one fluid update may take (`FluidState::plan_diffusion`). A rock
-/// that needs more drains across a grain faster than the DEM moves one: its pore pressure stays at
-/// the ambient value, which exerts no force (`pressure` module notes), as in a dry case.
+/// that needs more spreads a pressure over some thirty grains in every DEM step; for a specimen
+/// tens of grains across, as in the cutting case, its excess pore pressure is then a small part of
+/// what a slower rock builds up, and a dry run is the cheaper model of it.
 pub const MAX_SUBSTEPS: u32 = 1000;
 
 /// Particles per parallel task of the CPU passes (a multiple of `LANES`).
@@ -116,7 +117,6 @@ pub struct FluidState {
     pub(crate) steps_since: u64,
     /// Equal explicit steps each update's pressure equation is integrated in
     /// (`plan_diffusion`); 1 unless the diffusion is too fast for one.
-    #[serde(default = "one")]
     substeps: u32,
     /// Where the updates run: None = this CPU path. Not part of a checkpoint (the loader picks the
     /// backend again).
@@ -142,10 +142,6 @@ pub struct FluidState {
     /// The sites of the last update, kept for their allocation.
     #[serde(skip)]
     site_buffer: Vec<Site>,
-}
-
-fn one() -> u32 {
-    1
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -219,8 +215,8 @@ impl FluidState {
     }
 
     /// The largest sum of a particle's Laplacian weights, max_i a_i (m^-2; `pressure::laplacian_weight`),
-    /// on the particles as they were at the last update: an explicit update over dt (s) is stable
-    /// while D dt max_i a_i <= 1.
+    /// on the particles as they were at the last update: an explicit diffusion step of dt (s) is
+    /// stable while D dt max_i a_i <= 1.
     pub fn laplacian_weight_max(&self) -> f64 {
         let (x, v, k, d) = (&self.last_position, &self.volume, &self.pairs, self.fluid.diffusion);
         (0..x.len()).into_par_iter().map(|i| laplacian_weight(i, x, v, k, d)).reduce(|| 0.0, f64::max)
@@ -246,8 +242,8 @@ impl FluidState {
             format!(
                 "k = {:.3e} m^2 gives a pressure diffusivity D = M k / mu = {:.3e} m^2/s, which would take {used:.0} \
                  diffusion sub-steps per fluid update of {update:.3e} s, more than the {MAX_SUBSTEPS} allowed (k below \
-                 {largest:.3e} m^2): the pressure drains across a grain faster than the grains move, stays at the ambient \
-                 pressure and pushes nothing; run the case dry, which is the same",
+                 {largest:.3e} m^2): the pressure spreads over tens of grains in every DEM step, so in a specimen tens \
+                 of grains across it barely leaves the ambient pressure; run the case dry instead",
                 f.permeability,
                 f.diffusivity(),
             ),
@@ -257,6 +253,21 @@ impl FluidState {
     /// Explicit steps per fluid update (`plan_diffusion`).
     pub fn substeps(&self) -> u32 {
         self.substeps
+    }
+
+    /// The step law of an update over `elapsed` s (0: the pressures only take their boundary
+    /// values), and how many explicit steps follow the one its first pass takes. The CPU and GPU
+    /// paths both take them from here.
+    pub(crate) fn advance(&self, elapsed: f64) -> (Advance, u32) {
+        let f = self.fluid;
+        let advance = Advance {
+            dt: elapsed / self.substeps as f64,
+            diffusivity: f.diffusivity(),
+            source: f.biot_coefficient * f.biot_modulus,
+            floor: if f.cavitation { CAVITATION_PRESSURE } else { f64::NEG_INFINITY },
+            ambient: self.ambient,
+        };
+        (advance, if elapsed > 0.0 { self.substeps - 1 } else { 0 })
     }
 
     /// Runs the updates on `gpu` from now on (None: on the CPU).
@@ -369,15 +380,8 @@ impl FluidState {
     fn push(&mut self, mut sites: Vec<Site>, radius: &[f64], dt: f64) {
         let f = self.fluid;
         let (pairs, typical, ambient) = (&self.pairs, self.typical_neighbours, self.ambient);
-        let advance = Advance {
-            dt: dt / self.substeps as f64,
-            diffusivity: f.diffusivity(),
-            source: f.biot_coefficient * f.biot_modulus,
-            floor: if f.cavitation { CAVITATION_PRESSURE } else { f64::NEG_INFINITY },
-            ambient,
-        };
+        let (advance, later_steps) = self.advance(dt);
         let (start, listed) = pairs.lists();
-        let later_steps = if dt > 0.0 { self.substeps - 1 } else { 0 };
         self.weights.resize(listed.len(), 0.0);
         self.damped.resize(if later_steps > 0 { listed.len() } else { 0 }, 0.0);
         self.normaliser.resize(sites.len(), 0.0);

@@ -80,7 +80,7 @@ impl GpuFluid {
         };
         // The explicit steps after the first go from `pressure` to `next` and back; an odd number
         // leaves the last in `next`, copied back for the gradient and the readback.
-        let steps = if elapsed > 0.0 { s.substeps() - 1 } else { 0 };
+        let (_, steps) = s.advance(elapsed);
         let mut stages = vec![(sites, &b.sites_group), (fields, &b.fields_group)];
         stages.extend((0..steps).map(|k| (diffuse, &b.diffuse_groups[k as usize % 2])));
         dispatch(&mut encoder, &stages);
@@ -155,18 +155,21 @@ impl GpuFluid {
     /// The outcome of the mapping `outcome` watches, once the device has finished. The callback that
     /// sets it runs inside whichever thread polls the device next: with simulations on several
     /// threads, another thread's poll may be running it when this one's returns, so this polls
-    /// again, for up to a second, before it takes the mapping for failed.
+    /// again, for up to a second after the device is done, before it calls the GPU faulty.
     fn landed(&self, outcome: &Readback) -> Result<Result<(), wgpu::BufferAsyncError>, Error> {
+        let taken = || outcome.lock().ok().and_then(|mut slot| slot.take());
+        // The second starts once the device is done: an update may take longer than that itself.
+        self.wait()?;
         let deadline = Instant::now() + std::time::Duration::from_secs(1);
         loop {
-            self.wait()?;
-            if let Some(result) = outcome.lock().ok().and_then(|mut slot| slot.take()) {
+            if let Some(result) = taken() {
                 return Ok(result);
             }
             if Instant::now() > deadline {
-                return Ok(Err(wgpu::BufferAsyncError));
+                return Err(Error::Device { message: "the readback's mapping was not reported within 1 s of the GPU finishing".into() });
             }
             std::thread::yield_now();
+            self.wait()?;
         }
     }
 
@@ -197,7 +200,7 @@ impl GpuFluid {
 /// The parameter block of one update of `s` with `n` particles, `elapsed` s after the last; every
 /// derived constant is worked out as the CPU path works it out.
 fn params(s: &FluidState, n: usize, elapsed: f64) -> Params {
-    let f = s.fluid;
+    let (f, (advance, _)) = (s.fluid, s.advance(elapsed));
     let h = f.smoothing_length;
     let kernel = Wendland::new(h);
     let (rule, threshold) = match f.boundary {
@@ -219,11 +222,12 @@ fn params(s: &FluidState, n: usize, elapsed: f64) -> Params {
         support2: 4.0 * h * h,
         soft: 0.01 * h * h,
         elapsed,
-        step: elapsed / s.substeps() as f64,
-        diffusivity: f.diffusivity(),
-        source: f.biot_coefficient * f.biot_modulus,
+        step: advance.dt,
+        diffusivity: advance.diffusivity,
+        source: advance.source,
+        // The floor without cavitation (-inf) is left to the flag: WGSL need not keep infinities.
         floor: CAVITATION_PRESSURE,
-        ambient: s.ambient,
+        ambient: advance.ambient,
         threshold,
     }
 }
