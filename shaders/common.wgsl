@@ -70,8 +70,9 @@ fn scaled_laplacian(sum: f64, normaliser: f64) -> f64 {
 // strain rate (1/s), clamped at the cavitation pressure (the CPU's `pressure::Advance`).
 fn advanced(p: f64, laplacian: f64, rate: f64) -> f64 {
     let updated = p + params.step * (params.diffusivity * laplacian - params.source * rate);
-    if params.cavitation == 1u {
-        return max(updated, params.floor);
+    // Not max(): WGSL leaves max with a NaN unspecified; a NaN must stay one, as on the CPU.
+    if params.cavitation == 1u && updated < params.floor {
+        return params.floor;
     }
     return updated;
 }

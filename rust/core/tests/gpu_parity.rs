@@ -5,13 +5,15 @@
 //! `common::cut_block`, the determinism test's.
 //!
 //! Tolerances: both paths work in f64 and gather in the same order, so they differ only where the
-//! device rounds sqrt or fuses a multiply-add differently, a few ulps per term. Pressures are
-//! compared relative to the ambient pressure they sit on; strain rates and forces, which are sums of
-//! cancelling terms, relative to their largest magnitude in the specimen.
+//! device rounds sqrt or fuses a multiply-add differently, a few ulps per term. Pressures, strain
+//! rates and forces are compared relative to their largest magnitude in the specimen (for the
+//! pressures of a cut at 20 MPa, the ambient pressure they sit on): strain rates and forces are
+//! sums of cancelling terms.
 
 mod common;
 use common::*;
-use smsdem_core::fluid::FluidState;
+use smsdem_core::fluid::pressure::Diffusion;
+use smsdem_core::fluid::{FluidState, CAVITATION_PRESSURE};
 use smsdem_core::Simulation;
 
 const AMBIENT: f64 = 20e6;
@@ -29,7 +31,7 @@ fn largest(v: impl Iterator<Item = f64>) -> f64 {
 fn assert_same_fluid(cpu: &FluidState, gpu: &FluidState, tolerance: f64) -> [f64; 3] {
     let flipped = cpu.boundary.iter().zip(&gpu.boundary).filter(|(a, b)| a != b).count();
     assert_eq!(flipped, 0, "free-surface flags must be identical");
-    let pressure = worst(cpu.pressure.iter().copied(), gpu.pressure.iter().copied(), AMBIENT);
+    let pressure = worst(cpu.pressure.iter().copied(), gpu.pressure.iter().copied(), largest(cpu.pressure.iter().copied()));
     let rate = worst(cpu.strain_rate.iter().copied(), gpu.strain_rate.iter().copied(), largest(cpu.strain_rate.iter().copied()));
     let flat = |f: &FluidState| f.force.iter().flatten().copied().collect::<Vec<f64>>();
     let (fc, fg) = (flat(cpu), flat(gpu));
@@ -83,6 +85,29 @@ fn a_diffusion_in_sub_steps_gives_the_cpu_fluid() {
         gpu.step(300).unwrap();
         assert_same_fluid(cpu.fluid().unwrap(), gpu.fluid().unwrap(), 1e-9);
     }
+}
+
+#[test]
+fn the_papers_laplacian_and_the_cavitation_floor_in_sub_steps_give_the_cpu_fluid() {
+    if !gpu_available() {
+        return;
+    }
+    // The other branch of the shaders' Laplacian, and at 0 Pa a cut whose dilation pulls pressures
+    // down to the cavitation floor, which every one of three steps an update clamps at.
+    let fluid = |k: f64| {
+        let mut fluid = pore_fluid(k);
+        (fluid.smoothing_length, fluid.diffusion) = (2.8e-3, Diffusion::Paper);
+        fluid
+    };
+    let probe = cut_block_in(None, Some(fluid(1e-13)), 0.0, Backend::Cpu);
+    let f = fluid(permeability_at(&probe, 1.25));
+    let (mut cpu, mut gpu) = (cut_block_in(None, Some(f), 0.0, Backend::Cpu), cut_block_in(None, Some(f), 0.0, Backend::Gpu));
+    assert_eq!(cpu.fluid().unwrap().substeps(), 3);
+    cpu.step(300).unwrap();
+    gpu.step(300).unwrap();
+    let clamped = cpu.fluid().unwrap().pressure.iter().filter(|&&p| p == CAVITATION_PRESSURE).count();
+    assert!(clamped > 0, "the cut must reach the cavitation floor");
+    assert_same_fluid(cpu.fluid().unwrap(), gpu.fluid().unwrap(), 1e-9);
 }
 
 /// A fixed lattice to be squeezed by 25 % each way in 2.5 ms: its kernel lists are rebuilt with

@@ -289,12 +289,19 @@ pub struct Advance {
 impl Advance {
     /// p + dt (D lap p - alpha_B M eps_v_dot) clamped at the floor, from pressure `p` (Pa), its
     /// Laplacian (Pa/m^2) and the strain rate (1/s); the ambient pressure on the free surface.
+    /// A NaN stays NaN (`f64::max` would turn it into the floor), so that a diverging pressure
+    /// reaches the particles' forces and the run stops with the particle.
     #[inline]
     pub fn pressure(&self, p: f64, laplacian: f64, strain_rate: f64, boundary: bool) -> f64 {
         if boundary {
             return self.ambient;
         }
-        (p + self.dt * (self.diffusivity * laplacian - self.source * strain_rate)).max(self.floor)
+        let updated = p + self.dt * (self.diffusivity * laplacian - self.source * strain_rate);
+        if updated < self.floor {
+            self.floor
+        } else {
+            updated
+        }
     }
 }
 
@@ -404,6 +411,16 @@ mod tests {
                 assert_eq!(again.to_bits(), f.laplacian.to_bits(), "{diffusion:?}, particle {i}: {again:e} vs {:e}", f.laplacian);
             }
         }
+    }
+
+    #[test]
+    fn a_step_clamps_at_the_floor_but_keeps_a_nan_for_the_divergence_check() {
+        let step = Advance { dt: 1e-6, diffusivity: 1.0, source: 2e9, floor: -99e3, ambient: 0.0 };
+        assert_eq!(step.pressure(0.0, 0.0, 1e3, false), -99e3, "dilating at 1000/s for 1 us: 2 MPa of suction, below the floor");
+        assert_eq!(step.pressure(0.0, 0.0, 1.0, false), -2e3, "at 1/s: 2 kPa, above it");
+        assert_eq!(step.pressure(0.0, 2e6, 0.0, false), 2.0, "1 m^2/s on 2 MPa/m^2 for 1 us");
+        assert_eq!(step.pressure(5.0, f64::NAN, 0.0, true), 0.0, "the free surface holds the ambient");
+        assert!(step.pressure(0.0, f64::NAN, 0.0, false).is_nan());
     }
 
     #[test]

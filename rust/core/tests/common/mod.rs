@@ -63,7 +63,6 @@ pub fn momentum(sim: &Simulation) -> [f64; 2] {
     (0..p.len()).fold([0.0; 2], |m, q| [m[0] + p.mass[q] * p.velocity[q][0], m[1] + p.mass[q] * p.velocity[q][1]])
 }
 
-/// The paper's pore fluid (physics.md section 2) with a chosen permeability, m^2.
 /// The permeability (m^2) that puts one explicit diffusion step of `sim`'s fluid at `fraction` of
 /// its stability limit, D dt max_i a_i = fraction.
 pub fn permeability_at(sim: &Simulation, fraction: f64) -> f64 {
@@ -71,6 +70,7 @@ pub fn permeability_at(sim: &Simulation, fraction: f64) -> f64 {
     fraction / (sim.dt() * f.fluid.interval as f64 * f.laplacian_weight_max()) * f.fluid.viscosity / f.fluid.biot_modulus
 }
 
+/// The paper's pore fluid (physics.md section 2) with a chosen permeability, m^2.
 pub fn pore_fluid(permeability: f64) -> smsdem_core::fluid::PoreFluid {
     smsdem_core::fluid::PoreFluid {
         biot_modulus: 2e9,
@@ -152,6 +152,16 @@ pub fn cut_block(threads: Option<usize>, wet: bool, backend: Backend) -> Simulat
 
 /// `cut_block` saturated with a fluid of `permeability` (m^2; None: dry).
 pub fn cut_block_draining(threads: Option<usize>, permeability: Option<f64>, backend: Backend) -> Simulation {
+    let fluid = permeability.map(|k| {
+        let mut fluid = pore_fluid(k);
+        fluid.smoothing_length = 2.8e-3;
+        fluid
+    });
+    cut_block_in(threads, fluid, 20e6, backend)
+}
+
+/// `cut_block` saturated with `fluid` (None: dry) at `ambient` pressure, Pa.
+pub fn cut_block_in(threads: Option<usize>, fluid: Option<smsdem_core::fluid::PoreFluid>, ambient: f64, backend: Backend) -> Simulation {
     let r0 = 1e-3;
     let x = hex_lattice(60, 40, r0);
     let mut seed = 11;
@@ -161,10 +171,8 @@ pub fn cut_block_draining(threads: Option<usize>, permeability: Option<f64>, bac
     let particles = ParticleInput { position: x, radius: r, fixed: Some(fixed), ..Default::default() };
     let mut cfg = config(contact(1e9), Some(bond_law(5e9, 1.5)), 0.2);
     cfg.threads = threads;
-    if let Some(k) = permeability {
-        let mut fluid = pore_fluid(k);
-        fluid.smoothing_length = 2.8e-3;
-        (cfg.fluid, cfg.ambient_pressure) = (Some(fluid), 20e6);
+    if fluid.is_some() {
+        (cfg.fluid, cfg.ambient_pressure) = (fluid, ambient);
     }
     let mut sim = simulate(backend, cfg, particles, bonds);
     let top = 39.0 * 3f64.sqrt() * r0;
