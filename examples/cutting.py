@@ -39,7 +39,7 @@ def main():
     result.save(args.out)
     s = result.summary()
     print(f"{s['particles']} particles, {s['steps']} steps, {s['wall_time_s']:.0f} s; cut {s['cut_distance_m'] * 1e3:.1f} mm")
-    print(f"mean force {s['mean_force_n_per_m'] / 1e3:.2f} kN/m; mean peak force "
+    print(f"mean force {(s['mean_force_n_per_m'] or float('nan')) / 1e3:.2f} kN/m; mean peak force "
           f"{(s['mean_peak_force_n_per_m'] or float('nan')) / 1e3:.2f} kN/m over {s['peaks']} peaks")
     print(f"cracks {s['cracks_tensile']} tensile, {s['cracks_shear']} shear; {s['fragments']} chips; "
           f"specific energy {(s['specific_energy_j_per_m3'] or float('nan')) / 1e6:.3g} MJ/m^3")

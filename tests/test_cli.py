@@ -34,6 +34,8 @@ def test_quantities_take_si_numbers_or_unit_suffixes(text, unit, expected):
     (["--distance", "2m"], "distance: cutting 2.0 m would bring the tool to the fixed right edge"),
     (["--permeability", "1mm"], "permeability: unknown unit 'mm'"),
     (["--scale", "0.05", "--permeability", "1e-8"], "fluid.permeability: k = 1.000e-8 m^2 gives a pressure diffusivity"),
+    (["--scale", "0.01"], "scale: 0.01 makes the block 1.2 mm high, under four diameters"),
+    (["--dry", "--pressure", "20MPa"], "pressure: 2e+07 Pa acts on the rock only through its pore water"),
 ])
 def test_cut_rejects_bad_values_naming_them(argv, message, tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
@@ -54,6 +56,15 @@ def test_cut_writes_its_result_folder(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     assert s["case"]["ambient_pressure_pa"] == 10e6 and s["cut_distance_m"] == pytest.approx(3e-3, rel=1e-3)
     assert s["case"]["depth_m"] == pytest.approx(1.5e-3)
+
+
+def test_a_cut_too_short_to_engage_says_how_far_to_cut(tmp_path, capsys):
+    assert main(["cut", "--scale", "0.05", "--distance", "0.5mm", "--out", str(tmp_path / "run")]) == 0
+    s = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert s["mean_force_n_per_m"] is None
+    engage = s["case"]["engage_distance_m"]
+    assert engage > 0.5e-3
+    assert f"the cut is engaged (the tool in the rock to its full depth) from {engage * 1e3:.2f} mm on" in capsys.readouterr().err
 
 
 def test_calibrate_refuses_bad_targets_and_options_before_any_trial(tmp_path):

@@ -68,7 +68,7 @@ def _assert_pngs(folder, *names):
 def test_cli_writes_the_ucs_summary(tmp_path):
     subprocess.run(
         [sys.executable, "-m", "smsdem", "lab", "ucs", "--rock", "paper-black", "--out", str(tmp_path),
-         "--width", "0.0125", "--height", "0.025", "--seed", "1", "--quiet"],
+         "--width", "12.5mm", "--height", "25mm", "--seed", "1", "--quiet"],
         check=True, capture_output=True,
     )
     s = json.loads((tmp_path / "summary.json").read_text())
@@ -125,15 +125,16 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
 def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
     subprocess.run(
         [sys.executable, "-m", "smsdem", "lab", "biaxial", "--rock", "paper-black", "--out", str(tmp_path), "--confining", "2e6,5e6",
-         "--width", "0.0125", "--height", "0.025", "--seed", "1", "--quiet"],
+         "--width", "12.5mm", "--height", "25mm", "--seed", "1", "--quiet"],
         check=True, capture_output=True,
     )
     s = json.loads((tmp_path / "summary.json").read_text())
     low, high = s["peak_stress_pa"]
     assert high > low > 2e6, "confinement strengthens the rock"
-    assert s["friction_angle_deg"] > 0 and s["cohesion_pa"] > 0
+    assert s["friction_angle_deg"] > 0 and s["envelope_cohesion_pa"] > 0
     fit = lab.mohr_coulomb_fit([2e6, 5e6], [low, high])
-    assert s["cohesion_pa"] == pytest.approx(fit.cohesion_pa)
+    assert s["envelope_cohesion_pa"] == pytest.approx(fit.cohesion_pa)
+    assert s["envelope_ucs_pa"] == pytest.approx(fit.ucs_pa)
     _assert_pngs(tmp_path / "figures", "curve", "envelope")
     for sigma3 in (2e6, 5e6):
         curve = np.loadtxt(tmp_path / f"curve_{sigma3:.6g}Pa.csv", delimiter=",", skiprows=1)

@@ -46,9 +46,22 @@ def test_disk_specimen_stays_inside_its_circle():
     assert sd.specimen.contact_counts(disk.positions, disk.radii, disk.outline, disk.rock.bond_gap).min() >= 3
 
 
-def test_a_specimen_too_small_for_the_grains_is_refused():
-    with pytest.raises(ValueError, match=r"^outline: .* too small for disks of radius up to 0.00075 m"):
+def test_a_specimen_too_small_for_the_grains_is_refused_naming_the_dimension():
+    with pytest.raises(ValueError, match=r"^width: 0.004 m is under four diameters of the rock's largest disks "
+                                         r"\(radius 0.00075 m\); at least 0.006 m"):
         sd.Specimen.rectangle(0.004, 0.02, sd.PAPER_BLACK)
+    with pytest.raises(ValueError, match=r"^diameter: 0.005 m is under four diameters"):
+        sd.Specimen.disk(0.005, sd.PAPER_BLACK)
+    with pytest.raises(ValueError, match=r"^outline: .* too small for disks of radius up to 0.00075 m"):
+        sd.Specimen.pack(sd.specimen.rectangle_outline(0.004, 0.02), sd.PAPER_BLACK)
+
+
+def test_a_rock_is_a_preset_or_its_name():
+    by_name = sd.Specimen.rectangle(0.012, 0.006, "black", seed=3)
+    assert by_name.rock is sd.BLACK
+    np.testing.assert_array_equal(by_name.positions, sd.Specimen.rectangle(0.012, 0.006, sd.BLACK, seed=3).positions)
+    with pytest.raises(ValueError, match=r"^rock: a smsdem.Rock or one of black, paper-black, paper-white, white, got 'blak'"):
+        sd.Specimen.rectangle(0.012, 0.006, "blak")
 
 
 def test_specimens_list_their_particles_in_spatial_order():

@@ -30,6 +30,9 @@ def build(contact, **kw):
         (lambda x, r: {"velocities": np.full((len(r), 2), np.inf)}, "velocities"),
         (lambda x, r: {"fixed": [True]}, "fixed"),
         (lambda x, r: {"threads": 0}, "threads"),
+        # Water pressure acts through the pore fluid: none on a dry rock, and a gauge pressure >= 0.
+        (lambda x, r: {"ambient_pressure": 20e6}, "ambient_pressure"),
+        (lambda x, r: {"ambient_pressure": -1e6, "fluid": sd.SEAWATER}, "ambient_pressure"),
     ],
 )
 def test_bad_particle_input_names_the_parameter(contact, change, name):

@@ -36,7 +36,8 @@ class Case:
     rock : str
         A name in smsdem.materials.ROCKS ("black", "white", "paper-black", "paper-white").
     pressure : float
-        Ambient (gauge) water pressure, Pa.
+        Ambient (gauge) water pressure, Pa, >= 0; 0 for a dry case (the pressure acts through the
+        pore water).
     speed : float
         Cutting speed, m/s.
     scale : float
@@ -49,10 +50,12 @@ class Case:
     dry : bool
         Leave out the pore fluid (the DEM alone).
     permeability : float, optional
-        Intrinsic permeability of the rock, m^2 (or "1mD"); default SEAWATER's, the paper's 1e-15.
-        It sets how fast the pore pressure drains, D = M k / mu: at the paper's the cut zone stays
-        undrained while the tool passes. Above about 1e-12 m^2 the explicit diffusion would need a
-        smaller time step, and the case is refused.
+        Intrinsic permeability of the rock, m^2 (or "100mD"); default SEAWATER's, the paper's
+        1e-15. It sets how fast the pore pressure drains, D = M k / mu: at the paper's the cut zone
+        stays undrained while the tool passes. Above about 1e-12 m^2 each fluid update takes several
+        explicit diffusion steps (reported as the run's diffusion_substeps: 2 at 1e-12, 11 at
+        1e-11), each costing about a fifth of the update; a case that would need more than 1,000
+        (above about 1e-9 m^2) is refused: run it dry.
     snapshot_interval : float
         Simulated time between snapshots, s.
     threads : int, optional
@@ -91,6 +94,9 @@ class Case:
             set_(self, "distance", PAPER_DISTANCE * self.scale)
         check.positive("distance", self.distance, "m")
         r_max = ROCKS[self.rock].r_max
+        if PAPER_HEIGHT * self.scale < 8 * r_max:
+            raise ValueError(f"scale: {self.scale:g} makes the block {PAPER_HEIGHT * self.scale * 1e3:.3g} mm high, under four "
+                             f"diameters of the {self.rock} rock's largest disks; at least {8 * r_max / PAPER_HEIGHT:.3g}")
         # The block's left face is at x = 0 and the tip starts one largest radius clear of it.
         reach = max_cut(PAPER_WIDTH * self.scale, -r_max, PAPER_DEPTH * self.scale, r_max)
         if self.distance > reach:
@@ -101,8 +107,13 @@ class Case:
             check.non_negative("permeability", self.permeability, "m^2")
             if self.dry:
                 raise ValueError("permeability: a dry case has no pore fluid; give one or the other")
+        if self.dry and self.pressure != 0:
+            raise ValueError(f"pressure: {self.pressure:g} Pa acts on the rock only through its pore water, and a dry "
+                             "case has none; give pressure 0 or leave out dry")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ValueError(f"seed: a whole number >= 0, got {self.seed!r}")
+        if self.threads is not None and (isinstance(self.threads, bool) or not isinstance(self.threads, int) or self.threads < 1):
+            raise ValueError(f"threads: a whole number >= 1, or None for all cores, got {self.threads!r}")
 
     @classmethod
     def from_mapping(cls, values: dict) -> "Case":

@@ -51,6 +51,17 @@ def _lab_ucs(args) -> int:
     return 0
 
 
+def _si(unit: str):
+    """An argparse type: an SI number in `unit`, or one with a unit suffix (units.quantity)."""
+    def parse(text: str) -> float:
+        try:
+            return quantity("value", text, unit)
+        except ValueError as e:
+            raise argparse.ArgumentTypeError(str(e).removeprefix("value: ")) from None
+
+    return parse
+
+
 def _jaw_ratio(text: str) -> float | None:
     """--jaw-ratio: a number, or 'flat' (None: flat platens)."""
     return None if text == "flat" else float(text)
@@ -78,7 +89,8 @@ def _lab_biaxial(args) -> int:
     s = result.summary()
     out = _save(args.out, result, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
-    fit = "no Mohr-Coulomb fit" if s["cohesion_pa"] is None else f"c {s['cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg"
+    fit = ("no Mohr-Coulomb fit" if s["envelope_cohesion_pa"] is None else
+           f"envelope c {s['envelope_cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg")
     print(f"peaks {peaks} MPa; {fit}; wrote {out / 'summary.json'}, the curves and figures/")
     return 0
 
@@ -173,8 +185,8 @@ def _common(parser) -> None:
                              "paper-black, paper-white: Table 3 as printed")
     parser.add_argument("--out", required=True, help="folder for summary.json, the curves (CSV) and figures/")
     parser.add_argument("--seed", type=int, default=0, help="packing seed")
-    parser.add_argument("--platen-speed", type=float,
-                        help="closing speed of the platens, m/s (default: the test's own, 0.025 for ucs and brazilian, "
+    parser.add_argument("--platen-speed", type=_si("m/s"),
+                        help="closing speed of the platens, m/s or e.g. 25mm/s (default: the test's own, 0.025 for ucs and brazilian, "
                              "0.05 for biaxial)")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
 
@@ -184,18 +196,18 @@ def _add_lab(commands) -> None:
     tests = lab.add_subparsers(title="tests", metavar="TEST", required=True)
     ucs = tests.add_parser("ucs", help="uniaxial compression between rigid platens: UCS, E, nu")
     _common(ucs)
-    ucs.add_argument("--width", type=float, default=0.025, help="specimen width, m (default: the paper's 0.025)")
-    ucs.add_argument("--height", type=float, default=0.05, help="specimen height, m (default: the paper's 0.05)")
+    ucs.add_argument("--width", type=_si("m"), default=0.025, help="specimen width, m or e.g. 25mm (default: the paper's 0.025)")
+    ucs.add_argument("--height", type=_si("m"), default=0.05, help="specimen height, m or e.g. 50mm (default: the paper's 0.05)")
     ucs.set_defaults(run=_lab_ucs)
-    bi = tests.add_parser("biaxial", help="biaxial compression with servo-controlled confinement: peaks, c, phi")
+    bi = tests.add_parser("biaxial", help="biaxial compression with servo-controlled confinement: peaks, phi, the envelope's c")
     _common(bi)
-    bi.add_argument("--confining", default="2e6,5e6,8e6,10e6", help="confining stresses, Pa, comma-separated")
-    bi.add_argument("--width", type=float, default=0.025, help="specimen width, m (default: the paper's 0.025)")
-    bi.add_argument("--height", type=float, default=0.05, help="specimen height, m (default: the paper's 0.05)")
+    bi.add_argument("--confining", default="2e6,5e6,8e6,10e6", help="confining stresses, Pa or e.g. 2MPa, comma-separated")
+    bi.add_argument("--width", type=_si("m"), default=0.025, help="specimen width, m or e.g. 25mm (default: the paper's 0.025)")
+    bi.add_argument("--height", type=_si("m"), default=0.05, help="specimen height, m or e.g. 50mm (default: the paper's 0.05)")
     bi.set_defaults(run=_lab_biaxial)
     split = tests.add_parser("brazilian", help="Brazilian disk between the ISRM's curved jaws: tensile strength 2F/(pi D t)")
     _common(split)
-    split.add_argument("--diameter", type=float, default=0.025, help="disk diameter, m (default: the paper's 0.025)")
+    split.add_argument("--diameter", type=_si("m"), default=0.025, help="disk diameter, m or e.g. 25mm (default: the paper's 0.025)")
     split.add_argument("--jaw-ratio", type=_jaw_ratio, default=1.5,
                        help="radius of the curved jaws over the disk's (default: the ISRM's 1.5), or 'flat' for flat platens")
     split.set_defaults(run=_lab_brazilian)
@@ -211,6 +223,10 @@ def _report(result, out) -> None:
           f"{kn(s['mean_peak_force_n_per_m'])} ({s['peaks']} peaks), cracks {s['cracks_tensile']} tensile / "
           f"{s['cracks_shear']} shear, {s['fragments']} chips; {s['particles']} particles, fluid on "
           f"{s['backend']}{diffusion}; wrote {out}")
+    if s["mean_force_n_per_m"] is None and not s["interrupted"]:
+        engage = result.case["engage_distance_m"]
+        print(f"smsdem: no forces to average: the cut is engaged (the tool in the rock to its full depth) from "
+              f"{engage * 1e3:.2f} mm on; cut further with --distance", file=sys.stderr)
 
 
 def _checkpoint_every(args) -> float:
@@ -253,7 +269,8 @@ def _cut(args) -> int:
             raise SystemExit(f"smsdem cut: --resume: {e}")
     values = {**DEFAULT_CUT, **{k: v for k, v in given.items() if v is not None}}
     if args.dry:
-        values["dry"] = True
+        # A dry rock feels no water pressure: the default one is left out; one given is refused.
+        values.update(dry=True, pressure=given["pressure"] or 0.0)
     try:
         case = Case.from_mapping(values)
     except ValueError as e:
@@ -307,16 +324,19 @@ def _add_cutting(commands) -> None:
     cut.add_argument("--scale", help="the paper's 300 x 120 mm block and 15 mm depth shrunk by this (default 0.2)")
     cut.add_argument("--distance", help="how far to cut, e.g. 100mm (default 0.1 m times the scale)")
     cut.add_argument("--seed", type=int, help="packing seed (default 1)")
-    cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 1mD (default the paper's 1e-15 m^2)")
+    cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 100mD (default the paper's 1e-15 m^2)")
     cut.add_argument("--threads", type=int, help="worker threads (default all cores)")
     cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
-    cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone")
+    cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone, at 0 MPa")
     cut.add_argument("--out", default="runs/cut", help="result folder (default runs/cut)")
     cut.add_argument("--resume", metavar="DIR", help="go on with the run in DIR from its last checkpoint")
     cut.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
     cut.set_defaults(run=_cut)
     run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, distance, seed, dry, "
-                                           "permeability)")
+                                           "permeability, snapshot_interval, threads, backend)",
+                              description="The keys are smsdem.Case's, and so are the defaults of those left out: the "
+                                          "black rock at 0 Pa, 1 m/s, scale 1 (the paper's 300 x 120 mm block, about an "
+                                          "hour a run), seed 1. Values take SI numbers or unit strings: pressure = \"30MPa\".")
     run.add_argument("case", help="the case file")
     run.add_argument("--scale", help="shrink the block and depth by this (keeps the particle sizes); 1 = the paper")
     run.add_argument("--out", help="result folder (default: the case file's name)")

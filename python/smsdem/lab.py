@@ -386,7 +386,10 @@ class BiaxialResult:
             "particles": len(self.specimen),
             "confining_pa": self.confining_pa,
             "peak_stress_pa": self.peak_stress_pa,
-            "cohesion_pa": None if self.fit is None else self.fit.cohesion_pa,
+            # The envelope's own intercept: Table 2's cohesion is the line of slope phi through the
+            # uniaxial test's strength instead (mohr_coulomb_cohesion), as `calibrate` reports it.
+            "envelope_cohesion_pa": None if self.fit is None else self.fit.cohesion_pa,
+            "envelope_ucs_pa": None if self.fit is None else self.fit.ucs_pa,
             "friction_angle_deg": None if self.fit is None else self.fit.friction_angle_deg,
         }
 

@@ -47,7 +47,8 @@ class Simulation:
         fluid : PoreFluid, optional
             Saturate the rock with this pore fluid (two-way coupled); default dry.
         ambient_pressure : float
-            Gauge water pressure around the rock, Pa (30e6 is about 3,000 m of water).
+            Gauge water pressure around the rock, Pa, >= 0 (30e6 is about 3,000 m of water); it acts
+            through the pore fluid, so 0 unless `fluid` is given.
         backend : str
             Where the pore-pressure passes run: "auto" (a hardware GPU if there is one, else the
             CPU), "cpu" or "gpu" (any adapter, lavapipe included); smsdem.backend explains.
@@ -62,7 +63,7 @@ class Simulation:
         dt : float, optional
             Time step, s; default 0.8 times the critical estimate.
         threads : int, optional
-            Worker threads; default all cores.
+            Worker threads; default rayon's pool (RAYON_NUM_THREADS or all cores).
         """
         from .cutting import CUTTING_DAMPING, CuttingCase
         from .specimen import Specimen
@@ -158,8 +159,9 @@ class Simulation:
         fluid : PoreFluid, optional
             Saturate the particles with this pore fluid (two-way coupled); default dry.
         ambient_pressure : float
-            Gauge water pressure around the specimen, Pa: the initial pore pressure and the value
-            held on the free surface (0 = atmosphere, 30e6 = about 3,000 m of water).
+            Gauge water pressure around the specimen, Pa, >= 0: the initial pore pressure and the
+            value held on the free surface (0 = atmosphere, 30e6 = about 3,000 m of water). It acts
+            through the pore fluid alone, so a dry simulation refuses any but 0.
         porosity : float, optional
             Initial 2D porosity n0 for the fluid's volumes pi R^2 t / (1 - n0), dimensionless; default
             estimated with the kernel.
@@ -172,6 +174,11 @@ class Simulation:
             raise ValueError(f"bond: expected a ParallelBond or None, got {type(bond).__name__}")
         if fluid is not None and not isinstance(fluid, PoreFluid):
             raise ValueError(f"fluid: expected a PoreFluid or None, got {type(fluid).__name__}")
+        ambient = check.non_negative("ambient_pressure", ambient_pressure, "Pa")
+        if fluid is None and ambient != 0:
+            # The water's pressure reaches the grains only through the pore fluid's gradient.
+            raise ValueError(f"ambient_pressure: {ambient:g} Pa acts on the rock only through a pore fluid, and a dry "
+                             "simulation has none; give fluid (e.g. smsdem.SEAWATER) or leave ambient_pressure at 0")
         x = check.points("positions", positions)
         n = len(x)
         r = check.per_particle("radii", radii, n)
@@ -216,7 +223,7 @@ class Simulation:
             record_interval=cls._count("record_interval", record_interval),
             threads=None if threads is None else cls._count("threads", threads),
             fluid=None if fluid is None else fluid._core(),
-            ambient_pressure=check.number("ambient_pressure", ambient_pressure, "Pa"),
+            ambient_pressure=ambient,
             porosity=None if porosity is None else check.in_range("porosity", porosity, 0.0, 1.0, "-"),
             **kwargs,
         )

@@ -182,6 +182,25 @@ def spatial_order(x: np.ndarray, cell: float) -> np.ndarray:
     return np.argsort(_spread_bits(c[:, 0]) | (_spread_bits(c[:, 1]) << 1), kind="stable")
 
 
+def _rock(rock) -> Rock:
+    """`rock` as a Rock: one already, or a name in ROCKS."""
+    from .materials import ROCKS
+
+    if isinstance(rock, Rock):
+        return rock
+    if isinstance(rock, str) and rock in ROCKS:
+        return ROCKS[rock]
+    raise ValueError(f"rock: a smsdem.Rock or one of {', '.join(sorted(ROCKS))}, got {rock!r}")
+
+
+def _fits(name: str, length, rock: Rock) -> None:
+    """Refuses a specimen dimension (m) under the four largest diameters `pack_polygon` needs."""
+    least = 8 * rock.r_max
+    if check.positive(name, length, "m") < least:
+        raise ValueError(f"{name}: {length:g} m is under four diameters of the rock's largest disks "
+                         f"(radius {rock.r_max:g} m); at least {least:g} m")
+
+
 def rectangle_outline(width: float, height: float) -> np.ndarray:
     """Corners of a `width` x `height` rectangle (m) with its lower-left corner at the origin."""
     w, h = check.positive("width", width, "m"), check.positive("height", height, "m")
@@ -219,23 +238,29 @@ class Specimen:
     locked_in_stress: float
 
     @classmethod
-    def rectangle(cls, width: float, height: float, rock: Rock, seed: int = 0, **packing) -> "Specimen":
-        """A `width` x `height` rectangle (m), lower-left corner at the origin. `packing` goes to
-        `pack_polygon` (porosity=, stages=, ...)."""
+    def rectangle(cls, width: float, height: float, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":
+        """A `width` x `height` rectangle (m), lower-left corner at the origin, of `rock` (a Rock,
+        or a name in smsdem.materials.ROCKS). `packing` goes to `pack_polygon` (porosity=, stages=, ...)."""
+        rock = _rock(rock)
+        for name, length in (("width", width), ("height", height)):
+            _fits(name, length, rock)
         return cls.pack(rectangle_outline(width, height), rock, seed, **packing)
 
     @classmethod
-    def disk(cls, diameter: float, rock: Rock, seed: int = 0, **packing) -> "Specimen":
-        """A disk of `diameter` (m) centred at the origin (a 64-sided polygon)."""
+    def disk(cls, diameter: float, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":
+        """A disk of `diameter` (m) centred at the origin (a 64-sided polygon) of `rock`."""
+        rock = _rock(rock)
+        _fits("diameter", diameter, rock)
         return cls.pack(disk_outline(diameter), rock, seed, **packing)
 
     @classmethod
-    def pack(cls, outline, rock: Rock, seed: int = 0, **packing) -> "Specimen":
+    def pack(cls, outline, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":
         """Pack the convex polygon `outline` (m), eliminate floaters (`eliminate_floaters`), mark
         the soft particles, list the particles in `spatial_order` and bond every pair closer than
         the rock's bond gap."""
         from . import _core
 
+        rock = _rock(rock)
         outline = check.points("outline", outline)
         x, r = pack_polygon(outline, rock.r_min, rock.r_max, seed=seed, **packing)
         x, r = eliminate_floaters(x, r, outline, rock.bond_gap, rock.r_max, threads=packing.get("threads"))
