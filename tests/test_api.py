@@ -113,3 +113,12 @@ def test_bonds_are_listed_by_pair_whatever_the_input_order(contact, bond):
     x, r = lattice_block(4, 1)
     sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, bond=bond, bond_pairs=[[3, 2], [0, 1], [2, 1]])
     assert sim.bonds[["i", "j"]].tolist() == [(0, 1), (1, 2), (2, 3)]
+
+
+def test_the_submodules_the_readme_names_are_attributes_after_import_smsdem():
+    # Imported on first use: `import smsdem` alone loads no matplotlib.
+    assert sd.lab.mohr_coulomb_cohesion(33.73e6, 32.19) == pytest.approx(9.31e6, rel=2e-3)
+    assert callable(sd.calibrate.lab_values) and callable(sd.lab_figures.save_lab_figures)
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        sd.nothing
+

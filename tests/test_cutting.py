@@ -113,6 +113,13 @@ def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut):
     assert s["backend"] == "cpu" and s["particles"] == len(sim)
 
 
+def test_a_result_prints_as_its_numbers_not_its_arrays(cut):
+    _, r = cut
+    text = repr(r)
+    assert text.startswith(f"<Result: black at 0 MPa, 4.0 mm of cut, {len(r.radii)} particles, mean force ")
+    assert f"{r.mean_force / 1e3:.2f} kN/m, {len(r.cracks)} cracks" in text and len(text) < 200
+
+
 def test_fixed_particles_are_the_right_and_bottom_edges(cut, block):
     _, r = cut
     x = block.positions

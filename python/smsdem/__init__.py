@@ -40,3 +40,16 @@ __all__ = [
     "sweep",
     "__version__",
 ]
+
+#: Submodules imported on first use (`sd.lab.ucs_test`, `sd.plot`), so that `import smsdem` does
+#: not pay for matplotlib or scipy.
+_LAZY = ("calibrate", "lab", "lab_figures", "paper", "plot", "theory", "vtk")
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'smsdem' has no attribute {name!r}")
+

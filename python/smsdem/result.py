@@ -21,7 +21,8 @@ class Result:
         The case: rock, ambient_pressure_pa, width_m, height_m, depth_m, speed_m_per_s, angles,
         engage_distance_m (cut distance from which the cut counts as engaged), ...
     time, distance : (n,) s, m
-        One record per `record_spacing` of cut: simulated time and the tool's advance.
+        Simulated time and the tool's advance: records while the rock settles (at distance 0),
+        then one per `record_spacing` of cut.
     tool_force : (n, 2) N/m
         Fx (> 0 opposes the tool's advance) and Fy (> 0 pulls the tool into the rock), each the mean
         over its record interval.
@@ -55,6 +56,14 @@ class Result:
     def __post_init__(self):
         last = self.snapshots[-1]
         self._fragments = analysis.fragments(last.fragment, self.radii, self.fixed, last.positions)
+
+    def __repr__(self) -> str:
+        # The arrays would fill a notebook's page; the numbers the run is read for instead.
+        c, force = self.case, self.mean_force
+        told = f"mean force {force / 1e3:.2f} kN/m" if np.isfinite(force) else "not yet engaged"
+        return (f"<Result: {c.get('rock')} at {c.get('ambient_pressure_pa', 0.0) / 1e6:g} MPa, "
+                f"{self.cut_distance * 1e3:.1f} mm of cut, {len(self.radii)} particles, {told}, "
+                f"{len(self.cracks)} cracks, {len(self.fragment_areas)} chips>")
 
     @classmethod
     def from_simulation(cls, sim, case, *, interrupted: bool, error: str | None) -> "Result":
@@ -119,6 +128,7 @@ class Result:
 
     @property
     def main_body_label(self) -> int:
+        """Fragment label of the block the chips came off (the particles' `Snapshot.fragment`)."""
         return self._fragments["main_body_label"]
 
     @property
