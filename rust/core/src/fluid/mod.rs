@@ -35,7 +35,7 @@ pub const MIN_NEIGHBOURS: f64 = 8.0;
 pub const DIFFUSION_MARGIN: f64 = 0.5;
 
 /// The most diffusion sub-steps one fluid update may take (`FluidState::plan_diffusion`). A rock
-/// that needs more spreads a pressure over some thirty grains in every DEM step; for a specimen
+/// that needs more spreads a pressure over some ten grains in every DEM step; for a specimen
 /// tens of grains across, as in the cutting case, its excess pore pressure is then a small part of
 /// what a slower rock builds up, and a dry run is the cheaper model of it.
 pub const MAX_SUBSTEPS: u32 = 1000;
