@@ -353,6 +353,8 @@ class Simulation:
 
     @property
     def walls(self) -> list[Wall]:
+        """The walls in the order they were added (`add_wall`): their force, velocity, vertices and
+        force history (smsdem.wall.Wall)."""
         return list(self._walls)
 
     # -- state ------------------------------------------------------------------------------------
