@@ -106,10 +106,11 @@ def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut):
     assert s["cut_distance_m"] == pytest.approx(0.004, rel=1e-3)
     e = r.run["energy_j_per_m"]
     assert e["boundary_work"] > 0 and abs(e["balance"]) < 0.01 * e["boundary_work"], e
-    # The tool's work is the integral of its force over the advance: at least the mean force times
-    # the engaged stretch of the cut.
-    engaged = r.cut_distance - r.case["engage_distance_m"]
-    assert e["boundary_work"] >= 0.5 * r.mean_force * engaged
+    # The tool moves along x alone, so its work is the integral of Fx over its advance; each record
+    # is its force's mean over the record's stretch of cut, so the sum of Fx times each stretch is
+    # that integral (to the steps' discretisation, about 1e-4 here).
+    stretch = np.diff(r.distance, prepend=0.0)
+    assert e["boundary_work"] == pytest.approx((r.tool_force[:, 0] * stretch).sum(), rel=1e-3)
     assert s["backend"] == "cpu" and s["particles"] == len(sim)
 
 

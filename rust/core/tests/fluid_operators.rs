@@ -59,13 +59,37 @@ fn consistent_laplacian_of_r_squared_is_four() {
     let inside = deep_inside(&x);
     assert!(inside.len() > 100);
     for &k in &inside {
-        assert!((fields[k].laplacian / 4.0 - 1.0).abs() < 0.05, "particle {k}: {}", fields[k].laplacian);
+        // Renormalised, the operator is exact for |x - x_k|^2; this field differs from that by a
+        // linear one, which a complete, centro-symmetric support cancels to rounding.
+        assert!((fields[k].laplacian / 4.0 - 1.0).abs() < 1e-9, "particle {k}: {}", fields[k].laplacian);
     }
     // The paper's Eq. 11 as printed gives about half of it (physics.md: 1.93).
     state.fluid.diffusion = smsdem_core::fluid::pressure::Diffusion::Paper;
     let paper = state.fields(&x, &vec![[0.0; 2]; x.len()]);
     for &k in &inside {
         assert!((paper[k].laplacian / 1.93 - 1.0).abs() < 0.02, "paper's operator at {k}: {}", paper[k].laplacian);
+    }
+}
+
+#[test]
+fn a_linear_pressure_pushes_every_deep_particle_down_its_gradient_times_its_area() {
+    // p = p1 + G . x: the symmetric gradient is then M G, M = sum_j V_j F dx (x) dx, whose trace is
+    // the position divergence and which a hexagonal lattice makes isotropic (its shells are
+    // six-fold), so grad p = (div / 2) G and the force is -(div / 2) G pi R^2 t (t = 1 m).
+    let (x, r, mut state) = lattice_fluid(40, 40);
+    let g = [1e9, -4e8]; // Pa/m
+    let p = x.iter().map(|q| 3e7 + g[0] * q[0] + g[1] * q[1]).collect();
+    state.set_pressure(p, &x, &r).unwrap();
+    let fields = state.fields(&x, &vec![[0.0; 2]; x.len()]);
+    let (area, deep) = (std::f64::consts::PI * R * R, deep_inside(&x));
+    assert!(deep.len() > 100);
+    for k in deep {
+        let half = fields[k].divergence / 2.0;
+        for c in 0..2 {
+            let expected = -half * g[c] * area;
+            let got = state.force[k][c];
+            assert!((got / expected - 1.0).abs() < 1e-9, "particle {k}, component {c}: {got:e} N/m vs {expected:e}");
+        }
     }
 }
 

@@ -75,10 +75,12 @@ fn undrained_compression_raises_pressure_by_alpha_m_eps(backend: Backend) {
     let x0 = hex_lattice(30, 20, R);
     let c = centre(&x0);
     let particles = fixed_lattice(30, 20, R, |q| [-rate * (q[0] - c[0]), -rate * (q[1] - c[1])]);
-    let mut sim = simulate(backend, wet(pore_fluid(0.0), 0.0, 1e9), particles, BondInput::default());
+    // A Biot coefficient below 1, so that the source is seen to carry it.
+    let fluid = PoreFluid { biot_coefficient: 0.6, ..pore_fluid(0.0) };
+    let mut sim = simulate(backend, wet(fluid, 0.0, 1e9), particles, BondInput::default());
     sim.step((5e-4 / sim.dt()).round() as u64).unwrap();
     let eps_v = (1.0 - rate * sim.time()).powi(2) - 1.0; // area change of the block, about -1e-3
-    let expected = -2e9 * eps_v; // -alpha_B M eps_v with alpha_B = 1, M = 2 GPa
+    let expected = -0.6 * 2e9 * eps_v; // -alpha_B M eps_v with alpha_B = 0.6, M = 2 GPa
     let f = sim.fluid().unwrap();
     let inside = interior(&sim);
     assert!(inside.len() > 300);
@@ -105,7 +107,8 @@ fn consolidation(backend: Backend, k: f64, interval: u64) -> (Vec<(f64, f64)>, u
     let particles = ParticleInput { radius: vec![R; n], fixed: Some(vec![true; n]), position: x.clone(), ..Default::default() };
     let mut fluid = pore_fluid(k);
     fluid.interval = interval;
-    let d = fluid.diffusivity();
+    // D = M k / mu written out, not the code's own `diffusivity`: M = 2 GPa, mu = 1 mPa s.
+    let d = 2e9 * k / 1e-3;
     // A soft contact: the block is held fixed, and a larger time step keeps the test short.
     let mut sim = simulate(backend, wet(fluid, 1e6, 1e6), particles, BondInput::default());
     sim.set_pore_pressure(vec![2e6; n]).unwrap();
@@ -208,7 +211,7 @@ fn a_dilating_bonded_specimen_develops_suction_only_under_water_pressure(backend
     let deep = suction_in_dilating_bonded_block(backend, 30e6);
     let shallow = suction_in_dilating_bonded_block(backend, 0.0);
     assert!(deep < -1e6, "at 30 MPa the dilating rock sucks the pore pressure down: {deep:.3e} Pa");
-    assert!(shallow >= CAVITATION_PRESSURE, "at 0 MPa suction stops at cavitation: {shallow:.3e} Pa");
+    assert_eq!(shallow, CAVITATION_PRESSURE, "at 0 MPa the same dilation's suction stops at cavitation");
 }
 
 fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back(backend: Backend) {
@@ -286,11 +289,14 @@ fn the_pore_pressure_exerts_no_net_force_on_a_free_block(backend: Backend) {
     // The water outside is at the ambient pressure, so the pore pressure's net force on the rock,
     // -integral of grad p over the rock = -(p - p0) on its surface, is zero whatever the pressures
     // inside: the pairwise forces of the gradient cancel (momentum is conserved).
+    // Radii of 0.8-1 R: the pairs cancel only if each force's area pi R_i^2 t and its neighbour's
+    // volume V_j go together (pi R_i^2 V_j = pi R_j^2 V_i), which equal radii would not show.
     let (x, _) = hex_block(20, 15, R);
     let n = x.len();
-    let particles = ParticleInput { radius: vec![R; n], position: x, ..Default::default() };
-    let mut sim = simulate(backend, wet(pore_fluid(0.0), 20e6, 1e9), particles, BondInput::default());
     let mut seed = 7;
+    let radius = (0..n).map(|_| R * (0.8 + 0.2 * lcg(&mut seed))).collect();
+    let particles = ParticleInput { radius, position: x, ..Default::default() };
+    let mut sim = simulate(backend, wet(pore_fluid(0.0), 20e6, 1e9), particles, BondInput::default());
     let p = (0..n).map(|_| 20e6 + 10e6 * (lcg(&mut seed) - 0.5)).collect();
     sim.set_pore_pressure(p).unwrap();
     let force = &sim.fluid().unwrap().force;

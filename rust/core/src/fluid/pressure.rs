@@ -414,6 +414,27 @@ mod tests {
     }
 
     #[test]
+    fn the_consistent_laplacian_is_exact_for_a_quadratic_about_any_particle_with_neighbours() {
+        // The patch has edges, a hole and a loose particle: supports cut every way.
+        let (mut sites, k) = patch();
+        let mut checked = 0;
+        for i in 0..sites.len() {
+            let centre = sites[i].x;
+            // No offset: one of 5 MPa would round the m^2-sized differences away.
+            sites.iter_mut().for_each(|s| s.p = (s.x[0] - centre[0]).powi(2) + (s.x[1] - centre[1]).powi(2));
+            let first = i - i % LANES;
+            let local = local_fields_one_lane(first, &sites, &k, Diffusion::Consistent, |_, _, _| ())[i - first];
+            if local.neighbours == 0 {
+                assert_eq!(local.laplacian, 0.0, "particle {i} has no neighbours");
+                continue;
+            }
+            assert!((local.laplacian / 4.0 - 1.0).abs() < 1e-9, "particle {i}: {}", local.laplacian);
+            checked += 1;
+        }
+        assert!(checked > 100);
+    }
+
+    #[test]
     fn a_step_clamps_at_the_floor_but_keeps_a_nan_for_the_divergence_check() {
         let step = Advance { dt: 1e-6, diffusivity: 1.0, source: 2e9, floor: -99e3, ambient: 0.0 };
         assert_eq!(step.pressure(0.0, 0.0, 1e3, false), -99e3, "dilating at 1000/s for 1 us: 2 MPa of suction, below the floor");
