@@ -1,5 +1,5 @@
-"""Physics through the Python API: collision restitution with local damping, determinism across
-thread counts (the core's own tests hold the analytic cases in full; these check the plumbing)."""
+"""Physics through the Python API: collision restitution with local damping, the critical time
+step against its formula worked by hand, determinism across thread counts (the core's own tests hold the analytic cases in full; these check the plumbing)."""
 
 import numpy as np
 import pytest
@@ -21,6 +21,32 @@ def test_head_on_collision_restitution(alpha):
     sim.run(1e-4)
     e = (sim.velocities[1, 0] - sim.velocities[0, 0]) / 0.2
     assert e == pytest.approx(np.sqrt((1 - alpha) / (1 + alpha)), rel=0.01)
+
+
+def test_the_critical_step_is_sqrt_m_over_k_of_the_stiffest_mode():
+    # physics.md section 1: dt = min(sqrt(m / k_tran), sqrt(I / k_rot)), each disk also counted as
+    # touching a wall (kn = 2E, ks = kn / kratio; t = 1 m). By hand, for disks of radius R:
+    m = DENSITY * np.pi * R**2
+    lone = sd.LinearContact(modulus=1e9, stiffness_ratio=3.0)
+    # One disk: the wall alone; kratio 3 makes the translational mode the stiffer.
+    one = sd.Simulation.from_particles([[0.0, 0.0]], [R], density=DENSITY, contact=lone)
+    assert one.critical_dt == pytest.approx(min(np.sqrt(m / 2e9), np.sqrt(0.5 * m * R**2 / (2e9 / 3 * R**2))), rel=1e-12)
+    assert np.sqrt(m / 2e9) < np.sqrt(0.5 * m / (2e9 / 3)), "the translational branch"
+    # Two disks just touching (gap 0: no contact), bonded with lambda = 0.8: kbn = Eb / 2R on
+    # Ab = 2 lambda R, kbs = kbn / 1.5, and kbn Ib with Ib = (2/3) (lambda R)^3 in rotation.
+    contact = sd.LinearContact(modulus=1e9, stiffness_ratio=1.0)
+    bond = sd.ParallelBond(modulus=5e9, tensile_strength=2e6, cohesion=2e6, stiffness_ratio=1.5, radius_multiplier=0.8)
+    k_tran = 2e9 + 0.8 * 5e9
+    k_rot = R**2 * (2e9 + 0.8**3 * 5e9 / 3 + 0.8 * 5e9 / 1.5)
+    expected = min(np.sqrt(m / k_tran), np.sqrt(0.5 * m * R**2 / k_rot))
+    assert expected == np.sqrt(0.5 * m * R**2 / k_rot), "the rotational branch"
+    pair = dict(density=DENSITY, contact=contact, bond=bond, bond_pairs=[[0, 1]])
+    x = [[0.0, 0.0], [2 * R, 0.0]]
+    assert sd.Simulation.from_particles(x, [R, R], **pair).critical_dt == pytest.approx(expected, rel=1e-12)
+    # A step just under the estimate is taken; just over it, refused naming dt.
+    sd.Simulation.from_particles(x, [R, R], dt=0.9999 * expected, **pair)
+    with pytest.raises(ValueError, match=r"^dt\b"):
+        sd.Simulation.from_particles(x, [R, R], dt=1.0001 * expected, **pair)
 
 
 def _cut(threads):
