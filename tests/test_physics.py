@@ -49,12 +49,12 @@ def test_the_critical_step_is_sqrt_m_over_k_of_the_stiffest_mode():
         sd.Simulation.from_particles(x, [R, R], dt=1.0001 * expected, **pair)
 
 
-def _cut(threads):
+def _cut(threads, skin=None):
     x, r = lattice_block(60, 40, jitter=0.1, seed=3)
     sim = sd.Simulation.from_particles(
         x, r, density=DENSITY, contact=sd.LinearContact(modulus=1e9),
         bond=sd.ParallelBond(modulus=5e9, tensile_strength=1e6, cohesion=1e6, stiffness_ratio=1.5),
-        bond_gap=0.25 * R, damping=0.2, fixed=x[:, 1] < R, threads=threads,
+        bond_gap=0.25 * R, damping=0.2, fixed=x[:, 1] < R, threads=threads, skin=skin,
     )
     top = x[:, 1].max()
     sim.add_wall([[-1e-3, top - 6e-3], [-1e-3, top + 5e-3], [-20e-3, top + 5e-3]], velocity=(5.0, 0.0), friction=0.3)
@@ -62,11 +62,27 @@ def _cut(threads):
     return sim
 
 
-def test_one_and_two_threads_give_bit_identical_results():
-    a, b = _cut(1), _cut(2)
+def _assert_same_run(a, b):
     assert len(a.cracks) > 0
     np.testing.assert_array_equal(a.positions, b.positions)
     np.testing.assert_array_equal(a.angular_velocities, b.angular_velocities)
     np.testing.assert_array_equal(a.cracks, b.cracks)
     np.testing.assert_array_equal(a.walls[0].history, b.walls[0].history)
+
+
+def test_one_and_two_threads_give_bit_identical_results():
+    a, b = _cut(1), _cut(2)
+    _assert_same_run(a, b)
     assert a.energy == b.energy
+
+
+@pytest.mark.parametrize("skin", [1e-7, 2 * R])
+def test_the_verlet_skin_changes_the_speed_not_the_bits(skin):
+    # The fast path (the default skin, R/4: lists rebuilt now and then) against a list rebuilt
+    # about every step (0.1 um) and one holding every pair within a diameter: a pair the list
+    # misses would exert no force, which no energy ledger sees; pairs listed but apart add +0.
+    a, b = _cut(1), _cut(1, skin)
+    _assert_same_run(a, b)
+    # The same energies, the shear springs of parting pairs booked when they open or, with a small
+    # skin, when they leave the list: in another order, so to rounding.
+    assert b.energy == pytest.approx(a.energy, rel=1e-12, abs=1e-12 * a.energy["boundary_work"])

@@ -230,6 +230,7 @@ impl Simulation {
             particles,
             config,
         };
+        // No contacts before the first build: nothing to release.
         sim.in_pool(|s| s.rebuild_neighbours());
         sim.load_initial_overlaps();
         sim.critical_dt = critical_time_step(&sim.particles, &sim.contacts, &sim.bonds, &sim.config.contact);

@@ -66,7 +66,7 @@ impl Simulation {
         let mut clock = Instant::now();
         // 1. neighbours: rebuild the Verlet lists when a disk or a wall moved more than the skin allows
         if self.verlet.needs_rebuild(&self.walls) {
-            self.rebuild_neighbours();
+            self.ledger.friction += self.rebuild_neighbours();
             self.timers.rebuilds += 1;
         }
         self.timers.neighbours += lap(&mut clock);
@@ -111,9 +111,11 @@ impl Simulation {
         forces::wall_pass(&self.particles, &mut self.walls, &self.wall_candidates, &mut self.wall_contacts, law, dt, &mut self.wall_loads)
     }
 
-    /// Rebuilds the Verlet lists and the contact adjacency (also used once at creation).
-    pub(crate) fn rebuild_neighbours(&mut self) {
-        self.verlet.rebuild(&self.particles, &self.walls, &self.bonds, &mut self.contacts, &mut self.wall_candidates);
+    /// Rebuilds the Verlet lists and the contact adjacency (also used once at creation); returns
+    /// the shear energy of the pairs that left the list, J/m (`Verlet::rebuild`).
+    pub(crate) fn rebuild_neighbours(&mut self) -> f64 {
+        let law = &self.config.contact;
+        let released = self.verlet.rebuild(&self.particles, &self.walls, &self.bonds, &mut self.contacts, &mut self.wall_candidates, law);
         let c = &self.contacts;
         self.contact_adjacency = Adjacency::build(self.particles.len(), c.len(), |k| (c[k].i, c[k].j));
         self.contact_loads.resize(c.len(), PairLoad::default());
@@ -122,6 +124,7 @@ impl Simulation {
             .map(|k| b.partition_point(|b| (b.i, b.j) < (c[k * forces::CHUNK].i, c[k * forces::CHUNK].j)))
             .chain([b.len()])
             .collect();
+        released
     }
 
     fn record(&mut self, broken: &[u32], dissipated: f64, tally: &MotionTally) {

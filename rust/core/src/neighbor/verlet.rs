@@ -6,6 +6,7 @@
 
 use rayon::prelude::*;
 
+use crate::contact::linear::{pair_stiffness, LinearContact};
 use crate::forces::NO_BOND;
 use crate::neighbor::grid::pairs_within;
 use crate::state::{Bond, Contact, Particles};
@@ -48,6 +49,9 @@ impl Verlet {
 
     /// Rebuilds the pair list (pairs within the skin, and every intact bond's pair however far),
     /// carrying each surviving pair's forces, and the wall candidates. `bonds` are sorted by (i, j).
+    /// Returns the energy, J/m, of the shear springs of pairs that left the list: they parted since
+    /// the last step, by more than the skin, and give it up as an opening contact does under `law`
+    /// (`linear_contact`); unbooked, a small skin would lose it from the ledger.
     pub fn rebuild(
         &mut self,
         p: &Particles,
@@ -55,7 +59,8 @@ impl Verlet {
         bonds: &[Bond],
         contacts: &mut Vec<Contact>,
         candidates: &mut Vec<WallCandidate>,
-    ) {
+        law: &LinearContact,
+    ) -> f64 {
         let old = std::mem::take(contacts);
         let bonded: Vec<[u32; 2]> = bonds.iter().filter(|b| b.intact).map(|b| [b.i, b.j]).collect();
         *contacts = sorted_union(pairs_within(&p.position, &p.radius, self.skin), bonded)
@@ -71,11 +76,17 @@ impl Verlet {
                 }
             })
             .collect();
+        let listed = &*contacts;
+        let released = (old.iter().filter(|c| c.shear != 0.0))
+            .filter(|c| listed.binary_search_by_key(&(c.i, c.j), |n| (n.i, n.j)).is_err())
+            .map(|c| 0.5 * c.shear * c.shear / pair_stiffness(law, p.radius[c.i as usize], p.radius[c.j as usize]).1)
+            .sum();
         *candidates = wall_candidates(p, walls, self.skin);
         self.reference.clone_from(&p.position);
         self.wall_reference = walls.iter().map(|w| w.displacement).collect();
         self.max_drift2 = 0.0;
         self.stale = false;
+        released
     }
 }
 
