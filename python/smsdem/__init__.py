@@ -41,7 +41,7 @@ __all__ = [
     "__version__",
 ]
 
-#: Submodules imported on first use (`sd.lab.ucs_test`, `sd.plot`), so that `import smsdem` does
+#: Submodules imported on first use (`sd.lab.biaxial`, `sd.plot`), so that `import smsdem` does
 #: not pay for matplotlib or scipy.
 _LAZY = ("calibrate", "lab", "lab_figures", "paper", "plot", "theory", "vtk")
 
@@ -52,4 +52,3 @@ def __getattr__(name: str):
 
         return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module 'smsdem' has no attribute {name!r}")
-

@@ -14,6 +14,7 @@ from . import _validate as check
 from . import backend as backends
 from .cutting import max_cut
 from .materials import ROCKS, SEAWATER
+from .specimen import MIN_SPAN_RADII
 from .units import quantity
 
 #: The paper's cutting case (physics.md section 4): block 300 x 120 mm, 15 mm deep cut.
@@ -94,9 +95,10 @@ class Case:
             set_(self, "distance", PAPER_DISTANCE * self.scale)
         check.positive("distance", self.distance, "m")
         r_max = ROCKS[self.rock].r_max
-        if PAPER_HEIGHT * self.scale < 8 * r_max:
+        if PAPER_HEIGHT * self.scale < MIN_SPAN_RADII * r_max:
             raise ValueError(f"scale: {self.scale:g} makes the block {PAPER_HEIGHT * self.scale * 1e3:.3g} mm high, under four "
-                             f"diameters of the {self.rock} rock's largest disks; at least {8 * r_max / PAPER_HEIGHT:.3g}")
+                             f"diameters of the {self.rock} rock's largest disks; at least "
+                             f"{MIN_SPAN_RADII * r_max / PAPER_HEIGHT:.3g}")
         # The block's left face is at x = 0 and the tip starts one largest radius clear of it.
         reach = max_cut(PAPER_WIDTH * self.scale, -r_max, PAPER_DEPTH * self.scale, r_max)
         if self.distance > reach:

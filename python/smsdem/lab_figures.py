@@ -81,7 +81,7 @@ def envelope(result: BiaxialResult) -> Figure:
         line = np.linspace(0.0, 1.1 * s3.max(), 50)
         f = result.fit
         ax.plot(line, f.ucs_pa * MPA + f.slope * line, color="tab:red", lw=1.0,
-                label=f"Mohr-Coulomb: c {f.cohesion_pa * MPA:.2f} MPa, phi {f.friction_angle_deg:.1f} deg")
+                label=f"Mohr-Coulomb: envelope c {f.cohesion_pa * MPA:.2f} MPa, phi {f.friction_angle_deg:.1f} deg")
     ax.set(xlabel="confining stress sigma3 (MPa)", ylabel="peak axial stress sigma1 (MPa)",
            title=f"Envelope \u2014 {result.specimen.rock.name}")
     ax.set_xlim(left=0.0)

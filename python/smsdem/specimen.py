@@ -47,6 +47,9 @@ def _polygon_area(outline: np.ndarray) -> float:
     return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
+#: Fewest largest radii a shape must measure across (four diameters) for `pack_polygon` to fill it.
+MIN_SPAN_RADII = 8
+
 #: Most disks `pack_polygon` packs (about 10 GiB of simulation state): a larger shape is refused.
 MAX_PACKED = 10_000_000
 
@@ -79,7 +82,7 @@ def pack_polygon(
     if hi < lo:
         raise ValueError(f"r_max: must be >= r_min ({lo} m), got {hi} m")
     span = outline.max(axis=0) - outline.min(axis=0)
-    if span.min() < 8 * hi:
+    if span.min() < MIN_SPAN_RADII * hi:
         raise ValueError(f"outline: a {span[0]:.4g} x {span[1]:.4g} m shape is too small for disks of radius up to {hi} m "
                          f"(it needs at least 4 diameters across)")
     phi = 1.0 - check.in_range("porosity", porosity, 0.1, 0.9, "-", hi_open=False)
@@ -195,7 +198,7 @@ def _rock(rock) -> Rock:
 
 def _fits(name: str, length, rock: Rock) -> None:
     """Refuses a specimen dimension (m) under the four largest diameters `pack_polygon` needs."""
-    least = 8 * rock.r_max
+    least = MIN_SPAN_RADII * rock.r_max
     if check.positive(name, length, "m") < least:
         raise ValueError(f"{name}: {length:g} m is under four diameters of the rock's largest disks "
                          f"(radius {rock.r_max:g} m); at least {least:g} m")
