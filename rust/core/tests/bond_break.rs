@@ -1,9 +1,10 @@
-//! A bonded pair held and pulled apart (or sheared) at constant speed breaks when the bond stress
-//! reaches its strength, at the time physics.md section 7 gives, and the crack log says so.
+//! A bonded pair held and pulled apart, sheared or bent at constant speed breaks when the bond stress
+//! reaches its strength, at the time physics.md section 7 gives, and the crack log says so; a free
+//! pair bent and let go rocks at the frequency its bending stiffness gives.
 
 mod common;
 use common::*;
-use smsdem_core::{BondInput, BondStrength, CrackMode, ParticleInput, Simulation};
+use smsdem_core::{BondInput, BondStrength, Config, CrackMode, ParallelBond, ParticleInput, Simulation};
 
 const R: f64 = 1e-3;
 const MODULUS: f64 = 10e9;
@@ -19,6 +20,21 @@ fn held_pair(velocity_j: [f64; 2], stiffness_ratio: f64) -> Simulation {
     };
     let bonds = BondInput { pairs: vec![[0, 1]], strength: vec![STRENGTH] };
     build(config(contact(1e9), Some(bond_law(MODULUS, stiffness_ratio)), 0.0), particles, bonds)
+}
+
+/// A touching bonded pair whose disks spin at -w and +w: the contact point does not slide (each
+/// surface moves by w R the same way), so the bond is bent and neither stretched nor sheared.
+fn counter_rotated_pair(w: f64, moment_factor: f64, fixed: bool, dt: Option<f64>) -> Simulation {
+    let particles = ParticleInput {
+        position: vec![[0.0, 0.0], [2.0 * R, 0.0]],
+        radius: vec![R, R],
+        angular_velocity: Some(vec![-w, w]),
+        fixed: Some(vec![fixed, fixed]),
+        ..Default::default()
+    };
+    let bonds = BondInput { pairs: vec![[0, 1]], strength: vec![STRENGTH] };
+    let law = ParallelBond { moment_factor, ..bond_law(MODULUS, 1.0) };
+    build(Config { dt, ..config(contact(1e9), Some(law), 0.0) }, particles, bonds)
 }
 
 fn run_until_broken(sim: &mut Simulation) {
@@ -95,4 +111,66 @@ fn a_bond_installed_across_a_gap_wider_than_the_skin_still_holds_and_breaks() {
     run_until_broken(&mut sim);
     let expected = STRENGTH.tensile * 2.0 * R / (MODULUS * v);
     assert!((sim.cracks()[0].time - expected).abs() <= sim.dt());
+}
+
+#[test]
+fn bent_bond_carries_kbn_ib_per_radian_and_breaks_in_tension_when_beta_m_rb_over_ib_reaches_sigma_c() {
+    // The disks turn apart at 2w, so M = -kbn Ib 2w t; it breaks when beta |M| Rb / Ib = sigma_c,
+    // at t = sigma_c / (2 w beta Rb kbn) = sigma_c / (w beta E) with kbn = E / 2R and Rb = R.
+    let w = 1.0;
+    for beta in [1.0, 0.5] {
+        let mut sim = counter_rotated_pair(w, beta, true, None);
+        sim.step(50).unwrap();
+        let (b, t) = (sim.bonds()[0], sim.time());
+        assert!(b.intact);
+        assert_eq!((b.load.normal, b.load.shear), (0.0, 0.0), "pure bending");
+        let expected = -b.geometry.km * 2.0 * w * t;
+        assert!((b.load.moment / expected - 1.0).abs() < 1e-12, "M = {:e}, kbn Ib 2w t = {expected:e}", b.load.moment);
+        assert!((b.geometry.km - MODULUS / (2.0 * R) * 2.0 / 3.0 * R.powi(3)).abs() < 1e-9 * b.geometry.km);
+        let torque = &sim.particles().torque;
+        assert_eq!((torque[0], torque[1]), (-b.load.moment, b.load.moment), "the bond turns each disk back");
+        run_until_broken(&mut sim);
+        let crack = sim.cracks()[0];
+        let expected = STRENGTH.tensile / (w * beta * MODULUS);
+        assert_eq!(crack.mode, CrackMode::Tensile);
+        assert!((crack.time - expected).abs() <= sim.dt(), "beta {beta}: broke at {:.6e} s, expected {expected:.6e} s", crack.time);
+    }
+}
+
+#[test]
+fn a_free_bent_pair_rocks_at_the_frequency_of_its_bending_stiffness() {
+    // I theta_j'' = -km (theta_j - theta_i) and the opposite for i: the spins' difference oscillates
+    // at Omega = sqrt(2 km / I), each disk's angle as (w / Omega) sin(Omega t). The time step is a
+    // fiftieth of the critical one so that the leapfrog's phase error, (Omega dt)^2 / 24, stays under 1e-6.
+    let w = 1.0;
+    let critical = counter_rotated_pair(w, 1.0, false, None).critical_dt();
+    let mut sim = counter_rotated_pair(w, 1.0, false, Some(critical / 50.0));
+    let (km, inertia) = (sim.bonds()[0].geometry.km, sim.particles().inertia[1]);
+    let omega = (2.0 * km / inertia).sqrt();
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let mut crossings = Vec::new();
+    let (mut high, mut low) = (f64::MIN, f64::MAX);
+    let mut last = (sim.time(), sim.particles().angular_velocity[1]);
+    while sim.time() < 5.2 * period {
+        sim.step(1).unwrap();
+        let now = (sim.time(), sim.particles().angular_velocity[1]);
+        if now.1 * last.1 < 0.0 {
+            crossings.push(last.0 + (now.0 - last.0) * last.1 / (last.1 - now.1));
+        }
+        (high, low) = (high.max(sim.particles().rotation[1]), low.min(sim.particles().rotation[1]));
+        last = now;
+    }
+    // The spin of j is w cos(Omega t): zero at (2n + 1) T / 4, ten times in five periods.
+    assert_eq!(crossings.len(), 10);
+    let measured = (crossings[9] - crossings[1]) / 4.0;
+    assert!((measured / period - 1.0).abs() < 1e-4, "period {measured:.6e} s, 2 pi / sqrt(2 km / I) = {period:.6e} s");
+    let amplitude = 0.5 * (high - low);
+    assert!((amplitude / (w / omega) - 1.0).abs() < 1e-4, "amplitude {amplitude:e} rad, w / Omega = {:e}", w / omega);
+    // The given spins are the leapfrog's velocities of the half step before t = 0: the first step's
+    // bond increment counts w dt of turning the disks did not do, so they rock about -w dt, not 0.
+    let centre = 0.5 * (high + low);
+    assert!((centre / (-w * sim.dt()) - 1.0).abs() < 1e-3, "centre {centre:e} rad, -w dt = {:e}", -w * sim.dt());
+    let p = sim.particles();
+    assert_eq!(p.position[1], [2.0 * R, 0.0], "bending alone moves neither centre");
+    assert_eq!(p.angular_velocity[0], -p.angular_velocity[1]);
 }
