@@ -1,5 +1,9 @@
 """Every public constructor, given anything at all, builds or raises ValueError naming what is
-wrong: never another exception, never a crash (property-based, with hypothesis)."""
+wrong: never another exception, never a crash (property-based, with hypothesis).
+
+Each argument is drawn, three times in four, from values a user could mean (which together must
+build) and else from ANYTHING; a refusal must begin with the name of a parameter and name one whose
+value came from ANYTHING, so that an error blaming the wrong argument fails."""
 
 import numpy as np
 import pytest
@@ -19,68 +23,92 @@ ANYTHING = st.one_of(
 SETTINGS = settings(max_examples=60, deadline=None)
 
 
-def builds_or_names(build, names):
-    """`build()` succeeds, or raises ValueError whose message starts with one of `names`."""
+def either(valid, other=ANYTHING):
+    """(True, a value from `valid`) three times in four, else (False, a value from `other`)."""
+    return st.integers(0, 3).flatmap(lambda k: valid.map(lambda v: (True, v)) if k else other.map(lambda v: (False, v)))
+
+
+def floats(lo, hi):
+    return st.floats(lo, hi)
+
+
+def builds_or_names(build, drawn, prefix="", aliases=None, omit_none=False):
+    """`build(**values)` succeeds, and must when every value of `drawn` ({name: (valid, value)}) is
+    valid; else it raises ValueError whose message begins with parameter names (`prefix` + name, or
+    a key of `aliases`, which maps a name the error uses to the parameters it stands for) and names
+    at least one parameter whose value was not drawn valid. With `omit_none`, None leaves the
+    parameter out (its default, which is valid)."""
+    aliases = aliases or {}
+    if omit_none:
+        drawn = {k: (True, v) if v is None else (ok, v) for k, (ok, v) in drawn.items()}
+    values = {k: v for k, (_, v) in drawn.items() if not (omit_none and v is None)}
     try:
-        build()
+        build(**values)
     except ValueError as e:
-        assert any(str(e).startswith(n) for n in names), str(e)
+        message = str(e)
+        suspects = {k for k, (ok, _) in drawn.items() if not ok}
+        assert suspects, f"valid input refused: {message}"
+        blamed = set()
+        for name in message.split(":")[0].split(", "):
+            if name in aliases:
+                blamed |= aliases[name]
+            else:
+                assert name.startswith(prefix) and name[len(prefix):] in drawn, f"names no parameter: {message}"
+                blamed.add(name[len(prefix):])
+        mentioned = {k for k in suspects if prefix + k in message}
+        assert blamed & suspects or mentioned, f"blames {sorted(blamed)}, none of them drawn invalid ({sorted(suspects)}): {message}"
 
 
 @SETTINGS
-@given(modulus=ANYTHING, ratio=ANYTHING, friction=ANYTHING)
-def test_linear_contact(modulus, ratio, friction):
-    builds_or_names(lambda: sd.LinearContact(modulus=modulus, stiffness_ratio=ratio, friction=friction),
-                    {"contact.modulus", "contact.stiffness_ratio", "contact.friction"})
+@given(modulus=either(floats(1e8, 1e11)), stiffness_ratio=either(floats(0.1, 10)), friction=either(floats(0, 1)))
+def test_linear_contact(**drawn):
+    builds_or_names(sd.LinearContact, drawn, "contact.")
 
 
 @SETTINGS
-@given(modulus=ANYTHING, tensile=ANYTHING, cohesion=ANYTHING, angle=ANYTHING, lam=ANYTHING)
-def test_parallel_bond(modulus, tensile, cohesion, angle, lam):
-    builds_or_names(
-        lambda: sd.ParallelBond(modulus=modulus, tensile_strength=tensile, cohesion=cohesion, friction_angle=angle,
-                                radius_multiplier=lam),
-        {"bond.modulus", "bond.tensile_strength", "bond.cohesion", "bond.friction_angle", "bond.radius_multiplier"})
+@given(modulus=either(floats(1e8, 1e11)), tensile_strength=either(floats(1e5, 1e8) | st.just(0.0)),
+       cohesion=either(floats(1e5, 1e8) | st.just(0.0)), friction_angle=either(floats(0, 89)),
+       radius_multiplier=either(floats(0.1, 2)))
+def test_parallel_bond(**drawn):
+    builds_or_names(sd.ParallelBond, drawn, "bond.")
 
 
 @SETTINGS
-@given(m=ANYTHING, k=ANYTHING, mu=ANYTHING, h=ANYTHING, interval=ANYTHING, boundary=ANYTHING)
-def test_pore_fluid(m, k, mu, h, interval, boundary):
-    builds_or_names(
-        lambda: sd.PoreFluid(biot_modulus=m, permeability=k, viscosity=mu, smoothing_length=h, interval=interval,
-                             boundary=boundary),
-        {"fluid.biot_modulus", "fluid.permeability", "fluid.viscosity", "fluid.smoothing_length", "fluid.interval",
-         "fluid.boundary"})
+@given(biot_modulus=either(floats(1e8, 1e10)), permeability=either(floats(0, 1e-12)), viscosity=either(floats(1e-4, 1e-2)),
+       smoothing_length=either(floats(1e-4, 1e-2)), interval=either(st.integers(1, 20)),
+       boundary=either(st.sampled_from(["divergence", "count"])))
+def test_pore_fluid(**drawn):
+    builds_or_names(sd.PoreFluid, drawn, "fluid.")
 
 
 @SETTINGS
-@given(tip=ANYTHING, inclination=ANYTHING, depth=ANYTHING, speed=ANYTHING, friction=ANYTHING)
-def test_cutter(tip, inclination, depth, speed, friction):
-    builds_or_names(lambda: sd.Cutter.wedge(tip_angle=tip, inclination=inclination, depth=depth, speed=speed,
-                                            friction=friction),
-                    {"cutter.tip_angle", "cutter.inclination", "cutter.depth", "cutter.speed", "cutter.friction"})
+@given(tip_angle=either(floats(1, 179)), inclination=either(floats(0, 89)), depth=either(floats(1e-4, 0.05)),
+       speed=either(floats(0.01, 10)), friction=either(floats(0, 1)))
+def test_cutter(**drawn):
+    builds_or_names(sd.Cutter.wedge, drawn, "cutter.")
 
 
 @SETTINGS
-@given(rock=ANYTHING, pressure=ANYTHING, speed=ANYTHING, scale=ANYTHING, distance=ANYTHING, seed=ANYTHING,
-       permeability=ANYTHING)
-def test_case(rock, pressure, speed, scale, distance, seed, permeability):
-    values = {"rock": "black" if rock is None else rock, "pressure": pressure, "speed": speed, "scale": scale,
-              "distance": distance, "seed": seed, "permeability": permeability}
-    builds_or_names(lambda: Case.from_mapping({k: v for k, v in values.items() if v is not None}),
-                    {"rock", "pressure", "speed", "scale", "distance", "seed", "permeability"})
+@given(rock=either(st.sampled_from(["black", "white"])), pressure=either(floats(0, 30e6) | st.just("20MPa")),
+       speed=either(floats(0.1, 5)), scale=either(floats(0.05, 1)), distance=either(floats(1e-3, 0.0127)),
+       seed=either(st.integers(0, 1000)), permeability=either(floats(0, 1e-12)))
+def test_case(**drawn):
+    builds_or_names(lambda **v: Case.from_mapping(v), drawn, omit_none=True)
 
 
 @SETTINGS
-@given(density=ANYTHING, damping=ANYTHING, dt=ANYTHING, pressure=ANYTHING, shift=st.floats(allow_nan=True))
-def test_simulation_from_particles(density, damping, dt, pressure, shift):
-    x = sd.hexagonal_lattice(4, 3, 0.5e-3)
-    x[0, 0] += shift
-    builds_or_names(
-        lambda: sd.Simulation.from_particles(x, np.full(len(x), 0.5e-3), density=density, damping=damping, dt=dt,
-                                             contact=sd.LinearContact(modulus=1e9), fluid=sd.SEAWATER,
-                                             ambient_pressure=pressure),
-        {"density", "damping", "dt", "ambient_pressure", "positions"})
+@given(density=either(floats(1000, 5000)), damping=either(floats(0, 0.9)), dt=either(st.none() | floats(1e-9, 1e-7)),
+       ambient_pressure=either(floats(0, 30e6)),
+       shift=either(floats(-1e-5, 1e-5), st.floats(allow_nan=True, allow_infinity=True)))
+def test_simulation_from_particles(shift, **drawn):
+    def build(shift, **kw):
+        x = sd.hexagonal_lattice(4, 3, 0.5e-3)
+        x[0, 0] += shift
+        return sd.Simulation.from_particles(x, np.full(len(x), 0.5e-3), contact=sd.LinearContact(modulus=1e9),
+                                            fluid=sd.SEAWATER, **kw)
+
+    # One particle moved by a shift, m: a huge or non-finite one is a bad positions array.
+    builds_or_names(build, {"shift": shift, **drawn}, aliases={"positions": {"shift"}})
 
 
 def test_a_modulus_given_in_gpa_is_refused_with_a_hint():
@@ -89,25 +117,26 @@ def test_a_modulus_given_in_gpa_is_refused_with_a_hint():
 
 
 @SETTINGS
-@given(density=ANYTHING, r_min=ANYTHING, r_max=ANYTHING, fraction=ANYTHING, factor=ANYTHING, rule=ANYTHING, gap=ANYTHING)
-def test_rock(density, r_min, r_max, fraction, factor, rule, gap):
-    builds_or_names(
-        lambda: sd.Rock(name="r", density=density, contact=sd.BLACK.contact, bond=sd.BLACK.bond, r_min=r_min, r_max=r_max,
-                        soft_fraction=fraction, soft_factor=factor, soft_rule=rule, bond_gap=gap),
-        {"density", "r_min", "r_max", "soft_fraction", "soft_factor", "soft_rule", "bond_gap"})
+@given(density=either(floats(1000, 5000)), r_min=either(floats(1e-4, 4e-4)), r_max=either(floats(5e-4, 1e-3)),
+       soft_fraction=either(floats(0, 1)), soft_factor=either(floats(0, 1)),
+       soft_rule=either(st.sampled_from(["either", "both"])), bond_gap=either(floats(0, 1e-4)))
+def test_rock(**drawn):
+    builds_or_names(lambda **v: sd.Rock(name="r", contact=sd.BLACK.contact, bond=sd.BLACK.bond, **v), drawn)
 
 
-# Sizes a user might mean, in m or by mistake in mm, with garbage besides; a valid shape is packed
-# quickly (one stage of 10 steps), a huge one refused before any work.
-SIZES = st.one_of(ANYTHING, st.floats(0.004, 0.012), st.sampled_from([15.0, 1e3, 1e9]))
+# Sizes a user might mean, else what it refuses: no number, too small for the grains (a length in m
+# given in km), too large to pack (in mm given as m: 1e9), not finite. A large packable size is not
+# drawn, for it packs for real (15 m by 6 mm is 130,000 disks). BLACK's largest disks need 6 mm
+# (four diameters) each way.
+SIZES = either(floats(0.006, 0.012), st.none() | st.booleans() | st.text(max_size=6) | st.lists(st.floats(), max_size=2)
+               | st.sampled_from([1e9, 1e12, 1e-6, 0.0, -0.01, float("nan"), float("inf")]))
 
 
 @settings(max_examples=30, deadline=None)
-@given(width=SIZES, height=SIZES, seed=ANYTHING, porosity=ANYTHING)
-def test_specimen(width, height, seed, porosity):
-    builds_or_names(lambda: sd.Specimen.rectangle(width, height, sd.BLACK, seed=seed, porosity=porosity, stages=1,
-                                                  steps_per_stage=10),
-                    {"outline", "seed", "porosity", "width", "height"})
+@given(width=SIZES, height=SIZES, seed=either(st.integers(0, 100)), porosity=either(floats(0.12, 0.2)))
+def test_specimen(**drawn):
+    builds_or_names(lambda width, height, **v: sd.Specimen.rectangle(width, height, sd.BLACK, stages=2, steps_per_stage=100, **v),
+                    drawn, aliases={"outline": {"width", "height"}})
 
 
 _BLOCK = []
@@ -120,12 +149,9 @@ def small_block():
 
 
 @SETTINGS
-@given(pressure=ANYTHING, backend=ANYTHING, damping=ANYTHING, settle=ANYTHING, spacing=ANYTHING, interval=ANYTHING,
-       dt=ANYTHING, threads=ANYTHING)
-def test_cutting_simulation(pressure, backend, damping, settle, spacing, interval, dt, threads):
-    kw = {"ambient_pressure": pressure, "backend": backend, "damping": damping, "settle": settle, "record_spacing": spacing,
-          "snapshot_interval": interval, "dt": dt, "threads": threads}
-    builds_or_names(
-        lambda: sd.Simulation(small_block(), sd.Cutter.wedge(depth=0.001), fluid=sd.SEAWATER,
-                              **{k: v for k, v in kw.items() if v is not None}),
-        set(kw))
+@given(ambient_pressure=either(floats(0, 30e6)), backend=either(st.just("cpu")), damping=either(floats(0, 0.9)),
+       settle=either(floats(0, 1e-3)), record_spacing=either(floats(1e-6, 1e-4)),
+       snapshot_interval=either(floats(1e-4, 1e-2)), dt=either(floats(1e-9, 1e-8)), threads=either(st.integers(1, 2)))
+def test_cutting_simulation(**drawn):
+    builds_or_names(lambda **v: sd.Simulation(small_block(), sd.Cutter.wedge(depth=0.001), fluid=sd.SEAWATER, **v),
+                    drawn, omit_none=True)

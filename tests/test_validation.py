@@ -76,6 +76,27 @@ def test_a_modulus_in_gpa_by_mistake_gets_a_hint():
         sd.LinearContact(modulus=3.5)
 
 
+@pytest.mark.parametrize("make, message", [
+    (lambda c: build(c, density=3.05), r"^density: 3\.05 kg/m\^3 is no rock's density .*3\.05 g/cm\^3 is 3050"),
+    (lambda c: build(c, density=True), r"^density: expected a number"),
+    (lambda c: build(c, threads=10**6), r"^threads: 1000000 is more than 1024"),
+    (lambda c: sd.PoreFluid(boundary=["count"]), r"^fluid\.boundary: "),
+    (lambda c: sd.PoreFluid(interval=2.0), r"^fluid\.interval: a whole number >= 1 of DEM steps, got 2\.0"),
+    (lambda c: sd.Specimen.rectangle(0.01, 0.01, "black", seed=[1, 2]), r"^seed: a whole number >= 0"),
+    (lambda c: sd.Specimen.rectangle(0.01, 0.01, "black", stages=0), r"^stages: a whole number >= 1"),
+])
+def test_input_found_by_the_constructor_properties_is_refused_naming_it(contact, make, message):
+    """Each of these once ran (a bool as 1 kg/m^3), hung (a million threads) or raised the wrong error."""
+    with pytest.raises(ValueError, match=message):
+        make(contact)
+
+
+def test_a_cut_record_longer_than_the_cut_is_refused():
+    block = sd.Specimen.rectangle(0.012, 0.006, "black", seed=1)
+    with pytest.raises(ValueError, match=r"^record_spacing: 10 m is longer than the longest cut of this block"):
+        sd.Simulation(block, sd.Cutter.wedge(depth=0.001), record_spacing=10.0)
+
+
 def test_divergence_names_step_and_particle_and_keeps_records(contact, bond):
     x, r = lattice_block(10, 6)
     sim = sd.Simulation.from_particles(

@@ -4,6 +4,7 @@ import numpy as np
 import numpy.typing as npt
 
 CORE_VERSION: str
+MAX_THREADS: int
 
 class Engine:
     def __init__(

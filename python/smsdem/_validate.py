@@ -12,6 +12,9 @@ _SUSPICIOUS_PA = 1e3
 
 
 def number(name: str, value, unit: str) -> float:
+    if isinstance(value, (bool, np.bool_)):
+        # float(True) is 1.0: a flag where a quantity belongs is a mistake, not one unit.
+        raise ValueError(f"{name}: expected a number ({unit}), got {value!r}")
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -19,6 +22,13 @@ def number(name: str, value, unit: str) -> float:
     if not math.isfinite(v):
         raise ValueError(f"{name}: must be a finite number ({unit}), got {v}")
     return v
+
+
+def whole(name: str, value, minimum: int = 1, what: str = "") -> int:
+    """A whole number >= `minimum` (numpy integers too; not a bool, not 2.0); `what` says of what."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise ValueError(f"{name}: a whole number >= {minimum}{what}, got {value!r}")
+    return int(value)
 
 
 def positive(name: str, value, unit: str) -> float:
@@ -43,6 +53,16 @@ def pascals(name: str, value, *, allow_zero: bool = False) -> float:
             f"{name}: {v} Pa is implausibly small for rock; smsdem takes SI units "
             f"(3.5 GPa is 3.5e9, 13.4 MPa is 13.4e6)"
         )
+    return v
+
+
+def density(name: str, value) -> float:
+    """A particle density in kg/m^3, refusing values no rock has: under 100 is almost surely given
+    in g/cm^3, over 30,000 is heavier than any mineral."""
+    v = positive(name, value, "kg/m^3")
+    if not 100.0 <= v <= 30_000.0:
+        raise ValueError(f"{name}: {v:g} kg/m^3 is no rock's density (100 to 30,000); smsdem takes SI units "
+                         f"(3.05 g/cm^3 is 3050 kg/m^3)")
     return v
 
 

@@ -272,11 +272,9 @@ def calibrate(
     factors = {"stiffness": 1.0, "strength": 1.0, "tension": 1.0}
     if "friction_angle_deg" in wanted:
         factors["bond_friction_angle"] = start.bond.friction_angle
-    if isinstance(specimens, bool) or not isinstance(specimens, int) or specimens < 1:
-        raise ValueError(f"specimens: a whole number >= 1 of packings to average over, got {specimens!r}")
+    specimens = check.whole("specimens", specimens, what=" of packings to average over")
     disks = DISKS_PER_SPECIMEN * specimens if disks is None else disks
-    if isinstance(disks, bool) or not isinstance(disks, int) or disks < 1:
-        raise ValueError(f"disks: a whole number >= 1 of Brazilian disks to average over, got {disks!r}")
+    disks = check.whole("disks", disks, what=" of Brazilian disks to average over")
     executor = None if executor is None else as_executor(executor)
     rectangles = [Specimen.rectangle(width, height, start, seed=seed + k) for k in range(specimens)]
     disks = [Specimen.disk(diameter, start, seed=seed + k) for k in range(disks)]

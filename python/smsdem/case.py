@@ -10,6 +10,7 @@ import tomllib
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
+from ._core import MAX_THREADS
 from . import _validate as check
 from . import backend as backends
 from .cutting import max_cut
@@ -112,10 +113,10 @@ class Case:
         if self.dry and self.pressure != 0:
             raise ValueError(f"pressure: {self.pressure:g} Pa acts on the rock only through its pore water, and a dry "
                              "case has none; give pressure 0 or leave out dry")
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise ValueError(f"seed: a whole number >= 0, got {self.seed!r}")
-        if self.threads is not None and (isinstance(self.threads, bool) or not isinstance(self.threads, int) or self.threads < 1):
-            raise ValueError(f"threads: a whole number >= 1, or None for all cores, got {self.threads!r}")
+        check.whole("seed", self.seed, minimum=0)
+        if self.threads is not None and check.whole("threads", self.threads, what=", or None for all cores") > MAX_THREADS:
+            # The core refuses it too, but only once the packing starts.
+            raise ValueError(f"threads: {self.threads} is more than {MAX_THREADS}: each is an operating-system thread")
 
     @classmethod
     def from_mapping(cls, values: dict) -> "Case":

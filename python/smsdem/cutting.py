@@ -76,6 +76,9 @@ class CuttingCase:
         self.start_tip = np.array([left - specimen.rock.r_max, top - cutter.depth])
         self.engage_distance = float(left - self.start_tip[0] + cutter.depth)
         self.max_distance = max_cut(float(outline[:, 0].max()), float(self.start_tip[0]), cutter.depth, specimen.rock.r_max)
+        if self.record_spacing > self.max_distance:
+            raise ValueError(f"record_spacing: {self.record_spacing:g} m is longer than the longest cut of this block "
+                             f"({self.max_distance:.4g} m): no record would be written")
         self.description = {
             "rock": specimen.rock.name,
             "ambient_pressure_pa": check.number("ambient_pressure", ambient_pressure, "Pa"),

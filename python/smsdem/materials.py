@@ -151,14 +151,13 @@ class PoreFluid:
         set_(self, "viscosity", check.positive("fluid.viscosity", self.viscosity, "Pa s"))
         set_(self, "biot_coefficient", check.in_range("fluid.biot_coefficient", self.biot_coefficient, 0.0, 1.0, "-", hi_open=False))
         set_(self, "smoothing_length", check.positive("fluid.smoothing_length", self.smoothing_length, "m"))
-        if self.boundary not in _BOUNDARY_DEFAULT_THRESHOLD:
+        if not isinstance(self.boundary, str) or self.boundary not in _BOUNDARY_DEFAULT_THRESHOLD:
             raise ValueError(f'fluid.boundary: "divergence" or "count", got {self.boundary!r}')
         if self.diffusion not in ("consistent", "paper"):
             raise ValueError(f'fluid.diffusion: "consistent" or "paper", got {self.diffusion!r}')
         threshold = _BOUNDARY_DEFAULT_THRESHOLD[self.boundary] if self.boundary_threshold is None else self.boundary_threshold
         set_(self, "boundary_threshold", check.positive("fluid.boundary_threshold", threshold, "-"))
-        if isinstance(self.interval, bool) or not isinstance(self.interval, int) or self.interval < 1:
-            raise ValueError(f"fluid.interval: expected a whole number of steps >= 1, got {self.interval!r}")
+        set_(self, "interval", check.whole("fluid.interval", self.interval, what=" of DEM steps"))
         set_(self, "cavitation", bool(self.cavitation))
         set_(self, "boundary_force", bool(self.boundary_force))
 
@@ -219,7 +218,7 @@ class Rock:
     macro: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self):
-        check.positive("density", self.density, "kg/m^3")
+        check.density("density", self.density)
         check.positive("r_min", self.r_min, "m")
         if check.positive("r_max", self.r_max, "m") < self.r_min:
             raise ValueError(f"r_max: must be >= r_min ({self.r_min} m), got {self.r_max} m")

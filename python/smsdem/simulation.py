@@ -210,7 +210,7 @@ class Simulation:
         engine = _core.Engine(
             x,
             r,
-            density=check.number("density", density, "kg/m^3"),
+            density=check.density("density", density),
             contact_modulus=contact.modulus,
             contact_stiffness_ratio=contact.stiffness_ratio,
             contact_friction=contact.friction,
@@ -220,8 +220,8 @@ class Simulation:
             fixed=None if fixed is None else check.per_particle("fixed", fixed, n, dtype=bool),
             dt=None if dt is None else check.number("dt", dt, "s"),
             skin=None if skin is None else check.number("skin", skin, "m"),
-            record_interval=cls._count("record_interval", record_interval),
-            threads=None if threads is None else cls._count("threads", threads),
+            record_interval=check.whole("record_interval", record_interval),
+            threads=None if threads is None else check.whole("threads", threads),
             fluid=None if fluid is None else fluid._core(),
             ambient_pressure=ambient,
             porosity=None if porosity is None else check.in_range("porosity", porosity, 0.0, 1.0, "-"),
@@ -232,12 +232,6 @@ class Simulation:
         sim = cls.__new__(cls)
         sim._attach(engine, soft=soft_mask, contact=contact, bond=bond, fluid=fluid, backend=backend)
         return sim
-
-    @staticmethod
-    def _count(name: str, value, minimum: int = 1) -> int:
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-            raise ValueError(f"{name}: expected a whole number >= {minimum}, got {value!r}")
-        return int(value)
 
     @staticmethod
     def _bond_pairs(x, r, bond, bond_pairs, bond_gap) -> np.ndarray:
@@ -259,7 +253,7 @@ class Simulation:
 
     def step(self, n: int = 1) -> None:
         """Advance `n` steps. Raises DivergenceError (records kept) if the state becomes non-physical."""
-        self._engine.step(self._count("n", n, minimum=0))
+        self._engine.step(check.whole("n", n, minimum=0))
 
     def run(self, duration: float | None = None, *, distance: float | None = None, progress: bool = False):
         """Advance by `duration` seconds of simulated time (whole steps), or, in a cutting

@@ -86,6 +86,9 @@ def pack_polygon(
         raise ValueError(f"outline: a {span[0]:.4g} x {span[1]:.4g} m shape is too small for disks of radius up to {hi} m "
                          f"(it needs at least 4 diameters across)")
     phi = 1.0 - check.in_range("porosity", porosity, 0.1, 0.9, "-", hi_open=False)
+    stages = check.whole("stages", stages)
+    steps_per_stage = check.whole("steps_per_stage", steps_per_stage)
+    seed = check.whole("seed", seed, minimum=0)
     mean_area = np.pi * (hi**3 - lo**3) / (3 * (hi - lo)) if hi > lo else np.pi * lo**2
     n = int(round(phi * _polygon_area(outline) / mean_area))
     if n > MAX_PACKED:
@@ -98,7 +101,8 @@ def pack_polygon(
         trial = rng.uniform(outline.min(axis=0), outline.max(axis=0), size=(2 * n, 2))
         x = np.vstack([x, trial[_inside(outline, trial, hi)]])
     x = x[:n]
-    for scale in np.linspace(0.4, 1.0, stages):
+    # One stage grows the disks to full size at once (linspace's one point would be its start).
+    for scale in np.linspace(0.4, 1.0, stages) if stages > 1 else [1.0]:
         x = _relax(x, radii * scale, outline, steps_per_stage, threads)
     return _relieve_overlap(x, radii, outline, max_overlap, steps_per_stage, threads)
 
@@ -164,6 +168,9 @@ def eliminate_floaters(x, r, outline, gap: float, r_max: float, *, max_overlap: 
         x, r = _relieve_overlap(x, r, outline, max_overlap, steps, threads)
     while (held := contact_counts(x, r, outline, gap) >= 3).sum() < len(x):
         x, r = x[held], r[held]
+    if len(x) == 0:
+        raise ValueError("packing: no particle has 3 contacts within the bond gap after floater elimination; the "
+                         "packing did not settle (give more stages or steps_per_stage)")
     return x, r
 
 

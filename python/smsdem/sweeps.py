@@ -21,6 +21,7 @@ import traceback
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
+from . import _validate as check
 from .case import Case
 from .io import write_json
 
@@ -193,10 +194,9 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     progress : bool
         Print a line as each case ends.
     """
-    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
-        raise ValueError(f"retries: a whole number >= 0, got {retries!r}")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise ValueError(f"workers: a whole number >= 1, got {workers!r}")
+    check.whole("retries", retries, minimum=0)
+    if workers is not None:
+        check.whole("workers", workers)
     todo = named(cases)
     if not todo:
         raise ValueError("cases: none given")

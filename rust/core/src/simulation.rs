@@ -100,6 +100,10 @@ pub struct Simulation {
     pub(crate) fluid: Option<FluidState>,
 }
 
+/// The most worker threads a simulation takes: each is an OS thread, and a pool of a million (a
+/// slip of the keyboard) would take minutes to start before failing.
+pub const MAX_THREADS: usize = 1024;
+
 /// The simulation's own pool of `threads` workers; None runs on rayon's global pool.
 pub(crate) fn thread_pool(threads: Option<usize>) -> Result<Option<Arc<rayon::ThreadPool>>, Error> {
     threads
@@ -128,8 +132,12 @@ fn check_config(c: &Config) -> Result<(), Error> {
     if c.record_interval == 0 {
         return Err(Error::invalid("record_interval", "must be at least 1 step"));
     }
-    if c.threads == Some(0) {
-        return Err(Error::invalid("threads", "must be at least 1"));
+    match c.threads {
+        Some(0) => return Err(Error::invalid("threads", "must be at least 1")),
+        Some(t) if t > MAX_THREADS => {
+            return Err(Error::invalid("threads", format!("{t} is more than {MAX_THREADS}: each is an operating-system thread")))
+        }
+        _ => {}
     }
     Ok(())
 }
@@ -241,7 +249,11 @@ impl Simulation {
                 if dt > sim.critical_dt {
                     return Err(Error::invalid(
                         "dt",
-                        format!("{dt:.4e} s is above the critical time step {:.4e} s: the run would diverge", sim.critical_dt),
+                        format!(
+                            "{dt:.4e} s is above the critical time step {:.4e} s (min sqrt(m/k) over the particles, set by \
+                             the density, the radii and the contact and bond stiffnesses): the run would diverge",
+                            sim.critical_dt
+                        ),
                     ));
                 }
                 dt
