@@ -184,7 +184,7 @@ class Rock:
     ----------
     name : str
     density : float
-        Particle density, kg/m^3.
+        Particle density, kg/m^3, 100 to 30,000 (a value under 100 is refused as g/cm^3).
     contact : LinearContact
     bond : ParallelBond
     r_min, r_max : float

@@ -127,7 +127,7 @@ class Simulation:
         ----------
         positions : (n, 2) array, m
         radii : (n,) array, m
-        density : float, kg/m^3
+        density : float, kg/m^3 (100 to 30,000: a rock's)
         contact : LinearContact
         bond : ParallelBond, optional; needed when bonds are installed.
         damping : float
