@@ -28,10 +28,6 @@ def either(valid, other=ANYTHING):
     return st.integers(0, 3).flatmap(lambda k: valid.map(lambda v: (True, v)) if k else other.map(lambda v: (False, v)))
 
 
-def floats(lo, hi):
-    return st.floats(lo, hi)
-
-
 def builds_or_names(build, drawn, prefix="", aliases=None, omit_none=False):
     """`build(**values)` succeeds, and must when every value of `drawn` ({name: (valid, value)}) is
     valid; else it raises ValueError whose message begins with parameter names (`prefix` + name, or
@@ -60,46 +56,46 @@ def builds_or_names(build, drawn, prefix="", aliases=None, omit_none=False):
 
 
 @SETTINGS
-@given(modulus=either(floats(1e8, 1e11)), stiffness_ratio=either(floats(0.1, 10)), friction=either(floats(0, 1)))
+@given(modulus=either(st.floats(1e8, 1e11)), stiffness_ratio=either(st.floats(0.1, 10)), friction=either(st.floats(0, 1)))
 def test_linear_contact(**drawn):
     builds_or_names(sd.LinearContact, drawn, "contact.")
 
 
 @SETTINGS
-@given(modulus=either(floats(1e8, 1e11)), tensile_strength=either(floats(1e5, 1e8) | st.just(0.0)),
-       cohesion=either(floats(1e5, 1e8) | st.just(0.0)), friction_angle=either(floats(0, 89)),
-       radius_multiplier=either(floats(0.1, 2)))
+@given(modulus=either(st.floats(1e8, 1e11)), tensile_strength=either(st.floats(1e5, 1e8) | st.just(0.0)),
+       cohesion=either(st.floats(1e5, 1e8) | st.just(0.0)), friction_angle=either(st.floats(0, 89)),
+       radius_multiplier=either(st.floats(0.1, 2)))
 def test_parallel_bond(**drawn):
     builds_or_names(sd.ParallelBond, drawn, "bond.")
 
 
 @SETTINGS
-@given(biot_modulus=either(floats(1e8, 1e10)), permeability=either(floats(0, 1e-12)), viscosity=either(floats(1e-4, 1e-2)),
-       smoothing_length=either(floats(1e-4, 1e-2)), interval=either(st.integers(1, 20)),
+@given(biot_modulus=either(st.floats(1e8, 1e10)), permeability=either(st.floats(0, 1e-12)), viscosity=either(st.floats(1e-4, 1e-2)),
+       smoothing_length=either(st.floats(1e-4, 1e-2)), interval=either(st.integers(1, 20)),
        boundary=either(st.sampled_from(["divergence", "count"])))
 def test_pore_fluid(**drawn):
     builds_or_names(sd.PoreFluid, drawn, "fluid.")
 
 
 @SETTINGS
-@given(tip_angle=either(floats(1, 179)), inclination=either(floats(0, 89)), depth=either(floats(1e-4, 0.05)),
-       speed=either(floats(0.01, 10)), friction=either(floats(0, 1)))
+@given(tip_angle=either(st.floats(1, 179)), inclination=either(st.floats(0, 89)), depth=either(st.floats(1e-4, 0.05)),
+       speed=either(st.floats(0.01, 10)), friction=either(st.floats(0, 1)))
 def test_cutter(**drawn):
     builds_or_names(sd.Cutter.wedge, drawn, "cutter.")
 
 
 @SETTINGS
-@given(rock=either(st.sampled_from(["black", "white"])), pressure=either(floats(0, 30e6) | st.just("20MPa")),
-       speed=either(floats(0.1, 5)), scale=either(floats(0.05, 1)), distance=either(floats(1e-3, 0.0127)),
-       seed=either(st.integers(0, 1000)), permeability=either(floats(0, 1e-12)))
+@given(rock=either(st.sampled_from(["black", "white"])), pressure=either(st.floats(0, 30e6) | st.just("20MPa")),
+       speed=either(st.floats(0.1, 5)), scale=either(st.floats(0.05, 1)), distance=either(st.floats(1e-3, 0.0127)),
+       seed=either(st.integers(0, 1000)), permeability=either(st.floats(0, 1e-12)))
 def test_case(**drawn):
     builds_or_names(lambda **v: Case.from_mapping(v), drawn, omit_none=True)
 
 
 @SETTINGS
-@given(density=either(floats(1000, 5000)), damping=either(floats(0, 0.9)), dt=either(st.none() | floats(1e-9, 1e-7)),
-       ambient_pressure=either(floats(0, 30e6)),
-       shift=either(floats(-1e-5, 1e-5), st.floats(allow_nan=True, allow_infinity=True)))
+@given(density=either(st.floats(1000, 5000)), damping=either(st.floats(0, 0.9)), dt=either(st.none() | st.floats(1e-9, 1e-7)),
+       ambient_pressure=either(st.floats(0, 30e6)),
+       shift=either(st.floats(-1e-5, 1e-5), st.floats(allow_nan=True, allow_infinity=True)))
 def test_simulation_from_particles(shift, **drawn):
     def build(shift, **kw):
         x = sd.hexagonal_lattice(4, 3, 0.5e-3)
@@ -117,9 +113,9 @@ def test_a_modulus_given_in_gpa_is_refused_with_a_hint():
 
 
 @SETTINGS
-@given(density=either(floats(1000, 5000)), r_min=either(floats(1e-4, 4e-4)), r_max=either(floats(5e-4, 1e-3)),
-       soft_fraction=either(floats(0, 1)), soft_factor=either(floats(0, 1)),
-       soft_rule=either(st.sampled_from(["either", "both"])), bond_gap=either(floats(0, 1e-4)))
+@given(density=either(st.floats(1000, 5000)), r_min=either(st.floats(1e-4, 4e-4)), r_max=either(st.floats(5e-4, 1e-3)),
+       soft_fraction=either(st.floats(0, 1)), soft_factor=either(st.floats(0, 1)),
+       soft_rule=either(st.sampled_from(["either", "both"])), bond_gap=either(st.floats(0, 1e-4)))
 def test_rock(**drawn):
     builds_or_names(lambda **v: sd.Rock(name="r", contact=sd.BLACK.contact, bond=sd.BLACK.bond, **v), drawn)
 
@@ -128,12 +124,12 @@ def test_rock(**drawn):
 # given in km), too large to pack (in mm given as m: 1e9), not finite. A large packable size is not
 # drawn, for it packs for real (15 m by 6 mm is 130,000 disks). BLACK's largest disks need 6 mm
 # (four diameters) each way.
-SIZES = either(floats(0.006, 0.012), st.none() | st.booleans() | st.text(max_size=6) | st.lists(st.floats(), max_size=2)
+SIZES = either(st.floats(0.006, 0.012), st.none() | st.booleans() | st.text(max_size=6) | st.lists(st.floats(), max_size=2)
                | st.sampled_from([1e9, 1e12, 1e-6, 0.0, -0.01, float("nan"), float("inf")]))
 
 
 @settings(max_examples=30, deadline=None)
-@given(width=SIZES, height=SIZES, seed=either(st.integers(0, 100)), porosity=either(floats(0.12, 0.2)))
+@given(width=SIZES, height=SIZES, seed=either(st.integers(0, 100)), porosity=either(st.floats(0.12, 0.2)))
 def test_specimen(**drawn):
     builds_or_names(lambda width, height, **v: sd.Specimen.rectangle(width, height, sd.BLACK, stages=2, steps_per_stage=100, **v),
                     drawn, aliases={"outline": {"width", "height"}})
@@ -149,9 +145,9 @@ def small_block():
 
 
 @SETTINGS
-@given(ambient_pressure=either(floats(0, 30e6)), backend=either(st.just("cpu")), damping=either(floats(0, 0.9)),
-       settle=either(floats(0, 1e-3)), record_spacing=either(floats(1e-6, 1e-4)),
-       snapshot_interval=either(floats(1e-4, 1e-2)), dt=either(floats(1e-9, 1e-8)), threads=either(st.integers(1, 2)))
+@given(ambient_pressure=either(st.floats(0, 30e6)), backend=either(st.just("cpu")), damping=either(st.floats(0, 0.9)),
+       settle=either(st.floats(0, 1e-3)), record_spacing=either(st.floats(1e-6, 1e-4)),
+       snapshot_interval=either(st.floats(1e-4, 1e-2)), dt=either(st.floats(1e-9, 1e-8)), threads=either(st.integers(1, 2)))
 def test_cutting_simulation(**drawn):
     builds_or_names(lambda **v: sd.Simulation(small_block(), sd.Cutter.wedge(depth=0.001), fluid=sd.SEAWATER, **v),
                     drawn, omit_none=True)
