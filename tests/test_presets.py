@@ -44,16 +44,22 @@ def test_preset_meets_table_2_within_10_percent(name, key, measured):
     assert measured[name][key] == pytest.approx(TABLE_2[name][key], rel=0.10)
 
 
-def test_the_lab_tests_are_slow_enough_that_halving_the_rate_moves_the_strengths_less_than_3_percent():
-    rock = sd.BLACK
+@pytest.mark.parametrize("name", PRESETS)
+def test_the_uniaxial_test_is_slow_enough_that_halving_the_rate_moves_the_ucs_less_than_3_percent(name):
     default = lab.uniaxial_compression.__kwdefaults__["platen_speed"]
-    at_default, at_half = (lab.uniaxial_compression(rock, seed=0, platen_speed=v).ucs_pa for v in (default, default / 2))
+    at_default, at_half = (lab.uniaxial_compression(PRESETS[name], seed=0, platen_speed=v).ucs_pa
+                           for v in (default, default / 2))
     assert at_half == pytest.approx(at_default, rel=0.03)
+
+
+def test_the_brazilian_test_is_slow_enough_that_halving_the_rate_moves_the_tensile_strength_less_than_3_percent():
+    rock = sd.BLACK
     # The tensile strength as the preset carries it, the mean over its twelve disks: one disk's is
     # not rate-independent but chaotic. Which grain a jaw seats on and where the split runs change
     # with any perturbation, the rate among them, and packing 0's strength moves by up to 80 %
     # either way, not monotonically, at every rate tried (benchmarks/RESULTS.md, "A seating drop
-    # is not the split").
+    # is not the split"). BLACK's alone: WHITE's disks scatter so much more (the paired
+    # difference's standard error is 12.7 % over twelve) that 3 % cannot be judged on them.
     default = lab.brazilian.__kwdefaults__["platen_speed"]
     disks = range(3 * DISKS_PER_SPECIMEN)
     at_default, at_half = (np.mean([lab.brazilian(rock, seed=k, platen_speed=v).tensile_strength_pa for k in disks])
