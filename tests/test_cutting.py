@@ -41,6 +41,14 @@ def test_specific_energy_of_a_known_removed_area():
     assert np.isnan(analysis.specific_energy(20e3, 0.1, 0.0))
 
 
+def test_the_startup_damage_is_the_cracks_before_the_cut_engaged_and_the_deepest_of_them():
+    distance = np.array([0.001, 0.002, 0.005])  # m of the tool's advance at each crack
+    y = np.array([0.009, 0.004, 0.001])  # m
+    assert analysis.startup_damage(distance, y, engage_distance=0.003, surface=0.01) == (2, pytest.approx(0.006))
+    count, depth = analysis.startup_damage(distance, y, engage_distance=0.0005, surface=0.01)
+    assert count == 0 and np.isnan(depth)
+
+
 def test_fragments_of_a_hand_built_bond_graph():
     # Particles 0-3 form the main body (3 is fixed); 4-5 a chip; 6 a single loose grain.
     pairs = np.array([[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 6]])
@@ -222,6 +230,23 @@ def test_an_empty_result_summarises_without_numbers_it_does_not_have():
     s = _result_with().summary()
     assert s["mean_force_n_per_m"] is None and s["mean_peak_force_n_per_m"] is None
     assert s["fragments"] == 3 and s["tensile_shear_ratio"] is None
+
+
+def test_a_first_touch_that_cracks_more_than_halfway_down_the_block_is_told():
+    def result(crack_y):
+        r = _result_with()
+        r.case.update(engage_distance_m=0.003, height_m=0.01)
+        r.time, r.distance, r.tool_force = np.array([0.0, 1.0]), np.array([0.0, 0.01]), np.zeros((2, 2))  # s, m: 1 cm/s
+        r.cracks = np.zeros(1, sd.records.CRACK_DTYPE)
+        r.cracks["time"], r.cracks["y"] = 0.1, crack_y  # s (1 mm of advance), m
+        r.initial_positions[:, 1] = 0.01 - 1e-3  # the top grains' centres, one radius below the surface
+        return r
+
+    assert result(crack_y=0.006).startup_warning() is None  # 4 mm down a 10 mm block
+    told = result(crack_y=0.004).startup_warning()
+    assert told.startswith("the tool's first touch cracked the block 6.0 mm deep (of its 10.0 mm) before the cut "
+                           "engaged (1 crack)")
+    assert result(crack_y=0.004).summary()["startup_crack_depth_m"] == pytest.approx(0.006)
 
 
 def test_loading_a_folder_that_is_not_a_result_says_so(tmp_path):

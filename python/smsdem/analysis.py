@@ -44,6 +44,18 @@ def force_peaks(fx: np.ndarray, mask: np.ndarray, prominence: float = PEAK_PROMI
     return where[peaks].astype(np.int64)
 
 
+def startup_damage(crack_distance: np.ndarray, crack_y: np.ndarray, engage_distance: float,
+                   surface: float) -> tuple[int, float]:
+    """The cracks that formed before the cut engaged (the tool's advance, `crack_distance` m, short
+    of `engage_distance` m) and the depth below the rock's `surface` (its top, y in m) of the
+    deepest of them, m (nan without such cracks). The tool's first touch of intact rock loads one
+    grain at its tip, and can break the block far from the cut (benchmarks/RESULTS.md, "The first
+    touch cracks the block"): these are the numbers that show it."""
+    before = np.asarray(crack_distance) < engage_distance
+    depth = float(surface - np.min(np.asarray(crack_y)[before])) if before.any() else float("nan")
+    return int(before.sum()), depth
+
+
 def cumulative_cracks(cracks: np.ndarray, times: np.ndarray) -> dict[str, np.ndarray]:
     """Cracks formed up to each of `times` (s), by mode: {"tensile", "shear", "total"} -> (n,) int."""
     t = np.sort(cracks["time"][cracks["mode"] == "tensile"])

@@ -6,11 +6,13 @@ from __future__ import annotations
 
 import math
 import time as clock
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import _validate as check
+from .backend import _callers_level
 from .errors import DivergenceError
 from .tools import Cutter
 
@@ -171,6 +173,8 @@ class CuttingCase:
             self.wall_time += clock.perf_counter() - begun
         self.snapshot(sim)
         result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
+        if (startup := result.startup_warning()) is not None:
+            warnings.warn(startup, RuntimeWarning, stacklevel=_callers_level())
         if error is not None:
             error.result = result
             raise error

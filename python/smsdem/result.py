@@ -121,6 +121,31 @@ class Result:
         """Cumulative cracks by mode at each record: {"tensile", "shear", "total"} -> (n,) int."""
         return analysis.cumulative_cracks(self.cracks, self.time)
 
+    @property
+    def crack_distance(self) -> np.ndarray:
+        """The tool's advance when each crack formed, (n_cracks,) m."""
+        if not len(self.time):
+            return np.zeros(len(self.cracks))
+        return np.interp(self.cracks["time"], self.time, self.distance)
+
+    def startup_damage(self) -> tuple[int, float]:
+        """Cracks formed before the cut engaged, and how deep below the rock's surface the deepest
+        of them lies, m (nan without any): analysis.startup_damage."""
+        surface = float((self.initial_positions[:, 1] + self.radii).max())
+        return analysis.startup_damage(self.crack_distance, self.cracks["y"], self.case["engage_distance_m"], surface)
+
+    def startup_warning(self) -> str | None:
+        """What to tell the user when the cracks of the tool's first touch reach more than halfway
+        down the block (then the cut that follows is of rock already broken), else None."""
+        cracks, depth = self.startup_damage()
+        height = self.case["height_m"]
+        if not depth > 0.5 * height:
+            return None
+        return (f"the tool's first touch cracked the block {depth * 1e3:.1f} mm deep (of its {height * 1e3:.1f} mm) "
+                f"before the cut engaged ({cracks} {'crack' if cracks == 1 else 'cracks'}): the cut that follows is of rock already broken, and "
+                f"the crack counts, chips and specific energy include that damage (benchmarks/RESULTS.md, "
+                f"\"The first touch cracks the block\")")
+
     def fragments(self) -> dict:
         """The chips at the end (analysis.fragments): main_body_label, main_body_area, and per chip
         label, particles, area (m^2) and centroid (m), largest first."""
@@ -163,6 +188,7 @@ class Result:
         modes = self.cracks["mode"]
         tensile, shear = int((modes == "tensile").sum()), int((modes == "shear").sum())
         areas = self.fragment_areas
+        startup = self.startup_damage()
         numbers = {
             "mean_force_n_per_m": self.mean_force,
             "mean_normal_force_n_per_m": self.mean_normal_force,
@@ -174,6 +200,8 @@ class Result:
             "cracks_tensile": tensile,
             "cracks_shear": shear,
             "tensile_shear_ratio": analysis.tensile_shear_ratio(tensile, shear),
+            "cracks_before_engagement": startup[0],
+            "startup_crack_depth_m": startup[1],
             "fragments": int(len(areas)),
             "fragment_area_median_m2": float(np.median(areas)) if len(areas) else None,
             "fragment_area_d50_m2": analysis.area_median(areas),
