@@ -3,6 +3,9 @@
 import re
 from pathlib import Path
 
+from smsdem.case import Case
+from smsdem.sweeps import TABLE, SweepResult, _row
+
 README = Path(__file__).resolve().parent.parent / "README.md"
 
 
@@ -16,3 +19,29 @@ def test_readme_python_example_runs(tmp_path, monkeypatch):
     assert result.cut_distance > 0.0029 and result.mean_force > 0
     assert result.snapshots[-1].pore_pressure is not None
     assert (tmp_path / "runs" / "black-20MPa" / "summary.json").is_file()
+
+
+def _block(needle: str) -> str:
+    return next(b for b in re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S) if needle in b)
+
+
+def test_readme_sweep_example_sweeps_only_in_the_process_run_as_a_script(tmp_path, monkeypatch):
+    # The local pool spawns its workers, and each runs the script again as __mp_main__: a sweep
+    # started there too breaks the pool, and every case fails.
+    import smsdem as sd
+
+    calls = []
+    monkeypatch.setattr(sd, "sweep", lambda cases, out, **kw: calls.append(cases) or SweepResult([], Path(out) / TABLE))
+    monkeypatch.chdir(tmp_path)
+    code = compile(_block("sd.sweep("), "README.md", "exec")
+    exec(code, {"__name__": "__mp_main__"})
+    assert calls == []
+    exec(code, {"__name__": "__main__"})
+    assert len(calls) == 1 and len(calls[0]) == 8
+
+
+def test_readme_sweep_example_names_columns_the_table_has(tmp_path):
+    columns = re.search(r"dataframe\(\)\[\[(.*?)\]\]", _block("sd.sweep(")).group(1)
+    case = Case(scale=0.05, distance=0.0005, threads=1, backend="cpu")
+    row = _row("a", case, "done", 1, None, case.run(tmp_path, progress=False).summary())
+    assert {c.strip(' "') for c in columns.split(",")} <= set(row)
