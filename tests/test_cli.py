@@ -50,6 +50,13 @@ def test_run_refuses_unknown_keys_in_a_case_file(tmp_path):
         main(["run", str(case)])
 
 
+def test_run_refuses_a_flag_given_as_a_string(tmp_path):
+    case = tmp_path / "case.toml"
+    case.write_text('dry = "yes"\nscale = 0.05\ndistance = "0.5mm"\n')
+    with pytest.raises(SystemExit, match="dry: true or false, got 'yes'"):
+        main(["run", str(case), "--out", str(tmp_path / "run")])
+
+
 def test_cut_writes_its_result_folder(tmp_path):
     out = tmp_path / "run"
     assert main(["cut", "--scale", "0.1", "--distance", "3mm", "--pressure", "10MPa", "--out", str(out)]) == 0

@@ -135,3 +135,15 @@ def test_a_panic_in_the_core_is_a_python_exception_not_an_abort():
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     assert "PanicException core invariant broken" in out.stdout and "interpreter alive" in out.stdout
+
+
+@pytest.mark.parametrize("make, name", [
+    (lambda v: sd.Case(dry=v), "dry"),
+    (lambda v: sd.PoreFluid(cavitation=v), "fluid.cavitation"),
+    (lambda v: sd.PoreFluid(boundary_force=v), "fluid.boundary_force"),
+])
+@pytest.mark.parametrize("value", ["false", "no", "0", 1, 0, None])
+def test_a_flag_is_a_bool_not_anything_truthy(make, name, value):
+    # bool("false") is True: a word or a number taken for a flag would silently flip it.
+    with pytest.raises(ValueError, match=rf"^{name}: true or false, got {value!r}"):
+        make(value)

@@ -31,6 +31,13 @@ def whole(name: str, value, minimum: int = 1, what: str = "") -> int:
     return int(value)
 
 
+def flag(name: str, value) -> bool:
+    """A bool (numpy's too). Anything else is refused: bool("false") and bool("no") are True."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name}: true or false, got {value!r}")
+    return bool(value)
+
+
 def positive(name: str, value, unit: str) -> float:
     v = number(name, value, unit)
     if v <= 0:

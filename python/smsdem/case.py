@@ -87,6 +87,7 @@ class Case:
             value = getattr(self, name)
             if value is not None:
                 set_(self, name, quantity(name, value, unit))
+        set_(self, "dry", check.flag("dry", self.dry))
         check.non_negative("pressure", self.pressure, "Pa")
         check.positive("speed", self.speed, "m/s")
         check.in_range("scale", self.scale, 0.0, 1.0, "-", hi_open=False)

@@ -158,8 +158,8 @@ class PoreFluid:
         threshold = _BOUNDARY_DEFAULT_THRESHOLD[self.boundary] if self.boundary_threshold is None else self.boundary_threshold
         set_(self, "boundary_threshold", check.positive("fluid.boundary_threshold", threshold, "-"))
         set_(self, "interval", check.whole("fluid.interval", self.interval, what=" of DEM steps"))
-        set_(self, "cavitation", bool(self.cavitation))
-        set_(self, "boundary_force", bool(self.boundary_force))
+        set_(self, "cavitation", check.flag("fluid.cavitation", self.cavitation))
+        set_(self, "boundary_force", check.flag("fluid.boundary_force", self.boundary_force))
 
     @property
     def diffusivity(self) -> float:
