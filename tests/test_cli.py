@@ -87,3 +87,44 @@ def test_calibrate_refuses_bad_targets_and_options_before_any_trial(tmp_path):
             main(["calibrate", *argv, "--out", str(tmp_path / "cal")])
         assert message in str(e.value)
     assert not (tmp_path / "cal").exists()
+
+
+@pytest.fixture
+def no_packing(monkeypatch):
+    """Packing a specimen fails the test: what is refused must be refused before any work."""
+    def pack(*args, **kw):
+        raise AssertionError("a specimen was packed")
+
+    monkeypatch.setattr("smsdem.specimen.Specimen.pack", pack)
+
+
+def test_an_out_that_is_a_file_is_refused_before_any_work(tmp_path, no_packing):
+    taken = tmp_path / "taken"
+    taken.write_text("")
+    case = tmp_path / "case.toml"
+    case.write_text("scale = 0.05\n")
+    targets = tmp_path / "targets.toml"
+    targets.write_text("ucs_pa = 33.73e6\ntensile_strength_pa = 3.84e6\nyoung_modulus_pa = 9.85e9\n")
+    cases = tmp_path / "cases.toml"
+    cases.write_text("[base]\nscale = 0.05\n[product]\npressure = [0, 1e6]\n")
+    for argv in (["cut"], ["run", str(case)], ["lab", "ucs"], ["lab", "brazilian"], ["lab", "biaxial"], ["paper"],
+                 ["calibrate", "--targets", str(targets)], ["sweep", str(cases), "--workers", "1"]):
+        with pytest.raises(SystemExit, match=f"^smsdem {argv[0]}.*: --out: {taken} is a file, not a folder$"):
+            main([*argv, "--out", str(taken)])
+    own = tmp_path / "own.toml"
+    own.write_text(f"out = '{taken}'\n[base]\nscale = 0.05\n[product]\npressure = [0, 1e6]\n")
+    with pytest.raises(SystemExit, match=f"^smsdem sweep: out: {taken} is a file"):
+        main(["sweep", str(own), "--workers", "1"])
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["lab", "ucs", "--width", "10", "--height", "20"], "smsdem lab ucs: outline: a 10 x 20 m shape holds"),
+    (["lab", "brazilian", "--jaw-ratio", "0.5"], "smsdem lab brazilian: jaw_ratio: the jaws must be wider"),
+    (["sweep", "{cases}", "--retries", "-1"], "smsdem sweep: retries: a whole number >= 0"),
+])
+def test_a_refused_value_is_one_line_not_a_traceback(argv, message, tmp_path):
+    cases = tmp_path / "cases.toml"
+    cases.write_text("[base]\nscale = 0.05\n[product]\npressure = [0, 1e6]\n")
+    with pytest.raises(SystemExit) as e:
+        main([a.format(cases=cases) for a in argv] + ["--out", str(tmp_path / "out")])
+    assert str(e.value).startswith(message)

@@ -21,12 +21,20 @@ from .units import quantity
 DEFAULT_CUT = {"rock": "black", "pressure": "20MPa", "scale": 0.2, "speed": 1.0}
 
 
-def _save(out_dir, result, summary: dict, curves: dict) -> Path:
+def _folder(path, option: str = "--out") -> Path:
+    """`path` as a result folder, refused before any work when it is a file: making the folder
+    would fail only once the run is over."""
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"{option}: {out} is a file, not a folder")
+    return out
+
+
+def _save(out: Path, result, summary: dict, curves: dict) -> Path:
     """Write each curve (file name -> (CSV header, columns)), summary.json and the lab test's figures
-    (figures/*.png) of `result` into `out_dir`."""
+    (figures/*.png) of `result` into `out`."""
     from .lab_figures import save_lab_figures
 
-    out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     for name, (header, columns) in curves.items():
         np.savetxt(out / name, np.column_stack(columns), delimiter=",", comments="", header=header)
@@ -38,6 +46,7 @@ def _save(out_dir, result, summary: dict, curves: dict) -> Path:
 def _lab_ucs(args) -> int:
     from .lab import platen_keyword, uniaxial_compression
 
+    out = _folder(args.out)
     result = uniaxial_compression(
         ROCKS[args.rock], width=args.width, height=args.height, seed=args.seed, **platen_keyword(args.platen_speed),
         progress=not args.quiet,
@@ -45,7 +54,7 @@ def _lab_ucs(args) -> int:
     s = result.summary()
     curve = ("axial_strain,lateral_strain,axial_stress_pa,cracks_tensile,cracks_shear",
              [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear])
-    out = _save(args.out, result, s, {"curve.csv": curve})
+    _save(out, result, s, {"curve.csv": curve})
     print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f}; "
           f"wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
@@ -70,11 +79,12 @@ def _jaw_ratio(text: str) -> float | None:
 def _lab_brazilian(args) -> int:
     from .lab import brazilian, platen_keyword
 
+    out = _folder(args.out)
     result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
     curve = ("closure_m,force_n_per_m,cracks_tensile,cracks_shear",
              [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
-    out = _save(args.out, result, result.summary(), {"curve.csv": curve})
+    _save(out, result, result.summary(), {"curve.csv": curve})
     print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
 
@@ -82,12 +92,13 @@ def _lab_brazilian(args) -> int:
 def _lab_biaxial(args) -> int:
     from .lab import biaxial, platen_keyword
 
+    out = _folder(args.out)
     confining = _stresses("lab biaxial", args.confining)
     result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
     header = "axial_strain,axial_stress_pa,confining_stress_pa,cracks_tensile,cracks_shear"
     s = result.summary()
-    out = _save(args.out, result, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
+    _save(out, result, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
     fit = ("no Mohr-Coulomb fit" if s["envelope_cohesion_pa"] is None else
            f"envelope c {s['envelope_cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg")
@@ -115,7 +126,7 @@ def _calibrate(args) -> int:
         raise SystemExit(f"smsdem calibrate: --specimens: at least 1, got {args.specimens}")
     if args.disks is not None and args.disks < 1:
         raise SystemExit(f"smsdem calibrate: --disks: at least 1, got {args.disks}")
-    out = Path(args.out)
+    out = _folder(args.out)
     out.mkdir(parents=True, exist_ok=True)
     with _executor("calibrate", args.scheduler, _workers(args, "calibrate")) as executor:
         result = calibrate(ROCKS[args.start], targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
@@ -193,7 +204,7 @@ def _common(parser) -> None:
 
 def _add_lab(commands) -> None:
     lab = commands.add_parser("lab", help="virtual lab tests on a bonded specimen")
-    tests = lab.add_subparsers(title="tests", metavar="TEST", required=True)
+    tests = lab.add_subparsers(title="tests", metavar="TEST", required=True, dest="test")
     ucs = tests.add_parser("ucs", help="uniaxial compression between rigid platens: UCS, E, nu")
     _common(ucs)
     ucs.add_argument("--width", type=_si("m"), default=0.025, help="specimen width, m or e.g. 25mm (default: the paper's 0.025)")
@@ -229,28 +240,16 @@ def _report(result, out) -> None:
               f"{engage * 1e3:.2f} mm on; cut further with --distance", file=sys.stderr)
 
 
-def _checkpoint_every(args) -> float:
-
-    try:
-        return quantity("--checkpoint-every", args.checkpoint_every, "s")
-    except ValueError as e:
-        raise SystemExit(f"smsdem: {e}")
-
-
 def _run_case(case, out, args) -> int:
     from .errors import DivergenceError
 
     try:
         result = case.run(out, progress=True, resume=bool(args.resume),
-                          checkpoint_every=_checkpoint_every(args))
+                          checkpoint_every=quantity("--checkpoint-every", args.checkpoint_every, "s"))
     except DivergenceError as e:
         before = f", and {e.checkpoint} holds the state from before it" if e.checkpoint else ""
         print(f"smsdem: the run diverged: {e}; the records up to then are in {out}{before}", file=sys.stderr)
         return 4
-    except ValueError as e:
-        # Refused when the simulation was built, from the packed specimen (a permeability too high
-        # for its explicit diffusion): before any step, and before the folder is written.
-        raise SystemExit(f"smsdem: {e}") from None
     _report(result, out)
     return 130 if result.run["interrupted"] else 0
 
@@ -264,18 +263,15 @@ def _cut(args) -> int:
         if any(v is not None for v in given.values()) or args.dry:
             raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options")
         try:
-            return _run_case(Case.from_folder(args.resume), Path(args.resume), args)
+            case = Case.from_folder(args.resume)
         except ValueError as e:
             raise SystemExit(f"smsdem cut: --resume: {e}")
+        return _run_case(case, Path(args.resume), args)
     values = {**DEFAULT_CUT, **{k: v for k, v in given.items() if v is not None}}
     if args.dry:
         # A dry rock feels no water pressure: the default one is left out; one given is refused.
         values.update(dry=True, pressure=given["pressure"] or 0.0)
-    try:
-        case = Case.from_mapping(values)
-    except ValueError as e:
-        raise SystemExit(f"smsdem cut: {e}")
-    return _run_case(case, Path(args.out), args)
+    return _run_case(Case.from_mapping(values), _folder(args.out), args)
 
 
 def _run(args) -> int:
@@ -285,18 +281,16 @@ def _run(args) -> int:
         case = Case.from_toml(args.case, **({} if args.scale is None else {"scale": args.scale}))
     except (ValueError, OSError, tomllib.TOMLDecodeError) as e:
         raise SystemExit(f"smsdem run: {args.case}: {e}")
-    return _run_case(case, Path(args.out or Path(args.case).stem), args)
+    return _run_case(case, _folder(args.out or Path(args.case).stem), args)
 
 
 def _paper(args) -> int:
     from .paper import check_seeds, study
 
-    try:
-        scale = quantity("--scale", args.scale, "-")
-        if not 0 < scale <= 1:
-            raise ValueError(f"--scale: must be in (0, 1], got {scale}")
-    except ValueError as e:
-        raise SystemExit(f"smsdem paper: {e}")
+    scale = quantity("--scale", args.scale, "-")
+    if not 0 < scale <= 1:
+        raise ValueError(f"--scale: must be in (0, 1], got {scale}")
+    out = _folder(args.out)
     try:
         seeds = check_seeds([int(v) for v in args.seeds.split(",")])
     except ValueError:
@@ -305,7 +299,7 @@ def _paper(args) -> int:
         raise SystemExit(f"smsdem paper: --reference: {args.reference} holds no summary.json of a run")
     try:
         with _executor("paper", args.scheduler) as executor:
-            report = study(scale, args.out, seeds=seeds, threads=args.threads, progress=not args.quiet, reference=args.reference,
+            report = study(scale, out, seeds=seeds, threads=args.threads, progress=not args.quiet, reference=args.reference,
                            backend=args.backend, executor=executor, workers=_workers(args, "paper"))
     except KeyboardInterrupt:
         print(f"smsdem paper: stopped; the runs so far are in {args.out}, and the same command goes on from there",
@@ -376,7 +370,7 @@ def _sweep(args) -> int:
         cases = expand(spec)
     except (OSError, tomllib.TOMLDecodeError, ValueError) as e:
         raise SystemExit(f"smsdem sweep: {args.file}: {e}")
-    out = Path(args.out or spec.get("out") or Path("runs") / Path(args.file).stem)
+    out = _folder(args.out or spec.get("out") or Path("runs") / Path(args.file).stem, "--out" if args.out else "out")
     workers = _workers(args, "sweep")
     try:
         with _executor("sweep", args.scheduler) as executor:
@@ -384,8 +378,6 @@ def _sweep(args) -> int:
     except KeyboardInterrupt:
         print(f"smsdem sweep: stopped; the same command goes on from {out}", file=sys.stderr)
         return 130
-    except ValueError as e:
-        raise SystemExit(f"smsdem sweep: {e}")
     print(f"{len(result.rows) - len(result.failed)} of {len(result.rows)} cases done; wrote {result.table}")
     return 3 if result.failed else 0
 
@@ -397,7 +389,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"smsdem {__version__}")
     # Each command's parser sets `run`, a function of the parsed arguments returning the exit code.
-    commands = parser.add_subparsers(title="commands", metavar="COMMAND")
+    commands = parser.add_subparsers(title="commands", metavar="COMMAND", dest="command")
     _add_cutting(commands)
     _add_lab(commands)
     _add_calibrate(commands)
@@ -411,4 +403,10 @@ def main(argv: list[str] | None = None) -> int:
     if run is None:
         parser.print_help(sys.stdout)
         return 0
-    return run(args)
+    try:
+        return run(args)
+    except ValueError as e:
+        # A value refused (the error names it and its unit; a cut's, at the latest when its
+        # simulation is built, before any step): one line, as argparse's own refusals.
+        command = " ".join(filter(None, (args.command, getattr(args, "test", None))))
+        raise SystemExit(f"smsdem {command}: {e}") from None
