@@ -128,3 +128,8 @@ def test_a_refused_value_is_one_line_not_a_traceback(argv, message, tmp_path):
     with pytest.raises(SystemExit) as e:
         main([a.format(cases=cases) for a in argv] + ["--out", str(tmp_path / "out")])
     assert str(e.value).startswith(message)
+
+
+def test_a_checkpoint_interval_of_zero_is_refused_before_packing(tmp_path, no_packing):
+    with pytest.raises(SystemExit, match=r"^smsdem cut: checkpoint_every: must be > 0 \(s\), got 0\.0$"):
+        main(["cut", "--checkpoint-every", "0", "--out", str(tmp_path / "run")])

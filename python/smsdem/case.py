@@ -164,6 +164,7 @@ class Case:
         from .io import write_json
         from .simulation import Simulation
 
+        every = check.positive("checkpoint_every", checkpoint_every, "s")  # before the packing, which takes minutes
         out = None if out is None else Path(out)
         checkpoint = None if out is None else out / CHECKPOINT
         sim = None
@@ -177,7 +178,7 @@ class Case:
             out.mkdir(parents=True, exist_ok=True)
             write_json(out / CASE_FILE, asdict(self))
             sim._case.flush = lambda s: self._flush(s, out)
-            sim._case.flush_every = check.positive("checkpoint_every", checkpoint_every, "s")
+            sim._case.flush_every = every
         try:
             result = sim.resume(progress=progress) if sim._case.goal is not None else sim.run(distance=self.distance, progress=progress)
         except DivergenceError as e:
