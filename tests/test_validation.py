@@ -147,3 +147,11 @@ def test_a_flag_is_a_bool_not_anything_truthy(make, name, value):
     # bool("false") is True: a word or a number taken for a flag would silently flip it.
     with pytest.raises(ValueError, match=rf"^{name}: true or false, got {value!r}"):
         make(value)
+
+
+def test_a_cut_run_needs_a_distance_or_a_duration_and_not_both():
+    sim = sd.Simulation(sd.Specimen.rectangle(0.012, 0.006, "black", seed=1), sd.Cutter.wedge(depth=0.001))
+    with pytest.raises(ValueError, match=r"^run: give distance \(m\) or duration \(s\): how far or how long to cut$"):
+        sim.run(progress=False)
+    with pytest.raises(ValueError, match=r"^run: .*not both"):
+        sim.run(1e-3, distance=1e-3)
