@@ -155,3 +155,9 @@ def test_a_cut_run_needs_a_distance_or_a_duration_and_not_both():
         sim.run(progress=False)
     with pytest.raises(ValueError, match=r"^run: .*not both"):
         sim.run(1e-3, distance=1e-3)
+
+
+def test_a_missing_checkpoint_is_said_to_be_missing_not_damaged(tmp_path):
+    missing = tmp_path / "missing.npz"
+    with pytest.raises(FileNotFoundError, match=rf"^{missing}: no such file$"):
+        sd.Simulation.load_checkpoint(missing)

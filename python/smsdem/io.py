@@ -131,7 +131,9 @@ _DAMAGED = (OSError, EOFError, KeyError, TypeError, ValueError, SyntaxError, tok
 @contextlib.contextmanager
 def reading_npz(path: Path, what: str):
     """Open the .npz at `path`; any damage found while reading it inside the block becomes a
-    ValueError naming the file and `what` it should have been."""
+    ValueError naming the file and `what` it should have been; a missing file, FileNotFoundError."""
+    if not path.exists():
+        raise FileNotFoundError(f"{path}: no such file")
     if not zipfile.is_zipfile(path):
         raise ValueError(f"{path}: not a readable {what} (not an .npz archive)")
     try:

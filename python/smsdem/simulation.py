@@ -325,7 +325,7 @@ class Simulation:
     @classmethod
     def load_checkpoint(cls, path, backend: str | None = None) -> "Simulation":
         """The simulation saved by `save_checkpoint`, its fluid passes on `backend` (default: as
-        the saved one asked); a damaged or foreign file raises ValueError."""
+        the saved one asked); a damaged or foreign file raises ValueError, a missing one FileNotFoundError."""
         from . import checkpoint
 
         return checkpoint.load(path, backend)
