@@ -133,3 +133,25 @@ def test_a_refused_value_is_one_line_not_a_traceback(argv, message, tmp_path):
 def test_a_checkpoint_interval_of_zero_is_refused_before_packing(tmp_path, no_packing):
     with pytest.raises(SystemExit, match=r"^smsdem cut: checkpoint_every: must be > 0 \(s\), got 0\.0$"):
         main(["cut", "--checkpoint-every", "0", "--out", str(tmp_path / "run")])
+
+
+TINY = ["--scale", "0.05", "--distance", "0.5mm"]
+
+
+def test_resuming_a_finished_run_says_so_and_runs_nothing(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["cut", *TINY, "--out", str(out)]) == 0
+    stamp = (out / "summary.json").stat().st_mtime_ns
+    capsys.readouterr()
+    assert main(["cut", "--resume", str(out)]) == 0
+    assert capsys.readouterr().out == f"smsdem: the run in {out} is already complete; nothing to resume\n"
+    assert (out / "summary.json").stat().st_mtime_ns == stamp
+
+
+def test_resuming_without_a_checkpoint_says_the_run_starts_afresh(tmp_path, capsys):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "case.json").write_text(json.dumps({"scale": 0.05, "distance": 0.0005}))
+    assert main(["cut", "--resume", str(out)]) == 0
+    assert f"smsdem: no checkpoint in {out}: the run starts afresh" in capsys.readouterr().err
+    assert not json.loads((out / "summary.json").read_text())["interrupted"]

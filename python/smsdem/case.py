@@ -29,6 +29,16 @@ CASE_FILE, CHECKPOINT = "case.json", "checkpoint.npz"
 _UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "snapshot_interval": "s", "permeability": "m^2"}
 
 
+def finished(folder: Path) -> dict | None:
+    """The summary of a case run to its end into `folder`, else None (none run there, or one
+    interrupted, whose summary says so, or diverged)."""
+    try:
+        s = json.loads((folder / "summary.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return None if s.get("interrupted", True) or s.get("error") else s
+
+
 @dataclass(frozen=True)
 class Case:
     """One cutting run.

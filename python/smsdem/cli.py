@@ -241,8 +241,15 @@ def _report(result, out) -> None:
 
 
 def _run_case(case, out, args) -> int:
+    from .case import CHECKPOINT, finished
     from .errors import DivergenceError
 
+    if args.resume:
+        if finished(out) is not None:
+            print(f"smsdem: the run in {out} is already complete; nothing to resume")
+            return 0
+        if not (out / CHECKPOINT).exists():
+            print(f"smsdem: no checkpoint in {out}: the run starts afresh", file=sys.stderr)
     try:
         result = case.run(out, progress=True, resume=bool(args.resume),
                           checkpoint_every=quantity("--checkpoint-every", args.checkpoint_every, "s"))

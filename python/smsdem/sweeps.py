@@ -14,7 +14,6 @@ from __future__ import annotations
 import concurrent.futures as cf
 import csv
 import itertools
-import json
 import multiprocessing
 import os
 import traceback
@@ -22,7 +21,7 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 from . import _validate as check
-from .case import Case
+from .case import Case, finished
 from .io import write_json
 
 TABLE = "sweep.csv"
@@ -82,15 +81,6 @@ def _as_case(case) -> Case:
     if isinstance(case, dict):
         return Case.from_mapping(case)
     raise ValueError(f"cases: expected smsdem.Case objects or mappings of their fields, got {type(case).__name__}")
-
-
-def finished(folder: Path) -> dict | None:
-    """The summary of a case run to its end into `folder`, else None."""
-    try:
-        s = json.loads((folder / "summary.json").read_text())
-    except (OSError, ValueError):
-        return None
-    return None if s.get("interrupted", True) or s.get("error") else s
 
 
 class CaseInterrupted(RuntimeError):
