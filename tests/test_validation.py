@@ -161,3 +161,11 @@ def test_a_missing_checkpoint_is_said_to_be_missing_not_damaged(tmp_path):
     missing = tmp_path / "missing.npz"
     with pytest.raises(FileNotFoundError, match=rf"^{missing}: no such file$"):
         sd.Simulation.load_checkpoint(missing)
+
+
+def test_a_case_given_a_rock_object_says_it_takes_a_preset_name_and_where_a_rock_goes():
+    with pytest.raises(ValueError, match=r"^rock: a Case takes a preset's name, one of black, .* got the Rock 'black'; "
+                                         r"a smsdem\.Rock of your own goes to smsdem\.Simulation\(smsdem\.Specimen"):
+        sd.Case(rock=sd.BLACK)
+    with pytest.raises(ValueError, match=r"^rock: a Case takes a preset's name, .* got 'granite'"):
+        sd.Case(rock="granite")

@@ -14,7 +14,7 @@ from ._core import MAX_THREADS
 from . import _validate as check
 from . import backend as backends
 from .cutting import max_cut
-from .materials import ROCKS, SEAWATER
+from .materials import ROCKS, SEAWATER, Rock
 from .specimen import MIN_SPAN_RADII
 from .units import quantity
 
@@ -46,7 +46,8 @@ class Case:
     Parameters
     ----------
     rock : str
-        A name in smsdem.materials.ROCKS ("black", "white", "paper-black", "paper-white").
+        A name in smsdem.materials.ROCKS ("black", "white", "paper-black", "paper-white"); a
+        smsdem.Rock of one's own goes to Simulation(Specimen.rectangle(...), cutter) instead.
     pressure : float
         Ambient (gauge) water pressure, Pa, >= 0; 0 for a dry case (the pressure acts through the
         pore water).
@@ -92,7 +93,11 @@ class Case:
         set_ = object.__setattr__
         backends.check(self.backend)
         if not isinstance(self.rock, str) or self.rock not in ROCKS:
-            raise ValueError(f"rock: one of {', '.join(sorted(ROCKS))}, got {self.rock!r}")
+            # A case is saved as case.json and resumed from it: it names its rock, as a case file does.
+            got = f"the Rock {self.rock.name!r}" if isinstance(self.rock, Rock) else repr(self.rock)
+            raise ValueError(f"rock: a Case takes a preset's name, one of {', '.join(sorted(ROCKS))}, got {got}; a "
+                             "smsdem.Rock of your own goes to smsdem.Simulation(smsdem.Specimen.rectangle(width, height, "
+                             "rock), cutter)")
         for name, unit in _UNITS.items():
             value = getattr(self, name)
             if value is not None:
