@@ -30,7 +30,7 @@ def test_quantities_take_si_numbers_or_unit_suffixes(text, unit, expected):
     (["--pressure", "abc"], "pressure: expected a number in Pa"),
     (["--pressure", "20mm"], "pressure: unknown unit 'mm'"),
     (["--speed", "-1"], "speed: must be > 0"),
-    (["--scale", "2"], "scale: must be in"),
+    (["--scale", "2"], "scale: must be in (0, 1] (-), got 2.0"),
     (["--distance", "2m"], "distance: cutting 2.0 m would bring the tool to the fixed right edge"),
     (["--permeability", "1mm"], "permeability: unknown unit 'mm'"),
     (["--scale", "0.05", "--permeability", "1e-8"], "fluid.permeability: k = 1.000e-8 m^2 gives a pressure diffusivity"),
@@ -41,6 +41,11 @@ def test_cut_rejects_bad_values_naming_them(argv, message, tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         main(["cut", *argv, "--out", str(tmp_path / "run")])
     assert message in str(e.value) and not (tmp_path / "run").exists()
+
+
+def test_paper_refuses_a_scale_of_zero_saying_the_range(tmp_path):
+    with pytest.raises(SystemExit, match=r"^smsdem paper: --scale: must be in \(0, 1\] \(-\), got 0\.0$"):
+        main(["paper", "--scale", "0", "--out", str(tmp_path / "paper")])
 
 
 def test_run_refuses_unknown_keys_in_a_case_file(tmp_path):

@@ -169,3 +169,13 @@ def test_a_case_given_a_rock_object_says_it_takes_a_preset_name_and_where_a_rock
         sd.Case(rock=sd.BLACK)
     with pytest.raises(ValueError, match=r"^rock: a Case takes a preset's name, .* got 'granite'"):
         sd.Case(rock="granite")
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: sd.Case(scale=0), r"^scale: must be in \(0, 1\] \(-\), got 0\.0$"),
+    (lambda: sd.Case(scale=20), r"^scale: must be in \(0, 1\] \(-\), got 20\.0$"),
+    (lambda: sd.Cutter(tip_angle=0), r"^cutter\.tip_angle: must be in \(0, 180\) \(degrees\), got 0\.0$"),
+])
+def test_a_range_open_at_zero_says_so(make, message):
+    with pytest.raises(ValueError, match=message):
+        make()

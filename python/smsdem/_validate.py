@@ -73,11 +73,11 @@ def density(name: str, value) -> float:
     return v
 
 
-def in_range(name: str, value, lo: float, hi: float, unit: str, *, hi_open: bool = True) -> float:
+def in_range(name: str, value, lo: float, hi: float, unit: str, *, lo_open: bool = False, hi_open: bool = True) -> float:
     v = number(name, value, unit)
-    if v < lo or (v >= hi if hi_open else v > hi):
-        closing = ")" if hi_open else "]"
-        raise ValueError(f"{name}: must be in [{lo}, {hi}{closing} ({unit}), got {v}")
+    if (v <= lo if lo_open else v < lo) or (v >= hi if hi_open else v > hi):
+        opening, closing = "(" if lo_open else "[", ")" if hi_open else "]"
+        raise ValueError(f"{name}: must be in {opening}{lo:g}, {hi:g}{closing} ({unit}), got {v}")
     return v
 
 

@@ -105,9 +105,7 @@ class Case:
         set_(self, "dry", check.flag("dry", self.dry))
         check.non_negative("pressure", self.pressure, "Pa")
         check.positive("speed", self.speed, "m/s")
-        check.in_range("scale", self.scale, 0.0, 1.0, "-", hi_open=False)
-        if self.scale == 0.0:
-            raise ValueError("scale: must be > 0, got 0.0")
+        check.in_range("scale", self.scale, 0.0, 1.0, "-", lo_open=True, hi_open=False)
         if self.distance is None:
             set_(self, "distance", PAPER_DISTANCE * self.scale)
         check.positive("distance", self.distance, "m")

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from . import _validate as check
 from .backend import BACKENDS
 from .io import write_json as _write_json
 from .materials import ROCKS
@@ -294,9 +295,7 @@ def _run(args) -> int:
 def _paper(args) -> int:
     from .paper import check_seeds, study
 
-    scale = quantity("--scale", args.scale, "-")
-    if not 0 < scale <= 1:
-        raise ValueError(f"--scale: must be in (0, 1], got {scale}")
+    scale = check.in_range("--scale", quantity("--scale", args.scale, "-"), 0.0, 1.0, "-", lo_open=True, hi_open=False)
     out = _folder(args.out)
     try:
         seeds = check_seeds([int(v) for v in args.seeds.split(",")])

@@ -58,9 +58,7 @@ class Cutter:
 
     def __post_init__(self):
         set_ = object.__setattr__
-        set_(self, "tip_angle", check.in_range("cutter.tip_angle", self.tip_angle, 0.0, 180.0, "degrees"))
-        if self.tip_angle == 0.0:
-            raise ValueError("cutter.tip_angle: must be > 0 (degrees), got 0.0")
+        set_(self, "tip_angle", check.in_range("cutter.tip_angle", self.tip_angle, 0.0, 180.0, "degrees", lo_open=True))
         set_(self, "inclination", check.in_range("cutter.inclination", self.inclination, 0.0, 90.0, "degrees"))
         set_(self, "depth", check.positive("cutter.depth", self.depth, "m"))
         set_(self, "speed", check.positive("cutter.speed", self.speed, "m/s"))
