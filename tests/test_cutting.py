@@ -120,6 +120,8 @@ def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut):
     stretch = np.diff(r.distance, prepend=0.0)
     assert e["boundary_work"] == pytest.approx((r.tool_force[:, 0] * stretch).sum(), rel=1e-3)
     assert s["backend"] == "cpu" and s["particles"] == len(sim)
+    # The largest engaged force bounds every peak and the mean.
+    assert s["max_force_n_per_m"] >= max(r.tool_force[r.peaks, 0].max(), s["mean_force_n_per_m"])
 
 
 def test_a_result_prints_as_its_numbers_not_its_arrays(cut):
@@ -188,6 +190,12 @@ def test_ctrl_c_stops_cleanly_and_keeps_the_records(block, monkeypatch):
     assert r.run["interrupted"] is True
     assert 0 < r.cut_distance < 0.003
     assert len(r.time) > 0 and r.snapshots[-1].time == sim.time
+    # Resumed, the bar counts the whole cut and starts where the first run stopped.
+    bars = []
+    monkeypatch.setattr(sd.cutting, "_progress", lambda total, done, progress: bars.append((total, done)))
+    sim.resume(progress=True)
+    step_mm = sim.dt * 1.0 * 1e3  # the cut's length is a whole number of steps at 1 m/s
+    assert bars == [(pytest.approx(3.0, abs=step_mm), pytest.approx(r.cut_distance * 1e3))]  # mm
 
 
 def test_bad_cutting_input_is_refused_before_any_work(block):

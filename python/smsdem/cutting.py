@@ -184,8 +184,11 @@ class CuttingCase:
         per_snapshot = max(1, round(self.snapshot_interval / sim.dt))
         # Chunks of about a thousandth of the run: the bar moves and Ctrl-C is answered promptly.
         chunk = max(1, min(per_snapshot, steps // 1000, 20_000))
-        bar = _progress(steps * sim.dt * self.cutter.speed, progress)
-        since_snapshot = (sim.steps - round(self.settled_at / sim.dt)) % per_snapshot
+        settled = round(self.settled_at / sim.dt)
+        # The bar counts the whole cut, so a resumed run starts it where the checkpoint was.
+        mm_per_step = sim.dt * self.cutter.speed * 1e3
+        bar = _progress((self.goal - settled) * mm_per_step, (sim.steps - settled) * mm_per_step, progress)
+        since_snapshot = (sim.steps - settled) % per_snapshot
         done, started = 0, clock.perf_counter()
         if self.flush is not None:
             # A checkpoint at once, so that whenever the run diverges or dies the folder holds a
@@ -209,16 +212,17 @@ class CuttingCase:
                     # refresh=False: the bar redraws at its own pace (mininterval), not every chunk.
                     bar.set_postfix_str(f"{rate:,.0f} steps/s, {sim._engine.crack_count} cracks", refresh=False)
                     # Clamped: the advance in mm, summed in floating point, may pass the rounded total.
-                    bar.update(min(k * sim.dt * self.cutter.speed * 1e3, bar.total - bar.n))
+                    bar.update(min(k * mm_per_step, bar.total - bar.n))
         finally:
             if bar is not None:
                 bar.close()
 
 
-def _progress(distance: float, progress: bool):
+def _progress(total: float, done: float, progress: bool):
+    """A bar of the cut in mm: `total` mm, `done` of them already cut."""
     if not progress:
         return None
     from tqdm import tqdm
 
-    return tqdm(total=round(distance * 1e3, 6), unit="mm", desc="cut", dynamic_ncols=True, mininterval=1.0,
+    return tqdm(total=round(total, 6), initial=round(done, 6), unit="mm", desc="cut", dynamic_ncols=True, mininterval=1.0,
                 bar_format="{desc} {n:.2f}/{total:.2f} mm |{bar}| {elapsed}<{remaining} {postfix}")

@@ -115,6 +115,14 @@ class Result:
         p = self.peaks
         return float(self.tool_force[p, 0].mean()) if len(p) else float("nan")
 
+    @property
+    def max_force(self) -> float:
+        """The largest Fx over the engaged cut, N/m (nan before engagement): the load a pick must
+        bear, which the mean of the peaks can hide when a few breakthroughs stand far above the
+        rest (benchmarks/RESULTS.md, "The first touch cracks the block")."""
+        e = self.engaged
+        return float(self.tool_force[e, 0].max()) if e.any() else float("nan")
+
     # -- cracks, fragments, energy ----------------------------------------------------------------
 
     def crack_counts(self) -> dict[str, np.ndarray]:
@@ -194,6 +202,7 @@ class Result:
             "mean_normal_force_n_per_m": self.mean_normal_force,
             "mean_peak_force_n_per_m": self.mean_peak_force,
             "peaks": int(len(self.peaks)),
+            "max_force_n_per_m": self.max_force,
             "peak_method": analysis.PEAK_METHOD,
             "specific_energy_j_per_m3": self.specific_energy(),
             "removed_area_m2": self.removed_area,
