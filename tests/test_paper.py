@@ -33,6 +33,9 @@ def _rows(slope_black=1.5):
                 "mean_force_n_per_m": (10 + slope * p) * 1e3, "mean_peak_force_n_per_m": (20 + slope * p) * 1e3,
                 "specific_energy_j_per_m3": (1 + 0.1 * p) * 1e6, "cracks_tensile": 100 + k, "cracks_shear": 10,
                 "tensile_shear_ratio": (100 + k) / 10, "fragments": 5 + k, "fragments_of_one_grain": 2, "fragment_area_d50_m2": 1e-5 / (1 + k),
+                # The first touch cracks the 24 mm block 20 mm down at 30 MPa, 6 mm at the others.
+                "cracks_before_engagement": 55, "startup_crack_depth_m": 0.020 if p == 30 else 0.006,
+                "case": {"height_m": 0.024},
             })
     return rows
 
@@ -46,6 +49,9 @@ def test_the_report_states_the_trends_the_fits_and_the_theory(tmp_path):
     assert "chips finer at 30 MPa than at 0 MPa (area-weighted median chip, d50): **yes**" in text
     assert "| black | 10 | 25.00 | 35.00 | 175.0 | 76.0 |" in text
     assert "Nishimatsu" in text and "Evans" in text
+    # 55 of each run's 110-113 cracks before the engagement.
+    assert ("- The tool's first touch: in 2 of 8 runs its cracks reached more than halfway down the block before "
+            "the cut engaged, and 49% of all the cracks formed before then.") in text
     for name in ("crack_ratio_vs_pressure", "force_vs_pressure", "specific_energy_vs_pressure"):
         assert (tmp_path / "figures" / f"{name}.png").is_file()
 

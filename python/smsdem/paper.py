@@ -164,10 +164,25 @@ def _table(rows, scale) -> list[str]:
     return lines
 
 
-def _disagreements(rows, scale, seeds) -> list[str]:
-    """Where this model departs from the paper, with the numbers of this study and the reasons known."""
+def _startup(runs) -> str:
+    """How many of the study's `runs` (one summary row each) the tool's first touch cracked more than
+    halfway down before the cut engaged, and the share of all cracks that formed before then."""
+    through = sum((r["startup_crack_depth_m"] or 0.0) > 0.5 * r["case"]["height_m"] for r in runs)
+    cracks = sum(r["cracks_tensile"] + r["cracks_shear"] for r in runs)
+    share = sum(r["cracks_before_engagement"] for r in runs) / cracks if cracks else 0.0
+    return (f"- The tool's first touch: in {through} of {len(runs)} runs its cracks reached more than halfway down "
+            f"the block before the cut engaged, and {share:.0%} of all the cracks formed before then. The intact "
+            "rock holds the tip's one grain at about 100 kN/m, many times what cutting theory gives at a shallow "
+            "cut, then cracks through to the fixed base, and the cut that follows is of the broken block: the "
+            "crack counts, chips and SE include that damage, and the trends compare blocks broken at the start "
+            "(benchmarks/RESULTS.md, \"The first touch cracks the block\").")
+
+
+def _disagreements(rows, scale, seeds, runs) -> list[str]:
+    """Where this model departs from the paper, with the numbers of this study (`rows` the means
+    over seeds, `runs` every run) and the reasons known."""
     by = {(r["rock"], round(r["ambient_pressure_pa"] / 1e6)): r for r in rows}
-    lines = []
+    lines = [_startup(runs)]
     for rock in ROCK_NAMES:
         a, b = PAPER_FITS[rock]
         paper_rise = (a * 30 + b) / b
@@ -270,7 +285,7 @@ def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
         *(["## Spread over packing seeds (mean +- sample standard deviation)", "", *_spread(means), ""] if len(seeds) > 1 else []),
         "## Linear fits of force against ambient pressure", "", *fits, "",
         "## The paper's trends, as this model reproduces them (nothing tuned)", "", *_verdicts(means, rows), "",
-        "## Where the model disagrees with the paper, and why", "", *_disagreements(means, scale, seeds), "",
+        "## Where the model disagrees with the paper, and why", "", *_disagreements(means, scale, seeds, rows), "",
         "## Rock-cutting theory", "", *_theory(scale, means, reference), "",
         "## Figures", "", *[f"![{p.stem}](figures/{p.name})" for p in figures], "",
         *[f"- [{r['rock']} at {r['ambient_pressure_pa'] / 1e6:g} MPa{'' if len(seeds) == 1 else ', seed ' + str(r['seed'])}]"
