@@ -135,6 +135,17 @@ def test_a_refused_value_is_one_line_not_a_traceback(argv, message, tmp_path):
     assert str(e.value).startswith(message)
 
 
+@pytest.mark.parametrize("argv, message", [
+    (["cut", "--pressure", "20"], "smsdem cut: pressure: 20 Pa is implausibly small"),
+    (["lab", "biaxial", "--confining", "2,5"], "smsdem lab biaxial: confining: 2 Pa is implausibly small"),
+    (["lab", "brazilian", "--platen-speed", "25"], "smsdem lab brazilian: platen_speed: 25 m/s is faster"),
+])
+def test_pressures_and_platen_speeds_without_units_are_refused_before_packing(argv, message, tmp_path, no_packing):
+    with pytest.raises(SystemExit) as e:
+        main([*argv, "--out", str(tmp_path / "out")])
+    assert str(e.value).startswith(message)
+
+
 def test_a_checkpoint_interval_of_zero_is_refused_before_packing(tmp_path, no_packing):
     with pytest.raises(SystemExit, match=r"^smsdem cut: checkpoint_every: must be > 0 \(s\), got 0\.0$"):
         main(["cut", "--checkpoint-every", "0", "--out", str(tmp_path / "run")])

@@ -179,3 +179,22 @@ def test_a_case_given_a_rock_object_says_it_takes_a_preset_name_and_where_a_rock
 def test_a_range_open_at_zero_says_so(make, message):
     with pytest.raises(ValueError, match=message):
         make()
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda c: sd.Case(pressure=20), r"^pressure: 20 Pa is implausibly small for a water pressure; .*20 MPa is 20e6"),
+    (lambda c: sd.Case(pressure="20"), r"^pressure: 20 Pa is implausibly small"),
+    (lambda c: build(c, fluid=sd.SEAWATER, ambient_pressure=20), r"^ambient_pressure: 20 Pa is implausibly small"),
+    (lambda c: sd.lab.biaxial(sd.BLACK, (2, 5)), r"^confining: 2 Pa is implausibly small for a confining stress"),
+    (lambda c: sd.lab.brazilian(sd.BLACK, platen_speed=25), r"^platen_speed: 25 m/s is faster than a quasi-static test"),
+    (lambda c: sd.lab.uniaxial_compression(sd.BLACK, platen_speed=2.0), r"^platen_speed: 2 m/s is faster"),
+    (lambda c: sd.lab.biaxial(sd.BLACK, platen_speed=50), r"^platen_speed: 50 m/s .*50 mm/s is 0\.05 m/s"),
+])
+def test_a_pressure_or_platen_speed_typed_in_other_units_is_refused_with_a_hint(contact, make, message):
+    # 20 for 20 MPa ran at 20 Pa, and 25 for 25 mm/s closed the platens at 25 m/s.
+    with pytest.raises(ValueError, match=message):
+        make(contact)
+
+
+def test_a_kilopascal_and_up_and_zero_pressures_are_taken():
+    assert sd.Case(pressure=0).pressure == 0.0 and sd.Case(pressure="1kPa").pressure == 1e3

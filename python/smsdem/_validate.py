@@ -7,8 +7,9 @@ import math
 
 import numpy as np
 
-# Below this a modulus or strength in Pa is almost surely given in MPa or GPa by mistake.
+# Below this a modulus, strength or pressure in Pa is almost surely given in MPa or GPa by mistake.
 _SUSPICIOUS_PA = 1e3
+_EXPONENT = {"MPa": "e6", "GPa": "e9"}
 
 
 def number(name: str, value, unit: str) -> float:
@@ -52,14 +53,13 @@ def non_negative(name: str, value, unit: str) -> float:
     return v
 
 
-def pascals(name: str, value, *, allow_zero: bool = False) -> float:
-    """A modulus or strength in Pa, refusing values that look like MPa or GPa."""
+def pascals(name: str, value, *, allow_zero: bool = False, of: str = "rock", meant=("GPa", "MPa")) -> float:
+    """A modulus, strength or pressure of `of` in Pa, refusing values that look like given in the
+    units `meant` (the likeliest first: GPa for a modulus, MPa for a water pressure)."""
     v = non_negative(name, value, "Pa") if allow_zero else positive(name, value, "Pa")
     if 0 < v < _SUSPICIOUS_PA:
-        raise ValueError(
-            f"{name}: {v} Pa is implausibly small for rock; smsdem takes SI units "
-            f"(3.5 GPa is 3.5e9, 13.4 MPa is 13.4e6)"
-        )
+        hints = ", ".join(f"{v:g} {unit} is {v:g}{_EXPONENT[unit]}" for unit in meant)
+        raise ValueError(f"{name}: {v:g} Pa is implausibly small for {of}; smsdem takes SI units ({hints})")
     return v
 
 
@@ -73,7 +73,8 @@ def density(name: str, value) -> float:
     return v
 
 
-def in_range(name: str, value, lo: float, hi: float, unit: str, *, lo_open: bool = False, hi_open: bool = True) -> float:
+def in_range(name: str, value, lo: float, hi: float, unit: str, *, lo_open: bool = False,
+             hi_open: bool = True) -> float:
     v = number(name, value, unit)
     if (v <= lo if lo_open else v < lo) or (v >= hi if hi_open else v > hi):
         opening, closing = "(" if lo_open else "[", ")" if hi_open else "]"

@@ -156,10 +156,22 @@ def platen_keyword(platen_speed: float | None) -> dict:
     return {} if platen_speed is None else {"platen_speed": platen_speed}
 
 
+#: The fastest platens the quasi-static tests take, m/s: 40 times the uniaxial and Brazilian
+#: defaults and 20 times the biaxial's, at which halving the speed moves the strengths by under 1 %
+#: (benchmarks/rates.py). Nothing shows that the tests measure the rock's strength much faster, and
+#: 25 typed for 25 mm/s is the likelier mistake.
+MAX_PLATEN_SPEED = 1.0
+
+
 def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float) -> float:
     check.in_range("stop_fraction", stop_fraction, 0.0, 1.0, "-")
     check.positive("max_strain", max_strain, "-")
-    return check.positive("platen_speed", platen_speed, "m/s")
+    v = check.positive("platen_speed", platen_speed, "m/s")
+    if v > MAX_PLATEN_SPEED:
+        raise ValueError(f"platen_speed: {v:g} m/s is faster than a quasi-static test takes (at most "
+                         f"{MAX_PLATEN_SPEED:g} m/s; the defaults are 0.025 and 0.05); smsdem takes SI units "
+                         f"({v:g} mm/s is {v * 1e-3:g} m/s)")
+    return v
 
 
 def uniaxial_compression(
@@ -176,8 +188,8 @@ def uniaxial_compression(
     progress: bool = False,
 ) -> CompressionResult:
     """Compress a `width` x `height` (m) specimen of `rock` between two rigid frictionless platens
-    closing at `platen_speed` (m/s, both together; at the default, halving it moves BLACK's UCS by
-    0.1 %, benchmarks/rates.py) until the stress falls below `stop_fraction` of
+    closing at `platen_speed` (m/s, both together, at most MAX_PLATEN_SPEED; at the default, halving
+    it moves BLACK's UCS by 0.1 %, benchmarks/rates.py) until the stress falls below `stop_fraction` of
     its peak or the strain reaches `max_strain`. The paper's specimen is 25 x 50 mm (the default).
     `records` sets the expected number of curve points up to a strain of 1 %."""
     speed = _check_loading(platen_speed, stop_fraction, max_strain)
@@ -481,7 +493,7 @@ def biaxial(
     Mohr-Coulomb envelope (`mohr_coulomb_fit`; None when it cannot be fitted). The servo acts at
     every record: `records` per 1 % of strain.""" 
     speed = _check_loading(platen_speed, stop_fraction, max_strain)
-    confining = [check.positive("confining", s, "Pa") for s in confining]
+    confining = [check.pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in confining]
     if not confining:
         raise ValueError("confining: give at least one confining stress (Pa)")
     spec = specimen or Specimen.rectangle(width, height, rock, seed=seed)
