@@ -21,6 +21,8 @@ ANYTHING = st.one_of(
     st.lists(st.floats(allow_nan=True), max_size=3),
 )
 SETTINGS = settings(max_examples=60, deadline=None)
+# Water pressures a user could mean, Pa: none, or from 1 kPa (less is refused as MPa typed for Pa).
+PRESSURES = st.just(0.0) | st.floats(1e3, 30e6)
 
 
 def either(valid, other=ANYTHING):
@@ -85,7 +87,7 @@ def test_cutter(**drawn):
 
 
 @SETTINGS
-@given(rock=either(st.sampled_from(["black", "white"])), pressure=either(st.floats(0, 30e6) | st.just("20MPa")),
+@given(rock=either(st.sampled_from(["black", "white"])), pressure=either(PRESSURES | st.just("20MPa")),
        speed=either(st.floats(0.1, 5)), scale=either(st.floats(0.05, 1)), distance=either(st.floats(1e-3, 0.0127)),
        seed=either(st.integers(0, 1000)), permeability=either(st.floats(0, 1e-12)))
 def test_case(**drawn):
@@ -94,7 +96,7 @@ def test_case(**drawn):
 
 @SETTINGS
 @given(density=either(st.floats(1000, 5000)), damping=either(st.floats(0, 0.9)), dt=either(st.none() | st.floats(1e-9, 1e-7)),
-       ambient_pressure=either(st.floats(0, 30e6)),
+       ambient_pressure=either(PRESSURES),
        shift=either(st.floats(-1e-5, 1e-5), st.floats(allow_nan=True, allow_infinity=True)))
 def test_simulation_from_particles(shift, **drawn):
     def build(shift, **kw):
@@ -145,7 +147,7 @@ def small_block():
 
 
 @SETTINGS
-@given(ambient_pressure=either(st.floats(0, 30e6)), backend=either(st.just("cpu")), damping=either(st.floats(0, 0.9)),
+@given(ambient_pressure=either(PRESSURES), backend=either(st.just("cpu")), damping=either(st.floats(0, 0.9)),
        settle=either(st.floats(0, 1e-3)), record_spacing=either(st.floats(1e-6, 1e-4)),
        snapshot_interval=either(st.floats(1e-4, 1e-2)), dt=either(st.floats(1e-9, 1e-8)), threads=either(st.integers(1, 2)))
 def test_cutting_simulation(**drawn):
