@@ -171,3 +171,13 @@ def test_resuming_without_a_checkpoint_says_the_run_starts_afresh(tmp_path, caps
     assert main(["cut", "--resume", str(out)]) == 0
     assert f"smsdem: no checkpoint in {out}: the run starts afresh" in capsys.readouterr().err
     assert not json.loads((out / "summary.json").read_text())["interrupted"]
+
+
+def test_lab_curves_write_crack_counts_as_whole_numbers(tmp_path):
+    out = tmp_path / "disk"
+    assert main(["lab", "brazilian", "--diameter", "7mm", "--quiet", "--out", str(out)]) == 0
+    header, *rows = (out / "curve.csv").read_text().splitlines()
+    assert header == "closure_m,force_n_per_m,cracks_tensile,cracks_shear"
+    for row in rows:
+        tensile, shear = row.split(",")[2:]
+        assert tensile.isdigit() and shear.isdigit(), row

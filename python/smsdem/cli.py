@@ -8,12 +8,10 @@ import sys
 import tomllib
 from pathlib import Path
 
-import numpy as np
-
 from . import __version__
 from . import _validate as check
 from .backend import BACKENDS
-from .io import write_json as _write_json
+from .io import write_csv, write_json as _write_json
 from .materials import ROCKS
 from .units import quantity
 
@@ -32,13 +30,13 @@ def _folder(path, option: str = "--out") -> Path:
 
 
 def _save(out: Path, result, summary: dict, curves: dict) -> Path:
-    """Write each curve (file name -> (CSV header, columns)), summary.json and the lab test's figures
-    (figures/*.png) of `result` into `out`."""
+    """Write each curve (file name -> (column names, columns): crack counts stay whole numbers),
+    summary.json and the lab test's figures (figures/*.png) of `result` into `out`."""
     from .lab_figures import save_lab_figures
 
     out.mkdir(parents=True, exist_ok=True)
     for name, (header, columns) in curves.items():
-        np.savetxt(out / name, np.column_stack(columns), delimiter=",", comments="", header=header)
+        write_csv(out / name, header, columns)
     _write_json(out / "summary.json", summary)
     save_lab_figures(result, out / "figures")
     return out
@@ -53,7 +51,7 @@ def _lab_ucs(args) -> int:
         progress=not args.quiet,
     )
     s = result.summary()
-    curve = ("axial_strain,lateral_strain,axial_stress_pa,cracks_tensile,cracks_shear",
+    curve = (["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear"],
              [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear])
     _save(out, result, s, {"curve.csv": curve})
     print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f}; "
@@ -83,7 +81,7 @@ def _lab_brazilian(args) -> int:
     out = _folder(args.out)
     result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
-    curve = ("closure_m,force_n_per_m,cracks_tensile,cracks_shear",
+    curve = (["closure_m", "force_n_per_m", "cracks_tensile", "cracks_shear"],
              [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
     _save(out, result, result.summary(), {"curve.csv": curve})
     print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
@@ -97,7 +95,7 @@ def _lab_biaxial(args) -> int:
     confining = _stresses("lab biaxial", args.confining)
     result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
-    header = "axial_strain,axial_stress_pa,confining_stress_pa,cracks_tensile,cracks_shear"
+    header = ["axial_strain", "axial_stress_pa", "confining_stress_pa", "cracks_tensile", "cracks_shear"]
     s = result.summary()
     _save(out, result, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
