@@ -122,3 +122,18 @@ def test_the_submodules_the_readme_names_are_attributes_after_import_smsdem():
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         sd.nothing
 
+
+
+def test_cutter_wedge_documents_every_parameter():
+    import inspect
+
+    doc = sd.Cutter.wedge.__doc__
+    assert all(f"`{name}`" in doc for name in inspect.signature(sd.Cutter.wedge).parameters)
+    assert "dimensionless" in doc
+
+
+def test_a_specimen_reads_as_its_rock_counts_size_and_porosity():
+    block = sd.Specimen.rectangle(0.012, 0.006, "black", seed=1)
+    text = repr(block)
+    assert text == (f"Specimen(rock='black', {len(block)} particles, {len(block.bond_pairs)} bonds, outline 0.012 x 0.006 m, "
+                    f"porosity {block.porosity:.3f})")

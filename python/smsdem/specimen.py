@@ -293,6 +293,12 @@ class Specimen:
     def __len__(self) -> int:
         return len(self.positions)
 
+    def __repr__(self) -> str:
+        # The dataclass's own repr prints every array: thousands of numbers.
+        size = np.ptp(self.outline, axis=0)
+        return (f"Specimen(rock={self.rock.name!r}, {len(self)} particles, {len(self.bond_pairs)} bonds, "
+                f"outline {size[0]:g} x {size[1]:g} m, porosity {self.porosity:.3f})")
+
     def simulation(self, *, fixed=None, damping: float = 0.7, **kw):
         """A Simulation of this specimen with the rock's laws and mixed bonds. `damping` is PFC's
         local damping (0.7 for quasi-static lab tests); `kw` goes to Simulation.from_particles."""

@@ -72,7 +72,8 @@ class Cutter:
     @classmethod
     def wedge(cls, tip_angle: float = 60.0, inclination: float = 45.0, depth: float = 0.015, speed: float = 1.0,
               friction: float = 0.5) -> "Cutter":
-        """The paper's wedge: `tip_angle` and `inclination` in degrees, `depth` in m, `speed` in m/s."""
+        """The paper's wedge: `tip_angle` and `inclination` in degrees, `depth` in m, `speed` in m/s,
+        `friction` the Coulomb coefficient between the cutter and the particles (dimensionless)."""
         return cls(tip_angle=tip_angle, inclination=inclination, depth=depth, speed=speed, friction=friction)
 
     @property
