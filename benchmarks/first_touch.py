@@ -33,6 +33,7 @@ VARIANTS = {
     "PAPER_BLACK (Table 3 as printed)": {"rock": "paper-black"},
     "block 150 x 60 mm": {"width": 0.15, "height": 0.06},
     "block 150 x 60 mm, 7.5 mm deep (scale 0.5)": {"width": 0.15, "height": 0.06, "depth": 0.0075},
+    "the paper's block, 300 x 120 mm, 15 mm deep": {"width": 0.3, "height": 0.12, "depth": 0.015},
 }
 AFTER_TOUCH = 2e-3  # m of the tool's advance after it first touches the block
 
