@@ -124,7 +124,9 @@ class CuttingCase:
         ))
 
     def steps_for(self, sim, distance, duration) -> int:
-        if (distance is None) == (duration is None):
+        if distance is None and duration is None:
+            raise ValueError("run: give distance (m) or duration (s): how far or how long to cut")
+        if distance is not None and duration is not None:
             raise ValueError("run: give distance (m) or duration (s), not both")
         if distance is not None:
             d = check.positive("distance", distance, "m")

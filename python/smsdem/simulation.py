@@ -266,8 +266,6 @@ class Simulation:
         a DivergenceError carries the Result so far as its `result`. Otherwise returns None.
         """
         if self._case is not None:
-            if distance is None and duration is None:
-                raise ValueError("run: give distance (m) or duration (s): how far or how long to cut")
             return self._case.run(self, distance, duration, progress)
         if distance is not None:
             raise ValueError("distance: only a cutting simulation (built with a Cutter) runs by distance; give duration")
