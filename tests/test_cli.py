@@ -70,6 +70,16 @@ def test_cut_writes_its_result_folder(tmp_path):
     assert s["case"]["depth_m"] == pytest.approx(1.5e-3)
 
 
+def test_a_warning_is_one_line_of_the_command_not_python_s_source_line(tmp_path, capsys, monkeypatch):
+    import warnings
+
+    from smsdem import cli
+
+    monkeypatch.setattr(cli, "_run_case", lambda case, out, args: warnings.warn("the block broke", RuntimeWarning) or 0)
+    assert main(["cut", "--out", str(tmp_path / "run")]) == 0
+    assert capsys.readouterr().err == "smsdem: the block broke\n"
+
+
 def test_a_cut_too_short_to_engage_says_how_far_to_cut(tmp_path, capsys):
     assert main(["cut", "--scale", "0.05", "--distance", "0.5mm", "--out", str(tmp_path / "run")]) == 0
     s = json.loads((tmp_path / "run" / "summary.json").read_text())

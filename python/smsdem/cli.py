@@ -6,6 +6,7 @@ import argparse
 import contextlib
 import sys
 import tomllib
+import warnings
 from pathlib import Path
 
 from . import __version__
@@ -400,6 +401,12 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning as one line of the command's own (Python's default shows the console script's
+    source line, which tells a user of the command nothing)."""
+    print(f"smsdem: {message}", file=sys.stderr if file is None else file)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -408,7 +415,9 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help(sys.stdout)
         return 0
     try:
-        return run(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            return run(args)
     except ValueError as e:
         # A value refused (the error names it and its unit; a cut's, at the latest when its
         # simulation is built, before any step): one line, as argparse's own refusals.
