@@ -299,6 +299,30 @@ def test_a_diverged_cut_raises_with_its_records_and_the_case_saves_them(monkeypa
     assert 0 < before.steps < saved["steps"]
 
 
+def test_a_folder_flushed_mid_run_holds_the_chips_of_its_cracks(monkeypatch, tmp_path):
+    from smsdem.case import Case
+    from smsdem.simulation import Simulation
+
+    real_step = Simulation.step
+    calls = {"n": 0}
+
+    def killed_step(self, n=1):
+        real_step(self, n)
+        calls["n"] += self._case is not None  # the packing steps simulations of its own
+        if calls["n"] == 700:  # 2 mm into a 3 mm cut, past the first cracks
+            self._case.flush(self)  # as the periodic flush does, just before the process dies
+            raise RuntimeError("killed")
+
+    monkeypatch.setattr(Simulation, "step", killed_step)
+    with pytest.raises(RuntimeError, match="killed"):
+        Case(scale=0.1, distance=0.003, dry=True).run(tmp_path / "run", progress=False)
+    partial = sd.Result.load(tmp_path / "run")
+    broken = int((~partial.snapshots[-1].bond_intact).sum())
+    assert partial.run["interrupted"] and broken == len(partial.cracks) > 0
+    rows = (tmp_path / "run" / "fragments.csv").read_text().splitlines()
+    assert len(rows) - 1 == len(partial.fragment_areas) > 0
+
+
 def test_a_cut_continued_from_a_checkpoint_is_the_uninterrupted_cut(block, tmp_path):
     def new():
         return sd.Simulation(block, sd.Cutter.wedge(depth=0.002), fluid=sd.SEAWATER, ambient_pressure=10e6,

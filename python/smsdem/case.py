@@ -217,7 +217,7 @@ class Case:
         from .result import Result
 
         sim.save_checkpoint(out / CHECKPOINT)
-        partial = Result.from_simulation(sim, sim._case, interrupted=True, error=None)
+        partial = Result.from_simulation(sim, sim._case, interrupted=True, error=None, now=True)
         self._save(partial, out, figures=False)
 
     def _save(self, result, out, *, figures: bool = True) -> Path:

@@ -114,14 +114,19 @@ class CuttingCase:
     def distance(self) -> float:
         return float(self.tool.displacement[0])
 
-    def snapshot(self, sim) -> None:
-        if self.snapshots and self.snapshots[-1].time == sim.time:
-            return
-        self.snapshots.append(Snapshot(
+    def state(self, sim) -> Snapshot:
+        """The state of `sim` now."""
+        return Snapshot(
             time=sim.time, distance=self.distance(), positions=sim.positions, velocities=sim.velocities,
             pore_pressure=sim.pore_pressure, boundary=sim.boundary, fragment=sim._engine.fragments(),
             bond_intact=sim.bonds["intact"].copy(), cutter=self.tool.vertices,
-        ))
+        )
+
+    def snapshot(self, sim) -> None:
+        """Keep the state now among the run's snapshots (once a time)."""
+        if self.snapshots and self.snapshots[-1].time == sim.time:
+            return
+        self.snapshots.append(self.state(sim))
 
     def steps_for(self, sim, distance, duration) -> int:
         if distance is None and duration is None:

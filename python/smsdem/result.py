@@ -66,10 +66,16 @@ class Result:
                 f"{len(self.cracks)} cracks, {len(self.fragment_areas)} chips>")
 
     @classmethod
-    def from_simulation(cls, sim, case, *, interrupted: bool, error: str | None) -> "Result":
+    def from_simulation(cls, sim, case, *, interrupted: bool, error: str | None, now: bool = False) -> "Result":
+        """The Result of `sim`'s cut so far; with `now`, the state at this moment ends its snapshots
+        without joining the case's (for records flushed mid-run, whose chips must be those of
+        their cracks, not of the last scheduled snapshot)."""
         from . import __version__
 
         h = case.tool.history
+        snapshots = list(case.snapshots)
+        if now and snapshots[-1].time != sim.time:
+            snapshots.append(case.state(sim))
         return cls(
             case=dict(case.description),
             time=h["time"], distance=h["dx"],
@@ -78,7 +84,7 @@ class Result:
             tool_force=-np.column_stack([h["fx"], h["fy"]]),
             cracks=sim.cracks, radii=sim.radii, soft=sim.soft, fixed=sim.fixed,
             initial_positions=case.specimen.positions, bond_pairs=case.specimen.bond_pairs,
-            snapshots=list(case.snapshots),
+            snapshots=snapshots,
             run={
                 "particles": len(sim), "steps": sim.steps, "dt_s": sim.dt, "backend": sim.backend,
                 "diffusion_substeps": sim.diffusion_substeps,
