@@ -53,12 +53,12 @@ def resolve(backend: str, wet: bool) -> bool:
         reason = f'the only GPU adapter, {name}, is a software device, slower than the CPU path (backend="gpu" uses it)'
     if not _warned:
         warnings.warn(f'backend "auto": the pore-pressure passes run on the CPU: {reason}', RuntimeWarning,
-                      stacklevel=_callers_level())
+                      stacklevel=callers_level())
         _warned = True
     return False
 
 
-def _callers_level() -> int:
+def callers_level() -> int:
     """The warnings stack level of the first frame outside this package: the user's line."""
     package = os.path.dirname(os.path.abspath(__file__))
     frame, level = sys._getframe(1), 1

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as check
-from .backend import _callers_level
+from .backend import callers_level
 from .errors import DivergenceError
 from .tools import Cutter
 
@@ -181,7 +181,7 @@ class CuttingCase:
         self.snapshot(sim)
         result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
         if (startup := result.startup_warning()) is not None:
-            warnings.warn(startup, RuntimeWarning, stacklevel=_callers_level())
+            warnings.warn(startup, RuntimeWarning, stacklevel=callers_level())
         if error is not None:
             error.result = result
             raise error

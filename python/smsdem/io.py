@@ -72,8 +72,7 @@ def _save_tables(result, out: Path) -> None:
               [r.time, r.distance, f[:, 0], f[:, 1], r.engaged.astype(int), peak.astype(int)])
     c = r.cracks
     write_csv(out / "cracks.csv", ["time_s", "step", "x_m", "y_m", "mode", "i", "j", "nx", "ny", "distance_m"],
-              [c["time"], c["step"], c["x"], c["y"], c["mode"], c["i"], c["j"], c["nx"], c["ny"],
-               np.interp(c["time"], r.time, r.distance) if len(r.time) else np.zeros(len(c))])
+              [c["time"], c["step"], c["x"], c["y"], c["mode"], c["i"], c["j"], c["nx"], c["ny"], r.crack_distance])
     chips = r.fragments()
     write_csv(out / "fragments.csv", ["label", "particles", "area_m2", "centroid_x_m", "centroid_y_m"],
               [chips["label"], chips["particles"], chips["area"], chips["centroid"][:, 0], chips["centroid"][:, 1]])
