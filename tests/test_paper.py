@@ -51,9 +51,17 @@ def test_the_report_states_the_trends_the_fits_and_the_theory(tmp_path):
     assert "Nishimatsu" in text and "Evans" in text
     # 55 of each run's 110-113 cracks before the engagement.
     assert ("- The tool's first touch: in 2 of 8 runs its cracks reached more than halfway down the block before "
-            "the cut engaged, and 49% of all the cracks formed before then.") in text
+            "the cut engaged, and 49% of all the cracks formed before then. There the intact rock held") in text
     for name in ("crack_ratio_vs_pressure", "force_vs_pressure", "specific_energy_vs_pressure"):
         assert (tmp_path / "figures" / f"{name}.png").is_file()
+
+
+def test_a_study_whose_first_touches_stayed_shallow_is_not_told_they_broke_its_blocks(tmp_path):
+    rows = _rows()
+    for r in rows:
+        r["startup_crack_depth_m"] = 0.006  # a quarter of the 24 mm block
+    text = paper.write_report(rows, 0.2, tmp_path, wall_time=1.0).read_text()
+    assert "in 0 of 8 runs its cracks reached more than halfway down" in text and "There the intact rock" not in text
 
 
 def test_the_report_says_so_when_a_trend_is_missing(tmp_path):

@@ -157,9 +157,9 @@ def platen_keyword(platen_speed: float | None) -> dict:
 
 
 #: The fastest platens the quasi-static tests take, m/s: 40 times the uniaxial and Brazilian
-#: defaults and 20 times the biaxial's, at which halving the speed moves the strengths by under 1 %
-#: (benchmarks/rates.py). Nothing shows that the tests measure the rock's strength much faster, and
-#: 25 typed for 25 mm/s is the likelier mistake.
+#: defaults and 20 times the biaxial's. At the defaults halving the speed moves the strengths by
+#: under 1 % (benchmarks/rates.py); nothing shows the tests measure the rock's strength much faster,
+#: and 25 typed for 25 mm/s is the likelier mistake.
 MAX_PLATEN_SPEED = 1.0
 
 

@@ -170,11 +170,13 @@ def _startup(runs) -> str:
     through = sum((r["startup_crack_depth_m"] or 0.0) > 0.5 * r["case"]["height_m"] for r in runs)
     cracks = sum(r["cracks_tensile"] + r["cracks_shear"] for r in runs)
     share = sum(r["cracks_before_engagement"] for r in runs) / cracks if cracks else 0.0
-    return (f"- The tool's first touch: in {through} of {len(runs)} runs its cracks reached more than halfway down "
-            f"the block before the cut engaged, and {share:.0%} of all the cracks formed before then. The intact "
-            "rock holds the tip's one grain at about 100 kN/m, many times what cutting theory gives at a shallow "
-            "cut, then cracks through to the fixed base, and the cut that follows is of the broken block: the "
-            "crack counts, chips and SE include that damage, and the trends compare blocks broken at the start "
+    told = (f"- The tool's first touch: in {through} of {len(runs)} runs its cracks reached more than halfway down "
+            f"the block before the cut engaged, and {share:.0%} of all the cracks formed before then.")
+    if not through:
+        return told
+    return (told + " There the intact rock held the tip's one grain at many times what cutting theory gives, then "
+            "cracked through towards the fixed base, and the cut that followed was of the broken block: the crack "
+            "counts, chips and SE include that damage, and the trends compare blocks broken at the start "
             "(benchmarks/RESULTS.md, \"The first touch cracks the block\").")
 
 
