@@ -123,7 +123,6 @@ def test_the_submodules_the_readme_names_are_attributes_after_import_smsdem():
         sd.nothing
 
 
-
 def test_cutter_wedge_documents_every_parameter():
     import inspect
 
