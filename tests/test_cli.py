@@ -86,7 +86,9 @@ def test_a_cut_too_short_to_engage_says_how_far_to_cut(tmp_path, capsys):
     assert s["mean_force_n_per_m"] is None
     engage = s["case"]["engage_distance_m"]
     assert engage > 0.5e-3
-    assert f"the cut is engaged (the tool in the rock to its full depth) from {engage * 1e3:.2f} mm on" in capsys.readouterr().err
+    assert (f"smsdem: no forces to average: the cut engages (the tool in the rock to its full depth) at {engage * 1e3:.2f} "
+            "mm of advance and this run cut 0.50 mm; cut further\n") in capsys.readouterr().err
+    assert s["warnings"] == [s["warnings"][0]] and s["warnings"][0].startswith("no forces to average")
 
 
 def test_calibrate_refuses_bad_targets_and_options_before_any_trial(tmp_path):

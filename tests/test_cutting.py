@@ -227,7 +227,7 @@ def _result_with(snapshot_count=1):
     n = 4
     snap = Snapshot(time=0.0, distance=0.0, positions=np.zeros((n, 2)), velocities=np.zeros((n, 2)), pore_pressure=None,
                     boundary=None, fragment=np.arange(n), bond_intact=np.zeros(0, bool), cutter=np.eye(3)[:, :2])
-    return sd.Result(case={"engage_distance_m": 0.0, "rock": "test", "ambient_pressure_pa": 0.0}, time=np.zeros(0),
+    return sd.Result(case={"engage_distance_m": 0.0, "height_m": 0.01, "rock": "test", "ambient_pressure_pa": 0.0}, time=np.zeros(0),
                      distance=np.zeros(0), tool_force=np.zeros((0, 2)), cracks=np.zeros(0, sd.records.CRACK_DTYPE),
                      radii=np.full(n, 1e-3), soft=np.zeros(n, bool), fixed=np.array([1, 0, 0, 0], bool),
                      initial_positions=np.zeros((n, 2)), bond_pairs=np.zeros((0, 2), np.int64),
@@ -255,6 +255,20 @@ def test_a_first_touch_that_cracks_more_than_halfway_down_the_block_is_told():
     assert told.startswith("the tool's first touch cracked the block 6.0 mm deep (of its 10.0 mm) before the cut "
                            "engaged (1 crack)")
     assert result(crack_y=0.004).summary()["startup_crack_depth_m"] == pytest.approx(0.006)
+
+
+def test_a_finished_cut_too_short_to_engage_says_where_it_would():
+    r = _result_with()
+    r.case.update(engage_distance_m=0.004, height_m=0.01)
+    r.time, r.distance, r.tool_force = np.array([0.0, 1.0]), np.array([0.0, 0.002]), np.ones((2, 2))  # s, m, N/m
+    told = ["no forces to average: the cut engages (the tool in the rock to its full depth) at 4.00 mm of advance "
+            "and this run cut 2.00 mm; cut further"]
+    assert r.warnings() == told and r.summary()["warnings"] == told
+    r.run["interrupted"] = True  # stopped early: it may yet go on, and says it was interrupted
+    assert r.warnings() == []
+    r.run["interrupted"] = False
+    r.distance[-1] = 0.004
+    assert r.warnings() == [] and r.summary()["mean_force_n_per_m"] == 1.0
 
 
 def test_loading_a_folder_that_is_not_a_result_says_so(tmp_path):

@@ -146,6 +146,15 @@ def test_the_sweep_command_runs_a_sweep_file_and_goes_on_from_where_it_stopped(t
         main(["sweep", str(spec)])
 
 
+def test_a_case_too_short_to_engage_says_so_in_the_table(tmp_path):
+    with pytest.warns(RuntimeWarning, match="no forces to average"):
+        result = sweep([dataclasses.replace(small(0), distance=1e-4)], tmp_path, workers=1, progress=False)  # m
+    row = result.rows[0]
+    assert row["status"] == "done" and row["mean_force_n_per_m"] is None
+    assert row["warnings"].startswith("no forces to average: the cut engages")
+    assert "no forces to average" in result.table.read_text()
+
+
 def test_a_calibration_on_the_cluster_gives_the_trials_it_gives_here(cluster):
     import smsdem as sd
     from smsdem.calibrate import Targets, calibrate

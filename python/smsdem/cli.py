@@ -234,10 +234,6 @@ def _report(result, out) -> None:
           f"{kn(s['mean_peak_force_n_per_m'])} ({s['peaks']} peaks), cracks {s['cracks_tensile']} tensile / "
           f"{s['cracks_shear']} shear, {s['fragments']} chips; {s['particles']} particles, fluid on "
           f"{s['backend']}{diffusion}; wrote {out}")
-    if s["mean_force_n_per_m"] is None and not s["interrupted"]:
-        engage = result.case["engage_distance_m"]
-        print(f"smsdem: no forces to average: the cut is engaged (the tool in the rock to its full depth) from "
-              f"{engage * 1e3:.2f} mm on; cut further with --distance", file=sys.stderr)
 
 
 def _run_case(case, out, args) -> int:

@@ -180,8 +180,8 @@ class CuttingCase:
             self.wall_time += clock.perf_counter() - begun
         self.snapshot(sim)
         result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
-        if (startup := result.startup_warning()) is not None:
-            warnings.warn(startup, RuntimeWarning, stacklevel=callers_level())
+        for told in result.warnings():
+            warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
         if error is not None:
             error.result = result
             raise error

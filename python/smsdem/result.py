@@ -160,6 +160,19 @@ class Result:
                 f"the crack counts, chips and specific energy include that damage (benchmarks/RESULTS.md, "
                 f"\"The first touch cracks the block\")")
 
+    def warnings(self) -> list[str]:
+        """What to know before quoting this run's numbers, one sentence each (empty when nothing):
+        a finished cut too short to engage, which has no forces to average, and a first touch that
+        cracked more than halfway down the block (startup_warning)."""
+        told = []
+        if not self.engaged.any() and not self.run.get("interrupted"):
+            told.append(f"no forces to average: the cut engages (the tool in the rock to its full depth) at "
+                        f"{self.case['engage_distance_m'] * 1e3:.2f} mm of advance and this run cut "
+                        f"{self.cut_distance * 1e3:.2f} mm; cut further")
+        if (startup := self.startup_warning()) is not None:
+            told.append(startup)
+        return told
+
     def fragments(self) -> dict:
         """The chips at the end (analysis.fragments): main_body_label, main_body_area, and per chip
         label, particles, area (m^2) and centroid (m), largest first."""
@@ -227,6 +240,7 @@ class Result:
         }
         out = {k: _json(v) for k, v in numbers.items()}
         out.update({k: _json(v) for k, v in self.run.items()})
+        out["warnings"] = self.warnings()
         out["case"] = self.case
         return out
 

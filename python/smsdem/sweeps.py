@@ -128,7 +128,10 @@ class SweepResult:
 
 
 def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict | None) -> dict:
-    numbers = {k: v for k, v in (summary or {}).items() if isinstance(v, (int, float, str, bool)) or v is None}
+    summary = dict(summary or {})
+    # One cell: what the run warned of, sentence after sentence (the CSV has no lists).
+    summary["warnings"] = " ".join(summary.get("warnings", []))
+    numbers = {k: v for k, v in summary.items() if isinstance(v, (int, float, str, bool)) or v is None}
     return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case), **numbers}
 
 
