@@ -80,7 +80,8 @@ def test_pore_fluid(**drawn):
 
 
 @SETTINGS
-@given(tip_angle=either(st.floats(1, 179)), inclination=either(st.floats(0, 89)), depth=either(st.floats(1e-4, 0.05)),
+# Valid draws keep the clearance face above the floor: inclination >= 45 >= tip_angle / 2.
+@given(tip_angle=either(st.floats(5, 90)), inclination=either(st.floats(45, 89)), depth=either(st.floats(1e-4, 0.05)),
        speed=either(st.floats(0.01, 10)), friction=either(st.floats(0, 1)))
 def test_cutter(**drawn):
     builds_or_names(sd.Cutter.wedge, drawn, "cutter.")

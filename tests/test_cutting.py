@@ -203,6 +203,12 @@ def test_bad_cutting_input_is_refused_before_any_work(block):
         sd.Cutter.wedge(depth=-0.01)
     with pytest.raises(ValueError, match="cutter.inclination"):
         sd.Cutter.wedge(inclination=95)
+    with pytest.raises(ValueError, match=r"^cutter\.tip_angle: 1\.0472 degrees is thinner .* not radians"):
+        sd.Cutter.wedge(tip_angle=np.radians(60), inclination=np.radians(45))
+    with pytest.raises(ValueError, match=r"^cutter\.inclination, cutter\.tip_angle: the clearance face would dip 10\.0 "
+                                         r"degrees below the cut floor, .* at least half the tip angle \(30 degrees\)"):
+        sd.Cutter.wedge(tip_angle=60, inclination=20)
+    assert sd.Cutter.wedge().clearance_angle == 15.0 and sd.Cutter.wedge(tip_angle=60, inclination=30).clearance_angle == 0.0
     with pytest.raises(ValueError, match="cutter.depth: .* more than half"):
         sd.Simulation(block, sd.Cutter.wedge(depth=0.008))
     with pytest.raises(ValueError, match='backend: "auto", "cpu" or "gpu", got \'cuda\''):

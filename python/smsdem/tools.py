@@ -8,6 +8,10 @@ import numpy as np
 
 from . import _validate as check
 
+#: The thinnest wedge taken, degrees: no cutter is thinner, and a tip angle under it is most often
+#: one given in radians (1.047 for the paper's 60 degrees).
+MIN_TIP_ANGLE = 5.0
+
 
 def wedge_polygon(tip, length: float, rake_angle: float = 15.0, tip_angle: float = 60.0) -> np.ndarray:
     """Vertices (3, 2) m of a wedge cutter moving in +x with its tip at `tip` (m).
@@ -35,10 +39,11 @@ class Cutter:
     Parameters
     ----------
     tip_angle : float
-        Angle between the rake and clearance faces, degrees, in (0, 180).
+        Angle between the rake and clearance faces, degrees, in [5, 180).
     inclination : float
-        Angle of the wedge's axis to the rock surface, degrees, in (0, 90). The rake face leans back
-        90 - inclination - tip_angle/2 degrees from the surface normal (15 for the paper's 60 and 45).
+        Angle of the wedge's axis to the rock surface, degrees, in [tip_angle/2, 90). The rake face
+        leans back 90 - inclination - tip_angle/2 degrees from the surface normal (15 for the paper's
+        60 and 45); the clearance face rises inclination - tip_angle/2 above the cut floor (15).
     depth : float
         Cutting depth below the rock surface, m.
     speed : float
@@ -65,9 +70,16 @@ class Cutter:
         set_(self, "friction", check.non_negative("cutter.friction", self.friction, "-"))
         length = 3.0 * self.depth if self.face_length is None else self.face_length
         set_(self, "face_length", check.positive("cutter.face_length", length, "m"))
+        if self.tip_angle < MIN_TIP_ANGLE:
+            raise ValueError(f"cutter.tip_angle: {self.tip_angle:g} degrees is thinner than any cutter (at least "
+                             f"{MIN_TIP_ANGLE:g}); angles are in degrees, not radians (the paper's wedge: 60)")
         if not -90.0 < self.rake_angle < 90.0:
             raise ValueError(f"cutter.inclination, cutter.tip_angle: the rake face would lean {self.rake_angle:.1f} degrees "
                              f"from the surface normal; it must be within (-90, 90)")
+        if self.clearance_angle < 0.0:
+            raise ValueError(f"cutter.inclination, cutter.tip_angle: the clearance face would dip {-self.clearance_angle:.1f} "
+                             f"degrees below the cut floor, so the wedge's heel would cut deeper than its tip; the "
+                             f"inclination must be at least half the tip angle ({0.5 * self.tip_angle:g} degrees)")
 
     @classmethod
     def wedge(cls, tip_angle: float = 60.0, inclination: float = 45.0, depth: float = 0.015, speed: float = 1.0,
@@ -80,6 +92,11 @@ class Cutter:
     def rake_angle(self) -> float:
         """Angle of the rake face from the surface normal, degrees (positive leans back)."""
         return 90.0 - self.inclination - 0.5 * self.tip_angle
+
+    @property
+    def clearance_angle(self) -> float:
+        """Angle of the clearance face above the cut floor, degrees (15 for the paper's wedge)."""
+        return self.inclination - 0.5 * self.tip_angle
 
     def polygon(self, tip) -> np.ndarray:
         """Vertices (3, 2) m of the cutter with its tip at `tip` (m)."""
