@@ -174,6 +174,17 @@ def test_resuming_a_finished_run_says_so_and_runs_nothing(tmp_path, capsys):
     assert main(["cut", "--resume", str(out)]) == 0
     assert capsys.readouterr().out == f"smsdem: the run in {out} is already complete; nothing to resume\n"
     assert (out / "summary.json").stat().st_mtime_ns == stamp
+    # A case file names the case: the same one is complete, another is refused, not resumed as the old.
+    case = json.loads((out / "case.json").read_text())
+    toml = tmp_path / "case.toml"
+    toml.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in case.items() if v is not None))
+    assert main(["run", str(toml), "--resume", "--out", str(out)]) == 0
+    assert "already complete" in capsys.readouterr().out
+    toml.write_text(toml.read_text().replace("distance = 0.0005", "distance = 0.001"))
+    with pytest.raises(SystemExit, match=rf"^smsdem run: resume: {out} holds a run of another case \(distance 0\.0005 "
+                                         r"there, 0\.001 here\); go on with it as it was"):
+        main(["run", str(toml), "--resume", "--out", str(out)])
+    assert (out / "summary.json").stat().st_mtime_ns == stamp
 
 
 def test_resuming_without_a_checkpoint_says_the_run_starts_afresh(tmp_path, capsys):

@@ -1,12 +1,15 @@
 """Nothing computed is lost: a `smsdem cut` killed (SIGKILL) at random moments leaves a folder that
 loads, and resuming it gives the summary of the run that was never killed."""
 
+import dataclasses
 import json
 import random
 import signal
 import subprocess
 import sys
 import time
+
+import pytest
 
 import smsdem as sd
 
@@ -50,3 +53,11 @@ def test_a_killed_cut_resumes_to_the_uninterrupted_numbers(tmp_path):
     b = json.loads((straight / "summary.json").read_text())
     assert {k: v for k, v in a.items() if k not in TIMINGS} == {k: v for k, v in b.items() if k not in TIMINGS}
     assert not a["interrupted"] and a["cut_distance_m"] > 0.0079
+
+
+def test_resuming_a_folder_with_another_case_is_refused_before_any_work(tmp_path):
+    ran = sd.Case(scale=0.05, distance=0.0005)
+    (tmp_path / "case.json").write_text(json.dumps(dataclasses.asdict(ran)))
+    with pytest.raises(ValueError, match=r"^resume: .* holds a run of another case \(pressure 0\.0 there, 20000000\.0 here\)"):
+        dataclasses.replace(ran, pressure=20e6).run(tmp_path, resume=True, progress=False)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.json"]

@@ -180,6 +180,8 @@ class Case:
         every = check.positive("checkpoint_every", checkpoint_every, "s")  # before the packing, which takes minutes
         out = None if out is None else Path(out)
         checkpoint = None if out is None else out / CHECKPOINT
+        if resume and out is not None:
+            self.check_run_in(out)
         sim = None
         if resume and checkpoint is not None and checkpoint.exists():
             sim = Simulation.load_checkpoint(checkpoint)
@@ -211,6 +213,18 @@ class Case:
         if not path.exists():
             raise ValueError(f"{out}: no {CASE_FILE} here; is it a folder a case was run into?")
         return cls.from_mapping(json.loads(path.read_text()))
+
+    def check_run_in(self, out) -> None:
+        """Refuse to go on in `out` with another case than the one run there (its case.json): the
+        run would go on with the checkpoint's case while the folder named this one."""
+        path = Path(out) / CASE_FILE
+        if not path.exists():
+            return
+        before = asdict(Case.from_mapping(json.loads(path.read_text())))
+        changed = [f"{k} {before[k]!r} there, {v!r} here" for k, v in asdict(self).items() if before[k] != v]
+        if changed:
+            raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it "
+                             f"was (smsdem cut --resume {out}) or run this case into another folder")
 
     def _flush(self, sim, out: Path) -> None:
         """The checkpoint and the records so far, so a run killed from here on loses nothing more."""

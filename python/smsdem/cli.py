@@ -241,6 +241,7 @@ def _run_case(case, out, args) -> int:
     from .errors import DivergenceError
 
     if args.resume:
+        case.check_run_in(out)
         if finished(out) is not None:
             print(f"smsdem: the run in {out} is already complete; nothing to resume")
             return 0
