@@ -1,0 +1,69 @@
+"""The cracks at the fixed base of a cut block (benchmarks/RESULTS.md, "The cracks at the fixed
+base"): for each result folder, how many bonds broke in a band just above the block's fixed bottom
+layer, how they lie (a bond whose normal is within 45 degrees of the vertical opens a horizontal
+crack), where along the block and at what tool force they broke, beside the run's forces.
+
+    python benchmarks/base_band.py runs/full-0MPa-v2 runs/full-30MPa-v2 ... [--band 0.1] [--out base-band.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+
+import smsdem as sd
+
+
+def base_band(folder: str, band: float) -> dict:
+    """The band's cracks in the run saved in `folder`; `band` is the band's height over the block's (-)."""
+    r = sd.Result.load(folder)
+    height = r.case["height_m"]
+    # The fixed bottom layer: fixed particles of the block's left half (the right edge is fixed too).
+    bottom = r.fixed & (r.initial_positions[:, 0] < 0.5 * r.case["width_m"])
+    fixed_top = float((r.initial_positions[bottom, 1] + r.radii[bottom]).max())
+    c = r.cracks
+    inside = c["y"] < fixed_top + band * height
+    # The Fx of the record each crack formed in (N/m).
+    record = np.clip(np.searchsorted(r.time, c["time"][inside]), 0, len(r.time) - 1)
+    fx = r.tool_force[record, 0]
+    s = r.summary()
+    return {
+        "folder": folder,
+        "pressure_mpa": r.case["ambient_pressure_pa"] / 1e6,
+        "cracks": int(len(c)),
+        "band_top_mm": (fixed_top + band * height) * 1e3,
+        "band_cracks": int(inside.sum()),
+        "band_horizontal_share": float((np.abs(c["ny"][inside]) > np.abs(c["nx"][inside])).mean()) if inside.any() else None,
+        "band_x_mm": [float(c["x"][inside].min() * 1e3), float(c["x"][inside].max() * 1e3)] if inside.any() else None,
+        "band_fx_median_kn_per_m": float(np.median(fx) / 1e3) if inside.any() else None,
+        "band_fx_min_kn_per_m": float(fx.min() / 1e3) if inside.any() else None,
+        "mean_force_kn_per_m": s["mean_force_n_per_m"] / 1e3,
+        "max_force_kn_per_m": (s["max_force_n_per_m"] or float("nan")) / 1e3,
+        "startup_crack_depth_mm": (s["startup_crack_depth_m"] or float("nan")) * 1e3,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("folders", nargs="+", help="result folders (smsdem cut --out)")
+    parser.add_argument("--band", type=float, default=0.1, help="the band's height over the block's (default 0.1)")
+    parser.add_argument("--out", help="JSON file for the rows")
+    args = parser.parse_args()
+    rows = [base_band(f, args.band) for f in args.folders]
+    print("| pressure MPa | mean / max Fx kN/m | start-up cracks deep mm | cracks | in the band | horizontal | x mm | Fx at them kN/m (median, least) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        x = "-" if r["band_x_mm"] is None else f"{r['band_x_mm'][0]:.0f}-{r['band_x_mm'][1]:.0f}"
+        share = "-" if r["band_horizontal_share"] is None else f"{r['band_horizontal_share']:.0%}"
+        fx = "-" if r["band_fx_median_kn_per_m"] is None else f"{r['band_fx_median_kn_per_m']:.0f}, {r['band_fx_min_kn_per_m']:.0f}"
+        print(f"| {r['pressure_mpa']:g} | {r['mean_force_kn_per_m']:.1f} / {r['max_force_kn_per_m']:.1f} | "
+              f"{r['startup_crack_depth_mm']:.1f} | {r['cracks']} | {r['band_cracks']} | {share} | {x} | {fx} |")
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(rows, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
