@@ -61,7 +61,8 @@ def synthetic_result(*, wet=True, n_cracks=(4, 3), chips=True):
         cracks=cr, radii=radii, initial_positions=x.copy(), soft=np.zeros(n, bool), fixed=np.zeros(n, bool),
         snapshots=[snap], bond_pairs=np.column_stack([np.arange(n - 1), np.arange(1, n)]),
         fragment_areas=areas, main_body_label=0,
-        case={"rock": "black", "ambient_pressure_pa": 20e6, "speed_m_per_s": 0.1, "depth_m": 2e-3})
+        case={"rock": "black", "ambient_pressure_pa": 20e6, "speed_m_per_s": 0.1, "depth_m": 2e-3,
+              "engage_distance_m": 3e-3})
 
 
 def assert_pngs(paths, names):
@@ -107,6 +108,25 @@ def test_titles_legends_and_units():
     assert fh.get_ylabel() == "force (kN/m)" and fh.get_xlabel() == "cut distance (mm)"
     # Force lines are in kN/m: the saw-tooth tops out just under 1.5 kN/m.
     assert fh.get_lines()[0].get_ydata().max() == pytest.approx(1.5, abs=0.02)
+
+
+def test_the_force_history_marks_where_the_averaged_cut_begins():
+    ax = plot.force_history(synthetic_result()).axes[0]
+    line = next(li for li in ax.get_lines() if li.get_label().startswith("engaged from"))
+    assert line.get_label() == "engaged from 3.0 mm" and list(line.get_xdata()) == [3.0, 3.0]
+
+
+def test_a_grain_flung_far_leaves_the_block_in_view_and_is_counted():
+    r = synthetic_result()
+    snap = r.snapshots[-1]
+    flung = int(np.flatnonzero(snap.fragment == 1)[0])
+    snap.fragment[flung] = 4  # a chip of its own, 1 m above the 20 x 9 mm block
+    snap.positions[flung] = (0.005, 1.0)
+    for figure in (plot.cracks, plot.chips, plot.boundary):
+        ax = figure(r).axes[0]
+        assert ax.get_ylim()[1] < 20 and ax.get_xlim()[1] < 25, figure.__name__  # mm
+    assert plot.chips(r).axes[0].get_title().startswith("Chips (4, 1 flung out of view) ")
+    assert plot.chips(synthetic_result()).axes[0].get_title().startswith("Chips (3) ")
 
 
 def test_cumulative_cracks_reach_the_totals():

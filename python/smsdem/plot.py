@@ -51,15 +51,13 @@ def _draw_particles(ax, r, snap, *, colour=GREY, values=None, cmap="viridis", no
 
     ``colour`` is one colour or one per particle; ``values`` (one per particle) instead colours them
     through ``cmap``/``norm``. ``window`` = (xmin, xmax, ymin, ymax) in m keeps only the particles
-    touching it and zooms there; otherwise the view spans all particles. The cutter polygon is drawn
-    on top when ``cutter``. Returns the collection (for a colorbar).
+    touching it and zooms there; by default it is the block's (``_block_window``). The cutter
+    polygon is drawn on top when ``cutter``. Returns the collection (for a colorbar).
     """
     x = np.asarray(snap.positions, dtype=float)
     rad = np.asarray(r.radii, dtype=float)
-    keep = np.ones(len(x), dtype=bool)
-    if window is not None:
-        x0, x1, y0, y1 = window
-        keep = (x[:, 0] + rad > x0) & (x[:, 0] - rad < x1) & (x[:, 1] + rad > y0) & (x[:, 1] - rad < y1)
+    window = _block_window(r, snap) if window is None else window
+    keep = _in_window(x, rad, window)
     d = 2.0 * rad[keep] * MM
     coll = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=x[keep] * MM,
                              offset_transform=ax.transData, linewidths=0)
@@ -75,16 +73,31 @@ def _draw_particles(ax, r, snap, *, colour=GREY, values=None, cmap="viridis", no
     if cutter:
         ax.add_patch(Polygon(np.asarray(snap.cutter) * MM, closed=True, facecolor="0.35",
                              edgecolor="k", linewidth=0.8, zorder=3))
-    if window is None:
-        lo, hi = (x - rad[:, None]).min(axis=0), (x + rad[:, None]).max(axis=0)
-        pad = 0.03 * (hi - lo).max()
-        window = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
     ax.set_xlim(window[0] * MM, window[1] * MM)
     ax.set_ylim(window[2] * MM, window[3] * MM)
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     return coll
+
+
+def _block_window(r, snap):
+    """A window (m) on the block as packed and the cutter now, with room above the surface for the
+    chips riding up the rake face (a quarter of the block's height). Grains flung further stay out
+    of view: spanning them shrank a 300 mm block to a corner of the figure."""
+    x0, rad = np.asarray(r.initial_positions, dtype=float), np.asarray(r.radii, dtype=float)
+    cutter = np.asarray(snap.cutter, dtype=float)
+    lo = np.minimum((x0 - rad[:, None]).min(axis=0), cutter.min(axis=0))
+    hi = np.maximum((x0 + rad[:, None]).max(axis=0), cutter.max(axis=0))
+    hi[1] = max(hi[1], (x0[:, 1] + rad).max() + 0.25 * np.ptp(x0[:, 1]))
+    pad = 0.03 * (hi - lo).max()
+    return (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
+
+
+def _in_window(x, rad, window) -> np.ndarray:
+    """Which disks (centres ``x``, radii ``rad``, m) touch ``window`` (m), (N,) bool."""
+    x0, x1, y0, y1 = window
+    return (x[:, 0] + rad > x0) & (x[:, 0] - rad < x1) & (x[:, 1] + rad > y0) & (x[:, 1] - rad < y1)
 
 
 def _cracks(r):
@@ -118,7 +131,8 @@ def fit_label(a: float, b: float) -> str:
 
 def force_history(r) -> Figure:
     """Fx and Fy on the tool (kN/m) against cut distance (mm), Fx peaks marked, mean force and mean
-    peak force as dashed lines (paper Figs. 11 and 15). Fx > 0 opposes the tool's advance."""
+    peak force as dashed lines (paper Figs. 11 and 15), and a dotted one where the engaged cut they
+    average begins. Fx > 0 opposes the tool's advance."""
     fig, ax = _figure()
     d = np.asarray(r.distance) * MM
     f = np.asarray(r.tool_force) * KN
@@ -127,6 +141,8 @@ def force_history(r) -> Figure:
     peaks = np.asarray(r.peaks, dtype=int)
     if peaks.size:
         ax.plot(d[peaks], f[peaks, 0], "v", color="tab:red", ms=4, label=f"peaks ({peaks.size})")
+    engage = r.case["engage_distance_m"] * MM
+    ax.axvline(engage, color="0.5", ls=":", lw=1, label=f"engaged from {engage:.1f} mm")
     ax.axhline(r.mean_force * KN, color="k", ls="--", lw=1, label=f"mean {r.mean_force * KN:.2f} kN/m")
     if np.isfinite(r.mean_peak_force):
         ax.axhline(r.mean_peak_force * KN, color="tab:red", ls="--", lw=1,
@@ -265,9 +281,12 @@ def chips(r) -> Figure:
     palette = np.concatenate([_TAB20[0::2], _TAB20[1::2]])  # strong colours first, then the pale ones
     colours = np.tile(to_rgba(GREY)[:3], (len(labels), 1))
     colours[chip] = palette[rank.ravel() % len(palette)]
-    _draw_particles(ax, r, snap, colour=colours)
+    window = _block_window(r, snap)
+    _draw_particles(ax, r, snap, colour=colours, window=window)
     n = len(np.unique(labels[chip]))
-    ax.set_title(_title(r, f"Chips ({n})"))
+    seen = _in_window(np.asarray(snap.positions, dtype=float), np.asarray(r.radii, dtype=float), window)
+    away = n - len(np.unique(labels[chip & seen]))
+    ax.set_title(_title(r, f"Chips ({n}" + (f", {away} flung out of view)" if away else ")")))
     return fig
 
 
@@ -294,7 +313,8 @@ def save_figures(r, out_dir) -> list[Path]:
     distance (n,) m, tool_force (n, 2) N/m, peaks (int indices), mean_force and mean_peak_force N/m,
     cracks (structured: time, x, y, mode, i, j, nx, ny), radii (N,) m, snapshots[-1] with positions
     (N, 2) m, pore_pressure (N,) Pa or None, boundary (N,) bool or None, fragment (N,) int and cutter
-    (k, 2) m, fragment_areas (c,) m^2, main_body_label and case {rock, ambient_pressure_pa, depth_m}.
+    (k, 2) m, initial_positions (N, 2) m, fragment_areas (c,) m^2, main_body_label and case {rock,
+    ambient_pressure_pa, depth_m, engage_distance_m}.
     Returns the paths written, in the order above.
     """
     out = Path(out_dir)
