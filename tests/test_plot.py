@@ -110,8 +110,9 @@ def test_titles_legends_and_units():
     assert fh.get_lines()[0].get_ydata().max() == pytest.approx(1.5, abs=0.02)
 
 
-def test_the_force_history_marks_where_the_averaged_cut_begins():
-    ax = plot.force_history(synthetic_result()).axes[0]
+@pytest.mark.parametrize("figure", [plot.force_history, plot.cumulative_cracks])
+def test_the_force_and_crack_histories_mark_where_the_averaged_cut_begins(figure):
+    ax = figure(synthetic_result()).axes[0]
     line = next(li for li in ax.get_lines() if li.get_label().startswith("engaged from"))
     assert line.get_label() == "engaged from 3.0 mm" and list(line.get_xdata()) == [3.0, 3.0]
 
@@ -131,7 +132,8 @@ def test_a_grain_flung_far_leaves_the_block_in_view_and_is_counted():
 
 def test_cumulative_cracks_reach_the_totals():
     ax = plot.cumulative_cracks(synthetic_result()).axes[0]
-    finals = {line.get_label().split()[0]: line.get_ydata()[-1] for line in ax.get_lines()}
+    finals = {line.get_label().split()[0]: line.get_ydata()[-1] for line in ax.get_lines()
+              if not line.get_label().startswith("engaged")}
     assert finals == {"tensile": 4, "shear": 3, "total": 7}
 
 

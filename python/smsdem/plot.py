@@ -112,6 +112,12 @@ def _tip_window(r, snap, depths: float = 6.0):
     return (tip[0] - h, tip[0] + h, tip[1] - h, tip[1] + h)
 
 
+def _mark_engagement(ax, r) -> None:
+    """A dotted vertical line where the engaged cut, which the run's forces average, begins."""
+    engage = r.case["engage_distance_m"] * MM
+    ax.axvline(engage, color="0.5", ls=":", lw=1, label=f"engaged from {engage:.1f} mm")
+
+
 def fit_line(x, y) -> tuple[float, float]:
     """Least-squares slope ``a`` and intercept ``b`` of y = a x + b over the finite points (nan if < 2)."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
@@ -141,8 +147,7 @@ def force_history(r) -> Figure:
     peaks = np.asarray(r.peaks, dtype=int)
     if peaks.size:
         ax.plot(d[peaks], f[peaks, 0], "v", color="tab:red", ms=4, label=f"peaks ({peaks.size})")
-    engage = r.case["engage_distance_m"] * MM
-    ax.axvline(engage, color="0.5", ls=":", lw=1, label=f"engaged from {engage:.1f} mm")
+    _mark_engagement(ax, r)
     ax.axhline(r.mean_force * KN, color="k", ls="--", lw=1, label=f"mean {r.mean_force * KN:.2f} kN/m")
     if np.isfinite(r.mean_peak_force):
         ax.axhline(r.mean_peak_force * KN, color="tab:red", ls="--", lw=1,
@@ -189,8 +194,9 @@ def draw_cracks(ax, cracks, radii) -> None:
 
 
 def cumulative_cracks(r) -> Figure:
-    """Cumulative tensile, shear and total crack counts against cut distance (mm) (paper Fig. 13);
-    a crack's distance is the tool's cut distance at the time it formed."""
+    """Cumulative tensile, shear and total crack counts against cut distance (mm) (paper Fig. 13),
+    with where the engaged cut begins; a crack's distance is the tool's cut distance at the time
+    it formed."""
     fig, ax = _figure()
     d = np.asarray(r.distance, dtype=float)
     c, modes = _cracks(r)
@@ -201,6 +207,7 @@ def cumulative_cracks(r) -> Figure:
         xs = np.concatenate([[d[0]], np.sort(at[sel]), [d[-1]]]) * MM
         ys = np.concatenate([[0], np.arange(1, sel.sum() + 1), [sel.sum()]])
         ax.step(xs, ys, where="post", color=colour, label=f"{name} ({int(sel.sum())})")
+    _mark_engagement(ax, r)
     ax.set_xlabel("cut distance (mm)")
     ax.set_ylabel("cumulative cracks")
     ax.set_title(_title(r, "Crack growth"))
