@@ -73,9 +73,6 @@ class Cutter:
         if self.tip_angle < MIN_TIP_ANGLE:
             raise ValueError(f"cutter.tip_angle: {self.tip_angle:g} degrees is thinner than any cutter (at least "
                              f"{MIN_TIP_ANGLE:g}); angles are in degrees, not radians (the paper's wedge: 60)")
-        if not -90.0 < self.rake_angle < 90.0:
-            raise ValueError(f"cutter.inclination, cutter.tip_angle: the rake face would lean {self.rake_angle:.1f} degrees "
-                             f"from the surface normal; it must be within (-90, 90)")
         if self.clearance_angle < 0.0:
             raise ValueError(f"cutter.inclination, cutter.tip_angle: the clearance face would dip {-self.clearance_angle:.1f} "
                              f"degrees below the cut floor, so the wedge's heel would cut deeper than its tip; the "
