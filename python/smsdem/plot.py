@@ -51,12 +51,16 @@ def _draw_particles(ax, r, snap, *, colour=GREY, values=None, cmap="viridis", no
 
     ``colour`` is one colour or one per particle; ``values`` (one per particle) instead colours them
     through ``cmap``/``norm``. ``window`` = (xmin, xmax, ymin, ymax) in m keeps only the particles
-    touching it and zooms there; by default it is the block's (``_block_window``). The cutter
-    polygon is drawn on top when ``cutter``. Returns the collection (for a colorbar).
+    touching it and zooms there; otherwise the view spans all particles (a cutting run's figures
+    pass ``_block_window``). The cutter polygon is drawn on top when ``cutter``. Returns the
+    collection (for a colorbar).
     """
     x = np.asarray(snap.positions, dtype=float)
     rad = np.asarray(r.radii, dtype=float)
-    window = _block_window(r, snap) if window is None else window
+    if window is None:
+        lo, hi = (x - rad[:, None]).min(axis=0), (x + rad[:, None]).max(axis=0)
+        pad = 0.03 * (hi - lo).max()
+        window = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
     keep = _in_window(x, rad, window)
     d = 2.0 * rad[keep] * MM
     coll = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=x[keep] * MM,
@@ -164,7 +168,7 @@ def cracks(r) -> Figure:
     crack plane, tensile red and shear blue, at the position where it formed (paper Fig. 12)."""
     fig, ax = _figure((8.0, 5.0))
     snap = r.snapshots[-1]
-    _draw_particles(ax, r, snap)
+    _draw_particles(ax, r, snap, window=_block_window(r, snap))
     draw_cracks(ax, r.cracks, r.radii)
     ax.set_title(_title(r, "Cracks"))
     return fig
@@ -268,7 +272,7 @@ def boundary(r) -> Figure:
         raise ValueError("boundary: the snapshot has no boundary flags (dry run)")
     fig, ax = _figure((8.0, 5.0))
     b = np.asarray(snap.boundary, dtype=bool)
-    _draw_particles(ax, r, snap, colour=np.where(b, "tab:orange", GREY))
+    _draw_particles(ax, r, snap, colour=np.where(b, "tab:orange", GREY), window=_block_window(r, snap))
     ax.legend(handles=[Line2D([], [], ls="", marker="o", color="tab:orange", label=f"boundary ({int(b.sum())})"),
                        Line2D([], [], ls="", marker="o", color=GREY, label="interior")],
               fontsize=8, loc="lower left")
