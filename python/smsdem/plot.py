@@ -58,9 +58,7 @@ def _draw_particles(ax, r, snap, *, colour=GREY, values=None, cmap="viridis", no
     x = np.asarray(snap.positions, dtype=float)
     rad = np.asarray(r.radii, dtype=float)
     if window is None:
-        lo, hi = (x - rad[:, None]).min(axis=0), (x + rad[:, None]).max(axis=0)
-        pad = 0.03 * (hi - lo).max()
-        window = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
+        window = _padded((x - rad[:, None]).min(axis=0), (x + rad[:, None]).max(axis=0))
     keep = _in_window(x, rad, window)
     d = 2.0 * rad[keep] * MM
     coll = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=x[keep] * MM,
@@ -94,6 +92,12 @@ def _block_window(r, snap):
     lo = np.minimum((x0 - rad[:, None]).min(axis=0), cutter.min(axis=0))
     hi = np.maximum((x0 + rad[:, None]).max(axis=0), cutter.max(axis=0))
     hi[1] = max(hi[1], (x0[:, 1] + rad).max() + 0.25 * np.ptp(x0[:, 1]))
+    return _padded(lo, hi)
+
+
+def _padded(lo, hi):
+    """The window (xmin, xmax, ymin, ymax) from corner ``lo`` to ``hi``, 3 % of its larger side wider
+    on every side."""
     pad = 0.03 * (hi - lo).max()
     return (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
 
