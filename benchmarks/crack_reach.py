@@ -1,9 +1,10 @@
-"""The cracks at the fixed base of a cut block (benchmarks/RESULTS.md, "The cracks at the fixed
-base"): for each result folder, how many bonds broke in a band just above the block's fixed bottom
-layer, how they lie (a bond whose normal is within 45 degrees of the vertical opens a horizontal
-crack), where along the block and at what tool force they broke, beside the run's forces.
+"""How far a cut's cracks reach (benchmarks/RESULTS.md, "The full geometry at four pressures"):
+for each result folder, the deepest crack below the surface in each stretch of the tool's advance,
+and the cracks in a band just above the block's fixed bottom layer: how many, how they lie (a bond
+whose normal is within 45 degrees of the vertical opens a horizontal crack), where along the block
+and at what tool force they broke, beside the run's forces.
 
-    python benchmarks/base_band.py runs/full-0MPa-v2 runs/full-30MPa-v2 ... [--band 0.1] [--out base-band.json]
+    python benchmarks/crack_reach.py runs/full-0MPa-v2 runs/full-30MPa-v2 ... [--band 0.1] [--stretch 0.01] [--out FILE.json]
 """
 
 from __future__ import annotations
@@ -16,8 +17,9 @@ import numpy as np
 import smsdem as sd
 
 
-def base_band(folder: str, band: float) -> dict:
-    """The band's cracks in the run saved in `folder`; `band` is the band's height over the block's (-)."""
+def crack_reach(folder: str, band: float, stretch: float) -> dict:
+    """The reach of the cracks in the run saved in `folder`: `band` is the base band's height over
+    the block's (-), `stretch` the length of advance each deepest crack is taken over (m)."""
     r = sd.Result.load(folder)
     height = r.case["height_m"]
     # The fixed bottom layer: fixed particles of the block's left half (the right edge is fixed too).
@@ -29,7 +31,14 @@ def base_band(folder: str, band: float) -> dict:
     record = np.clip(np.searchsorted(r.time, c["time"][inside]), 0, len(r.time) - 1)
     fx = r.tool_force[record, 0]
     s = r.summary()
+    surface = float((r.initial_positions[:, 1] + r.radii).max())
+    at = r.crack_distance
+    edges = stretch * np.arange(np.ceil(r.cut_distance / stretch - 1e-6) + 1)  # m, to the cut's end
+    deepest = [float((surface - c["y"][(at >= a) & (at < b)].min()) * 1e3) if ((at >= a) & (at < b)).any() else None
+               for a, b in zip(edges[:-1], edges[1:])]
     return {
+        "stretch_mm": stretch * 1e3,
+        "deepest_crack_mm": deepest,
         "folder": folder,
         "pressure_mpa": r.case["ambient_pressure_pa"] / 1e6,
         "cracks": int(len(c)),
@@ -49,9 +58,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("folders", nargs="+", help="result folders (smsdem cut --out)")
     parser.add_argument("--band", type=float, default=0.1, help="the band's height over the block's (default 0.1)")
+    parser.add_argument("--stretch", type=float, default=0.01, help="advance per deepest crack, m (default 0.01)")
     parser.add_argument("--out", help="JSON file for the rows")
     args = parser.parse_args()
-    rows = [base_band(f, args.band) for f in args.folders]
+    rows = [crack_reach(f, args.band, args.stretch) for f in args.folders]
+    print(f"deepest crack below the surface (mm) in each {args.stretch * 1e3:g} mm of advance:")
+    for r in rows:
+        print(f"| {r['pressure_mpa']:g} MPa | " + " | ".join("-" if d is None else f"{d:.0f}" for d in r["deepest_crack_mm"]) + " |")
+    print()
     print("| pressure MPa | mean / max Fx kN/m | start-up cracks deep mm | cracks | in the band | horizontal | x mm | Fx at them kN/m (median, least) |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
