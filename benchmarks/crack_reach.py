@@ -33,7 +33,7 @@ def crack_reach(folder: str, band: float, stretch: float) -> dict:
     s = r.summary()
     surface = float((r.initial_positions[:, 1] + r.radii).max())
     at = r.crack_distance
-    edges = stretch * np.arange(np.ceil(r.cut_distance / stretch - 1e-6) + 1)  # m, to the cut's end
+    edges = stretch * np.arange(np.ceil(r.cut_distance / stretch - 1e-3) + 1)  # m, to the cut's end (a last 0.1 % of a stretch is none)
     deepest = [float((surface - c["y"][(at >= a) & (at < b)].min()) * 1e3) if ((at >= a) & (at < b)).any() else None
                for a, b in zip(edges[:-1], edges[1:])]
     return {
