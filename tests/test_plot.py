@@ -155,6 +155,18 @@ def test_chips_colours_main_body_grey():
     assert len({tuple(c) for c in faces[~main]}) == 3
 
 
+def test_a_torn_stretch_of_the_fixed_base_is_grey_and_not_counted_as_a_chip():
+    r = synthetic_result()
+    snap = r.snapshots[-1]
+    r.fixed[:] = snap.positions[:, 1] == 0.0  # the bottom row is fixed
+    torn = r.fixed & (snap.positions[:, 0] < 0.005)
+    snap.fragment[torn] = 9  # a stretch of it torn from the main body, with no chip's count
+    fig = plot.chips(r)
+    faces = fig.axes[0].collections[0].get_facecolors()
+    assert np.allclose(faces[torn, :3], 0.85)
+    assert fig.axes[0].get_title().startswith("Chips (3) ")
+
+
 def sweep_rows(zero_shear=False):
     rows = []
     for rock, (a, b) in {"black": (1.43, 58.7), "white": (0.8, 30.0)}.items():

@@ -286,12 +286,13 @@ def boundary(r) -> Figure:
 
 def chips(r) -> Figure:
     """Particles coloured by fragment: the main body light grey, each chip its own qualitative colour
-    (paper Fig. 17). Labels are the final snapshot's ``fragment``."""
+    (paper Fig. 17). Labels are the final snapshot's ``fragment``; as in the run's chip count, a
+    piece holding a fixed particle (a stretch of the fixed base torn from the rest) is no chip."""
     fig, ax = _figure((8.0, 5.0))
     snap = r.snapshots[-1]
     labels = np.asarray(snap.fragment)
-    main = r.main_body_label
-    chip = labels != main
+    held = np.unique(labels[np.asarray(r.fixed, dtype=bool)])
+    chip = (labels != r.main_body_label) & ~np.isin(labels, held)
     _, rank = np.unique(labels[chip], return_inverse=True)
     palette = np.concatenate([_TAB20[0::2], _TAB20[1::2]])  # strong colours first, then the pale ones
     colours = np.tile(to_rgba(GREY)[:3], (len(labels), 1))
