@@ -1,5 +1,6 @@
 """How far a cut's cracks reach (benchmarks/RESULTS.md, "The full geometry at four pressures"):
-for each result folder, the deepest crack below the surface in each stretch of the tool's advance,
+for each result folder, its forces and start-up damage, the deepest crack below the surface in
+each stretch of the tool's advance,
 and the cracks in a band just above the block's fixed bottom layer: how many, how they lie (a bond
 whose normal is within 45 degrees of the vertical opens a horizontal crack), where along the block
 and at what tool force they broke, beside the run's forces.
@@ -48,10 +49,22 @@ def crack_reach(folder: str, band: float, stretch: float) -> dict:
         "band_x_mm": [float(c["x"][inside].min() * 1e3), float(c["x"][inside].max() * 1e3)] if inside.any() else None,
         "band_fx_median_kn_per_m": float(np.median(fx) / 1e3) if inside.any() else None,
         "band_fx_min_kn_per_m": float(fx.min() / 1e3) if inside.any() else None,
-        "mean_force_kn_per_m": s["mean_force_n_per_m"] / 1e3,
-        "max_force_kn_per_m": (s["max_force_n_per_m"] or float("nan")) / 1e3,
+        "cut_mm": r.cut_distance * 1e3,
+        "mean_force_kn_per_m": _kilo(s["mean_force_n_per_m"]),
+        "mean_peak_force_kn_per_m": _kilo(s["mean_peak_force_n_per_m"]),
+        "peaks": s["peaks"],
+        "max_force_kn_per_m": _kilo(s["max_force_n_per_m"]),
+        "startup_max_force_kn_per_m": float(r.tool_force[~r.engaged, 0].max() / 1e3),
+        "specific_energy_mj_per_m3": (s["specific_energy_j_per_m3"] or float("nan")) / 1e6,
+        "cracks_before_engagement": s["cracks_before_engagement"],
         "startup_crack_depth_mm": (s["startup_crack_depth_m"] or float("nan")) * 1e3,
+        "chip_d50_mm2": (s["fragment_area_d50_m2"] or float("nan")) * 1e6,
     }
+
+
+def _kilo(v) -> float:
+    """N/m as kN/m (nan for None)."""
+    return float("nan") if v is None else v / 1e3
 
 
 def main() -> None:
@@ -62,18 +75,27 @@ def main() -> None:
     parser.add_argument("--out", help="JSON file for the rows")
     args = parser.parse_args()
     rows = [crack_reach(f, args.band, args.stretch) for f in args.folders]
+    print("| pressure MPa | cut mm | mean Fx kN/m | mean peak kN/m (peaks) | largest Fx engaged / before kN/m | SE MJ/m^3 | "
+          "cracks (before engaging) | start-up cracks deep mm | chip d50 mm^2 |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['pressure_mpa']:g} | {r['cut_mm']:.1f} | {r['mean_force_kn_per_m']:.2f} | {r['mean_peak_force_kn_per_m']:.2f} "
+              f"({r['peaks']}) | {r['max_force_kn_per_m']:.1f} / {r['startup_max_force_kn_per_m']:.1f} | "
+              f"{r['specific_energy_mj_per_m3']:.3f} | {r['cracks']} ({r['cracks_before_engagement']}) | "
+              f"{r['startup_crack_depth_mm']:.1f} | {r['chip_d50_mm2']:.2f} |")
+    print()
     print(f"deepest crack below the surface (mm) in each {args.stretch * 1e3:g} mm of advance:")
     for r in rows:
         print(f"| {r['pressure_mpa']:g} MPa | " + " | ".join("-" if d is None else f"{d:.0f}" for d in r["deepest_crack_mm"]) + " |")
     print()
-    print("| pressure MPa | mean / max Fx kN/m | start-up cracks deep mm | cracks | in the band | horizontal | x mm | Fx at them kN/m (median, least) |")
-    print("|---|---|---|---|---|---|---|---|")
+    print(f"cracks within {args.band:.0%} of the block's height above its fixed bottom layer:")
+    print("| pressure MPa | cracks | horizontal | x mm | Fx at them kN/m (median, least) |")
+    print("|---|---|---|---|---|")
     for r in rows:
         x = "-" if r["band_x_mm"] is None else f"{r['band_x_mm'][0]:.0f}-{r['band_x_mm'][1]:.0f}"
         share = "-" if r["band_horizontal_share"] is None else f"{r['band_horizontal_share']:.0%}"
         fx = "-" if r["band_fx_median_kn_per_m"] is None else f"{r['band_fx_median_kn_per_m']:.0f}, {r['band_fx_min_kn_per_m']:.0f}"
-        print(f"| {r['pressure_mpa']:g} | {r['mean_force_kn_per_m']:.1f} / {r['max_force_kn_per_m']:.1f} | "
-              f"{r['startup_crack_depth_mm']:.1f} | {r['cracks']} | {r['band_cracks']} | {share} | {x} | {fx} |")
+        print(f"| {r['pressure_mpa']:g} | {r['band_cracks']} | {share} | {x} | {fx} |")
     if args.out:
         with open(args.out, "w") as f:
             json.dump(rows, f, indent=1)
