@@ -198,7 +198,7 @@ def draw_cracks(ax, cracks, radii) -> None:
             segs = np.stack([mid - half, mid + half], axis=1) * MM
             ax.add_collection(LineCollection(segs, colors=colour, linewidths=1.2, zorder=2), autolim=False)
         handles.append(Line2D([], [], color=colour, lw=2, label=f"{mode} ({int(sel.sum())})"))
-    ax.legend(handles=handles, fontsize=8, loc="lower left")
+    ax.legend(handles=handles, fontsize=8, loc="lower right")
 
 
 def cumulative_cracks(r) -> Figure:
