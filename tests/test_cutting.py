@@ -35,10 +35,17 @@ def test_peaks_only_inside_the_engaged_records():
     assert len(peaks) == 3 and peaks.min() >= 100
 
 
-def test_specific_energy_of_a_known_removed_area():
-    # 20 kN/m over 0.1 m of cut removing 1.5e-3 m^2 (15 mm deep): 1.33 MJ/m^3.
-    assert analysis.specific_energy(20e3, 0.1, 1.5e-3) == pytest.approx(20e3 * 0.1 / 1.5e-3)
-    assert np.isnan(analysis.specific_energy(20e3, 0.1, 0.0))
+def test_the_tool_work_integrates_each_records_force_over_its_stretch_of_advance():
+    # A settling record at rest (no work), 5 kN/m over the first 10 mm, 10 kN/m over the next 20:
+    # 50 + 200 J/m.
+    assert analysis.tool_work(np.array([7e3, 5e3, 10e3]), np.array([0.0, 0.01, 0.03])) == pytest.approx(250.0)
+    assert analysis.tool_work(np.zeros(0), np.zeros(0)) == 0.0
+
+
+def test_specific_energy_is_the_work_per_removed_area():
+    # 2 kJ/m of work (20 kN/m over 0.1 m) removing 1.5e-3 m^2 (15 mm deep): 1.33 MJ/m^3.
+    assert analysis.specific_energy(2e3, 1.5e-3) == pytest.approx(1.3333e6, rel=1e-4)
+    assert np.isnan(analysis.specific_energy(2e3, 0.0))
 
 
 def test_the_startup_damage_is_the_cracks_before_the_cut_engaged_and_the_deepest_of_them():
@@ -116,9 +123,11 @@ def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut):
     assert e["boundary_work"] > 0 and abs(e["balance"]) < 0.01 * e["boundary_work"], e
     # The tool moves along x alone, so its work is the integral of Fx over its advance; each record
     # is its force's mean over the record's stretch of cut, so the sum of Fx times each stretch is
-    # that integral (to the steps' discretisation, about 1e-4 here).
-    stretch = np.diff(r.distance, prepend=0.0)
-    assert e["boundary_work"] == pytest.approx((r.tool_force[:, 0] * stretch).sum(), rel=1e-3)
+    # that integral (to the steps' discretisation, about 1e-4 here). The core's ledger sums the
+    # cutter's F.v dt step by step: the records must give the same work, and SE is that work per
+    # removed area.
+    assert e["boundary_work"] == pytest.approx(s["tool_work_j_per_m"], rel=1e-3)
+    assert s["specific_energy_j_per_m3"] == pytest.approx(e["boundary_work"] / r.removed_area, rel=1e-3)
     assert s["backend"] == "cpu" and s["particles"] == len(sim)
     # The largest engaged force bounds every peak and the mean.
     assert s["max_force_n_per_m"] >= max(r.tool_force[r.peaks, 0].max(), s["mean_force_n_per_m"])

@@ -113,7 +113,19 @@ def area_median(areas: np.ndarray) -> float:
     return float(a[np.searchsorted(np.cumsum(a), 0.5 * a.sum())])
 
 
-def specific_energy(mean_cutting_force: float, cut_length: float, removed_area: float) -> float:
-    """The paper's Eq. 14: SE = F_mean L / V, J/m^3, with F_mean in N/m, L in m and V the removed
-    area per metre of thickness in m^2 (the original area less the main body's); nan if V = 0."""
-    return mean_cutting_force * cut_length / removed_area if removed_area > 0 else float("nan")
+def tool_work(fx: np.ndarray, distance: np.ndarray) -> float:
+    """The work the tool did on the rock, J/m: each record's Fx (N/m, the mean over its interval)
+    times the distance the tool advanced over that interval (m, `distance` being the advance at
+    each record's end, from 0 at the start). At constant speed a record's time mean is its mean
+    over distance, so this is the integral of Fx over the cut."""
+    d = np.asarray(distance, dtype=float)
+    return float(np.dot(np.asarray(fx, dtype=float), np.diff(d, prepend=0.0))) if len(d) else 0.0
+
+
+def specific_energy(work: float, removed_area: float) -> float:
+    """The paper's Eq. 14, SE = F_R L / V, J/m^3, where F_R L is the tool's `work` over the whole
+    cut (J/m; F_R its mean force over the cut distance L) and V the `removed_area` per metre of
+    thickness (m^2, the original area less the main body's); nan if V = 0. The chips V hold every
+    piece the cut removed, those of its first touch included, so the work is the whole cut's too
+    (docs/decisions.md)."""
+    return work / removed_area if removed_area > 0 else float("nan")

@@ -200,10 +200,16 @@ class Result:
         recorded = float(self.distance[-1]) if len(self.distance) else 0.0
         return max(float(self.snapshots[-1].distance), recorded)
 
+    @property
+    def tool_work(self) -> float:
+        """The work the tool did on the rock over the whole cut, J/m: its force records integrated
+        over its advance (analysis.tool_work)."""
+        return analysis.tool_work(self.tool_force[:, 0], self.distance)
+
     def specific_energy(self) -> float:
-        """SE = F_mean L / V (the paper's Eq. 14), J/m^3: mean cutting force times the cut distance
-        over the removed area."""
-        return analysis.specific_energy(self.mean_force, self.cut_distance, self.removed_area)
+        """SE = F_R L / V (the paper's Eq. 14), J/m^3: the tool's work over the whole cut
+        (tool_work, F_R its mean force over the cut distance L) over the removed area."""
+        return analysis.specific_energy(self.tool_work, self.removed_area)
 
     @property
     def positions(self) -> np.ndarray:
@@ -224,6 +230,7 @@ class Result:
             "max_force_n_per_m": self.max_force,
             "peak_method": analysis.PEAK_METHOD,
             "specific_energy_j_per_m3": self.specific_energy(),
+            "tool_work_j_per_m": self.tool_work,
             "removed_area_m2": self.removed_area,
             "cracks_tensile": tensile,
             "cracks_shear": shear,
