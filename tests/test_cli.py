@@ -174,6 +174,11 @@ def test_resuming_a_finished_run_says_so_and_runs_nothing(tmp_path, capsys):
     assert main(["cut", "--resume", str(out)]) == 0
     assert capsys.readouterr().out == f"smsdem: the run in {out} is already complete; nothing to resume\n"
     assert (out / "summary.json").stat().st_mtime_ns == stamp
+    # --resume writes into its folder: another --out is refused, not ignored; the same one is fine.
+    with pytest.raises(SystemExit, match=rf"^smsdem cut: --resume {out} goes on writing into {out}; give no --out"):
+        main(["cut", "--resume", str(out), "--out", str(tmp_path / "elsewhere")])
+    assert not (tmp_path / "elsewhere").exists()
+    assert main(["cut", "--resume", str(out), "--out", str(out)]) == 0
     # A case file names the case: the same one is complete, another is refused, not resumed as the old.
     case = json.loads((out / "case.json").read_text())
     toml = tmp_path / "case.toml"

@@ -52,10 +52,12 @@ def _lab_ucs(args) -> int:
         progress=not args.quiet,
     )
     s = result.summary()
-    curve = (["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear"],
-             [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear])
+    curve = (["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear", "gauge_strain"],
+             [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear,
+              result.gauge_strain])
     _save(out, result, s, {"curve.csv": curve})
-    print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f}; "
+    print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f} "
+          f"(between the specimen's gauge bands {s['young_modulus_gauge_pa'] / 1e9:.2f} GPa, {s['poisson_ratio_gauge']:.3f}); "
           f"wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
 
@@ -266,6 +268,9 @@ def _cut(args) -> int:
     if args.resume is not None:
         if any(v is not None for v in given.values()) or args.dry:
             raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options")
+        if args.out is not None and Path(args.out).resolve() != Path(args.resume).resolve():
+            raise SystemExit(f"smsdem cut: --resume {args.resume} goes on writing into {args.resume}; give no --out "
+                             f"(to keep the run as it is, copy the folder and resume the copy)")
         try:
             case = Case.from_folder(args.resume)
         except ValueError as e:
@@ -275,7 +280,7 @@ def _cut(args) -> int:
     if args.dry:
         # A dry rock feels no water pressure: the default one is left out; one given is refused.
         values.update(dry=True, pressure=given["pressure"] or 0.0)
-    return _run_case(Case.from_mapping(values), _folder(args.out), args)
+    return _run_case(Case.from_mapping(values), _folder(args.out or "runs/cut"), args)
 
 
 def _run(args) -> int:
@@ -324,7 +329,7 @@ def _add_cutting(commands) -> None:
     cut.add_argument("--threads", type=int, help="worker threads (default all cores)")
     cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
     cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone, at 0 MPa")
-    cut.add_argument("--out", default="runs/cut", help="result folder (default runs/cut)")
+    cut.add_argument("--out", help="result folder (default runs/cut)")
     cut.add_argument("--resume", metavar="DIR", help="go on with the run in DIR from its last checkpoint")
     cut.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
     cut.set_defaults(run=_cut)
