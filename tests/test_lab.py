@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import smsdem as sd
-from smsdem import lab
+from smsdem import jaws, lab
 
 
 def test_lab_data_formulas():
@@ -55,9 +55,16 @@ def test_uniaxial_compression_rises_peaks_and_fails(compression):
     half = int(np.argmax(r.axial_stress >= 0.5 * r.ucs_pa))
     assert r.young_modulus_pa == pytest.approx(r.axial_stress[half] / r.axial_strain[half])
     assert 0.0 < r.poisson_ratio < 0.5
+    # The platens' closure holds the compliance of their contacts and of the specimen's ends besides
+    # the rock's, in series: the gauge bands inside shorten less, so the rock itself is stiffer.
+    rising = slice(1, k + 1)
+    assert (0 < r.gauge_strain[rising]).all() and (r.gauge_strain[rising] < r.axial_strain[rising]).all()
+    assert r.young_modulus_gauge_pa == pytest.approx(r.axial_stress[half] / r.gauge_strain[half])
+    assert r.young_modulus_gauge_pa > r.young_modulus_pa
     assert r.cracks_tensile[-1] + r.cracks_shear[-1] > r.cracks_tensile[k] + r.cracks_shear[k] >= 0
     s = r.summary()
-    assert {"ucs_pa", "young_modulus_pa", "poisson_ratio", "cracks_tensile", "cracks_shear"} <= set(s)
+    assert {"ucs_pa", "young_modulus_pa", "poisson_ratio", "young_modulus_gauge_pa", "poisson_ratio_gauge", "cracks_tensile",
+            "cracks_shear"} <= set(s)
 
 
 def _assert_pngs(folder, *names):
@@ -89,20 +96,29 @@ def test_the_brazilian_jaws_are_isrm_arcs_touching_the_disk_only_at_its_poles():
     bottom_y, top_y = (x[:, 1] - r).min(), (x[:, 1] + r).max()
     centre_x, radius = 0.5 * ((x[:, 0] - r).min() + (x[:, 0] + r).max()), 0.5 * (top_y - bottom_y)
     for pole_y, facing in ((bottom_y, +1), (top_y, -1)):
-        face_y = lab.jaw_face(x, r, centre_x, pole_y, radius, 1.5, facing)
+        face_y = jaws.jaw_face(x, r, centre_x, pole_y, radius, 1.5, facing)
         assert facing * (pole_y - face_y) >= 0, "a jaw only backs off from the pole"
-        jaw = lab.jaw_outline(centre_x, face_y, radius, 1.5, facing)
-        arc = jaw[: lab.JAW_SEGMENTS + 1]
+        jaw = jaws.jaw_outline(centre_x, face_y, radius, 1.5, facing)
+        arc = jaw[: jaws.JAW_SEGMENTS + 1]
         # Its segments are tangent to the ISRM circle, the middle one at the pole.
         centre = np.array([centre_x, face_y + facing * 1.5 * radius])
         middles = 0.5 * (arc[1:] + arc[:-1])
         assert np.linalg.norm(middles - centre, axis=1) == pytest.approx(1.5 * radius, rel=1e-12)
-        assert middles[lab.JAW_SEGMENTS // 2] == pytest.approx([centre_x, face_y])
+        assert middles[jaws.JAW_SEGMENTS // 2] == pytest.approx([centre_x, face_y])
         # Every particle clears every segment of the jaw (its back included), and one just touches.
         clearance = np.min([_segment_distance(x, a, b) for a, b in zip(jaw, np.roll(jaw, -1, axis=0))], axis=0) - r
         assert clearance.min() == pytest.approx(0.0, abs=1e-12)
     with pytest.raises(ValueError, match="^jaw_ratio"):
         lab.brazilian(sd.PAPER_BLACK, diameter=0.0125, jaw_ratio=0.9)
+
+
+def test_a_lab_test_refuses_a_specimen_of_another_rock_and_bad_record_counts_before_any_work(compression):
+    black = compression.specimen
+    for test in (lab.uniaxial_compression, lab.brazilian, lab.biaxial):
+        with pytest.raises(ValueError, match=r"^specimen: packed and bonded as .black \(paper's Table 3\)., but the test is of 'white'"):
+            test(sd.WHITE, specimen=black)
+        with pytest.raises(ValueError, match="^records: a whole number >= 1"):
+            test(sd.PAPER_BLACK, specimen=black, records=0)
 
 
 def test_brazilian_disk_splits_at_its_peak_force(tmp_path):

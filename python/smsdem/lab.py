@@ -16,7 +16,8 @@ import numpy as np
 
 from . import _validate as check
 from .materials import Rock
-from .specimen import Specimen
+from .jaws import add_jaws, box_centre
+from .specimen import Specimen, _rock
 
 
 def compressive_strength(force: float, area: float) -> float:
@@ -68,13 +69,19 @@ def mohr_coulomb_fit(sigma3, sigma1) -> MohrCoulomb:
 class CompressionResult:
     """A virtual uniaxial compression test: the curves (one entry per record) and what they give.
 
-    axial_strain (shortening positive), lateral_strain (widening positive), axial_stress (Pa),
+    axial_strain (shortening positive, from the platens' closure), gauge_strain (the shortening
+    between two bands of particles at a quarter and three quarters of the height, as an
+    extensometer on the specimen reads it), lateral_strain (widening positive), axial_stress (Pa),
     cracks_tensile, cracks_shear (cumulative counts); ucs_pa (the peak stress), young_modulus_pa
-    (secant at half the peak), poisson_ratio (lateral over axial strain there), platen_speed (m/s, the
+    (secant at half the peak, from the platens' closure, on which the presets are
+    calibrated), poisson_ratio (lateral over axial strain there); young_modulus_gauge_pa and
+    poisson_ratio_gauge, the same from the gauge strain: the rock itself, without the compliance of
+    the platens' contacts and the specimen's ends (docs/decisions.md); platen_speed (m/s, the
     closing speed of the two platens together); cracks, the crack log (Simulation.cracks).
     """
 
     axial_strain: np.ndarray
+    gauge_strain: np.ndarray
     lateral_strain: np.ndarray
     axial_stress: np.ndarray
     cracks_tensile: np.ndarray
@@ -82,6 +89,8 @@ class CompressionResult:
     ucs_pa: float
     young_modulus_pa: float
     poisson_ratio: float
+    young_modulus_gauge_pa: float
+    poisson_ratio_gauge: float
     platen_speed: float
     specimen: Specimen = field(repr=False)
     cracks: np.ndarray = field(repr=False)
@@ -97,6 +106,8 @@ class CompressionResult:
             "ucs_pa": self.ucs_pa,
             "young_modulus_pa": self.young_modulus_pa,
             "poisson_ratio": self.poisson_ratio,
+            "young_modulus_gauge_pa": self.young_modulus_gauge_pa,
+            "poisson_ratio_gauge": self.poisson_ratio_gauge,
             "cracks_tensile": int(self.cracks_tensile[-1]) if len(self.cracks_tensile) else 0,
             "cracks_shear": int(self.cracks_shear[-1]) if len(self.cracks_shear) else 0,
         }
@@ -109,6 +120,22 @@ def _width_at_mid_height(x: np.ndarray, r: np.ndarray, y_mid: float, band: float
     left = np.sort(x[inside, 0] - r[inside])[:3].mean()
     right = np.sort(x[inside, 0] + r[inside])[-3:].mean()
     return right - left
+
+
+def _gauge_bands(x: np.ndarray, y_mid: float, offset: float, r_max: float) -> tuple[np.ndarray, np.ndarray]:
+    """The particles (centres `x`, m) whose centres lie within one largest radius `r_max` of the
+    heights `y_mid` -/+ `offset` (m): the lower and upper bands an extensometer's strain is read
+    between, far enough from the platens that their contacts and the seating of the specimen's
+    ends do not enter it."""
+    return tuple(np.flatnonzero(np.abs(x[:, 1] - (y_mid + s * offset)) < r_max) for s in (-1, 1))
+
+
+def _gauge_strain(x: np.ndarray, x0: np.ndarray, bands: tuple[np.ndarray, np.ndarray]) -> float:
+    """Shortening between the mean heights of the two `bands` (particle indices) at positions `x`
+    against those at `x0` (m), over the initial distance between them (shortening positive)."""
+    lower, upper = bands
+    length0 = x0[upper, 1].mean() - x0[lower, 1].mean()
+    return float(1.0 - (x[upper, 1].mean() - x[lower, 1].mean()) / length0)
 
 
 def _platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
@@ -163,7 +190,19 @@ def platen_keyword(platen_speed: float | None) -> dict:
 MAX_PLATEN_SPEED = 1.0
 
 
-def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float) -> float:
+def _specimen(rock: Rock | str, specimen: Specimen | None, pack) -> Specimen:
+    """The specimen a test loads: `specimen` if given, which must be of `rock`, else `pack(rock)`."""
+    rock = _rock(rock)
+    if specimen is None:
+        return pack(rock)
+    if specimen.rock != rock:
+        raise ValueError(f"specimen: packed and bonded as {specimen.rock.name!r}, but the test is of {rock.name!r}; "
+                         f"dataclasses.replace(specimen, rock=rock) tests its packing with this rock's micro parameters")
+    return specimen
+
+
+def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float, records: int) -> float:
+    check.whole("records", records, what=" (curve points per 1 % of strain)")
     check.in_range("stop_fraction", stop_fraction, 0.0, 1.0, "-")
     check.positive("max_strain", max_strain, "-")
     v = check.positive("platen_speed", platen_speed, "m/s")
@@ -191,26 +230,31 @@ def uniaxial_compression(
     closing at `platen_speed` (m/s, both together, at most MAX_PLATEN_SPEED; at the default, halving
     it moves BLACK's UCS by 0.1 %, benchmarks/rates.py) until the stress falls below `stop_fraction` of
     its peak or the strain reaches `max_strain`. The paper's specimen is 25 x 50 mm (the default).
-    `records` sets the expected number of curve points up to a strain of 1 %."""
-    speed = _check_loading(platen_speed, stop_fraction, max_strain)
-    spec = specimen or Specimen.rectangle(width, height, rock, seed=seed)
+    `records` sets the expected number of curve points up to a strain of 1 %. A packed `specimen`
+    of `rock` is loaded instead of packing one (then `width`, `height` and `seed` are not used)."""
+    speed = _check_loading(platen_speed, stop_fraction, max_strain, records)
+    spec = _specimen(rock, specimen, lambda rock: Specimen.rectangle(width, height, rock, seed=seed))
     x0, r = spec.positions, spec.radii
     sim = spec.simulation(damping=0.7)
     bottom, top, gap0 = _platens(sim, x0, r, speed)
     y_mid, band = (x0[:, 1] - r).min() + 0.5 * gap0, 0.25 * gap0
     w0 = _width_at_mid_height(x0, r, y_mid, band)
+    gauge = _gauge_bands(x0, y_mid, 0.25 * gap0, spec.rock.r_max)
 
     def measure():
         strain = (bottom.displacement[1] - top.displacement[1]) / gap0
         stress = 0.5 * (top.force[1] - bottom.force[1]) / w0
-        return strain, stress, _width_at_mid_height(sim.positions, r, y_mid, band) / w0 - 1.0
+        lateral = _width_at_mid_height(sim.positions, r, y_mid, band) / w0 - 1.0
+        return strain, stress, (lateral, _gauge_strain(sim.positions, x0, gauge))
 
     chunk = max(1, round(0.01 * gap0 / speed / records / sim.dt))
-    strain, stress, lateral, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    strain, stress, extra, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    lateral, gauged = extra.T
     peak = float(stress.max())
     half = int(np.argmax(stress >= 0.5 * peak))
     return CompressionResult(
         axial_strain=strain,
+        gauge_strain=gauged,
         lateral_strain=lateral,
         axial_stress=stress,
         cracks_tensile=tensile,
@@ -218,6 +262,8 @@ def uniaxial_compression(
         ucs_pa=peak,
         young_modulus_pa=float(stress[half] / strain[half]),
         poisson_ratio=float(lateral[half] / strain[half]),
+        young_modulus_gauge_pa=float(stress[half] / gauged[half]),
+        poisson_ratio_gauge=float(lateral[half] / gauged[half]),
         platen_speed=speed,
         specimen=spec,
         cracks=sim.cracks,
@@ -257,65 +303,6 @@ class BrazilianResult:
         }
 
 
-#: The ISRM (1978) jaws: radius 1.5 times the disk's; the arc of each spans this half-angle of its
-#: own circle (deg), far wider than the ~10 deg of disk it touches before the split, in this many
-#: straight segments (each about 2 mm on the paper's disk, longer than a particle, so that few
-#: particles sit at a concave vertex, where one meets both segments; odd, so that a segment's
-#: middle, not a vertex, meets the disk's pole).
-JAW_HALF_ANGLE_DEG = 25.0
-JAW_SEGMENTS = 9
-
-
-def jaw_outline(centre_x: float, face_y: float, disk_radius: float, jaw_ratio: float, facing: int) -> np.ndarray:
-    """A curved loading jaw as a closed polygon (m): segments tangent to a circle of radius
-    `jaw_ratio` * `disk_radius` (so that no chord cuts inside it) touching the disk at
-    (`centre_x`, `face_y`), concave towards the disk, which lies above it for `facing` = +1 (the
-    lower jaw) and below it for -1; closed behind by a back 0.2 disk radii deep."""
-    a = np.radians(np.linspace(-JAW_HALF_ANGLE_DEG, JAW_HALF_ANGLE_DEG, JAW_SEGMENTS + 1))
-    radius = jaw_ratio * disk_radius
-    corner = radius / np.cos(0.5 * (a[1] - a[0]))  # the vertices of the tangent polygon
-    centre_y = face_y + facing * radius
-    arc = np.c_[centre_x + corner * np.sin(a), centre_y - facing * corner * np.cos(a)]
-    back = face_y - facing * 0.2 * disk_radius
-    return np.vstack([arc, [[arc[-1, 0], back], [arc[0, 0], back]]])
-
-
-def _clearance(x: np.ndarray, r: np.ndarray, outline: np.ndarray) -> float:
-    """Smallest gap between the disks (centres `x`, radii `r`, m) and the closed polygon `outline`, m."""
-    a, b = outline, np.roll(outline, -1, axis=0)
-    ab = b - a
-    t = np.clip(np.einsum("pkd,kd->pk", x[:, None, :] - a, ab) / (ab * ab).sum(axis=1), 0.0, 1.0)
-    nearest = a + t[..., None] * ab
-    return float((np.linalg.norm(x[:, None, :] - nearest, axis=2).min(axis=1) - r).min())
-
-
-def jaw_face(x: np.ndarray, r: np.ndarray, centre_x: float, face_y: float, disk_radius: float, jaw_ratio: float,
-             facing: int) -> float:
-    """Where the jaw of `jaw_outline` touching the disk's pole at `face_y` must touch instead (m) to
-    clear every particle (centres `x`, radii `r`, m) with one just touching: a packed disk is not
-    quite round, so a particle beside the pole may reach past the jaw's face."""
-    for _ in range(4):  # a particle off the axis moves away from a sloping segment a little less than the jaw
-        face_y += facing * _clearance(x, r, jaw_outline(centre_x, face_y, disk_radius, jaw_ratio, facing))
-    return face_y
-
-
-def _box_centre(x: np.ndarray, r: np.ndarray) -> np.ndarray:
-    """Centre of the box around the disks (centres `x`, radii `r`, m), m."""
-    return 0.5 * ((x - r[:, None]).min(axis=0) + (x + r[:, None]).max(axis=0))
-
-
-def _jaws(sim, x: np.ndarray, r: np.ndarray, speed: float, jaw_ratio: float):
-    """Two frictionless curved jaws just touching the disk's bottom and top, closing at `speed`
-    (m/s, both together). Returns (bottom, top, initial gap between their faces in m)."""
-    bottom_y, top_y = (x[:, 1] - r).min(), (x[:, 1] + r).max()
-    centre_x = _box_centre(x, r)[0]
-    radius = 0.5 * (top_y - bottom_y)
-    faces = [jaw_face(x, r, centre_x, y, radius, jaw_ratio, facing) for y, facing in ((bottom_y, +1), (top_y, -1))]
-    bottom, top = (sim.add_wall(jaw_outline(centre_x, y, radius, jaw_ratio, facing), velocity=(0.0, 0.5 * facing * speed),
-                                friction=0.0) for y, facing in zip(faces, (+1, -1)))
-    return bottom, top, faces[1] - faces[0]
-
-
 def brazilian(
     rock: Rock,
     *,
@@ -344,21 +331,22 @@ def brazilian(
     platen then meets one particle, which can slide out sideways or let the disk turn, so the load
     falls before the disk splits: a third to a half below the jaws' value for BLACK
     (benchmarks/RESULTS.md, "The Brazilian test between curved jaws"). The tensile strength is
-    the paper's Eq. 2 with the peak force per metre, 2 F / (pi D)."""
-    speed = _check_loading(platen_speed, stop_fraction, max_strain)
+    the paper's Eq. 2 with the peak force per metre, 2 F / (pi D). A packed `specimen` of `rock`
+    is split instead of packing one (then `diameter` and `seed` are not used)."""
+    speed = _check_loading(platen_speed, stop_fraction, max_strain, records)
     if jaw_ratio is not None and not check.positive("jaw_ratio", jaw_ratio, "-") > 1.0:
         raise ValueError(f"jaw_ratio: the jaws must be wider than the disk, a radius ratio > 1, got {jaw_ratio}")
-    spec = specimen or Specimen.disk(diameter, rock, seed=seed)
+    spec = _specimen(rock, specimen, lambda rock: Specimen.disk(diameter, rock, seed=seed))
     sim = spec.simulation(damping=0.7)
     x, r = spec.positions, spec.radii
-    bottom, top, gap0 = _platens(sim, x, r, speed) if jaw_ratio is None else _jaws(sim, x, r, speed, jaw_ratio)
+    bottom, top, gap0 = _platens(sim, x, r, speed) if jaw_ratio is None else add_jaws(sim, x, r, speed, jaw_ratio)
 
     def measure():
         closure = bottom.displacement[1] - top.displacement[1]
         return closure / gap0, 0.5 * (top.force[1] - bottom.force[1]), closure
 
     chunk = max(1, round(0.01 * gap0 / speed / records / sim.dt))
-    centre = _box_centre(x, r)
+    centre = box_centre(x, r)
 
     def split(cracks) -> bool:
         return bool((np.hypot(cracks["x"] - centre[0], cracks["y"] - centre[1]) < 0.25 * gap0).any())
@@ -491,12 +479,13 @@ def biaxial(
     consolidate the specimen, then the platens close at `platen_speed` (m/s) while the side walls hold
     it, until the axial stress falls below `stop_fraction` of its peak. The peaks give the
     Mohr-Coulomb envelope (`mohr_coulomb_fit`; None when it cannot be fitted). The servo acts at
-    every record: `records` per 1 % of strain.""" 
-    speed = _check_loading(platen_speed, stop_fraction, max_strain)
+    every record: `records` per 1 % of strain. A packed `specimen` of `rock` is loaded instead of
+    packing one (then `width`, `height` and `seed` are not used)."""
+    speed = _check_loading(platen_speed, stop_fraction, max_strain, records)
     confining = [check.pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in confining]
     if not confining:
         raise ValueError("confining: give at least one confining stress (Pa)")
-    spec = specimen or Specimen.rectangle(width, height, rock, seed=seed)
+    spec = _specimen(rock, specimen, lambda rock: Specimen.rectangle(width, height, rock, seed=seed))
     curves = [_biaxial_one(spec, s, speed, stop_fraction, max_strain, records, progress) for s in confining]
     peaks = [float(c[1].max()) for c in curves]
     try:
