@@ -1,6 +1,8 @@
 // Stage 1: the sites the operators read, with each particle's mean velocity since the last update
-// (the displacement over `elapsed`); the positions are remembered for the next update. An update
-// without a time step (a pressure set by the user) sees the particles at rest.
+// (the displacement over `elapsed`), midway between its two positions, where that chord is its
+// velocity (so a rigid rotation reads as no dilation, as on the CPU); the positions are remembered
+// for the next update. An update without a time step (a pressure set by the user) sees the
+// particles at rest where they are.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> position: array<vec2<f64>>;
@@ -16,11 +18,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let x = position[i];
+    var at = x;
     var v = vec2<f64>(0.0, 0.0);
     if params.moving == 1u {
         let l = last[i];
         v = vec2<f64>((x.x - l.x) / params.elapsed, (x.y - l.y) / params.elapsed);
+        at = vec2<f64>((x.x + l.x) * 0.5, (x.y + l.y) * 0.5);
         last[i] = x;
     }
-    sites[i] = Site(x, v, pressure[i], volume[i]);
+    sites[i] = Site(at, v, pressure[i], volume[i]);
 }

@@ -109,6 +109,28 @@ fn corrected_strain_rate_is_exact_for_linear_fields_and_zero_for_rotation() {
 }
 
 #[test]
+fn a_rigid_rotation_between_two_updates_changes_no_pore_pressure() {
+    // The update sees each particle's chord velocity (x1 - x0) / dt. Read at the end positions, a
+    // rotation by omega dt has a divergence of (2 - 2 cos(omega dt)) / dt, about omega^2 dt (0.1 /s
+    // here, 2e8 Pa/s of suction at M = 2 GPa); read midway, where the chord is the velocity, none.
+    let (x0, r, mut state) = lattice_fluid(30, 30);
+    let (omega, dt): (f64, f64) = (1.0e3, 1.0e-7);
+    let (lo, hi) = smsdem_core::neighbor::grid::bounding_box(&x0);
+    let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+    let (sin, cos) = (omega * dt).sin_cos();
+    let x1: Vec<[f64; 2]> =
+        x0.iter().map(|q| [c[0] + cos * (q[0] - c[0]) - sin * (q[1] - c[1]), c[1] + sin * (q[0] - c[0]) + cos * (q[1] - c[1])]).collect();
+    let before = state.pressure.clone();
+    state.begin_update(&x1, &r, dt);
+    state.finish_update(&x1, &r);
+    let end_point_error = omega * omega * dt;
+    for k in 0..x0.len() {
+        assert!(state.strain_rate[k].abs() < 1e-4 * end_point_error, "particle {k}: {:e} /s", state.strain_rate[k]);
+        assert!((state.pressure[k] - before[k]).abs() < 1e-4 * 2e9 * end_point_error * dt, "particle {k}");
+    }
+}
+
+#[test]
 fn divergence_rule_flags_exactly_the_outer_row() {
     // An odd number of rows: top and bottom rows are both full, as are the corners.
     let (x, outer) = hex_block(30, 21, R);

@@ -344,15 +344,20 @@ impl FluidState {
 
     fn update_on_cpu(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
         // One pass: the sites with the mean velocities since the last update, the drift of the
-        // kernel list, and the positions remembered for the next update.
+        // kernel list, and the positions remembered for the next update. The sites stand midway
+        // between the two positions, where the chord's velocity is the particles' velocity: at the
+        // end positions a rigid rotation by omega dt would read as a dilation of omega^2 dt, and
+        // suck the pore pressure of a spinning chip down (physics.md section 7: no change under a
+        // rigid motion).
         let (pairs, pressure, volume) = (&self.pairs, &self.pressure, &self.volume);
         let mut sites = std::mem::take(&mut self.site_buffer);
         sites.resize(x.len(), Site::default());
         let drift2 = (sites.par_iter_mut().zip(&mut self.last_position).enumerate())
             .map(|(i, (site, last))| {
                 let v = [(x[i][0] - last[0]) / elapsed, (x[i][1] - last[1]) / elapsed];
+                let middle = [(x[i][0] + last[0]) * 0.5, (x[i][1] + last[1]) * 0.5];
                 *last = x[i];
-                *site = Site { x: x[i], v, p: pressure[i], volume: volume[i] };
+                *site = Site { x: middle, v, p: pressure[i], volume: volume[i] };
                 pairs.drift2(i, x[i])
             })
             .reduce(|| 0.0, f64::max);
