@@ -121,3 +121,35 @@ def test_a_case_takes_the_rocks_permeability_in_m2_or_darcies():
         Case(scale=0.1, dry=True, permeability=1e-15)
     with pytest.raises(ValueError, match=r"^permeability: unknown unit 'mm' for a quantity in m\^2"):
         Case(scale=0.1, permeability="1mm")
+
+
+def _shaken_wet_block(interval: int, fixed=None):
+    """A bonded BLACK lattice at 30 MPa, its grains given random velocities up to 0.1 m/s."""
+    x, r = lattice_block(20, 15, radius=R)
+    v = 0.2 * (np.random.default_rng(3).random((len(x), 2)) - 0.5)
+    rock = sd.BLACK
+    return sd.Simulation.from_particles(x, r, density=DENSITY, contact=rock.contact, bond=rock.bond, bond_gap=1e-6,
+                                        velocities=v, fixed=fixed, ambient_pressure=30e6, threads=1,
+                                        fluid=sd.PoreFluid(permeability=1e-15, cavitation=False, interval=interval))
+
+
+def test_a_shaken_wet_block_calms_when_the_fluid_is_coupled_every_step():
+    # The coupling force is a stiffness as large as the contacts', applied a step late: the water
+    # must store or drain the energy of the shake, not feed the grains more (held 3 steps, it does
+    # 3,000 times the shake's energy of work on them by 6,000 steps).
+    sim = _shaken_wet_block(1)
+    shake = sim.energy["kinetic"]
+    sim.step(6000)
+    assert sim.energy["fluid_work"] < 0.01 * shake
+    assert sim.energy["kinetic"] < shake
+    assert np.abs(sim.pore_pressure - 30e6).max() < 1e5
+
+
+def test_a_fluid_sub_cycled_on_moving_particles_is_warned_of():
+    # Held for 3 steps, the same coupling sets the block moving at several m/s within 6,000 steps.
+    with pytest.warns(RuntimeWarning, match=r"^fluid.interval: 3 DEM steps a fluid update hold its coupling force"):
+        _shaken_wet_block(3)
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        _shaken_wet_block(3, fixed=np.ones(len(lattice_block(20, 15)[0]), bool))  # nothing moves: consolidation

@@ -125,7 +125,8 @@ class PoreFluid:
         See `boundary`; dimensionless.
     interval : int
         DEM steps per fluid update (1 = every step; more sub-cycles the fluid, using the mean
-        velocities over the interval).
+        velocities over the interval, and holds its force that long, which feeds moving particles
+        energy: a Simulation with free particles warns of it).
     boundary_force : bool
         Free-surface particles feel the pressure-gradient force too (default), so the water outside
         confines the surface; False is the paper's rule (no coupling force on them), under which

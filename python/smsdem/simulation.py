@@ -4,6 +4,7 @@ state and records as numpy arrays (SI units, forces per metre of thickness)."""
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
@@ -13,6 +14,15 @@ from . import backend as backends
 from .materials import LinearContact, ParallelBond, PoreFluid
 from .records import BOND_DTYPE, CRACK_DTYPE, frozen, structured
 from .wall import Wall
+
+#: What a fluid updated every few steps does to moving particles: its coupling force, held that
+#: long, is a delayed stiffness as large as the contacts', and it feeds them energy.
+_SUB_CYCLING_WARNING = (
+    "fluid.interval: {interval} DEM steps a fluid update hold its coupling force on moving particles that long, "
+    "which feeds them energy: at an interval of 3 a free wet block shaken at 0.1 m/s moves at 4 m/s 6,000 steps "
+    "later, the water having done 3,000 times the shake's energy of work on it (at 1 it calms), and a cut's mean force moves by up to 90 % at 2 "
+    "(benchmarks/RESULTS.md, \"Fluid sub-cycling changes the cut\"); 1, the default, is the tested coupling")
+
 
 class Simulation:
     """A 2D bonded-particle DEM simulation (PFC linear contacts and parallel bonds).
@@ -207,6 +217,9 @@ class Simulation:
                 bond_moment_factor=bond.moment_factor,
                 bond_tan_friction=bond.tan_friction,
             )
+        fixed = None if fixed is None else check.per_particle("fixed", fixed, n, dtype=bool)
+        if fluid is not None and fluid.interval > 1 and (fixed is None or not fixed.all()):
+            warnings.warn(_SUB_CYCLING_WARNING.format(interval=fluid.interval), RuntimeWarning, stacklevel=backends.callers_level())
         on_gpu = backends.resolve(backend, wet=fluid is not None)
         engine = _core.Engine(
             x,
@@ -218,7 +231,7 @@ class Simulation:
             damping=check.number("damping", damping, "-"),
             velocities=None if velocities is None else check.points("velocities", velocities, n),
             angular_velocities=None if angular_velocities is None else check.per_particle("angular_velocities", angular_velocities, n),
-            fixed=None if fixed is None else check.per_particle("fixed", fixed, n, dtype=bool),
+            fixed=fixed,
             dt=None if dt is None else check.number("dt", dt, "s"),
             skin=None if skin is None else check.number("skin", skin, "m"),
             record_interval=check.whole("record_interval", record_interval),
