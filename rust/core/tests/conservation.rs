@@ -1,5 +1,6 @@
 //! Conservation: a free bonded cluster keeps its momentum to round-off; without damping the energy
-//! ledger balances within 1 % over a long run; with damping, friction, breakage and a moving wall
+//! ledger balances within 0.5 % over a long run (0.35 % measured: the velocity-Verlet energy
+//! oscillates by O(dt^2) and does not drift); with damping, friction, breakage and a moving wall
 //! every joule supplied is found stored or dissipated.
 
 mod common;
@@ -38,7 +39,7 @@ fn undamped_energy_ledger_balances_over_a_long_run() {
     for _ in 0..40 {
         sim.step(1_000).unwrap();
         let e = sim.energy();
-        assert!((e.balance() / e0 - 1.0).abs() < 0.01, "balance {:.6e} J/m, initially {e0:.6e}: {e:?}", e.balance());
+        assert!((e.balance() / e0 - 1.0).abs() < 5e-3, "balance {:.6e} J/m, initially {e0:.6e}: {e:?}", e.balance());
     }
     let e = sim.energy();
     assert!(e.strain_bond > 0.1 * e0 && e.kinetic > 0.1 * e0, "energy must move between forms: {e:?}");
@@ -61,7 +62,9 @@ fn supplied_work_is_stored_or_dissipated_with_damping_friction_and_breakage() {
     let e = sim.energy();
     assert!(!sim.cracks().is_empty(), "the tool must break bonds");
     assert!(e.boundary_work > 0.0 && e.damping > 0.0 && e.friction > 0.0 && e.bond_break > 0.0, "{e:?}");
-    assert!(e.balance().abs() < 0.01 * e.boundary_work, "balance {:.4e} J/m of {:.4e} supplied: {e:?}", e.balance(), e.boundary_work);
+    // 1.9e-4 measured: what is left is the step's discrete work and dissipation against the
+    // energies read at its end, O(dt) of each contact's loading.
+    assert!(e.balance().abs() < 1e-3 * e.boundary_work, "balance {:.4e} J/m of {:.4e} supplied: {e:?}", e.balance(), e.boundary_work);
 }
 
 #[test]

@@ -155,6 +155,31 @@ fn a_ten_times_more_permeable_block_consolidates_as_terzaghi_in_sub_steps(backen
     assert_terzaghi(&errors);
 }
 
+#[test]
+fn the_slowest_drainage_mode_decays_at_the_diffusivity_m_k_over_mu() {
+    // Drained at the boundary particles' centre lines, the excess sin(pi x / a) sin(pi y / b) of a
+    // fixed block keeps its shape and decays as exp(-pi^2 D (1/a^2 + 1/b^2) t). The decay of its
+    // projection measures the effective D: 1.4 % slow on this block (3 % on one of 40 x 25 grains,
+    // so a layer at the free surface, not the interior, drains slow), where the worst-point test
+    // above lets a D 7 % low pass.
+    let (x, _) = hex_block(80, 50, R);
+    let n = x.len();
+    let particles = ParticleInput { radius: vec![R; n], fixed: Some(vec![true; n]), position: x.clone(), ..Default::default() };
+    let d = 2e9 * DRAINING / 1e-3;
+    let mut sim = simulate(Backend::Cpu, wet(pore_fluid(DRAINING), 0.0, 1e6), particles, BondInput::default());
+    let (lo, hi) = smsdem_core::neighbor::grid::bounding_box(&x);
+    let (a, b) = (hi[0] - lo[0], hi[1] - lo[1]);
+    let pi = std::f64::consts::PI;
+    let mode: Vec<f64> = x.iter().map(|q| (pi * (q[0] - lo[0]) / a).sin() * (pi * (q[1] - lo[1]) / b).sin()).collect();
+    sim.set_pore_pressure(mode.iter().map(|m| 1e6 * m).collect()).unwrap();
+    sim.step((5e-3 / sim.dt()).round() as u64).unwrap();
+    let inside = interior(&sim);
+    let p = &sim.fluid().unwrap().pressure;
+    let along: f64 = inside.iter().map(|&k| p[k] * mode[k]).sum::<f64>() / inside.iter().map(|&k| 1e6 * mode[k] * mode[k]).sum::<f64>();
+    let effective = -along.ln() / (pi * pi * (a.powi(-2) + b.powi(-2)) * sim.time());
+    assert!((effective / d - 1.0).abs() < 0.025, "effective D {effective:.4e} m^2/s against M k / mu = {d:.4e}");
+}
+
 fn fluid_sub_cycling_leaves_consolidation_unchanged(backend: Backend) {
     // The block does not deform, so updating the fluid every 3 or 10 steps with 3 or 10 times the
     // step changes only the explicit integration error of the diffusion; every 10 takes 4 explicit
