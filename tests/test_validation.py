@@ -22,6 +22,8 @@ def build(contact, **kw):
         (lambda x, r: {"radii": np.where(np.arange(len(r)) == 3, np.nan, r)}, "radii"),
         (lambda x, r: {"positions": np.where(np.arange(len(r))[:, None] == 2, np.nan, x)}, "positions"),
         (lambda x, r: {"positions": x[:, :1]}, "positions"),
+        # Two disks on one centre have no contact normal: each would pass through the other unseen.
+        (lambda x, r: {"positions": np.where(np.arange(len(r))[:, None] == 5, x[2], x)}, "positions: particles 2 and 5 share"),
         (lambda x, r: {"radii": r[:-1]}, "radii"),
         (lambda x, r: {"density": 0.0}, "density"),
         (lambda x, r: {"density": -2650.0}, "density"),

@@ -240,6 +240,7 @@ impl Simulation {
         };
         // No contacts before the first build: nothing to release.
         sim.in_pool(|s| s.rebuild_neighbours());
+        sim.refuse_shared_centres()?;
         sim.load_initial_overlaps();
         sim.critical_dt = critical_time_step(&sim.particles, &sim.contacts, &sim.bonds, &sim.config.contact);
         sim.dt = match sim.config.dt {
@@ -267,6 +268,22 @@ impl Simulation {
             sim.fluid = Some(state);
         }
         Ok(sim)
+    }
+
+    /// Two disks on one centre have no contact normal: the pair would be skipped, each passing
+    /// through the other unseen. Any such pair is a neighbour candidate, so the list finds them all.
+    fn refuse_shared_centres(&self) -> Result<(), Error> {
+        let x = &self.particles.position;
+        match self.contacts.iter().find(|c| x[c.i as usize] == x[c.j as usize]) {
+            Some(c) => Err(Error::invalid(
+                "positions",
+                format!(
+                    "particles {} and {} share the centre ({:e}, {:e}) m: no contact can act between them",
+                    c.i, c.j, x[c.i as usize][0], x[c.i as usize][1]
+                ),
+            )),
+            None => Ok(()),
+        }
     }
 
     /// Overlaps present at creation push from the first step on: book their normal forces now, so
