@@ -11,6 +11,7 @@ import numpy as np
 from . import _core
 from . import _validate as check
 from . import backend as backends
+from . import mixed_bonds
 from .materials import LinearContact, ParallelBond, PoreFluid
 from .records import BOND_DTYPE, CRACK_DTYPE, frozen, structured
 from .wall import Wall
@@ -195,28 +196,8 @@ class Simulation:
         r = check.per_particle("radii", radii, n)
         soft_mask = np.zeros(n, bool) if soft is None else check.per_particle("soft", soft, n, dtype=bool)
         check.in_range("soft_factor", soft_factor, 0.0, 1.0, "-", hi_open=False)
-        pairs = cls._bond_pairs(x, r, bond, bond_pairs, bond_gap)
-        kwargs = {}
-        if len(pairs):
-            # "clip": a pair pointing past the particles is refused by the core, naming it.
-            ends = soft_mask.take(pairs, mode="clip")
-            if soft_rule not in ("either", "both"):
-                raise ValueError(f'soft_rule: "either" or "both", got {soft_rule!r}')
-            is_soft = ends.any(axis=1) if soft_rule == "either" else ends.all(axis=1)
-            factor = np.where(is_soft, soft_factor, 1.0)
-            kwargs.update(
-                bond_pairs=pairs,
-                bond_tensile=bond.tensile_strength * factor,
-                bond_cohesion=bond.cohesion * factor,
-            )
-        if bond is not None:
-            kwargs.update(
-                bond_modulus=bond.modulus,
-                bond_stiffness_ratio=bond.stiffness_ratio,
-                bond_radius_multiplier=bond.radius_multiplier,
-                bond_moment_factor=bond.moment_factor,
-                bond_tan_friction=bond.tan_friction,
-            )
+        pairs = mixed_bonds.bond_pairs(x, r, bond, bond_pairs, bond_gap)
+        kwargs = mixed_bonds.engine_arguments(pairs, bond, soft_mask, soft_factor, soft_rule)
         fixed = None if fixed is None else check.per_particle("fixed", fixed, n, dtype=bool)
         if fluid is not None and fluid.interval > 1 and (fixed is None or not fixed.all()):
             warnings.warn(_SUB_CYCLING_WARNING.format(interval=fluid.interval), RuntimeWarning, stacklevel=backends.callers_level())
@@ -246,22 +227,6 @@ class Simulation:
         sim = cls.__new__(cls)
         sim._attach(engine, soft=soft_mask, contact=contact, bond=bond, fluid=fluid, backend=backend)
         return sim
-
-    @staticmethod
-    def _bond_pairs(x, r, bond, bond_pairs, bond_gap) -> np.ndarray:
-        if bond_pairs is not None and bond_gap is not None:
-            raise ValueError("bond_pairs, bond_gap: give one or the other, not both")
-        if bond_gap is not None:
-            pairs = _core.pairs_within(x, r, check.non_negative("bond_gap", bond_gap, "m"))
-        elif bond_pairs is not None:
-            pairs = check.index_pairs("bond_pairs", bond_pairs)
-        elif bond is not None:
-            raise ValueError("bond: a ParallelBond was given but no bonds asked for; pass bond_pairs or bond_gap")
-        else:
-            pairs = np.zeros((0, 2), dtype=np.int64)
-        if len(pairs) and bond is None:
-            raise ValueError("bond: bonds were asked for (bond_pairs or bond_gap) but no ParallelBond was given")
-        return pairs
 
     # -- stepping ---------------------------------------------------------------------------------
 
