@@ -89,9 +89,9 @@ mod tests {
         // Push past the Coulomb limit: the force sits on it and the excess is dissipated.
         let g = linear_contact(1e-6, 1e-6, f.shear, 1e9, 1e9, 0.5);
         assert_eq!(g.shear, -500.0);
-        let trial = f.shear - 1e3;
-        assert!((g.dissipated - 0.5 * (f.shear + g.shear) * (trial - g.shear) / 1e9).abs() < 1e-15);
-        assert!(g.dissipated > 0.0);
+        // The trial force -1,100 N/m overshoots the limit by 600 N/m: a slip of 0.6 um under the
+        // step's mean force of 300 N/m, 1.8e-4 J/m by hand.
+        assert!((g.dissipated - 1.8e-4).abs() < 1e-15, "{}", g.dissipated);
     }
 
     #[test]
