@@ -1,6 +1,14 @@
 //! A bonded hexagonal lattice pulled slowly by its end columns (contacts open, bonds only) has the
 //! lattice's analytic plane Young's modulus and Poisson's ratio (physics.md section 7):
 //! E = 2 sqrt(3) kn (kn + ks)/(3 kn + ks), nu = (kn - ks)/(3 kn + ks), kn = kbn Ab per bond.
+//!
+//! The strain is affine even at the free top and bottom: with sigma_yy = 0 each diagonal bond
+//! carries no y force, so the edge particles are in balance. A vertical section then cuts one
+//! horizontal bond per row, F_h = 2 R kn eps, but one diagonal per layer between rows, F_d =
+//! 2 R eps (kn (1 - 3 nu) + 3 ks (1 + nu)) / 8: ROWS - 1 of them. A strip of ROWS rows, each of
+//! height sqrt(3) R, is softer than the bulk by the factor 1 - F_d / (ROWS (F_h + F_d)): 1.5 % for
+//! 15 rows. Measured within 5e-5 of it, and nu within 1e-4 (what is left of the settling and of
+//! the strain's second order), so 0.1 % is asked.
 
 mod common;
 use common::*;
@@ -53,8 +61,10 @@ fn lattice_modulus_and_poisson_ratio_match_the_analytic_values() {
     let (kn, ks) = (eb, eb / kratio); // kbn Ab = Eb / (2 R) * 2 R t
     let young = 2.0 * 3f64.sqrt() * kn * (kn + ks) / (3.0 * kn + ks);
     let poisson = (kn - ks) / (3.0 * kn + ks);
+    let diagonal = (kn * (1.0 - 3.0 * poisson) + 3.0 * ks * (1.0 + poisson)) / 8.0;
+    let strip = young * (1.0 - diagonal / (ROWS as f64 * (kn + diagonal)));
     let contact_force: f64 = sim.contacts().iter().map(|c| c.normal).sum();
     assert!(contact_force < 1e-6 * tension, "contacts must stay open: {contact_force:.3e} N/m of {tension:.3e}");
-    assert!((stress / eps_x / young - 1.0).abs() < 0.03, "E = {:.4e} Pa, analytic {young:.4e} Pa", stress / eps_x);
-    assert!((-eps_y / eps_x / poisson - 1.0).abs() < 0.03, "nu = {:.4}, analytic {poisson:.4}", -eps_y / eps_x);
+    assert!((stress / eps_x / strip - 1.0).abs() < 1e-3, "E = {:.6e} Pa, analytic {strip:.6e} Pa ({young:.4e} Pa in bulk)", stress / eps_x);
+    assert!((-eps_y / eps_x / poisson - 1.0).abs() < 1e-3, "nu = {:.6}, analytic {poisson:.6}", -eps_y / eps_x);
 }
