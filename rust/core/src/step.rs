@@ -70,10 +70,12 @@ impl Simulation {
             self.timers.rebuilds += 1;
         }
         self.timers.neighbours += lap(&mut clock);
-        // 2. pairs: each pair's bond (forces, moment, break test) and linear contact, from one frame
+        // 2. pairs: each pair's bond (forces, moment, break test) and linear contact, from one frame;
+        //    the cracks are logged there and then
         let laws = (&self.config.contact, self.config.bond.as_ref());
         let pairs =
             forces::pair_pass(&self.particles, &mut self.contacts, &mut self.bonds, &self.bond_chunks, laws, dt, &mut self.contact_loads);
+        self.log_cracks(&pairs.broken);
         self.timers.pairs += lap(&mut clock);
         // (the fluid update begun last step ran on the GPU meanwhile; its force is needed now)
         self.collect_fluid();
@@ -96,8 +98,8 @@ impl Simulation {
             }
         }
         self.timers.fluid += lap(&mut clock);
-        // 6. records: cracks, wall forces and work, energy ledger, time
-        self.record(&pairs.broken, dissipated, &tally);
+        // 6. records: wall forces and work, energy ledger, time
+        self.record(dissipated, &tally);
         self.timers.records += lap(&mut clock);
         match tally.diverged {
             None => Ok(()),
@@ -127,8 +129,9 @@ impl Simulation {
         released
     }
 
-    fn record(&mut self, broken: &[u32], dissipated: f64, tally: &MotionTally) {
-        let dt = self.dt;
+    /// Logs the bonds broken this step where they broke: at the positions the pair pass read,
+    /// before the motion moves the disks on by a step.
+    fn log_cracks(&mut self, broken: &[u32]) {
         for &k in broken {
             let crack = self.crack_event(k as usize);
             self.cracks.push(crack);
@@ -136,6 +139,10 @@ impl Simulation {
             self.ledger.bond_break += bond_strain_energy(&b.load, &b.geometry);
             b.load = Default::default();
         }
+    }
+
+    fn record(&mut self, dissipated: f64, tally: &MotionTally) {
+        let dt = self.dt;
         for (wall, history) in self.walls.iter_mut().zip(&mut self.wall_history) {
             let supplied = -(wall.force[0] * wall.velocity[0] + wall.force[1] * wall.velocity[1]) * dt;
             self.ledger.boundary_work += supplied;

@@ -57,8 +57,9 @@ fn pulled_bond_breaks_in_tension_at_its_strength() {
     assert_eq!(crack.mode, CrackMode::Tensile);
     assert!((crack.time - expected).abs() <= sim.dt(), "broke at {:.6e} s, expected {expected:.6e} s", crack.time);
     assert_eq!((crack.i, crack.j), (0, 1));
-    // The contact point sits mid-gap at the end of the breaking step: the pair has opened by v (t + dt).
-    assert!((crack.position[0] - (R + 0.5 * v * (crack.time + sim.dt()))).abs() < 1e-12 && crack.position[1].abs() < 1e-12);
+    // The contact point sits mid-gap where the bond broke, at the breaking step's start: the pair has
+    // opened by v t there, and the step's motion opens it by v dt more.
+    assert!((crack.position[0] - (R + 0.5 * v * crack.time)).abs() < 1e-12 && crack.position[1].abs() < 1e-12);
     assert!((crack.normal[0] - 1.0).abs() < 1e-12);
     assert!(!sim.bonds()[0].intact);
     assert_eq!(sim.cracks().len(), 1);
