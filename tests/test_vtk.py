@@ -1,5 +1,4 @@
 import base64
-import importlib.util
 import os
 import time
 import xml.etree.ElementTree as ET
@@ -188,8 +187,8 @@ def test_large_snapshot_is_fast_and_compact(tmp_path):
     assert np.array_equal(vtk.read_particles(tmp_path / "big.vtp")[1], r)
 
 
-@pytest.mark.skipif(importlib.util.find_spec("vtk") is None, reason="vtk package not installed")
 def test_read_with_vtk_package(tmp_path):
+    """Kitware's own reader (ParaView's) opens every kind of file a run writes, with its arrays."""
     import vtk as pyvtk
     from vtk.util.numpy_support import vtk_to_numpy
 
@@ -204,7 +203,22 @@ def test_read_with_vtk_package(tmp_path):
     assert np.array_equal(vtk_to_numpy(out.GetPointData().GetArray("radius")), r)
     assert np.array_equal(vtk_to_numpy(out.GetPointData().GetArray("id")), fields["id"])
     assert out.GetPointData().GetScalars().GetName() == "radius"
+    # 2D vectors go out with a zero z, as ParaView's glyphs and its Calculator expect.
+    velocity = vtk_to_numpy(out.GetPointData().GetArray("velocity"))
+    assert np.array_equal(velocity[:, :2], fields["velocity"]) and not velocity[:, 2].any()
+    assert np.array_equal(vtk_to_numpy(out.GetPoints().GetData())[:, :2], x)
     reader.SetFileName(str(tmp_path / "b.vtp"))
     reader.Update()
     assert reader.GetOutput().GetNumberOfLines() == 2
+    vtk.write_cracks(tmp_path / "c.vtp", x[:3], {"mode": np.array([0, 1, 0], dtype=np.int32)})
+    vtk.write_cracks(tmp_path / "none.vtp", np.zeros((0, 2)), {"mode": np.zeros(0, dtype=np.int32)})
+    vtk.write_polygon(tmp_path / "tool.vtp", [[0, 0], [1, 0], [1, 1], [0, 0]])
+    counts = {}
+    for name in ("c", "none", "tool"):
+        reader.SetFileName(str(tmp_path / f"{name}.vtp"))
+        reader.Update()
+        out = reader.GetOutput()
+        counts[name] = (out.GetNumberOfPoints(), out.GetNumberOfVerts(), out.GetNumberOfPolys())
+    assert counts == {"c": (3, 3, 0), "none": (0, 0, 0), "tool": (3, 0, 1)}
+    assert reader.GetErrorCode() == 0
 
