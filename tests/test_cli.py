@@ -134,8 +134,45 @@ def test_an_out_that_is_a_file_is_refused_before_any_work(tmp_path, no_packing):
         main(["sweep", str(own), "--workers", "1"])
 
 
+def test_a_folder_holding_an_earlier_run_is_refused_before_any_work_unless_overwritten(tmp_path, no_packing):
+    # A lab test's folder and a killed cut's: each would be replaced, and mixed with the new run's files.
+    lab, cut = tmp_path / "ucs", tmp_path / "cut"
+    (lab / "figures").mkdir(parents=True)
+    (lab / "summary.json").write_text("{}")
+    (lab / "figures" / "curve.png").write_text("")
+    cut.mkdir()
+    (cut / "case.json").write_text("{}")
+    case = tmp_path / "case.toml"
+    case.write_text("scale = 0.05\n")
+    for argv in (["cut"], ["run", str(case)], ["lab", "ucs"], ["lab", "brazilian"], ["lab", "biaxial"]):
+        with pytest.raises(SystemExit, match=rf"^smsdem {argv[0]}.*: --out: {lab} holds an earlier run \(summary.json\); "
+                                             r"give another folder or --overwrite to replace it$"):
+            main([*argv, "--out", str(lab)])
+    with pytest.raises(SystemExit, match=rf"holds an earlier run \(case.json\); give another folder, go on with it "
+                                         rf"\(smsdem cut --resume {cut}\), or --overwrite"):
+        main(["cut", "--out", str(cut)])
+    assert (lab / "summary.json").exists() and (lab / "figures" / "curve.png").exists()
+    # Overwritten, the earlier run's files go before the new run starts (here, refused at its packing).
+    with pytest.raises(AssertionError, match="a specimen was packed"):
+        main(["lab", "ucs", "--out", str(lab), "--overwrite"])
+    assert sorted(p.name for p in lab.iterdir()) == []
+
+
+def test_an_out_that_cannot_be_made_is_refused_in_one_line_and_a_refused_run_makes_none(tmp_path, no_packing):
+    taken = tmp_path / "taken"
+    taken.write_text("")
+    with pytest.raises(SystemExit, match=rf"^smsdem cut: --out: cannot make the folder {taken}/run: Not a directory$"):
+        main(["cut", "--out", str(taken / "run")])
+    with pytest.raises(AssertionError, match="a specimen was packed"):
+        main(["cut", "--out", str(tmp_path / "new" / "run")])
+    assert not (tmp_path / "new").exists()
+
+
 @pytest.mark.parametrize("argv, message", [
-    (["lab", "ucs", "--width", "10", "--height", "20"], "smsdem lab ucs: outline: a 10 x 20 m shape holds"),
+    (["lab", "ucs", "--width", "10", "--height", "20"], "smsdem lab ucs: width: 10 m for a lab specimen, at most 1 m"),
+    (["lab", "ucs", "--width", "25"], "smsdem lab ucs: width: 25 m for a lab specimen, at most 1 m (the paper's are 25 x 50 "
+                                      "mm and a 25 mm disk): is a length in mm given as m? (25 mm is 0.025 m)"),
+    (["lab", "brazilian", "--diameter", "25"], "smsdem lab brazilian: diameter: 25 m for a lab specimen"),
     (["lab", "brazilian", "--jaw-ratio", "0.5"], "smsdem lab brazilian: jaw_ratio: the jaws must be wider"),
     (["sweep", "{cases}", "--retries", "-1"], "smsdem sweep: retries: a whole number >= 0"),
 ])

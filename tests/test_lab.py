@@ -10,15 +10,15 @@ import numpy as np
 import pytest
 
 import smsdem as sd
-from smsdem import jaws, lab
+from smsdem import jaws, lab, strength
 
 
 def test_lab_data_formulas():
-    assert lab.compressive_strength(1.0e5, 1.0e-3) == pytest.approx(1.0e8)
+    assert strength.compressive_strength(1.0e5, 1.0e-3) == pytest.approx(1.0e8)
     # A 25 mm disk failing under 2 kN per metre: 2 F / (pi D) = 50.9 kPa.
-    assert lab.brazilian_tensile_strength(2.0e3, 0.025) == pytest.approx(2 * 2.0e3 / (math.pi * 0.025))
+    assert strength.brazilian_tensile_strength(2.0e3, 0.025) == pytest.approx(2 * 2.0e3 / (math.pi * 0.025))
     with pytest.raises(ValueError, match="^area"):
-        lab.compressive_strength(1.0, 0.0)
+        strength.compressive_strength(1.0, 0.0)
 
 
 def test_mohr_coulomb_fit_recovers_the_papers_black_sample():
@@ -27,17 +27,17 @@ def test_mohr_coulomb_fit_recovers_the_papers_black_sample():
     ucs = 2 * c * math.cos(phi) / (1 - math.sin(phi))
     q = (1 + math.sin(phi)) / (1 - math.sin(phi))
     sigma3 = np.array([2e6, 5e6, 8e6, 10e6])
-    fit = lab.mohr_coulomb_fit(sigma3, ucs + q * sigma3)
+    fit = strength.mohr_coulomb_fit(sigma3, ucs + q * sigma3)
     assert fit.cohesion_pa == pytest.approx(c, rel=1e-9)
     assert fit.friction_angle_deg == pytest.approx(32.19, rel=1e-9)
     assert fit.ucs_pa == pytest.approx(33.73e6, rel=1e-3)
     # Both samples' Table 2 cohesions are the line of slope phi through their UCS, to four digits.
-    assert lab.mohr_coulomb_cohesion(33.73e6, 32.19) == pytest.approx(9.31e6, rel=5e-4)
-    assert lab.mohr_coulomb_cohesion(20.57e6, 29.67) == pytest.approx(5.98e6, rel=5e-4)
+    assert strength.mohr_coulomb_cohesion(33.73e6, 32.19) == pytest.approx(9.31e6, rel=5e-4)
+    assert strength.mohr_coulomb_cohesion(20.57e6, 29.67) == pytest.approx(5.98e6, rel=5e-4)
     with pytest.raises(ValueError, match="^sigma3, sigma1"):
-        lab.mohr_coulomb_fit([2e6], [40e6])
+        strength.mohr_coulomb_fit([2e6], [40e6])
     with pytest.raises(ValueError, match="^sigma1: the peaks rise"):
-        lab.mohr_coulomb_fit([2e6, 5e6], [40e6, 41e6])
+        strength.mohr_coulomb_fit([2e6, 5e6], [40e6, 41e6])
 
 
 @pytest.fixture(scope="module")
@@ -148,7 +148,7 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
     low, high = s["peak_stress_pa"]
     assert high > low > 2e6, "confinement strengthens the rock"
     assert s["friction_angle_deg"] > 0 and s["envelope_cohesion_pa"] > 0
-    fit = lab.mohr_coulomb_fit([2e6, 5e6], [low, high])
+    fit = strength.mohr_coulomb_fit([2e6, 5e6], [low, high])
     assert s["envelope_cohesion_pa"] == pytest.approx(fit.cohesion_pa)
     assert s["envelope_ucs_pa"] == pytest.approx(fit.ucs_pa)
     _assert_pngs(tmp_path / "figures", "curve", "envelope")
@@ -296,7 +296,7 @@ def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_der
     assert trial["bond_friction_angle"] == sd.BLACK.bond.friction_angle == result.rock.bond.friction_angle
     assert 0 < trial["friction_angle_deg"] < 90 and trial["envelope_cohesion_pa"] > 0
     # Table 2's cohesion: the line of slope phi through the uniaxial strength.
-    assert trial["cohesion_pa"] == pytest.approx(lab.mohr_coulomb_cohesion(trial["ucs_pa"], trial["friction_angle_deg"]))
+    assert trial["cohesion_pa"] == pytest.approx(strength.mohr_coulomb_cohesion(trial["ucs_pa"], trial["friction_angle_deg"]))
     assert set(result.errors) == set(targets.wanted())
     with pytest.raises(ValueError, match="confining: a cohesion or friction-angle target needs biaxial tests at two"):
         calibrate(sd.BLACK, targets, trials=1, confining=(5e6,), progress=False)

@@ -34,7 +34,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .lab import biaxial, brazilian, mohr_coulomb_cohesion, mohr_coulomb_fit, platen_keyword, uniaxial_compression
+from .lab import biaxial, brazilian, platen_keyword, uniaxial_compression
+from .strength import mohr_coulomb_cohesion, mohr_coulomb_fit
 from .materials import Rock
 from .specimen import Specimen
 from .sweeps import as_executor

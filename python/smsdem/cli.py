@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import shutil
 import sys
 import tomllib
 import warnings
@@ -21,12 +22,48 @@ from .units import quantity
 DEFAULT_CUT = {"rock": "black", "pressure": "20MPa", "scale": 0.2, "speed": 1.0}
 
 
-def _folder(path, option: str = "--out") -> Path:
-    """`path` as a result folder, refused before any work when it is a file: making the folder
-    would fail only once the run is over."""
+#: What a command writes into its result folder. Each writes one of the first four before anything
+#: else of note (a cut its case.json, a calibration its trials), so a folder holding one of them
+#: holds an earlier run.
+_RUN_MARKERS = ("summary.json", "case.json", "checkpoint.npz", "trials.jsonl")
+_RUN_FILES = (*_RUN_MARKERS, "result.npz", "force_history.csv", "cracks.csv", "fragments.csv", "snapshots.pvd", "curve.csv")
+_RUN_PATTERNS = ("curve_*Pa.csv",)
+_RUN_FOLDERS = ("figures", "snapshots")
+
+
+def _folder(path, option: str = "--out", *, overwrite: bool | None = None, resume: str = "") -> Path:
+    """`path` as a result folder: a file there, or a folder that cannot be made, is refused before
+    any work (making it would fail only once the run is over).
+
+    For a command that runs one thing into the folder (`overwrite` not None), a folder holding an
+    earlier run is refused, as its results would be replaced and mixed with the new run's files;
+    with `overwrite` that run's files are removed first. `resume` is the command that goes on
+    with such a run instead."""
     out = Path(path)
     if out.exists() and not out.is_dir():
         raise ValueError(f"{option}: {out} is a file, not a folder")
+    held = [name for name in _RUN_MARKERS if (out / name).exists()] if overwrite is not None else []
+    if held and not overwrite:
+        # Only a cut leaves its case.json to go on from.
+        instead = f", go on with it ({resume})," if resume and "case.json" in held else ""
+        raise ValueError(f"{option}: {out} holds an earlier run ({', '.join(held)}); give another folder{instead} or "
+                         f"--overwrite to replace it")
+    if held:
+        for name in _RUN_FILES:
+            (out / name).unlink(missing_ok=True)
+        for pattern in _RUN_PATTERNS:
+            for stale in out.glob(pattern):
+                stale.unlink()
+        for name in _RUN_FOLDERS:
+            shutil.rmtree(out / name, ignore_errors=True)
+    # Made and taken away again: a run refused on its values leaves nothing behind.
+    missing = [p for p in (out, *out.parents) if not p.exists()]
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ValueError(f"{option}: cannot make the folder {out}: {e.strerror}") from None
+    for made in missing:
+        made.rmdir()
     return out
 
 
@@ -46,7 +83,7 @@ def _save(out: Path, result, summary: dict, curves: dict) -> Path:
 def _lab_ucs(args) -> int:
     from .lab import platen_keyword, uniaxial_compression
 
-    out = _folder(args.out)
+    out = _folder(args.out, overwrite=args.overwrite)
     result = uniaxial_compression(
         ROCKS[args.rock], width=args.width, height=args.height, seed=args.seed, **platen_keyword(args.platen_speed),
         progress=not args.quiet,
@@ -81,7 +118,7 @@ def _jaw_ratio(text: str) -> float | None:
 def _lab_brazilian(args) -> int:
     from .lab import brazilian, platen_keyword
 
-    out = _folder(args.out)
+    out = _folder(args.out, overwrite=args.overwrite)
     result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
     curve = (["closure_m", "force_n_per_m", "cracks_tensile", "cracks_shear"],
@@ -94,8 +131,8 @@ def _lab_brazilian(args) -> int:
 def _lab_biaxial(args) -> int:
     from .lab import biaxial, platen_keyword
 
-    out = _folder(args.out)
     confining = _stresses("lab biaxial", args.confining)
+    out = _folder(args.out, overwrite=args.overwrite)
     result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
     header = ["axial_strain", "axial_stress_pa", "confining_stress_pa", "cracks_tensile", "cracks_shear"]
@@ -128,7 +165,7 @@ def _calibrate(args) -> int:
         raise SystemExit(f"smsdem calibrate: --specimens: at least 1, got {args.specimens}")
     if args.disks is not None and args.disks < 1:
         raise SystemExit(f"smsdem calibrate: --disks: at least 1, got {args.disks}")
-    out = _folder(args.out)
+    out = _folder(args.out, overwrite=args.overwrite)
     out.mkdir(parents=True, exist_ok=True)
     with _executor("calibrate", args.scheduler, _workers(args, "calibrate")) as executor:
         result = calibrate(ROCKS[args.start], targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
@@ -156,8 +193,14 @@ def _add_calibrate(commands) -> None:
     cal.add_argument("--confining", default="2e6,10e6",
                      help="biaxial confining stresses for a cohesion or friction-angle target, Pa, comma-separated")
     cal.add_argument("--quiet", action="store_true", help="no line per trial")
+    _add_overwrite(cal)
     _add_workers(cal, "each trial's lab tests side by side")
     cal.set_defaults(run=_calibrate)
+
+
+def _add_overwrite(parser) -> None:
+    parser.add_argument("--overwrite", action="store_true",
+                        help="replace an earlier run in the result folder (refused without this: its results would be lost)")
 
 
 def _add_workers(parser, what: str) -> None:
@@ -202,6 +245,7 @@ def _common(parser) -> None:
                         help="closing speed of the platens, m/s or e.g. 25mm/s (default: the test's own, 0.025 for ucs and brazilian, "
                              "0.05 for biaxial)")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
+    _add_overwrite(parser)
 
 
 def _add_lab(commands) -> None:
@@ -266,7 +310,7 @@ def _cut(args) -> int:
     given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "distance", "seed", "permeability", "threads",
                                            "backend")}
     if args.resume is not None:
-        if any(v is not None for v in given.values()) or args.dry:
+        if any(v is not None for v in given.values()) or args.dry or args.overwrite:
             raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options")
         if args.out is not None and Path(args.out).resolve() != Path(args.resume).resolve():
             raise SystemExit(f"smsdem cut: --resume {args.resume} goes on writing into {args.resume}; give no --out "
@@ -280,7 +324,8 @@ def _cut(args) -> int:
     if args.dry:
         # A dry rock feels no water pressure: the default one is left out; one given is refused.
         values.update(dry=True, pressure=given["pressure"] or 0.0)
-    return _run_case(Case.from_mapping(values), _folder(args.out or "runs/cut"), args)
+    out = args.out or "runs/cut"
+    return _run_case(Case.from_mapping(values), _folder(out, overwrite=args.overwrite, resume=f"smsdem cut --resume {out}"), args)
 
 
 def _run(args) -> int:
@@ -290,7 +335,9 @@ def _run(args) -> int:
         case = Case.from_toml(args.case, **({} if args.scale is None else {"scale": args.scale}))
     except (ValueError, OSError, tomllib.TOMLDecodeError) as e:
         raise SystemExit(f"smsdem run: {args.case}: {e}")
-    return _run_case(case, _folder(args.out or Path(args.case).stem), args)
+    out = args.out or Path(args.case).stem
+    return _run_case(case, _folder(out, overwrite=None if args.resume else args.overwrite,
+                                   resume=f"smsdem run {args.case} --out {out} --resume"), args)
 
 
 def _paper(args) -> int:
@@ -331,6 +378,7 @@ def _add_cutting(commands) -> None:
     cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone, at 0 MPa")
     cut.add_argument("--out", help="result folder (default runs/cut)")
     cut.add_argument("--resume", metavar="DIR", help="go on with the run in DIR from its last checkpoint")
+    _add_overwrite(cut)
     cut.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
     cut.set_defaults(run=_cut)
     run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, distance, seed, dry, "
@@ -342,6 +390,7 @@ def _add_cutting(commands) -> None:
     run.add_argument("--scale", help="shrink the block and depth by this (keeps the particle sizes); 1 = the paper")
     run.add_argument("--out", help="result folder (default: the case file's name)")
     run.add_argument("--resume", action="store_true", help="go on from the last checkpoint in the result folder")
+    _add_overwrite(run)
     run.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
     run.set_defaults(run=_run)
     paper = commands.add_parser("paper", help="the paper's study: black and white at 0, 10, 20, 30 MPa, and a report")

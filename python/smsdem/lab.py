@@ -1,7 +1,7 @@
 """Lab tests, real and virtual (physics.md section 3; the paper's Sec. 2.2 and 3.1).
 
-The paper's Eq. 1-2 and the Mohr-Coulomb fit turn lab measurements into strengths; the virtual
-tests load bonded specimens as a rock lab does: uniaxial compression between rigid platens (UCS,
+The paper's Eq. 1-2 and the Mohr-Coulomb fit (in `strength`) turn lab measurements into strengths;
+the virtual tests load bonded specimens as a rock lab does: uniaxial compression between rigid platens (UCS,
 Young's modulus, Poisson's ratio), biaxial compression with servo-controlled confining walls
 (peaks, Mohr-Coulomb envelope), and the Brazilian disk between the ISRM's curved jaws (tensile
 strength).
@@ -9,7 +9,6 @@ strength).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -18,51 +17,7 @@ from . import _validate as check
 from .materials import Rock
 from .jaws import add_jaws, box_centre
 from .specimen import Specimen, _rock
-
-
-def compressive_strength(force: float, area: float) -> float:
-    """The paper's Eq. 1: R = P / A, Pa, from the peak load `force` (N) on the cross-section `area` (m^2)."""
-    return check.non_negative("force", force, "N") / check.positive("area", area, "m^2")
-
-
-def brazilian_tensile_strength(force: float, diameter: float, thickness: float = 1.0) -> float:
-    """The paper's Eq. 2: sigma_t = 2 P / (pi d t), Pa, from the peak load `force` (N) on a disk of
-    `diameter` (m) and `thickness` (m; 1 for a 2D force per metre)."""
-    check.non_negative("force", force, "N")
-    return 2.0 * force / (math.pi * check.positive("diameter", diameter, "m") * check.positive("thickness", thickness, "m"))
-
-
-@dataclass(frozen=True)
-class MohrCoulomb:
-    """A Mohr-Coulomb envelope sigma1 = ucs + slope * sigma3."""
-
-    cohesion_pa: float
-    friction_angle_deg: float
-    ucs_pa: float
-    slope: float
-
-
-def mohr_coulomb_cohesion(sigma_c: float, friction_angle_deg: float) -> float:
-    """c = sigma_c (1 - sin phi) / (2 cos phi), Pa: the cohesion of the Mohr-Coulomb line through a
-    uniaxial strength sigma_c (Pa) with friction angle phi (degrees)."""
-    phi = math.radians(friction_angle_deg)
-    return sigma_c * (1.0 - math.sin(phi)) / (2.0 * math.cos(phi))
-
-
-def mohr_coulomb_fit(sigma3, sigma1) -> MohrCoulomb:
-    """Least-squares fit of sigma1 = sigma_c + q sigma3 to triaxial (or biaxial) peaks, Pa; then
-    phi = asin((q - 1)/(q + 1)) and c = sigma_c (1 - sin phi) / (2 cos phi) (physics.md section 3)."""
-    s3 = np.asarray(sigma3, dtype=float)
-    s1 = np.asarray(sigma1, dtype=float)
-    if s3.shape != s1.shape or s3.ndim != 1 or len(s3) < 2 or len(np.unique(s3)) < 2:
-        raise ValueError("sigma3, sigma1: need at least two tests at different confining stresses, one peak each (Pa)")
-    if not (np.isfinite(s3).all() and np.isfinite(s1).all()):
-        raise ValueError("sigma3, sigma1: every stress must be a finite number (Pa)")
-    q, ucs = np.polyfit(s3, s1, 1)
-    if q <= 1.0:
-        raise ValueError(f"sigma1: the peaks rise with confinement at a slope of {q:.3f} <= 1: no friction angle fits")
-    phi = math.degrees(math.asin((q - 1.0) / (q + 1.0)))
-    return MohrCoulomb(mohr_coulomb_cohesion(ucs, phi), phi, float(ucs), float(q))
+from .strength import MohrCoulomb, brazilian_tensile_strength, mohr_coulomb_fit
 
 
 @dataclass(frozen=True)
@@ -189,6 +144,10 @@ def platen_keyword(platen_speed: float | None) -> dict:
 #: and 25 typed for 25 mm/s is the likelier mistake.
 MAX_PLATEN_SPEED = 1.0
 
+#: The largest lab specimen packed, m: the paper's are 25-50 mm, and the rocks' disks fill some
+#: 700,000 disks per square metre (hours of packing); above it a length is almost surely in mm given as m.
+MAX_SPECIMEN_SIZE = 1.0
+
 
 def _specimen(rock: Rock | str, specimen: Specimen | None, pack) -> Specimen:
     """The specimen a test loads: `specimen` if given, which must be of `rock`, else `pack(rock)`."""
@@ -199,6 +158,15 @@ def _specimen(rock: Rock | str, specimen: Specimen | None, pack) -> Specimen:
         raise ValueError(f"specimen: packed and bonded as {specimen.rock.name!r}, but the test is of {rock.name!r}; "
                          f"dataclasses.replace(specimen, rock=rock) tests its packing with this rock's micro parameters")
     return specimen
+
+
+def _size(name: str, value: float) -> float:
+    """A lab specimen's dimension, m: positive and at most MAX_SPECIMEN_SIZE."""
+    v = check.positive(name, value, "m")
+    if v > MAX_SPECIMEN_SIZE:
+        raise ValueError(f"{name}: {v:g} m for a lab specimen, at most {MAX_SPECIMEN_SIZE:g} m (the paper's are 25 x 50 mm "
+                         f"and a 25 mm disk): is a length in mm given as m? ({v:g} mm is {v * 1e-3:g} m)")
+    return v
 
 
 def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float, records: int) -> float:
@@ -226,14 +194,14 @@ def uniaxial_compression(
     specimen: Specimen | None = None,
     progress: bool = False,
 ) -> CompressionResult:
-    """Compress a `width` x `height` (m) specimen of `rock` between two rigid frictionless platens
+    """Compress a `width` x `height` (m, each at most 1) specimen of `rock` between two rigid frictionless platens
     closing at `platen_speed` (m/s, both together, at most MAX_PLATEN_SPEED; at the default, halving
     it moves BLACK's UCS by 0.1 %, benchmarks/rates.py) until the stress falls below `stop_fraction` of
     its peak or the strain reaches `max_strain`. The paper's specimen is 25 x 50 mm (the default).
     `records` sets the expected number of curve points up to a strain of 1 %. A packed `specimen`
     of `rock` is loaded instead of packing one (then `width`, `height` and `seed` are not used)."""
     speed = _check_loading(platen_speed, stop_fraction, max_strain, records)
-    spec = _specimen(rock, specimen, lambda rock: Specimen.rectangle(width, height, rock, seed=seed))
+    spec = _specimen(rock, specimen, lambda rock: Specimen.rectangle(_size("width", width), _size("height", height), rock, seed=seed))
     x0, r = spec.positions, spec.radii
     sim = spec.simulation(damping=0.7)
     bottom, top, gap0 = _platens(sim, x0, r, speed)
@@ -316,7 +284,7 @@ def brazilian(
     specimen: Specimen | None = None,
     progress: bool = False,
 ) -> BrazilianResult:
-    """Split a disk of `diameter` (m; the paper's 25 mm by default) of `rock` between the ISRM's
+    """Split a disk of `diameter` (m, at most 1; the paper's 25 mm by default) of `rock` between the ISRM's
     curved jaws, of `jaw_ratio` times the disk's radius (dimensionless; 1.5, ISRM 1978) and
     frictionless, closing at `platen_speed` (m/s, both together; at the default, halving it moves
     BLACK's tensile strength, the mean over packings 0-2, by 0.7 %, and one disk's by up to 36 %:
@@ -336,7 +304,7 @@ def brazilian(
     speed = _check_loading(platen_speed, stop_fraction, max_strain, records)
     if jaw_ratio is not None and not check.positive("jaw_ratio", jaw_ratio, "-") > 1.0:
         raise ValueError(f"jaw_ratio: the jaws must be wider than the disk, a radius ratio > 1, got {jaw_ratio}")
-    spec = _specimen(rock, specimen, lambda rock: Specimen.disk(diameter, rock, seed=seed))
+    spec = _specimen(rock, specimen, lambda rock: Specimen.disk(_size("diameter", diameter), rock, seed=seed))
     sim = spec.simulation(damping=0.7)
     x, r = spec.positions, spec.radii
     bottom, top, gap0 = _platens(sim, x, r, speed) if jaw_ratio is None else add_jaws(sim, x, r, speed, jaw_ratio)
@@ -474,7 +442,7 @@ def biaxial(
     specimen: Specimen | None = None,
     progress: bool = False,
 ) -> BiaxialResult:
-    """Biaxial compression of a `width` x `height` (m) specimen at each confining stress (Pa, the
+    """Biaxial compression of a `width` x `height` (m, each at most 1) specimen at each confining stress (Pa, the
     paper's 2, 5, 8 and 10 MPa by default): rigid frictionless walls servo-controlled to it
     consolidate the specimen, then the platens close at `platen_speed` (m/s) while the side walls hold
     it, until the axial stress falls below `stop_fraction` of its peak. The peaks give the
@@ -485,7 +453,7 @@ def biaxial(
     confining = [check.pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in confining]
     if not confining:
         raise ValueError("confining: give at least one confining stress (Pa)")
-    spec = _specimen(rock, specimen, lambda rock: Specimen.rectangle(width, height, rock, seed=seed))
+    spec = _specimen(rock, specimen, lambda rock: Specimen.rectangle(_size("width", width), _size("height", height), rock, seed=seed))
     curves = [_biaxial_one(spec, s, speed, stop_fraction, max_strain, records, progress) for s in confining]
     peaks = [float(c[1].max()) for c in curves]
     try:
