@@ -283,7 +283,14 @@ def test_a_finished_cut_too_short_to_engage_says_where_it_would():
     assert r.warnings() == []
     r.run["interrupted"] = False
     r.distance[-1] = 0.004
-    assert r.warnings() == [] and r.summary()["mean_force_n_per_m"] == 1.0
+    assert r.summary()["mean_force_n_per_m"] == 1.0
+    # Engaged over less than the cutting depth, the means are of a moment of the cut.
+    r.case["depth_m"] = 0.003
+    assert r.warnings() == ["the forces are averaged over 0.00 mm of engaged cut (from 4.00 mm of advance), less than "
+                            "the cutting depth of 3.00 mm: the means are of a moment of one chip's cycle, not of the "
+                            "cut; cut further"]
+    r.distance[-1] = 0.007
+    assert r.warnings() == []
 
 
 def test_loading_a_folder_that_is_not_a_result_says_so(tmp_path):

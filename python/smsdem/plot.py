@@ -33,11 +33,12 @@ _TAB20 = np.array([c for k, c in enumerate(matplotlib.colormaps["tab20"].colors)
 
 # ----------------------------------------------------------------------------------------- helpers
 
-def _title(r, what: str) -> str:
-    """'<what> - <rock>, <pressure> MPa' from ``r.case``."""
+def _title(r, what: str, snap=None) -> str:
+    """'<what> - <rock>, <pressure> MPa' from ``r.case``; with `snap`, the cut distance it shows."""
     rock = r.case.get("rock", "?")
     p = float(r.case.get("ambient_pressure_pa", 0.0)) * MPA
-    return f"{what} \u2014 {rock}, {p:g} MPa"
+    at = "" if snap is None else f", at {snap.distance * MM:.1f} mm of cut"
+    return f"{what} \u2014 {rock}, {p:g} MPa{at}"
 
 
 def _figure(size=(7.0, 4.5)) -> tuple[Figure, object]:
@@ -156,7 +157,8 @@ def force_history(r) -> Figure:
     if peaks.size:
         ax.plot(d[peaks], f[peaks, 0], "v", color="tab:red", ms=4, label=f"peaks ({peaks.size})")
     _mark_engagement(ax, r)
-    ax.axhline(r.mean_force * KN, color="k", ls="--", lw=1, label=f"mean {r.mean_force * KN:.2f} kN/m")
+    if np.isfinite(r.mean_force):  # nan when the cut never engaged (its warning says how far to cut)
+        ax.axhline(r.mean_force * KN, color="k", ls="--", lw=1, label=f"mean {r.mean_force * KN:.2f} kN/m")
     if np.isfinite(r.mean_peak_force):
         ax.axhline(r.mean_peak_force * KN, color="tab:red", ls="--", lw=1,
                    label=f"mean peak {r.mean_peak_force * KN:.2f} kN/m")
@@ -174,7 +176,7 @@ def cracks(r) -> Figure:
     snap = r.snapshots[-1]
     _draw_particles(ax, r, snap, window=_block_window(r, snap))
     draw_cracks(ax, r.cracks, r.radii)
-    ax.set_title(_title(r, "Cracks"))
+    ax.set_title(_title(r, "Cracks", snap))
     return fig
 
 
@@ -265,7 +267,7 @@ def pore_pressure(r, depths: float = 6.0) -> Figure:
         mid = lo if lo is not None and np.isfinite(lo) else 0.0
         coll.set_norm(Normalize(mid - 0.5, mid + 0.5))
     fig.colorbar(coll, ax=ax, label="pore pressure, gauge (MPa)", shrink=0.85)
-    ax.set_title(_title(r, "Pore pressure"))
+    ax.set_title(_title(r, "Pore pressure", snap))
     return fig
 
 
@@ -280,7 +282,7 @@ def boundary(r) -> Figure:
     ax.legend(handles=[Line2D([], [], ls="", marker="o", color="tab:orange", label=f"boundary ({int(b.sum())})"),
                        Line2D([], [], ls="", marker="o", color=GREY, label="interior")],
               fontsize=8, loc="lower left")
-    ax.set_title(_title(r, "Boundary particles"))
+    ax.set_title(_title(r, "Boundary particles", snap))
     return fig
 
 
@@ -302,7 +304,7 @@ def chips(r) -> Figure:
     n = len(np.unique(labels[chip]))
     seen = _in_window(np.asarray(snap.positions, dtype=float), np.asarray(r.radii, dtype=float), window)
     away = n - len(np.unique(labels[chip & seen]))
-    ax.set_title(_title(r, f"Chips ({n}" + (f", {away} flung out of view)" if away else ")")))
+    ax.set_title(_title(r, f"Chips ({n}" + (f", {away} flung out of view)" if away else ")"), snap))
     return fig
 
 

@@ -162,13 +162,20 @@ class Result:
 
     def warnings(self) -> list[str]:
         """What to know before quoting this run's numbers, one sentence each (empty when nothing):
-        a finished cut too short to engage, which has no forces to average, and a first touch that
-        cracked more than halfway down the block (startup_warning)."""
+        a finished cut too short to engage, which has no forces to average, or engaged over less
+        than its cutting depth, and a first touch that cracked more than halfway down the block
+        (startup_warning)."""
         told = []
-        if not self.engaged.any() and not self.run.get("interrupted"):
+        engage, depth = self.case["engage_distance_m"], self.case.get("depth_m", 0.0)
+        finished = not self.run.get("interrupted")
+        if not self.engaged.any() and finished:
             told.append(f"no forces to average: the cut engages (the tool in the rock to its full depth) at "
-                        f"{self.case['engage_distance_m'] * 1e3:.2f} mm of advance and this run cut "
-                        f"{self.cut_distance * 1e3:.2f} mm; cut further")
+                        f"{engage * 1e3:.2f} mm of advance and this run cut {self.cut_distance * 1e3:.2f} mm; cut further")
+        elif finished and self.cut_distance - engage < depth:
+            # A chip forms over about a cutting depth of advance: a shorter mean is of one moment of it.
+            told.append(f"the forces are averaged over {(self.cut_distance - engage) * 1e3:.2f} mm of engaged cut (from "
+                        f"{engage * 1e3:.2f} mm of advance), less than the cutting depth of {depth * 1e3:.2f} mm: the "
+                        f"means are of a moment of one chip's cycle, not of the cut; cut further")
         if (startup := self.startup_warning()) is not None:
             told.append(startup)
         return told
