@@ -80,6 +80,8 @@ def test_cli_writes_the_ucs_summary(tmp_path):
     )
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["ucs_pa"] > 0 and s["young_modulus_pa"] > 0 and 0 < s["poisson_ratio"] < 0.5
+    # What it takes to run the test again: the rock, the specimen's size and its packing's seed.
+    assert (s["rock"], s["width_m"], s["height_m"], s["seed"]) == (sd.PAPER_BLACK.name, pytest.approx(0.0125), pytest.approx(0.025), 1)
     assert (tmp_path / "curve.csv").read_text().startswith("axial_strain,lateral_strain,axial_stress_pa")
     _assert_pngs(tmp_path / "figures", "curve", "cracks")
 

@@ -92,7 +92,7 @@ def _lab_ucs(args) -> int:
     curve = (["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear", "gauge_strain"],
              [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear,
               result.gauge_strain])
-    _save(out, result, s, {"curve.csv": curve})
+    _save(out, result, {**s, "seed": args.seed}, {"curve.csv": curve})
     print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f} "
           f"(between the specimen's gauge bands {s['young_modulus_gauge_pa'] / 1e9:.2f} GPa, {s['poisson_ratio_gauge']:.3f}); "
           f"wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
@@ -123,7 +123,7 @@ def _lab_brazilian(args) -> int:
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
     curve = (["closure_m", "force_n_per_m", "cracks_tensile", "cracks_shear"],
              [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
-    _save(out, result, result.summary(), {"curve.csv": curve})
+    _save(out, result, {**result.summary(), "seed": args.seed}, {"curve.csv": curve})
     print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
 
@@ -137,7 +137,7 @@ def _lab_biaxial(args) -> int:
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
     header = ["axial_strain", "axial_stress_pa", "confining_stress_pa", "cracks_tensile", "cracks_shear"]
     s = result.summary()
-    _save(out, result, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
+    _save(out, result, {**s, "seed": args.seed}, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
     fit = ("no Mohr-Coulomb fit" if s["envelope_cohesion_pa"] is None else
            f"envelope c {s['envelope_cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg")

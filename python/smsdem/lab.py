@@ -20,6 +20,12 @@ from .specimen import Specimen, _rock
 from .strength import MohrCoulomb, brazilian_tensile_strength, mohr_coulomb_fit
 
 
+def _dimensions(specimen: Specimen) -> dict:
+    """The width and height (m) of the rectangle a specimen was packed in."""
+    width, height = (specimen.outline.max(axis=0) - specimen.outline.min(axis=0)).tolist()
+    return {"width_m": width, "height_m": height}
+
+
 @dataclass(frozen=True)
 class CompressionResult:
     """A virtual uniaxial compression test: the curves (one entry per record) and what they give.
@@ -55,6 +61,7 @@ class CompressionResult:
         return {
             "test": "uniaxial compression",
             "rock": self.specimen.rock.name,
+            **_dimensions(self.specimen),
             "particles": len(self.specimen),
             "porosity": self.specimen.porosity,
             "platen_speed_m_per_s": self.platen_speed,
@@ -105,8 +112,8 @@ def _platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
 
 
 def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: float, progress: bool,
-                     is_failure=None):
-    """Steps `chunk` steps at a time; `measure()` gives (strain, load, extra) after each. Stops when
+                     is_failure=None, unit: str = "Pa"):
+    """Steps `chunk` steps at a time; `measure()` gives (strain, load in `unit`, extra) after each. Stops when
     the load has fallen below `stop_fraction` of its peak with bonds broken, or the strain reached
     `max_strain`: a drop before any bond breaks is particles settling under a platen (a slowly
     loaded disk does it), not failure. With `is_failure`, a drop counts only where
@@ -124,7 +131,7 @@ def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain:
         if load > peak:
             peak, cracks_at_peak = load, count
         if progress:
-            print(f"\rstrain {strain:.2e}  load {load:10.4g}  peak {peak:10.4g}  cracks {count}", end="")
+            print(f"\rstrain {strain:.2e}  load {load:10.4g} {unit}  peak {peak:10.4g} {unit}  cracks {count}", end="")
         dropped = count > 0 and load < stop_fraction * peak
         if dropped and (is_failure is None or is_failure(cracks[cracks_at_peak:])) or strain >= max_strain:
             break
@@ -319,7 +326,7 @@ def brazilian(
     def split(cracks) -> bool:
         return bool((np.hypot(cracks["x"] - centre[0], cracks["y"] - centre[1]) < 0.25 * gap0).any())
 
-    _, force, closure, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress, split)
+    _, force, closure, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress, split, "N/m")
     return BrazilianResult(
         closure=closure,
         force=force,
@@ -351,6 +358,7 @@ class BiaxialResult:
         return {
             "test": "biaxial",
             "rock": self.specimen.rock.name,
+            **_dimensions(self.specimen),
             "particles": len(self.specimen),
             "confining_pa": self.confining_pa,
             "peak_stress_pa": self.peak_stress_pa,
