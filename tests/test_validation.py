@@ -186,6 +186,9 @@ def test_a_range_open_at_zero_says_so(make, message):
 @pytest.mark.parametrize("make, message", [
     (lambda c: sd.Case(pressure=20), r"^pressure: 20 Pa is implausibly small for a water pressure; .*20 MPa is 20e6"),
     (lambda c: sd.Case(pressure="20"), r"^pressure: 20 Pa is implausibly small"),
+    # No sea is deeper than 110 MPa: a water pressure past 200 MPa is a slip of the keys.
+    (lambda c: sd.Case(pressure="300MPa"), r"^pressure: 3e\+08 Pa \(300 MPa\) is more than any sea's"),
+    (lambda c: build(c, fluid=sd.SEAWATER, ambient_pressure=2e13), r"^ambient_pressure: 2e\+13 Pa \(2e\+07 MPa\) is more"),
     (lambda c: build(c, fluid=sd.SEAWATER, ambient_pressure=20), r"^ambient_pressure: 20 Pa is implausibly small"),
     (lambda c: sd.lab.biaxial(sd.BLACK, (2, 5)), r"^confining: 2 Pa is implausibly small for a confining stress"),
     (lambda c: sd.lab.brazilian(sd.BLACK, platen_speed=25), r"^platen_speed: 25 m/s is faster than a quasi-static test"),
@@ -198,5 +201,5 @@ def test_a_pressure_or_platen_speed_typed_in_other_units_is_refused_with_a_hint(
         make(contact)
 
 
-def test_a_kilopascal_and_up_and_zero_pressures_are_taken():
-    assert sd.Case(pressure=0).pressure == 0.0 and sd.Case(pressure="1kPa").pressure == 1e3
+def test_zero_and_a_kilopascal_to_200_mpa_are_taken():
+    assert sd.Case(pressure=0).pressure == 0.0 and sd.Case(pressure="1kPa").pressure == 1e3 and sd.Case(pressure="200MPa").pressure == 200e6

@@ -63,6 +63,20 @@ def pascals(name: str, value, *, allow_zero: bool = False, of: str = "rock", mea
     return v
 
 
+#: The highest water pressure taken, Pa: the deepest ocean, 11 km down, is at 110 MPa.
+MAX_WATER_PRESSURE = 200e6
+
+
+def water_pressure(name: str, value) -> float:
+    """A gauge water pressure in Pa: 0, or from 1 kPa (less is almost surely MPa given as Pa) to
+    MAX_WATER_PRESSURE (more is no sea's, and almost surely a slip of the keys)."""
+    v = pascals(name, value, allow_zero=True, of="a water pressure", meant=("MPa",))
+    if v > MAX_WATER_PRESSURE:
+        raise ValueError(f"{name}: {v:g} Pa ({v / 1e6:g} MPa) is more than any sea's: the deepest ocean, 11 km down, is "
+                         f"at 110 MPa; at most {MAX_WATER_PRESSURE / 1e6:g} MPa are taken")
+    return v
+
+
 def density(name: str, value) -> float:
     """A particle density in kg/m^3, refusing values no rock has: under 100 is almost surely given
     in g/cm^3, over 30,000 is heavier than any mineral."""

@@ -50,7 +50,7 @@ class Case:
         smsdem.Rock of one's own goes to Simulation(Specimen.rectangle(...), cutter) instead.
     pressure : float
         Ambient (gauge) water pressure, Pa: 0 (a dry case must have 0: the pressure acts through
-        the pore water) or at least 1 kPa (less is refused as MPa typed for Pa).
+        the pore water) or 1 kPa to 200 MPa (less is refused as MPa typed for Pa, more as no sea's).
     speed : float
         Cutting speed, m/s.
     scale : float
@@ -103,7 +103,7 @@ class Case:
             if value is not None:
                 set_(self, name, quantity(name, value, unit))
         set_(self, "dry", check.flag("dry", self.dry))
-        check.pascals("pressure", self.pressure, allow_zero=True, of="a water pressure", meant=("MPa",))
+        check.water_pressure("pressure", self.pressure)
         check.positive("speed", self.speed, "m/s")
         check.in_range("scale", self.scale, 0.0, 1.0, "-", lo_open=True, hi_open=False)
         if self.distance is None:

@@ -13,6 +13,7 @@ from pathlib import Path
 from . import __version__
 from . import _validate as check
 from .backend import BACKENDS
+from .errors import show_warning
 from .io import write_csv, write_json as _write_json
 from .materials import ROCKS
 from .units import quantity
@@ -452,12 +453,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
-    """A warning as one line of the command's own (Python's default shows the console script's
-    source line, which tells a user of the command nothing)."""
-    print(f"smsdem: {message}", file=sys.stderr if file is None else file)
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -467,7 +462,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     try:
         with warnings.catch_warnings():
-            warnings.showwarning = _show_warning
+            warnings.showwarning = show_warning
             return run(args)
     except ValueError as e:
         # A value refused (the error names it and its unit; a cut's, at the latest when its

@@ -1,4 +1,7 @@
-"""Exceptions smsdem raises besides ValueError (bad input, raised before any work starts)."""
+"""Exceptions smsdem raises besides ValueError (bad input, raised before any work starts), and how
+its warnings are shown on a command's terminal."""
+
+import sys
 
 
 class DivergenceError(RuntimeError):
@@ -26,3 +29,9 @@ class DivergenceError(RuntimeError):
         self.particle = int(particle)
         self.result = None
         self.checkpoint = None
+
+
+def show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning as one line of smsdem's, for `warnings.showwarning` (Python's default adds the
+    source line that warned, which tells a user of the command nothing)."""
+    print(f"smsdem: {message}", file=sys.stderr if file is None else file)

@@ -58,7 +58,7 @@ class Simulation:
         fluid : PoreFluid, optional
             Saturate the rock with this pore fluid (two-way coupled); default dry.
         ambient_pressure : float
-            Gauge water pressure around the rock, Pa, 0 or at least 1 kPa (30e6 is about 3,000 m of
+            Gauge water pressure around the rock, Pa, 0 or 1 kPa to 200 MPa (30e6 is about 3,000 m of
             water; under 1 kPa is refused as MPa typed for Pa); it acts through the pore fluid, so 0
             unless `fluid` is given.
         backend : str
@@ -171,7 +171,7 @@ class Simulation:
         fluid : PoreFluid, optional
             Saturate the particles with this pore fluid (two-way coupled); default dry.
         ambient_pressure : float
-            Gauge water pressure around the specimen, Pa, 0 or at least 1 kPa: the initial pore
+            Gauge water pressure around the specimen, Pa, 0 or 1 kPa to 200 MPa: the initial pore
             pressure and the value held on the free surface (0 = atmosphere, 30e6 = about 3,000 m of
             water). It acts through the pore fluid alone, so a dry simulation refuses any but 0.
         porosity : float, optional
@@ -186,7 +186,7 @@ class Simulation:
             raise ValueError(f"bond: expected a ParallelBond or None, got {type(bond).__name__}")
         if fluid is not None and not isinstance(fluid, PoreFluid):
             raise ValueError(f"fluid: expected a PoreFluid or None, got {type(fluid).__name__}")
-        ambient = check.pascals("ambient_pressure", ambient_pressure, allow_zero=True, of="a water pressure", meant=("MPa",))
+        ambient = check.water_pressure("ambient_pressure", ambient_pressure)
         if fluid is None and ambient != 0:
             # The water's pressure reaches the grains only through the pore fluid's gradient.
             raise ValueError(f"ambient_pressure: {ambient:g} Pa acts on the rock only through a pore fluid, and a dry "

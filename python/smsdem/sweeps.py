@@ -17,11 +17,13 @@ import itertools
 import multiprocessing
 import os
 import traceback
+import warnings
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 from . import _validate as check
 from .case import Case, finished
+from .errors import show_warning
 from .io import write_json
 
 TABLE = "sweep.csv"
@@ -150,7 +152,13 @@ def local_executor(workers: int | None = None) -> cf.Executor:
     """A pool of `workers` spawned processes (default the core count), a fresh process per case:
     never fork a process that has started rayon or wgpu threads."""
     return cf.ProcessPoolExecutor(max_workers=workers or os.cpu_count(), mp_context=multiprocessing.get_context("spawn"),
-                                  max_tasks_per_child=1)
+                                  max_tasks_per_child=1, initializer=_one_line_warnings)
+
+
+def _one_line_warnings() -> None:
+    """In a worker: each warning one line, as the command shows its own (the case's are in
+    sweep.csv too)."""
+    warnings.showwarning = show_warning
 
 
 def as_executor(executor):
