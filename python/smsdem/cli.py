@@ -182,17 +182,17 @@ def _add_calibrate(commands) -> None:
     cal.add_argument("--targets", required=True, help="TOML file with ucs_pa, tensile_strength_pa, young_modulus_pa "
                                                       "and optionally cohesion_pa, friction_angle_deg")
     cal.add_argument("--out", required=True, help="folder for summary.json and trials.jsonl (one line a trial)")
-    cal.add_argument("--start", choices=sorted(ROCKS), default="paper-black", help="the rock whose parameters the search starts from")
-    cal.add_argument("--trials", type=int, default=20, help="most trials to run")
-    cal.add_argument("--tolerance", type=float, default=0.05, help="relative error accepted on every target")
-    cal.add_argument("--seed", type=int, default=0, help="packing seed (of the first specimen)")
+    cal.add_argument("--start", choices=sorted(ROCKS), default="paper-black", help="the rock whose parameters the search starts from (default paper-black: Table 3 as printed)")
+    cal.add_argument("--trials", type=int, default=20, help="most trials to run (default 20)")
+    cal.add_argument("--tolerance", type=float, default=0.05, help="relative error accepted on every target (default 0.05)")
+    cal.add_argument("--seed", type=int, default=0, help="packing seed (of the first specimen; default 0)")
     cal.add_argument("--specimens", type=int, default=1,
                      help="packings (seeds seed, seed + 1, ...) each trial averages over, as a lab does (default 1)")
     cal.add_argument("--disks", type=int, default=None,
                      help="Brazilian disks (seeds seed, seed + 1, ...) each trial averages over (default 4 per specimen: "
                           "one disk's tensile strength scatters by about 40 %%)")
     cal.add_argument("--confining", default="2e6,10e6",
-                     help="biaxial confining stresses for a cohesion or friction-angle target, Pa, comma-separated")
+                     help="biaxial confining stresses for a cohesion or friction-angle target, Pa, comma-separated (default 2 and 10 MPa)")
     cal.add_argument("--quiet", action="store_true", help="no line per trial")
     _add_overwrite(cal)
     _add_workers(cal, "each trial's lab tests side by side")
@@ -241,7 +241,7 @@ def _common(parser) -> None:
                         help="black, white: calibrated to the paper's Table 2 (UCS, tensile strength, E, c, phi); "
                              "paper-black, paper-white: Table 3 as printed")
     parser.add_argument("--out", required=True, help="folder for summary.json, the curves (CSV) and figures/")
-    parser.add_argument("--seed", type=int, default=0, help="packing seed")
+    parser.add_argument("--seed", type=int, default=0, help="packing seed (default 0)")
     parser.add_argument("--platen-speed", type=_si("m/s"),
                         help="closing speed of the platens, m/s or e.g. 25mm/s (default: the test's own, 0.025 for ucs and brazilian, "
                              "0.05 for biaxial)")
@@ -259,7 +259,7 @@ def _add_lab(commands) -> None:
     ucs.set_defaults(run=_lab_ucs)
     bi = tests.add_parser("biaxial", help="biaxial compression with servo-controlled confinement: peaks, phi, the envelope's c")
     _common(bi)
-    bi.add_argument("--confining", default="2e6,5e6,8e6,10e6", help="confining stresses, Pa or e.g. 2MPa, comma-separated")
+    bi.add_argument("--confining", default="2e6,5e6,8e6,10e6", help="confining stresses, Pa or e.g. 2MPa, comma-separated (default 2, 5, 8 and 10 MPa)")
     bi.add_argument("--width", type=_si("m"), default=0.025, help="specimen width, m or e.g. 25mm (default: the paper's 0.025)")
     bi.add_argument("--height", type=_si("m"), default=0.05, help="specimen height, m or e.g. 50mm (default: the paper's 0.05)")
     bi.set_defaults(run=_lab_biaxial)
@@ -396,7 +396,7 @@ def _add_cutting(commands) -> None:
     run.set_defaults(run=_run)
     paper = commands.add_parser("paper", help="the paper's study: black and white at 0, 10, 20, 30 MPa, and a report")
     paper.add_argument("--scale", default="0.2", help="geometry scale (default 0.2; 1 = the paper's, hours a run)")
-    paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md")
+    paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md (default runs/paper)")
     paper.add_argument("--seeds", default="1", help="packing seeds, comma-separated (default 1); several give the "
                                                     "report's means over seeds and their spread")
     paper.add_argument("--threads", type=int, help="worker threads (default all cores)")
