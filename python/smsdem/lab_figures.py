@@ -23,6 +23,7 @@ def _crack_axis(ax, x, tensile, shear):
     twin.plot(x, tensile, color=MODE_COLOURS["tensile"], lw=0.9, ls="--", label="tensile cracks")
     twin.plot(x, shear, color=MODE_COLOURS["shear"], lw=0.9, ls="--", label="shear cracks")
     twin.set_ylabel("cracks (cumulative)")
+    twin.set_ylim(bottom=0.0)  # its zero on the load's, which starts at 0 too
     twin.legend(fontsize=8, loc="center right")
 
 
@@ -45,6 +46,7 @@ def curve(result) -> Figure:
     elif isinstance(result, BrazilianResult):
         closure = result.closure * MM
         ax.plot(closure, result.force * KN, color="k", lw=1.2, label="force")
+        ax.set_ylim(bottom=0.0)
         ax.set(xlabel="closure of the jaws (mm)", ylabel="force (kN/m)",
                title=f"Brazilian disk \u2014 {rock}: tensile strength {result.tensile_strength_pa * MPA:.2f} MPa")
         _crack_axis(ax, closure, result.cracks_tensile, result.cracks_shear)
