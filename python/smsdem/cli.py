@@ -336,7 +336,7 @@ def _run(args) -> int:
         case = Case.from_toml(args.case, **({} if args.scale is None else {"scale": args.scale}))
     except (ValueError, OSError, tomllib.TOMLDecodeError) as e:
         raise SystemExit(f"smsdem run: {args.case}: {e}")
-    out = args.out or Path(args.case).stem
+    out = args.out or Path("runs") / Path(args.case).stem
     return _run_case(case, _folder(out, overwrite=None if args.resume else args.overwrite,
                                    resume=f"smsdem run {args.case} --out {out} --resume"), args)
 
@@ -389,7 +389,7 @@ def _add_cutting(commands) -> None:
                                           "hour a run), seed 1. Values take SI numbers or unit strings: pressure = \"30MPa\".")
     run.add_argument("case", help="the case file")
     run.add_argument("--scale", help="shrink the block and depth by this (keeps the particle sizes); 1 = the paper")
-    run.add_argument("--out", help="result folder (default: the case file's name)")
+    run.add_argument("--out", help="result folder (default runs/<the case file's name>, as a sweep's)")
     run.add_argument("--resume", action="store_true", help="go on from the last checkpoint in the result folder")
     _add_overwrite(run)
     run.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
