@@ -187,6 +187,9 @@ def test_calibration_targets_come_from_toml(tmp_path):
     f = tmp_path / "black.toml"
     f.write_text("ucs_pa = 33.73e6\ntensile_strength_pa = 3.84e6\nyoung_modulus_pa = 9.85e9\n")
     assert Targets.from_toml(f) == Targets(33.73e6, 3.84e6, 9.85e9)
+    f.write_text('ucs_pa = "33.73MPa"\ntensile_strength_pa = "3.84 MPa"\nyoung_modulus_pa = "9.85GPa"\n')  # as a case file's
+    t = Targets.from_toml(f)
+    assert (t.ucs_pa, t.tensile_strength_pa, t.young_modulus_pa) == pytest.approx((33.73e6, 3.84e6, 9.85e9), rel=1e-15)
     f.write_text("ucs_pa = 33.73e6\ntensile_strength_pa = 3.84e6\nyoung_modulus_pa = 9.85e9\nfriction_angle_deg = 32.19\n")
     assert Targets.from_toml(f).wanted() == {"ucs_pa": 33.73e6, "tensile_strength_pa": 3.84e6, "young_modulus_pa": 9.85e9,
                                              "friction_angle_deg": 32.19}

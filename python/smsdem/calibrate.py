@@ -39,6 +39,7 @@ from .strength import mohr_coulomb_cohesion, mohr_coulomb_fit
 from .materials import Rock
 from .specimen import Specimen
 from .sweeps import as_executor
+from .units import quantity
 
 #: Part of the way to each fixed point a trial moves (as a power of the measured ratio).
 DAMPING = 0.7
@@ -89,7 +90,8 @@ class Targets:
     @classmethod
     def from_toml(cls, path) -> "Targets":
         """Targets from a TOML file with keys ucs_pa, tensile_strength_pa, young_modulus_pa and
-        optionally cohesion_pa, friction_angle_deg."""
+        optionally cohesion_pa (each in Pa, or with a unit as a case file takes them: "33.73MPa"),
+        friction_angle_deg."""
         import tomllib
 
         data = tomllib.loads(Path(path).read_text())
@@ -101,7 +103,7 @@ class Targets:
         if unknown:
             raise ValueError(f"{path}: unknown keys {', '.join(sorted(unknown))}; "
                              f"the targets are {', '.join(f.name for f in fields)}")
-        return cls(**data)
+        return cls(**{k: quantity(k, v, "Pa") if k.endswith("_pa") else v for k, v in data.items()})
 
 
 def _scaled(rock: Rock, stiffness: float, strength: float, tension: float, bond_friction_angle: float | None = None) -> Rock:
