@@ -43,7 +43,7 @@ __all__ = [
 
 #: Submodules imported on first use (`sd.lab.biaxial`, `sd.plot`), so that `import smsdem` does
 #: not pay for matplotlib or scipy.
-_LAZY = ("calibrate", "lab", "lab_figures", "paper", "plot", "theory", "vtk")
+_LAZY = ("calibrate", "lab", "lab_figures", "paper", "plot", "strength", "theory", "vtk")
 
 
 def __getattr__(name: str):
