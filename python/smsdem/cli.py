@@ -68,15 +68,16 @@ def _folder(path, option: str = "--out", *, overwrite: bool | None = None, resum
     return out
 
 
-def _save(out: Path, result, summary: dict, curves: dict) -> Path:
+def _save(out: Path, result, summary: dict, curves: dict, seed: int) -> Path:
     """Write each curve (file name -> (column names, columns): crack counts stay whole numbers),
-    summary.json and the lab test's figures (figures/*.png) of `result` into `out`."""
+    summary.json with the packing's `seed` (what reruns the test) and the lab test's figures
+    (figures/*.png) of `result` into `out`."""
     from .lab_figures import save_lab_figures
 
     out.mkdir(parents=True, exist_ok=True)
     for name, (header, columns) in curves.items():
         write_csv(out / name, header, columns)
-    _write_json(out / "summary.json", summary)
+    _write_json(out / "summary.json", {**summary, "seed": seed})
     save_lab_figures(result, out / "figures")
     return out
 
@@ -93,7 +94,7 @@ def _lab_ucs(args) -> int:
     curve = (["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear", "gauge_strain"],
              [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear,
               result.gauge_strain])
-    _save(out, result, {**s, "seed": args.seed}, {"curve.csv": curve})
+    _save(out, result, s, {"curve.csv": curve}, args.seed)
     print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f} "
           f"(between the specimen's gauge bands {s['young_modulus_gauge_pa'] / 1e9:.2f} GPa, {s['poisson_ratio_gauge']:.3f}); "
           f"wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
@@ -124,7 +125,7 @@ def _lab_brazilian(args) -> int:
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
     curve = (["closure_m", "force_n_per_m", "cracks_tensile", "cracks_shear"],
              [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
-    _save(out, result, {**result.summary(), "seed": args.seed}, {"curve.csv": curve})
+    _save(out, result, result.summary(), {"curve.csv": curve}, args.seed)
     print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
 
@@ -138,7 +139,7 @@ def _lab_biaxial(args) -> int:
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
     header = ["axial_strain", "axial_stress_pa", "confining_stress_pa", "cracks_tensile", "cracks_shear"]
     s = result.summary()
-    _save(out, result, {**s, "seed": args.seed}, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)})
+    _save(out, result, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)}, args.seed)
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
     fit = ("no Mohr-Coulomb fit" if s["envelope_cohesion_pa"] is None else
            f"envelope c {s['envelope_cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg")

@@ -176,6 +176,11 @@ def _size(name: str, value: float) -> float:
     return v
 
 
+def _rectangle(width: float, height: float, seed: int):
+    """What `_specimen` packs when no specimen is given: a `width` x `height` (m) rectangle."""
+    return lambda rock: Specimen.rectangle(_size("width", width), _size("height", height), rock, seed=seed)
+
+
 def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float, records: int) -> float:
     check.whole("records", records, what=" (curve points per 1 % of strain)")
     check.in_range("stop_fraction", stop_fraction, 0.0, 1.0, "-")
@@ -208,7 +213,7 @@ def uniaxial_compression(
     `records` sets the expected number of curve points up to a strain of 1 %. A packed `specimen`
     of `rock` is loaded instead of packing one (then `width`, `height` and `seed` are not used)."""
     speed = _check_loading(platen_speed, stop_fraction, max_strain, records)
-    spec = _specimen(rock, specimen, lambda rock: Specimen.rectangle(_size("width", width), _size("height", height), rock, seed=seed))
+    spec = _specimen(rock, specimen, _rectangle(width, height, seed))
     x0, r = spec.positions, spec.radii
     sim = spec.simulation(damping=0.7)
     bottom, top, gap0 = _platens(sim, x0, r, speed)
@@ -461,7 +466,7 @@ def biaxial(
     confining = [check.pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in confining]
     if not confining:
         raise ValueError("confining: give at least one confining stress (Pa)")
-    spec = _specimen(rock, specimen, lambda rock: Specimen.rectangle(_size("width", width), _size("height", height), rock, seed=seed))
+    spec = _specimen(rock, specimen, _rectangle(width, height, seed))
     curves = [_biaxial_one(spec, s, speed, stop_fraction, max_strain, records, progress) for s in confining]
     peaks = [float(c[1].max()) for c in curves]
     try:
