@@ -21,9 +21,20 @@ from smsdem.units import quantity
 @pytest.mark.parametrize("text, unit, expected", [
     ("20MPa", "Pa", 20e6), ("20 MPa", "Pa", 20e6), ("2e7", "Pa", 2e7), (30e6, "Pa", 30e6), ("150bar", "Pa", 15e6),
     ("15mm", "m", 0.015), ("0.1", "m", 0.1), ("1m/s", "m/s", 1.0), ("500mm/s", "m/s", 0.5), ("5ms", "s", 5e-3),
+    ("20 kpa", "Pa", 2e4), ("20MPA", "Pa", 20e6), ("100mD", "m^2", 9.869233e-14), ("1D", "m^2", 9.869233e-13),
 ])
 def test_quantities_take_si_numbers_or_unit_suffixes(text, unit, expected):
     assert quantity("x", text, unit) == pytest.approx(expected)
+
+
+@pytest.mark.parametrize("text, unit, meant", [
+    ("20mPa", "Pa", "MPa"), ("20mpa", "Pa", "MPa"), ("3Mm", "m", "mm"), ("100MD", "m^2", "mD"), ("5MS", "s", "ms"),
+])
+def test_quantities_refuse_milli_for_mega_and_back(text, unit, meant):
+    """SI prefixes are case-sensitive where it matters: a millipascal read as a megapascal would be
+    a factor of 1e9 taken in silence."""
+    with pytest.raises(ValueError, match=f"did you mean '{meant}'"):
+        quantity("x", text, unit)
 
 
 @pytest.mark.parametrize("argv, message", [

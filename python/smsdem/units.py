@@ -1,5 +1,10 @@
 """Quantities as people type them: SI numbers ("2e7") or a number with a unit suffix ("20MPa",
-"15 mm", "1 m/s"), converted to SI. Used by the CLI and case files."""
+"15 mm", "1 m/s"), converted to SI. Used by the CLI and case files.
+
+Suffixes are SI's, case and all ("MPa", "mm", "mD"). One that differs from them only in case is
+taken ("kpa", "MPA"), except where the case of a leading m is the prefix: "mPa" (and "mpa") is a
+millipascal and "Mm" a megametre, neither of which a user of this package means, so both are
+refused, naming the spelling they were likely meant as."""
 
 from __future__ import annotations
 
@@ -8,11 +13,11 @@ import re
 
 #: For each SI unit, the suffixes accepted and their factors to it.
 UNITS = {
-    "Pa": {"pa": 1.0, "kpa": 1e3, "mpa": 1e6, "gpa": 1e9, "bar": 1e5},
+    "Pa": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9, "bar": 1e5},
     "m": {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6},
     "m/s": {"m/s": 1.0, "mm/s": 1e-3, "cm/s": 1e-2},
     "s": {"s": 1.0, "ms": 1e-3, "us": 1e-6, "min": 60.0, "h": 3600.0},
-    "m^2": {"darcy": 9.869233e-13, "md": 9.869233e-16},
+    "m^2": {"D": 9.869233e-13, "darcy": 9.869233e-13, "mD": 9.869233e-16},
     "-": {},
 }
 
@@ -28,16 +33,26 @@ def quantity(name: str, value, unit: str) -> float:
         match = _NUMBER.match(str(value))
         if match is None:
             raise ValueError(f"{name}: expected a number in {unit} or one with a unit such as {_example(unit)}, got {value!r}")
-        v, suffix = float(match.group(1)), match.group(2).lower()
+        v, suffix = float(match.group(1)), match.group(2)
     if suffix:
-        factors = UNITS[unit]
-        if suffix not in factors:
-            known = ", ".join(sorted(factors)) or "none (dimensionless)"
-            raise ValueError(f"{name}: unknown unit {suffix!r} for a quantity in {unit} (known: {known}), got {value!r}")
-        v *= factors[suffix]
+        v *= _factor(name, value, suffix, unit)
     if not math.isfinite(v):
         raise ValueError(f"{name}: must be finite, got {value!r}")
     return v
+
+
+def _factor(name: str, value, suffix: str, unit: str) -> float:
+    """The factor of `suffix` to the SI `unit`: an exact spelling, or one differing only in case
+    where that case does not turn milli into mega or back (module docstring)."""
+    factors = UNITS[unit]
+    if suffix in factors:
+        return factors[suffix]
+    canonical = {k.lower(): k for k in factors}.get(suffix.lower())
+    if canonical is not None and (suffix[0] == canonical[0] or suffix[0].lower() != "m"):
+        return factors[canonical]
+    known = ", ".join(sorted(factors, key=str.lower)) or "none (dimensionless)"
+    hint = f"; did you mean {canonical!r}? (m is milli, M is mega)" if canonical else ""
+    raise ValueError(f"{name}: unknown unit {suffix!r} for a quantity in {unit} (known: {known}), got {value!r}{hint}")
 
 
 def _example(unit: str) -> str:
