@@ -31,10 +31,11 @@ def main():
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", default="runs/paper-size-0MPa", help="the run's result folder")
     ap.add_argument("--record", default="benchmarks/cutting.json", help="where the timing goes")
+    ap.add_argument("--overwrite", action="store_true", help="replace an earlier run in --out")
     args = ap.parse_args()
     case = Case(rock="black", pressure=args.pressure, scale=1.0, distance=args.distance, threads=args.threads)
     t0 = time.perf_counter()
-    result = case.run(args.out)
+    result = case.run(args.out, overwrite=args.overwrite)
     total = time.perf_counter() - t0
     s = json.loads((Path(args.out) / "summary.json").read_text())
     per_step = s["wall_time_s"] / s["steps"]

@@ -169,6 +169,24 @@ def test_a_folder_holding_an_earlier_run_is_refused_before_any_work_unless_overw
     assert sorted(p.name for p in lab.iterdir()) == []
 
 
+def test_case_run_from_python_refuses_an_earlier_run_as_the_cli_does(tmp_path, no_packing):
+    from smsdem.case import Case
+
+    out = tmp_path / "cut"
+    (out / "figures").mkdir(parents=True)
+    (out / "case.json").write_text("{}")
+    (out / "figures" / "forces.png").write_text("")
+    (out / "notes.txt").write_text("mine")
+    with pytest.raises(ValueError, match=rf"^out: {out} holds an earlier run \(case.json\); give another folder, "
+                                         r"resume=True to go on with it, or overwrite=True to replace it$"):
+        Case(scale=0.05).run(out, progress=False)
+    assert (out / "figures" / "forces.png").exists()
+    # Replaced: that run's files go before the packing, what the user put there stays.
+    with pytest.raises(AssertionError, match="a specimen was packed"):
+        Case(scale=0.05).run(out, progress=False, overwrite=True)
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+
+
 def test_an_out_that_cannot_be_made_is_refused_in_one_line_and_a_refused_run_makes_none(tmp_path, no_packing):
     taken = tmp_path / "taken"
     taken.write_text("")

@@ -165,16 +165,19 @@ class Case:
 
         return Cutter.wedge(depth=PAPER_DEPTH * self.scale, speed=self.speed)
 
-    def run(self, out=None, *, progress: bool = True, resume: bool = False, checkpoint_every: float = 600.0):
+    def run(self, out=None, *, progress: bool = True, resume: bool = False, overwrite: bool = False,
+            checkpoint_every: float = 600.0):
         """Pack, cut and, if `out` is given, save the result folder there. Returns the Result;
-        an interrupted or diverged run is saved too (its summary says which).
+        an interrupted or diverged run is saved too (its summary says which). A folder holding an
+        earlier run is refused before any work unless `resume` (go on with it) or `overwrite`
+        (remove its files first).
 
         With `out`, every `checkpoint_every` seconds of wall time the run writes out/checkpoint.npz
         and the records so far (a folder that Result.load reads); `resume` continues from that
         checkpoint (or starts afresh when there is none yet) and gives the numbers the uninterrupted
         run would have given."""
         from .errors import DivergenceError
-        from .io import write_json
+        from .io import make_room_for_run, write_json
         from .simulation import Simulation
 
         every = check.positive("checkpoint_every", checkpoint_every, "s")  # before the packing, which takes minutes
@@ -182,6 +185,9 @@ class Case:
         checkpoint = None if out is None else out / CHECKPOINT
         if resume and out is not None:
             self.check_run_in(out)
+        elif out is not None:
+            make_room_for_run(out, "out", overwrite=overwrite, resume=", resume=True to go on with it,",
+                              replace="overwrite=True")
         sim = None
         if resume and checkpoint is not None and checkpoint.exists():
             sim = Simulation.load_checkpoint(checkpoint)

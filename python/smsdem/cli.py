@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import shutil
 import sys
 import tomllib
 import warnings
@@ -14,7 +13,7 @@ from . import __version__
 from . import _validate as check
 from .backend import BACKENDS
 from .errors import show_warning
-from .io import write_csv, write_json as _write_json
+from .io import make_room_for_run, write_csv, write_json as _write_json
 from .materials import ROCKS
 from .units import quantity
 
@@ -22,14 +21,6 @@ from .units import quantity
 #: paper's geometry at a fifth of its size (60 x 24 mm, 3 mm deep), 20 mm of cut (a few minutes).
 DEFAULT_CUT = {"rock": "black", "pressure": "20MPa", "scale": 0.2, "speed": 1.0}
 
-
-#: What a command writes into its result folder. Each writes one of the first four before anything
-#: else of note (a cut its case.json, a calibration its trials), so a folder holding one of them
-#: holds an earlier run.
-_RUN_MARKERS = ("summary.json", "case.json", "checkpoint.npz", "trials.jsonl")
-_RUN_FILES = (*_RUN_MARKERS, "result.npz", "force_history.csv", "cracks.csv", "fragments.csv", "snapshots.pvd", "curve.csv")
-_RUN_PATTERNS = ("curve_*Pa.csv",)
-_RUN_FOLDERS = ("figures", "snapshots")
 
 
 def _folder(path, option: str = "--out", *, overwrite: bool | None = None, resume: str = "") -> Path:
@@ -43,20 +34,10 @@ def _folder(path, option: str = "--out", *, overwrite: bool | None = None, resum
     out = Path(path)
     if out.exists() and not out.is_dir():
         raise ValueError(f"{option}: {out} is a file, not a folder")
-    held = [name for name in _RUN_MARKERS if (out / name).exists()] if overwrite is not None else []
-    if held and not overwrite:
+    if overwrite is not None:
         # Only a cut leaves its case.json to go on from.
-        instead = f", go on with it ({resume})," if resume and "case.json" in held else ""
-        raise ValueError(f"{option}: {out} holds an earlier run ({', '.join(held)}); give another folder{instead} or "
-                         f"--overwrite to replace it")
-    if held:
-        for name in _RUN_FILES:
-            (out / name).unlink(missing_ok=True)
-        for pattern in _RUN_PATTERNS:
-            for stale in out.glob(pattern):
-                stale.unlink()
-        for name in _RUN_FOLDERS:
-            shutil.rmtree(out / name, ignore_errors=True)
+        instead = f", go on with it ({resume})," if resume else ""
+        make_room_for_run(out, option, overwrite=overwrite, resume=instead, replace="--overwrite")
     # Made and taken away again: a run refused on its values leaves nothing behind.
     missing = [p for p in (out, *out.parents) if not p.exists()]
     try:

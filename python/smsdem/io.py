@@ -17,6 +17,7 @@ import contextlib
 import csv
 import json
 import os
+import shutil
 import tokenize
 import zipfile
 import zlib
@@ -28,6 +29,14 @@ import numpy as np
 from . import vtk
 from .cutting import Snapshot
 
+#: What a run writes into its result folder. Each writes one of the first four before anything else
+#: of note (a cut its case.json, a calibration its trials), so a folder holding one of them holds an
+#: earlier run.
+_RUN_MARKERS = ("summary.json", "case.json", "checkpoint.npz", "trials.jsonl")
+_RUN_FILES = (*_RUN_MARKERS, "result.npz", "force_history.csv", "cracks.csv", "fragments.csv", "snapshots.pvd", "curve.csv")
+_RUN_PATTERNS = ("curve_*Pa.csv",)
+_RUN_FOLDERS = ("figures", "snapshots")
+
 _SNAPSHOT_ARRAYS = ("positions", "velocities", "pore_pressure", "boundary", "fragment", "bond_intact", "cutter")
 
 
@@ -36,6 +45,26 @@ def write_json(path: Path, data: dict) -> None:
     tmp = path.with_suffix(path.suffix + ".tmp")
     tmp.write_text(json.dumps(data, indent=2) + "\n")
     tmp.replace(path)
+
+
+def make_room_for_run(out: Path, name: str, *, overwrite: bool, resume: str, replace: str) -> None:
+    """Refuse a folder `out` that holds an earlier run, whose results a new run would replace and
+    mix with its own files, naming the parameter `name`, the way to go on with that run (`resume`,
+    said only where there is a cut's case.json to go on from) and the one to replace it
+    (`replace`); with `overwrite`, remove that run's files instead (and nothing else of the folder)."""
+    held = [marker for marker in _RUN_MARKERS if (out / marker).exists()]
+    if held and not overwrite:
+        instead = resume if "case.json" in held else ""
+        raise ValueError(f"{name}: {out} holds an earlier run ({', '.join(held)}); give another folder{instead} or "
+                         f"{replace} to replace it")
+    if held:
+        for file in _RUN_FILES:
+            (out / file).unlink(missing_ok=True)
+        for pattern in _RUN_PATTERNS:
+            for stale in out.glob(pattern):
+                stale.unlink()
+        for folder in _RUN_FOLDERS:
+            shutil.rmtree(out / folder, ignore_errors=True)
 
 
 def write_csv(path: Path, header: list[str], columns: list) -> None:
