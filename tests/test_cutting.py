@@ -2,6 +2,8 @@
 the result folder, and a clean stop on Ctrl-C (physics.md sections 4-5)."""
 
 import json
+import re
+import warnings
 
 import numpy as np
 import pytest
@@ -228,6 +230,22 @@ def test_bad_cutting_input_is_refused_before_any_work(block):
     with pytest.raises(ValueError, match="not both"):
         sim.run(distance=0.001, duration=1e-3)
     assert sim.steps == 0
+
+
+def test_a_cut_of_tens_of_millions_of_steps_is_told_its_length_before_it_starts(block, monkeypatch):
+    # 3 mm at 1 mm/s (a speed meant in m/s typed in mm/s): a thousand times the steps at 1 m/s.
+    sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002, speed=1e-3), settle=0.0)
+    monkeypatch.setattr(sim, "step", lambda n=1: (_ for _ in ()).throw(KeyboardInterrupt))
+    steps = 3.0 / sim.dt
+    assert steps > sd.cutting.LONG_CUT_STEPS
+    told = f"run: this cut is {steps:.3g} steps of {sim.dt:.3g} s (3 s of cutting at 0.001 m/s), over ten times"
+    with pytest.warns(RuntimeWarning, match="^" + re.escape(told)):
+        sim.run(distance=0.003, progress=False)
+    fast = sd.Simulation(block, sd.Cutter.wedge(depth=0.002), settle=0.0)
+    monkeypatch.setattr(fast, "step", lambda n=1: (_ for _ in ()).throw(KeyboardInterrupt))
+    with warnings.catch_warnings():
+        warnings.filterwarnings("error", message="run: this cut")
+        fast.run(distance=0.003, progress=False)
 
 
 def test_the_paper_wedge_has_a_15_degree_rake():

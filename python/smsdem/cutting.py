@@ -20,6 +20,11 @@ from .tools import Cutter
 #: saw-tooth (the lab tests use 0.7, which would hold the chips back); physics.md section 1.
 CUTTING_DAMPING = 0.1
 
+#: A cut of more steps than this, ten times the paper-size cut (0.1 m at 1 m/s, about a million
+#: steps, an hour on two cores), is told its length before it starts: it is most often a speed
+#: typed in mm/s that was meant in m/s.
+LONG_CUT_STEPS = 10_000_000
+
 #: Particles whose centres lie within this many largest radii of the right or bottom edge are fixed.
 FIXED_LAYER = 2.0
 
@@ -140,7 +145,13 @@ class CuttingCase:
                                  f"to the fixed right edge; at most {self.max_distance:.4g} m in all for this block")
             duration = d / self.cutter.speed
         duration = check.non_negative("duration", duration, "s")
-        return math.ceil(duration / sim.dt - 1e-9)
+        steps = math.ceil(duration / sim.dt - 1e-9)
+        if steps > LONG_CUT_STEPS:
+            warnings.warn(f"run: this cut is {steps:.3g} steps of {sim.dt:.3g} s ({duration:.3g} s of cutting at "
+                          f"{self.cutter.speed:g} m/s), over ten times the paper-size cut's million (an hour on two "
+                          f"cores); the paper cuts at high speed, and smsdem's default is 1 m/s", RuntimeWarning,
+                          stacklevel=callers_level())
+        return steps
 
     def run(self, sim, distance, duration, progress):
         """Settle (first call), then cut `distance` (m) or for `duration` (s); returns a Result."""
