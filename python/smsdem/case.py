@@ -72,7 +72,7 @@ class Case:
     snapshot_interval : float
         Simulated time between snapshots, s.
     threads : int, optional
-        Worker threads; default all cores.
+        Worker threads; default all cores (one for fewer than 1,300 particles, where it is faster).
     backend : str
         Where the pore-pressure passes run: "auto", "cpu" or "gpu" (smsdem.backend explains).
     """

@@ -356,7 +356,7 @@ def _add_cutting(commands) -> None:
     cut.add_argument("--distance", help="how far to cut, e.g. 100mm (default 0.1 m times the scale)")
     cut.add_argument("--seed", type=int, help="packing seed (default 1)")
     cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 100mD (default the paper's 1e-15 m^2)")
-    cut.add_argument("--threads", type=int, help="worker threads (default all cores)")
+    cut.add_argument("--threads", type=int, help="worker threads (default all cores; one for a block under 1,300 particles)")
     cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
     cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone, at 0 MPa")
     cut.add_argument("--out", help="result folder (default runs/cut)")
@@ -381,7 +381,7 @@ def _add_cutting(commands) -> None:
     paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md (default runs/paper)")
     paper.add_argument("--seeds", default="1", help="packing seeds, comma-separated (default 1); several give the "
                                                     "report's means over seeds and their spread")
-    paper.add_argument("--threads", type=int, help="worker threads (default all cores)")
+    paper.add_argument("--threads", type=int, help="worker threads (default all cores; one for a block under 1,300 particles)")
     paper.add_argument("--backend", choices=BACKENDS, default="auto", help="where the pore-pressure passes run (default auto)")
     paper.add_argument("--quiet", action="store_true", help="no progress bars")
     paper.add_argument("--reference", help="folder of a full-geometry black run at 0 MPa (benchmarks/cutting.py) "

@@ -75,7 +75,8 @@ class Simulation:
         dt : float, optional
             Time step, s; default 0.8 times the critical estimate.
         threads : int, optional
-            Worker threads; default rayon's pool (RAYON_NUM_THREADS or all cores).
+            Worker threads; default rayon's pool (RAYON_NUM_THREADS or all cores), or one thread
+            for fewer than 1,300 particles, where that is faster.
         """
         from .cutting import CUTTING_DAMPING, CuttingCase
         from .specimen import Specimen
@@ -167,7 +168,8 @@ class Simulation:
         record_interval : int
             Steps per record of the wall force histories (each the mean over the interval).
         threads : int, optional
-            Worker threads for this simulation; default rayon's pool (RAYON_NUM_THREADS or all cores).
+            Worker threads for this simulation; default rayon's pool (RAYON_NUM_THREADS or all
+            cores), or one thread for fewer than 1,300 particles, where that is faster.
         fluid : PoreFluid, optional
             Saturate the particles with this pore fluid (two-way coupled); default dry.
         ambient_pressure : float

@@ -11,7 +11,8 @@
 use std::io::{Read, Write};
 
 use crate::error::Error;
-use crate::simulation::{thread_pool, Simulation};
+use crate::pool::thread_pool;
+use crate::simulation::Simulation;
 
 const MAGIC: &[u8; 8] = b"SMSDEMCK";
 /// Bumped whenever the saved state changes shape; older files are refused with their version.

@@ -21,6 +21,7 @@ pub mod gpu;
 pub mod integrate;
 pub mod kinematics;
 pub mod neighbor;
+pub mod pool;
 pub mod record;
 pub mod simulation;
 pub mod state;

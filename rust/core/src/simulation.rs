@@ -11,6 +11,7 @@ use crate::gather::{Adjacency, ParticleLoad};
 use crate::gpu::GpuFluid;
 use crate::kinematics::{disk_pair_frame, PairLoad};
 use crate::neighbor::verlet::Verlet;
+use crate::pool::{self, thread_pool, MAX_THREADS};
 use crate::record::{Crack, Energy, WallHistory};
 use crate::state::{Bond, Contact, Particles};
 use crate::step::StageTimes;
@@ -98,17 +99,6 @@ pub struct Simulation {
     #[serde(skip)]
     pub(crate) pool: Option<Arc<rayon::ThreadPool>>,
     pub(crate) fluid: Option<FluidState>,
-}
-
-/// The most worker threads a simulation takes: each is an OS thread, and a pool of a million (a
-/// slip of the keyboard) would take minutes to start before failing.
-pub const MAX_THREADS: usize = 1024;
-
-/// The simulation's own pool of `threads` workers; None runs on rayon's global pool.
-pub(crate) fn thread_pool(threads: Option<usize>) -> Result<Option<Arc<rayon::ThreadPool>>, Error> {
-    threads
-        .map(|t| rayon::ThreadPoolBuilder::new().num_threads(t).build().map(Arc::new).map_err(|e| Error::invalid("threads", e.to_string())))
-        .transpose()
 }
 
 fn check_config(c: &Config) -> Result<(), Error> {
@@ -298,12 +288,10 @@ impl Simulation {
         }
     }
 
-    /// Runs `f` on this simulation's thread pool (or rayon's global one).
+    /// Runs `f` on this simulation's thread pool (`pool::run`).
     pub(crate) fn in_pool<R: Send>(&mut self, f: impl FnOnce(&mut Self) -> R + Send) -> R {
-        match self.pool.clone() {
-            Some(pool) => pool.install(|| f(self)),
-            None => f(self),
-        }
+        let (pool, particles) = (self.pool.clone(), self.particles.len());
+        pool::run(pool.as_deref(), particles, || f(self))
     }
 
     /// Adds a wall and returns its index. Particles it already overlaps are pushed out from the next

@@ -452,6 +452,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gpu_adapter, m)?)?;
     m.add_function(wrap_pyfunction!(_panic, m)?)?;
     m.add("CORE_VERSION", env!("CARGO_PKG_VERSION"))?;
-    m.add("MAX_THREADS", smsdem_core::simulation::MAX_THREADS)?;
+    m.add("MAX_THREADS", smsdem_core::pool::MAX_THREADS)?;
     Ok(())
 }
