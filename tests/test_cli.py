@@ -40,6 +40,8 @@ def test_quantities_refuse_milli_for_mega_and_back(text, unit, meant):
 @pytest.mark.parametrize("argv, message", [
     (["--pressure", "abc"], "pressure: expected a number in Pa"),
     (["--pressure", "20mm"], "pressure: unknown unit 'mm'"),
+    (["--pressure", "-5MPa"], "pressure: must be >= 0 (Pa), got -5000000.0"),
+    (["--speed", "-.5m/s"], "speed: must be > 0 (m/s), got -0.5"),
     (["--speed", "-1"], "speed: must be > 0"),
     (["--scale", "2"], "scale: must be in (0, 1] (-), got 2.0"),
     (["--distance", "2m"], "distance: cutting 2.0 m would bring the tool to the fixed right edge"),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import re
 import sys
 import tomllib
 import warnings
@@ -435,9 +436,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _glued(argv: list[str]) -> list[str]:
+    """`argv` with `--option -5MPa` as `--option=-5MPa`. argparse takes a value that starts with a
+    dash for an option, unless it is a bare negative number, and says only that the option
+    expected one argument; glued, the value reaches its own check, which says what is wrong."""
+    out: list[str] = []
+    for token in argv:
+        if out and out[-1].startswith("--") and "=" not in out[-1] and re.match(r"-\.?\d", token):
+            out[-1] = f"{out[-1]}={token}"
+        else:
+            out.append(token)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_glued(sys.argv[1:] if argv is None else argv))
     run = getattr(args, "run", None)
     if run is None:
         parser.print_help(sys.stdout)
