@@ -61,3 +61,14 @@ def test_resuming_a_folder_with_another_case_is_refused_before_any_work(tmp_path
     with pytest.raises(ValueError, match=r"^resume: .* holds a run of another case \(pressure 0\.0 there, 20000000\.0 here\)"):
         dataclasses.replace(ran, pressure=20e6).run(tmp_path, resume=True, progress=False)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["case.json"]
+
+
+def test_a_default_distance_is_saved_rounded_and_a_folder_saved_unrounded_still_resumes(tmp_path):
+    case = sd.Case(scale=0.2)
+    assert case.distance == 0.02  # 0.1 m times 0.2, to 12 digits
+    earlier = dataclasses.asdict(case) | {"distance": 0.1 * 0.2}  # as case.json held it before
+    assert earlier["distance"] != 0.02
+    (tmp_path / "case.json").write_text(json.dumps(earlier))
+    case.check_run_in(tmp_path)
+    with pytest.raises(ValueError, match=r"holds a run of another case \(distance 0\.020000000000000004 there, 0\.021 here\)"):
+        dataclasses.replace(case, distance=0.021).check_run_in(tmp_path)

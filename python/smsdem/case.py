@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import tomllib
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -27,6 +28,13 @@ PAPER_DISTANCE = 0.1
 CASE_FILE, CHECKPOINT = "case.json", "checkpoint.npz"
 
 _UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "snapshot_interval": "s", "permeability": "m^2"}
+
+
+def _same(a, b) -> bool:
+    """Case values equal, floats to 12 digits (a default distance was saved unrounded before)."""
+    if isinstance(a, float) and isinstance(b, float):
+        return math.isclose(a, b, rel_tol=1e-12)
+    return a == b
 
 
 def finished(folder: Path) -> dict | None:
@@ -107,7 +115,8 @@ class Case:
         check.positive("speed", self.speed, "m/s")
         check.in_range("scale", self.scale, 0.0, 1.0, "-", lo_open=True, hi_open=False)
         if self.distance is None:
-            set_(self, "distance", PAPER_DISTANCE * self.scale)
+            # To 12 digits: 0.1 * 0.2 is 0.020000000000000004, which case.json would show.
+            set_(self, "distance", float(f"{PAPER_DISTANCE * self.scale:.12g}"))
         check.positive("distance", self.distance, "m")
         r_max = ROCKS[self.rock].r_max
         if PAPER_HEIGHT * self.scale < MIN_SPAN_RADII * r_max:
@@ -227,7 +236,7 @@ class Case:
         if not path.exists():
             return
         before = asdict(Case.from_mapping(json.loads(path.read_text())))
-        changed = [f"{k} {before[k]!r} there, {v!r} here" for k, v in asdict(self).items() if before[k] != v]
+        changed = [f"{k} {before[k]!r} there, {v!r} here" for k, v in asdict(self).items() if not _same(before[k], v)]
         if changed:
             raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it "
                              f"was (smsdem cut --resume {out}) or run this case into another folder")
