@@ -185,6 +185,19 @@ def test_a_result_folder_round_trips(cut, tmp_path):
     assert header == "time_s,distance_m,fx_n_per_m,fy_n_per_m,engaged,peak"
 
 
+def test_a_result_saved_over_an_earlier_one_leaves_none_of_its_files(cut, tmp_path):
+    _, result = cut  # dry: no pore-pressure figures
+    later = len(result.snapshots)
+    for stale in ("figures/pore_pressure.png", "figures/boundary.png", f"snapshots/particles_{later:04d}.vtp",
+                  f"snapshots/cutter_{later + 5:04d}.vtp"):
+        (tmp_path / stale).parent.mkdir(exist_ok=True)
+        (tmp_path / stale).write_text("an earlier, wet and longer run's")
+    result.save(tmp_path)
+    assert not any((tmp_path / "figures" / f).exists() for f in ("pore_pressure.png", "boundary.png"))
+    numbered = {int(p.stem[-4:]) for p in (tmp_path / "snapshots").glob("*.vtp")}
+    assert numbered == set(range(later))
+
+
 def test_ctrl_c_stops_cleanly_and_keeps_the_records(block, monkeypatch):
     sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002), settle=0.0)
     calls = {"n": 0}

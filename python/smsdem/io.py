@@ -124,6 +124,10 @@ def _save_snapshots(result, out: Path) -> None:
                          {"tensile": so_far["mode"] == "tensile", "time": so_far["time"], "step": so_far["step"]})
         vtk.write_polygon(folder / names[3], s.cutter)
         entries += [(s.time, part, f"snapshots/{name}") for part, name in enumerate(names)]
+    # Those of an earlier, longer result saved here would lie beside these as if of this run.
+    for stale in folder.glob("*_[0-9][0-9][0-9][0-9].vtp"):
+        if int(stale.stem[-4:]) >= len(result.snapshots):
+            stale.unlink()
     vtk.write_collection(out / "snapshots.pvd", entries)
 
 

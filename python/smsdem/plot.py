@@ -327,7 +327,8 @@ def save_figures(r, out_dir) -> list[Path]:
 
     Names: force_history, cracks, cumulative_cracks, fragment_sizes, pore_pressure, boundary, chips.
     pore_pressure and boundary are skipped on a dry run (final ``snapshot.pore_pressure is None``);
-    boundary is also skipped when the snapshot has no boundary flags. ``r`` needs: time (n,) s,
+    boundary is also skipped when the snapshot has no boundary flags. A skipped figure already in
+    ``out_dir`` is removed. ``r`` needs: time (n,) s,
     distance (n,) m, tool_force (n, 2) N/m, peaks (int indices), mean_force and mean_peak_force N/m,
     cracks (structured: time, x, y, mode, i, j, nx, ny), radii (N,) m, snapshots[-1] with positions
     (N, 2) m, pore_pressure (N,) Pa or None, boundary (N,) bool or None, fragment (N,) int and cutter
@@ -341,9 +342,10 @@ def save_figures(r, out_dir) -> list[Path]:
     wet = snap.pore_pressure is not None
     paths = []
     for name, draw in _RUN_FIGURES.items():
-        if name == "pore_pressure" and not wet:
-            continue
-        if name == "boundary" and (not wet or snap.boundary is None):
+        skipped = (name == "pore_pressure" and not wet) or (name == "boundary" and (not wet or snap.boundary is None))
+        if skipped:
+            # An earlier, wet result's figure there would pass for this one's.
+            (out / f"{name}.png").unlink(missing_ok=True)
             continue
         paths.append(_save(draw(r), out / f"{name}.png"))
     return paths
