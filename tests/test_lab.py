@@ -67,6 +67,23 @@ def test_uniaxial_compression_rises_peaks_and_fails(compression):
             "cracks_shear"} <= set(s)
 
 
+def test_the_lateral_strain_is_the_bands_widening_whatever_its_drift_rotation_or_one_grain_doing():
+    rng = np.random.default_rng(4)
+    x0 = rng.uniform([0.0, 0.0], [0.025, 0.025], (400, 2))  # m
+    # 1e-4 widening, 3e-4 shortening, a rotation of 2e-3 rad and a drift of 5 um.
+    gradient = np.array([[1e-4, -2e-3], [2e-3, -3e-4]])
+    x = x0 + (x0 - x0.mean(axis=0)) @ gradient.T + [5e-6, -1e-6]
+    inside = np.arange(len(x0))
+    assert lab._lateral_strain(x, x0, inside) == pytest.approx(1e-4, rel=1e-9)
+    # One edge grain pushed out by 20 um: the width between the outermost grains (the reading
+    # before the fit) makes the strain several times what it is; the fit moves by 11 %.
+    edge = int(np.argmax(x0[:, 0]))
+    x[edge, 0] += 20e-6
+    assert lab._lateral_strain(x, x0, inside) == pytest.approx(1e-4, rel=0.15)
+    r = np.full(len(x0), 1e-4)
+    assert lab._width_at_mid_height(x, r, 0.0125, 1.0) / lab._width_at_mid_height(x0, r, 0.0125, 1.0) - 1 > 5e-4
+
+
 def _assert_pngs(folder, *names):
     for name in names:
         assert (folder / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name

@@ -32,7 +32,8 @@ class CompressionResult:
 
     axial_strain (shortening positive, from the platens' closure), gauge_strain (the shortening
     between two bands of particles at a quarter and three quarters of the height, as an
-    extensometer on the specimen reads it), lateral_strain (widening positive), axial_stress (Pa),
+    extensometer on the specimen reads it), lateral_strain (widening positive, of the particles in
+    the middle half of the height, `_lateral_strain`), axial_stress (Pa),
     cracks_tensile, cracks_shear (cumulative counts); ucs_pa (the peak stress), young_modulus_pa
     (secant at half the peak, from the platens' closure, on which the presets are
     calibrated), poisson_ratio (lateral over axial strain there); young_modulus_gauge_pa and
@@ -82,6 +83,18 @@ def _width_at_mid_height(x: np.ndarray, r: np.ndarray, y_mid: float, band: float
     left = np.sort(x[inside, 0] - r[inside])[:3].mean()
     right = np.sort(x[inside, 0] + r[inside])[-3:].mean()
     return right - left
+
+
+def _lateral_strain(x: np.ndarray, x0: np.ndarray, inside: np.ndarray) -> float:
+    """Widening strain (positive) of the particles `inside` (indices) from positions `x0` to `x`
+    (m): the slope d u_x / d x of the least-squares fit u_x = a + b x + c y of their displacements,
+    a strain gauge as wide as the specimen. A fit over every particle of the band, where the
+    outermost grains alone would be read by one of them shifting (Poisson's ratios past 0.5 in
+    benchmarks/RESULTS.md, "Young's modulus between the platens and inside the specimen"); the c y
+    term takes out a rotation or shear of the band, the a term its drift."""
+    design = np.column_stack([np.ones(len(inside)), x0[inside, 0], x0[inside, 1]])
+    fit = np.linalg.lstsq(design, x[inside, 0] - x0[inside, 0], rcond=None)[0]
+    return float(fit[1])
 
 
 def _gauge_bands(x: np.ndarray, y_mid: float, offset: float, r_max: float) -> tuple[np.ndarray, np.ndarray]:
@@ -220,12 +233,13 @@ def uniaxial_compression(
     y_mid, band = (x0[:, 1] - r).min() + 0.5 * gap0, 0.25 * gap0
     w0 = _width_at_mid_height(x0, r, y_mid, band)
     gauge = _gauge_bands(x0, y_mid, 0.25 * gap0, spec.rock.r_max)
+    middle = np.flatnonzero(np.abs(x0[:, 1] - y_mid) < band)
 
     def measure():
         strain = (bottom.displacement[1] - top.displacement[1]) / gap0
         stress = 0.5 * (top.force[1] - bottom.force[1]) / w0
-        lateral = _width_at_mid_height(sim.positions, r, y_mid, band) / w0 - 1.0
-        return strain, stress, (lateral, _gauge_strain(sim.positions, x0, gauge))
+        x = sim.positions
+        return strain, stress, (_lateral_strain(x, x0, middle), _gauge_strain(x, x0, gauge))
 
     chunk = max(1, round(0.01 * gap0 / speed / records / sim.dt))
     strain, stress, extra, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
