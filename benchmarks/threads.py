@@ -1,8 +1,9 @@
 """Where a small simulation's time goes between threads (the issue standards: speed measured, not
 asserted): the step of the cutting case at a few sizes, wet (SEAWATER at 20 MPa) and dry, on
-rayon's global pool (threads=None, the default), on a pool of 1 and of 2 threads; and a UCS test
-of the paper's 25 x 50 mm specimen on the global pool. Each size is run twice, one after the
-other, to show the scatter.
+rayon's global pool (threads=None, the default), on a pool of 1 and of 2 threads; the coupled step
+of the paper's block (fluid.py's `coupled`) on the global pool and on 2 threads; and a UCS test of
+the paper's 25 x 50 mm specimen on the global pool. Each is run twice, one after the other, to show
+the scatter.
 
     python benchmarks/threads.py [--out benchmarks/threads.json]
 
@@ -19,11 +20,14 @@ import time
 import warnings
 
 import smsdem as sd
+from dem_block import paper_block
+from fluid import coupled
 from smsdem import lab
 from smsdem.case import Case
 
-#: Case scales and the block they give (black, seed 0): 973, 1,644 and 6,079 particles.
-SCALES = (0.2, 0.26, 0.5)
+#: Case scales and the block they give (black, Case's default seed 1): 973, 1,286, 1,644 and
+#: 6,079 particles.
+SCALES = (0.2, 0.23, 0.26, 0.5)
 
 
 def step_time(spec, case, threads, wet: bool) -> float:
@@ -53,6 +57,11 @@ def main():
                 rows.append({"particles": len(spec.positions), "wet": wet, "threads": threads, "us_per_step": us})
                 print(f"{len(spec.positions):6d} particles, {'wet' if wet else 'dry'}, threads={threads}: "
                       f"{us[0]:.0f}, {us[1]:.0f} us/step", flush=True)
+    block, paper = paper_block(), []
+    for threads in (None, 2):
+        ms = [coupled(*block, threads, 300)["ms_per_step"] for _ in range(2)]
+        paper.append({"particles": len(block[0]), "threads": threads, "ms_per_step": ms})
+        print(f"the paper's block, {len(block[0])} particles, threads={threads}: {ms[0]:.2f}, {ms[1]:.2f} ms/step", flush=True)
     t0 = time.perf_counter()
     spec = sd.Specimen.rectangle(0.025, 0.05, sd.BLACK, seed=0)
     t1 = time.perf_counter()
@@ -62,7 +71,7 @@ def main():
     print(f"UCS, {len(spec.positions)} particles, global pool of {pool}: packing {t1 - t0:.2f} s, "
           f"test {t2 - t1:.2f} s (UCS {ucs.ucs_pa / 1e6:.2f} MPa)")
     record = {"machine": f"{platform.node()}, {os.cpu_count()} cores", "smsdem": sd.__version__,
-              "command": "python benchmarks/threads.py", "rayon_num_threads": pool, "steps": rows,
+              "command": "python benchmarks/threads.py", "rayon_num_threads": pool, "steps": rows, "paper_block": paper,
               "ucs": {"particles": len(spec.positions), "packing_s": t1 - t0, "test_s": t2 - t1, "ucs_pa": ucs.ucs_pa}}
     if args.out:
         with open(args.out, "w") as f:

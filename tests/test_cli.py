@@ -22,6 +22,7 @@ from smsdem.units import quantity
     ("20MPa", "Pa", 20e6), ("20 MPa", "Pa", 20e6), ("2e7", "Pa", 2e7), (30e6, "Pa", 30e6), ("150bar", "Pa", 15e6),
     ("15mm", "m", 0.015), ("0.1", "m", 0.1), ("1m/s", "m/s", 1.0), ("500mm/s", "m/s", 0.5), ("5ms", "s", 5e-3),
     ("20 kpa", "Pa", 2e4), ("20MPA", "Pa", 20e6), ("100mD", "m^2", 9.869233e-14), ("1D", "m^2", 9.869233e-13),
+    ("5Min", "s", 300.0), ("1M/S", "m/s", 1.0),  # a capital M where m is no prefix
 ])
 def test_quantities_take_si_numbers_or_unit_suffixes(text, unit, expected):
     assert quantity("x", text, unit) == pytest.approx(expected)
@@ -54,6 +55,14 @@ def test_cut_rejects_bad_values_naming_them(argv, message, tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         main(["cut", *argv, "--out", str(tmp_path / "run")])
     assert message in str(e.value) and not (tmp_path / "run").exists()
+
+
+def test_a_negative_value_is_glued_to_its_option_but_nothing_after_a_double_dash():
+    from smsdem.cli import _glued
+
+    assert _glued(["cut", "--pressure", "-5MPa", "--speed", "1"]) == ["cut", "--pressure=-5MPa", "--speed", "1"]
+    assert _glued(["run", "--overwrite", "--", "-1.toml"]) == ["run", "--overwrite", "--", "-1.toml"]
+    assert _glued(["run", "--", "--out", "-1"]) == ["run", "--", "--out", "-1"]
 
 
 def test_paper_refuses_a_scale_of_zero_saying_the_range(tmp_path):

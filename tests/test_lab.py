@@ -82,6 +82,11 @@ def test_the_lateral_strain_is_the_bands_widening_whatever_its_drift_rotation_or
     assert lab._lateral_strain(x, x0, inside) == pytest.approx(1e-4, rel=0.15)
     r = np.full(len(x0), 1e-4)
     assert lab._width_at_mid_height(x, r, 0.0125, 1.0) / lab._width_at_mid_height(x0, r, 0.0125, 1.0) - 1 > 5e-4
+    # Too few particles, or all in one column: no strain is read, rather than a minimum-norm guess.
+    assert np.isnan(lab._lateral_strain(x, x0, inside[:2]))
+    column = x0.copy()
+    column[:, 0] = 0.01
+    assert np.isnan(lab._lateral_strain(column + 1e-6, column, inside))
 
 
 def _assert_pngs(folder, *names):

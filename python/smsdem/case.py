@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 import tomllib
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -31,9 +30,10 @@ _UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "snap
 
 
 def _same(a, b) -> bool:
-    """Case values equal, floats to 12 digits (a default distance was saved unrounded before)."""
+    """Case values equal, floats to the 12 digits a default distance is rounded to (it was saved
+    unrounded before)."""
     if isinstance(a, float) and isinstance(b, float):
-        return math.isclose(a, b, rel_tol=1e-12)
+        return f"{a:.12g}" == f"{b:.12g}"
     return a == b
 
 

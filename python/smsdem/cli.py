@@ -441,8 +441,10 @@ def _glued(argv: list[str]) -> list[str]:
     dash for an option, unless it is a bare negative number, and says only that the option
     expected one argument; glued, the value reaches its own check, which says what is wrong."""
     out: list[str] = []
-    for token in argv:
-        if out and out[-1].startswith("--") and "=" not in out[-1] and re.match(r"-\.?\d", token):
+    for k, token in enumerate(argv):
+        if token == "--":  # the rest is positional, as the user said
+            return out + argv[k:]
+        if out and out[-1].startswith("--") and out[-1] != "--" and "=" not in out[-1] and re.match(r"-\.?\d", token):
             out[-1] = f"{out[-1]}={token}"
         else:
             out.append(token)

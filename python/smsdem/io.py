@@ -17,6 +17,7 @@ import contextlib
 import csv
 import json
 import os
+import re
 import shutil
 import tokenize
 import zipfile
@@ -51,7 +52,8 @@ def make_room_for_run(out: Path, name: str, *, overwrite: bool, resume: str, rep
     """Refuse a folder `out` that holds an earlier run, whose results a new run would replace and
     mix with its own files, naming the parameter `name`, the way to go on with that run (`resume`,
     said only where there is a cut's case.json to go on from) and the one to replace it
-    (`replace`); with `overwrite`, remove that run's files instead (and nothing else of the folder)."""
+    (`replace`); with `overwrite`, remove that run's files instead: the files a run writes, and its
+    figures/ and snapshots/ folders whole, with anything else put in them; nothing else of `out`."""
     held = [marker for marker in _RUN_MARKERS if (out / marker).exists()]
     if held and not overwrite:
         instead = resume if "case.json" in held else ""
@@ -78,7 +80,9 @@ def write_csv(path: Path, header: list[str], columns: list) -> None:
 
 
 def save(result, directory, *, figures: bool = True, snapshots: bool = True) -> Path:
-    """Write `result` into `directory` (created if needed); see the module's docstring."""
+    """Write `result` into `directory` (created if needed); see the module's docstring. Saved over
+    an earlier result, the figures and snapshots it writes leave none of that result's beside
+    them; with `figures` or `snapshots` False, an earlier result's stay as they were."""
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
     _save_arrays(result, out / "result.npz")
@@ -125,8 +129,9 @@ def _save_snapshots(result, out: Path) -> None:
         vtk.write_polygon(folder / names[3], s.cutter)
         entries += [(s.time, part, f"snapshots/{name}") for part, name in enumerate(names)]
     # Those of an earlier, longer result saved here would lie beside these as if of this run.
-    for stale in folder.glob("*_[0-9][0-9][0-9][0-9].vtp"):
-        if int(stale.stem[-4:]) >= len(result.snapshots):
+    for stale in folder.glob("*_*.vtp"):
+        number = re.fullmatch(r"(particles|bonds|cracks|cutter)_(\d{4,})", stale.stem)
+        if number and int(number[2]) >= len(result.snapshots):
             stale.unlink()
     vtk.write_collection(out / "snapshots.pvd", entries)
 

@@ -9,6 +9,7 @@ strength).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -93,8 +94,9 @@ def _lateral_strain(x: np.ndarray, x0: np.ndarray, inside: np.ndarray) -> float:
     benchmarks/RESULTS.md, "Young's modulus between the platens and inside the specimen"); the c y
     term takes out a rotation or shear of the band, the a term its drift."""
     design = np.column_stack([np.ones(len(inside)), x0[inside, 0], x0[inside, 1]])
-    fit = np.linalg.lstsq(design, x[inside, 0] - x0[inside, 0], rcond=None)[0]
-    return float(fit[1])
+    fit, _, rank, _ = np.linalg.lstsq(design, x[inside, 0] - x0[inside, 0], rcond=None)
+    # Fewer than three particles, or all in a line: no plane through them, no strain to read.
+    return float(fit[1]) if rank == 3 else math.nan
 
 
 def _gauge_bands(x: np.ndarray, y_mid: float, offset: float, r_max: float) -> tuple[np.ndarray, np.ndarray]:

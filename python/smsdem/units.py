@@ -48,7 +48,10 @@ def _factor(name: str, value, suffix: str, unit: str) -> float:
     if suffix in factors:
         return factors[suffix]
     canonical = {k.lower(): k for k in factors}.get(suffix.lower())
-    if canonical is not None and (suffix[0] == canonical[0] or suffix[0].lower() != "m"):
+    # A leading m or M is a prefix where the rest is a unit of its own (mm, ms, MPa, mD), not in
+    # min or m/s.
+    prefixed = canonical is not None and canonical[0] in "mM" and canonical[1:] in factors
+    if canonical is not None and (suffix[0] == canonical[0] or not prefixed):
         return factors[canonical]
     known = ", ".join(sorted(factors, key=str.lower)) or "none (dimensionless)"
     hint = f"; did you mean {canonical!r}? (m is milli, M is mega)" if canonical else ""

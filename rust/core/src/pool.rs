@@ -1,7 +1,7 @@
 //! Where a simulation's parallel passes run: its own pool of the `threads` workers it was given,
 //! or, by default, rayon's global pool, and one thread for a small assembly.
 
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
 use rayon::{ThreadPool, ThreadPoolBuilder};
 
@@ -13,9 +13,11 @@ pub const MAX_THREADS: usize = 1024;
 
 /// Below this many particles a simulation given no thread count runs on one thread: handing each
 /// of a step's passes to a second thread and waiting for it costs more than the half of the pass
-/// it takes. Measured on 2 cores, cutting wet and dry: one thread is faster by 4-20 % at 973 and
-/// 1,286 particles, two by 15-25 % from 1,644 (benchmarks/RESULTS.md, "Thread pools"). Results do
-/// not depend on the thread count, so this changes only the time; a count given is kept.
+/// it takes. Measured on 2 cores only, cutting: wet, one thread is faster by 9 % at 973 particles
+/// and 8 % at 1,286; dry, by 16 % at 973, where two are faster by 11 % at 1,286; at 1,644 two are
+/// faster by a quarter (benchmarks/RESULTS.md, "Thread pools"). On more cores the crossing may
+/// lie higher. Results do not depend on the thread count, so this changes
+/// only the time; a count given is kept.
 pub const SERIAL_BELOW: usize = 1_300;
 
 /// The simulation's own pool of `threads` workers; None runs on rayon's global pool.
@@ -25,25 +27,33 @@ pub(crate) fn thread_pool(threads: Option<usize>) -> Result<Option<Arc<ThreadPoo
         .transpose()
 }
 
-/// One worker for the small simulations of the process (None if it could not be started: they
-/// then run on the global pool).
-fn one_thread() -> Option<&'static ThreadPool> {
-    static POOL: OnceLock<Option<ThreadPool>> = OnceLock::new();
-    POOL.get_or_init(|| ThreadPoolBuilder::new().num_threads(1).thread_name(|_| "smsdem-serial".into()).build().ok()).as_ref()
+thread_local! {
+    /// One worker for the small simulations stepped from this thread (None if it could not be
+    /// started: they then run on the global pool). One for each calling thread, so that small
+    /// simulations stepped from several threads at once do not queue for a single worker.
+    static ONE_THREAD: Option<ThreadPool> =
+        ThreadPoolBuilder::new().num_threads(1).thread_name(|_| "smsdem-serial".into()).build().ok();
 }
 
-/// Runs `op`, the work of a simulation of `particles` particles, as one job of its `own` pool, or
-/// without one of rayon's global pool, or of one thread below SERIAL_BELOW particles. As one job, each
-/// parallel pass inside it is a pool thread's own work: called from outside the pool, a pass
-/// would be sent to it and waited for, a round trip between threads a pass, some ten a step (a
-/// third of the step of a 1,000-particle cut, benchmarks/RESULTS.md, "Thread pools").
+/// Runs `op`, the work of a simulation of `particles` particles, as one job of its `own` pool;
+/// without one, as one job of rayon's global pool, or of this thread's one worker below
+/// SERIAL_BELOW particles, or, called from a pool's thread, on it. As one job, each parallel pass
+/// inside it is a pool thread's own work: called from outside the pool, a pass would be sent to it
+/// and waited for, a round trip between threads a pass, some ten a step (a third of the step of a
+/// 1,000-particle cut, benchmarks/RESULTS.md, "Thread pools").
 pub(crate) fn run<R: Send>(own: Option<&ThreadPool>, particles: usize, op: impl FnOnce() -> R + Send) -> R {
-    let small = || if particles < SERIAL_BELOW { one_thread() } else { None };
-    match own.or_else(small) {
-        Some(pool) => pool.install(op),
-        // scope() runs its closure in the global pool.
-        None => rayon::scope(|_| op()),
+    if let Some(pool) = own {
+        return pool.install(op);
     }
+    if rayon::current_thread_index().is_some() {
+        // Already a job of some pool: its passes are that pool's own work.
+        return op();
+    }
+    if particles < SERIAL_BELOW && ONE_THREAD.with(Option::is_some) {
+        return ONE_THREAD.with(|one| one.as_ref().expect("checked just above").install(op));
+    }
+    // Called from outside any pool, scope() runs its closure in the global pool.
+    rayon::scope(|_| op())
 }
 
 #[cfg(test)]
@@ -64,5 +74,14 @@ mod tests {
         let two = thread_pool(Some(2)).unwrap().unwrap();
         assert_eq!(place(Some(&two), 10), (2, true));
         assert_eq!(place(Some(&two), SERIAL_BELOW * 10), (2, true));
+        // Inside a pool's job, a simulation's work stays in that pool.
+        assert_eq!(two.install(|| place(None, 10)), (2, true));
+    }
+
+    #[test]
+    fn small_simulations_stepped_from_two_threads_at_once_get_a_worker_each() {
+        let worker = || std::thread::spawn(|| run(None, 10, || std::thread::current().id())).join().unwrap();
+        let (a, b) = (worker(), worker());
+        assert_ne!(a, b);
     }
 }
