@@ -26,10 +26,12 @@ no lever of its own: with the UCS and phi met it is met, so its target is checke
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import dataclasses
 import functools
 import json
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -167,17 +169,25 @@ _AVERAGED = ("ucs_pa", "young_modulus_pa", "tensile_strength_pa")
 
 def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining, executor) -> dict:
     """A trial's lab tests on every specimen and disk (the biaxial ones only at `confining`, when
-    given), side by side on `executor` (any concurrent.futures executor or a Dask client) or here
-    one after the other. The UCS, E and tensile strength are the means over the specimens, as a
+    given), side by side on `executor` (any concurrent.futures executor or a Dask client) or on
+    threads here, one a core. The UCS, E and tensile strength are the means over the specimens, as a
     lab's are; the envelope is one Mohr-Coulomb fit through every specimen's peaks (the slope and
     intercept of the mean peaks), NaN when none fits."""
     jobs = [(_compression, s) for s in specimens] + [(_splitting, d) for d in disks]
-    if confining:
-        jobs += [(functools.partial(_peaks, confining=tuple(confining)), s) for s in specimens]
-    if executor is None:
-        parts = [test(rock, specimen, platen_speed) for test, specimen in jobs]
-    else:
+    # One job a biaxial test, the longest of a trial's, so that side by side they share out evenly;
+    # in the order (specimen, stress) the envelope's fit reads their peaks in.
+    jobs += [(functools.partial(_peaks, confining=(c,)), s) for s in specimens for c in confining]
+    own = executor is None
+    if own:
+        # Threads: the presets' lab specimens (844 disks) are stepped on one core's worker each, with
+        # the GIL released (the core's pool::SERIAL_BELOW), so the cores share the tests out.
+        executor = cf.ThreadPoolExecutor(min(len(jobs), os.cpu_count() or 1))
+    try:
         parts = [f.result() for f in [executor.submit(test, rock, specimen, platen_speed) for test, specimen in jobs]]
+    finally:
+        if own:
+            # Stopped (Ctrl-C), the tests not started are dropped; those running end with their test.
+            executor.shutdown(cancel_futures=True)
     got = {}
     for key in _AVERAGED:
         each = [part[key] for part in parts if key in part]
@@ -204,9 +214,9 @@ def lab_values(rock: Rock, *, seeds=(0, 1, 2), disk_seeds=None, width: float = 0
     packed with each of `disk_seeds` (by default DISKS_PER_SPECIMEN per specimen, the seeds from the
     first of `seeds` on: 0 to 11): the mean UCS, Young's modulus and tensile strength (Pa), and the
     envelope through every specimen's biaxial peaks at `confining` (Pa; the paper's 2, 5, 8, 10 MPa by
-    default): friction_angle_deg, cohesion_pa (Table 2's kind) and envelope_cohesion_pa. `executor`
-    runs the tests side by side (a process pool that forks its workers is refused, see
-    smsdem.sweeps.as_executor)."""
+    default): friction_angle_deg, cohesion_pa (Table 2's kind) and envelope_cohesion_pa. The tests
+    run side by side, on threads here (one a core) or on `executor` (a process pool that forks its
+    workers is refused, see smsdem.sweeps.as_executor)."""
     executor = None if executor is None else as_executor(executor)
     seeds = list(seeds)
     if disk_seeds is None:
@@ -259,8 +269,8 @@ def calibrate(
     tests at `confining` (Pa; two stresses fix it) when a cohesion or friction angle is targeted.
     The platens close at `platen_speed` (m/s), by default each test's own (slow enough that halving
     it moves the strength by less than 3 %). Each trial is appended to `record` (a path, one JSON line
-    per trial) when given; `executor` (a concurrent.futures executor or a Dask client) runs each
-    trial's lab tests side by side. Returns the best trial, with a message naming any target it
+    per trial) when given. Each trial's lab tests run side by side, on threads here (one a core) or
+    on `executor` (a concurrent.futures executor or a Dask client). Returns the best trial, with a message naming any target it
     misses and by how much."""
     check.in_range("tolerance", tolerance, 0.0, 1.0, "-")
     if trials < 1:

@@ -178,7 +178,7 @@ def _add_calibrate(commands) -> None:
                      help="biaxial confining stresses for a cohesion or friction-angle target, Pa, comma-separated (default 2 and 10 MPa)")
     cal.add_argument("--quiet", action="store_true", help="no line per trial")
     _add_overwrite(cal)
-    _add_workers(cal, "each trial's lab tests side by side")
+    _add_workers(cal, "each trial's lab tests side by side", here="here, on a thread a core")
     cal.set_defaults(run=_calibrate)
 
 
@@ -187,8 +187,8 @@ def _add_overwrite(parser) -> None:
                         help="replace an earlier run in the result folder (refused without this: its results would be lost)")
 
 
-def _add_workers(parser, what: str) -> None:
-    parser.add_argument("--workers", type=int, default=1, help=f"local processes ({what}; default 1: here)")
+def _add_workers(parser, what: str, here: str = "here") -> None:
+    parser.add_argument("--workers", type=int, default=1, help=f"local processes ({what}; default 1: {here})")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="a Dask scheduler, e.g. tcp://10.0.0.5:8786 (pip install smsdem[dask]); overrides --workers")
 
