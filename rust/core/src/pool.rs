@@ -16,8 +16,8 @@ pub const MAX_THREADS: usize = 1024;
 /// it takes. Measured on 2 cores only, cutting: wet, one thread is faster by 9 % at 973 particles
 /// and 8 % at 1,286; dry, by 16 % at 973, where two are faster by 11 % at 1,286; at 1,644 two are
 /// faster by a quarter (benchmarks/RESULTS.md, "Thread pools"). On more cores the crossing may
-/// lie higher. Results do not depend on the thread count, so this changes
-/// only the time; a count given is kept.
+/// lie higher. Results do not depend on the thread count, so this changes only the time; a count
+/// given is kept.
 pub const SERIAL_BELOW: usize = 1_300;
 
 /// The simulation's own pool of `threads` workers; None runs on rayon's global pool.
