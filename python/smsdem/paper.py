@@ -31,11 +31,11 @@ TABLE2_BLACK = {"cohesion": 9.31e6, "friction_angle": 32.19, "tensile": 3.84e6}
 
 
 def run_study(scale: float, out, *, seeds=(1,), threads: int | None = None, progress: bool = True,
-              backend: str = "auto", executor=None, workers: int = 1) -> list[dict]:
+              backend: str = "auto", executor=None, workers: int | None = 1) -> list[dict]:
     """Run (or reuse) the eight cases for each packing seed in `seeds` under `out`/<rock>-<P>MPa
     (with -seed<N> appended when there are several seeds) and return one summary row each. They run
     as a sweep (smsdem.sweep): on `executor` (a Dask client, say) or `workers` local processes, 1
-    meaning here, one after another. A run found interrupted is resumed; Ctrl-C stops the study
+    meaning here, one after another, None as many as there are cores (`smsdem paper`'s default). A run found interrupted is resumed; Ctrl-C stops the study
     (KeyboardInterrupt) with the run in progress saved, so running it again goes on where it
     stopped."""
     out = Path(out)
@@ -300,7 +300,7 @@ def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
 
 
 def study(scale: float, out, *, seeds=(1,), threads: int | None = None, progress: bool = True,
-          reference=None, backend: str = "auto", executor=None, workers: int = 1) -> Path:
+          reference=None, backend: str = "auto", executor=None, workers: int | None = 1) -> Path:
     """Run the study and write its report; returns the report's path. `reference` is the folder of
     a full-geometry black run at 0 MPa (benchmarks/cutting.py) to set beside cutting theory;
     `seeds` the packing seeds (several give the report's means and spread); `backend` is where the
