@@ -170,8 +170,8 @@ _AVERAGED = ("ucs_pa", "young_modulus_pa", "tensile_strength_pa")
 def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining, executor) -> dict:
     """A trial's lab tests on every specimen and disk (the biaxial ones only at `confining`, when
     given), side by side on `executor` (any concurrent.futures executor or a Dask client) or on
-    threads here, one a core. The UCS, E and tensile strength are the means over the specimens, as a
-    lab's are; the envelope is one Mohr-Coulomb fit through every specimen's peaks (the slope and
+    threads here, one a core. The UCS, E and tensile strength are the means over the specimens, as
+    a lab's are; the envelope is one Mohr-Coulomb fit through every specimen's peaks (the slope and
     intercept of the mean peaks), NaN when none fits."""
     jobs = [(_compression, s) for s in specimens] + [(_splitting, d) for d in disks]
     # One job a biaxial test, the longest of a trial's, so that side by side they share out evenly;
@@ -270,8 +270,8 @@ def calibrate(
     The platens close at `platen_speed` (m/s), by default each test's own (slow enough that halving
     it moves the strength by less than 3 %). Each trial is appended to `record` (a path, one JSON line
     per trial) when given. Each trial's lab tests run side by side, on threads here (one a core) or
-    on `executor` (a concurrent.futures executor or a Dask client). Returns the best trial, with a message naming any target it
-    misses and by how much."""
+    on `executor` (a concurrent.futures executor or a Dask client). Returns the best trial, with a
+    message naming any target it misses and by how much."""
     check.in_range("tolerance", tolerance, 0.0, 1.0, "-")
     if trials < 1:
         raise ValueError(f"trials: at least 1, got {trials}")

@@ -178,7 +178,7 @@ def _add_calibrate(commands) -> None:
                      help="biaxial confining stresses for a cohesion or friction-angle target, Pa, comma-separated (default 2 and 10 MPa)")
     cal.add_argument("--quiet", action="store_true", help="no line per trial")
     _add_overwrite(cal)
-    _add_workers(cal, "each trial's lab tests side by side", default="1: here, on a thread a core")
+    _add_workers(cal, "each trial's lab tests side by side", told="1: here, on a thread a core")
     cal.set_defaults(run=_calibrate)
 
 
@@ -187,10 +187,9 @@ def _add_overwrite(parser) -> None:
                         help="replace an earlier run in the result folder (refused without this: its results would be lost)")
 
 
-def _add_workers(parser, what: str, default: str = "1: here") -> None:
-    """--workers (None for the default "the core count") and --scheduler."""
-    parser.add_argument("--workers", type=int, default=1 if default.startswith("1:") else None,
-                        help=f"local processes ({what}; default {default})")
+def _add_workers(parser, what: str, default: int | None = 1, told: str = "1: here") -> None:
+    """--workers (`default` None: the core count, as `told`) and --scheduler."""
+    parser.add_argument("--workers", type=int, default=default, help=f"local processes ({what}; default {told})")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="a Dask scheduler, e.g. tcp://10.0.0.5:8786 (pip install smsdem[dask]); overrides --workers")
 
@@ -391,8 +390,8 @@ def _add_cutting(commands) -> None:
                                            "to compare with cutting theory")
     # The reduced study's cases run on one core each (under 1,300 disks), so by default as many at
     # once as there are cores (244 s here one after another, 135 s two at a time, on 2 cores).
-    _add_workers(paper, "the eight cases side by side, one thread each",
-                 default="the core count; 1: here, one after another, with progress bars")
+    _add_workers(paper, "the eight cases side by side, one thread each", default=None,
+                 told="the core count; 1: here, one after another, with progress bars")
     paper.set_defaults(run=_paper)
     sweep = commands.add_parser("sweep", help="run a sweep file: a product of parameter lists and/or a list of cases",
                                 description="A TOML file: [base] (fields every case shares), [product] (lists: every "
@@ -449,7 +448,7 @@ def _glued(argv: list[str]) -> list[str]:
     for k, token in enumerate(argv):
         if token == "--":  # the rest is positional, as the user said
             return out + argv[k:]
-        if out and out[-1].startswith("--") and out[-1] != "--" and "=" not in out[-1] and re.match(r"-\.?\d", token):
+        if out and out[-1].startswith("--") and "=" not in out[-1] and re.match(r"-\.?\d", token):
             out[-1] = f"{out[-1]}={token}"
         else:
             out.append(token)

@@ -35,9 +35,9 @@ def run_study(scale: float, out, *, seeds=(1,), threads: int | None = None, prog
     """Run (or reuse) the eight cases for each packing seed in `seeds` under `out`/<rock>-<P>MPa
     (with -seed<N> appended when there are several seeds) and return one summary row each. They run
     as a sweep (smsdem.sweep): on `executor` (a Dask client, say) or `workers` local processes, 1
-    meaning here, one after another, None as many as there are cores (`smsdem paper`'s default). A run found interrupted is resumed; Ctrl-C stops the study
-    (KeyboardInterrupt) with the run in progress saved, so running it again goes on where it
-    stopped."""
+    meaning here, one after another, None as many as there are cores (`smsdem paper`'s default). A
+    run found interrupted is resumed; Ctrl-C stops the study (KeyboardInterrupt) with the run in
+    progress saved, so running it again goes on where it stopped."""
     out = Path(out)
     seeds = check_seeds(seeds)
     cases = {_folder(rock, p, seed, len(seeds) > 1): Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads,
