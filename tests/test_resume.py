@@ -72,3 +72,25 @@ def test_a_default_distance_is_saved_rounded_and_a_folder_saved_unrounded_still_
     case.check_run_in(tmp_path)
     with pytest.raises(ValueError, match=r"holds a run of another case \(distance 0\.020000000000000004 there, 0\.021 here\)"):
         dataclasses.replace(case, distance=0.021).check_run_in(tmp_path)
+
+
+def test_a_folder_resumes_on_another_thread_count_to_the_same_numbers(tmp_path, monkeypatch):
+    case = sd.Case(rock="black", scale=0.05, distance=0.002, threads=2, backend="cpu")
+    straight = case.run(tmp_path / "straight", progress=False).summary()
+    step, calls = sd.Simulation.step, {"n": 0}
+
+    def interrupted_step(self, n=1):
+        calls["n"] += 1
+        if calls["n"] == 60:  # midway through the cut: Ctrl-C
+            raise KeyboardInterrupt
+        step(self, n)
+
+    monkeypatch.setattr(sd.Simulation, "step", interrupted_step)
+    stopped = case.run(tmp_path / "switched", progress=False, checkpoint_every=1e-9)
+    assert stopped.run["interrupted"] and 0 < stopped.cut_distance < 0.002
+    monkeypatch.setattr(sd.Simulation, "step", step)
+    # Gone on with on the default pool (here one thread: the block is small): the same numbers.
+    resumed = dataclasses.replace(case, threads=None).run(tmp_path / "switched", progress=False, resume=True)
+    assert json.loads((tmp_path / "switched" / "case.json").read_text())["threads"] is None
+    assert {k: v for k, v in resumed.summary().items() if k not in TIMINGS} == \
+        {k: v for k, v in straight.items() if k not in TIMINGS}

@@ -12,7 +12,7 @@ import time
 import pytest
 
 from smsdem.case import Case
-from smsdem.sweeps import case_name, expand, sweep
+from smsdem.sweeps import case_name, expand, local_executor, sweep
 
 distributed = pytest.importorskip("distributed")
 
@@ -85,6 +85,16 @@ def test_killing_a_worker_mid_sweep_loses_nothing(cluster, tmp_path):
     for case, row in zip(cases, result.rows):
         alone = case.run(tmp_path / "alone" / case_name(case), progress=False).summary()
         assert {k: row[k] for k in SAME} == {k: alone[k] for k in SAME}
+
+
+def test_the_local_pool_gives_each_worker_its_share_of_the_cores_as_its_default_pool():
+    # A case that names no thread count then takes the share, or one thread when small, and
+    # case.json keeps the None it was given (resumable on a machine with another share).
+    for workers, threads, share in ((2, None, max(1, os.cpu_count() // 2)), (1, 3, 3)):
+        with local_executor(workers, threads) as pool:
+            assert pool.submit(os.getenv, "RAYON_NUM_THREADS").result() == str(share)
+    with pytest.raises(ValueError, match="threads"):
+        local_executor(1, 0)
 
 
 def test_a_sweep_of_nothing_is_refused(tmp_path):

@@ -200,6 +200,7 @@ class Case:
         sim = None
         if resume and checkpoint is not None and checkpoint.exists():
             sim = Simulation.load_checkpoint(checkpoint)
+            sim._engine.set_threads(self.threads)  # this machine's count: the numbers do not depend on it
         if sim is None:
             sim = Simulation(self.specimen(), self.cutter(), fluid=self.fluid(),
                              ambient_pressure=self.pressure, snapshot_interval=self.snapshot_interval, threads=self.threads,
@@ -231,12 +232,14 @@ class Case:
 
     def check_run_in(self, out) -> None:
         """Refuse to go on in `out` with another case than the one run there (its case.json): the
-        run would go on with the checkpoint's case while the folder named this one."""
+        run would go on with the checkpoint's case while the folder named this one. The thread
+        count may differ: the numbers do not depend on it."""
         path = Path(out) / CASE_FILE
         if not path.exists():
             return
         before = asdict(Case.from_mapping(json.loads(path.read_text())))
-        changed = [f"{k} {before[k]!r} there, {v!r} here" for k, v in asdict(self).items() if not _same(before[k], v)]
+        changed = [f"{k} {before[k]!r} there, {v!r} here" for k, v in asdict(self).items()
+                   if k != "threads" and not _same(before[k], v)]
         if changed:
             raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it "
                              f"was (smsdem cut --resume {out}) or run this case into another folder")

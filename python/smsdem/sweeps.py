@@ -18,7 +18,7 @@ import multiprocessing
 import os
 import traceback
 import warnings
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import _validate as check
@@ -148,16 +148,21 @@ def write_table(path: Path, rows: list[dict]) -> None:
     tmp.replace(path)
 
 
-def local_executor(workers: int | None = None) -> cf.Executor:
+def local_executor(workers: int | None = None, threads: int | None = None) -> cf.Executor:
     """A pool of `workers` spawned processes (default the core count), a fresh process per case:
-    never fork a process that has started rayon or wgpu threads."""
-    return cf.ProcessPoolExecutor(max_workers=workers or os.cpu_count(), mp_context=multiprocessing.get_context("spawn"),
-                                  max_tasks_per_child=1, initializer=_one_line_warnings)
+    never fork a process that has started rayon or wgpu threads. `threads` is each process's
+    default pool (its RAYON_NUM_THREADS), default the cores shared out, at least 1: a case that
+    names no thread count takes it, or one thread if it is small (where one is faster)."""
+    workers = check.whole("workers", workers) if workers is not None else os.cpu_count() or 1
+    threads = check.whole("threads", threads) if threads is not None else max(1, (os.cpu_count() or 1) // workers)
+    return cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                                  max_tasks_per_child=1, initializer=_worker_start, initargs=(threads,))
 
 
-def _one_line_warnings() -> None:
-    """In a worker: each warning one line, as the command shows its own (the case's are in
-    sweep.csv too)."""
+def _worker_start(threads: int) -> None:
+    """In a worker, before any case: its share of the cores, and each warning one line, as the
+    command shows its own (the case's are in sweep.csv too)."""
+    os.environ["RAYON_NUM_THREADS"] = str(threads)
     warnings.showwarning = show_warning
 
 
@@ -186,7 +191,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     ----------
     executor : concurrent.futures.Executor or dask.distributed.Client, optional
         Where the cases run; default a pool of `workers` spawned processes on this machine, each
-        case given cores / workers threads unless it names its own.
+        with cores / workers threads for a case that names no count (smsdem.sweeps.local_executor).
     workers : int, optional
         Processes of the default pool; default the core count. 1 runs the cases one after another
         in this process, with all the cores and a progress bar each.
@@ -207,8 +212,6 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     inline = own and workers == 1
     if own and not inline:
         workers = min(workers or os.cpu_count() or 1, len(todo))
-        share = max(1, (os.cpu_count() or 1) // workers)
-        todo = {k: c if c.threads is not None else replace(c, threads=share) for k, c in todo.items()}
     pool = [InProcess() if inline else local_executor(workers) if own else as_executor(executor)]
     rows: dict[str, dict] = {}
     attempts = dict.fromkeys(todo, 0)

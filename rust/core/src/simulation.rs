@@ -122,14 +122,17 @@ fn check_config(c: &Config) -> Result<(), Error> {
     if c.record_interval == 0 {
         return Err(Error::invalid("record_interval", "must be at least 1 step"));
     }
-    match c.threads {
-        Some(0) => return Err(Error::invalid("threads", "must be at least 1")),
+    check_threads(c.threads)
+}
+
+fn check_threads(threads: Option<usize>) -> Result<(), Error> {
+    match threads {
+        Some(0) => Err(Error::invalid("threads", "must be at least 1")),
         Some(t) if t > MAX_THREADS => {
-            return Err(Error::invalid("threads", format!("{t} is more than {MAX_THREADS}: each is an operating-system thread")))
+            Err(Error::invalid("threads", format!("{t} is more than {MAX_THREADS}: each is an operating-system thread")))
         }
-        _ => {}
+        _ => Ok(()),
     }
-    Ok(())
 }
 
 fn check_particles(p: &ParticleInput) -> Result<(), Error> {
@@ -326,6 +329,15 @@ impl Simulation {
             return Err(Error::invalid("record_interval", "must be at least 1 step"));
         }
         self.config.record_interval = steps;
+        Ok(())
+    }
+
+    /// Steps on `threads` workers from now on (None: rayon's global pool); results do not depend on
+    /// the count, so a run resumed on another machine may take its own.
+    pub fn set_threads(&mut self, threads: Option<usize>) -> Result<(), Error> {
+        check_threads(threads)?;
+        self.pool = thread_pool(threads)?;
+        self.config.threads = threads;
         Ok(())
     }
 

@@ -49,3 +49,17 @@ fn assert_same_fluid_runs(a: Simulation, b: Simulation) {
     assert!(fa.pressure.iter().any(|&p| p != 20e6), "the cut must move the pore pressure");
     assert_eq!((&fa.pressure, &fa.boundary, &fa.force), (&fb.pressure, &fb.boundary, &fb.force));
 }
+
+#[test]
+fn a_run_switched_to_another_thread_count_midway_gives_the_same_numbers() {
+    let straight = cut_block_run(1, false);
+    let mut switched = cut_block(Some(2), false, Backend::Cpu);
+    switched.step(400).unwrap();
+    switched.set_threads(None).unwrap();
+    switched.step(300).unwrap();
+    switched.set_threads(Some(1)).unwrap();
+    switched.step(300).unwrap();
+    assert_eq!(switched.config().threads, Some(1));
+    assert_identical(&straight, &switched);
+    assert!(switched.set_threads(Some(0)).is_err());
+}

@@ -356,6 +356,11 @@ impl Engine {
         self.sim.set_record_interval(steps).map_err(|e| to_py(py, e))
     }
 
+    #[pyo3(signature = (threads = None))]
+    fn set_threads(&mut self, py: Python<'_>, threads: Option<usize>) -> PyResult<()> {
+        self.sim.set_threads(threads).map_err(|e| to_py(py, e))
+    }
+
     fn set_wall_velocity(&mut self, py: Python<'_>, k: usize, velocity: (f64, f64)) -> PyResult<()> {
         self.sim.set_wall_velocity(k, [velocity.0, velocity.1]).map_err(|e| to_py(py, e))
     }
