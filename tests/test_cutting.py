@@ -196,6 +196,12 @@ def test_a_result_saved_over_an_earlier_one_leaves_none_of_its_files(cut, tmp_pa
     assert not any((tmp_path / "figures" / f).exists() for f in ("pore_pressure.png", "boundary.png"))
     numbered = {int(p.stem[-4:]) for p in (tmp_path / "snapshots").glob("*.vtp")}
     assert numbered == set(range(later))
+    # Saved without figures and snapshots, it removes those of the result saved before; what a
+    # person put there stays.
+    (tmp_path / "figures" / "my_notes.png").write_text("a person's own")
+    result.save(tmp_path, figures=False, snapshots=False)
+    assert [p.name for p in (tmp_path / "figures").iterdir()] == ["my_notes.png"]
+    assert not list((tmp_path / "snapshots").glob("*.vtp")) and not (tmp_path / "snapshots.pvd").exists()
 
 
 def test_ctrl_c_stops_cleanly_and_keeps_the_records(block, monkeypatch):

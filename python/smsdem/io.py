@@ -81,18 +81,24 @@ def write_csv(path: Path, header: list[str], columns: list) -> None:
 
 def save(result, directory, *, figures: bool = True, snapshots: bool = True) -> Path:
     """Write `result` into `directory` (created if needed); see the module's docstring. Saved over
-    an earlier result, the figures and snapshots it writes leave none of that result's beside
-    them; with `figures` or `snapshots` False, an earlier result's stay as they were."""
+    an earlier result, it leaves none of that result's files beside its own: with `figures` or
+    `snapshots` False, the earlier result's figures or snapshots are removed (result.npz holds
+    the snapshots; `load` then `save` draws and writes them again)."""
+    from . import plot
+
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
     _save_arrays(result, out / "result.npz")
     _save_tables(result, out)
     if snapshots:
         _save_snapshots(result, out)
+    else:
+        _remove_snapshots(out / "snapshots", keep=0)
+        (out / "snapshots.pvd").unlink(missing_ok=True)
     if figures:
-        from . import plot
-
         plot.save_figures(result, out / "figures")
+    else:
+        plot.remove_figures(out / "figures")
     write_json(out / "summary.json", result.summary())
     return out
 
@@ -129,11 +135,16 @@ def _save_snapshots(result, out: Path) -> None:
         vtk.write_polygon(folder / names[3], s.cutter)
         entries += [(s.time, part, f"snapshots/{name}") for part, name in enumerate(names)]
     # Those of an earlier, longer result saved here would lie beside these as if of this run.
+    _remove_snapshots(folder, keep=len(result.snapshots))
+    vtk.write_collection(out / "snapshots.pvd", entries)
+
+
+def _remove_snapshots(folder: Path, keep: int) -> None:
+    """The numbered snapshot files in `folder` from the `keep`-th on."""
     for stale in folder.glob("*_*.vtp"):
         number = re.fullmatch(r"(particles|bonds|cracks|cutter)_(\d{4,})", stale.stem)
-        if number and int(number[2]) >= len(result.snapshots):
+        if number and int(number[2]) >= keep:
             stale.unlink()
-    vtk.write_collection(out / "snapshots.pvd", entries)
 
 
 def snapshot_arrays(snapshots) -> dict:

@@ -351,6 +351,13 @@ def save_figures(r, out_dir) -> list[Path]:
     return paths
 
 
+def remove_figures(out_dir) -> None:
+    """Remove from ``out_dir`` every figure `save_figures` writes (an earlier result's, which would
+    pass for those of a result saved there without figures); nothing else there is touched."""
+    for name in _RUN_FIGURES:
+        (Path(out_dir) / f"{name}.png").unlink(missing_ok=True)
+
+
 # --------------------------------------------------------------------------- pressure-sweep figures
 
 def _by_rock(rows):
