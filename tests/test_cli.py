@@ -90,6 +90,17 @@ def test_cut_writes_its_result_folder(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     assert s["case"]["ambient_pressure_pa"] == 10e6 and s["cut_distance_m"] == pytest.approx(3e-3, rel=1e-3)
     assert s["case"]["depth_m"] == pytest.approx(1.5e-3)
+    # Without its figures and snapshots (as a killed run leaves it), redraw writes them again.
+    drawn = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.suffix in (".png", ".vtp", ".pvd")}
+    assert any(p.suffix == ".png" for p in drawn) and any(p.suffix == ".vtp" for p in drawn)
+    for p in drawn:
+        (out / p).unlink()
+    assert main(["redraw", str(out)]) == 0
+    vtk = {p: b for p, b in drawn.items() if p.suffix != ".png"}  # the PNGs are compared by name
+    assert {p.relative_to(out) for p in out.rglob("*") if p.suffix in (".png", ".vtp", ".pvd")} == set(drawn)
+    assert all((out / p).read_bytes() == b for p, b in vtk.items())
+    with pytest.raises(SystemExit, match="no result.npz here"):
+        main(["redraw", str(tmp_path)])
 
 
 def test_a_warning_is_one_line_of_the_command_not_python_s_source_line(tmp_path, capsys, monkeypatch):

@@ -289,6 +289,17 @@ def _run_case(case, out, args) -> int:
     return 130 if result.run["interrupted"] else 0
 
 
+def _redraw(args) -> int:
+    from .result import Result
+
+    folder = Path(args.folder)
+    if not (folder / "result.npz").exists():
+        raise SystemExit(f"smsdem redraw: {folder}: no result.npz here; is it a result folder?")
+    Result.load(folder).save(folder)
+    print(f"wrote {folder / 'figures'}/ and {folder / 'snapshots.pvd'}")
+    return 0
+
+
 def _cut(args) -> int:
     from .case import Case
 
@@ -378,6 +389,10 @@ def _add_cutting(commands) -> None:
     _add_overwrite(run)
     run.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
     run.set_defaults(run=_run)
+    redraw = commands.add_parser("redraw", help="draw a result folder's figures and write its VTK snapshots again, "
+                                                "from its result.npz (e.g. the records a killed run left)")
+    redraw.add_argument("folder", help="a result folder (holding result.npz)")
+    redraw.set_defaults(run=_redraw)
     paper = commands.add_parser("paper", help="the paper's study: black and white at 0, 10, 20, 30 MPa, and a report")
     paper.add_argument("--scale", default="0.2", help="geometry scale (default 0.2; 1 = the paper's, hours a run)")
     paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md (default runs/paper)")
