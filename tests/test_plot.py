@@ -185,7 +185,12 @@ def test_pressure_trends_writes_three_files_and_fits_lines(tmp_path):
                                        "specific_energy_vs_pressure.png"]
     for p in paths:
         assert p.read_bytes().startswith(b"\x89PNG") and p.stat().st_size > 5000
-    texts = [t.get_text() for t in plot.force_trend_figure(sweep_rows()).axes[0].get_legend().get_texts()]
+    fig = plot.force_trend_figure(sweep_rows())
+    # Eight entries (two rocks) go beside the axes, where they hide no point; one rock's four stay in them.
+    assert fig.axes[0].get_legend() is None and len(fig.legends) == 1
+    one_rock = plot.force_trend_figure([r for r in sweep_rows() if r["rock"] == "black"])
+    assert not one_rock.legends and len(one_rock.axes[0].get_legend().get_texts()) == 4
+    texts = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "y = 1.43x + 58.70" in texts  # black mean force
     assert "y = 2.86x + 68.70" in texts  # black mean peak force
     assert "y = 0.80x + 30.00" in texts  # white mean force

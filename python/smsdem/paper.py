@@ -16,7 +16,7 @@ from . import __version__, plot, theory
 from .case import PAPER_DEPTH, Case
 from .materials import BLACK, ROCKS
 from .result import Result
-from .sweeps import sweep
+from .sweeps import mean_rows, sweep
 
 PRESSURES_MPA = (0, 10, 20, 30)
 ROCK_NAMES = ("black", "white")
@@ -43,7 +43,7 @@ def run_study(scale: float, out, *, seeds=(1,), threads: int | None = None, prog
     cases = {_folder(rock, p, seed, len(seeds) > 1): Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads,
                                                           backend=backend)
              for seed in seeds for rock in ROCK_NAMES for p in PRESSURES_MPA}
-    done = sweep(cases, out, executor=executor, workers=workers, progress=progress)
+    done = sweep(cases, out, executor=executor, workers=workers, progress=progress, figures=False)  # the report draws its own
     if done.failed:
         raise RuntimeError(f"cases {', '.join(done.failed)} failed (their folders hold failed.json); "
                            "run the study again to retry them")
@@ -65,29 +65,6 @@ def check_seeds(seeds) -> list[int]:
 
 def _folder(rock: str, pressure_mpa: int, seed: int, several: bool) -> str:
     return f"{rock}-{pressure_mpa}MPa" + (f"-seed{seed}" if several else "")
-
-
-#: The summary values the report averages over seeds.
-AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "cracks_tensile", "cracks_shear",
-            "tensile_shear_ratio", "fragments", "fragments_of_one_grain", "fragment_area_d50_m2")
-
-
-def mean_rows(rows) -> list[dict]:
-    """One row per rock and pressure: each AVERAGED value's mean over the seeds (None where a seed
-    has none), with its sample standard deviation under <key>_std and the seeds under "seeds"."""
-    groups: dict = {}
-    for r in rows:
-        groups.setdefault((r["rock"], r["ambient_pressure_pa"]), []).append(r)
-    means = []
-    for (rock, pressure), group in groups.items():
-        row = {"rock": rock, "ambient_pressure_pa": pressure, "seeds": [r.get("seed") for r in group], "folder": group[0]["folder"]}
-        for key in AVERAGED:
-            values = [r[key] for r in group]
-            missing = any(v is None for v in values)
-            row[key] = None if missing else float(np.mean(values))
-            row[f"{key}_std"] = None if missing or len(values) < 2 else float(np.std(values, ddof=1))
-        means.append(row)
-    return means
 
 
 def _fit(rows, rock, key):

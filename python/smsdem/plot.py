@@ -351,10 +351,11 @@ def save_figures(r, out_dir) -> list[Path]:
     return paths
 
 
-def remove_figures(out_dir) -> None:
-    """Remove from ``out_dir`` every figure `save_figures` writes (an earlier result's, which would
-    pass for those of a result saved there without figures); nothing else there is touched."""
-    for name in _RUN_FIGURES:
+def remove_figures(out_dir, names=None) -> None:
+    """Remove from ``out_dir`` the figures ``names`` (default every one `save_figures` writes): an
+    earlier result's, which would pass for those of a result saved there without them; nothing
+    else there is touched."""
+    for name in _RUN_FIGURES if names is None else names:
         (Path(out_dir) / f"{name}.png").unlink(missing_ok=True)
 
 
@@ -388,6 +389,14 @@ def _trend_axes(title: str, ylabel: str):
     return fig, ax
 
 
+def _trend_legend(fig, ax, fontsize=8) -> None:
+    """In the axes while it is short; beside them once it would hide the points (several lines)."""
+    if len(ax.get_legend_handles_labels()[0]) <= 6:
+        ax.legend(fontsize=fontsize)
+    else:
+        fig.legend(loc="outside right upper", fontsize=fontsize)
+
+
 def crack_ratio_figure(rows) -> Figure:
     """Tensile/shear crack ratio against ambient pressure (MPa), one line per rock (paper Fig. 14).
     A run with no shear cracks has ratio nan (a gap in the line)."""
@@ -396,7 +405,7 @@ def crack_ratio_figure(rows) -> Figure:
         t, s = _column(rs, "cracks_tensile"), _column(rs, "cracks_shear")
         ratio = np.divide(t, s, out=np.full_like(t, np.nan), where=s > 0)
         ax.plot(_column(rs, "ambient_pressure_pa", MPA), ratio, "o-", label=rock)
-    ax.legend(fontsize=8)
+    _trend_legend(fig, ax)
     return fig
 
 
@@ -416,7 +425,7 @@ def force_trend_figure(rows) -> Figure:
             if np.isfinite(a):
                 xs = np.array([np.nanmin(p), np.nanmax(p)])
                 ax.plot(xs, a * xs + b, "--", color=colour, lw=1, label=fit_label(a, b))
-    ax.legend(fontsize=7)
+    _trend_legend(fig, ax, fontsize=7)
     return fig
 
 
@@ -428,7 +437,7 @@ def specific_energy_figure(rows) -> Figure:
     for rock, rs in _by_rock(rows).items():
         ax.errorbar(_column(rs, "ambient_pressure_pa", MPA), _column(rs, key, MPA), yerr=_spread(rs, key, MPA), fmt="o-",
                     capsize=3, label=rock)
-    ax.legend(fontsize=8)
+    _trend_legend(fig, ax)
     return fig
 
 
@@ -439,6 +448,9 @@ def pressure_trends(rows, out_dir) -> list[Path]:
     cracks_shear (SI). Returns the paths written."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    return [_save(crack_ratio_figure(rows), out / "crack_ratio_vs_pressure.png"),
-            _save(force_trend_figure(rows), out / "force_vs_pressure.png"),
-            _save(specific_energy_figure(rows), out / "specific_energy_vs_pressure.png")]
+    return [_save(draw(rows), out / f"{name}.png") for name, draw in TREND_FIGURES.items()]
+
+
+#: The figures `pressure_trends` writes, by file name.
+TREND_FIGURES = {"crack_ratio_vs_pressure": crack_ratio_figure, "force_vs_pressure": force_trend_figure,
+                 "specific_energy_vs_pressure": specific_energy_figure}

@@ -21,6 +21,8 @@ import warnings
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from . import _validate as check
 from .case import Case, finished
 from .errors import show_warning
@@ -28,6 +30,10 @@ from .io import write_json
 
 TABLE = "sweep.csv"
 FAILURE = "failed.json"
+#: The folder of a sweep's trend figures, beside its cases' folders.
+FIGURES = "figures"
+#: Case fields that do not change a case's numbers: not told apart in the trend figures.
+_NOT_PHYSICS = {"threads", "snapshot_interval"}
 
 
 def case_name(case: Case) -> str:
@@ -73,6 +79,8 @@ def named(cases) -> dict[str, Case]:
     for name, case in items:
         if name in out:
             raise ValueError(f"cases: two cases share the folder {name!r}")
+        if name in (FIGURES, TABLE):
+            raise ValueError(f"cases: {name!r} is the sweep's own; name the case's folder otherwise")
         out[name] = case
     return out
 
@@ -111,6 +119,57 @@ class InProcess(cf.Executor):
         return future
 
 
+#: The summary values averaged over packing seeds in the trend figures and the paper's report.
+AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "cracks_tensile", "cracks_shear",
+            "tensile_shear_ratio", "fragments", "fragments_of_one_grain", "fragment_area_d50_m2")
+
+
+def mean_rows(rows) -> list[dict]:
+    """One row per rock and pressure: each AVERAGED value's mean over the seeds (None where a seed
+    has none), with its sample standard deviation under <key>_std and the seeds under "seeds"."""
+    groups: dict = {}
+    for r in rows:
+        groups.setdefault((r["rock"], r["ambient_pressure_pa"]), []).append(r)
+    means = []
+    for (rock, pressure), group in groups.items():
+        row = {"rock": rock, "ambient_pressure_pa": pressure, "seeds": [r.get("seed") for r in group], "folder": group[0]["folder"]}
+        for key in AVERAGED:
+            values = [r[key] for r in group]
+            missing = any(v is None for v in values)
+            row[key] = None if missing else float(np.mean(values))
+            row[f"{key}_std"] = None if missing or len(values) < 2 else float(np.std(values, ddof=1))
+        means.append(row)
+    return means
+
+
+def trend_rows(rows) -> list[dict]:
+    """The finished cases of a sweep's `rows` as means over their packing seeds, one row per
+    pressure and line: the line ("rock" of each row) is the rock and every other field the cases
+    vary besides the pressure and the seed, e.g. "black, speed 0.5"."""
+    done = [r for r in rows if r["status"] == "done"]
+    fields = [k for k in Case.__dataclass_fields__ if k not in {"rock", "pressure", "seed", *_NOT_PHYSICS}]
+    varied = [k for k in fields if len({repr(r[k]) for r in done}) > 1]
+
+    def line(r):
+        return ", ".join([str(r["rock"]), *(f"{k} {r[k]:g}" if isinstance(r[k], float) else f"{k} {r[k]}" for k in varied)])
+
+    return mean_rows([{**r, "rock": line(r), "ambient_pressure_pa": r["pressure"], "folder": r["case"]} for r in done])
+
+
+def trend_figures(rows, out_dir) -> list[Path]:
+    """The pressure-trend figures (the paper's Figs. 14, 16 and 19: the crack ratio, the forces and
+    the specific energy against the pressure) of a sweep's finished cases (`trend_rows`) into
+    `out_dir`, when they span two pressures or more; else none, and those of an earlier run of
+    the sweep there are removed. Returns the paths written."""
+    from . import plot
+
+    means = trend_rows(rows)
+    if len({m["ambient_pressure_pa"] for m in means}) < 2:
+        plot.remove_figures(out_dir, plot.TREND_FIGURES)
+        return []
+    return plot.pressure_trends(means, out_dir)
+
+
 @dataclass
 class SweepResult:
     """One row per case: its folder name, status ("done" or "failed"), attempts, error, the case's
@@ -119,6 +178,8 @@ class SweepResult:
     rows: list[dict]
     table: Path
     failed: list[str] = field(default_factory=list)
+    #: The trend figures drawn (`trend_figures`): none unless the finished cases span two pressures.
+    figures: list[Path] = field(default_factory=list)
 
     def dataframe(self):
         """The rows as a pandas DataFrame (pandas must be installed)."""
@@ -182,10 +243,12 @@ def as_executor(executor):
     return executor
 
 
-def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int = 1, progress: bool = True) -> SweepResult:
+def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int = 1, progress: bool = True,
+          figures: bool = True) -> SweepResult:
     """Run `cases` (smsdem.Case objects or mappings of their fields, e.g. {"rock": "white",
     "pressure": "30MPa"}; or a mapping of folder names to either) into `out`/<name>/ and collect
-    one table, `out`/sweep.csv.
+    one table, `out`/sweep.csv, and, where the finished cases span two pressures or more, the
+    trend figures against the pressure in `out`/figures/ (`trend_figures`; not if `figures` is False).
 
     Parameters
     ----------
@@ -274,4 +337,6 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
         if own:
             pool[0].shutdown(wait=True, cancel_futures=True)
     ordered = [rows[k] for k in todo if k in rows]
-    return SweepResult(rows=ordered, table=out / TABLE, failed=[r["case"] for r in ordered if r["status"] == "failed"])
+    drawn = trend_figures(ordered, out / FIGURES) if figures else []
+    return SweepResult(rows=ordered, table=out / TABLE, failed=[r["case"] for r in ordered if r["status"] == "failed"],
+                       figures=drawn)
