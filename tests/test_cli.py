@@ -106,9 +106,9 @@ def test_cut_writes_its_result_folder(tmp_path):
 def test_a_warning_is_one_line_of_the_command_not_python_s_source_line(tmp_path, capsys, monkeypatch):
     import warnings
 
-    from smsdem import cli
+    from smsdem.cli import cutting
 
-    monkeypatch.setattr(cli, "_run_case", lambda case, out, args: warnings.warn("the block broke", RuntimeWarning) or 0)
+    monkeypatch.setattr(cutting, "_run_case", lambda case, out, args: warnings.warn("the block broke", RuntimeWarning) or 0)
     assert main(["cut", "--out", str(tmp_path / "run")]) == 0
     assert capsys.readouterr().err == "smsdem: the block broke\n"
 
@@ -244,6 +244,31 @@ def test_pressures_and_platen_speeds_without_units_are_refused_before_packing(ar
     with pytest.raises(SystemExit) as e:
         main([*argv, "--out", str(tmp_path / "out")])
     assert str(e.value).startswith(message)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--depth", "15mm"], "smsdem cut: depth: 0.015 m is more than half the block's height (0.024 m)"),
+    (["--depth", "0"], "smsdem cut: depth: must be > 0 (m)"),
+    (["--tool-friction", "-0.1"], "smsdem cut: tool_friction: must be >= 0 (-)"),
+    (["--inclination", "20"], "smsdem cut: cutter.inclination, cutter.tip_angle: the clearance face would dip 10.0 degrees"),
+    (["--tip-angle", "1.05"], "smsdem cut: cutter.tip_angle: 1.05 degrees is thinner than any cutter"),
+])
+def test_a_cutter_that_cannot_cut_the_block_is_refused_before_packing(argv, message, tmp_path, no_packing):
+    with pytest.raises(SystemExit) as e:
+        main(["cut", *argv, "--out", str(tmp_path / "out")])
+    assert str(e.value).startswith(message)
+
+
+def test_the_cutters_depth_angles_and_friction_reach_the_run(tmp_path):
+    out = tmp_path / "run"
+    argv = ["--scale", "0.1", "--distance", "3mm", "--dry", "--depth", "2mm", "--tip-angle", "50", "--inclination", "40",
+            "--tool-friction", "0.2"]
+    assert main(["cut", *argv, "--out", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text())["case"]
+    assert (s["depth_m"], s["tip_angle_deg"], s["inclination_deg"], s["cutter_friction"]) == (0.002, 50.0, 40.0, 0.2)
+    assert s["rake_angle_deg"] == 90 - 40 - 50 / 2
+    request = json.loads((out / "case.json").read_text())
+    assert (request["depth"], request["tip_angle"], request["inclination"], request["tool_friction"]) == (0.002, 50, 40, 0.2)
 
 
 def test_a_checkpoint_interval_of_zero_is_refused_before_packing(tmp_path, no_packing):

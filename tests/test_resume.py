@@ -63,6 +63,16 @@ def test_resuming_a_folder_with_another_case_is_refused_before_any_work(tmp_path
     assert sorted(p.name for p in tmp_path.iterdir()) == ["case.json"]
 
 
+def test_a_folder_saved_before_the_cutter_was_part_of_a_case_resumes_with_the_paper_s_cutter(tmp_path):
+    case = sd.Case(scale=0.2)
+    assert (case.depth, case.tip_angle, case.inclination, case.tool_friction) == (0.003, 60.0, 45.0, 0.5)
+    earlier = {k: v for k, v in dataclasses.asdict(case).items() if k not in ("depth", "tip_angle", "inclination", "tool_friction")}
+    (tmp_path / "case.json").write_text(json.dumps(earlier))
+    case.check_run_in(tmp_path)
+    with pytest.raises(ValueError, match=r"holds a run of another case \(depth 0\.003 there, 0\.002 here\)"):
+        dataclasses.replace(case, depth=0.002).check_run_in(tmp_path)
+
+
 def test_a_default_distance_is_saved_rounded_and_a_folder_saved_unrounded_still_resumes(tmp_path):
     case = sd.Case(scale=0.2)
     assert case.distance == 0.02  # 0.1 m times 0.2, to 12 digits

@@ -124,6 +124,13 @@ def test_a_process_pool_that_forks_is_refused_before_any_work(tmp_path, monkeypa
     assert not any(tmp_path.iterdir()), "nothing was written"
 
 
+def test_a_case_s_folder_names_the_cutter_only_where_it_is_not_the_paper_s():
+    assert case_name(Case(scale=0.2)) == case_name(Case(scale=0.2, depth="3mm", tip_angle=60)) == \
+        "black-0MPa-1mps-scale0.2-20mm-seed1"
+    assert case_name(Case(scale=0.2, depth="5mm", tip_angle=50, inclination=40, tool_friction=0.3)) == \
+        "black-0MPa-1mps-scale0.2-20mm-seed1-depth5mm-tip50deg-incl40deg-mu0.3"
+
+
 def test_a_sweep_file_expands_to_its_product_and_explicit_cases():
     spec = {"base": {"scale": 0.05, "distance": "2mm"}, "product": {"rock": ["black", "white"], "pressure": ["0MPa", "10MPa"]},
             "case": [{"rock": "black", "pressure": "30MPa", "seed": 2}]}

@@ -1,5 +1,5 @@
-"""A cutting case as a user names it (rock, water pressure, speed, scale, distance), built at the
-paper's geometry shrunk by a scale factor, run, and saved: what `smsdem cut`, `smsdem run` and
+"""A cutting case as a user names it (rock, water pressure, speed, scale, distance, the cutter's
+depth, angles and friction), built at the paper's geometry shrunk by a scale factor, run, and saved: what `smsdem cut`, `smsdem run` and
 `smsdem paper` run. Case files are TOML with the same keys (SI numbers or unit strings)."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from pathlib import Path
 from ._core import MAX_THREADS
 from . import _validate as check
 from . import backend as backends
-from .cutting import max_cut
+from .cutting import check_depth, max_cut
 from .materials import ROCKS, SEAWATER, Rock
 from .specimen import MIN_SPAN_RADII
 from .units import quantity
@@ -26,7 +26,8 @@ PAPER_DISTANCE = 0.1
 #: What a case run into a folder leaves there besides the result: its request and its checkpoint.
 CASE_FILE, CHECKPOINT = "case.json", "checkpoint.npz"
 
-_UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "snapshot_interval": "s", "permeability": "m^2"}
+_UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "depth": "m", "snapshot_interval": "s",
+          "permeability": "m^2"}
 
 
 def _same(a, b) -> bool:
@@ -66,6 +67,16 @@ class Case:
         factor, dimensionless in (0, 1]; the particle sizes stay the rock's. 1 is the paper's geometry.
     distance : float, optional
         How far to cut, m; default 0.1 m times `scale`.
+    depth : float, optional
+        Cutting depth, m, at most half the block's height; default the paper's 15 mm times `scale`.
+    tip_angle : float
+        The wedge's angle between its rake and clearance faces, degrees (the paper's 60).
+    inclination : float
+        The wedge's axis against the rock surface, degrees, at least half the tip angle (the
+        paper's 45). The rake angle is 90 - inclination - tip_angle / 2 (15 for the paper's), the
+        clearance angle inclination - tip_angle / 2 (15).
+    tool_friction : float
+        Coulomb friction between the cutter and the particles, dimensionless.
     seed : int
         Packing seed.
     dry : bool
@@ -90,6 +101,10 @@ class Case:
     speed: float = 1.0
     scale: float = 1.0
     distance: float | None = None
+    depth: float | None = None
+    tip_angle: float = 60.0
+    inclination: float = 45.0
+    tool_friction: float = 0.5
     seed: int = 1
     dry: bool = False
     permeability: float | None = None
@@ -118,13 +133,19 @@ class Case:
             # To 12 digits: 0.1 * 0.2 is 0.020000000000000004, which case.json would show.
             set_(self, "distance", float(f"{PAPER_DISTANCE * self.scale:.12g}"))
         check.positive("distance", self.distance, "m")
+        if self.depth is None:
+            set_(self, "depth", self.paper_depth)
+        check.positive("depth", self.depth, "m")
         r_max = ROCKS[self.rock].r_max
         if PAPER_HEIGHT * self.scale < MIN_SPAN_RADII * r_max:
             raise ValueError(f"scale: {self.scale:g} makes the block {PAPER_HEIGHT * self.scale * 1e3:.3g} mm high, under four "
                              f"diameters of the {self.rock} rock's largest disks; at least "
                              f"{MIN_SPAN_RADII * r_max / PAPER_HEIGHT:.3g}")
+        check_depth("depth", self.depth, PAPER_HEIGHT * self.scale)
+        check.non_negative("tool_friction", self.tool_friction, "-")
+        self.cutter()  # its angles checked (Cutter's messages name them cutter.tip_angle, cutter.inclination)
         # The block's left face is at x = 0 and the tip starts one largest radius clear of it.
-        reach = max_cut(PAPER_WIDTH * self.scale, -r_max, PAPER_DEPTH * self.scale, r_max)
+        reach = max_cut(PAPER_WIDTH * self.scale, -r_max, self.depth, r_max)
         if self.distance > reach:
             raise ValueError(f"distance: cutting {self.distance} m would bring the tool to the fixed right edge of the "
                              f"{PAPER_WIDTH * self.scale:.4g} m block; at most about {reach:.4g} m at scale {self.scale:g}")
@@ -140,6 +161,11 @@ class Case:
         if self.threads is not None and check.whole("threads", self.threads, what=", or None for all cores") > MAX_THREADS:
             # The core refuses it too, but only once the packing starts.
             raise ValueError(f"threads: {self.threads} is more than {MAX_THREADS}: each is an operating-system thread")
+
+    @property
+    def paper_depth(self) -> float:
+        """The paper's cutting depth at this case's scale, m (the default `depth`)."""
+        return float(f"{PAPER_DEPTH * self.scale:.12g}")
 
     @classmethod
     def from_mapping(cls, values: dict) -> "Case":
@@ -172,7 +198,8 @@ class Case:
     def cutter(self):
         from .tools import Cutter
 
-        return Cutter.wedge(depth=PAPER_DEPTH * self.scale, speed=self.speed)
+        return Cutter.wedge(tip_angle=self.tip_angle, inclination=self.inclination, depth=self.depth, speed=self.speed,
+                            friction=self.tool_friction)
 
     def run(self, out=None, *, progress: bool = True, resume: bool = False, overwrite: bool = False,
             checkpoint_every: float = 600.0):

@@ -60,6 +60,13 @@ def max_cut(right_edge: float, start_tip_x: float, depth: float, r_max: float) -
     return right_edge - FIXED_LAYER * r_max - start_tip_x - 2.0 * depth
 
 
+def check_depth(name: str, depth: float, height: float) -> None:
+    """Refuse a cut deeper than half the block's `height` (m): the fixed base under it would take
+    the tool's thrust."""
+    if depth > 0.5 * height:
+        raise ValueError(f"{name}: {depth:g} m is more than half the block's height ({height:.4g} m)")
+
+
 class CuttingCase:
     """Everything a Simulation needs to run a cut besides the engine: the cutter and where it
     starts, the fixed particles, the record and snapshot schedules, and the case description."""
@@ -77,8 +84,7 @@ class CuttingCase:
         self.fixed = fixed_edges(x, outline, specimen.rock.r_max)
         left, top = float((x[:, 0] - r).min()), float((x[:, 1] + r).max())
         height = top - float(outline[:, 1].min())
-        if cutter.depth > 0.5 * height:
-            raise ValueError(f"cutter.depth: {cutter.depth} m is more than half the block's height ({height:.4g} m)")
+        check_depth("cutter.depth", cutter.depth, height)
         # The tip starts one largest radius clear of the block, so nothing touches before the cut.
         self.start_tip = np.array([left - specimen.rock.r_max, top - cutter.depth])
         self.engage_distance = float(left - self.start_tip[0] + cutter.depth)

@@ -38,9 +38,16 @@ _NOT_PHYSICS = {"threads", "snapshot_interval"}
 
 def case_name(case: Case) -> str:
     """The folder name of a case: its parameters, e.g. black-20MPa-1mps-scale0.2-20mm-seed1, with
-    -k1e-13 for a permeability (m^2) of its own and -dry without pore fluid."""
+    -depth5mm, -tip50deg, -incl40deg, -mu0.3 (the tool's friction) and -k1e-13 (a permeability,
+    m^2) where the case has its own, and -dry without pore fluid."""
     name = (f"{case.rock}-{case.pressure / 1e6:g}MPa-{case.speed:g}mps-scale{case.scale:g}-"
             f"{case.distance * 1e3:g}mm-seed{case.seed}")
+    default = Case.__dataclass_fields__
+    if case.depth != case.paper_depth:
+        name += f"-depth{case.depth * 1e3:g}mm"
+    for key, tag, unit in (("tip_angle", "tip", "deg"), ("inclination", "incl", "deg"), ("tool_friction", "mu", "")):
+        if getattr(case, key) != default[key].default:
+            name += f"-{tag}{getattr(case, key):g}{unit}"
     if case.permeability is not None:
         name += f"-k{case.permeability:g}"
     return name + ("-dry" if case.dry else "")

@@ -1,0 +1,210 @@
+"""`smsdem cut`, `run`, `redraw`, `paper` and `sweep`: cutting cases, one or many."""
+
+from __future__ import annotations
+
+import sys
+import tomllib
+from pathlib import Path
+
+from .. import _validate as check
+from ..backend import BACKENDS
+from ..materials import ROCKS
+from ..units import quantity
+from .common import add_overwrite, add_workers, executor_for, result_folder, workers_option
+
+#: The built-in reduced case `smsdem cut` runs with no arguments: the black sample at 20 MPa, the
+#: paper's geometry at a fifth of its size (60 x 24 mm, 3 mm deep), 20 mm of cut (a few minutes).
+DEFAULT_CUT = {"rock": "black", "pressure": "20MPa", "scale": 0.2, "speed": 1.0}
+
+
+def _report(result, out) -> None:
+    s = result.summary()
+    kn = lambda v: "-" if v is None else f"{v / 1e3:.2f} kN/m"  # noqa: E731
+    state = " (interrupted: the records so far are saved)" if s["interrupted"] else ""
+    steps = s.get("diffusion_substeps") or 1
+    diffusion = f" ({steps} diffusion steps an update)" if steps > 1 else ""
+    print(f"cut {s['cut_distance_m'] * 1e3:.1f} mm{state}: mean force {kn(s['mean_force_n_per_m'])}, mean peak "
+          f"{kn(s['mean_peak_force_n_per_m'])} ({s['peaks']} peaks), cracks {s['cracks_tensile']} tensile / "
+          f"{s['cracks_shear']} shear, {s['fragments']} chips; {s['particles']} particles, fluid on "
+          f"{s['backend']}{diffusion}; wrote {out}")
+
+
+def _run_case(case, out, args) -> int:
+    from ..case import CHECKPOINT, finished
+    from ..errors import DivergenceError
+
+    if args.resume:
+        case.check_run_in(out)
+        if finished(out) is not None:
+            print(f"smsdem: the run in {out} is already complete; nothing to resume")
+            return 0
+        if not (out / CHECKPOINT).exists():
+            print(f"smsdem: no checkpoint in {out}: the run starts afresh", file=sys.stderr)
+    try:
+        result = case.run(out, progress=True, resume=bool(args.resume),
+                          checkpoint_every=quantity("--checkpoint-every", args.checkpoint_every, "s"))
+    except DivergenceError as e:
+        before = f", and {e.checkpoint} holds the state from before it" if e.checkpoint else ""
+        print(f"smsdem: the run diverged: {e}; the records up to then are in {out}{before}", file=sys.stderr)
+        return 4
+    _report(result, out)
+    return 130 if result.run["interrupted"] else 0
+
+
+def _redraw(args) -> int:
+    from ..result import Result
+
+    folder = Path(args.folder)
+    if not (folder / "result.npz").exists():
+        raise SystemExit(f"smsdem redraw: {folder}: no result.npz here; is it a result folder?")
+    Result.load(folder).save(folder)
+    print(f"wrote {folder / 'figures'}/ and {folder / 'snapshots.pvd'}")
+    return 0
+
+
+def _cut(args) -> int:
+    from ..case import Case
+
+    given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "distance", "depth", "tip_angle", "inclination",
+                                           "tool_friction", "seed", "permeability", "threads", "backend")}
+    if args.resume is not None:
+        if any(v is not None for v in given.values()) or args.dry or args.overwrite:
+            raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options")
+        if args.out is not None and Path(args.out).resolve() != Path(args.resume).resolve():
+            raise SystemExit(f"smsdem cut: --resume {args.resume} goes on writing into {args.resume}; give no --out "
+                             f"(to keep the run as it is, copy the folder and resume the copy)")
+        try:
+            case = Case.from_folder(args.resume)
+        except ValueError as e:
+            raise SystemExit(f"smsdem cut: --resume: {e}")
+        return _run_case(case, Path(args.resume), args)
+    values = {**DEFAULT_CUT, **{k: v for k, v in given.items() if v is not None}}
+    if args.dry:
+        # A dry rock feels no water pressure: the default one is left out; one given is refused.
+        values.update(dry=True, pressure=given["pressure"] or 0.0)
+    out = args.out or "runs/cut"
+    return _run_case(Case.from_mapping(values), result_folder(out, overwrite=args.overwrite, resume=f"smsdem cut --resume {out}"), args)
+
+
+def _run(args) -> int:
+    from ..case import Case
+
+    try:
+        case = Case.from_toml(args.case, **({} if args.scale is None else {"scale": args.scale}))
+    except (ValueError, OSError, tomllib.TOMLDecodeError) as e:
+        raise SystemExit(f"smsdem run: {args.case}: {e}")
+    out = args.out or Path("runs") / Path(args.case).stem
+    return _run_case(case, result_folder(out, overwrite=None if args.resume else args.overwrite,
+                                   resume=f"smsdem run {args.case} --out {out} --resume"), args)
+
+
+def _paper(args) -> int:
+    from ..paper import check_seeds, study
+
+    scale = check.in_range("--scale", quantity("--scale", args.scale, "-"), 0.0, 1.0, "-", lo_open=True, hi_open=False)
+    out = result_folder(args.out)
+    try:
+        seeds = check_seeds([int(v) for v in args.seeds.split(",")])
+    except ValueError:
+        raise SystemExit(f"smsdem paper: --seeds: different whole numbers >= 0 separated by commas, got {args.seeds!r}") from None
+    if args.reference is not None and not (Path(args.reference) / "summary.json").is_file():
+        raise SystemExit(f"smsdem paper: --reference: {args.reference} holds no summary.json of a run")
+    try:
+        with executor_for("paper", args.scheduler) as executor:
+            report = study(scale, out, seeds=seeds, threads=args.threads, progress=not args.quiet, reference=args.reference,
+                           backend=args.backend, executor=executor, workers=workers_option(args, "paper"))
+    except KeyboardInterrupt:
+        print(f"smsdem paper: stopped; the runs so far are in {args.out}, and the same command goes on from there",
+              file=sys.stderr)
+        return 130
+    print(f"wrote {report}")
+    return 0
+
+
+def add_cutting(commands) -> None:
+    cut = commands.add_parser("cut", help="a wedge cutting a rock block under water pressure (no options: a reduced case)",
+                              description="Values take SI numbers or unit suffixes: 20MPa, 15mm, 1m/s.")
+    cut.add_argument("--rock", choices=sorted(ROCKS), help="default black (calibrated to the paper's Table 2)")
+    cut.add_argument("--pressure", help="ambient water pressure, e.g. 20MPa (default 20MPa)")
+    cut.add_argument("--speed", help="cutting speed, e.g. 1m/s (default 1)")
+    cut.add_argument("--scale", help="the paper's 300 x 120 mm block and 15 mm depth shrunk by this (default 0.2)")
+    cut.add_argument("--distance", help="how far to cut, e.g. 100mm (default 0.1 m times the scale)")
+    cut.add_argument("--depth", help="cutting depth, e.g. 5mm (default the paper's 15 mm times the scale)")
+    cut.add_argument("--tip-angle", type=float, help="the wedge's angle between its faces, degrees (default 60)")
+    cut.add_argument("--inclination", type=float, help="the wedge's axis against the surface, degrees (default 45: "
+                                                       "rake = 90 - inclination - tip/2 = 15)")
+    cut.add_argument("--tool-friction", type=float, help="Coulomb friction between the tool and the rock (default 0.5)")
+    cut.add_argument("--seed", type=int, help="packing seed (default 1)")
+    cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 100mD (default the paper's 1e-15 m^2)")
+    cut.add_argument("--threads", type=int, help="worker threads (default all cores; one for a block under 1,300 particles)")
+    cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
+    cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone, at 0 MPa")
+    cut.add_argument("--out", help="result folder (default runs/cut)")
+    cut.add_argument("--resume", metavar="DIR", help="go on with the run in DIR from its last checkpoint")
+    add_overwrite(cut)
+    cut.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
+    cut.set_defaults(run=_cut)
+    run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, distance, depth, "
+                                           "tip_angle, inclination, tool_friction, seed, dry, permeability, "
+                                           "snapshot_interval, threads, backend)",
+                              description="The keys are smsdem.Case's, and so are the defaults of those left out: the "
+                                          "black rock at 0 Pa, 1 m/s, scale 1 (the paper's 300 x 120 mm block, about an "
+                                          "hour a run), seed 1. Values take SI numbers or unit strings: pressure = \"30MPa\".")
+    run.add_argument("case", help="the case file")
+    run.add_argument("--scale", help="shrink the block and depth by this (keeps the particle sizes); 1 = the paper")
+    run.add_argument("--out", help="result folder (default runs/<the case file's name>, as a sweep's)")
+    run.add_argument("--resume", action="store_true", help="go on from the last checkpoint in the result folder")
+    add_overwrite(run)
+    run.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
+    run.set_defaults(run=_run)
+    redraw = commands.add_parser("redraw", help="draw a result folder's figures and write its VTK snapshots again, "
+                                                "from its result.npz (e.g. the records a killed run left)")
+    redraw.add_argument("folder", help="a result folder (holding result.npz)")
+    redraw.set_defaults(run=_redraw)
+    paper = commands.add_parser("paper", help="the paper's study: black and white at 0, 10, 20, 30 MPa, and a report")
+    paper.add_argument("--scale", default="0.2", help="geometry scale (default 0.2; 1 = the paper's, hours a run)")
+    paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md (default runs/paper)")
+    paper.add_argument("--seeds", default="1", help="packing seeds, comma-separated (default 1); several give the "
+                                                    "report's means over seeds and their spread")
+    paper.add_argument("--threads", type=int, help="worker threads (default all cores; one for a block under 1,300 particles)")
+    paper.add_argument("--backend", choices=BACKENDS, default="auto", help="where the pore-pressure passes run (default auto)")
+    paper.add_argument("--quiet", action="store_true", help="no progress bars")
+    paper.add_argument("--reference", help="folder of a full-geometry black run at 0 MPa (benchmarks/cutting.py) "
+                                           "to compare with cutting theory")
+    # The reduced study's cases run on one core each (under 1,300 disks), so by default as many at
+    # once as there are cores (244 s here one after another, 135 s two at a time, on 2 cores).
+    add_workers(paper, "the eight cases side by side, one thread each", default=None,
+                 told="the core count; 1: here, one after another, with progress bars")
+    paper.set_defaults(run=_paper)
+    sweep = commands.add_parser("sweep", help="run a sweep file: a product of parameter lists and/or a list of cases",
+                                description="A TOML file: [base] (fields every case shares), [product] (lists: every "
+                                            "combination is a case), [[case]] tables, optional out = DIR.")
+    sweep.add_argument("file", help="the sweep file")
+    sweep.add_argument("--out", help="folder for the cases and sweep.csv (default: the file's out, else runs/<file name>)")
+    sweep.add_argument("--workers", type=int, help="local processes (default the core count)")
+    sweep.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://10.0.0.5:8786; overrides --workers")
+    sweep.add_argument("--retries", type=int, default=1, help="further tries of a failing case (default 1)")
+    sweep.add_argument("--quiet", action="store_true", help="no line per case")
+    sweep.set_defaults(run=_sweep)
+
+
+def _sweep(args) -> int:
+    from ..sweeps import expand, sweep
+
+    try:
+        with open(args.file, "rb") as f:
+            spec = tomllib.load(f)
+        cases = expand(spec)
+    except (OSError, tomllib.TOMLDecodeError, ValueError) as e:
+        raise SystemExit(f"smsdem sweep: {args.file}: {e}")
+    out = result_folder(args.out or spec.get("out") or Path("runs") / Path(args.file).stem, "--out" if args.out else "out")
+    workers = workers_option(args, "sweep")
+    try:
+        with executor_for("sweep", args.scheduler) as executor:
+            result = sweep(cases, out, executor=executor, workers=workers, retries=args.retries, progress=not args.quiet)
+    except KeyboardInterrupt:
+        print(f"smsdem sweep: stopped; the same command goes on from {out}", file=sys.stderr)
+        return 130
+    drawn = f" and the trends against the pressure in {result.figures[0].parent}/" if result.figures else ""
+    print(f"{len(result.rows) - len(result.failed)} of {len(result.rows)} cases done; wrote {result.table}{drawn}")
+    return 3 if result.failed else 0

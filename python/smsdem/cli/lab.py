@@ -1,0 +1,157 @@
+"""`smsdem lab ucs | biaxial | brazilian` and `smsdem calibrate`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..io import write_csv, write_json as _write_json
+from ..materials import ROCKS
+from .common import add_overwrite, add_workers, executor_for, result_folder, si_value, stresses, workers_option
+
+
+def _save(out: Path, result, summary: dict, curves: dict, seed: int) -> Path:
+    """Write each curve (file name -> (column names, columns): crack counts stay whole numbers),
+    summary.json with the packing's `seed` (what reruns the test) and the lab test's figures
+    (figures/*.png) of `result` into `out`."""
+    from ..lab_figures import save_lab_figures
+
+    out.mkdir(parents=True, exist_ok=True)
+    for name, (header, columns) in curves.items():
+        write_csv(out / name, header, columns)
+    _write_json(out / "summary.json", {**summary, "seed": seed})
+    save_lab_figures(result, out / "figures")
+    return out
+
+
+def _lab_ucs(args) -> int:
+    from ..lab import platen_keyword, uniaxial_compression
+
+    out = result_folder(args.out, overwrite=args.overwrite)
+    result = uniaxial_compression(
+        ROCKS[args.rock], width=args.width, height=args.height, seed=args.seed, **platen_keyword(args.platen_speed),
+        progress=not args.quiet,
+    )
+    s = result.summary()
+    curve = (["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear", "gauge_strain"],
+             [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear,
+              result.gauge_strain])
+    _save(out, result, s, {"curve.csv": curve}, args.seed)
+    print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f} "
+          f"(between the specimen's gauge bands {s['young_modulus_gauge_pa'] / 1e9:.2f} GPa, {s['poisson_ratio_gauge']:.3f}); "
+          f"wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
+    return 0
+
+
+def _jaw_ratio(text: str) -> float | None:
+    """--jaw-ratio: a number, or 'flat' (None: flat platens)."""
+    return None if text == "flat" else float(text)
+
+
+def _lab_brazilian(args) -> int:
+    from ..lab import brazilian, platen_keyword
+
+    out = result_folder(args.out, overwrite=args.overwrite)
+    result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
+                       **platen_keyword(args.platen_speed), progress=not args.quiet)
+    curve = (["closure_m", "force_n_per_m", "cracks_tensile", "cracks_shear"],
+             [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
+    _save(out, result, result.summary(), {"curve.csv": curve}, args.seed)
+    print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
+    return 0
+
+
+def _lab_biaxial(args) -> int:
+    from ..lab import biaxial, platen_keyword
+
+    confining = stresses("lab biaxial", args.confining)
+    out = result_folder(args.out, overwrite=args.overwrite)
+    result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
+                     **platen_keyword(args.platen_speed), progress=not args.quiet)
+    header = ["axial_strain", "axial_stress_pa", "confining_stress_pa", "cracks_tensile", "cracks_shear"]
+    s = result.summary()
+    _save(out, result, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)}, args.seed)
+    peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
+    fit = ("no Mohr-Coulomb fit" if s["envelope_cohesion_pa"] is None else
+           f"envelope c {s['envelope_cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg")
+    print(f"peaks {peaks} MPa; {fit}; wrote {out / 'summary.json'}, the curves and figures/")
+    return 0
+
+
+def _calibrate(args) -> int:
+    from ..calibrate import Targets, calibrate
+
+    try:
+        targets = Targets.from_toml(args.targets)
+    except (OSError, ValueError) as e:
+        raise SystemExit(f"smsdem calibrate: --targets: {e}") from None
+    confining = stresses("calibrate", args.confining)
+    if args.specimens < 1:
+        raise SystemExit(f"smsdem calibrate: --specimens: at least 1, got {args.specimens}")
+    if args.disks is not None and args.disks < 1:
+        raise SystemExit(f"smsdem calibrate: --disks: at least 1, got {args.disks}")
+    out = result_folder(args.out, overwrite=args.overwrite)
+    out.mkdir(parents=True, exist_ok=True)
+    with executor_for("calibrate", args.scheduler, workers_option(args, "calibrate")) as executor:
+        result = calibrate(ROCKS[args.start], targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
+                           specimens=args.specimens, disks=args.disks, confining=confining, record=out / "trials.jsonl",
+                           progress=not args.quiet, executor=executor)
+    _write_json(out / "summary.json", result.summary())
+    print(f"{result.message}; wrote {out / 'summary.json'} and {out / 'trials.jsonl'}")
+    return 0 if result.message == "all targets met" else 3
+
+
+def add_calibrate(commands) -> None:
+    cal = commands.add_parser("calibrate", help="search micro parameters that meet lab targets (UCS, tensile, E, c, phi)")
+    cal.add_argument("--targets", required=True, help="TOML file with ucs_pa, tensile_strength_pa, young_modulus_pa "
+                                                      "and optionally cohesion_pa, friction_angle_deg")
+    cal.add_argument("--out", required=True, help="folder for summary.json and trials.jsonl (one line a trial)")
+    cal.add_argument("--start", choices=sorted(ROCKS), default="paper-black", help="the rock whose parameters the search starts from (default paper-black: Table 3 as printed)")
+    cal.add_argument("--trials", type=int, default=20, help="most trials to run (default 20)")
+    cal.add_argument("--tolerance", type=float, default=0.05, help="relative error accepted on every target (default 0.05)")
+    cal.add_argument("--seed", type=int, default=0, help="packing seed (of the first specimen; default 0)")
+    cal.add_argument("--specimens", type=int, default=1,
+                     help="packings (seeds seed, seed + 1, ...) each trial averages over, as a lab does (default 1)")
+    cal.add_argument("--disks", type=int, default=None,
+                     help="Brazilian disks (seeds seed, seed + 1, ...) each trial averages over (default 4 per specimen: "
+                          "one disk's tensile strength scatters by about 40 %%)")
+    cal.add_argument("--confining", default="2e6,10e6",
+                     help="biaxial confining stresses for a cohesion or friction-angle target, Pa, comma-separated (default 2 and 10 MPa)")
+    cal.add_argument("--quiet", action="store_true", help="no line per trial")
+    add_overwrite(cal)
+    add_workers(cal, "each trial's lab tests side by side", told="1: here, on a thread a core")
+    cal.set_defaults(run=_calibrate)
+
+
+def _common(parser) -> None:
+    parser.add_argument("--rock", choices=sorted(ROCKS), default="black",
+                        help="black, white: calibrated to the paper's Table 2 (UCS, tensile strength, E, c, phi); "
+                             "paper-black, paper-white: Table 3 as printed")
+    parser.add_argument("--out", required=True, help="folder for summary.json, the curves (CSV) and figures/")
+    parser.add_argument("--seed", type=int, default=0, help="packing seed (default 0)")
+    parser.add_argument("--platen-speed", type=si_value("m/s"),
+                        help="closing speed of the platens, m/s or e.g. 25mm/s (default: the test's own, 0.025 for ucs and brazilian, "
+                             "0.05 for biaxial)")
+    parser.add_argument("--quiet", action="store_true", help="no progress line")
+    add_overwrite(parser)
+
+
+def add_lab(commands) -> None:
+    lab = commands.add_parser("lab", help="virtual lab tests on a bonded specimen")
+    tests = lab.add_subparsers(title="tests", metavar="TEST", required=True, dest="test")
+    ucs = tests.add_parser("ucs", help="uniaxial compression between rigid platens: UCS, E, nu")
+    _common(ucs)
+    ucs.add_argument("--width", type=si_value("m"), default=0.025, help="specimen width, m or e.g. 25mm (default: the paper's 0.025)")
+    ucs.add_argument("--height", type=si_value("m"), default=0.05, help="specimen height, m or e.g. 50mm (default: the paper's 0.05)")
+    ucs.set_defaults(run=_lab_ucs)
+    bi = tests.add_parser("biaxial", help="biaxial compression with servo-controlled confinement: peaks, phi, the envelope's c")
+    _common(bi)
+    bi.add_argument("--confining", default="2e6,5e6,8e6,10e6", help="confining stresses, Pa or e.g. 2MPa, comma-separated (default 2, 5, 8 and 10 MPa)")
+    bi.add_argument("--width", type=si_value("m"), default=0.025, help="specimen width, m or e.g. 25mm (default: the paper's 0.025)")
+    bi.add_argument("--height", type=si_value("m"), default=0.05, help="specimen height, m or e.g. 50mm (default: the paper's 0.05)")
+    bi.set_defaults(run=_lab_biaxial)
+    split = tests.add_parser("brazilian", help="Brazilian disk between the ISRM's curved jaws: tensile strength 2F/(pi D t)")
+    _common(split)
+    split.add_argument("--diameter", type=si_value("m"), default=0.025, help="disk diameter, m or e.g. 25mm (default: the paper's 0.025)")
+    split.add_argument("--jaw-ratio", type=_jaw_ratio, default=1.5,
+                       help="radius of the curved jaws over the disk's (default: the ISRM's 1.5), or 'flat' for flat platens")
+    split.set_defaults(run=_lab_brazilian)
