@@ -2,7 +2,7 @@
 
 import pytest
 
-from smsdem import paper, theory
+from smsdem import paper, theory, trends
 
 
 def test_nishimatsu_reduces_to_2cd_over_n_plus_1_for_a_frictionless_vertical_tool():
@@ -107,7 +107,7 @@ def test_several_seeds_give_means_their_spread_and_how_many_seeds_hold_each_tren
         r["seed"] = 2
         r["mean_force_n_per_m"] += 4e3 * r["ambient_pressure_pa"] / 10e6
     one[2]["mean_force_n_per_m"] = one[1]["mean_force_n_per_m"] - 1e3  # black, 20 MPa
-    means = {(m["rock"], m["ambient_pressure_pa"]): m for m in paper.mean_rows(one + two)}
+    means = {(m["rock"], m["ambient_pressure_pa"]): m for m in trends.mean_rows(one + two)}
     m = means[("black", 20e6)]
     assert m["mean_force_n_per_m"] == pytest.approx((24e3 + 48e3) / 2)
     assert m["mean_force_n_per_m_std"] == pytest.approx(abs(48e3 - 24e3) / 2 ** 0.5)

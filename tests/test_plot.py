@@ -1,6 +1,5 @@
 """Figures of a cutting run (smsdem.plot) drawn from a synthetic result; no simulation needed."""
 
-import re
 from types import SimpleNamespace
 
 import numpy as np
@@ -167,60 +166,7 @@ def test_a_torn_stretch_of_the_fixed_base_is_grey_and_not_counted_as_a_chip():
     assert fig.axes[0].get_title().startswith("Chips (3) ")
 
 
-def sweep_rows(zero_shear=False):
-    rows = []
-    for rock, (a, b) in {"black": (1.43, 58.7), "white": (0.8, 30.0)}.items():
-        for p in (0.0, 5.0, 10.0, 20.0):
-            rows.append({"rock": rock, "ambient_pressure_pa": p * 1e6,
-                         "mean_force_n_per_m": (a * p + b) * 1e3,
-                         "mean_peak_force_n_per_m": (2 * a * p + b + 10) * 1e3,
-                         "specific_energy_j_per_m3": (3 + 0.1 * p) * 1e6,
-                         "cracks_tensile": 100 - 2 * p, "cracks_shear": 0 if zero_shear and p == 0 else 10 + p})
-    return rows
-
-
-def test_pressure_trends_writes_three_files_and_fits_lines(tmp_path):
-    paths = plot.pressure_trends(sweep_rows(), tmp_path / "sweep")
-    assert [p.name for p in paths] == ["crack_ratio_vs_pressure.png", "force_vs_pressure.png",
-                                       "specific_energy_vs_pressure.png"]
-    for p in paths:
-        assert p.read_bytes().startswith(b"\x89PNG") and p.stat().st_size > 5000
-    fig = plot.force_trend_figure(sweep_rows())
-    # Eight entries (two rocks) go beside the axes, where they hide no point; one rock's four stay in them.
-    assert fig.axes[0].get_legend() is None and len(fig.legends) == 1
-    one_rock = plot.force_trend_figure([r for r in sweep_rows() if r["rock"] == "black"])
-    assert not one_rock.legends and len(one_rock.axes[0].get_legend().get_texts()) == 4
-    texts = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert "y = 1.43x + 58.70" in texts  # black mean force
-    assert "y = 2.86x + 68.70" in texts  # black mean peak force
-    assert "y = 0.80x + 30.00" in texts  # white mean force
-    fits = [tuple(map(float, m.groups())) for t in texts if (m := re.fullmatch(r"y = (\S+)x \+ (\S+)", t))]
-    assert len(fits) == 4
-
-
-def test_the_trend_figures_draw_the_spread_over_seeds_as_error_bars():
-    rows = sweep_rows()
-    ax = plot.force_trend_figure(rows).axes[0]
-    assert not any(c.has_yerr for c in ax.containers), "one seed: no error bars"
-    for row in rows:
-        row["mean_force_n_per_m_std"], row["specific_energy_j_per_m3_std"] = 2e3, 0.5e6
-    ax = plot.force_trend_figure(rows).axes[0]
-    bars = [c for c in ax.containers if c.has_yerr]
-    assert len(bars) == 2, "the mean force of each rock; the mean peak force has no spread"
-    segments = bars[0].lines[2][0].get_segments()
-    assert [seg[1][1] - seg[0][1] for seg in segments] == pytest.approx([4.0] * 4), "+- 2 kN/m"
-    se = plot.specific_energy_figure(rows).axes[0]
-    assert [seg[1][1] - seg[0][1] for seg in se.containers[0].lines[2][0].get_segments()] == pytest.approx([1.0] * 4)
-
-
 def test_fit_label_and_degenerate_fits():
     assert plot.fit_label(-0.5, -2.0) == "y = -0.50x - 2.00"
     assert np.isnan(plot.fit_line([1.0], [2.0])[0])
     assert plot.fit_line([0, 1, 2, np.nan], [1, 3, 5, 9]) == pytest.approx((2.0, 1.0))
-
-
-def test_zero_shear_cracks_give_nan_ratio(tmp_path):
-    ax = plot.crack_ratio_figure(sweep_rows(zero_shear=True)).axes[0]
-    black = ax.get_lines()[0].get_ydata()
-    assert np.isnan(black[0]) and black[1] == pytest.approx(90 / 15)
-    assert len(plot.pressure_trends(sweep_rows(zero_shear=True), tmp_path)) == 3

@@ -3,7 +3,6 @@ by one; a failing case is retried, recorded as failed and does not stop the othe
 again skips what finished; a worker killed mid-sweep costs nothing."""
 
 import dataclasses
-import itertools
 import json
 import os
 import signal
@@ -13,7 +12,7 @@ import time
 import pytest
 
 from smsdem.case import Case
-from smsdem.sweeps import AVERAGED, _row, case_name, expand, local_executor, sweep, trend_figures, trend_rows
+from smsdem.sweeps import case_name, expand, local_executor, sweep
 
 distributed = pytest.importorskip("distributed")
 
@@ -165,31 +164,6 @@ def test_the_sweep_command_runs_a_sweep_file_and_goes_on_from_where_it_stopped(t
     spec.write_text("[product]\npressure = 10\n")
     with pytest.raises(SystemExit, match="product.pressure: a non-empty list"):
         main(["sweep", str(spec)])
-
-
-def test_the_trend_lines_are_the_rocks_and_what_else_varies_averaged_over_the_seeds():
-    rows = []
-    for rock, speed, pressure, seed in itertools.product(("black", "white"), (0.5, 1.0), (0.0, 10e6), (1, 2)):
-        force = 1e3 * (seed + pressure / 1e6 + 10 * speed) + (rock == "white")
-        case = dataclasses.replace(small(pressure, speed=speed, seed=seed), rock=rock, threads=seed)
-        rows.append(_row(case_name(case), case, "done", 1, None, {key: force for key in AVERAGED}))
-    rows.append(_row("failed", small(20e6), "failed", 2, "it broke", None))  # a failed case draws no point
-    means = {(m["rock"], m["ambient_pressure_pa"]): m for m in trend_rows(rows)}
-    # Only speed varies besides rock, pressure and seed (threads too, which changes no number).
-    assert set(means) == {(f"{rock}, speed {speed:g}", p) for rock in ("black", "white") for speed in (0.5, 1.0)
-                          for p in (0.0, 10e6)}
-    m = means[("white, speed 0.5", 10e6)]
-    assert m["mean_force_n_per_m"] == 1e3 * (1.5 + 10 + 5) + 1 and m["seeds"] == [1, 2]
-    assert m["mean_force_n_per_m_std"] == pytest.approx(1e3 / 2 ** 0.5)
-
-
-def test_trend_figures_need_two_pressures_and_go_when_a_rerun_has_one(tmp_path):
-    rows = [_row(case_name(small(p)), small(p), "done", 1, None, {key: 1.0 + p / 1e6 for key in AVERAGED}) for p in (0.0, 10e6)]
-    assert [p.name for p in trend_figures(rows, tmp_path)] == \
-        ["crack_ratio_vs_pressure.png", "force_vs_pressure.png", "specific_energy_vs_pressure.png"]
-    (tmp_path / "mine.png").write_text("a person's own")
-    assert trend_figures(rows[:1], tmp_path) == []
-    assert [p.name for p in tmp_path.iterdir()] == ["mine.png"]
 
 
 def test_a_case_too_short_to_engage_says_so_in_the_table(tmp_path):

@@ -12,11 +12,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, plot, theory
+from . import __version__, plot, theory, trends
 from .case import PAPER_DEPTH, Case
 from .materials import BLACK, ROCKS
 from .result import Result
-from .sweeps import mean_rows, sweep
+from .sweeps import sweep
 
 PRESSURES_MPA = (0, 10, 20, 30)
 ROCK_NAMES = ("black", "white")
@@ -239,8 +239,8 @@ def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
     with several packing seeds, of the means over them, and their spread."""
     out = Path(out)
     seeds = sorted({r.get("seed", 1) for r in rows})
-    means = mean_rows(rows)
-    figures = plot.pressure_trends(means, out / "figures")
+    means = trends.mean_rows(rows)
+    figures = trends.draw(means, out / "figures")
     fits = []
     for rock in ROCK_NAMES:
         for key, what in (("mean_force_n_per_m", "mean force"), ("mean_peak_force_n_per_m", "mean peak force")):

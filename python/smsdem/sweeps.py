@@ -21,8 +21,6 @@ import warnings
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-import numpy as np
-
 from . import _validate as check
 from .case import Case, finished
 from .errors import show_warning
@@ -32,8 +30,6 @@ TABLE = "sweep.csv"
 FAILURE = "failed.json"
 #: The folder of a sweep's trend figures, beside its cases' folders.
 FIGURES = "figures"
-#: Case fields that do not change a case's numbers: not told apart in the trend figures.
-_NOT_PHYSICS = {"threads", "snapshot_interval"}
 
 
 def case_name(case: Case) -> str:
@@ -126,55 +122,16 @@ class InProcess(cf.Executor):
         return future
 
 
-#: The summary values averaged over packing seeds in the trend figures and the paper's report.
-AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "cracks_tensile", "cracks_shear",
-            "tensile_shear_ratio", "fragments", "fragments_of_one_grain", "fragment_area_d50_m2")
-
-
-def mean_rows(rows) -> list[dict]:
-    """One row per rock and pressure: each AVERAGED value's mean over the seeds (None where a seed
-    has none), with its sample standard deviation under <key>_std and the seeds under "seeds"."""
-    groups: dict = {}
-    for r in rows:
-        groups.setdefault((r["rock"], r["ambient_pressure_pa"]), []).append(r)
-    means = []
-    for (rock, pressure), group in groups.items():
-        row = {"rock": rock, "ambient_pressure_pa": pressure, "seeds": [r.get("seed") for r in group], "folder": group[0]["folder"]}
-        for key in AVERAGED:
-            values = [r[key] for r in group]
-            missing = any(v is None for v in values)
-            row[key] = None if missing else float(np.mean(values))
-            row[f"{key}_std"] = None if missing or len(values) < 2 else float(np.std(values, ddof=1))
-        means.append(row)
-    return means
-
-
-def trend_rows(rows) -> list[dict]:
-    """The finished cases of a sweep's `rows` as means over their packing seeds, one row per
-    pressure and line: the line ("rock" of each row) is the rock and every other field the cases
-    vary besides the pressure and the seed, e.g. "black, speed 0.5"."""
-    done = [r for r in rows if r["status"] == "done"]
-    fields = [k for k in Case.__dataclass_fields__ if k not in {"rock", "pressure", "seed", *_NOT_PHYSICS}]
-    varied = [k for k in fields if len({repr(r[k]) for r in done}) > 1]
-
-    def line(r):
-        return ", ".join([str(r["rock"]), *(f"{k} {r[k]:g}" if isinstance(r[k], float) else f"{k} {r[k]}" for k in varied)])
-
-    return mean_rows([{**r, "rock": line(r), "ambient_pressure_pa": r["pressure"], "folder": r["case"]} for r in done])
-
-
 def trend_figures(rows, out_dir) -> list[Path]:
-    """The pressure-trend figures (the paper's Figs. 14, 16 and 19: the crack ratio, the forces and
-    the specific energy against the pressure) of a sweep's finished cases (`trend_rows`) into
-    `out_dir`, when they span two pressures or more; else none, and those of an earlier run of
-    the sweep there are removed. Returns the paths written."""
-    from . import plot
+    """The trend figures (the paper's Figs. 14, 16 and 19: the crack ratio, the forces and the
+    specific energy) of a sweep's finished cases against what they vary (trends.along_what_varies) into
+    `out_dir`; none when they vary nothing but the seed. Those an earlier run of the sweep drew
+    there against another axis are removed. Returns the paths written."""
+    from . import trends
 
-    means = trend_rows(rows)
-    if len({m["ambient_pressure_pa"] for m in means}) < 2:
-        plot.remove_figures(out_dir, plot.TREND_FIGURES)
-        return []
-    return plot.pressure_trends(means, out_dir)
+    axis, means = trends.along_what_varies(rows)
+    trends.remove(out_dir, [a for a in trends.SWEEP_AXES.values() if a != axis])
+    return [] if axis is None else trends.draw(means, out_dir, axis)
 
 
 @dataclass
@@ -185,7 +142,7 @@ class SweepResult:
     rows: list[dict]
     table: Path
     failed: list[str] = field(default_factory=list)
-    #: The trend figures drawn (`trend_figures`): none unless the finished cases span two pressures.
+    #: The trend figures drawn (`trend_figures`): none unless the finished cases vary more than the seed.
     figures: list[Path] = field(default_factory=list)
 
     def dataframe(self):
@@ -254,8 +211,9 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
           figures: bool = True) -> SweepResult:
     """Run `cases` (smsdem.Case objects or mappings of their fields, e.g. {"rock": "white",
     "pressure": "30MPa"}; or a mapping of folder names to either) into `out`/<name>/ and collect
-    one table, `out`/sweep.csv, and, where the finished cases span two pressures or more, the
-    trend figures against the pressure in `out`/figures/ (`trend_figures`; not if `figures` is False).
+    one table, `out`/sweep.csv, and the trend figures against what the finished cases vary (the
+    pressure, else the depth, speed, rake angle, ...) in `out`/figures/ (`trend_figures`; not if
+    `figures` is False).
 
     Parameters
     ----------

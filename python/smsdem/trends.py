@@ -1,0 +1,206 @@
+"""Trend figures: what a set of cuts gives against the parameter they vary (the paper's Figs. 14,
+16 and 19 against the water pressure; a sweep's against its cutting depth, speed, rake angle, ...),
+one line per rock and value of whatever else varies, with error bars of the spread over packing
+seeds where the rows carry it (`<key>_std`, as smsdem.sweeps.mean_rows makes them)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .case import Case
+from .materials import SEAWATER
+from .plot import _TAB20, KN, MPA, _figure, _save, fit_label, fit_line
+
+
+@dataclass(frozen=True)
+class Axis:
+    """A trend figure's x axis: the rows' `key` (SI), its `name` in titles and file names, its
+    `label`, the factor from SI to the label's unit, and whether it is logarithmic."""
+
+    key: str
+    name: str
+    label: str
+    scale: float = 1.0
+    log: bool = False
+
+
+PRESSURE = Axis("ambient_pressure_pa", "pressure", "ambient pressure (MPa)", MPA)
+
+#: The figures `draw` writes, as <stem>_vs_<axis name>.png.
+STEMS = ("crack_ratio", "force", "specific_energy")
+
+#: What a sweep's trends may run along, by the case field each stands for, in the order they are
+#: chosen (`along_what_varies`). The rake angle stands for the inclination; a tip angle varied
+#: with it draws a line of its own.
+SWEEP_AXES = {
+    "pressure": PRESSURE,
+    "depth": Axis("depth_m", "depth", "cutting depth (mm)", 1e3),
+    "speed": Axis("speed_m_per_s", "speed", "cutting speed (m/s)"),
+    "inclination": Axis("rake_angle_deg", "rake_angle", "rake angle (deg)"),
+    "tip_angle": Axis("tip_angle_deg", "tip_angle", "tip angle (deg)"),
+    "tool_friction": Axis("tool_friction", "tool_friction", "tool friction coefficient"),
+    "permeability": Axis("permeability_m2", "permeability", "permeability (m$^2$)", log=True),
+    "scale": Axis("scale", "scale", "geometry scale"),
+}
+#: The case fields that change its numbers (not the threads, not the snapshots' spacing): those
+#: the trend figures tell apart.
+_CASE_FIELDS = set(Case.__dataclass_fields__) - {"threads", "snapshot_interval"}
+
+#: The summary values averaged over packing seeds in the trend figures and the paper's report.
+AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "cracks_tensile", "cracks_shear",
+            "tensile_shear_ratio", "fragments", "fragments_of_one_grain", "fragment_area_d50_m2")
+
+
+def mean_rows(rows, x: str = "ambient_pressure_pa") -> list[dict]:
+    """One row per rock (or line) and value of `x`: each AVERAGED value's mean over the seeds
+    (None where a seed has none), with its sample standard deviation under <key>_std and the seeds
+    under "seeds"."""
+    groups: dict = {}
+    for r in rows:
+        groups.setdefault((r["rock"], r[x]), []).append(r)
+    means = []
+    for (rock, value), group in groups.items():
+        row = {"rock": rock, x: value, "seeds": [r.get("seed") for r in group], "folder": group[0]["folder"]}
+        for key in AVERAGED:
+            values = [r[key] for r in group]
+            missing = any(v is None for v in values)
+            row[key] = None if missing else float(np.mean(values))
+            row[f"{key}_std"] = None if missing or len(values) < 2 else float(np.std(values, ddof=1))
+        means.append(row)
+    return means
+
+
+def _along(r: dict) -> dict:
+    """The axes' columns of a sweep row (SI); no permeability of its own is SEAWATER's."""
+    return {"ambient_pressure_pa": r["pressure"], "depth_m": r["depth"], "speed_m_per_s": r["speed"],
+            "rake_angle_deg": 90.0 - r["inclination"] - 0.5 * r["tip_angle"], "tip_angle_deg": r["tip_angle"],
+            "tool_friction": r["tool_friction"], "scale": r["scale"],
+            "permeability_m2": SEAWATER.permeability if r["permeability"] is None else r["permeability"]}
+
+
+def along_what_varies(rows) -> tuple[Axis | None, list[dict]]:
+    """The axis of a sweep's trends and its finished cases (`rows` of sweep.csv, as dicts) as means
+    over their packing seeds, one row per line and value along it. The axis is the first of
+    SWEEP_AXES whose field the finished cases vary (None if none does: no rows); the line ("rock"
+    of each row) is the rock and every other field they vary besides the seed, e.g. "black, speed 0.5"."""
+    done = [r for r in rows if r["status"] == "done"]
+    if not done:
+        return None, []
+    varies = [k for k in done[0] if k in _CASE_FIELDS and len({repr(r[k]) for r in done}) > 1]
+    field = next((k for k in SWEEP_AXES if k in varies), None)
+    if field is None:
+        return None, []
+    axis, apart = SWEEP_AXES[field], [k for k in varies if k not in {"rock", "seed", field}]
+
+    def line(r):
+        return ", ".join([str(r["rock"]), *(f"{k} {r[k]:g}" if isinstance(r[k], float) else f"{k} {r[k]}" for k in apart)])
+
+    return axis, mean_rows([{**r, **_along(r), "rock": line(r), "folder": r["case"]} for r in done], axis.key)
+
+
+def _by_line(rows, x: Axis):
+    """{line: rows sorted along `x`}, lines (each row's "rock") in first-seen order."""
+    groups: dict[str, list[dict]] = {}
+    for row in rows:
+        groups.setdefault(str(row["rock"]), []).append(row)
+    return {k: sorted(v, key=lambda row: float(row[x.key])) for k, v in groups.items()}
+
+
+def _column(rows, key, scale=1.0) -> np.ndarray:
+    return np.array([float(row[key]) if row.get(key) is not None else np.nan for row in rows]) * scale
+
+
+def _spread(rows, key, scale=1.0) -> np.ndarray | None:
+    """The sample standard deviations over packing seeds (`key`_std) for error bars; None where
+    the rows have none."""
+    if not any(row.get(f"{key}_std") is not None for row in rows):
+        return None
+    return np.nan_to_num(_column(rows, f"{key}_std", scale))
+
+
+def _axes(title: str, ylabel: str, x: Axis):
+    fig, ax = _figure((6.5, 4.5))
+    ax.set_xlabel(x.label)
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"{title} vs {x.name.replace('_', ' ')}")
+    if x.log:
+        ax.set_xscale("log")
+    return fig, ax
+
+
+def _legend(fig, ax, fontsize=8) -> None:
+    """In the axes while it is short; beside them once it would hide the points (several lines)."""
+    if len(ax.get_legend_handles_labels()[0]) <= 6:
+        ax.legend(fontsize=fontsize)
+    else:
+        fig.legend(loc="outside right upper", fontsize=fontsize)
+
+
+def crack_ratio_figure(rows, x: Axis = PRESSURE) -> Figure:
+    """Tensile/shear crack ratio against `x`, one line per rock (paper Fig. 14). A run with no
+    shear cracks has ratio nan (a gap in the line)."""
+    fig, ax = _axes("Tensile / shear crack ratio", "tensile / shear cracks", x)
+    for rock, rs in _by_line(rows, x).items():
+        t, s = _column(rs, "cracks_tensile"), _column(rs, "cracks_shear")
+        ratio = np.divide(t, s, out=np.full_like(t, np.nan), where=s > 0)
+        ax.plot(_column(rs, x.key, x.scale), ratio, "o-", label=rock)
+    _legend(fig, ax)
+    return fig
+
+
+def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
+    """Mean force and mean peak force (kN/m) against `x` per rock, each with a dashed
+    least-squares line whose equation "y = a x + b" is its legend entry (paper Fig. 16; none on a
+    logarithmic axis); error bars of one standard deviation over the packing seeds where the rows
+    carry them."""
+    fig, ax = _axes("Cutting force", "force (kN/m)", x)
+    for k, (rock, rs) in enumerate(_by_line(rows, x).items()):
+        p = _column(rs, x.key, x.scale)
+        for key, name, marker, shade in (("mean_force_n_per_m", "mean force", "o", 0),
+                                         ("mean_peak_force_n_per_m", "mean peak force", "s", 1)):
+            colour = _TAB20[(2 * k + shade) % len(_TAB20)]
+            f = _column(rs, key, KN)
+            ax.errorbar(p, f, yerr=_spread(rs, key, KN), fmt=marker, color=colour, capsize=3, label=f"{rock}, {name}")
+            a, b = fit_line(p, f)
+            if np.isfinite(a) and not x.log:
+                xs = np.array([np.nanmin(p), np.nanmax(p)])
+                ax.plot(xs, a * xs + b, "--", color=colour, lw=1, label=fit_label(a, b))
+    _legend(fig, ax, fontsize=7)
+    return fig
+
+
+def specific_energy_figure(rows, x: Axis = PRESSURE) -> Figure:
+    """Specific energy (MJ/m^3) against `x`, one line per rock (paper Fig. 19), with error bars of
+    one standard deviation over the packing seeds where the rows carry them."""
+    fig, ax = _axes("Specific energy", "specific energy (MJ/m$^3$)", x)
+    key = "specific_energy_j_per_m3"
+    for rock, rs in _by_line(rows, x).items():
+        ax.errorbar(_column(rs, x.key, x.scale), _column(rs, key, MPA), yerr=_spread(rs, key, MPA), fmt="o-", capsize=3,
+                    label=rock)
+    _legend(fig, ax)
+    return fig
+
+
+_FIGURES = dict(zip(STEMS, (crack_ratio_figure, force_trend_figure, specific_energy_figure)))
+
+
+def draw(rows, out_dir, x: Axis = PRESSURE) -> list[Path]:
+    """Write the trend figures against `x` into ``out_dir``: crack_ratio_vs_<x>.png,
+    force_vs_<x>.png and specific_energy_vs_<x>.png (150 dpi). ``rows`` are dicts with rock (the
+    line), x.key, mean_force_n_per_m, mean_peak_force_n_per_m, specific_energy_j_per_m3,
+    cracks_tensile and cracks_shear (SI). Returns the paths written."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return [_save(figure(rows, x), out / f"{stem}_vs_{x.name}.png") for stem, figure in _FIGURES.items()]
+
+
+def remove(out_dir, axes) -> None:
+    """Remove from ``out_dir`` the trend figures against each of `axes` (an earlier run's, which
+    would pass for this one's); nothing else there is touched."""
+    for x in axes:
+        for stem in STEMS:
+            (Path(out_dir) / f"{stem}_vs_{x.name}.png").unlink(missing_ok=True)

@@ -1,0 +1,125 @@
+"""Trend figures: the paper's against the water pressure, and a sweep's against what its cases vary,
+one line per rock and value of whatever else varies, averaged over packing seeds."""
+
+import dataclasses
+import itertools
+import re
+
+import numpy as np
+import pytest
+
+from smsdem import trends
+from smsdem.case import Case
+from smsdem.sweeps import _row, case_name, trend_figures
+from smsdem.trends import AVERAGED, along_what_varies
+
+
+def small(pressure=0.0, **kw):
+    return Case(rock="black", pressure=pressure, scale=0.05, distance=0.002, threads=1, backend="cpu", **kw)
+
+
+def swept(case, value, status="done"):
+    """A sweep.csv row of `case` whose summary numbers are all `value`."""
+    return _row(case_name(case), case, status, 1, None if status == "done" else "it broke",
+                {key: value for key in AVERAGED} if status == "done" else None)
+
+
+def sweep_rows(zero_shear=False):
+    rows = []
+    for rock, (a, b) in {"black": (1.43, 58.7), "white": (0.8, 30.0)}.items():
+        for p in (0.0, 5.0, 10.0, 20.0):
+            rows.append({"rock": rock, "ambient_pressure_pa": p * 1e6,
+                         "mean_force_n_per_m": (a * p + b) * 1e3,
+                         "mean_peak_force_n_per_m": (2 * a * p + b + 10) * 1e3,
+                         "specific_energy_j_per_m3": (3 + 0.1 * p) * 1e6,
+                         "cracks_tensile": 100 - 2 * p, "cracks_shear": 0 if zero_shear and p == 0 else 10 + p})
+    return rows
+
+
+def test_the_pressure_trends_are_three_files_with_line_fits(tmp_path):
+    paths = trends.draw(sweep_rows(), tmp_path / "sweep")
+    assert [p.name for p in paths] == ["crack_ratio_vs_pressure.png", "force_vs_pressure.png",
+                                       "specific_energy_vs_pressure.png"]
+    for p in paths:
+        assert p.read_bytes().startswith(b"\x89PNG") and p.stat().st_size > 5000
+    fig = trends.force_trend_figure(sweep_rows())
+    # Eight entries (two rocks) go beside the axes, where they hide no point; one rock's four stay in them.
+    assert fig.axes[0].get_legend() is None and len(fig.legends) == 1
+    one_rock = trends.force_trend_figure([r for r in sweep_rows() if r["rock"] == "black"])
+    assert not one_rock.legends and len(one_rock.axes[0].get_legend().get_texts()) == 4
+    texts = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert "y = 1.43x + 58.70" in texts  # black mean force
+    assert "y = 2.86x + 68.70" in texts  # black mean peak force
+    assert "y = 0.80x + 30.00" in texts  # white mean force
+    fits = [tuple(map(float, m.groups())) for t in texts if (m := re.fullmatch(r"y = (\S+)x \+ (\S+)", t))]
+    assert len(fits) == 4
+
+
+def test_the_trend_figures_draw_the_spread_over_seeds_as_error_bars():
+    rows = sweep_rows()
+    ax = trends.force_trend_figure(rows).axes[0]
+    assert not any(c.has_yerr for c in ax.containers), "one seed: no error bars"
+    for row in rows:
+        row["mean_force_n_per_m_std"], row["specific_energy_j_per_m3_std"] = 2e3, 0.5e6
+    ax = trends.force_trend_figure(rows).axes[0]
+    bars = [c for c in ax.containers if c.has_yerr]
+    assert len(bars) == 2, "the mean force of each rock; the mean peak force has no spread"
+    segments = bars[0].lines[2][0].get_segments()
+    assert [seg[1][1] - seg[0][1] for seg in segments] == pytest.approx([4.0] * 4), "+- 2 kN/m"
+    se = trends.specific_energy_figure(rows).axes[0]
+    assert [seg[1][1] - seg[0][1] for seg in se.containers[0].lines[2][0].get_segments()] == pytest.approx([1.0] * 4)
+
+
+def test_zero_shear_cracks_give_nan_ratio(tmp_path):
+    ax = trends.crack_ratio_figure(sweep_rows(zero_shear=True)).axes[0]
+    black = ax.get_lines()[0].get_ydata()
+    assert np.isnan(black[0]) and black[1] == pytest.approx(90 / 15)
+    assert len(trends.draw(sweep_rows(zero_shear=True), tmp_path)) == 3
+
+
+def test_a_sweep_s_lines_are_the_rocks_and_what_else_varies_averaged_over_the_seeds():
+    rows = []
+    for rock, speed, pressure, seed in itertools.product(("black", "white"), (0.5, 1.0), (0.0, 10e6), (1, 2)):
+        case = dataclasses.replace(small(pressure, speed=speed, seed=seed), rock=rock, threads=seed)
+        rows.append(swept(case, 1e3 * (seed + pressure / 1e6 + 10 * speed) + (rock == "white")))
+    rows.append(swept(small(20e6), None, status="failed"))  # a failed case draws no point
+    axis, means = along_what_varies(rows)
+    assert axis == trends.PRESSURE  # the pressure first, though the speed varies too
+    means = {(m["rock"], m["ambient_pressure_pa"]): m for m in means}
+    # Only the speed varies besides the rock, the pressure and the seed (the threads too, which
+    # change no number).
+    assert set(means) == {(f"{rock}, speed {speed:g}", p) for rock in ("black", "white") for speed in (0.5, 1.0)
+                          for p in (0.0, 10e6)}
+    m = means[("white, speed 0.5", 10e6)]
+    assert m["mean_force_n_per_m"] == 1e3 * (1.5 + 10 + 5) + 1 and m["seeds"] == [1, 2]
+    assert m["mean_force_n_per_m_std"] == pytest.approx(1e3 / 2 ** 0.5)
+
+
+@pytest.mark.parametrize("field, values, name, key, along", [
+    ("depth", (0.5e-3, 1e-3), "depth", "depth_m", (0.5e-3, 1e-3)),
+    ("inclination", (40.0, 45.0), "rake_angle", "rake_angle_deg", (20.0, 15.0)),  # 90 - inclination - 60 / 2
+    ("permeability", (None, 1e-13), "permeability", "permeability_m2", (1e-15, 1e-13)),  # None: SEAWATER's
+])
+def test_at_one_pressure_a_sweep_s_trends_run_along_what_it_varies(field, values, name, key, along):
+    rows = [swept(dataclasses.replace(small(10e6), **{field: v}), float(k)) for k, v in enumerate(values)]
+    axis, means = along_what_varies(rows)
+    assert axis.name == name and [m[key] for m in means] == pytest.approx(along)
+    assert {m["rock"] for m in means} == {"black"}
+    fig = trends.force_trend_figure(means, axis)
+    assert fig.axes[0].get_xscale() == ("log" if axis.log else "linear")
+    fits = [t.get_text() for t in fig.axes[0].get_legend().get_texts() if t.get_text().startswith("y =")]
+    assert len(fits) == (0 if axis.log else 2), "no straight line through a logarithmic axis"
+
+
+def test_a_sweep_of_seeds_alone_has_no_trend_and_its_figures_go_when_rerun_so(tmp_path):
+    rows = [swept(small(p), 1.0 + p / 1e6) for p in (0.0, 10e6)]
+    assert [p.name for p in trend_figures(rows, tmp_path)] == \
+        ["crack_ratio_vs_pressure.png", "force_vs_pressure.png", "specific_energy_vs_pressure.png"]
+    (tmp_path / "mine.png").write_text("a person's own")
+    seeds = [swept(small(10e6, seed=seed), 1.0) for seed in (1, 2)]
+    assert along_what_varies(seeds) == (None, []) and trend_figures(seeds, tmp_path) == []
+    assert [p.name for p in tmp_path.iterdir()] == ["mine.png"]
+    depths = [swept(small(10e6, depth=d), d * 1e3) for d in (0.5e-3, 1e-3)]
+    assert [p.name for p in trend_figures(depths, tmp_path)][1] == "force_vs_depth.png"
+    assert sorted(p.name for p in tmp_path.iterdir()) == \
+        ["crack_ratio_vs_depth.png", "force_vs_depth.png", "mine.png", "specific_energy_vs_depth.png"]
