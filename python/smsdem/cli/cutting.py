@@ -205,6 +205,7 @@ def _sweep(args) -> int:
     except KeyboardInterrupt:
         print(f"smsdem sweep: stopped; the same command goes on from {out}", file=sys.stderr)
         return 130
-    drawn = f" and the trends against the pressure in {result.figures[0].parent}/" if result.figures else ""
+    along = result.figures[0].stem.partition("_vs_")[2].replace("_", " ") if result.figures else ""
+    drawn = f" and the trends against the {along} in {result.figures[0].parent}/" if result.figures else ""
     print(f"{len(result.rows) - len(result.failed)} of {len(result.rows)} cases done; wrote {result.table}{drawn}")
     return 3 if result.failed else 0
