@@ -24,6 +24,25 @@ def test_evans_at_theta_30_degrees_is_twice_sigma_t_d():
     assert theory.evans(3.84e6, 0.015, 15.0, 0.0) > theory.nishimatsu(9.31e6, 32.19, 0.015, 15.0, 0.0)
 
 
+def test_a_cut_s_case_holds_the_theory_for_its_own_tool_and_a_rock_without_lab_values_none():
+    import math
+
+    import smsdem as sd
+    from smsdem.cutting import CuttingCase
+
+    def band(rock, cutter):
+        block = sd.Specimen.rectangle(0.012, 0.006, rock, seed=1)
+        case = CuttingCase(block, cutter, settle=0.0, record_spacing=1e-4, snapshot_interval=1e-3, ambient_pressure=0.0)
+        return case.description["cutting_theory_n_per_m"]
+
+    cutter = sd.Cutter.wedge(tip_angle=50, inclination=40, depth=0.001, friction=0.2)  # rake 25 deg
+    m, psi = sd.BLACK.macro, math.degrees(math.atan(0.2))
+    assert band(sd.BLACK, cutter) == {
+        "nishimatsu": theory.nishimatsu(m["cohesion_pa"], m["friction_angle_deg"], 0.001, 25.0, psi),
+        "evans": theory.evans(m["tensile_strength_pa"], 0.001, 25.0, psi)}
+    assert band(sd.PAPER_BLACK, cutter) is None  # Table 3 as printed: never measured as a preset
+
+
 def _rows(slope_black=1.5):
     rows = []
     for rock, slope in (("black", slope_black), ("white", 0.7)):

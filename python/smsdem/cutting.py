@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as check
+from . import theory
 from .backend import callers_level
 from .errors import DivergenceError
 from .tools import Cutter
@@ -103,6 +104,8 @@ class CuttingCase:
             "inclination_deg": cutter.inclination,
             "rake_angle_deg": cutter.rake_angle,
             "cutter_friction": cutter.friction,
+            # Where cutting theory puts the peak force of this cut in the dry rock (its lab values).
+            "cutting_theory_n_per_m": theory.for_cut(specimen.rock.macro, cutter.depth, cutter.rake_angle, cutter.friction),
             "engage_distance_m": self.engage_distance,
             "settle_s": self.settle,
         }

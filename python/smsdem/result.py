@@ -19,7 +19,9 @@ class Result:
     ----------
     case : dict
         The case: rock, ambient_pressure_pa, width_m, height_m, depth_m, speed_m_per_s, angles,
-        engage_distance_m (cut distance from which the cut counts as engaged), ...
+        engage_distance_m (cut distance from which the cut counts as engaged),
+        cutting_theory_n_per_m (Nishimatsu's and Evans's peak force, N/m, for this tool in the dry
+        rock, from its lab values; None for a rock without them), ...
     time, distance : (n,) s, m
         Simulated time and the tool's advance: records while the rock settles (at distance 0),
         then one per `record_spacing` of cut.

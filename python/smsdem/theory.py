@@ -30,3 +30,15 @@ def evans(tensile_strength: float, depth: float, rake_angle: float, tool_frictio
     longer than the shear plane of Nishimatsu's."""
     theta = math.radians(0.5 * (90.0 - rake_angle) + tool_friction_angle)
     return 2 * tensile_strength * depth * math.sin(theta) / (1 - math.sin(theta))
+
+
+def for_cut(macro: dict, depth: float, rake_angle: float, tool_friction: float) -> dict | None:
+    """Both formulas for a cut `depth` (m) deep by a wedge of `rake_angle` (degrees) and Coulomb
+    `tool_friction` (dimensionless; psi = atan of it) in a rock whose lab values are `macro`
+    (smsdem.Rock.macro: cohesion_pa, friction_angle_deg, tensile_strength_pa): N/m, the dry
+    rock's; None for a rock without them. The pore pressure is in neither formula."""
+    if not {"cohesion_pa", "friction_angle_deg", "tensile_strength_pa"} <= set(macro):
+        return None
+    psi = math.degrees(math.atan(tool_friction))
+    return {"nishimatsu": nishimatsu(macro["cohesion_pa"], macro["friction_angle_deg"], depth, rake_angle, psi),
+            "evans": evans(macro["tensile_strength_pa"], depth, rake_angle, psi)}

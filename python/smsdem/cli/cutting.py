@@ -27,6 +27,10 @@ def _report(result, out) -> None:
           f"{kn(s['mean_peak_force_n_per_m'])} ({s['peaks']} peaks), cracks {s['cracks_tensile']} tensile / "
           f"{s['cracks_shear']} shear, {s['fragments']} chips; {s['particles']} particles, fluid on "
           f"{s['backend']}{diffusion}; wrote {out}")
+    band = s["case"].get("cutting_theory_n_per_m")
+    if band is not None:
+        print(f"cutting theory for this tool in the dry rock (its lab values): Nishimatsu {kn(band['nishimatsu'])}, "
+              f"Evans {kn(band['evans'])}")
 
 
 def _run_case(case, out, args) -> int:
