@@ -203,3 +203,26 @@ def test_a_pressure_or_platen_speed_typed_in_other_units_is_refused_with_a_hint(
 
 def test_zero_and_a_kilopascal_to_200_mpa_are_taken():
     assert sd.Case(pressure=0).pressure == 0.0 and sd.Case(pressure="1kPa").pressure == 1e3 and sd.Case(pressure="200MPa").pressure == 200e6
+
+
+def test_quantities_typed_as_text_are_taken_with_their_units_and_kept_as_numbers():
+    import dataclasses
+
+    from smsdem.calibrate import Targets
+
+    targets = Targets(ucs_pa="33.73MPa", tensile_strength_pa="3.84e6", young_modulus_pa="9.85 GPa",
+                      friction_angle_deg="32.19")
+    assert dataclasses.astuple(targets) == (33.73e6, 3.84e6, 9.85e9, None, 32.19)
+    rock = dataclasses.replace(sd.BLACK, r_min="0.5mm", r_max="0.75 mm", density="3050", soft_fraction="0.4")
+    assert (rock.r_min, rock.r_max, rock.density, rock.soft_fraction) == (0.5e-3, 0.75e-3, 3050.0, 0.4)
+    case = sd.Case(scale=0.2, depth="2mm", tip_angle="50", inclination="40", tool_friction="0.3")
+    assert (case.depth, case.tip_angle, case.inclination, case.tool_friction) == (2e-3, 50.0, 40.0, 0.3)
+    assert sd.LinearContact(modulus="3.5GPa").modulus == 3.5e9
+    assert sd.Cutter.wedge(depth="3mm", speed="1m/s").depth == 3e-3
+    # Where units has no suffixes for the unit, a bare number only; a milli for a mega is refused.
+    with pytest.raises(ValueError, match=r"^cutter\.tip_angle: expected a number \(degrees\), got '60deg'$"):
+        sd.Cutter.wedge(tip_angle="60deg")
+    with pytest.raises(ValueError, match=r"^contact\.modulus: unknown unit 'mPa' .* did you mean 'MPa'\?"):
+        sd.LinearContact(modulus="20mPa")
+    with pytest.raises(ValueError, match=r"^r_min: expected a number in m or one with a unit"):
+        dataclasses.replace(sd.BLACK, r_min="half a millimetre")

@@ -7,15 +7,21 @@ import math
 
 import numpy as np
 
+from .units import UNITS, quantity
+
 # Below this a modulus, strength or pressure in Pa is almost surely given in MPa or GPa by mistake.
 _SUSPICIOUS_PA = 1e3
 _EXPONENT = {"MPa": "e6", "GPa": "e9"}
 
 
 def number(name: str, value, unit: str) -> float:
+    """`value` as a float in `unit`: a number, or text as people type it, with a unit suffix where
+    smsdem.units knows `unit` ("20MPa", "15mm"), else a bare number ("0.5")."""
     if isinstance(value, (bool, np.bool_)):
         # float(True) is 1.0: a flag where a quantity belongs is a mistake, not one unit.
         raise ValueError(f"{name}: expected a number ({unit}), got {value!r}")
+    if isinstance(value, str) and unit in UNITS:
+        return quantity(name, value, unit)
     try:
         v = float(value)
     except (TypeError, ValueError):

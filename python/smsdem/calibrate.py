@@ -77,13 +77,12 @@ class Targets:
     friction_angle_deg: float | None = None
 
     def __post_init__(self):
-        check.pascals("ucs_pa", self.ucs_pa)
-        check.pascals("tensile_strength_pa", self.tensile_strength_pa)
-        check.pascals("young_modulus_pa", self.young_modulus_pa)
-        if self.cohesion_pa is not None:
-            check.pascals("cohesion_pa", self.cohesion_pa)
+        set_ = object.__setattr__
+        for name in ("ucs_pa", "tensile_strength_pa", "young_modulus_pa", "cohesion_pa"):
+            if getattr(self, name) is not None:
+                set_(self, name, check.pascals(name, getattr(self, name)))
         if self.friction_angle_deg is not None:
-            check.in_range("friction_angle_deg", self.friction_angle_deg, 0.0, 90.0, "degrees")
+            set_(self, "friction_angle_deg", check.in_range("friction_angle_deg", self.friction_angle_deg, 0.0, 90.0, "degrees"))
 
     def wanted(self) -> dict:
         """The targets given, by name."""
@@ -272,7 +271,7 @@ def calibrate(
     per trial) when given. Each trial's lab tests run side by side, on threads here (one a core) or
     on `executor` (a concurrent.futures executor or a Dask client). Returns the best trial, with a
     message naming any target it misses and by how much."""
-    check.in_range("tolerance", tolerance, 0.0, 1.0, "-")
+    tolerance = check.in_range("tolerance", tolerance, 0.0, 1.0, "-")
     if trials < 1:
         raise ValueError(f"trials: at least 1, got {trials}")
     wanted = targets.wanted()

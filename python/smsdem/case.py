@@ -142,8 +142,10 @@ class Case:
                              f"diameters of the {self.rock} rock's largest disks; at least "
                              f"{MIN_SPAN_RADII * r_max / PAPER_HEIGHT:.3g}")
         check_depth("depth", self.depth, PAPER_HEIGHT * self.scale)
-        check.non_negative("tool_friction", self.tool_friction, "-")
-        self.cutter()  # its angles checked (Cutter's messages name them cutter.tip_angle, cutter.inclination)
+        set_(self, "tool_friction", check.non_negative("tool_friction", self.tool_friction, "-"))
+        cutter = self.cutter()  # its angles checked (Cutter's messages name them cutter.tip_angle, cutter.inclination)
+        set_(self, "tip_angle", cutter.tip_angle)
+        set_(self, "inclination", cutter.inclination)
         # The block's left face is at x = 0 and the tip starts one largest radius clear of it.
         reach = max_cut(PAPER_WIDTH * self.scale, -r_max, self.depth, r_max)
         if self.distance > reach:

@@ -196,16 +196,17 @@ def _rectangle(width: float, height: float, seed: int):
     return lambda rock: Specimen.rectangle(_size("width", width), _size("height", height), rock, seed=seed)
 
 
-def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float, records: int) -> float:
+def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float, records: int) -> tuple[float, float, float]:
+    """The platen speed (m/s), stop fraction and largest strain of a test, checked."""
     check.whole("records", records, what=" (curve points per 1 % of strain)")
-    check.in_range("stop_fraction", stop_fraction, 0.0, 1.0, "-")
-    check.positive("max_strain", max_strain, "-")
+    stop_fraction = check.in_range("stop_fraction", stop_fraction, 0.0, 1.0, "-")
+    max_strain = check.positive("max_strain", max_strain, "-")
     v = check.positive("platen_speed", platen_speed, "m/s")
     if v > MAX_PLATEN_SPEED:
         raise ValueError(f"platen_speed: {v:g} m/s is faster than a quasi-static test takes (at most "
                          f"{MAX_PLATEN_SPEED:g} m/s; the defaults are 0.025 and 0.05); smsdem takes SI units "
                          f"({v:g} mm/s is {v * 1e-3:g} m/s)")
-    return v
+    return v, stop_fraction, max_strain
 
 
 def uniaxial_compression(
@@ -227,7 +228,7 @@ def uniaxial_compression(
     its peak or the strain reaches `max_strain`. The paper's specimen is 25 x 50 mm (the default).
     `records` sets the expected number of curve points up to a strain of 1 %. A packed `specimen`
     of `rock` is loaded instead of packing one (then `width`, `height` and `seed` are not used)."""
-    speed = _check_loading(platen_speed, stop_fraction, max_strain, records)
+    speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
     spec = _specimen(rock, specimen, _rectangle(width, height, seed))
     x0, r = spec.positions, spec.radii
     sim = spec.simulation(damping=0.7)
@@ -329,8 +330,9 @@ def brazilian(
     (benchmarks/RESULTS.md, "The Brazilian test between curved jaws"). The tensile strength is
     the paper's Eq. 2 with the peak force per metre, 2 F / (pi D). A packed `specimen` of `rock`
     is split instead of packing one (then `diameter` and `seed` are not used)."""
-    speed = _check_loading(platen_speed, stop_fraction, max_strain, records)
-    if jaw_ratio is not None and not check.positive("jaw_ratio", jaw_ratio, "-") > 1.0:
+    speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
+    jaw_ratio = None if jaw_ratio is None else check.positive("jaw_ratio", jaw_ratio, "-")
+    if jaw_ratio is not None and not jaw_ratio > 1.0:
         raise ValueError(f"jaw_ratio: the jaws must be wider than the disk, a radius ratio > 1, got {jaw_ratio}")
     spec = _specimen(rock, specimen, lambda rock: Specimen.disk(_size("diameter", diameter), rock, seed=seed))
     sim = spec.simulation(damping=0.7)
@@ -478,7 +480,7 @@ def biaxial(
     Mohr-Coulomb envelope (`mohr_coulomb_fit`; None when it cannot be fitted). The servo acts at
     every record: `records` per 1 % of strain. A packed `specimen` of `rock` is loaded instead of
     packing one (then `width`, `height` and `seed` are not used)."""
-    speed = _check_loading(platen_speed, stop_fraction, max_strain, records)
+    speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
     confining = [check.pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in confining]
     if not confining:
         raise ValueError("confining: give at least one confining stress (Pa)")

@@ -219,13 +219,15 @@ class Rock:
     macro: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self):
-        check.density("density", self.density)
-        check.positive("r_min", self.r_min, "m")
-        if check.positive("r_max", self.r_max, "m") < self.r_min:
+        set_ = object.__setattr__
+        set_(self, "density", check.density("density", self.density))
+        set_(self, "r_min", check.positive("r_min", self.r_min, "m"))
+        set_(self, "r_max", check.positive("r_max", self.r_max, "m"))
+        if self.r_max < self.r_min:
             raise ValueError(f"r_max: must be >= r_min ({self.r_min} m), got {self.r_max} m")
-        check.in_range("soft_fraction", self.soft_fraction, 0.0, 1.0, "-", hi_open=False)
-        check.in_range("soft_factor", self.soft_factor, 0.0, 1.0, "-", hi_open=False)
-        check.non_negative("bond_gap", self.bond_gap, "m")
+        set_(self, "soft_fraction", check.in_range("soft_fraction", self.soft_fraction, 0.0, 1.0, "-", hi_open=False))
+        set_(self, "soft_factor", check.in_range("soft_factor", self.soft_factor, 0.0, 1.0, "-", hi_open=False))
+        set_(self, "bond_gap", check.non_negative("bond_gap", self.bond_gap, "m"))
         if self.soft_rule not in ("either", "both"):
             raise ValueError(f'soft_rule: "either" or "both", got {self.soft_rule!r}')
 

@@ -203,12 +203,14 @@ def _rock(rock) -> Rock:
     raise ValueError(f"rock: a smsdem.Rock or one of {', '.join(sorted(ROCKS))}, got {rock!r}")
 
 
-def _fits(name: str, length, rock: Rock) -> None:
-    """Refuses a specimen dimension (m) under the four largest diameters `pack_polygon` needs."""
+def _fits(name: str, length, rock: Rock) -> float:
+    """A specimen dimension (m), refused under the four largest diameters `pack_polygon` needs."""
     least = MIN_SPAN_RADII * rock.r_max
-    if check.positive(name, length, "m") < least:
+    length = check.positive(name, length, "m")
+    if length < least:
         raise ValueError(f"{name}: {length:g} m is under four diameters of the rock's largest disks "
                          f"(radius {rock.r_max:g} m); at least {least:g} m")
+    return length
 
 
 def rectangle_outline(width: float, height: float) -> np.ndarray:
@@ -252,16 +254,14 @@ class Specimen:
         """A `width` x `height` rectangle (m), lower-left corner at the origin, of `rock` (a Rock,
         or a name in smsdem.materials.ROCKS). `packing` goes to `pack_polygon` (porosity=, stages=, ...)."""
         rock = _rock(rock)
-        for name, length in (("width", width), ("height", height)):
-            _fits(name, length, rock)
+        width, height = _fits("width", width, rock), _fits("height", height, rock)
         return cls.pack(rectangle_outline(width, height), rock, seed, **packing)
 
     @classmethod
     def disk(cls, diameter: float, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":
         """A disk of `diameter` (m) centred at the origin (a 64-sided polygon) of `rock`."""
         rock = _rock(rock)
-        _fits("diameter", diameter, rock)
-        return cls.pack(disk_outline(diameter), rock, seed, **packing)
+        return cls.pack(disk_outline(_fits("diameter", diameter, rock)), rock, seed, **packing)
 
     @classmethod
     def pack(cls, outline, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":

@@ -19,7 +19,7 @@ def compressive_strength(force: float, area: float) -> float:
 def brazilian_tensile_strength(force: float, diameter: float, thickness: float = 1.0) -> float:
     """The paper's Eq. 2: sigma_t = 2 P / (pi d t), Pa, from the peak load `force` (N) on a disk of
     `diameter` (m) and `thickness` (m; 1 for a 2D force per metre)."""
-    check.non_negative("force", force, "N")
+    force = check.non_negative("force", force, "N")
     return 2.0 * force / (math.pi * check.positive("diameter", diameter, "m") * check.positive("thickness", thickness, "m"))
 
 

@@ -1,5 +1,6 @@
 """Quantities as people type them: SI numbers ("2e7") or a number with a unit suffix ("20MPa",
-"15 mm", "1 m/s"), converted to SI. Used by the CLI and case files.
+"15 mm", "1 m/s"), converted to SI: by the CLI, case files and every quantity of the API
+(smsdem._validate.number).
 
 Suffixes are SI's, case and all ("MPa", "mm", "mD"). One that differs from them only in case is
 taken ("kpa", "MPA"), except where the case of a leading m is the prefix: "mPa" (and "mpa") is a
