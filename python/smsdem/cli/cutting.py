@@ -125,6 +125,15 @@ def _paper(args) -> int:
     return 0
 
 
+def _add_folder(parser, out: str, **resume) -> None:
+    """A single run's folder options: --out (its help `out`), --resume (`resume` its argparse
+    keywords), --overwrite and --checkpoint-every."""
+    parser.add_argument("--out", help=out)
+    parser.add_argument("--resume", **resume)
+    add_overwrite(parser)
+    parser.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
+
+
 def add_cutting(commands) -> None:
     cut = commands.add_parser("cut", help="a wedge cutting a rock block under water pressure (no options: a reduced case)",
                               description="Values take SI numbers or unit suffixes: 20MPa, 15mm, 1m/s.")
@@ -143,10 +152,8 @@ def add_cutting(commands) -> None:
     cut.add_argument("--threads", type=int, help="worker threads (default all cores; one for a block under 1,300 particles)")
     cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
     cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone, at 0 MPa")
-    cut.add_argument("--out", help="result folder (default runs/cut)")
-    cut.add_argument("--resume", metavar="DIR", help="go on with the run in DIR from its last checkpoint")
-    add_overwrite(cut)
-    cut.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
+    _add_folder(cut, "result folder (default runs/cut)",
+                metavar="DIR", help="go on with the run in DIR from its last checkpoint")
     cut.set_defaults(run=_cut)
     run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, distance, depth, "
                                            "tip_angle, inclination, tool_friction, seed, dry, permeability, "
@@ -156,10 +163,8 @@ def add_cutting(commands) -> None:
                                           "hour a run), seed 1. Values take SI numbers or unit strings: pressure = \"30MPa\".")
     run.add_argument("case", help="the case file")
     run.add_argument("--scale", help="shrink the block and depth by this (keeps the particle sizes); 1 = the paper")
-    run.add_argument("--out", help="result folder (default runs/<the case file's name>, as a sweep's)")
-    run.add_argument("--resume", action="store_true", help="go on from the last checkpoint in the result folder")
-    add_overwrite(run)
-    run.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
+    _add_folder(run, "result folder (default runs/<the case file's name>, as a sweep's)",
+                action="store_true", help="go on from the last checkpoint in the result folder")
     run.set_defaults(run=_run)
     redraw = commands.add_parser("redraw", help="draw a result folder's figures and write its VTK snapshots again, "
                                                 "from its result.npz (e.g. the records a killed run left)")
