@@ -250,8 +250,8 @@ def test_pressures_and_platen_speeds_without_units_are_refused_before_packing(ar
     (["--depth", "15mm"], "smsdem cut: depth: 0.015 m is more than half the block's height (0.024 m)"),
     (["--depth", "0"], "smsdem cut: depth: must be > 0 (m)"),
     (["--tool-friction", "-0.1"], "smsdem cut: tool_friction: must be >= 0 (-)"),
-    (["--inclination", "20"], "smsdem cut: cutter.inclination, cutter.tip_angle: the clearance face would dip 10.0 degrees"),
-    (["--tip-angle", "1.05"], "smsdem cut: cutter.tip_angle: 1.05 degrees is thinner than any cutter"),
+    (["--inclination", "20"], "smsdem cut: inclination, tip_angle: the clearance face would dip 10.0 degrees"),
+    (["--tip-angle", "1.05"], "smsdem cut: tip_angle: 1.05 degrees is thinner than any cutter"),
 ])
 def test_a_cutter_that_cannot_cut_the_block_is_refused_before_packing(argv, message, tmp_path, no_packing):
     with pytest.raises(SystemExit) as e:

@@ -193,6 +193,8 @@ def test_calibration_records_every_trial_and_names_what_it_missed(tmp_path):
     assert [t["trial"] for t in lines] == [0, 1, 2] == [t["trial"] for t in result.trials]
     best = min(lines, key=lambda t: t["worst_relative_error"])
     assert result.achieved["ucs_pa"] == best["ucs_pa"]
+    # The calibrated rock carries what it measured as its lab values, not its start's.
+    assert result.rock.macro == {k: result.achieved[k] for k in ("ucs_pa", "young_modulus_pa", "tensile_strength_pa")}
     # The uncalibrated start is 20 times too weak; three damped trials move the UCS most of the way.
     assert lines[0]["ucs_pa"] < 0.1 * targets.ucs_pa < 0.5 * lines[-1]["ucs_pa"]
     missed = [k for k, e in result.errors.items() if abs(e) > 0.05]

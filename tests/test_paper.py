@@ -41,6 +41,10 @@ def test_a_cut_s_case_holds_the_theory_for_its_own_tool_and_a_rock_without_lab_v
         "nishimatsu": theory.nishimatsu(m["cohesion_pa"], m["friction_angle_deg"], 0.001, 25.0, psi),
         "evans": theory.evans(m["tensile_strength_pa"], 0.001, 25.0, psi)}
     assert band(sd.PAPER_BLACK, cutter) is None  # Table 3 as printed: never measured as a preset
+    # Outside the formulas: Evans's chip angle (90 - rake) / 2 + psi at 90 degrees (1 - sin = 0).
+    assert theory.for_cut(m, 0.001, rake_angle=0.0, tool_friction=1.0) is None
+    assert theory.for_cut({**m, "friction_angle_deg": float("nan")}, 0.001, 15.0, 0.5) is None
+    assert theory.for_cut(m, 0.001, rake_angle=0.0, tool_friction=0.9) is not None
 
 
 def _rows(slope_black=1.5):

@@ -12,6 +12,7 @@ import time
 import pytest
 
 from smsdem.case import Case
+from smsdem import sweeps
 from smsdem.sweeps import case_name, expand, local_executor, sweep
 
 distributed = pytest.importorskip("distributed")
@@ -55,7 +56,10 @@ def test_a_failing_case_is_retried_recorded_and_stops_nothing_and_a_rerun_skips_
     assert json.loads((tmp_path / "bad" / "failed.json").read_text())["attempts"] == 2
     assert rows["good-0"]["status"] == rows["good-10"]["status"] == "done"
     stamp = (tmp_path / "good-0" / "summary.json").stat().st_mtime_ns
+    sizes, pool = [], sweeps.local_executor
+    monkeypatch.setattr(sweeps, "local_executor", lambda workers=None, threads=None: sizes.append(workers) or pool(workers))
     again = sweep(cases, tmp_path, workers=2, retries=0, progress=False)
+    assert sizes == [1], "the rerun's pool is sized on the one case left, which gets all the cores"
     rows = {r["case"]: r for r in again.rows}
     assert rows["good-0"]["attempts"] == rows["good-10"]["attempts"] == 0, "finished cases are skipped"
     assert (tmp_path / "good-0" / "summary.json").stat().st_mtime_ns == stamp
@@ -126,6 +130,7 @@ def test_a_process_pool_that_forks_is_refused_before_any_work(tmp_path, monkeypa
 def test_a_case_s_folder_names_the_cutter_only_where_it_is_not_the_paper_s():
     assert case_name(Case(scale=0.2)) == case_name(Case(scale=0.2, depth="3mm", tip_angle=60)) == \
         "black-0MPa-1mps-scale0.2-20mm-seed1"
+    assert case_name(Case(scale=0.3, depth="4.5mm")) == case_name(Case(scale=0.3))  # 0.0045000000000000005 m
     assert case_name(Case(scale=0.2, depth="5mm", tip_angle=50, inclination=40, tool_friction=0.3)) == \
         "black-0MPa-1mps-scale0.2-20mm-seed1-depth5mm-tip50deg-incl40deg-mu0.3"
 

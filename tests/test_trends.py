@@ -88,9 +88,9 @@ def test_a_sweep_s_lines_are_the_rocks_and_what_else_varies_averaged_over_the_se
     means = {(m["rock"], m["ambient_pressure_pa"]): m for m in means}
     # Only the speed varies besides the rock, the pressure and the seed (the threads too, which
     # change no number).
-    assert set(means) == {(f"{rock}, speed {speed:g}", p) for rock in ("black", "white") for speed in (0.5, 1.0)
+    assert set(means) == {(f"{rock}, speed {speed:g} m/s", p) for rock in ("black", "white") for speed in (0.5, 1.0)
                           for p in (0.0, 10e6)}
-    m = means[("white, speed 0.5", 10e6)]
+    m = means[("white, speed 0.5 m/s", 10e6)]
     assert m["mean_force_n_per_m"] == 1e3 * (1.5 + 10 + 5) + 1 and m["seeds"] == [1, 2]
     assert m["mean_force_n_per_m_std"] == pytest.approx(1e3 / 2 ** 0.5)
 
@@ -123,3 +123,23 @@ def test_a_sweep_of_seeds_alone_has_no_trend_and_its_figures_go_when_rerun_so(tm
     assert [p.name for p in trend_figures(depths, tmp_path)][1] == "force_vs_depth.png"
     assert sorted(p.name for p in tmp_path.iterdir()) == \
         ["crack_ratio_vs_depth.png", "force_vs_depth.png", "mine.png", "specific_energy_vs_depth.png"]
+
+
+def test_a_sweep_of_the_scale_alone_runs_along_the_scale_in_one_line_though_depth_and_distance_follow_it():
+    rows = [swept(Case(rock="black", scale=s, dry=True), s * 10) for s in (0.1, 0.2, 0.4)]
+    axis, means = along_what_varies(rows)
+    assert axis.name == "scale" and [m["scale"] for m in means] == [0.1, 0.2, 0.4]
+    assert {m["rock"] for m in means} == {"black"}
+    # A depth of its own, the same at every scale: still the scale's line, the depth not told apart.
+    rows = [swept(Case(rock="black", scale=s, depth="1mm"), 1.0) for s in (0.1, 0.2)]
+    assert along_what_varies(rows)[0].name == "scale" and {m["rock"] for m in along_what_varies(rows)[1]} == {"black"}
+
+
+def test_a_line_names_what_else_varies_in_its_unit_and_an_old_summary_s_missing_values_are_none():
+    rows = [swept(small(p, speed=v, depth=d), 1.0) for p in (0.0, 10e6) for v in (0.5, 2.0) for d in ("1mm", "2mm")]
+    lines = {m["rock"] for m in along_what_varies(rows)[1]}
+    assert lines == {f"black, speed {v:g} m/s, depth {d:g} mm" for v in (0.5, 2.0) for d in (1, 2)}
+    old = swept(small(0.0), 1.0)
+    del old["fragment_area_d50_m2"]  # saved before the value was in a summary
+    means = along_what_varies([old, swept(small(10e6), 2.0)])[1]
+    assert [m["fragment_area_d50_m2"] for m in means] == [None, 2.0] and [m["mean_force_n_per_m"] for m in means] == [1.0, 2.0]

@@ -226,3 +226,16 @@ def test_quantities_typed_as_text_are_taken_with_their_units_and_kept_as_numbers
         sd.LinearContact(modulus="20mPa")
     with pytest.raises(ValueError, match=r"^r_min: expected a number in m or one with a unit"):
         dataclasses.replace(sd.BLACK, r_min="half a millimetre")
+
+
+def test_a_case_keeps_python_ints_and_the_lab_values_confining_stresses_are_checked_before_packing(monkeypatch):
+    import json
+
+    case = sd.Case(seed=np.int64(3), threads=np.int64(2))
+    assert type(case.seed) is int and type(case.threads) is int
+    json.dumps(case.__dict__)  # case.json holds it
+    from smsdem.calibrate import lab_values
+
+    monkeypatch.setattr("smsdem.specimen.Specimen.pack", lambda *a, **k: pytest.fail("a specimen was packed"))
+    with pytest.raises(ValueError, match=r"^confining: 2 Pa is implausibly small for a confining stress"):
+        lab_values(sd.BLACK, confining=("2MPa", "2"))

@@ -115,6 +115,7 @@ def _scaled(rock: Rock, stiffness: float, strength: float, tension: float, bond_
     phi_b = b.friction_angle if bond_friction_angle is None else bond_friction_angle
     return dataclasses.replace(
         rock,
+        macro={},  # not measured yet: the start's values are not this rock's
         contact=dataclasses.replace(c, modulus=c.modulus * stiffness),
         bond=dataclasses.replace(b, modulus=b.modulus * stiffness, tensile_strength=b.tensile_strength * strength * tension,
                                  cohesion=b.cohesion * strength, friction_angle=phi_b),
@@ -164,6 +165,8 @@ def _peaks(rock: Rock, specimen: Specimen, platen_speed: float | None, confining
 
 #: The values of each lab test that a trial averages over its specimens.
 _AVERAGED = ("ucs_pa", "young_modulus_pa", "tensile_strength_pa")
+#: What a calibrated rock keeps of its trial's values as its Rock.macro.
+MACRO = (*_AVERAGED, "friction_angle_deg", "cohesion_pa", "envelope_cohesion_pa")
 
 
 def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining, executor) -> dict:
@@ -217,6 +220,7 @@ def lab_values(rock: Rock, *, seeds=(0, 1, 2), disk_seeds=None, width: float = 0
     run side by side, on threads here (one a core) or on `executor` (a process pool that forks its
     workers is refused, see smsdem.sweeps.as_executor)."""
     executor = None if executor is None else as_executor(executor)
+    confining = [check.pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in confining]
     seeds = list(seeds)
     if disk_seeds is None:
         disk_seeds = range(seeds[0], seeds[0] + DISKS_PER_SPECIMEN * len(seeds))
@@ -321,7 +325,8 @@ def calibrate(
         message += (f"; the tension factor was held at {factors['tension']:.3g}: T/UCS responds to it by only {response:.2f} "
                     f"(d ln(T/UCS) / d ln(bond tensile strength)), so the bond tensile strength does not set T/UCS here; "
                     f"the packing's structure does: the bond gap (Rock.bond_gap, m; a wider one raises UCS/T)")
-    rock = dataclasses.replace(rock, name=name or f"{start.name}, calibrated")
+    macro = {k: v for k, v in got.items() if k in MACRO}
+    rock = dataclasses.replace(rock, name=name or f"{start.name}, calibrated", macro=macro)
     return Calibration(rock=rock, achieved=got, errors=errors, trials=history, message=message)
 
 

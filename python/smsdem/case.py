@@ -30,7 +30,7 @@ _UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "dept
           "permeability": "m^2"}
 
 
-def _same(a, b) -> bool:
+def same_value(a, b) -> bool:
     """Case values equal, floats to the 12 digits a default distance is rounded to (it was saved
     unrounded before)."""
     if isinstance(a, float) and isinstance(b, float):
@@ -143,7 +143,11 @@ class Case:
                              f"{MIN_SPAN_RADII * r_max / PAPER_HEIGHT:.3g}")
         check_depth("depth", self.depth, PAPER_HEIGHT * self.scale)
         set_(self, "tool_friction", check.non_negative("tool_friction", self.tool_friction, "-"))
-        cutter = self.cutter()  # its angles checked (Cutter's messages name them cutter.tip_angle, cutter.inclination)
+        try:
+            cutter = self.cutter()
+        except ValueError as e:
+            # Cutter's messages name its fields (cutter.tip_angle); this case's are tip_angle, ...
+            raise ValueError(str(e).replace("cutter.", "")) from None
         set_(self, "tip_angle", cutter.tip_angle)
         set_(self, "inclination", cutter.inclination)
         # The block's left face is at x = 0 and the tip starts one largest radius clear of it.
@@ -159,8 +163,10 @@ class Case:
         if self.dry and self.pressure != 0:
             raise ValueError(f"pressure: {self.pressure:g} Pa acts on the rock only through its pore water, and a dry "
                              "case has none; give pressure 0 or leave out dry")
-        check.whole("seed", self.seed, minimum=0)
-        if self.threads is not None and check.whole("threads", self.threads, what=", or None for all cores") > MAX_THREADS:
+        set_(self, "seed", check.whole("seed", self.seed, minimum=0))  # an int, not numpy's: case.json holds it
+        if self.threads is not None:
+            set_(self, "threads", check.whole("threads", self.threads, what=", or None for all cores"))
+        if self.threads is not None and self.threads > MAX_THREADS:
             # The core refuses it too, but only once the packing starts.
             raise ValueError(f"threads: {self.threads} is more than {MAX_THREADS}: each is an operating-system thread")
 
@@ -268,7 +274,7 @@ class Case:
             return
         before = asdict(Case.from_mapping(json.loads(path.read_text())))
         changed = [f"{k} {before[k]!r} there, {v!r} here" for k, v in asdict(self).items()
-                   if k != "threads" and not _same(before[k], v)]
+                   if k != "threads" and not same_value(before[k], v)]
         if changed:
             raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it "
                              f"was (smsdem cut --resume {out}) or run this case into another folder")

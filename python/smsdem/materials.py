@@ -203,7 +203,10 @@ class Rock:
         What the rock achieved in the virtual lab tests, for a calibrated preset (else empty): keys
         ucs_pa, tensile_strength_pa, young_modulus_pa (Pa); friction_angle_deg (degrees, the slope
         of the biaxial peaks); cohesion_pa (Pa, from the UCS and that slope, as the paper's Table 2
-        derives its c); envelope_cohesion_pa (Pa, from the biaxial peaks' intercept).
+        derives its c); envelope_cohesion_pa (Pa, from the biaxial peaks' intercept). They are
+        the values of these micro parameters: `dataclasses.replace` keeps them, so a rock made from
+        a preset with other micro parameters should give macro={} (or its own measured values,
+        smsdem.calibrate.lab_values); a calibration's rock carries what its best trial measured.
     """
 
     name: str

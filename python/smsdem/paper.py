@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, plot, theory, trends
+from . import _validate as check
 from .case import PAPER_DEPTH, Case
 from .materials import BLACK, ROCKS
 from .result import Result
@@ -40,6 +41,7 @@ def run_study(scale: float, out, *, seeds=(1,), threads: int | None = None, prog
     progress saved, so running it again goes on where it stopped."""
     out = Path(out)
     seeds = check_seeds(seeds)
+    scale = _scale(scale)
     cases = {_folder(rock, p, seed, len(seeds) > 1): Case(rock=rock, pressure=p * 1e6, scale=scale, seed=seed, threads=threads,
                                                           backend=backend)
              for seed in seeds for rock in ROCK_NAMES for p in PRESSURES_MPA}
@@ -53,6 +55,10 @@ def run_study(scale: float, out, *, seeds=(1,), threads: int | None = None, prog
         s = Result.load(out / name).summary()
         rows.append({"rock": case.rock, "ambient_pressure_pa": case.pressure, "seed": case.seed, "folder": name, **s})
     return rows
+
+
+def _scale(scale) -> float:
+    return check.in_range("scale", scale, 0.0, 1.0, "-", lo_open=True, hi_open=False)
 
 
 def check_seeds(seeds) -> list[int]:
@@ -283,7 +289,7 @@ def study(scale: float, out, *, seeds=(1,), threads: int | None = None, progress
     `seeds` the packing seeds (several give the report's means and spread); `backend` is where the
     pore-pressure passes run ("auto", "cpu", "gpu"); `executor` and `workers` where the cases run
     (see run_study)."""
-    begun = time.perf_counter()
+    begun, scale = time.perf_counter(), _scale(scale)
     rows = run_study(scale, out, seeds=seeds, threads=threads, progress=progress, backend=backend, executor=executor,
                      workers=workers)
     return write_report(rows, scale, out, time.perf_counter() - begun, reference)

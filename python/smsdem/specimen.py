@@ -89,6 +89,7 @@ def pack_polygon(
     stages = check.whole("stages", stages)
     steps_per_stage = check.whole("steps_per_stage", steps_per_stage)
     seed = check.whole("seed", seed, minimum=0)
+    max_overlap = check.positive("max_overlap", max_overlap, "-")
     mean_area = np.pi * (hi**3 - lo**3) / (3 * (hi - lo)) if hi > lo else np.pi * lo**2
     n = int(round(phi * _polygon_area(outline) / mean_area))
     if n > MAX_PACKED:
@@ -153,6 +154,8 @@ def eliminate_floaters(x, r, outline, gap: float, r_max: float, *, max_overlap: 
     Particles still floating after `rounds` rounds are removed. Returns (positions, radii)."""
     from . import _core
 
+    gap, r_max = check.non_negative("gap", gap, "m"), check.positive("r_max", r_max, "m")
+    max_overlap = check.positive("max_overlap", max_overlap, "-")
     x, r = np.array(x, dtype=float), np.array(r, dtype=float)
     for _ in range(rounds):
         floaters = np.flatnonzero(contact_counts(x, r, outline, gap) < 3)

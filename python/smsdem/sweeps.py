@@ -22,7 +22,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .case import Case, finished
+from .case import Case, finished, same_value
 from .errors import show_warning
 from .io import write_json
 
@@ -39,10 +39,10 @@ def case_name(case: Case) -> str:
     name = (f"{case.rock}-{case.pressure / 1e6:g}MPa-{case.speed:g}mps-scale{case.scale:g}-"
             f"{case.distance * 1e3:g}mm-seed{case.seed}")
     default = Case.__dataclass_fields__
-    if case.depth != case.paper_depth:
+    if not same_value(case.depth, case.paper_depth):  # "4.5mm" is 0.0045000000000000005 m
         name += f"-depth{case.depth * 1e3:g}mm"
     for key, tag, unit in (("tip_angle", "tip", "deg"), ("inclination", "incl", "deg"), ("tool_friction", "mu", "")):
-        if getattr(case, key) != default[key].default:
+        if not same_value(getattr(case, key), default[key].default):
             name += f"-{tag}{getattr(case, key):g}{unit}"
     if case.permeability is not None:
         name += f"-k{case.permeability:g}"
@@ -238,9 +238,8 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     out.mkdir(parents=True, exist_ok=True)
     own = executor is None
     inline = own and workers == 1
-    if own and not inline:
-        workers = min(workers or os.cpu_count() or 1, len(todo))
-    pool = [InProcess() if inline else local_executor(workers) if own else as_executor(executor)]
+    given = None if own else as_executor(executor)
+    pool: list[cf.Executor] = []
     rows: dict[str, dict] = {}
     attempts = dict.fromkeys(todo, 0)
     running = {}
@@ -277,6 +276,10 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
             else:
                 (out / name / FAILURE).unlink(missing_ok=True)
                 pending.append(name)
+        if own and not inline:
+            # Sized on what is left to run, so that each case of a rerun gets its share of the cores.
+            workers = min(workers or os.cpu_count() or 1, max(1, len(pending)))
+        pool.append(InProcess() if inline else local_executor(workers) if own else given)
         # In this process one case at a time, so that a Ctrl-C stops before the next one starts;
         # an executor queues them all itself.
         limit = 1 if inline else len(pending)
@@ -299,9 +302,14 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
                     write_json(out / name / FAILURE, {"error": error, "attempts": attempts[name]})
                     record(name, "failed", error=error)
     finally:
-        if own:
+        if own and pool:
             pool[0].shutdown(wait=True, cancel_futures=True)
     ordered = [rows[k] for k in todo if k in rows]
-    drawn = trend_figures(ordered, out / FIGURES) if figures else []
+    try:
+        drawn = trend_figures(ordered, out / FIGURES) if figures else []
+    except Exception as e:  # derived from sweep.csv, which holds every case: a figure never costs the sweep
+        warnings.warn(f"the trend figures could not be drawn ({type(e).__name__}: {e}); sweep.csv holds every case",
+                      RuntimeWarning, stacklevel=2)
+        drawn = []
     return SweepResult(rows=ordered, table=out / TABLE, failed=[r["case"] for r in ordered if r["status"] == "failed"],
                        figures=drawn)

@@ -36,9 +36,15 @@ def for_cut(macro: dict, depth: float, rake_angle: float, tool_friction: float) 
     """Both formulas for a cut `depth` (m) deep by a wedge of `rake_angle` (degrees) and Coulomb
     `tool_friction` (dimensionless; psi = atan of it) in a rock whose lab values are `macro`
     (smsdem.Rock.macro: cohesion_pa, friction_angle_deg, tensile_strength_pa): N/m, the dry
-    rock's; None for a rock without them. The pore pressure is in neither formula."""
-    if not {"cohesion_pa", "friction_angle_deg", "tensile_strength_pa"} <= set(macro):
+    rock's; None for a rock without them, or where the tool lies outside either formula (its chip
+    angle theta, or phi - alpha + psi, at 90 degrees or more, |psi - alpha| as well). The pore
+    pressure is in neither formula."""
+    keys = ("cohesion_pa", "friction_angle_deg", "tensile_strength_pa")
+    if not all(math.isfinite(macro.get(k, math.nan)) for k in keys):
         return None
+    c, phi, tensile = (macro[k] for k in keys)
     psi = math.degrees(math.atan(tool_friction))
-    return {"nishimatsu": nishimatsu(macro["cohesion_pa"], macro["friction_angle_deg"], depth, rake_angle, psi),
-            "evans": evans(macro["tensile_strength_pa"], depth, rake_angle, psi)}
+    theta = 0.5 * (90.0 - rake_angle) + psi
+    if max(theta, phi - rake_angle + psi, abs(psi - rake_angle)) >= 90.0:
+        return None
+    return {"nishimatsu": nishimatsu(c, phi, depth, rake_angle, psi), "evans": evans(tensile, depth, rake_angle, psi)}

@@ -1,7 +1,7 @@
 """Trend figures: what a set of cuts gives against the parameter they vary (the paper's Figs. 14,
 16 and 19 against the water pressure; a sweep's against its cutting depth, speed, rake angle, ...),
 one line per rock and value of whatever else varies, with error bars of the spread over packing
-seeds where the rows carry it (`<key>_std`, as smsdem.sweeps.mean_rows makes them)."""
+seeds where the rows carry it (`<key>_std`, as `mean_rows` makes them)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from .case import Case
+from .case import PAPER_DEPTH, PAPER_DISTANCE, Case, same_value
 from .materials import SEAWATER
 from .plot import _TAB20, KN, MPA, _figure, _save, fit_label, fit_line
 
@@ -47,8 +47,11 @@ SWEEP_AXES = {
     "scale": Axis("scale", "scale", "geometry scale"),
 }
 #: The case fields that change its numbers (not the threads, not the snapshots' spacing): those
-#: the trend figures tell apart.
-_CASE_FIELDS = set(Case.__dataclass_fields__) - {"threads", "snapshot_interval"}
+#: the trend figures tell apart, in Case's order.
+_CASE_FIELDS = [k for k in Case.__dataclass_fields__ if k not in ("threads", "snapshot_interval")]
+#: How a line's label shows a case field: its unit and the factor to it from SI.
+_SHOWN = {"pressure": ("MPa", MPA), "depth": ("mm", 1e3), "distance": ("mm", 1e3), "speed": ("m/s", 1.0),
+          "tip_angle": ("deg", 1.0), "inclination": ("deg", 1.0), "permeability": ("m^2", 1.0)}
 
 #: The summary values averaged over packing seeds in the trend figures and the paper's report.
 AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "cracks_tensile", "cracks_shear",
@@ -66,7 +69,7 @@ def mean_rows(rows, x: str = "ambient_pressure_pa") -> list[dict]:
     for (rock, value), group in groups.items():
         row = {"rock": rock, x: value, "seeds": [r.get("seed") for r in group], "folder": group[0]["folder"]}
         for key in AVERAGED:
-            values = [r[key] for r in group]
+            values = [r.get(key) for r in group]  # a summary saved before a value was added has none
             missing = any(v is None for v in values)
             row[key] = None if missing else float(np.mean(values))
             row[f"{key}_std"] = None if missing or len(values) < 2 else float(np.std(values, ddof=1))
@@ -82,22 +85,43 @@ def _along(r: dict) -> dict:
             "permeability_m2": SEAWATER.permeability if r["permeability"] is None else r["permeability"]}
 
 
+def _identity(r: dict) -> dict:
+    """What tells a sweep row's case apart, by case field: floats to 12 digits (text), and a depth
+    and distance that follow the scale (the defaults) as "the scale's", so that a sweep of the
+    scale varies the scale alone."""
+    out = {k: f"{r[k]:.12g}" if isinstance(r[k], float) else repr(r[k]) for k in _CASE_FIELDS}
+    for key, paper in (("depth", PAPER_DEPTH), ("distance", PAPER_DISTANCE)):
+        if same_value(r[key], float(f"{paper * r['scale']:.12g}")):
+            out[key] = "the scale's"
+    return out
+
+
+def _shown(key: str, value) -> str:
+    """A case field in a line's label, e.g. "speed 0.5 m/s", "depth 3 mm"."""
+    if key == "permeability" and value is None:
+        value = SEAWATER.permeability
+    if key in _SHOWN and isinstance(value, float):
+        unit, factor = _SHOWN[key]
+        return f"{key} {value * factor:g} {unit}"
+    return f"{key} {value:g}" if isinstance(value, float) else f"{key} {value}"
+
+
 def along_what_varies(rows) -> tuple[Axis | None, list[dict]]:
-    """The axis of a sweep's trends and its finished cases (`rows` of sweep.csv, as dicts) as means
-    over their packing seeds, one row per line and value along it. The axis is the first of
-    SWEEP_AXES whose field the finished cases vary (None if none does: no rows); the line ("rock"
-    of each row) is the rock and every other field they vary besides the seed, e.g. "black, speed 0.5"."""
+    """The axis of a sweep's trends and its finished cases (SweepResult.rows: the parameters of
+    each case as Case holds them) as means over their packing seeds, one row per line and value
+    along it. The axis is the first of SWEEP_AXES whose field the finished cases vary (None if
+    none does: no rows); the line ("rock" of each row) is the rock and every other field they vary
+    besides the seed, e.g. "black, speed 0.5 m/s"."""
     done = [r for r in rows if r["status"] == "done"]
-    if not done:
-        return None, []
-    varies = [k for k in done[0] if k in _CASE_FIELDS and len({repr(r[k]) for r in done}) > 1]
+    identities = [_identity(r) for r in done]
+    varies = [k for k in _CASE_FIELDS if len({i[k] for i in identities}) > 1]
     field = next((k for k in SWEEP_AXES if k in varies), None)
     if field is None:
         return None, []
     axis, apart = SWEEP_AXES[field], [k for k in varies if k not in {"rock", "seed", field}]
 
     def line(r):
-        return ", ".join([str(r["rock"]), *(f"{k} {r[k]:g}" if isinstance(r[k], float) else f"{k} {r[k]}" for k in apart)])
+        return ", ".join([str(r["rock"]), *(_shown(k, r[k]) for k in apart)])
 
     return axis, mean_rows([{**r, **_along(r), "rock": line(r), "folder": r["case"]} for r in done], axis.key)
 

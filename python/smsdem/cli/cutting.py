@@ -125,6 +125,10 @@ def _paper(args) -> int:
     return 0
 
 
+def _add_threads(parser) -> None:
+    parser.add_argument("--threads", type=int, help="worker threads (default all cores; one for a block under 1,300 particles)")
+
+
 def _add_folder(parser, out: str, **resume) -> None:
     """A single run's folder options: --out (its help `out`), --resume (`resume` its argparse
     keywords), --overwrite and --checkpoint-every."""
@@ -149,7 +153,7 @@ def add_cutting(commands) -> None:
     cut.add_argument("--tool-friction", type=float, help="Coulomb friction between the tool and the rock (default 0.5)")
     cut.add_argument("--seed", type=int, help="packing seed (default 1)")
     cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 100mD (default the paper's 1e-15 m^2)")
-    cut.add_argument("--threads", type=int, help="worker threads (default all cores; one for a block under 1,300 particles)")
+    _add_threads(cut)
     cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
     cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone, at 0 MPa")
     _add_folder(cut, "result folder (default runs/cut)",
@@ -162,7 +166,8 @@ def add_cutting(commands) -> None:
                                           "black rock at 0 Pa, 1 m/s, scale 1 (the paper's 300 x 120 mm block, about an "
                                           "hour a run), seed 1. Values take SI numbers or unit strings: pressure = \"30MPa\".")
     run.add_argument("case", help="the case file")
-    run.add_argument("--scale", help="shrink the block and depth by this (keeps the particle sizes); 1 = the paper")
+    run.add_argument("--scale", help="shrink the block by this (keeps the particle sizes), and the depth and distance "
+                                     "unless the file gives them; 1 = the paper")
     _add_folder(run, "result folder (default runs/<the case file's name>, as a sweep's)",
                 action="store_true", help="go on from the last checkpoint in the result folder")
     run.set_defaults(run=_run)
@@ -175,7 +180,7 @@ def add_cutting(commands) -> None:
     paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md (default runs/paper)")
     paper.add_argument("--seeds", default="1", help="packing seeds, comma-separated (default 1); several give the "
                                                     "report's means over seeds and their spread")
-    paper.add_argument("--threads", type=int, help="worker threads (default all cores; one for a block under 1,300 particles)")
+    _add_threads(paper)
     paper.add_argument("--backend", choices=BACKENDS, default="auto", help="where the pore-pressure passes run (default auto)")
     paper.add_argument("--quiet", action="store_true", help="no progress bars")
     paper.add_argument("--reference", help="folder of a full-geometry black run at 0 MPa (benchmarks/cutting.py) "
@@ -190,8 +195,7 @@ def add_cutting(commands) -> None:
                                             "combination is a case), [[case]] tables, optional out = DIR.")
     sweep.add_argument("file", help="the sweep file")
     sweep.add_argument("--out", help="folder for the cases and sweep.csv (default: the file's out, else runs/<file name>)")
-    sweep.add_argument("--workers", type=int, help="local processes (default the core count)")
-    sweep.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://10.0.0.5:8786; overrides --workers")
+    add_workers(sweep, "the cases side by side", default=None, told="the core count")
     sweep.add_argument("--retries", type=int, default=1, help="further tries of a failing case (default 1)")
     sweep.add_argument("--quiet", action="store_true", help="no line per case")
     sweep.set_defaults(run=_sweep)
