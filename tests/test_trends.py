@@ -99,6 +99,9 @@ def test_a_sweep_s_lines_are_the_rocks_and_what_else_varies_averaged_over_the_se
     ("depth", (0.5e-3, 1e-3), "depth", "depth_m", (0.5e-3, 1e-3)),
     ("inclination", (40.0, 45.0), "rake_angle", "rake_angle_deg", (20.0, 15.0)),  # 90 - inclination - 60 / 2
     ("permeability", (None, 1e-13), "permeability", "permeability_m2", (1e-15, 1e-13)),  # None: SEAWATER's
+    ("speed", (0.5, 2.0), "speed", "speed_m_per_s", (0.5, 2.0)),
+    ("tip_angle", (50.0, 70.0), "tip_angle", "tip_angle_deg", (50.0, 70.0)),
+    ("tool_friction", (0.0, 0.5), "tool_friction", "tool_friction", (0.0, 0.5)),
 ])
 def test_at_one_pressure_a_sweep_s_trends_run_along_what_it_varies(field, values, name, key, along):
     rows = [swept(dataclasses.replace(small(10e6), **{field: v}), float(k)) for k, v in enumerate(values)]
