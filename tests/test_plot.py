@@ -107,6 +107,12 @@ def test_titles_legends_and_units():
     assert fh.get_ylabel() == "force (kN/m)" and fh.get_xlabel() == "cut distance (mm)"
     # Force lines are in kN/m: the saw-tooth tops out just under 1.5 kN/m.
     assert fh.get_lines()[0].get_ydata().max() == pytest.approx(1.5, abs=0.02)
+    # Cutting theory for the tool: in the legend, its values; the axis stays the forces'.
+    r.case["cutting_theory_n_per_m"] = {"nishimatsu": 1.2e3, "evans": 40e3}
+    fh = plot.force_history(r).axes[0]
+    texts = [t.get_text() for t in fh.get_legend().get_texts()]
+    assert "Nishimatsu, dry rock 1.20 kN/m" in texts and "Evans, dry rock 40.00 kN/m" in texts
+    assert fh.get_ylim()[1] < 2.0
 
 
 @pytest.mark.parametrize("figure", [plot.force_history, plot.cumulative_cracks])

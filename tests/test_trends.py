@@ -146,3 +146,14 @@ def test_a_line_names_what_else_varies_in_its_unit_and_an_old_summary_s_missing_
     del old["fragment_area_d50_m2"]  # saved before the value was in a summary
     means = along_what_varies([old, swept(small(10e6), 2.0)])[1]
     assert [m["fragment_area_d50_m2"] for m in means] == [None, 2.0] and [m["mean_force_n_per_m"] for m in means] == [1.0, 2.0]
+
+
+def test_cutting_theory_lines_leave_the_axis_to_the_forces():
+    rows = [swept(small(10e6, depth=d), d * 1e6) for d in (1e-3, 2e-3)]  # 1 and 2 kN/m
+    for r, d in zip(rows, (1e-3, 2e-3)):
+        r["theory_nishimatsu_n_per_m"], r["theory_evans_n_per_m"] = 1.5e6 * d, 100e6 * d
+    axis, means = along_what_varies(rows)
+    ax = trends.force_trend_figure(means, axis).axes[0]
+    theory = {line.get_label(): line.get_ydata() for line in ax.get_lines() if "(dry)" in line.get_label()}
+    assert theory["black, Nishimatsu (dry)"] == pytest.approx([1.5, 3.0]) and theory["black, Evans (dry)"] == pytest.approx([100, 200])
+    assert ax.get_ylim()[1] < 10, "Evans's 100-200 kN/m do not squash the forces"

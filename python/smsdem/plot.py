@@ -146,8 +146,10 @@ def fit_label(a: float, b: float) -> str:
 
 def force_history(r) -> Figure:
     """Fx and Fy on the tool (kN/m) against cut distance (mm), Fx peaks marked, mean force and mean
-    peak force as dashed lines (paper Figs. 11 and 15), and a dotted one where the engaged cut they
-    average begins. Fx > 0 opposes the tool's advance."""
+    peak force as dashed lines (paper Figs. 11 and 15), a dotted one where the engaged cut they
+    average begins, and grey dotted ones at Nishimatsu's and Evans's peak force for the tool in
+    the dry rock where the case holds them (their values in the legend: the axis is the forces',
+    and Evans's, with the tool's friction, may lie far above). Fx > 0 opposes the tool's advance."""
     fig, ax = _figure()
     d = np.asarray(r.distance) * MM
     f = np.asarray(r.tool_force) * KN
@@ -162,6 +164,10 @@ def force_history(r) -> Figure:
     if np.isfinite(r.mean_peak_force):
         ax.axhline(r.mean_peak_force * KN, color="tab:red", ls="--", lw=1,
                    label=f"mean peak {r.mean_peak_force * KN:.2f} kN/m")
+    forces = ax.get_ylim()
+    for name, force in (r.case.get("cutting_theory_n_per_m") or {}).items():
+        ax.axhline(force * KN, color="0.5", ls=":", lw=1, label=f"{name.capitalize()}, dry rock {force * KN:.2f} kN/m")
+    ax.set_ylim(forces)
     ax.set_xlabel("cut distance (mm)")
     ax.set_ylabel("force (kN/m)")
     ax.set_title(_title(r, "Cutting force"))

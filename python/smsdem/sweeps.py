@@ -159,6 +159,9 @@ def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict
     # One cell: what the run warned of, sentence after sentence (the CSV has no lists).
     summary["warnings"] = " ".join(summary.get("warnings", []))
     numbers = {k: v for k, v in summary.items() if isinstance(v, (int, float, str, bool)) or v is None}
+    # Cutting theory for the case's tool in the dry rock, beside the forces (a column each).
+    theory = (summary.get("case") or {}).get("cutting_theory_n_per_m") or {}
+    numbers.update({f"theory_{k}_n_per_m": theory.get(k) for k in ("nishimatsu", "evans")} if summary else {})
     return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case), **numbers}
 
 

@@ -55,7 +55,8 @@ _SHOWN = {"pressure": ("MPa", MPA), "depth": ("mm", 1e3), "distance": ("mm", 1e3
 
 #: The summary values averaged over packing seeds in the trend figures and the paper's report.
 AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "cracks_tensile", "cracks_shear",
-            "tensile_shear_ratio", "fragments", "fragments_of_one_grain", "fragment_area_d50_m2")
+            "tensile_shear_ratio", "fragments", "fragments_of_one_grain", "fragment_area_d50_m2",
+            "theory_nishimatsu_n_per_m", "theory_evans_n_per_m")
 
 
 def mean_rows(rows, x: str = "ambient_pressure_pa") -> list[dict]:
@@ -180,9 +181,12 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
     """Mean force and mean peak force (kN/m) against `x` per rock, each with a dashed
     least-squares line whose equation "y = a x + b" is its legend entry (paper Fig. 16; none on a
     logarithmic axis); error bars of one standard deviation over the packing seeds where the rows
-    carry them."""
+    carry them; and, where they carry cutting theory for their tool in the dry rock
+    (theory_nishimatsu_n_per_m, theory_evans_n_per_m), those as dotted lines in each line's colour,
+    left out of the axis' range (Evans's, with the tool's friction, may lie far above the forces)."""
     fig, ax = _axes("Cutting force", "force (kN/m)", x)
-    for k, (rock, rs) in enumerate(_by_line(rows, x).items()):
+    lines = _by_line(rows, x)
+    for k, (rock, rs) in enumerate(lines.items()):
         p = _column(rs, x.key, x.scale)
         for key, name, marker, shade in (("mean_force_n_per_m", "mean force", "o", 0),
                                          ("mean_peak_force_n_per_m", "mean peak force", "s", 1)):
@@ -193,6 +197,14 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
             if np.isfinite(a) and not x.log:
                 xs = np.array([np.nanmin(p), np.nanmax(p)])
                 ax.plot(xs, a * xs + b, "--", color=colour, lw=1, label=fit_label(a, b))
+    forces = ax.get_ylim()
+    for k, (rock, rs) in enumerate(lines.items()):
+        for name, style in (("nishimatsu", ":"), ("evans", "-.")):
+            theory = _column(rs, f"theory_{name}_n_per_m", KN)
+            if np.isfinite(theory).any():
+                ax.plot(_column(rs, x.key, x.scale), theory, style, color=_TAB20[(2 * k) % len(_TAB20)], lw=1,
+                        label=f"{rock}, {name.capitalize()} (dry)")
+    ax.set_ylim(forces)
     _legend(fig, ax, fontsize=7)
     return fig
 
