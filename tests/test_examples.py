@@ -15,3 +15,10 @@ def test_cutting_smoke(tmp_path):
     forces = (tmp_path / "force_history.csv").read_text().splitlines()
     assert forces[0].startswith("time_s,distance_m,fx_n_per_m,fy_n_per_m") and len(forces) > 10
     assert (tmp_path / "snapshots.pvd").is_file() and (tmp_path / "figures" / "pore_pressure.png").is_file()
+
+
+def test_rake_angle_smoke(tmp_path):
+    out = subprocess.run([sys.executable, str(EXAMPLES / "rake_angle.py"), "--smoke", "--out", str(tmp_path)], check=True,
+                         capture_output=True, text=True).stdout
+    assert "rake deg" in out and (tmp_path / "sweep.csv").is_file()
+    assert (tmp_path / "figures" / "specific_energy_vs_rake_angle.png").is_file()
