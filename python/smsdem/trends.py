@@ -204,7 +204,7 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
             if np.isfinite(theory).any():
                 ax.plot(_column(rs, x.key, x.scale), theory, style, color=_TAB20[(2 * k) % len(_TAB20)], lw=1,
                         label=f"{rock}, {name.capitalize()} (dry)")
-    ax.set_ylim(forces)
+    ax.set_ylim(min(forces[0], 0.0), forces[1])  # from 0: the forces' size against the theory's
     _legend(fig, ax, fontsize=7)
     return fig
 
