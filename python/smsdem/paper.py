@@ -17,7 +17,7 @@ from . import _validate as check
 from .case import PAPER_DEPTH, Case
 from .materials import BLACK, ROCKS
 from .result import Result
-from .sweeps import sweep
+from .sweeps import sweep, theory_columns
 
 PRESSURES_MPA = (0, 10, 20, 30)
 ROCK_NAMES = ("black", "white")
@@ -53,7 +53,8 @@ def run_study(scale: float, out, *, seeds=(1,), threads: int | None = None, prog
     for name, case in cases.items():
         # Summarised again from the saved arrays, so a reused run is analysed as a new one would be.
         s = Result.load(out / name).summary()
-        rows.append({"rock": case.rock, "ambient_pressure_pa": case.pressure, "seed": case.seed, "folder": name, **s})
+        rows.append({"rock": case.rock, "ambient_pressure_pa": case.pressure, "seed": case.seed, "folder": name, **s,
+                     **theory_columns(s)})
     return rows
 
 

@@ -159,10 +159,15 @@ def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict
     # One cell: what the run warned of, sentence after sentence (the CSV has no lists).
     summary["warnings"] = " ".join(summary.get("warnings", []))
     numbers = {k: v for k, v in summary.items() if isinstance(v, (int, float, str, bool)) or v is None}
-    # Cutting theory for the case's tool in the dry rock, beside the forces (a column each).
-    theory = (summary.get("case") or {}).get("cutting_theory_n_per_m") or {}
-    numbers.update({f"theory_{k}_n_per_m": theory.get(k) for k in ("nishimatsu", "evans")} if summary else {})
+    numbers.update(theory_columns(summary) if summary else {})
     return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case), **numbers}
+
+
+def theory_columns(summary: dict) -> dict:
+    """Cutting theory for a run's tool in the dry rock (its case's cutting_theory_n_per_m), a
+    column each beside the forces: theory_nishimatsu_n_per_m, theory_evans_n_per_m (None without)."""
+    theory = (summary.get("case") or {}).get("cutting_theory_n_per_m") or {}
+    return {f"theory_{k}_n_per_m": theory.get(k) for k in ("nishimatsu", "evans")}
 
 
 def write_table(path: Path, rows: list[dict]) -> None:
