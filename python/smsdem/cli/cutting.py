@@ -194,7 +194,7 @@ def add_cutting(commands) -> None:
                                 description="A TOML file: [base] (fields every case shares), [product] (lists: every "
                                             "combination is a case), [[case]] tables, optional out = DIR.")
     sweep.add_argument("file", help="the sweep file")
-    sweep.add_argument("--out", help="folder for the cases and sweep.csv (default: the file's out, else runs/<file name>)")
+    sweep.add_argument("--out", help="folder for the cases, sweep.csv and figures/ (default: the file's out, else runs/<file name>)")
     add_workers(sweep, "the cases side by side", default=None, told="the core count")
     sweep.add_argument("--retries", type=int, default=1, help="further tries of a failing case (default 1)")
     sweep.add_argument("--quiet", action="store_true", help="no line per case")
