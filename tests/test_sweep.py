@@ -189,3 +189,10 @@ def test_a_calibration_on_the_cluster_gives_the_trials_it_gives_here(cluster):
     here = calibrate(sd.PAPER_BLACK, targets, **kw)
     there = calibrate(sd.PAPER_BLACK, targets, executor=cluster, **kw)
     assert there.trials == here.trials
+
+
+def test_a_sweep_asked_along_a_field_it_cannot_draw_is_refused_before_any_case_runs(tmp_path):
+    assert len(expand({"along": "depth", "product": {"depth": ["1mm", "2mm"]}})) == 2
+    with pytest.raises(ValueError, match="^along: one of pressure, depth"):
+        sweep([small(0.0)], tmp_path, along="rake", progress=False)
+    assert not (tmp_path / case_name(small(0.0))).exists()

@@ -157,3 +157,13 @@ def test_cutting_theory_lines_leave_the_axis_to_the_forces():
     theory = {line.get_label(): line.get_ydata() for line in ax.get_lines() if "(dry)" in line.get_label()}
     assert theory["black, Nishimatsu (dry)"] == pytest.approx([1.5, 3.0]) and theory["black, Evans (dry)"] == pytest.approx([100, 200])
     assert ax.get_ylim()[1] < 10, "Evans's 100-200 kN/m do not squash the forces"
+
+
+def test_a_sweep_s_trends_run_along_the_field_asked_for_and_a_field_not_varied_draws_none():
+    rows = [swept(small(p, depth=d), 1.0) for p in (0.0, 10e6) for d in ("1mm", "2mm")]
+    assert along_what_varies(rows)[0] == trends.PRESSURE
+    axis, means = along_what_varies(rows, along="depth")
+    assert axis.name == "depth" and {m["rock"] for m in means} == {"black, pressure 0 MPa", "black, pressure 10 MPa"}
+    assert along_what_varies(rows, along="speed") == (None, [])
+    with pytest.raises(ValueError, match=r"^along: one of pressure, depth, speed, inclination, .* got 'rake'"):
+        along_what_varies(rows, along="rake")

@@ -53,9 +53,9 @@ def expand(spec: dict) -> dict[str, Case]:
     """The cases of a sweep file's contents: `base` (fields every case shares), `product` (lists
     of values, every combination a case) and `case` (a list of explicit cases), each case the base
     updated with its own values."""
-    unknown = sorted(set(spec) - {"base", "product", "case", "out"})
+    unknown = sorted(set(spec) - {"base", "product", "case", "out", "along"})
     if unknown:
-        raise ValueError(f"sweep file: unknown keys {', '.join(unknown)} (known: base, product, case, out)")
+        raise ValueError(f"sweep file: unknown keys {', '.join(unknown)} (known: base, product, case, out, along)")
     base = dict(spec.get("base", {}))
     product = spec.get("product", {})
     for key, values in product.items():
@@ -122,14 +122,15 @@ class InProcess(cf.Executor):
         return future
 
 
-def trend_figures(rows, out_dir) -> list[Path]:
+def trend_figures(rows, out_dir, along: str | None = None) -> list[Path]:
     """The trend figures (the paper's Figs. 14, 16 and 19: the crack ratio, the forces and the
-    specific energy) of a sweep's finished cases against what they vary (trends.along_what_varies) into
-    `out_dir`; none when they vary nothing but the seed. Those an earlier run of the sweep drew
-    there against another axis are removed. Returns the paths written."""
+    specific energy) of a sweep's finished cases against `along` or what they vary
+    (trends.along_what_varies) into `out_dir`; none when they do not vary it, or nothing but the
+    seed. Those an earlier run of the sweep drew there against another axis are removed. Returns
+    the paths written."""
     from . import trends
 
-    axis, means = trends.along_what_varies(rows)
+    axis, means = trends.along_what_varies(rows, along)
     trends.remove(out_dir, [a for a in trends.SWEEP_AXES.values() if a != axis])
     return [] if axis is None else trends.draw(means, out_dir, axis)
 
@@ -216,12 +217,12 @@ def as_executor(executor):
 
 
 def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int = 1, progress: bool = True,
-          figures: bool = True) -> SweepResult:
+          figures: bool = True, along: str | None = None) -> SweepResult:
     """Run `cases` (smsdem.Case objects or mappings of their fields, e.g. {"rock": "white",
     "pressure": "30MPa"}; or a mapping of folder names to either) into `out`/<name>/ and collect
     one table, `out`/sweep.csv, and the trend figures against what the finished cases vary (the
-    pressure, else the depth, speed, rake angle, ...) in `out`/figures/ (`trend_figures`; not if
-    `figures` is False).
+    pressure, else the depth, speed, rake angle, ...; or the case field `along`, e.g. "depth") in
+    `out`/figures/ (`trend_figures`; not if `figures` is False).
 
     Parameters
     ----------
@@ -236,7 +237,10 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     progress : bool
         Print a line as each case ends.
     """
+    from .trends import check_along
+
     check.whole("retries", retries, minimum=0)
+    check_along(along)
     if workers is not None:
         check.whole("workers", workers)
     todo = named(cases)
@@ -314,7 +318,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
             pool[0].shutdown(wait=True, cancel_futures=True)
     ordered = [rows[k] for k in todo if k in rows]
     try:
-        drawn = trend_figures(ordered, out / FIGURES) if figures else []
+        drawn = trend_figures(ordered, out / FIGURES, along) if figures else []
     except Exception as e:  # derived from sweep.csv, which holds every case: a figure never costs the sweep
         warnings.warn(f"the trend figures could not be drawn ({type(e).__name__}: {e}); sweep.csv holds every case",
                       RuntimeWarning, stacklevel=2)

@@ -107,16 +107,26 @@ def _shown(key: str, value) -> str:
     return f"{key} {value:g}" if isinstance(value, float) else f"{key} {value}"
 
 
-def along_what_varies(rows) -> tuple[Axis | None, list[dict]]:
+def check_along(along: str | None) -> str | None:
+    """`along`, a key of SWEEP_AXES, or None (the first the cases vary)."""
+    if along is not None and along not in SWEEP_AXES:
+        raise ValueError(f"along: one of {', '.join(SWEEP_AXES)} (a case field), or none for the first the cases vary; "
+                         f"got {along!r}")
+    return along
+
+
+def along_what_varies(rows, along: str | None = None) -> tuple[Axis | None, list[dict]]:
     """The axis of a sweep's trends and its finished cases (SweepResult.rows: the parameters of
     each case as Case holds them) as means over their packing seeds, one row per line and value
-    along it. The axis is the first of SWEEP_AXES whose field the finished cases vary (None if
-    none does: no rows); the line ("rock" of each row) is the rock and every other field they vary
-    besides the seed, e.g. "black, speed 0.5 m/s"."""
+    along it. The axis is the case field `along` (a key of SWEEP_AXES) or, without it, the first of
+    SWEEP_AXES that the finished cases vary; None if they do not vary it (no rows). The line
+    ("rock" of each row) is the rock and every other field they vary besides the seed, e.g.
+    "black, speed 0.5 m/s"."""
+    along = check_along(along)
     done = [r for r in rows if r["status"] == "done"]
     identities = [_identity(r) for r in done]
     varies = [k for k in _CASE_FIELDS if len({i[k] for i in identities}) > 1]
-    field = next((k for k in SWEEP_AXES if k in varies), None)
+    field = next((k for k in SWEEP_AXES if k in varies and along in (None, k)), None)
     if field is None:
         return None, []
     axis, apart = SWEEP_AXES[field], [k for k in varies if k not in {"rock", "seed", field}]

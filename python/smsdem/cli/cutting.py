@@ -192,7 +192,9 @@ def add_cutting(commands) -> None:
     paper.set_defaults(run=_paper)
     sweep = commands.add_parser("sweep", help="run a sweep file: a product of parameter lists and/or a list of cases",
                                 description="A TOML file: [base] (fields every case shares), [product] (lists: every "
-                                            "combination is a case), [[case]] tables, optional out = DIR.")
+                                            "combination is a case), [[case]] tables, optional out = DIR and along = "
+                                            "FIELD (the trend figures' axis, e.g. \"depth\"; default the first of "
+                                            "pressure, depth, speed, inclination, ... that the cases vary).")
     sweep.add_argument("file", help="the sweep file")
     sweep.add_argument("--out", help="folder for the cases, sweep.csv and figures/ (default: the file's out, else runs/<file name>)")
     add_workers(sweep, "the cases side by side", default=None, told="the core count")
@@ -214,7 +216,8 @@ def _sweep(args) -> int:
     workers = workers_option(args, "sweep")
     try:
         with executor_for("sweep", args.scheduler) as executor:
-            result = sweep(cases, out, executor=executor, workers=workers, retries=args.retries, progress=not args.quiet)
+            result = sweep(cases, out, executor=executor, workers=workers, retries=args.retries, progress=not args.quiet,
+                           along=spec.get("along"))
     except KeyboardInterrupt:
         print(f"smsdem sweep: stopped; the same command goes on from {out}", file=sys.stderr)
         return 130
