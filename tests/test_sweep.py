@@ -161,8 +161,16 @@ def test_the_sweep_command_runs_a_sweep_file_and_goes_on_from_where_it_stopped(t
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "1"]) == 0
     assert f"2 of 2 cases done; wrote {out / 'sweep.csv'} and the trends against the pressure in {out / 'figures'}/" \
         in capsys.readouterr().out
-    assert sorted(p.name for p in (out / "figures").iterdir()) == \
-        ["crack_ratio_vs_pressure.png", "force_vs_pressure.png", "specific_energy_vs_pressure.png"]
+    figures = ["crack_ratio_vs_pressure.png", "force_vs_pressure.png", "specific_energy_vs_pressure.png"]
+    assert sorted(p.name for p in (out / "figures").iterdir()) == figures
+    # Drawn again from the case folders; along a field the cases do not vary, left as they are.
+    for p in (out / "figures").iterdir():
+        p.unlink()
+    assert main(["redraw", str(out)]) == 0 and sorted(p.name for p in (out / "figures").iterdir()) == figures
+    capsys.readouterr()
+    assert main(["redraw", str(out), "--along", "speed"]) == 0
+    assert "smsdem: along: the finished cases do not vary speed: no trend figures drawn" in capsys.readouterr().err
+    assert sorted(p.name for p in (out / "figures").iterdir()) == figures
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "1"]) == 0
     lines = (out / "sweep.csv").read_text().splitlines()
     assert len(lines) == 3 and all(",done,0," in line for line in lines[1:]), "the second run skips both"

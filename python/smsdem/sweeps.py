@@ -22,7 +22,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .case import Case, finished, same_value
+from .case import CASE_FILE, Case, finished, same_value
 from .errors import show_warning
 from .io import write_json
 
@@ -126,13 +126,31 @@ def trend_figures(rows, out_dir, along: str | None = None) -> list[Path]:
     """The trend figures (the paper's Figs. 14, 16 and 19: the crack ratio, the forces and the
     specific energy) of a sweep's finished cases against `along` or what they vary
     (trends.along_what_varies) into `out_dir`; none when they do not vary it, or nothing but the
-    seed. Those an earlier run of the sweep drew there against another axis are removed. Returns
-    the paths written."""
+    seed. Those an earlier run of the sweep drew there against another axis are removed, but for
+    an `along` the cases do not vary, which leaves them as they are and warns. Returns the paths
+    written."""
     from . import trends
 
     axis, means = trends.along_what_varies(rows, along)
+    if axis is None and along is not None:
+        warnings.warn(f"along: the finished cases do not vary {along}: no trend figures drawn", RuntimeWarning, stacklevel=2)
+        return []
     trends.remove(out_dir, [a for a in trends.SWEEP_AXES.values() if a != axis])
     return [] if axis is None else trends.draw(means, out_dir, axis)
+
+
+def redraw(out, along: str | None = None) -> list[Path]:
+    """The trend figures of the sweep run into `out` drawn again (`trend_figures`), from its case
+    folders' case.json and finished summaries: e.g. against another field (`along`)."""
+    out = Path(out)
+    if not (out / TABLE).exists():
+        raise ValueError(f"{out}: no {TABLE} here; is it a sweep's folder?")
+    rows = []
+    for folder in sorted(p for p in out.iterdir() if (p / CASE_FILE).exists()):
+        summary = finished(folder)
+        if summary is not None:
+            rows.append(_row(folder.name, Case.from_folder(folder), "done", 0, None, summary))
+    return trend_figures(rows, out / FIGURES, along)
 
 
 @dataclass

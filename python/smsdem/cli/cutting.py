@@ -57,10 +57,20 @@ def _run_case(case, out, args) -> int:
 
 def _redraw(args) -> int:
     from ..result import Result
+    from ..sweeps import TABLE, redraw
 
     folder = Path(args.folder)
+    if (folder / TABLE).exists():
+        drawn = redraw(folder, args.along)
+        if drawn:
+            print(f"wrote {len(drawn)} trend figures in {folder / 'figures'}/")
+        elif args.along is None:
+            print(f"no trend figures: the finished cases in {folder} vary nothing but the seed")
+        return 0  # an --along they do not vary has warned, and left the figures as they were
     if not (folder / "result.npz").exists():
-        raise SystemExit(f"smsdem redraw: {folder}: no result.npz here; is it a result folder?")
+        raise SystemExit(f"smsdem redraw: {folder}: neither result.npz nor {TABLE} here; give a result folder or a sweep's")
+    if args.along is not None:
+        raise SystemExit(f"smsdem redraw: --along draws a sweep's trends; {folder} is one run's result folder")
     Result.load(folder).save(folder)
     print(f"wrote {folder / 'figures'}/ and {folder / 'snapshots.pvd'}")
     return 0
@@ -171,9 +181,12 @@ def add_cutting(commands) -> None:
     _add_folder(run, "result folder (default runs/<the case file's name>, as a sweep's)",
                 action="store_true", help="go on from the last checkpoint in the result folder")
     run.set_defaults(run=_run)
-    redraw = commands.add_parser("redraw", help="draw a result folder's figures and write its VTK snapshots again, "
-                                                "from its result.npz (e.g. the records a killed run left)")
-    redraw.add_argument("folder", help="a result folder (holding result.npz)")
+    redraw = commands.add_parser("redraw", help="draw a result folder's figures and write its VTK snapshots again from "
+                                                "its result.npz (e.g. the records a killed run left), or a sweep's "
+                                                "trend figures")
+    redraw.add_argument("folder", help="a result folder (holding result.npz), or a sweep's (sweep.csv): its trend figures")
+    redraw.add_argument("--along", metavar="FIELD", help="a sweep's trends against this case field (e.g. depth; "
+                                                        "default the first of pressure, depth, speed, ... that varies)")
     redraw.set_defaults(run=_redraw)
     paper = commands.add_parser("paper", help="the paper's study: black and white at 0, 10, 20, 30 MPa, and a report")
     paper.add_argument("--scale", default="0.2", help="geometry scale (default 0.2; 1 = the paper's, hours a run)")
