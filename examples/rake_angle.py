@@ -33,18 +33,20 @@ def main():
         result = study((40.0, 50.0), (1,), scale=0.1, distance=0.006, out=args.out, progress=False)
     else:
         result = study((35.0, 40.0, 45.0, 50.0, 55.0), (1, 2), scale=0.2, distance=0.02, out=args.out)
+    def rake(row):
+        return 90.0 - row["inclination"] - 0.5 * row["tip_angle"]
+
     print(f"{'rake deg':>8} {'seed':>4} {'mean peak kN/m':>15} {'Nishimatsu kN/m':>16} {'SE MJ/m^3':>10}")
     for row in result.rows:
-        rake = 90.0 - row["inclination"] - 0.5 * row["tip_angle"]
         peak, se = (row.get(k) or math.nan for k in ("mean_peak_force_n_per_m", "specific_energy_j_per_m3"))
-        print(f"{rake:8.1f} {row['seed']:4d} {peak / 1e3:15.2f} {(row['theory_nishimatsu_n_per_m'] or math.nan) / 1e3:16.2f} "
+        print(f"{rake(row):8.1f} {row['seed']:4d} {peak / 1e3:15.2f} {(row['theory_nishimatsu_n_per_m'] or math.nan) / 1e3:16.2f} "
               f"{se / 1e6:10.3f}")
     print(f"wrote {result.table} and {len(result.figures)} figures in {args.out}/figures")
     if args.smoke:
         assert not result.failed, result.failed
         assert [p.name for p in result.figures][1] == "force_vs_rake_angle.png"
         # Cutting theory for each tool: a blunter wedge (smaller rake angle) takes more force.
-        theory = sorted((90.0 - r["inclination"] - 30.0, r["theory_nishimatsu_n_per_m"]) for r in result.rows)
+        theory = sorted((rake(r), r["theory_nishimatsu_n_per_m"]) for r in result.rows)
         assert theory[0][1] > theory[-1][1] > 0, theory
 
 

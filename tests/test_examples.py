@@ -18,7 +18,8 @@ def test_cutting_smoke(tmp_path):
 
 
 def test_rake_angle_smoke(tmp_path):
-    out = subprocess.run([sys.executable, str(EXAMPLES / "rake_angle.py"), "--smoke", "--out", str(tmp_path)], check=True,
-                         capture_output=True, text=True).stdout
-    assert "rake deg" in out and (tmp_path / "sweep.csv").is_file()
+    run = subprocess.run([sys.executable, str(EXAMPLES / "rake_angle.py"), "--smoke", "--out", str(tmp_path)],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-2000:]  # the example's own assertion, if it failed
+    assert "rake deg" in run.stdout and (tmp_path / "sweep.csv").is_file()
     assert (tmp_path / "figures" / "specific_energy_vs_rake_angle.png").is_file()

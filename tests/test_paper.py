@@ -150,3 +150,11 @@ def test_the_study_refuses_seeds_that_are_not_different_whole_numbers(tmp_path):
 
     with pytest.raises(SystemExit, match="--seeds: different whole numbers >= 0 separated by commas, got '1,x'"):
         main(["paper", "--seeds", "1,x", "--out", str(tmp_path)])
+
+
+def test_nishimatsu_s_exponent_bounds_the_rake_angles_it_is_given_for():
+    import smsdem as sd
+
+    # n + 1 = 12.3 - 0.18 alpha reaches 0 at 68.3 degrees: past it the force would turn negative.
+    assert theory.for_cut(sd.BLACK.macro, 0.001, rake_angle=68.0, tool_friction=0.0) is not None
+    assert theory.for_cut(sd.BLACK.macro, 0.001, rake_angle=70.0, tool_friction=0.0) is None

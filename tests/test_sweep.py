@@ -8,12 +8,15 @@ import os
 import signal
 import threading
 import time
+from pathlib import Path
 
 import pytest
 
-from smsdem.case import Case
 from smsdem import sweeps
+from smsdem.case import Case
+from smsdem.io import write_json
 from smsdem.sweeps import case_name, expand, local_executor, sweep
+from smsdem.trends import AVERAGED
 
 distributed = pytest.importorskip("distributed")
 
@@ -168,7 +171,7 @@ def test_the_sweep_command_runs_a_sweep_file_and_goes_on_from_where_it_stopped(t
         p.unlink()
     assert main(["redraw", str(out)]) == 0 and sorted(p.name for p in (out / "figures").iterdir()) == figures
     capsys.readouterr()
-    assert main(["redraw", str(out), "--along", "speed"]) == 0
+    assert main(["redraw", str(out), "--along", "speed"]) == 3, "asked for, nothing drawn"
     assert "smsdem: along: the finished cases do not vary speed: no trend figures drawn" in capsys.readouterr().err
     assert sorted(p.name for p in (out / "figures").iterdir()) == figures
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "1"]) == 0
@@ -204,3 +207,26 @@ def test_a_sweep_asked_along_a_field_it_cannot_draw_is_refused_before_any_case_r
     with pytest.raises(ValueError, match="^along: one of pressure, depth"):
         sweep([small(0.0)], tmp_path, along="rake", progress=False)
     assert not (tmp_path / case_name(small(0.0))).exists()
+
+
+def test_redraw_draws_the_sweep_s_own_cases_along_what_it_was_asked_and_waits_for_a_finished_one(tmp_path, monkeypatch):
+    # Two depths at two pressures, asked along the depth; a stray case folder from another sweep.
+    cases = {f"{p:g}-{d}": small(p, depth=d) for p in (0.0, 10e6) for d in ("1mm", "2mm")}
+    summaries = {name: {"interrupted": False, "case": {}, **{k: 1.0 for k in AVERAGED}} for name in cases}
+    monkeypatch.setattr(sweeps, "run_case", lambda values, folder, attempt, progress=False: summaries[Path(folder).name])
+    sweep(cases, tmp_path, workers=1, along="depth", progress=False)
+    for name, case in cases.items():  # as Case.run leaves a finished folder
+        (tmp_path / name).mkdir(exist_ok=True)
+        write_json(tmp_path / name / "case.json", dataclasses.asdict(case))
+        write_json(tmp_path / name / "summary.json", summaries[name])
+    stray = tmp_path / "stray"
+    stray.mkdir()
+    write_json(stray / "case.json", dataclasses.asdict(small(0.0, speed=3.0)))
+    write_json(stray / "summary.json", summaries["0-1mm"])
+    assert [p.name for p in sweeps.redraw(tmp_path)][1] == "force_vs_depth.png"  # as asked, the stray left out
+    assert [p.name for p in sweeps.redraw(tmp_path, along="pressure")][1] == "force_vs_pressure.png"
+    for name in cases:
+        (tmp_path / name / "summary.json").unlink()
+    with pytest.raises(ValueError, match="no finished case yet"):
+        sweeps.redraw(tmp_path)
+    assert sorted(p.name for p in (tmp_path / "figures").iterdir())[1] == "force_vs_pressure.png", "left as they were"

@@ -155,7 +155,9 @@ def test_cutting_theory_lines_leave_the_axis_to_the_forces():
     axis, means = along_what_varies(rows)
     ax = trends.force_trend_figure(means, axis).axes[0]
     theory = {line.get_label(): line.get_ydata() for line in ax.get_lines() if "(dry)" in line.get_label()}
-    assert theory["black, Nishimatsu (dry)"] == pytest.approx([1.5, 3.0]) and theory["black, Evans (dry)"] == pytest.approx([100, 200])
+    # Evans's lies above the axis: its legend entry says where.
+    assert theory["black, Nishimatsu (dry)"] == pytest.approx([1.5, 3.0])
+    assert theory["black, Evans (dry) 100-200 kN/m, above the axis"] == pytest.approx([100, 200])
     assert ax.get_ylim()[1] < 10, "Evans's 100-200 kN/m do not squash the forces"
 
 

@@ -127,6 +127,10 @@ def _mark_engagement(ax, r) -> None:
     ax.axvline(engage, color="0.5", ls=":", lw=1, label=f"engaged from {engage:.1f} mm")
 
 
+#: How the figures draw cutting theory's forces (smsdem.theory.for_cut).
+THEORY_STYLES = {"nishimatsu": ":", "evans": "-."}
+
+
 def fit_line(x, y) -> tuple[float, float]:
     """Least-squares slope ``a`` and intercept ``b`` of y = a x + b over the finite points (nan if < 2)."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
@@ -147,9 +151,9 @@ def fit_label(a: float, b: float) -> str:
 def force_history(r) -> Figure:
     """Fx and Fy on the tool (kN/m) against cut distance (mm), Fx peaks marked, mean force and mean
     peak force as dashed lines (paper Figs. 11 and 15), a dotted one where the engaged cut they
-    average begins, and grey dotted ones at Nishimatsu's and Evans's peak force for the tool in
-    the dry rock where the case holds them (their values in the legend: the axis is the forces',
-    and Evans's, with the tool's friction, may lie far above). Fx > 0 opposes the tool's advance."""
+    average begins, and grey ones at Nishimatsu's (dotted) and Evans's (dash-dotted) peak force
+    for the tool in the dry rock where the case holds them (their values in the legend: the axis
+    is the forces', and Evans's, with the tool's friction, may lie far above). Fx > 0 opposes the tool's advance."""
     fig, ax = _figure()
     d = np.asarray(r.distance) * MM
     f = np.asarray(r.tool_force) * KN
@@ -166,7 +170,7 @@ def force_history(r) -> Figure:
                    label=f"mean peak {r.mean_peak_force * KN:.2f} kN/m")
     forces = ax.get_ylim()
     for name, force in (r.case.get("cutting_theory_n_per_m") or {}).items():
-        ax.axhline(force * KN, color="0.5", ls=":", lw=1, label=f"{name.capitalize()}, dry rock {force * KN:.2f} kN/m")
+        ax.axhline(force * KN, color="0.5", ls=THEORY_STYLES[name], lw=1, label=f"{name.capitalize()}, dry rock {force * KN:.2f} kN/m")
     ax.set_ylim(forces)
     ax.set_xlabel("cut distance (mm)")
     ax.set_ylabel("force (kN/m)")

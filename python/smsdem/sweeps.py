@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import csv
+import json
 import itertools
 import multiprocessing
 import os
@@ -28,6 +29,8 @@ from .io import write_json
 
 TABLE = "sweep.csv"
 FAILURE = "failed.json"
+#: How the sweep's figures were asked for (its `along`), so that `redraw` draws them as they were.
+SETTINGS = "sweep.json"
 #: The folder of a sweep's trend figures, beside its cases' folders.
 FIGURES = "figures"
 
@@ -82,7 +85,7 @@ def named(cases) -> dict[str, Case]:
     for name, case in items:
         if name in out:
             raise ValueError(f"cases: two cases share the folder {name!r}")
-        if name in (FIGURES, TABLE):
+        if name in (FIGURES, TABLE, SETTINGS):
             raise ValueError(f"cases: {name!r} is the sweep's own; name the case's folder otherwise")
         out[name] = case
     return out
@@ -140,16 +143,22 @@ def trend_figures(rows, out_dir, along: str | None = None) -> list[Path]:
 
 
 def redraw(out, along: str | None = None) -> list[Path]:
-    """The trend figures of the sweep run into `out` drawn again (`trend_figures`), from its case
-    folders' case.json and finished summaries: e.g. against another field (`along`)."""
+    """The trend figures of the sweep run into `out` drawn again (`trend_figures`) from the case
+    folders its sweep.csv names, their case.json and finished summaries: against `along`, by
+    default the field the sweep was asked along (sweep.json), if any. A sweep with no finished
+    case yet is refused, its figures left as they are."""
     out = Path(out)
-    if not (out / TABLE).exists():
-        raise ValueError(f"{out}: no {TABLE} here; is it a sweep's folder?")
-    rows = []
-    for folder in sorted(p for p in out.iterdir() if (p / CASE_FILE).exists()):
-        summary = finished(folder)
-        if summary is not None:
-            rows.append(_row(folder.name, Case.from_folder(folder), "done", 0, None, summary))
+    try:
+        with open(out / TABLE, newline="") as f:
+            names = [row["case"] for row in csv.DictReader(f)]
+    except OSError:
+        raise ValueError(f"{out}: no {TABLE} here; is it a sweep's folder?") from None
+    if along is None and (out / SETTINGS).exists():
+        along = json.loads((out / SETTINGS).read_text()).get("along")
+    rows = [_row(name, Case.from_folder(out / name), "done", 0, None, summary) for name in names
+            if (out / name / CASE_FILE).exists() and (summary := finished(out / name)) is not None]
+    if not rows:
+        raise ValueError(f"{out}: no finished case yet; nothing to draw")
     return trend_figures(rows, out / FIGURES, along)
 
 
@@ -178,7 +187,7 @@ def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict
     # One cell: what the run warned of, sentence after sentence (the CSV has no lists).
     summary["warnings"] = " ".join(summary.get("warnings", []))
     numbers = {k: v for k, v in summary.items() if isinstance(v, (int, float, str, bool)) or v is None}
-    numbers.update(theory_columns(summary) if summary else {})
+    numbers.update(theory_columns(summary))  # None for a failed case
     return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case), **numbers}
 
 
@@ -266,6 +275,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
         raise ValueError("cases: none given")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    write_json(out / SETTINGS, {"along": along})
     own = executor is None
     inline = own and workers == 1
     given = None if own else as_executor(executor)

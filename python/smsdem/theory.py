@@ -37,7 +37,8 @@ def for_cut(macro: dict, depth: float, rake_angle: float, tool_friction: float) 
     `tool_friction` (dimensionless; psi = atan of it) in a rock whose lab values are `macro`
     (smsdem.Rock.macro: cohesion_pa, friction_angle_deg, tensile_strength_pa): N/m, the dry
     rock's; None for a rock without them, or where the tool lies outside either formula (its chip
-    angle theta, or phi - alpha + psi, at 90 degrees or more, |psi - alpha| as well). The pore
+    angle theta, or phi - alpha + psi, at 90 degrees or more, |psi - alpha| as well, or a rake
+    angle past 68.3 degrees, where Nishimatsu's n + 1 = 12.3 - 0.18 alpha reaches 0). The pore
     pressure is in neither formula."""
     keys = ("cohesion_pa", "friction_angle_deg", "tensile_strength_pa")
     if not all(math.isfinite(macro.get(k, math.nan)) for k in keys):
@@ -45,6 +46,6 @@ def for_cut(macro: dict, depth: float, rake_angle: float, tool_friction: float) 
     c, phi, tensile = (macro[k] for k in keys)
     psi = math.degrees(math.atan(tool_friction))
     theta = 0.5 * (90.0 - rake_angle) + psi
-    if max(theta, phi - rake_angle + psi, abs(psi - rake_angle)) >= 90.0:
+    if max(theta, phi - rake_angle + psi, abs(psi - rake_angle)) >= 90.0 or 12.3 - 0.18 * rake_angle <= 0.0:
         return None
     return {"nishimatsu": nishimatsu(c, phi, depth, rake_angle, psi), "evans": evans(tensile, depth, rake_angle, psi)}

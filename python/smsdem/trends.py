@@ -13,7 +13,7 @@ from matplotlib.figure import Figure
 
 from .case import PAPER_DEPTH, PAPER_DISTANCE, Case, same_value
 from .materials import SEAWATER
-from .plot import _TAB20, KN, MPA, _figure, _save, fit_label, fit_line
+from .plot import _TAB20, KN, MPA, THEORY_STYLES, _figure, _save, fit_label, fit_line
 
 
 @dataclass(frozen=True)
@@ -109,7 +109,7 @@ def _shown(key: str, value) -> str:
 
 def check_along(along: str | None) -> str | None:
     """`along`, a key of SWEEP_AXES, or None (the first the cases vary)."""
-    if along is not None and along not in SWEEP_AXES:
+    if along is not None and (not isinstance(along, str) or along not in SWEEP_AXES):
         raise ValueError(f"along: one of {', '.join(SWEEP_AXES)} (a case field), or none for the first the cases vary; "
                          f"got {along!r}")
     return along
@@ -192,8 +192,9 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
     least-squares line whose equation "y = a x + b" is its legend entry (paper Fig. 16; none on a
     logarithmic axis); error bars of one standard deviation over the packing seeds where the rows
     carry them; and, where they carry cutting theory for their tool in the dry rock
-    (theory_nishimatsu_n_per_m, theory_evans_n_per_m), those as dotted lines in each line's colour,
-    left out of the axis' range (Evans's, with the tool's friction, may lie far above the forces)."""
+    (theory_nishimatsu_n_per_m, theory_evans_n_per_m), those as dotted and dash-dotted lines in
+    each line's colour, left out of the axis' range (Evans's, with the tool's friction, may lie far
+    above the forces: its legend entry then gives its range)."""
     fig, ax = _axes("Cutting force", "force (kN/m)", x)
     lines = _by_line(rows, x)
     for k, (rock, rs) in enumerate(lines.items()):
@@ -209,11 +210,13 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
                 ax.plot(xs, a * xs + b, "--", color=colour, lw=1, label=fit_label(a, b))
     forces = ax.get_ylim()
     for k, (rock, rs) in enumerate(lines.items()):
-        for name, style in (("nishimatsu", ":"), ("evans", "-.")):
+        for name, style in THEORY_STYLES.items():
             theory = _column(rs, f"theory_{name}_n_per_m", KN)
             if np.isfinite(theory).any():
+                lo, hi = np.nanmin(theory), np.nanmax(theory)
+                above = f" {lo:.0f}-{hi:.0f} kN/m, above the axis" if lo > forces[1] else ""
                 ax.plot(_column(rs, x.key, x.scale), theory, style, color=_TAB20[(2 * k) % len(_TAB20)], lw=1,
-                        label=f"{rock}, {name.capitalize()} (dry)")
+                        label=f"{rock}, {name.capitalize()} (dry){above}")
     ax.set_ylim(min(forces[0], 0.0), forces[1])  # from 0: the forces' size against the theory's
     _legend(fig, ax, fontsize=7)
     return fig

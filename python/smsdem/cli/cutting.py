@@ -64,9 +64,11 @@ def _redraw(args) -> int:
         drawn = redraw(folder, args.along)
         if drawn:
             print(f"wrote {len(drawn)} trend figures in {folder / 'figures'}/")
-        elif args.along is None:
+            return 0
+        if args.along is None:
             print(f"no trend figures: the finished cases in {folder} vary nothing but the seed")
-        return 0  # an --along they do not vary has warned, and left the figures as they were
+            return 0
+        return 3  # an --along they do not vary has warned, and left the figures as they were
     if not (folder / "result.npz").exists():
         raise SystemExit(f"smsdem redraw: {folder}: neither result.npz nor {TABLE} here; give a result folder or a sweep's")
     if args.along is not None:
