@@ -210,11 +210,14 @@ def _theory(scale, rows, reference=None) -> list[str]:
         for fr, name in ((0.0, "none"), (psi, "mu = 0.5")):
             full, here = (theory.nishimatsu(c, phi, d, 15.0, fr) / 1e3 for d in (PAPER_DEPTH, depth))
             lines.append(f"| Nishimatsu | {label} (c {c / 1e6:.2f} MPa, phi {phi:.1f} deg) | {name} | {full:.1f} | {here:.2f} |")
-    for fr, name in ((0.0, "none"), (psi, "mu = 0.5")):
-        full, here = (theory.evans(t2["tensile"], d, 15.0, fr) / 1e3 for d in (PAPER_DEPTH, depth))
-        lines.append(f"| Evans | Table 2 (sigma_t {t2['tensile'] / 1e6:.2f} MPa) | {name} | {full:.1f} | {here:.2f} |")
+    for label, tensile in (("Table 2", t2["tensile"]), ("the BLACK preset's lab tests", own["tensile_strength_pa"])):
+        for fr, name in ((0.0, "none"), (psi, "mu = 0.5")):
+            full, here = (theory.evans(tensile, d, 15.0, fr) / 1e3 for d in (PAPER_DEPTH, depth))
+            lines.append(f"| Evans | {label} (sigma_t {tensile / 1e6:.2f} MPa) | {name} | {full:.1f} | {here:.2f} |")
     black0 = next(r for r in rows if r["rock"] == "black" and r["ambient_pressure_pa"] == 0)
-    lines += ["", _in_band(black0, depth, f"this study (scale {scale:g})")]
+    lines += ["", "The force figure's dotted (Nishimatsu) and dash-dotted (Evans) lines are each preset's own: its lab "
+                  "tests' values, the tool's mu = 0.5, this depth.", "",
+              _in_band(black0, depth, f"this study (scale {scale:g})")]
     if reference is not None:
         ref = json.loads((Path(reference) / "summary.json").read_text())
         lines.append(_in_band(ref, ref["case"]["depth_m"], f"the full-geometry run in {reference} "
