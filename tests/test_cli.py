@@ -99,7 +99,7 @@ def test_cut_writes_its_result_folder(tmp_path):
     vtk = {p: b for p, b in drawn.items() if p.suffix != ".png"}  # the PNGs are compared by name
     assert {p.relative_to(out) for p in out.rglob("*") if p.suffix in (".png", ".vtp", ".pvd")} == set(drawn)
     assert all((out / p).read_bytes() == b for p, b in vtk.items())
-    with pytest.raises(SystemExit, match="no result.npz here"):
+    with pytest.raises(SystemExit, match="neither result.npz nor sweep.csv here"):
         main(["redraw", str(tmp_path)])
 
 

@@ -273,12 +273,12 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     todo = named(cases)
     if not todo:
         raise ValueError("cases: none given")
+    own = executor is None
+    inline = own and workers == 1
+    given = None if own else as_executor(executor)  # a forking pool refused before anything is written
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / SETTINGS, {"along": along})
-    own = executor is None
-    inline = own and workers == 1
-    given = None if own else as_executor(executor)
     pool: list[cf.Executor] = []
     rows: dict[str, dict] = {}
     attempts = dict.fromkeys(todo, 0)
