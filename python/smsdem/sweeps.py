@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import csv
-import json
 import itertools
+import json
 import multiprocessing
 import os
 import traceback
@@ -263,6 +263,12 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
         Further tries of a case that raised before it is recorded as failed.
     progress : bool
         Print a line as each case ends.
+    figures : bool
+        Draw the trend figures (False: sweep.csv alone).
+    along : str, optional
+        The case field the trend figures run along (a key of smsdem.trends.SWEEP_AXES, e.g.
+        "depth"); default the first of them the finished cases vary. Kept in sweep.json for
+        `redraw`.
     """
     from .trends import check_along
 
