@@ -1,6 +1,6 @@
 """A cutting case as a user names it (rock, water pressure, speed, scale, distance, the cutter's
-depth, angles and friction), built at the paper's geometry shrunk by a scale factor, run, and saved: what `smsdem cut`, `smsdem run` and
-`smsdem paper` run. Case files are TOML with the same keys (SI numbers or unit strings)."""
+depth, angles and friction), built at the paper's geometry shrunk by a scale factor, run, and
+saved: what `smsdem cut`, `smsdem run` and `smsdem paper` run. Case files are TOML with the same keys (SI numbers or unit strings)."""
 
 from __future__ import annotations
 

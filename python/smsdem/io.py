@@ -84,8 +84,6 @@ def save(result, directory, *, figures: bool = True, snapshots: bool = True) -> 
     an earlier result, it leaves none of that result's files beside its own: with `figures` or
     `snapshots` False, the earlier result's figures or snapshots are removed (result.npz holds
     the snapshots; `load` then `save` draws and writes them again)."""
-    from . import plot
-
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
     _save_arrays(result, out / "result.npz")
@@ -95,10 +93,14 @@ def save(result, directory, *, figures: bool = True, snapshots: bool = True) -> 
     else:
         _remove_snapshots(out / "snapshots", keep=0)
         (out / "snapshots.pvd").unlink(missing_ok=True)
-    if figures:
-        plot.save_figures(result, out / "figures")
-    else:
-        plot.remove_figures(out / "figures")
+    if figures or (out / "figures").exists():
+        # matplotlib only where there are figures to draw or to remove: a checkpoint's flush has none.
+        from . import plot
+
+        if figures:
+            plot.save_figures(result, out / "figures")
+        else:
+            plot.remove_figures(out / "figures")
     write_json(out / "summary.json", result.summary())
     return out
 
