@@ -213,7 +213,7 @@ def test_quantities_typed_as_text_are_taken_with_their_units_and_kept_as_numbers
     targets = Targets(ucs_pa="33.73MPa", tensile_strength_pa="3.84e6", young_modulus_pa="9.85 GPa",
                       friction_angle_deg="32.19")
     assert dataclasses.astuple(targets) == (33.73e6, 3.84e6, 9.85e9, None, 32.19)
-    rock = dataclasses.replace(sd.BLACK, r_min="0.5mm", r_max="0.75 mm", density="3050", soft_fraction="0.4")
+    rock = dataclasses.replace(sd.BLACK, r_min="0.5mm", r_max="0.75 mm", density="3050", soft_fraction="0.4", macro={})
     assert (rock.r_min, rock.r_max, rock.density, rock.soft_fraction) == (0.5e-3, 0.75e-3, 3050.0, 0.4)
     case = sd.Case(scale=0.2, depth="2mm", tip_angle="50", inclination="40", tool_friction="0.3")
     assert (case.depth, case.tip_angle, case.inclination, case.tool_friction) == (2e-3, 50.0, 40.0, 0.3)
@@ -239,3 +239,20 @@ def test_a_case_keeps_python_ints_and_the_lab_values_confining_stresses_are_chec
     monkeypatch.setattr("smsdem.specimen.Specimen.pack", lambda *a, **k: pytest.fail("a specimen was packed"))
     with pytest.raises(ValueError, match=r"^confining: 2 Pa is implausibly small for a confining stress"):
         lab_values(sd.BLACK, confining=("2MPa", "2"))
+
+
+def test_a_rock_copied_with_other_micro_parameters_drops_the_lab_values_it_was_not_measured_with():
+    import dataclasses
+    import pickle
+
+    from smsdem import theory
+
+    renamed = dataclasses.replace(sd.BLACK, name="my black")
+    assert renamed.macro == sd.BLACK.macro
+    with pytest.warns(UserWarning, match=r"rock 'black': its lab values \(macro\) were measured with another bond_gap"):
+        wider = dataclasses.replace(sd.BLACK, bond_gap=5e-4)
+    assert wider.macro == {} and theory.for_cut(wider.macro, 3e-3, 15.0, 0.5) is None
+    # Its own values, given with the change, are kept, and stay its own through a pickle (a worker).
+    own = dataclasses.replace(sd.BLACK, bond_gap=5e-4, macro={"ucs_pa": 30e6})
+    assert pickle.loads(pickle.dumps(own)).macro == {"ucs_pa": 30e6}
+    assert dataclasses.replace(pickle.loads(pickle.dumps(own)), name="mine").macro == {"ucs_pa": 30e6}

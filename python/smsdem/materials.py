@@ -6,7 +6,8 @@ Every parameter is in SI units; the docstrings give each unit. Forces are per me
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+import warnings
+from dataclasses import dataclass, field, fields
 
 from . import _validate as check
 
@@ -204,9 +205,10 @@ class Rock:
         ucs_pa, tensile_strength_pa, young_modulus_pa (Pa); friction_angle_deg (degrees, the slope
         of the biaxial peaks); cohesion_pa (Pa, from the UCS and that slope, as the paper's Table 2
         derives its c); envelope_cohesion_pa (Pa, from the biaxial peaks' intercept). They are
-        the values of these micro parameters: `dataclasses.replace` keeps them, so a rock made from
-        a preset with other micro parameters should give macro={} (or its own measured values,
-        smsdem.calibrate.lab_values); a calibration's rock carries what its best trial measured.
+        the values of these micro parameters (every field but the name): a rock made from a preset
+        with other micro parameters (`dataclasses.replace(BLACK, bond=...)`) drops them with a
+        warning, unless it is given its own (smsdem.calibrate.lab_values measures them); a
+        calibration's rock carries what its best trial measured.
     """
 
     name: str
@@ -233,6 +235,31 @@ class Rock:
         set_(self, "bond_gap", check.non_negative("bond_gap", self.bond_gap, "m"))
         if self.soft_rule not in ("either", "both"):
             raise ValueError(f'soft_rule: "either" or "both", got {self.soft_rule!r}')
+        set_(self, "macro", _LabValues.of(self))
+
+
+class _LabValues(dict):
+    """A rock's macro values and the micro parameters they were measured with, so that a copy of
+    the rock with other micro parameters (dataclasses.replace passes the same dict on) can tell
+    that they are not its own."""
+
+    micro: dict | None = None
+
+    @classmethod
+    def of(cls, rock: Rock) -> _LabValues:
+        """`rock.macro` tied to `rock`'s micro parameters; empty, with a warning, where it was
+        measured with others. A plain dict is taken as the rock's own."""
+        micro = {f.name: getattr(rock, f.name) for f in fields(rock) if f.name not in ("name", "macro")}
+        measured = getattr(rock.macro, "micro", None) or micro
+        values = dict(rock.macro)
+        if values and measured != micro:
+            changed = ", ".join(k for k in micro if measured.get(k) != micro[k])
+            warnings.warn(f"rock {rock.name!r}: its lab values (macro) were measured with another {changed}; "
+                          "they are dropped (smsdem.calibrate.lab_values measures this rock's)", stacklevel=5)
+            values = {}
+        out = cls(values)
+        out.micro = micro
+        return out
 
 
 #: The paper's Table 3 micro parameters for the black SMS sample, as printed (stiffness ratios read
