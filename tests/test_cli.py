@@ -249,6 +249,9 @@ def test_pressures_and_platen_speeds_without_units_are_refused_before_packing(ar
 @pytest.mark.parametrize("argv, message", [
     (["--depth", "15mm"], "smsdem cut: depth: 0.015 m is more than half the block's height (0.024 m)"),
     (["--depth", "0"], "smsdem cut: depth: must be > 0 (m)"),
+    (["--height", "8mm", "--depth", "5mm"], "smsdem cut: depth: 0.005 m is more than half the block's height (0.008 m)"),
+    (["--height", "2mm"], "smsdem cut: height: 2 mm is under four diameters of the black rock's largest disks"),
+    (["--width", "25mm"], "smsdem cut: distance: cutting 0.02 m would bring the tool to the fixed right edge of the 0.025 m"),
     (["--tool-friction", "-0.1"], "smsdem cut: tool_friction: must be >= 0 (-)"),
     (["--inclination", "20"], "smsdem cut: inclination, tip_angle: the clearance face would dip 10.0 degrees"),
     (["--tip-angle", "1.05"], "smsdem cut: tip_angle: 1.05 degrees is thinner than any cutter"),
@@ -262,9 +265,10 @@ def test_a_cutter_that_cannot_cut_the_block_is_refused_before_packing(argv, mess
 def test_the_cutters_depth_angles_and_friction_reach_the_run(tmp_path):
     out = tmp_path / "run"
     argv = ["--scale", "0.1", "--distance", "3mm", "--dry", "--depth", "2mm", "--tip-angle", "50", "--inclination", "40",
-            "--tool-friction", "0.2"]
+            "--tool-friction", "0.2", "--width", "25mm", "--height", "15mm"]
     assert main(["cut", *argv, "--out", str(out)]) == 0
     s = json.loads((out / "summary.json").read_text())["case"]
+    assert (s["width_m"], s["height_m"]) == pytest.approx((0.025, 0.015), abs=1e-3)  # to a grain: the packed block
     assert (s["depth_m"], s["tip_angle_deg"], s["inclination_deg"], s["cutter_friction"]) == (0.002, 50.0, 40.0, 0.2)
     assert s["rake_angle_deg"] == 90 - 40 - 50 / 2
     request = json.loads((out / "case.json").read_text())

@@ -102,6 +102,7 @@ def test_a_sweep_s_lines_are_the_rocks_and_what_else_varies_averaged_over_the_se
     ("speed", (0.5, 2.0), "speed", "speed_m_per_s", (0.5, 2.0)),
     ("tip_angle", (50.0, 70.0), "tip_angle", "tip_angle_deg", (50.0, 70.0)),
     ("tool_friction", (0.0, 0.5), "tool_friction", "tool_friction", (0.0, 0.5)),
+    ("height", (None, 0.012), "height", "height_m", (0.006, 0.012)),  # None: the paper's 120 mm times the scale
 ])
 def test_at_one_pressure_a_sweep_s_trends_run_along_what_it_varies(field, values, name, key, along):
     rows = [swept(dataclasses.replace(small(10e6), **{field: v}), float(k)) for k, v in enumerate(values)]
@@ -135,6 +136,9 @@ def test_a_sweep_of_the_scale_alone_runs_along_the_scale_in_one_line_though_dept
     assert {m["rock"] for m in means} == {"black"}
     # A depth of its own, the same at every scale: still the scale's line, the depth not told apart.
     rows = [swept(Case(rock="black", scale=s, depth="1mm"), 1.0) for s in (0.1, 0.2)]
+    assert along_what_varies(rows)[0].name == "scale" and {m["rock"] for m in along_what_varies(rows)[1]} == {"black"}
+    # A block size given as the scale's own: the same line as one left to the scale.
+    rows = [swept(Case(rock="black", scale=s, height=0.12 * s), 1.0) for s in (0.1, 0.2)] + [swept(Case(scale=0.4), 1.0)]
     assert along_what_varies(rows)[0].name == "scale" and {m["rock"] for m in along_what_varies(rows)[1]} == {"black"}
 
 

@@ -26,7 +26,7 @@ PAPER_DISTANCE = 0.1
 #: What a case run into a folder leaves there besides the result: its request and its checkpoint.
 CASE_FILE, CHECKPOINT = "case.json", "checkpoint.npz"
 
-_UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "distance": "m", "depth": "m", "snapshot_interval": "s",
+_UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "width": "m", "height": "m", "distance": "m", "depth": "m", "snapshot_interval": "s",
           "permeability": "m^2"}
 
 
@@ -65,6 +65,11 @@ class Case:
     scale : float
         Shrinks the block (300 x 120 mm), the cutting depth (15 mm) and the default distance by this
         factor, dimensionless in (0, 1]; the particle sizes stay the rock's. 1 is the paper's geometry.
+    width, height : float, optional
+        The block's size, m, each at least four diameters of the rock's largest disks; default the
+        paper's 300 and 120 mm times `scale`. The block is held at its right edge and its base: a
+        taller one moves the base away from the cut (at 20-30 MPa the paper's block tears from its
+        base, benchmarks/RESULTS.md "The full geometry at four pressures").
     distance : float, optional
         How far to cut, m; default 0.1 m times `scale`.
     depth : float, optional
@@ -100,6 +105,8 @@ class Case:
     pressure: float = 0.0
     speed: float = 1.0
     scale: float = 1.0
+    width: float | None = None
+    height: float | None = None
     distance: float | None = None
     depth: float | None = None
     tip_angle: float = 60.0
@@ -137,11 +144,16 @@ class Case:
             set_(self, "depth", self.paper_depth)
         check.positive("depth", self.depth, "m")
         r_max = ROCKS[self.rock].r_max
-        if PAPER_HEIGHT * self.scale < MIN_SPAN_RADII * r_max:
-            raise ValueError(f"scale: {self.scale:g} makes the block {PAPER_HEIGHT * self.scale * 1e3:.3g} mm high, under four "
-                             f"diameters of the {self.rock} rock's largest disks; at least "
-                             f"{MIN_SPAN_RADII * r_max / PAPER_HEIGHT:.3g}")
-        check_depth("depth", self.depth, PAPER_HEIGHT * self.scale)
+        for name, how, paper, size in (("height", "high", PAPER_HEIGHT, self.height), ("width", "wide", PAPER_WIDTH, self.width)):
+            if size is None and paper * self.scale < MIN_SPAN_RADII * r_max:
+                raise ValueError(f"scale: {self.scale:g} makes the block {paper * self.scale * 1e3:.3g} mm {how}, under "
+                                 f"four diameters of the {self.rock} rock's largest disks; at least "
+                                 f"{MIN_SPAN_RADII * r_max / paper:.3g}")
+            if size is not None and check.positive(name, size, "m") < MIN_SPAN_RADII * r_max:
+                raise ValueError(f"{name}: {size * 1e3:.3g} mm is under four diameters of the {self.rock} rock's largest "
+                                 f"disks; at least {MIN_SPAN_RADII * r_max * 1e3:.3g} mm")
+        width, height = self.block
+        check_depth("depth", self.depth, height)
         set_(self, "tool_friction", check.non_negative("tool_friction", self.tool_friction, "-"))
         try:
             cutter = self.cutter()
@@ -151,10 +163,10 @@ class Case:
         set_(self, "tip_angle", cutter.tip_angle)
         set_(self, "inclination", cutter.inclination)
         # The block's left face is at x = 0 and the tip starts one largest radius clear of it.
-        reach = max_cut(PAPER_WIDTH * self.scale, -r_max, self.depth, r_max)
+        reach = max_cut(width, -r_max, self.depth, r_max)
         if self.distance > reach:
             raise ValueError(f"distance: cutting {self.distance} m would bring the tool to the fixed right edge of the "
-                             f"{PAPER_WIDTH * self.scale:.4g} m block; at most about {reach:.4g} m at scale {self.scale:g}")
+                             f"{width:.4g} m wide block; at most about {reach:.4g} m")
         check.positive("snapshot_interval", self.snapshot_interval, "s")
         if self.permeability is not None:
             check.non_negative("permeability", self.permeability, "m^2")
@@ -169,6 +181,12 @@ class Case:
         if self.threads is not None and self.threads > MAX_THREADS:
             # The core refuses it too, but only once the packing starts.
             raise ValueError(f"threads: {self.threads} is more than {MAX_THREADS}: each is an operating-system thread")
+
+    @property
+    def block(self) -> tuple[float, float]:
+        """The block's width and height, m: the case's own, else the paper's times the scale."""
+        return (PAPER_WIDTH * self.scale if self.width is None else self.width,
+                PAPER_HEIGHT * self.scale if self.height is None else self.height)
 
     @property
     def paper_depth(self) -> float:
@@ -194,7 +212,7 @@ class Case:
     def specimen(self):
         from .specimen import Specimen
 
-        return Specimen.rectangle(PAPER_WIDTH * self.scale, PAPER_HEIGHT * self.scale, ROCKS[self.rock], seed=self.seed,
+        return Specimen.rectangle(*self.block, ROCKS[self.rock], seed=self.seed,
                                   threads=self.threads)
 
     def fluid(self):

@@ -23,7 +23,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .case import CASE_FILE, Case, finished, same_value
+from .case import CASE_FILE, PAPER_HEIGHT, PAPER_WIDTH, Case, finished, same_value
 from .errors import show_warning
 from .io import write_json
 
@@ -37,11 +37,15 @@ FIGURES = "figures"
 
 def case_name(case: Case) -> str:
     """The folder name of a case: its parameters, e.g. black-20MPa-1mps-scale0.2-20mm-seed1, with
-    -depth5mm, -tip50deg, -incl40deg, -mu0.3 (the tool's friction) and -k1e-13 (a permeability,
-    m^2) where the case has its own, and -dry without pore fluid."""
+    -w400mm and -h240mm (the block's width and height), -depth5mm, -tip50deg, -incl40deg, -mu0.3
+    (the tool's friction) and -k1e-13 (a permeability, m^2) where the case has its own, and -dry
+    without pore fluid."""
     name = (f"{case.rock}-{case.pressure / 1e6:g}MPa-{case.speed:g}mps-scale{case.scale:g}-"
             f"{case.distance * 1e3:g}mm-seed{case.seed}")
     default = Case.__dataclass_fields__
+    for key, tag, paper in (("width", "w", PAPER_WIDTH), ("height", "h", PAPER_HEIGHT)):
+        if getattr(case, key) is not None and not same_value(getattr(case, key), paper * case.scale):
+            name += f"-{tag}{getattr(case, key) * 1e3:g}mm"
     if not same_value(case.depth, case.paper_depth):  # "4.5mm" is 0.0045000000000000005 m
         name += f"-depth{case.depth * 1e3:g}mm"
     for key, tag, unit in (("tip_angle", "tip", "deg"), ("inclination", "incl", "deg"), ("tool_friction", "mu", "")):

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from .case import PAPER_DEPTH, PAPER_DISTANCE, Case, same_value
+from .case import PAPER_DEPTH, PAPER_DISTANCE, PAPER_HEIGHT, PAPER_WIDTH, Case, same_value
 from .materials import SEAWATER
 from .plot import _TAB20, KN, MPA, THEORY_STYLES, _figure, _save, fit_label, fit_line
 
@@ -44,13 +44,14 @@ SWEEP_AXES = {
     "tip_angle": Axis("tip_angle_deg", "tip_angle", "tip angle (deg)"),
     "tool_friction": Axis("tool_friction", "tool_friction", "tool friction coefficient"),
     "permeability": Axis("permeability_m2", "permeability", "permeability (m$^2$)", log=True),
+    "height": Axis("height_m", "height", "block height (mm)", 1e3),
     "scale": Axis("scale", "scale", "geometry scale"),
 }
 #: The case fields that change its numbers (not the threads, not the snapshots' spacing): those
 #: the trend figures tell apart, in Case's order.
 _CASE_FIELDS = [k for k in Case.__dataclass_fields__ if k not in ("threads", "snapshot_interval")]
 #: How a line's label shows a case field: its unit and the factor to it from SI.
-_SHOWN = {"pressure": ("MPa", MPA), "depth": ("mm", 1e3), "distance": ("mm", 1e3), "speed": ("m/s", 1.0),
+_SHOWN = {"pressure": ("MPa", MPA), "depth": ("mm", 1e3), "distance": ("mm", 1e3), "width": ("mm", 1e3), "height": ("mm", 1e3), "speed": ("m/s", 1.0),
           "tip_angle": ("deg", 1.0), "inclination": ("deg", 1.0), "permeability": ("m^2", 1.0)}
 
 #: The summary values averaged over packing seeds in the trend figures and the paper's report.
@@ -83,16 +84,18 @@ def _along(r: dict) -> dict:
     return {"ambient_pressure_pa": r["pressure"], "depth_m": r["depth"], "speed_m_per_s": r["speed"],
             "rake_angle_deg": 90.0 - r["inclination"] - 0.5 * r["tip_angle"], "tip_angle_deg": r["tip_angle"],
             "tool_friction": r["tool_friction"], "scale": r["scale"],
+            "height_m": PAPER_HEIGHT * r["scale"] if r["height"] is None else r["height"],
             "permeability_m2": SEAWATER.permeability if r["permeability"] is None else r["permeability"]}
 
 
 def _identity(r: dict) -> dict:
-    """What tells a sweep row's case apart, by case field: floats to 12 digits (text), and a depth
-    and distance that follow the scale (the defaults) as "the scale's", so that a sweep of the
-    scale varies the scale alone."""
+    """What tells a sweep row's case apart, by case field: floats to 12 digits (text), and a depth,
+    distance and block size that follow the scale (the defaults) as "the scale's", so that a sweep
+    of the scale varies the scale alone."""
     out = {k: f"{r[k]:.12g}" if isinstance(r[k], float) else repr(r[k]) for k in _CASE_FIELDS}
-    for key, paper in (("depth", PAPER_DEPTH), ("distance", PAPER_DISTANCE)):
-        if same_value(r[key], float(f"{paper * r['scale']:.12g}")):
+    for key, paper in (("depth", PAPER_DEPTH), ("distance", PAPER_DISTANCE), ("width", PAPER_WIDTH),
+                       ("height", PAPER_HEIGHT)):
+        if r[key] is None or same_value(r[key], float(f"{paper * r['scale']:.12g}")):
             out[key] = "the scale's"
     return out
 

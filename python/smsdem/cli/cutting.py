@@ -81,8 +81,9 @@ def _redraw(args) -> int:
 def _cut(args) -> int:
     from ..case import Case
 
-    given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "distance", "depth", "tip_angle", "inclination",
-                                           "tool_friction", "seed", "permeability", "threads", "backend")}
+    given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "width", "height", "distance", "depth",
+                                           "tip_angle", "inclination", "tool_friction", "seed", "permeability", "threads",
+                                           "backend")}
     if args.resume is not None:
         if any(v is not None for v in given.values()) or args.dry or args.overwrite:
             raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options")
@@ -157,6 +158,8 @@ def add_cutting(commands) -> None:
     cut.add_argument("--pressure", help="ambient water pressure, e.g. 20MPa (default 20MPa)")
     cut.add_argument("--speed", help="cutting speed, e.g. 1m/s (default 1)")
     cut.add_argument("--scale", help="the paper's 300 x 120 mm block and 15 mm depth shrunk by this (default 0.2)")
+    cut.add_argument("--width", help="the block's width, e.g. 400mm (default 300 mm times the scale)")
+    cut.add_argument("--height", help="the block's height, e.g. 240mm (default 120 mm times the scale; held at its base)")
     cut.add_argument("--distance", help="how far to cut, e.g. 100mm (default 0.1 m times the scale)")
     cut.add_argument("--depth", help="cutting depth, e.g. 5mm (default the paper's 15 mm times the scale)")
     cut.add_argument("--tip-angle", type=float, help="the wedge's angle between its faces, degrees (default 60)")
@@ -171,7 +174,7 @@ def add_cutting(commands) -> None:
     _add_folder(cut, "result folder (default runs/cut)",
                 metavar="DIR", help="go on with the run in DIR from its last checkpoint")
     cut.set_defaults(run=_cut)
-    run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, distance, depth, "
+    run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, width, height, distance, depth, "
                                            "tip_angle, inclination, tool_friction, seed, dry, permeability, "
                                            "snapshot_interval, threads, backend)",
                               description="The keys are smsdem.Case's, and so are the defaults of those left out: the "
