@@ -256,3 +256,15 @@ def test_a_rock_copied_with_other_micro_parameters_drops_the_lab_values_it_was_n
     own = dataclasses.replace(sd.BLACK, bond_gap=5e-4, macro={"ucs_pa": 30e6})
     assert pickle.loads(pickle.dumps(own)).macro == {"ucs_pa": 30e6}
     assert dataclasses.replace(pickle.loads(pickle.dumps(own)), name="mine").macro == {"ucs_pa": 30e6}
+
+
+def test_one_confining_stress_is_taken_as_one_not_as_the_characters_of_its_text(monkeypatch):
+    from smsdem import lab
+
+    # Not the loading under test: each test's "curve" peaks at three times its confining stress.
+    monkeypatch.setattr(lab, "_biaxial_one", lambda spec, s, *a: (np.zeros(2), np.array([0.0, 3 * s])))
+    monkeypatch.setattr(lab, "_specimen", lambda *a: None)
+    assert lab.biaxial(sd.BLACK, confining="2MPa").confining_pa == [2e6]
+    assert lab.biaxial(sd.BLACK, confining=5e6).peak_stress_pa == [15e6]
+    with pytest.raises(ValueError, match=r"^confining: 2 Pa is implausibly small for a confining stress"):
+        lab.biaxial(sd.BLACK, confining=2)

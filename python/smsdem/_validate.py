@@ -69,6 +69,13 @@ def pascals(name: str, value, *, allow_zero: bool = False, of: str = "rock", mea
     return v
 
 
+def confining_stresses(value) -> list[float]:
+    """Biaxial confining stresses in Pa: a list of them, or one (a number or "2MPa", which is not
+    to be read as a list of its characters)."""
+    many = value if isinstance(value, (list, tuple, np.ndarray, range)) else [value]
+    return [pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in many]
+
+
 #: The highest water pressure taken, Pa: the deepest ocean, 11 km down, is at 110 MPa.
 MAX_WATER_PRESSURE = 200e6
 

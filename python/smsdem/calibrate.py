@@ -220,7 +220,7 @@ def lab_values(rock: Rock, *, seeds=(0, 1, 2), disk_seeds=None, width: float = 0
     run side by side, on threads here (one a core) or on `executor` (a process pool that forks its
     workers is refused, see smsdem.sweeps.as_executor)."""
     executor = None if executor is None else as_executor(executor)
-    confining = [check.pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in confining]
+    confining = check.confining_stresses(confining)
     seeds = list(seeds)
     if disk_seeds is None:
         disk_seeds = range(seeds[0], seeds[0] + DISKS_PER_SPECIMEN * len(seeds))

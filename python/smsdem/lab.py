@@ -473,7 +473,7 @@ def biaxial(
     specimen: Specimen | None = None,
     progress: bool = False,
 ) -> BiaxialResult:
-    """Biaxial compression of a `width` x `height` (m, each at most 1) specimen at each confining stress (Pa, the
+    """Biaxial compression of a `width` x `height` (m, each at most 1) specimen at each confining stress (Pa, one or a list; the
     paper's 2, 5, 8 and 10 MPa by default): rigid frictionless walls servo-controlled to it
     consolidate the specimen, then the platens close at `platen_speed` (m/s) while the side walls hold
     it, until the axial stress falls below `stop_fraction` of its peak. The peaks give the
@@ -481,7 +481,7 @@ def biaxial(
     every record: `records` per 1 % of strain. A packed `specimen` of `rock` is loaded instead of
     packing one (then `width`, `height` and `seed` are not used)."""
     speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
-    confining = [check.pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in confining]
+    confining = check.confining_stresses(confining)
     if not confining:
         raise ValueError("confining: give at least one confining stress (Pa)")
     spec = _specimen(rock, specimen, _rectangle(width, height, seed))
