@@ -426,3 +426,20 @@ def test_a_damaged_checkpoint_is_refused(block, tmp_path):
     (tmp_path / "other.npz").write_bytes(b"hello")
     with pytest.raises(ValueError, match="not a readable smsdem checkpoint"):
         sd.Simulation.load_checkpoint(tmp_path / "other.npz")
+
+
+def test_a_result_saved_into_another_run_s_folder_replaces_that_run_whole_with_a_warning(cut, tmp_path):
+    _, result = cut
+    (tmp_path / "case.json").write_text('{"pressure": 30e6}')  # another case's run, killed before its first save
+    (tmp_path / "checkpoint.npz").write_text("that run's state")
+    (tmp_path / "my_notes.txt").write_text("a person's own")
+    with pytest.warns(UserWarning, match=r"held another run \(case\.json, checkpoint\.npz\)"):
+        result.save(tmp_path, figures=False)
+    assert not (tmp_path / "case.json").exists() and not (tmp_path / "checkpoint.npz").exists()
+    assert (tmp_path / "my_notes.txt").exists() and sd.Result.load(tmp_path).summary() == result.summary()
+    # The same result saved again: nothing to replace, no warning; a folder's case.json beside it stays.
+    (tmp_path / "case.json").write_text('{"pressure": 0}')
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result.save(tmp_path, figures=False)
+    assert (tmp_path / "case.json").exists()

@@ -306,5 +306,7 @@ class Case:
         self._save(partial, out, figures=False)
 
     def _save(self, result, out, *, figures: bool = True) -> Path:
+        from .io import save
+
         result.case["request"] = asdict(self)
-        return result.save(out, figures=figures, snapshots=figures)
+        return save(result, out, figures=figures, snapshots=figures)  # into its own folder: its case.json stays

@@ -20,6 +20,7 @@ import os
 import re
 import shutil
 import tokenize
+import warnings
 import zipfile
 import zlib
 from dataclasses import fields
@@ -44,8 +45,12 @@ _SNAPSHOT_ARRAYS = ("positions", "velocities", "pore_pressure", "boundary", "fra
 def write_json(path: Path, data: dict) -> None:
     """Write atomically: a run killed mid-write leaves the old file or the new one, never half."""
     tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2) + "\n")
+    tmp.write_text(_json_text(data))
     tmp.replace(path)
+
+
+def _json_text(data: dict) -> str:
+    return json.dumps(data, indent=2) + "\n"
 
 
 def make_room_for_run(out: Path, name: str, *, overwrite: bool, resume: str, replace: str) -> None:
@@ -67,6 +72,20 @@ def make_room_for_run(out: Path, name: str, *, overwrite: bool, resume: str, rep
                 stale.unlink()
         for folder in _RUN_FOLDERS:
             shutil.rmtree(out / folder, ignore_errors=True)
+
+
+def replace_other_run(out: Path, result) -> None:
+    """Remove, with a warning, the files of a run in `out` that is not `result` (its summary.json
+    is another's, or there is none beside a case.json, checkpoint or calibration): saving `result`
+    there would leave them describing another run beside its numbers."""
+    summary = out / "summary.json"
+    if summary.exists() and summary.read_text() == _json_text(result.summary()):
+        return
+    held = [marker for marker in _RUN_MARKERS if (out / marker).exists()]
+    if held:
+        warnings.warn(f"{out} held another run ({', '.join(held)}); its files are replaced by this result's",
+                      stacklevel=3)
+        make_room_for_run(out, "directory", overwrite=True, resume="", replace="")
 
 
 def write_csv(path: Path, header: list[str], columns: list) -> None:

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -265,9 +266,14 @@ class Result:
     def save(self, directory, *, figures: bool = True, snapshots: bool = True):
         """Write the result folder (io.save): summary.json, CSV tables, VTK snapshots with a .pvd
         collection (unless `snapshots` is False), PNG figures (unless `figures` is False) and
-        result.npz (what `load` reads). Returns the folder's Path."""
+        result.npz (what `load` reads). Returns the folder's Path.
+
+        A folder holding another run is replaced, with a warning: all that run's files go (its
+        case.json and checkpoint.npz too, which would otherwise resume or describe that run
+        beside this one's numbers). Saving this result there again keeps the folder's other files."""
         from . import io
 
+        io.replace_other_run(Path(directory), self)
         return io.save(self, directory, figures=figures, snapshots=snapshots)
 
     @classmethod

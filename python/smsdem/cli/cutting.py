@@ -56,6 +56,7 @@ def _run_case(case, out, args) -> int:
 
 
 def _redraw(args) -> int:
+    from .. import io
     from ..result import Result
     from ..sweeps import TABLE, redraw
 
@@ -73,7 +74,7 @@ def _redraw(args) -> int:
         raise SystemExit(f"smsdem redraw: {folder}: neither result.npz nor {TABLE} here; give a result folder or a sweep's")
     if args.along is not None:
         raise SystemExit(f"smsdem redraw: --along draws a sweep's trends; {folder} is one run's result folder")
-    Result.load(folder).save(folder)
+    io.save(Result.load(folder), folder)  # the folder's own run: its case.json and checkpoint stay
     print(f"wrote {folder / 'figures'}/ and {folder / 'snapshots.pvd'}")
     return 0
 
