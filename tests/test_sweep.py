@@ -2,10 +2,13 @@
 by one; a failing case is retried, recorded as failed and does not stop the others; a sweep run
 again skips what finished; a worker killed mid-sweep costs nothing."""
 
+import csv
 import dataclasses
 import json
 import os
 import signal
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -232,3 +235,14 @@ def test_redraw_draws_the_sweep_s_own_cases_along_what_it_was_asked_and_waits_fo
     with pytest.raises(ValueError, match="no finished case yet"):
         sweeps.redraw(tmp_path)
     assert sorted(p.name for p in (tmp_path / "figures").iterdir())[1] == "force_vs_pressure.png", "left as they were"
+
+
+def test_a_script_that_sweeps_without_the_main_guard_is_told_why_its_workers_die(tmp_path):
+    script = tmp_path / "noguard.py"
+    script.write_text("import smsdem as sd\n"
+                      f"sd.sweep([sd.Case(scale=0.05, distance='1mm', dry=True)], {str(tmp_path / 'out')!r}, workers=2, retries=0)\n")
+    run = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
+    assert "RuntimeError: smsdem.sweeps.sweep was called while a worker process was starting" in run.stderr
+    with open(tmp_path / "out" / "sweep.csv", newline="") as f:
+        (row,) = csv.DictReader(f)
+    assert row["status"] == "failed" and 'outside `if __name__ == "__main__":`' in row["error"]

@@ -218,10 +218,26 @@ def local_executor(workers: int | None = None, threads: int | None = None) -> cf
     never fork a process that has started rayon or wgpu threads. `threads` is each process's
     default pool (its RAYON_NUM_THREADS), default the cores shared out, at least 1: a case that
     names no thread count takes it, or one thread if it is small (where one is faster)."""
+    _check_not_starting_a_worker("local_executor")
     workers = check.whole("workers", workers) if workers is not None else os.cpu_count() or 1
     threads = check.whole("threads", threads) if threads is not None else max(1, (os.cpu_count() or 1) // workers)
     return cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
                                   max_tasks_per_child=1, initializer=_worker_start, initargs=(threads,))
+
+
+#: Said of a worker that died, in sweep.csv: the likeliest causes, the last the one a new user meets.
+_WORKER_DIED = (" (a worker process died: killed, out of memory, or started by a script that calls smsdem.sweep "
+                "outside `if __name__ == \"__main__\":`, which each worker runs again; its own error is above)")
+
+
+def _check_not_starting_a_worker(what: str) -> None:
+    """Refuse to start a pool in a spawned worker that is still importing the user's script (a
+    script without the __main__ guard runs its sweep again there): say so, where multiprocessing
+    would say something about bootstrapping and the sweep would record every case as failed."""
+    if getattr(multiprocessing.current_process(), "_inheriting", False):  # multiprocessing's own test of it
+        raise RuntimeError(f"smsdem.sweeps.{what} was called while a worker process was starting: the script that "
+                           "calls it must do so under `if __name__ == \"__main__\":`, since each spawned worker "
+                           "imports the script again")
 
 
 def _worker_start(threads: int) -> None:
@@ -276,6 +292,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     """
     from .trends import check_along
 
+    _check_not_starting_a_worker("sweep")
     check.whole("retries", retries, minimum=0)
     check_along(along)
     if workers is not None:
@@ -348,6 +365,8 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
                         pending.insert(0, name)
                         continue
                     error = "".join(traceback.format_exception_only(e)).strip()
+                    if isinstance(e, cf.BrokenExecutor):
+                        error += _WORKER_DIED
                     (out / name).mkdir(parents=True, exist_ok=True)
                     write_json(out / name / FAILURE, {"error": error, "attempts": attempts[name]})
                     record(name, "failed", error=error)
