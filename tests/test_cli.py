@@ -1,4 +1,5 @@
 import json
+import re
 import subprocess
 import sys
 
@@ -121,7 +122,10 @@ def test_a_cut_too_short_to_engage_says_how_far_to_cut(tmp_path, capsys):
     assert engage > 0.5e-3
     assert (f"smsdem: no forces to average: the cut engages (the tool in the rock to its full depth) at {engage * 1e3:.2f} "
             "mm of advance and this run cut 0.50 mm; cut further\n") in capsys.readouterr().err
-    assert s["warnings"] == [s["warnings"][0]] and s["warnings"][0].startswith("no forces to average")
+    assert s["warnings"][0].startswith("no forces to average")
+    (shallow,) = s["warnings"][1:]  # scale 0.05: 0.75 mm deep, under a grain of 1-1.5 mm
+    assert re.fullmatch(r"the cutting depth of 0.75 mm is less than the rock's mean grain \(1\.2\d mm across\): the tool "
+                        r"scrapes single grains, and the forces are not those of a cut of the rock", shallow)
 
 
 def test_calibrate_refuses_bad_targets_and_options_before_any_trial(tmp_path):

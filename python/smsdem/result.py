@@ -167,7 +167,8 @@ class Result:
         """What to know before quoting this run's numbers, one sentence each (empty when nothing):
         a finished cut too short to engage, which has no forces to average, or engaged over less
         than its cutting depth, and a first touch that cracked more than halfway down the block
-        (startup_warning)."""
+        (startup_warning); a cut shallower than the rock's mean grain, whose forces are those of
+        single grains scraped off."""
         told = []
         engage, depth = self.case["engage_distance_m"], self.case.get("depth_m", 0.0)
         finished = not self.run.get("interrupted")
@@ -181,6 +182,10 @@ class Result:
                         f"means are of a moment of one chip's cycle, not of the cut; cut further")
         if (startup := self.startup_warning()) is not None:
             told.append(startup)
+        grain = 2.0 * float(self.radii.mean())
+        if "depth_m" in self.case and depth < grain:  # a result built from arrays alone may have none
+            told.append(f"the cutting depth of {depth * 1e3:.3g} mm is less than the rock's mean grain ({grain * 1e3:.3g} mm "
+                        f"across): the tool scrapes single grains, and the forces are not those of a cut of the rock")
         return told
 
     def fragments(self) -> dict:
