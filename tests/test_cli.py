@@ -39,6 +39,15 @@ def test_quantities_refuse_milli_for_mega_and_back(text, unit, meant):
         quantity("x", text, unit)
 
 
+@pytest.mark.parametrize("text, message", [
+    ("abc", "scale: expected a number (dimensionless, e.g. 0.5), got 'abc'"),
+    ("0.2mm", "scale: a dimensionless number takes no unit, got '0.2mm'"),
+])
+def test_a_dimensionless_quantity_is_refused_without_a_unit_to_suggest(text, message):
+    with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
+        quantity("scale", text, "-")
+
+
 @pytest.mark.parametrize("argv, message", [
     (["--pressure", "abc"], "pressure: expected a number in Pa"),
     (["--pressure", "20mm"], "pressure: unknown unit 'mm'"),

@@ -33,6 +33,8 @@ def quantity(name: str, value, unit: str) -> float:
     else:
         match = _NUMBER.match(str(value))
         if match is None:
+            if not UNITS[unit]:  # dimensionless: no unit to suggest
+                raise ValueError(f"{name}: expected a number (dimensionless, e.g. 0.5), got {value!r}")
             raise ValueError(f"{name}: expected a number in {unit} or one with a unit such as {_example(unit)}, got {value!r}")
         v, suffix = float(match.group(1)), match.group(2)
     if suffix:
@@ -46,6 +48,8 @@ def _factor(name: str, value, suffix: str, unit: str) -> float:
     """The factor of `suffix` to the SI `unit`: an exact spelling, or one differing only in case
     where that case does not turn milli into mega or back (module docstring)."""
     factors = UNITS[unit]
+    if not factors:
+        raise ValueError(f"{name}: a dimensionless number takes no unit, got {value!r}")
     if suffix in factors:
         return factors[suffix]
     canonical = {k.lower(): k for k in factors}.get(suffix.lower())
@@ -54,10 +58,10 @@ def _factor(name: str, value, suffix: str, unit: str) -> float:
     prefixed = canonical is not None and canonical[0] in "mM" and canonical[1:] in factors
     if canonical is not None and (suffix[0] == canonical[0] or not prefixed):
         return factors[canonical]
-    known = ", ".join(sorted(factors, key=str.lower)) or "none (dimensionless)"
+    known = ", ".join(sorted(factors, key=str.lower))
     hint = f"; did you mean {canonical!r}? (m is milli, M is mega)" if canonical else ""
     raise ValueError(f"{name}: unknown unit {suffix!r} for a quantity in {unit} (known: {known}), got {value!r}{hint}")
 
 
 def _example(unit: str) -> str:
-    return {"Pa": "20MPa", "m": "15mm", "m/s": "1m/s", "s": "5ms", "m^2": "1e-15 or 1mD", "-": "0.5"}[unit]
+    return {"Pa": "20MPa", "m": "15mm", "m/s": "1m/s", "s": "5ms", "m^2": "1e-15 or 1mD"}[unit]
