@@ -447,3 +447,20 @@ def test_a_result_saved_into_another_run_s_folder_replaces_that_run_whole_with_a
         warnings.simplefilter("error")
         result.save(tmp_path, figures=False)
     assert (tmp_path / "case.json").exists()
+
+
+def test_progress_written_to_a_log_file_is_lines_not_one_line_of_carriage_returns(capsys, monkeypatch):
+    from smsdem import progress
+
+    monkeypatch.setattr(progress, "LOG_EVERY", 0.0)  # every redraw, so that each is seen
+    bar = progress.cut_bar(total=2.0, done=0.0, progress=True)
+    for _ in range(2):
+        bar.update(1.0)
+    bar.close()
+    line = progress.StatusLine()
+    line.show("strain 1e-3")
+    line.show("strain 2e-3")
+    line.end()
+    out, err = capsys.readouterr()
+    assert "\r" not in err and [row[:18] for row in err.splitlines()][-1] == "cut 2.00/2.00 mm |"
+    assert out == "strain 1e-3\nstrain 2e-3\n"

@@ -15,6 +15,7 @@ from . import _validate as check
 from . import theory
 from .backend import callers_level
 from .errors import DivergenceError
+from .progress import cut_bar
 from .tools import Cutter
 
 #: PFC local damping for dynamic cutting: low, so chips fly and the force history keeps its
@@ -214,7 +215,7 @@ class CuttingCase:
         settled = round(self.settled_at / sim.dt)
         # The bar counts the whole cut, so a resumed run starts it where the checkpoint was.
         mm_per_step = sim.dt * self.cutter.speed * 1e3
-        bar = _progress((self.goal - settled) * mm_per_step, (sim.steps - settled) * mm_per_step, progress)
+        bar = cut_bar((self.goal - settled) * mm_per_step, (sim.steps - settled) * mm_per_step, progress)
         since_snapshot = (sim.steps - settled) % per_snapshot
         done, started = 0, clock.perf_counter()
         if self.flush is not None:
@@ -243,13 +244,3 @@ class CuttingCase:
         finally:
             if bar is not None:
                 bar.close()
-
-
-def _progress(total: float, done: float, progress: bool):
-    """A bar of the cut in mm: `total` mm, `done` of them already cut."""
-    if not progress:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=round(total, 6), initial=round(done, 6), unit="mm", desc="cut", dynamic_ncols=True, mininterval=1.0,
-                bar_format="{desc} {n:.2f}/{total:.2f} mm |{bar}| {elapsed}<{remaining} {postfix}")

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import _validate as check
 from .materials import Rock
+from .progress import StatusLine
 from .jaws import add_jaws, box_centre
 from .specimen import Specimen, _rock
 from .strength import MohrCoulomb, brazilian_tensile_strength, mohr_coulomb_fit
@@ -136,6 +137,7 @@ def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain:
     specimen's failure, not a local one. Returns the records as arrays: strain, load, extra,
     cumulative tensile and shear cracks."""
     rows, peak, cracks_at_peak = [], 0.0, 0
+    line = StatusLine() if progress else None
     while True:
         sim.step(chunk)
         strain, load, extra = measure()
@@ -145,14 +147,15 @@ def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain:
         rows.append((strain, load, extra, tensile, count - tensile))
         if load > peak:
             peak, cracks_at_peak = load, count
-        if progress:
-            print(f"\rstrain {strain:.2e}  load {load:10.4g} {unit}  peak {peak:10.4g} {unit}  cracks {count}", end="")
+        if line is not None:
+            line.show(f"strain {strain:.2e}  load {load:10.4g} {unit}  peak {peak:10.4g} {unit}  cracks {count}")
         dropped = count > 0 and load < stop_fraction * peak
         if dropped and (is_failure is None or is_failure(cracks[cracks_at_peak:])) or strain >= max_strain:
             break
-    if progress:
-        print()
+    if line is not None:
+        line.end()
     return [np.array(column) for column in zip(*rows)]
+
 
 
 def platen_keyword(platen_speed: float | None) -> dict:

@@ -256,10 +256,10 @@ class Simulation:
         if not progress:
             self._engine.step(steps)
             return None
-        from tqdm import tqdm
+        from .progress import step_bar
 
         chunk = max(1, steps // 200)
-        with tqdm(total=steps, unit="step", desc="smsdem", dynamic_ncols=True) as bar:
+        with step_bar(steps) as bar:
             done = 0
             while done < steps:
                 k = min(chunk, steps - done)
