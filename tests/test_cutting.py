@@ -222,7 +222,7 @@ def test_ctrl_c_stops_cleanly_and_keeps_the_records(block, monkeypatch):
     assert len(r.time) > 0 and r.snapshots[-1].time == sim.time
     # Resumed, the bar counts the whole cut and starts where the first run stopped.
     bars = []
-    monkeypatch.setattr(sd.cutting, "_progress", lambda total, done, progress: bars.append((total, done)))
+    monkeypatch.setattr(sd.cutting, "cut_bar", lambda total, done, progress: bars.append((total, done)))
     sim.resume(progress=True)
     step_mm = sim.dt * 1.0 * 1e3  # the cut's length is a whole number of steps at 1 m/s
     assert bars == [(pytest.approx(3.0, abs=step_mm), pytest.approx(r.cut_distance * 1e3))]  # mm
