@@ -339,3 +339,22 @@ def test_lab_curves_write_crack_counts_as_whole_numbers(tmp_path):
     for row in rows:
         tensile, shear = row.split(",")[2:]
         assert tensile.isdigit() and shear.isdigit(), row
+
+
+def test_a_cut_stopped_by_ctrl_c_exits_130_and_says_how_to_go_on(tmp_path, capsys, monkeypatch):
+    import smsdem as sd
+
+    step, calls = sd.Simulation.step, {"n": 0}
+
+    def interrupted_step(self, n=1):
+        calls["n"] += 1
+        if calls["n"] == 40:
+            raise KeyboardInterrupt
+        step(self, n)
+
+    monkeypatch.setattr(sd.Simulation, "step", interrupted_step)
+    out = tmp_path / "run"
+    assert main(["cut", "--scale", "0.05", "--distance", "2mm", "--dry", "--out", str(out)]) == 130
+    assert f"(interrupted: the records so far are saved; `smsdem cut --resume {out}` goes on from the last checkpoint)" \
+        in capsys.readouterr().out
+    assert json.loads((out / "summary.json").read_text())["interrupted"]

@@ -17,10 +17,11 @@ from .common import add_overwrite, add_workers, executor_for, result_folder, wor
 DEFAULT_CUT = {"rock": "black", "pressure": "20MPa", "scale": 0.2, "speed": 1.0}
 
 
-def _report(result, out) -> None:
+def _report(result, out, again: str) -> None:
+    """The run's numbers in a line or two; `again` is the command that resumes it."""
     s = result.summary()
     kn = lambda v: "-" if v is None else f"{v / 1e3:.2f} kN/m"  # noqa: E731
-    state = " (interrupted: the records so far are saved)" if s["interrupted"] else ""
+    state = f" (interrupted: the records so far are saved; `{again}` goes on from the last checkpoint)" if s["interrupted"] else ""
     steps = s.get("diffusion_substeps") or 1
     diffusion = f" ({steps} diffusion steps an update)" if steps > 1 else ""
     print(f"cut {s['cut_distance_m'] * 1e3:.1f} mm{state}: mean force {kn(s['mean_force_n_per_m'])}, mean peak "
@@ -33,7 +34,8 @@ def _report(result, out) -> None:
               f"Evans {kn(band['evans'])}")
 
 
-def _run_case(case, out, args) -> int:
+def _run_case(case, out, args, again: str) -> int:
+    """Run `case` into `out`; `again` is the command that resumes it there."""
     from ..case import CHECKPOINT, finished
     from ..errors import DivergenceError
 
@@ -51,7 +53,7 @@ def _run_case(case, out, args) -> int:
         before = f", and {e.checkpoint} holds the state from before it" if e.checkpoint else ""
         print(f"smsdem: the run diverged: {e}; the records up to then are in {out}{before}", file=sys.stderr)
         return 4
-    _report(result, out)
+    _report(result, out, again)
     return 130 if result.run["interrupted"] else 0
 
 
@@ -95,13 +97,14 @@ def _cut(args) -> int:
             case = Case.from_folder(args.resume)
         except ValueError as e:
             raise SystemExit(f"smsdem cut: --resume: {e}")
-        return _run_case(case, Path(args.resume), args)
+        return _run_case(case, Path(args.resume), args, f"smsdem cut --resume {args.resume}")
     values = {**DEFAULT_CUT, **{k: v for k, v in given.items() if v is not None}}
     if args.dry:
         # A dry rock feels no water pressure: the default one is left out; one given is refused.
         values.update(dry=True, pressure=given["pressure"] or 0.0)
     out = args.out or "runs/cut"
-    return _run_case(Case.from_mapping(values), result_folder(out, overwrite=args.overwrite, resume=f"smsdem cut --resume {out}"), args)
+    again = f"smsdem cut --resume {out}"
+    return _run_case(Case.from_mapping(values), result_folder(out, overwrite=args.overwrite, resume=again), args, again)
 
 
 def _run(args) -> int:
@@ -112,8 +115,8 @@ def _run(args) -> int:
     except (ValueError, OSError, tomllib.TOMLDecodeError) as e:
         raise SystemExit(f"smsdem run: {args.case}: {e}")
     out = args.out or Path("runs") / Path(args.case).stem
-    return _run_case(case, result_folder(out, overwrite=None if args.resume else args.overwrite,
-                                   resume=f"smsdem run {args.case} --out {out} --resume"), args)
+    again = f"smsdem run {args.case} --out {out} --resume"
+    return _run_case(case, result_folder(out, overwrite=None if args.resume else args.overwrite, resume=again), args, again)
 
 
 def _paper(args) -> int:
