@@ -1,7 +1,19 @@
 """smsdem: bonded-particle DEM of seafloor massive sulfide rock cut under water pressure.
 
-A Rust core (PFC-style linear contacts and parallel bonds, rayon in parallel) driven from Python
-with numpy arrays in SI units. See the README for the model's assumptions.
+A Rust core (PFC-style linear contacts and parallel bonds, rayon in parallel) coupled two-way with
+a smoothed-particle pore-pressure solver (CPU, or WGSL on a GPU), driven from Python with numpy
+arrays in SI units (text with units is taken too: "20MPa", "3mm"). A cut in a few lines:
+
+    import smsdem as sd
+    result = sd.Case(rock="black", pressure="20MPa", scale=0.2).run("runs/cut")
+    result.summary()["mean_peak_force_n_per_m"]     # N/m; the folder holds CSV, VTK and figures
+
+Where to look: Case (a cutting run as the paper sets it up, its fields the CLI's options),
+Simulation, Specimen and Cutter (any case of one's own), Result (forces, cracks, chips, specific
+energy), smsdem.lab (UCS, Brazilian and biaxial tests), smsdem.calibrate (micro parameters for
+lab targets), sweep (many cases on local processes or a Dask cluster), smsdem.theory (Nishimatsu,
+Evans). The command line is `smsdem --help`; docs/physics.md has every equation, and the README
+what the model gets right and where it departs from the paper.
 """
 
 from . import _core, analysis, backend, records, specimen, tools

@@ -50,29 +50,30 @@ def finished(folder: Path) -> dict | None:
 
 @dataclass(frozen=True)
 class Case:
-    """One cutting run.
+    """One cutting run. Each quantity takes an SI number or text with a unit, e.g. "20MPa", "3mm",
+    "0.5m/s", "1mD"; the Case keeps the number, in SI.
 
     Parameters
     ----------
     rock : str
         A name in smsdem.materials.ROCKS ("black", "white", "paper-black", "paper-white"); a
         smsdem.Rock of one's own goes to Simulation(Specimen.rectangle(...), cutter) instead.
-    pressure : float
+    pressure : float or str
         Ambient (gauge) water pressure, Pa: 0 (a dry case must have 0: the pressure acts through
         the pore water) or 1 kPa to 200 MPa (less is refused as MPa typed for Pa, more as no sea's).
-    speed : float
+    speed : float or str
         Cutting speed, m/s.
     scale : float
         Shrinks the block (300 x 120 mm), the cutting depth (15 mm) and the default distance by this
         factor, dimensionless in (0, 1]; the particle sizes stay the rock's. 1 is the paper's geometry.
-    width, height : float, optional
+    width, height : float or str, optional
         The block's size, m, each at least four diameters of the rock's largest disks; default the
         paper's 300 and 120 mm times `scale`. The block is held at its right edge and its base: a
         taller one moves the base away from the cut (at 20-30 MPa the paper's block tears from its
         base, benchmarks/RESULTS.md "The full geometry at four pressures").
-    distance : float, optional
+    distance : float or str, optional
         How far to cut, m; default 0.1 m times `scale`.
-    depth : float, optional
+    depth : float or str, optional
         Cutting depth, m, at most half the block's height; default the paper's 15 mm times `scale`.
     tip_angle : float
         The wedge's angle between its rake and clearance faces, degrees (the paper's 60).
@@ -86,14 +87,14 @@ class Case:
         Packing seed.
     dry : bool
         Leave out the pore fluid (the DEM alone).
-    permeability : float, optional
+    permeability : float or str, optional
         Intrinsic permeability of the rock, m^2 (or "100mD"); default SEAWATER's, the paper's
         1e-15. It sets how fast the pore pressure drains, D = M k / mu: at the paper's the cut zone
         stays undrained while the tool passes. Above about 1e-12 m^2 each fluid update takes several
         explicit diffusion steps (reported as the run's diffusion_substeps: 2 at 1e-12, 11 at
         1e-11), each costing about a fifth of the update; a case that would need more than 1,000
         (above about 1e-9 m^2) is refused: run it dry.
-    snapshot_interval : float
+    snapshot_interval : float or str
         Simulated time between snapshots, s.
     threads : int, optional
         Worker threads; default all cores (one for fewer than 1,300 particles, where it is faster).
@@ -210,6 +211,7 @@ class Case:
             return cls.from_mapping({**tomllib.load(f), **overrides})
 
     def specimen(self):
+        """The block this case cuts, packed and bonded (smsdem.Specimen; seconds to minutes)."""
         from .specimen import Specimen
 
         return Specimen.rectangle(*self.block, ROCKS[self.rock], seed=self.seed,
@@ -222,6 +224,7 @@ class Case:
         return SEAWATER if self.permeability is None else dataclasses.replace(SEAWATER, permeability=self.permeability)
 
     def cutter(self):
+        """The wedge this case cuts with (smsdem.Cutter: depth, angles, speed, friction)."""
         from .tools import Cutter
 
         return Cutter.wedge(tip_angle=self.tip_angle, inclination=self.inclination, depth=self.depth, speed=self.speed,
