@@ -118,7 +118,7 @@ def test_a_warning_is_one_line_of_the_command_not_python_s_source_line(tmp_path,
 
     from smsdem.cli import cutting
 
-    monkeypatch.setattr(cutting, "_run_case", lambda case, out, args: warnings.warn("the block broke", RuntimeWarning) or 0)
+    monkeypatch.setattr(cutting, "_run_case", lambda case, out, args, again: warnings.warn("the block broke", RuntimeWarning) or 0)
     assert main(["cut", "--out", str(tmp_path / "run")]) == 0
     assert capsys.readouterr().err == "smsdem: the block broke\n"
 
