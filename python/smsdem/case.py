@@ -258,9 +258,13 @@ class Case:
             sim = Simulation.load_checkpoint(checkpoint)
             sim._engine.set_threads(self.threads)  # this machine's count: the numbers do not depend on it
         if sim is None:
-            sim = Simulation(self.specimen(), self.cutter(), fluid=self.fluid(),
-                             ambient_pressure=self.pressure, snapshot_interval=self.snapshot_interval, threads=self.threads,
-                             backend=self.backend)
+            specimen = self.specimen()
+            try:
+                sim = Simulation(specimen, self.cutter(), fluid=self.fluid(), ambient_pressure=self.pressure,
+                                 snapshot_interval=self.snapshot_interval, threads=self.threads, backend=self.backend)
+            except ValueError as e:
+                # The core names the fluid's field (too fast a drainage for the packing's time step); the case's is this.
+                raise ValueError(str(e).replace("fluid.permeability:", "permeability:", 1)) from None
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
             write_json(out / CASE_FILE, asdict(self))
