@@ -57,7 +57,7 @@ def test_a_dimensionless_quantity_is_refused_without_a_unit_to_suggest(text, mes
     (["--scale", "2"], "scale: must be in (0, 1] (-), got 2.0"),
     (["--distance", "2m"], "distance: cutting 2.0 m would bring the tool to the fixed right edge"),
     (["--permeability", "1mm"], "permeability: unknown unit 'mm'"),
-    (["--scale", "0.05", "--permeability", "1e-8"], "fluid.permeability: k = 1.000e-8 m^2 gives a pressure diffusivity"),
+    (["--scale", "0.05", "--permeability", "1e-8"], "smsdem cut: permeability: k = 1.000e-8 m^2 gives a pressure diffusivity"),
     (["--scale", "0.01"], "scale: 0.01 makes the block 1.2 mm high, under four diameters"),
     (["--dry", "--pressure", "20MPa"], "pressure: 2e+07 Pa acts on the rock only through its pore water"),
 ])

@@ -441,8 +441,11 @@ def test_a_result_saved_into_another_run_s_folder_replaces_that_run_whole_with_a
         result.save(tmp_path, figures=False)
     assert not (tmp_path / "case.json").exists() and not (tmp_path / "checkpoint.npz").exists()
     assert (tmp_path / "my_notes.txt").exists() and sd.Result.load(tmp_path).summary() == result.summary()
-    # The same result saved again: nothing to replace, no warning; a folder's case.json beside it stays.
+    # The same result saved again: nothing to replace, no warning; a folder's case.json beside it
+    # stays, also where an earlier smsdem derived other numbers from the same records.
     (tmp_path / "case.json").write_text('{"pressure": 0}')
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    (tmp_path / "summary.json").write_text(json.dumps({**summary, "warnings": [], "mean_force_n_per_m": 1.0}))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         result.save(tmp_path, figures=False)

@@ -103,6 +103,7 @@ def test_a_sweep_s_lines_are_the_rocks_and_what_else_varies_averaged_over_the_se
     ("tip_angle", (50.0, 70.0), "tip_angle", "tip_angle_deg", (50.0, 70.0)),
     ("tool_friction", (0.0, 0.5), "tool_friction", "tool_friction", (0.0, 0.5)),
     ("height", (None, 0.012), "height", "height_m", (0.006, 0.012)),  # None: the paper's 120 mm times the scale
+    ("width", (None, 0.02), "width", "width_m", (0.015, 0.02)),
 ])
 def test_at_one_pressure_a_sweep_s_trends_run_along_what_it_varies(field, values, name, key, along):
     rows = [swept(dataclasses.replace(small(10e6), **{field: v}), float(k)) for k, v in enumerate(values)]
@@ -146,6 +147,9 @@ def test_a_line_names_what_else_varies_in_its_unit_and_an_old_summary_s_missing_
     rows = [swept(small(p, speed=v, depth=d), 1.0) for p in (0.0, 10e6) for v in (0.5, 2.0) for d in ("1mm", "2mm")]
     lines = {m["rock"] for m in along_what_varies(rows)[1]}
     assert lines == {f"black, speed {v:g} m/s, depth {d:g} mm" for v in (0.5, 2.0) for d in (1, 2)}
+    # A block height left to the scale (6 mm at scale 0.05) is named as what it is.
+    rows = [swept(small(p, height=h), 1.0) for p in (0.0, 10e6) for h in (None, "12mm")]
+    assert {m["rock"] for m in along_what_varies(rows)[1]} == {"black, height 6 mm", "black, height 12 mm"}
     old = swept(small(0.0), 1.0)
     del old["fragment_area_d50_m2"]  # saved before the value was in a summary
     means = along_what_varies([old, swept(small(10e6), 2.0)])[1]

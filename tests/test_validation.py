@@ -252,10 +252,14 @@ def test_a_rock_copied_with_other_micro_parameters_drops_the_lab_values_it_was_n
     with pytest.warns(UserWarning, match=r"rock 'black': its lab values \(macro\) were measured with another bond_gap"):
         wider = dataclasses.replace(sd.BLACK, bond_gap=5e-4)
     assert wider.macro == {} and theory.for_cut(wider.macro, 3e-3, 15.0, 0.5) is None
-    # Its own values, given with the change, are kept, and stay its own through a pickle (a worker).
+    # Its own values, given with the change, are kept.
     own = dataclasses.replace(sd.BLACK, bond_gap=5e-4, macro={"ucs_pa": 30e6})
-    assert pickle.loads(pickle.dumps(own)).macro == {"ucs_pa": 30e6}
-    assert dataclasses.replace(pickle.loads(pickle.dumps(own)), name="mine").macro == {"ucs_pa": 30e6}
+    assert dataclasses.replace(own, name="mine").macro == {"ucs_pa": 30e6}
+    # Through a pickle (a spawned worker's rock) the values still know what they were measured with.
+    sent = pickle.loads(pickle.dumps(sd.BLACK))
+    assert sent.macro == sd.BLACK.macro
+    with pytest.warns(UserWarning, match="measured with another bond_gap"):
+        assert dataclasses.replace(sent, bond_gap=5e-4).macro == {}
 
 
 def test_one_confining_stress_is_taken_as_one_not_as_the_characters_of_its_text(monkeypatch):
@@ -268,3 +272,10 @@ def test_one_confining_stress_is_taken_as_one_not_as_the_characters_of_its_text(
     assert lab.biaxial(sd.BLACK, confining=5e6).peak_stress_pa == [15e6]
     with pytest.raises(ValueError, match=r"^confining: 2 Pa is implausibly small for a confining stress"):
         lab.biaxial(sd.BLACK, confining=2)
+    assert lab.biaxial(sd.BLACK, confining=(s * 1e6 for s in (2, 5))).confining_pa == [2e6, 5e6]
+    assert lab.biaxial(sd.BLACK, confining=np.array(8e6)).confining_pa == [8e6]
+    from smsdem.calibrate import Targets, calibrate
+
+    with pytest.raises(ValueError, match=r"^confining: a cohesion or friction-angle target needs biaxial tests at two or "
+                                         r"more different confining stresses \(Pa\), got \[2000000.0\]"):
+        calibrate(sd.BLACK, Targets(33e6, 3.8e6, 9.8e9, friction_angle_deg=30.0), confining="2MPa")

@@ -70,10 +70,11 @@ def pascals(name: str, value, *, allow_zero: bool = False, of: str = "rock", mea
 
 
 def confining_stresses(value) -> list[float]:
-    """Biaxial confining stresses in Pa: a list of them, or one (a number or "2MPa", which is not
-    to be read as a list of its characters)."""
-    many = value if isinstance(value, (list, tuple, np.ndarray, range)) else [value]
-    return [pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in many]
+    """Biaxial confining stresses in Pa: any iterable of them, or one (a number, a 0-d array or
+    text such as "2MPa", which is not to be read as a list of its characters)."""
+    zero_d = isinstance(value, np.ndarray) and value.ndim == 0
+    one = isinstance(value, (str, bytes)) or not hasattr(value, "__iter__") or zero_d
+    return [pascals("confining", s, of="a confining stress", meant=("MPa",)) for s in ([value] if one else value)]
 
 
 #: The highest water pressure taken, Pa: the deepest ocean, 11 km down, is at 110 MPa.

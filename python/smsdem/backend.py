@@ -11,6 +11,7 @@ shaders through wgpu) on an adapter with f64 in shaders. The DEM always runs on 
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import sys
 import warnings
@@ -59,9 +60,17 @@ def resolve(backend: str, wet: bool) -> bool:
 
 
 def callers_level() -> int:
-    """The warnings stack level of the first frame outside this package: the user's line."""
+    """The warnings stack level of the first frame outside this package and outside dataclasses
+    (their module and the __init__ it generates, of file "<string>"): the user's line, also where
+    the warning is raised in a dataclass's __post_init__ by dataclasses.replace."""
     package = os.path.dirname(os.path.abspath(__file__))
     frame, level = sys._getframe(1), 1
-    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(package + os.sep):
+    while frame is not None and _not_the_callers(frame.f_code, package):
         frame, level = frame.f_back, level + 1
     return level
+
+
+def _not_the_callers(code, package: str) -> bool:
+    generated = code.co_filename == "<string>" and code.co_name == "__init__"
+    return generated or os.path.abspath(code.co_filename).startswith(package + os.sep) or \
+        os.path.abspath(code.co_filename) == os.path.abspath(dataclasses.__file__)

@@ -281,7 +281,7 @@ def calibrate(
     wanted = targets.wanted()
     envelope = "cohesion_pa" in wanted or "friction_angle_deg" in wanted
     if envelope:
-        confining = [check.pascals("confining", c, of="a confining stress", meant=("MPa",)) for c in confining]
+        confining = check.confining_stresses(confining)
         if len(set(confining)) < 2:
             raise ValueError(f"confining: a cohesion or friction-angle target needs biaxial tests at two or more "
                              f"different confining stresses (Pa), got {confining}")

@@ -22,6 +22,8 @@ from .units import quantity
 PAPER_WIDTH, PAPER_HEIGHT, PAPER_DEPTH = 0.30, 0.12, 0.015
 #: Cut distance of a full-scale run, m (shrunk with the scale like the block).
 PAPER_DISTANCE = 0.1
+#: The largest block side taken, m: the paper's block is 0.3 m wide, and 1 m holds a million grains.
+MAX_BLOCK = 1.0
 
 #: What a case run into a folder leaves there besides the result: its request and its checkpoint.
 CASE_FILE, CHECKPOINT = "case.json", "checkpoint.npz"
@@ -63,12 +65,14 @@ class Case:
         the pore water) or 1 kPa to 200 MPa (less is refused as MPa typed for Pa, more as no sea's).
     speed : float or str
         Cutting speed, m/s.
-    scale : float
-        Shrinks the block (300 x 120 mm), the cutting depth (15 mm) and the default distance by this
-        factor, dimensionless in (0, 1]; the particle sizes stay the rock's. 1 is the paper's geometry.
+    scale : float or str
+        Shrinks the block (300 x 120 mm, unless `width` or `height` is given), the cutting depth
+        (15 mm) and the default distance by this factor, dimensionless in (0, 1]; the particle
+        sizes stay the rock's. 1 is the paper's geometry.
     width, height : float or str, optional
-        The block's size, m, each at least four diameters of the rock's largest disks; default the
-        paper's 300 and 120 mm times `scale`. The block is held at its right edge and its base: a
+        The block's size, m, each at least four diameters of the rock's largest disks and at most
+        MAX_BLOCK (1 m); default the paper's 300 and 120 mm times `scale` (a value equal to that
+        is kept as None, the default). The block is held at its right edge and its base: a
         taller one moves the base away from the cut (at 20-30 MPa the paper's block tears from its
         base, benchmarks/RESULTS.md "The full geometry at four pressures").
     distance : float or str, optional
@@ -145,12 +149,20 @@ class Case:
             set_(self, "depth", self.paper_depth)
         check.positive("depth", self.depth, "m")
         r_max = ROCKS[self.rock].r_max
+        for name, paper in (("width", PAPER_WIDTH), ("height", PAPER_HEIGHT)):
+            size = getattr(self, name)
+            if size is not None and same_value(check.positive(name, size, "m"), paper * self.scale):
+                # The scale's own, as if left out: the same packing, folder name and case.json.
+                set_(self, name, None)
+            elif size is not None and size > MAX_BLOCK:
+                raise ValueError(f"{name}: {size:g} m is over {MAX_BLOCK:g} m, millions of grains (a size in mm given "
+                                 f"as m?); at most {MAX_BLOCK:g} m")
         for name, how, paper, size in (("height", "high", PAPER_HEIGHT, self.height), ("width", "wide", PAPER_WIDTH, self.width)):
             if size is None and paper * self.scale < MIN_SPAN_RADII * r_max:
                 raise ValueError(f"scale: {self.scale:g} makes the block {paper * self.scale * 1e3:.3g} mm {how}, under "
                                  f"four diameters of the {self.rock} rock's largest disks; at least "
                                  f"{MIN_SPAN_RADII * r_max / paper:.3g}")
-            if size is not None and check.positive(name, size, "m") < MIN_SPAN_RADII * r_max:
+            if size is not None and size < MIN_SPAN_RADII * r_max:
                 raise ValueError(f"{name}: {size * 1e3:.3g} mm is under four diameters of the {self.rock} rock's largest "
                                  f"disks; at least {MIN_SPAN_RADII * r_max * 1e3:.3g} mm")
         width, height = self.block

@@ -74,12 +74,22 @@ def make_room_for_run(out: Path, name: str, *, overwrite: bool, resume: str, rep
             shutil.rmtree(out / folder, ignore_errors=True)
 
 
+#: What tells one run from another in its summary: what it was asked, how far it went and its wall
+#: time, never equal for two runs. Not the numbers derived from its records, which a later smsdem
+#: may derive otherwise (a warning more) for the same run.
+_RUN_IDENTITY = ("case", "steps", "wall_time_s")
+
+
 def replace_other_run(out: Path, result) -> None:
     """Remove, with a warning, the files of a run in `out` that is not `result` (its summary.json
     is another's, or there is none beside a case.json, checkpoint or calibration): saving `result`
     there would leave them describing another run beside its numbers."""
-    summary = out / "summary.json"
-    if summary.exists() and summary.read_text() == _json_text(result.summary()):
+    try:
+        stored = json.loads((out / "summary.json").read_text())
+    except (OSError, ValueError):
+        stored = None
+    now = json.loads(_json_text(result.summary()))  # as the file would hold it
+    if isinstance(stored, dict) and all(k in stored and stored[k] == now[k] for k in _RUN_IDENTITY):
         return
     held = [marker for marker in _RUN_MARKERS if (out / marker).exists()]
     if held:

@@ -157,7 +157,6 @@ def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain:
     return [np.array(column) for column in zip(*rows)]
 
 
-
 def platen_keyword(platen_speed: float | None) -> dict:
     """`platen_speed` (m/s) as a keyword for a test, or none when None: the test's own default."""
     return {} if platen_speed is None else {"platen_speed": platen_speed}

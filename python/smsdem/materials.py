@@ -10,6 +10,7 @@ import warnings
 from dataclasses import dataclass, field, fields
 
 from . import _validate as check
+from .backend import callers_level
 
 
 @dataclass(frozen=True)
@@ -255,7 +256,7 @@ class _LabValues(dict):
         if values and measured != micro:
             changed = ", ".join(k for k in micro if measured.get(k) != micro[k])
             warnings.warn(f"rock {rock.name!r}: its lab values (macro) were measured with another {changed}; "
-                          "they are dropped (smsdem.calibrate.lab_values measures this rock's)", stacklevel=5)
+                          "they are dropped (smsdem.calibrate.lab_values measures this rock's)", stacklevel=callers_level())
             values = {}
         out = cls(values)
         out.micro = micro

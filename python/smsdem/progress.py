@@ -12,6 +12,15 @@ import time
 LOG_EVERY = 30.0
 
 
+def _in_place(stream) -> bool:
+    """Whether `stream` redraws a line in place: a terminal, or a Jupyter kernel's output (not a
+    terminal, but it renders a carriage return); not a closed stream or a file."""
+    try:
+        return stream.isatty() or "ipykernel" in sys.modules
+    except (AttributeError, ValueError):  # no isatty, or closed
+        return False
+
+
 def cut_bar(total: float, done: float, progress: bool):
     """A bar of the cut in mm: `total` mm, `done` of them already cut; None without `progress`."""
     if not progress:
@@ -28,9 +37,10 @@ def step_bar(steps: int):
 def _bar(**kw):
     from tqdm import tqdm
 
-    if sys.stderr.isatty():
+    if _in_place(sys.stderr):
         return tqdm(dynamic_ncols=True, mininterval=1.0, **kw)
-    return tqdm(file=_Lines(sys.stderr), ncols=100, mininterval=LOG_EVERY, **kw)
+    # maxinterval too: tqdm's monitor thread redraws a slow bar every maxinterval (10 s) regardless.
+    return tqdm(file=_Lines(sys.stderr), ncols=100, mininterval=LOG_EVERY, maxinterval=LOG_EVERY, **kw)
 
 
 class _Lines:
@@ -54,7 +64,7 @@ class StatusLine:
     file, a batch job) a line of its own at most every LOG_EVERY seconds, and the last one."""
 
     def __init__(self):
-        self.terminal = sys.stdout.isatty()
+        self.terminal = _in_place(sys.stdout)
         self.shown, self.text, self.printed = -math.inf, "", ""
 
     def show(self, text: str) -> None:

@@ -182,7 +182,7 @@ class Result:
                         f"means are of a moment of one chip's cycle, not of the cut; cut further")
         if (startup := self.startup_warning()) is not None:
             told.append(startup)
-        grain = 2.0 * float(self.radii.mean())
+        grain = 2.0 * float(self.radii.mean()) if len(self.radii) else 0.0
         if "depth_m" in self.case and depth < grain:  # a result built from arrays alone may have none
             told.append(f"the cutting depth of {depth * 1e3:.3g} mm is less than the rock's mean grain ({grain * 1e3:.3g} mm "
                         f"across): the tool scrapes single grains, and the forces are not those of a cut of the rock")
@@ -275,7 +275,8 @@ class Result:
 
         A folder holding another run is replaced, with a warning: all that run's files go (its
         case.json and checkpoint.npz too, which would otherwise resume or describe that run
-        beside this one's numbers). Saving this result there again keeps the folder's other files."""
+        beside this one's numbers). Saving this result there again (the same case, steps and wall
+        time in its summary.json) keeps the folder's other files."""
         from . import io
 
         io.replace_other_run(Path(directory), self)

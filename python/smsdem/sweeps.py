@@ -227,7 +227,8 @@ def local_executor(workers: int | None = None, threads: int | None = None) -> cf
 
 #: Said of a worker that died, in sweep.csv: the likeliest causes, the last the one a new user meets.
 _WORKER_DIED = (" (a worker process died: killed, out of memory, or started by a script that calls smsdem.sweep "
-                "outside `if __name__ == \"__main__\":`, which each worker runs again; its own error is above)")
+                "outside `if __name__ == \"__main__\":`, which each worker runs again; the worker's own error went to the "
+                "sweep's standard error)")
 
 
 def _check_not_starting_a_worker(what: str) -> None:

@@ -45,6 +45,7 @@ SWEEP_AXES = {
     "tool_friction": Axis("tool_friction", "tool_friction", "tool friction coefficient"),
     "permeability": Axis("permeability_m2", "permeability", "permeability (m$^2$)", log=True),
     "height": Axis("height_m", "height", "block height (mm)", 1e3),
+    "width": Axis("width_m", "width", "block width (mm)", 1e3),
     "scale": Axis("scale", "scale", "geometry scale"),
 }
 #: The case fields that change its numbers (not the threads, not the snapshots' spacing): those
@@ -79,13 +80,22 @@ def mean_rows(rows, x: str = "ambient_pressure_pa") -> list[dict]:
     return means
 
 
+#: What a case field left out (None) stands for in a sweep row `r`.
+_DEFAULTS = {"permeability": lambda r: SEAWATER.permeability, "width": lambda r: PAPER_WIDTH * r["scale"],
+             "height": lambda r: PAPER_HEIGHT * r["scale"]}
+
+
+def _value(r: dict, key: str):
+    """Case field `key` of sweep row `r`, or what it stands for where it was left out."""
+    return _DEFAULTS[key](r) if r[key] is None and key in _DEFAULTS else r[key]
+
+
 def _along(r: dict) -> dict:
-    """The axes' columns of a sweep row (SI); no permeability of its own is SEAWATER's."""
+    """The axes' columns of a sweep row (SI)."""
     return {"ambient_pressure_pa": r["pressure"], "depth_m": r["depth"], "speed_m_per_s": r["speed"],
             "rake_angle_deg": 90.0 - r["inclination"] - 0.5 * r["tip_angle"], "tip_angle_deg": r["tip_angle"],
             "tool_friction": r["tool_friction"], "scale": r["scale"],
-            "height_m": PAPER_HEIGHT * r["scale"] if r["height"] is None else r["height"],
-            "permeability_m2": SEAWATER.permeability if r["permeability"] is None else r["permeability"]}
+            "width_m": _value(r, "width"), "height_m": _value(r, "height"), "permeability_m2": _value(r, "permeability")}
 
 
 def _identity(r: dict) -> dict:
@@ -100,10 +110,10 @@ def _identity(r: dict) -> dict:
     return out
 
 
-def _shown(key: str, value) -> str:
-    """A case field in a line's label, e.g. "speed 0.5 m/s", "depth 3 mm"."""
-    if key == "permeability" and value is None:
-        value = SEAWATER.permeability
+def _shown(key: str, r: dict) -> str:
+    """The case field `key` of sweep row `r` in a line's label, e.g. "speed 0.5 m/s", "depth 3 mm";
+    a default left out (None) as the value it stands for."""
+    value = _value(r, key)
     if key in _SHOWN and isinstance(value, float):
         unit, factor = _SHOWN[key]
         return f"{key} {value * factor:g} {unit}"
@@ -135,7 +145,7 @@ def along_what_varies(rows, along: str | None = None) -> tuple[Axis | None, list
     axis, apart = SWEEP_AXES[field], [k for k in varies if k not in {"rock", "seed", field}]
 
     def line(r):
-        return ", ".join([str(r["rock"]), *(_shown(k, r[k]) for k in apart)])
+        return ", ".join([str(r["rock"]), *(_shown(k, r) for k in apart)])
 
     return axis, mean_rows([{**r, **_along(r), "rock": line(r), "folder": r["case"]} for r in done], axis.key)
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shlex
 import sys
 import tomllib
 from pathlib import Path
@@ -97,13 +98,13 @@ def _cut(args) -> int:
             case = Case.from_folder(args.resume)
         except ValueError as e:
             raise SystemExit(f"smsdem cut: --resume: {e}")
-        return _run_case(case, Path(args.resume), args, f"smsdem cut --resume {args.resume}")
+        return _run_case(case, Path(args.resume), args, f"smsdem cut --resume {shlex.quote(args.resume)}")
     values = {**DEFAULT_CUT, **{k: v for k, v in given.items() if v is not None}}
     if args.dry:
         # A dry rock feels no water pressure: the default one is left out; one given is refused.
         values.update(dry=True, pressure=given["pressure"] or 0.0)
     out = args.out or "runs/cut"
-    again = f"smsdem cut --resume {out}"
+    again = f"smsdem cut --resume {shlex.quote(str(out))}"
     return _run_case(Case.from_mapping(values), result_folder(out, overwrite=args.overwrite, resume=again), args, again)
 
 
@@ -115,7 +116,7 @@ def _run(args) -> int:
     except (ValueError, OSError, tomllib.TOMLDecodeError) as e:
         raise SystemExit(f"smsdem run: {args.case}: {e}")
     out = args.out or Path("runs") / Path(args.case).stem
-    again = f"smsdem run {args.case} --out {out} --resume"
+    again = f"smsdem run {shlex.quote(args.case)} --out {shlex.quote(str(out))} --resume"
     return _run_case(case, result_folder(out, overwrite=None if args.resume else args.overwrite, resume=again), args, again)
 
 
