@@ -5,7 +5,11 @@ and the cracks in a band just above the block's fixed bottom layer: how many, ho
 whose normal is within 45 degrees of the vertical opens a horizontal crack), where along the block
 and at what tool force they broke, beside the run's forces.
 
-    python benchmarks/crack_reach.py runs/full-0MPa-v2 runs/full-30MPa-v2 ... [--band 0.1] [--stretch 0.01] [--out FILE.json]
+    python benchmarks/crack_reach.py runs/full-0MPa-v2 runs/full-30MPa-v2 ... [--band 0.1 | --band-height 0.012]
+        [--stretch 0.01] [--out FILE.json]
+
+Blocks of different heights (smsdem cut --height) are compared over the same band with
+--band-height (m), and by how many cracks lie deeper than each of DEPTHS below the surface.
 """
 
 from __future__ import annotations
@@ -18,16 +22,22 @@ import numpy as np
 import smsdem as sd
 
 
-def crack_reach(folder: str, band: float, stretch: float) -> dict:
+#: Depths below the surface (m) that the cracks past each are counted at.
+DEPTHS = (0.025, 0.05, 0.075, 0.1, 0.15, 0.2)
+
+
+def crack_reach(folder: str, band: float, stretch: float, band_height: float | None = None) -> dict:
     """The reach of the cracks in the run saved in `folder`: `band` is the base band's height over
-    the block's (-), `stretch` the length of advance each deepest crack is taken over (m)."""
+    the block's (-), or `band_height` (m) where given; `stretch` the length of advance each
+    deepest crack is taken over (m)."""
     r = sd.Result.load(folder)
     height = r.case["height_m"]
+    band_top = band * height if band_height is None else band_height
     # The fixed bottom layer: fixed particles of the block's left half (the right edge is fixed too).
     bottom = r.fixed & (r.initial_positions[:, 0] < 0.5 * r.case["width_m"])
     fixed_top = float((r.initial_positions[bottom, 1] + r.radii[bottom]).max())
     c = r.cracks
-    inside = c["y"] < fixed_top + band * height
+    inside = c["y"] < fixed_top + band_top
     # The Fx of the record each crack formed in (N/m).
     record = np.clip(np.searchsorted(r.time, c["time"][inside]), 0, len(r.time) - 1)
     fx = r.tool_force[record, 0]
@@ -43,7 +53,9 @@ def crack_reach(folder: str, band: float, stretch: float) -> dict:
         "folder": folder,
         "pressure_mpa": r.case["ambient_pressure_pa"] / 1e6,
         "cracks": int(len(c)),
-        "band_top_mm": (fixed_top + band * height) * 1e3,
+        "block_height_mm": height * 1e3,
+        "cracks_deeper_than_mm": {f"{d * 1e3:g}": int((surface - c["y"] > d).sum()) for d in DEPTHS},
+        "band_top_mm": (fixed_top + band_top) * 1e3,
         "band_cracks": int(inside.sum()),
         "band_horizontal_share": float((np.abs(c["ny"][inside]) > np.abs(c["nx"][inside])).mean()) if inside.any() else None,
         "band_x_mm": [float(c["x"][inside].min() * 1e3), float(c["x"][inside].max() * 1e3)] if inside.any() else None,
@@ -71,10 +83,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("folders", nargs="+", help="result folders (smsdem cut --out)")
     parser.add_argument("--band", type=float, default=0.1, help="the band's height over the block's (default 0.1)")
+    parser.add_argument("--band-height", type=float, help="the band's height, m, for blocks of different heights")
     parser.add_argument("--stretch", type=float, default=0.01, help="advance per deepest crack, m (default 0.01)")
     parser.add_argument("--out", help="JSON file for the rows")
     args = parser.parse_args()
-    rows = [crack_reach(f, args.band, args.stretch) for f in args.folders]
+    rows = [crack_reach(f, args.band, args.stretch, args.band_height) for f in args.folders]
     print("| pressure MPa | cut mm | mean Fx kN/m | mean peak kN/m (peaks) | largest Fx engaged / before kN/m | SE MJ/m^3 | "
           "cracks (before engaging) | start-up cracks deep mm | chip d50 mm^2 |")
     print("|---|---|---|---|---|---|---|---|---|")
@@ -88,7 +101,14 @@ def main() -> None:
     for r in rows:
         print(f"| {r['pressure_mpa']:g} MPa | " + " | ".join("-" if d is None else f"{d:.0f}" for d in r["deepest_crack_mm"]) + " |")
     print()
-    print(f"cracks within {args.band:.0%} of the block's height above its fixed bottom layer:")
+    print("cracks deeper below the surface than (mm):")
+    print("| pressure MPa | block mm | " + " | ".join(f"{d * 1e3:g}" for d in DEPTHS) + " |")
+    print("|---|---|" + "---|" * len(DEPTHS))
+    for r in rows:
+        print(f"| {r['pressure_mpa']:g} | {r['block_height_mm']:.0f} | " + " | ".join(str(n) for n in r["cracks_deeper_than_mm"].values()) + " |")
+    print()
+    within = f"{args.band_height * 1e3:g} mm" if args.band_height is not None else f"{args.band:.0%} of the block's height"
+    print(f"cracks within {within} above its fixed bottom layer:")
     print("| pressure MPa | cracks | horizontal | x mm | Fx at them kN/m (median, least) |")
     print("|---|---|---|---|---|")
     for r in rows:
