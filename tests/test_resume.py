@@ -104,3 +104,15 @@ def test_a_folder_resumes_on_another_thread_count_to_the_same_numbers(tmp_path, 
     assert json.loads((tmp_path / "switched" / "case.json").read_text())["threads"] is None
     assert {k: v for k, v in resumed.summary().items() if k not in TIMINGS} == \
         {k: v for k, v in straight.items() if k not in TIMINGS}
+
+
+def test_resuming_a_folder_without_a_checkpoint_warns_at_once_and_a_sweep_s_new_cases_do_not(tmp_path):
+    import warnings
+
+    case = sd.Case(rock="black", scale=0.05, distance=0.0005, dry=True, backend="cpu")
+    with pytest.warns(RuntimeWarning, match=f"^no checkpoint in {tmp_path / 'typo'}: the run starts afresh$"):
+        case.run(tmp_path / "typo", progress=False, resume=True)
+    with warnings.catch_warnings(record=True) as told:
+        warnings.simplefilter("always")
+        sd.sweep([case], tmp_path / "sweep", workers=1, progress=False, figures=False)
+    assert not [w for w in told if "no checkpoint" in str(w.message)]

@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import tomllib
+import warnings
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
@@ -251,7 +252,7 @@ class Case:
 
         With `out`, every `checkpoint_every` seconds of wall time the run writes out/checkpoint.npz
         and the records so far (a folder that Result.load reads); `resume` continues from that
-        checkpoint (or starts afresh when there is none yet) and gives the numbers the uninterrupted
+        checkpoint (or starts afresh, with a warning, when there is none yet) and gives the numbers the uninterrupted
         run would have given."""
         from .errors import DivergenceError
         from .io import make_room_for_run, write_json
@@ -266,6 +267,9 @@ class Case:
             make_room_for_run(out, "out", overwrite=overwrite, resume=", resume=True to go on with it,",
                               replace="overwrite=True")
         sim = None
+        if resume and checkpoint is not None and not checkpoint.exists():
+            # Said at once: a mistyped folder is seen before the run's minutes or hours, not after.
+            warnings.warn(f"no checkpoint in {out}: the run starts afresh", RuntimeWarning, stacklevel=2)
         if resume and checkpoint is not None and checkpoint.exists():
             sim = Simulation.load_checkpoint(checkpoint)
             sim._engine.set_threads(self.threads)  # this machine's count: the numbers do not depend on it

@@ -109,8 +109,10 @@ class CaseInterrupted(RuntimeError):
 
 def run_case(values: dict, folder: str, attempt: int, progress: bool = False) -> dict:
     """One case in a worker: run (or resume) it into `folder` and return its summary. `attempt`
-    only makes each try a distinct task (Dask deduplicates identical calls)."""
-    result = Case.from_mapping(values).run(folder, progress=progress, resume=True)
+    only makes each try a distinct task (Dask deduplicates identical calls). A folder that is
+    there is gone on with (a case interrupted or retried); one that is not is a new case."""
+    resume = Path(folder).exists()
+    result = Case.from_mapping(values).run(folder, progress=progress, resume=resume)
     if result.run["interrupted"]:
         raise CaseInterrupted(f"the run into {folder} was interrupted; run the sweep again to go on")
     return result.summary()

@@ -37,7 +37,7 @@ def _report(result, out, again: str) -> None:
 
 def _run_case(case, out, args, again: str) -> int:
     """Run `case` into `out`; `again` is the command that resumes it there."""
-    from ..case import CHECKPOINT, finished
+    from ..case import finished
     from ..errors import DivergenceError
 
     if args.resume:
@@ -45,8 +45,6 @@ def _run_case(case, out, args, again: str) -> int:
         if finished(out) is not None:
             print(f"smsdem: the run in {out} is already complete; nothing to resume")
             return 0
-        if not (out / CHECKPOINT).exists():
-            print(f"smsdem: no checkpoint in {out}: the run starts afresh", file=sys.stderr)
     try:
         result = case.run(out, progress=True, resume=bool(args.resume),
                           checkpoint_every=quantity("--checkpoint-every", args.checkpoint_every, "s"))
