@@ -252,8 +252,8 @@ class Case:
 
         With `out`, every `checkpoint_every` seconds of wall time the run writes out/checkpoint.npz
         and the records so far (a folder that Result.load reads); `resume` continues from that
-        checkpoint (or starts afresh, with a warning, when there is none yet) and gives the numbers the uninterrupted
-        run would have given."""
+        checkpoint (or starts afresh, with a warning, when there is none yet) and gives the
+        numbers the uninterrupted run would have given."""
         from .errors import DivergenceError
         from .io import make_room_for_run, write_json
         from .simulation import Simulation
