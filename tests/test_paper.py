@@ -112,12 +112,12 @@ def test_an_interrupted_study_stops_and_goes_on_where_it_stopped(tmp_path, monke
     monkeypatch.setattr(Case, "run", run)
     with pytest.raises(KeyboardInterrupt):
         paper.run_study(0.1, tmp_path, progress=False)
-    assert calls == [("black", 0.0, True), ("black", 10e6, True)]
+    assert calls == [("black", 0.0, False), ("black", 10e6, False)]  # new folders: fresh runs
     calls.clear()
     monkeypatch.setattr(paper, "PRESSURES_MPA", (0, 10))
     monkeypatch.setattr(paper, "ROCK_NAMES", ("black",))
     rows = paper.run_study(0.1, tmp_path, progress=False)
-    # The finished run is reused; the interrupted one is resumed.
+    # The finished run is reused; the interrupted one, whose folder is there, is resumed.
     assert calls == [("black", 10e6, True)] and len(rows) == 2
 
 
