@@ -140,6 +140,8 @@ def test_a_case_s_folder_names_the_cutter_only_where_it_is_not_the_paper_s():
     assert case_name(Case(scale=0.2, depth="5mm", tip_angle=50, inclination=40, tool_friction=0.3)) == \
         "black-0MPa-1mps-scale0.2-20mm-seed1-depth5mm-tip50deg-incl40deg-mu0.3"
     assert case_name(Case(scale=0.2, width="60mm", height=0.12 * 0.2)) == case_name(Case(scale=0.2))
+    # Kept as None, the default: the same packing as a case that leaves it out ("84mm" is not 0.12 * 0.7).
+    assert Case(scale=0.7, height="84mm").height is None and Case(scale=0.7, height="84mm").block == Case(scale=0.7).block
     assert case_name(Case(scale=0.2, width="80mm", height="48mm")) == "black-0MPa-1mps-scale0.2-20mm-seed1-w80mm-h48mm"
 
 

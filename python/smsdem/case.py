@@ -29,7 +29,8 @@ MAX_BLOCK = 1.0
 #: What a case run into a folder leaves there besides the result: its request and its checkpoint.
 CASE_FILE, CHECKPOINT = "case.json", "checkpoint.npz"
 
-_UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "width": "m", "height": "m", "distance": "m", "depth": "m", "snapshot_interval": "s",
+_UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "width": "m", "height": "m", "distance": "m", "depth": "m",
+          "snapshot_interval": "s",
           "permeability": "m^2"}
 
 
@@ -150,15 +151,12 @@ class Case:
             set_(self, "depth", self.paper_depth)
         check.positive("depth", self.depth, "m")
         r_max = ROCKS[self.rock].r_max
-        for name, paper in (("width", PAPER_WIDTH), ("height", PAPER_HEIGHT)):
+        for name, how, paper in (("height", "high", PAPER_HEIGHT), ("width", "wide", PAPER_WIDTH)):
             size = getattr(self, name)
             if size is not None and same_value(check.positive(name, size, "m"), paper * self.scale):
                 # The scale's own, as if left out: the same packing, folder name and case.json.
                 set_(self, name, None)
-            elif size is not None and size > MAX_BLOCK:
-                raise ValueError(f"{name}: {size:g} m is over {MAX_BLOCK:g} m, millions of grains (a size in mm given "
-                                 f"as m?); at most {MAX_BLOCK:g} m")
-        for name, how, paper, size in (("height", "high", PAPER_HEIGHT, self.height), ("width", "wide", PAPER_WIDTH, self.width)):
+                size = None
             if size is None and paper * self.scale < MIN_SPAN_RADII * r_max:
                 raise ValueError(f"scale: {self.scale:g} makes the block {paper * self.scale * 1e3:.3g} mm {how}, under "
                                  f"four diameters of the {self.rock} rock's largest disks; at least "
@@ -166,6 +164,9 @@ class Case:
             if size is not None and size < MIN_SPAN_RADII * r_max:
                 raise ValueError(f"{name}: {size * 1e3:.3g} mm is under four diameters of the {self.rock} rock's largest "
                                  f"disks; at least {MIN_SPAN_RADII * r_max * 1e3:.3g} mm")
+            if size is not None and size > MAX_BLOCK:
+                raise ValueError(f"{name}: {size:g} m is over {MAX_BLOCK:g} m, millions of grains (a size in mm given "
+                                 f"as m?); at most {MAX_BLOCK:g} m")
         width, height = self.block
         check_depth("depth", self.depth, height)
         set_(self, "tool_friction", check.non_negative("tool_friction", self.tool_friction, "-"))

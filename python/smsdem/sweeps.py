@@ -23,7 +23,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .case import CASE_FILE, PAPER_HEIGHT, PAPER_WIDTH, Case, finished, same_value
+from .case import CASE_FILE, Case, finished, same_value
 from .errors import show_warning
 from .io import write_json
 
@@ -43,8 +43,8 @@ def case_name(case: Case) -> str:
     name = (f"{case.rock}-{case.pressure / 1e6:g}MPa-{case.speed:g}mps-scale{case.scale:g}-"
             f"{case.distance * 1e3:g}mm-seed{case.seed}")
     default = Case.__dataclass_fields__
-    for key, tag, paper in (("width", "w", PAPER_WIDTH), ("height", "h", PAPER_HEIGHT)):
-        if getattr(case, key) is not None and not same_value(getattr(case, key), paper * case.scale):
+    for key, tag in (("width", "w"), ("height", "h")):
+        if getattr(case, key) is not None:  # a Case keeps one equal to the scale's as None
             name += f"-{tag}{getattr(case, key) * 1e3:g}mm"
     if not same_value(case.depth, case.paper_depth):  # "4.5mm" is 0.0045000000000000005 m
         name += f"-depth{case.depth * 1e3:g}mm"

@@ -52,8 +52,9 @@ SWEEP_AXES = {
 #: the trend figures tell apart, in Case's order.
 _CASE_FIELDS = [k for k in Case.__dataclass_fields__ if k not in ("threads", "snapshot_interval")]
 #: How a line's label shows a case field: its unit and the factor to it from SI.
-_SHOWN = {"pressure": ("MPa", MPA), "depth": ("mm", 1e3), "distance": ("mm", 1e3), "width": ("mm", 1e3), "height": ("mm", 1e3), "speed": ("m/s", 1.0),
-          "tip_angle": ("deg", 1.0), "inclination": ("deg", 1.0), "permeability": ("m^2", 1.0)}
+_SHOWN = {"pressure": ("MPa", MPA), "depth": ("mm", 1e3), "distance": ("mm", 1e3), "width": ("mm", 1e3),
+          "height": ("mm", 1e3), "speed": ("m/s", 1.0), "tip_angle": ("deg", 1.0), "inclination": ("deg", 1.0),
+          "permeability": ("m^2", 1.0)}
 
 #: The summary values averaged over packing seeds in the trend figures and the paper's report.
 AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "cracks_tensile", "cracks_shear",
