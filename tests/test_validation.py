@@ -260,6 +260,10 @@ def test_a_rock_copied_with_other_micro_parameters_drops_the_lab_values_it_was_n
     assert sent.macro == sd.BLACK.macro
     with pytest.warns(UserWarning, match="measured with another bond_gap"):
         assert dataclasses.replace(sent, bond_gap=5e-4).macro == {}
+    # None means no lab values; anything but a mapping is refused by name.
+    assert dataclasses.replace(sd.BLACK, macro=None).macro == {}
+    with pytest.raises(TypeError, match=r"^macro: a dict of lab values \(keys such as ucs_pa\), got float"):
+        dataclasses.replace(sd.BLACK, macro=34e6)
 
 
 def test_one_confining_stress_is_taken_as_one_not_as_the_characters_of_its_text(monkeypatch):

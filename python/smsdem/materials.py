@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 
 from . import _validate as check
@@ -201,8 +202,9 @@ class Rock:
         or "both" (joining two soft particles).
     bond_gap : float
         Pairs closer than this (surface gap, m) are bonded when a specimen is made.
-    macro : dict
-        What the rock achieved in the virtual lab tests, for a calibrated preset (else empty): keys
+    macro : dict or None
+        What the rock achieved in the virtual lab tests, for a calibrated preset (else empty; None
+        is read as empty): keys
         ucs_pa, tensile_strength_pa, young_modulus_pa (Pa); friction_angle_deg (degrees, the slope
         of the biaxial peaks); cohesion_pa (Pa, from the UCS and that slope, as the paper's Table 2
         derives its c); envelope_cohesion_pa (Pa, from the biaxial peaks' intercept). They are
@@ -251,8 +253,13 @@ class _LabValues(dict):
         """`rock.macro` tied to `rock`'s micro parameters; empty, with a warning, where it was
         measured with others. A plain dict is taken as the rock's own."""
         micro = {f.name: getattr(rock, f.name) for f in fields(rock) if f.name not in ("name", "macro")}
+        if rock.macro is None:
+            values = {}
+        elif isinstance(rock.macro, Mapping):
+            values = dict(rock.macro)
+        else:
+            raise TypeError(f"macro: a dict of lab values (keys such as ucs_pa), got {type(rock.macro).__name__}")
         measured = getattr(rock.macro, "micro", None) or micro
-        values = dict(rock.macro)
         if values and measured != micro:
             changed = ", ".join(k for k in micro if measured.get(k) != micro[k])
             warnings.warn(f"rock {rock.name!r}: its lab values (macro) were measured with another {changed}; "
