@@ -181,6 +181,8 @@ def test_a_result_folder_round_trips(cut, tmp_path):
         assert np.array_equal(getattr(back, name), getattr(r, name)), name
     for a, b in zip(back.snapshots, r.snapshots):
         assert a.time == b.time and np.array_equal(a.positions, b.positions) and np.array_equal(a.fragment, b.fragment)
+    # `==` on records of arrays is identity, not numpy's ambiguous truth value: compare the arrays.
+    assert r == r and back != r and back.snapshots[0] != r.snapshots[0] and r.snapshots[0] == r.snapshots[0]
     header = (out / "force_history.csv").read_text().splitlines()[0]
     assert header == "time_s,distance_m,fx_n_per_m,fy_n_per_m,engaged,peak"
 

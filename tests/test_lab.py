@@ -1,5 +1,6 @@
 """Lab tests: the paper's Eq. 1-2, the Mohr-Coulomb fit, and the virtual uniaxial compression test."""
 
+import dataclasses
 import json
 import math
 import subprocess
@@ -150,6 +151,7 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     assert r.tensile_strength_pa == pytest.approx(2 * r.force.max() / (math.pi * r.diameter))
     assert r.force[-1] < 0.7 * r.force.max() and r.cracks_tensile[-1] > 0
     assert 0.0122 < r.diameter < 0.0126
+    assert r == r and r != dataclasses.replace(r) and r.specimen != dataclasses.replace(r.specimen)  # identity, not arrays
     subprocess.run(
         [sys.executable, "-m", "smsdem", "lab", "brazilian", "--rock", "paper-black", "--out", str(tmp_path), "--diameter", "0.0125",
          "--seed", "1", "--quiet"],

@@ -31,7 +31,7 @@ LONG_CUT_STEPS = 10_000_000
 FIXED_LAYER = 2.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: `==` is identity
 class Snapshot:
     """The state at one instant: time (s), distance cut (m), positions (N, 2) m, velocities
     (N, 2) m/s, pore_pressure (N,) Pa gauge and boundary (N,) bool (None when dry), fragment

@@ -28,7 +28,7 @@ def _dimensions(specimen: Specimen) -> dict:
     return {"width_m": width, "height_m": height}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: `==` is identity
 class CompressionResult:
     """A virtual uniaxial compression test: the curves (one entry per record) and what they give.
 
@@ -269,7 +269,7 @@ def uniaxial_compression(
     )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: `==` is identity
 class BrazilianResult:
     """A virtual Brazilian test: jaw closure (m) and force (N per metre of thickness) per record,
     cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa; jaw_ratio is the jaws'
@@ -366,7 +366,7 @@ def brazilian(
     )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: `==` is identity
 class BiaxialResult:
     """Virtual biaxial tests at several confining stresses: each one's peak axial stress, its curves
     (axial strain, axial stress Pa, confining stress held Pa, cumulative tensile and shear cracks),

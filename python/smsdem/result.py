@@ -12,7 +12,7 @@ from . import analysis
 from .cutting import Snapshot
 
 
-@dataclass
+@dataclass(eq=False)  # its arrays have no single truth value: `==` is identity
 class Result:
     """A cutting run's records (SI units, per metre of thickness).
 

@@ -234,7 +234,7 @@ def pack_rectangle(width: float, height: float, r_min: float, r_max: float, **kw
     return pack_polygon(rectangle_outline(width, height), r_min, r_max, **kw)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: `==` is identity
 class Specimen:
     """A bonded specimen of a rock: its particles, soft flags and bonds, ready to simulate.
 
