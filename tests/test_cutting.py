@@ -159,6 +159,18 @@ def test_snapshots_follow_the_cut(cut):
     assert r.snapshots[-1].distance == pytest.approx(r.cut_distance)
 
 
+def test_a_cut_ending_a_step_after_a_scheduled_snapshot_ends_with_one_frame_not_two(block):
+    cutter = sd.Cutter.wedge(depth=0.002)
+    dt = sd.Simulation(block, cutter).dt
+    # 2,000.3 steps: the schedule rounds them to 2,000, the cut's distance up to 2,001.
+    interval = 2000.3 * dt
+    sim = sd.Simulation(block, cutter, snapshot_interval=interval)
+    r = sim.run(distance=interval * cutter.speed)
+    times = [s.time for s in r.snapshots]
+    assert len(times) == 2 and times[-1] == sim.time, "the settled state, then the end"
+    assert times[1] - times[0] == pytest.approx(2001 * dt, rel=1e-9)
+
+
 def test_the_main_body_and_chips_partition_the_particles(cut):
     _, r = cut
     f = r.fragments()

@@ -27,6 +27,9 @@ CUTTING_DAMPING = 0.1
 #: typed in mm/s that was meant in m/s.
 LONG_CUT_STEPS = 10_000_000
 
+#: A cut's end state replaces a scheduled snapshot less than this fraction of the interval before it.
+END_SNAPSHOT_GAP = 0.01
+
 #: Particles whose centres lie within this many largest radii of the right or bottom edge are fixed.
 FIXED_LAYER = 2.0
 
@@ -137,10 +140,15 @@ class CuttingCase:
             bond_intact=sim.bonds["intact"].copy(), cutter=self.tool.vertices,
         )
 
-    def snapshot(self, sim) -> None:
-        """Keep the state now among the run's snapshots (once a time)."""
+    def snapshot(self, sim, *, end: bool = False) -> None:
+        """Keep the state now among the run's snapshots (once a time). At the `end` of a cut a
+        scheduled snapshot a step or two before gives way to the end state: the cut's steps are
+        its distance rounded up, the schedule's rounded to nearest, and two frames a step apart
+        would be one picture twice in ParaView's time series."""
         if self.snapshots and self.snapshots[-1].time == sim.time:
             return
+        if end and len(self.snapshots) > 1 and sim.time - self.snapshots[-1].time < END_SNAPSHOT_GAP * self.snapshot_interval:
+            self.snapshots.pop()
         self.snapshots.append(self.state(sim))
 
     def steps_for(self, sim, distance, duration) -> int:
@@ -199,7 +207,7 @@ class CuttingCase:
             error = e
         finally:
             self.wall_time += clock.perf_counter() - begun
-        self.snapshot(sim)
+        self.snapshot(sim, end=not interrupted and error is None)
         result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
         for told in result.warnings():
             warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
