@@ -75,6 +75,11 @@ def test_fragments_of_a_hand_built_bond_graph():
     assert f["area"] == pytest.approx([np.pi * 5e-6, np.pi * 0.25e-6])
     # The chip's centroid is weighted by the disk areas: 4:1 towards particle 4.
     assert f["centroid"][0] == pytest.approx([(4 * 8e-3 + 10e-3) / 5, 0.0])
+    # The fixed edge cut in two by a crack: both parts are the main body, neither a chip.
+    fixed[6] = True
+    assert analysis.on_chips(labels, fixed).tolist() == [False] * 4 + [True, True, False]
+    f = analysis.fragments(labels, radii, fixed, x)
+    assert f["label"].tolist() == [1] and f["main_body_area"] == pytest.approx(4.25 * np.pi * 1e-6)
 
 
 def test_fragment_labels_refuse_a_pair_outside_the_particles():
@@ -130,7 +135,7 @@ def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut):
     # removed area.
     assert e["boundary_work"] == pytest.approx(s["tool_work_j_per_m"], rel=1e-3)
     assert s["specific_energy_j_per_m3"] == pytest.approx(e["boundary_work"] / r.removed_area, rel=1e-3)
-    assert s["backend"] == "cpu" and s["particles"] == len(sim)
+    assert s["backend"] == "none" and s["particles"] == len(sim)
     # The largest engaged force bounds every peak and the mean.
     assert s["max_force_n_per_m"] >= max(r.tool_force[r.peaks, 0].max(), s["mean_force_n_per_m"])
 
@@ -195,6 +200,11 @@ def test_a_result_folder_round_trips(cut, tmp_path):
         assert a.time == b.time and np.array_equal(a.positions, b.positions) and np.array_equal(a.fragment, b.fragment)
     # `==` on records of arrays is identity, not numpy's ambiguous truth value: compare the arrays.
     assert r == r and back != r and back.snapshots[0] != r.snapshots[0] and r.snapshots[0] == r.snapshots[0]
+    # ParaView's per-particle chip flag: the particles of fragments.csv's chips, no others.
+    from smsdem import vtk
+
+    _, _, last = vtk.read_particles(out / "snapshots" / f"particles_{len(r.snapshots) - 1:04d}.vtp")
+    assert set(np.unique(last["fragment"][last["chip"]])) == set(r.fragments()["label"].tolist())
     header = (out / "force_history.csv").read_text().splitlines()[0]
     assert header == "time_s,distance_m,fx_n_per_m,fy_n_per_m,engaged,peak"
 

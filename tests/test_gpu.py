@@ -81,8 +81,8 @@ def test_auto_takes_a_hardware_gpu_and_otherwise_warns_once(block, monkeypatch):
         assert len(fallbacks) == 1, "one warning per process"
     else:
         assert first.backend == f"gpu: {name}" and not fallbacks
-    # A dry simulation has no fluid passes: the CPU, and nothing to warn about.
-    assert sd.Simulation(block, sd.Cutter.wedge(depth=0.002), backend="gpu").backend == "cpu"
+    # A dry simulation has no fluid passes: none, and nothing to warn about.
+    assert sd.Simulation(block, sd.Cutter.wedge(depth=0.002), backend="gpu").backend == "none"
 
 
 def test_without_an_adapter_gpu_is_refused_before_any_work_and_auto_runs_on_the_cpu():

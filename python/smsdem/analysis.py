@@ -77,6 +77,18 @@ def fragment_labels(n: int, bond_pairs: np.ndarray, intact: np.ndarray) -> np.nd
     return _core.components(int(n), pairs, np.ascontiguousarray(intact, dtype=bool))
 
 
+def fixed_per_label(labels: np.ndarray, fixed: np.ndarray) -> np.ndarray:
+    """How many fixed particles each fragment label holds, (max label + 1,): a label holding none is a chip."""
+    labels = np.asarray(labels)
+    return np.bincount(labels, weights=np.asarray(fixed, dtype=float), minlength=labels.max(initial=-1) + 1)
+
+
+def on_chips(labels: np.ndarray, fixed: np.ndarray) -> np.ndarray:
+    """Per particle, whether its fragment is a chip (holds no fixed particle), (N,) bool: the main
+    body may be several labels where cracks cut the fixed edges apart."""
+    return fixed_per_label(labels, fixed)[np.asarray(labels)] == 0
+
+
 def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, positions: np.ndarray) -> dict:
     """The chips of a fragment labelling: every component holding no fixed particle.
 
@@ -88,7 +100,7 @@ def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, position
     area = np.pi * np.asarray(radii) ** 2
     count = np.bincount(labels)
     areas = np.bincount(labels, weights=area)
-    held = np.bincount(labels, weights=np.asarray(fixed, dtype=float), minlength=len(count))
+    held = fixed_per_label(labels, fixed)
     cx = np.bincount(labels, weights=area * positions[:, 0])
     cy = np.bincount(labels, weights=area * positions[:, 1])
     chip = np.flatnonzero(held == 0)

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import vtk
+from . import analysis, vtk
 from .cutting import Snapshot
 
 #: What a run writes into its result folder. Each writes one of the first four before anything else
@@ -154,7 +154,8 @@ def _save_snapshots(result, out: Path) -> None:
     entries = []
     c = result.cracks
     for k, s in enumerate(result.snapshots):
-        fields_ = {"velocity": s.velocities, "fragment": s.fragment, "soft": result.soft, "fixed": result.fixed}
+        fields_ = {"velocity": s.velocities, "fragment": s.fragment, "chip": analysis.on_chips(s.fragment, result.fixed),
+                   "soft": result.soft, "fixed": result.fixed}
         if s.pore_pressure is not None:
             fields_.update(pore_pressure=s.pore_pressure, boundary=s.boundary)
         names = [f"particles_{k:04d}.vtp", f"bonds_{k:04d}.vtp", f"cracks_{k:04d}.vtp", f"cutter_{k:04d}.vtp"]

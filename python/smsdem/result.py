@@ -205,8 +205,9 @@ class Result:
 
     @property
     def removed_area(self) -> float:
-        """Original area less the main body's, m^2 per metre (sums of disk areas)."""
-        return float(np.pi * (self.radii**2).sum() - self._fragments["main_body_area"])
+        """Original area less the main body's, m^2 per metre: the chips' disk areas summed (not
+        the difference of two sums, which rounds to a tiny negative area where there are no chips)."""
+        return float(self._fragments["area"].sum())
 
     @property
     def cut_distance(self) -> float:

@@ -283,7 +283,8 @@ class Simulation:
 
     @property
     def backend(self) -> str:
-        """Where the pore-pressure passes run: "cpu", or "gpu: " and the adapter."""
+        """Where the pore-pressure passes run: "cpu", or "gpu: " and the adapter; "none" for a
+        dry simulation."""
         return self._engine.backend
 
     @property

@@ -448,11 +448,15 @@ impl Simulation {
         self.fluid.as_mut().and_then(FluidState::gpu_mut).map(GpuFluid::inject_fault).is_some()
     }
 
-    /// Where the pore-pressure passes run: "cpu", or "gpu: " and the adapter.
+    /// Where the pore-pressure passes run: "cpu", or "gpu: " and the adapter; "none" for a dry
+    /// simulation, which has none.
     pub fn backend(&self) -> String {
-        match self.fluid.as_ref().and_then(FluidState::gpu) {
-            Some(gpu) => format!("gpu: {}", gpu.description()),
-            None => "cpu".to_string(),
+        match &self.fluid {
+            None => "none".to_string(),
+            Some(fluid) => match fluid.gpu() {
+                Some(gpu) => format!("gpu: {}", gpu.description()),
+                None => "cpu".to_string(),
+            },
         }
     }
 

@@ -142,7 +142,7 @@ impl Engine {
         self.sim.inject_gpu_fault()
     }
 
-    /// "cpu", or "gpu: " and the adapter.
+    /// "cpu", or "gpu: " and the adapter; "none" without a fluid.
     #[getter]
     fn backend(&self) -> String {
         self.sim.backend()
