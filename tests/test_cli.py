@@ -24,6 +24,7 @@ from smsdem.units import quantity
     ("15mm", "m", 0.015), ("0.1", "m", 0.1), ("1m/s", "m/s", 1.0), ("500mm/s", "m/s", 0.5), ("5ms", "s", 5e-3),
     ("20 kpa", "Pa", 2e4), ("20MPA", "Pa", 20e6), ("100mD", "m^2", 9.869233e-14), ("1D", "m^2", 9.869233e-13),
     ("5Min", "s", 300.0), ("1M/S", "m/s", 1.0),  # a capital M where m is no prefix
+    ("1e-13m^2", "m^2", 1e-13), ("1e-13 m2", "m^2", 1e-13), ("60deg", "degrees", 60.0), ("0.5 rad", "degrees", 28.64788976),
 ])
 def test_quantities_take_si_numbers_or_unit_suffixes(text, unit, expected):
     assert quantity("x", text, unit) == pytest.approx(expected)
@@ -60,11 +61,24 @@ def test_a_dimensionless_quantity_is_refused_without_a_unit_to_suggest(text, mes
     (["--scale", "0.05", "--permeability", "1e-8"], "smsdem cut: permeability: k = 1.000e-8 m^2 gives a pressure diffusivity"),
     (["--scale", "0.01"], "scale: 0.01 makes the block 1.2 mm high, under four diameters"),
     (["--dry", "--pressure", "20MPa"], "pressure: 2e+07 Pa acts on the rock only through its pore water"),
+    (["--snapshot-interval", "0"], "snapshot_interval: must be > 0 (s), got 0.0"),
 ])
 def test_cut_rejects_bad_values_naming_them(argv, message, tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         main(["cut", *argv, "--out", str(tmp_path / "run")])
     assert message in str(e.value) and not (tmp_path / "run").exists()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["cut", "--threads", "0"], "argument --threads: a whole number >= 1 (leave it out for all cores), got '0'"),
+    (["paper", "--threads", "two"], "argument --threads: a whole number >= 1 (leave it out for all cores), got 'two'"),
+    (["lab", "brazilian", "--jaw-ratio", "curved"],
+     "argument --jaw-ratio: the jaws' radius over the disk's (e.g. 1.5), or flat, got 'curved'"),
+])
+def test_options_argparse_reads_are_refused_in_the_command_lines_words(argv, message, capsys):
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    assert e.value.code == 2 and message in capsys.readouterr().err
 
 
 def test_a_negative_value_is_glued_to_its_option_but_nothing_after_a_double_dash():
@@ -275,11 +289,14 @@ def test_a_cutter_that_cannot_cut_the_block_is_refused_before_packing(argv, mess
     assert str(e.value).startswith(message)
 
 
-def test_the_cutters_depth_angles_and_friction_reach_the_run(tmp_path):
+def test_the_cutters_depth_angles_and_friction_reach_the_run(tmp_path, capsys):
     out = tmp_path / "run"
-    argv = ["--scale", "0.1", "--distance", "3mm", "--dry", "--depth", "2mm", "--tip-angle", "50", "--inclination", "40",
-            "--tool-friction", "0.2", "--width", "25mm", "--height", "15mm"]
+    argv = ["--scale", "0.1", "--distance", "3mm", "--dry", "--depth", "2mm", "--tip-angle", "50deg", "--inclination", "40",
+            "--tool-friction", "0.2", "--width", "25mm", "--height", "15mm", "--snapshot-interval", "1ms", "--quiet"]
     assert main(["cut", *argv, "--out", str(out)]) == 0
+    assert " mm |" not in capsys.readouterr().err, "--quiet: no progress bar"
+    frames = re.findall(r'timestep="([^"]+)"', (out / "snapshots.pvd").read_text())
+    assert len(set(frames)) == 4, "settled, then every 1 ms of the 3 ms that 3 mm take at 1 m/s, the last the end"
     s = json.loads((out / "summary.json").read_text())["case"]
     assert (s["width_m"], s["height_m"]) == pytest.approx((0.025, 0.015), abs=1e-3)  # to a grain: the packed block
     assert (s["depth_m"], s["tip_angle_deg"], s["inclination_deg"], s["cutter_friction"]) == (0.002, 50.0, 40.0, 0.2)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import shlex
 import sys
 import tomllib
@@ -46,7 +47,7 @@ def _run_case(case, out, args, again: str) -> int:
             print(f"smsdem: the run in {out} is already complete; nothing to resume")
             return 0
     try:
-        result = case.run(out, progress=True, resume=bool(args.resume),
+        result = case.run(out, progress=not args.quiet, resume=bool(args.resume),
                           checkpoint_every=quantity("--checkpoint-every", args.checkpoint_every, "s"))
     except DivergenceError as e:
         before = f", and {e.checkpoint} holds the state from before it" if e.checkpoint else ""
@@ -85,7 +86,7 @@ def _cut(args) -> int:
 
     given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "width", "height", "distance", "depth",
                                            "tip_angle", "inclination", "tool_friction", "seed", "permeability", "threads",
-                                           "backend")}
+                                           "backend", "snapshot_interval")}
     if args.resume is not None:
         if any(v is not None for v in given.values()) or args.dry or args.overwrite:
             raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options")
@@ -141,8 +142,20 @@ def _paper(args) -> int:
     return 0
 
 
+def _thread_count(text: str) -> int:
+    """--threads: a whole number of at least one (left out, all cores)."""
+    try:
+        count = int(text)
+    except ValueError:
+        count = 0
+    if count < 1:
+        raise argparse.ArgumentTypeError(f"a whole number >= 1 (leave it out for all cores), got {text!r}")
+    return count
+
+
 def _add_threads(parser) -> None:
-    parser.add_argument("--threads", type=int, help="worker threads (default all cores; one for a block under 1,300 particles)")
+    parser.add_argument("--threads", type=_thread_count,
+                        help="worker threads (default all cores; one for a block under 1,300 particles)")
 
 
 def _add_folder(parser, out: str, **resume) -> None:
@@ -152,6 +165,7 @@ def _add_folder(parser, out: str, **resume) -> None:
     parser.add_argument("--resume", **resume)
     add_overwrite(parser)
     parser.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def add_cutting(commands) -> None:
@@ -165,15 +179,16 @@ def add_cutting(commands) -> None:
     cut.add_argument("--height", help="the block's height, e.g. 240mm (default 120 mm times the scale; held at its base)")
     cut.add_argument("--distance", help="how far to cut, e.g. 100mm (default 0.1 m times the scale)")
     cut.add_argument("--depth", help="cutting depth, e.g. 5mm (default the paper's 15 mm times the scale)")
-    cut.add_argument("--tip-angle", type=float, help="the wedge's angle between its faces, degrees (default 60)")
-    cut.add_argument("--inclination", type=float, help="the wedge's axis against the surface, degrees (default 45: "
-                                                       "rake = 90 - inclination - tip/2 = 15)")
+    cut.add_argument("--tip-angle", help="the wedge's angle between its faces, degrees, e.g. 60 or 60deg (default 60)")
+    cut.add_argument("--inclination", help="the wedge's axis against the surface, degrees (default 45: "
+                                           "rake = 90 - inclination - tip/2 = 15)")
     cut.add_argument("--tool-friction", type=float, help="Coulomb friction between the tool and the rock (default 0.5)")
     cut.add_argument("--seed", type=int, help="packing seed (default 1)")
     cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 100mD (default the paper's 1e-15 m^2)")
     _add_threads(cut)
     cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
     cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone, at 0 MPa")
+    cut.add_argument("--snapshot-interval", help="simulated time between the VTK snapshots, e.g. 1ms (default the paper's 5ms)")
     _add_folder(cut, "result folder (default runs/cut)",
                 metavar="DIR", help="go on with the run in DIR from its last checkpoint")
     cut.set_defaults(run=_cut)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from ..io import write_csv, write_json as _write_json
@@ -44,7 +45,12 @@ def _lab_ucs(args) -> int:
 
 def _jaw_ratio(text: str) -> float | None:
     """--jaw-ratio: a number, or 'flat' (None: flat platens)."""
-    return None if text == "flat" else float(text)
+    if text == "flat":
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"the jaws' radius over the disk's (e.g. 1.5), or flat, got {text!r}") from None
 
 
 def _lab_brazilian(args) -> int:
