@@ -152,6 +152,7 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     assert r.force[-1] < 0.7 * r.force.max() and r.cracks_tensile[-1] > 0
     assert 0.0122 < r.diameter < 0.0126
     assert r == r and r != dataclasses.replace(r) and r.specimen != dataclasses.replace(r.specimen)  # identity, not arrays
+    assert repr(r).startswith("BrazilianResult(tensile_strength_pa=") and len(repr(r)) < 200, "its numbers, not its curves"
     subprocess.run(
         [sys.executable, "-m", "smsdem", "lab", "brazilian", "--rock", "paper-black", "--out", str(tmp_path), "--diameter", "0.0125",
          "--seed", "1", "--quiet"],

@@ -44,12 +44,12 @@ class CompressionResult:
     closing speed of the two platens together); cracks, the crack log (Simulation.cracks).
     """
 
-    axial_strain: np.ndarray
-    gauge_strain: np.ndarray
-    lateral_strain: np.ndarray
-    axial_stress: np.ndarray
-    cracks_tensile: np.ndarray
-    cracks_shear: np.ndarray
+    axial_strain: np.ndarray = field(repr=False)  # its repr: the numbers, not the curves
+    gauge_strain: np.ndarray = field(repr=False)
+    lateral_strain: np.ndarray = field(repr=False)
+    axial_stress: np.ndarray = field(repr=False)
+    cracks_tensile: np.ndarray = field(repr=False)
+    cracks_shear: np.ndarray = field(repr=False)
     ucs_pa: float
     young_modulus_pa: float
     poisson_ratio: float
@@ -275,10 +275,10 @@ class BrazilianResult:
     cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa; jaw_ratio is the jaws'
     radius over the disk's (None: flat platens); cracks, the crack log (Simulation.cracks)."""
 
-    closure: np.ndarray
-    force: np.ndarray
-    cracks_tensile: np.ndarray
-    cracks_shear: np.ndarray
+    closure: np.ndarray = field(repr=False)  # its repr: the numbers, not the curves
+    force: np.ndarray = field(repr=False)
+    cracks_tensile: np.ndarray = field(repr=False)
+    cracks_shear: np.ndarray = field(repr=False)
     tensile_strength_pa: float
     platen_speed: float
     diameter: float
