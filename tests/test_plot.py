@@ -113,6 +113,9 @@ def test_titles_legends_and_units():
     texts = [t.get_text() for t in fh.get_legend().get_texts()]
     assert "Nishimatsu, dry rock 1.20 kN/m" in texts and "Evans, dry rock 40.00 kN/m" in texts
     assert fh.get_ylim()[1] < 2.0
+    # Each legend entry draws unlike the others: the engagement's dotted line is not Nishimatsu's.
+    styles = [(li.get_color(), li.get_linestyle(), li.get_marker()) for li in fh.get_lines() if not li.get_label().startswith("_")]
+    assert len(set(styles)) == len(styles), styles
 
 
 @pytest.mark.parametrize("figure", [plot.force_history, plot.cumulative_cracks])

@@ -122,9 +122,10 @@ def _tip_window(r, snap, depths: float = 6.0):
 
 
 def _mark_engagement(ax, r) -> None:
-    """A dotted vertical line where the engaged cut, which the run's forces average, begins."""
+    """A dotted green vertical line where the engaged cut, which the run's forces average, begins
+    (green: the grey dotted line is Nishimatsu's force, THEORY_STYLES)."""
     engage = r.case["engage_distance_m"] * MM
-    ax.axvline(engage, color="0.5", ls=":", lw=1, label=f"engaged from {engage:.1f} mm")
+    ax.axvline(engage, color="tab:green", ls=":", lw=1, label=f"engaged from {engage:.1f} mm")
 
 
 #: How the figures draw cutting theory's forces (smsdem.theory.for_cut).
@@ -151,7 +152,7 @@ def fit_label(a: float, b: float) -> str:
 def force_history(r) -> Figure:
     """Fx and Fy on the tool (kN/m) against cut distance (mm), Fx peaks marked, mean force and mean
     peak force as dashed lines (paper Figs. 11 and 15), a dotted one where the engaged cut they
-    average begins, and grey ones at Nishimatsu's (dotted) and Evans's (dash-dotted) peak force
+    average begins (green), and grey ones at Nishimatsu's (dotted) and Evans's (dash-dotted) peak force
     for the tool in the dry rock where the case holds them (their values in the legend: the axis
     is the forces', and Evans's, with the tool's friction, may lie far above). Fx > 0 opposes the tool's advance."""
     fig, ax = _figure()
