@@ -178,11 +178,21 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
     fit = strength.mohr_coulomb_fit([2e6, 5e6], [low, high])
     assert s["envelope_cohesion_pa"] == pytest.approx(fit.cohesion_pa)
     assert s["envelope_ucs_pa"] == pytest.approx(fit.ucs_pa)
-    _assert_pngs(tmp_path / "figures", "curve", "envelope")
-    for sigma3 in (2e6, 5e6):
-        curve = np.loadtxt(tmp_path / f"curve_{sigma3:.6g}Pa.csv", delimiter=",", skiprows=1)
+    _assert_pngs(tmp_path / "figures", "curve", "envelope", "dilatancy")
+    compaction = []
+    for sigma3 in (2, 5):
+        curve = np.loadtxt(tmp_path / f"curve_{sigma3}MPa.csv", delimiter=",", skiprows=1)
+        strain, stress, held, lateral, volumetric = curve[:, 0], curve[:, 1], curve[:, 2], curve[:, 5], curve[:, 6]
         # The servo holds the side walls at the confining stress while the platens load.
-        assert np.median(curve[:, 2]) == pytest.approx(sigma3, rel=0.05)
+        assert np.median(held) == pytest.approx(sigma3 * 1e6, rel=0.05)
+        assert np.allclose(volumetric, strain - lateral)
+        # A cracking rock dilates: it compacts first, starts to dilate before its peak stress and
+        # ends larger than it began; more confinement compacts it further before it does.
+        early = len(strain) // 10
+        assert 0 < lateral[early] < 0.5 * strain[early], "a Poisson's ratio in (0, 0.5) while elastic"
+        assert np.argmax(volumetric) < np.argmax(stress) and volumetric[-1] < 0 < volumetric.max()
+        compaction.append(volumetric.max())
+    assert compaction[1] > compaction[0]
 
 
 def test_calibration_records_every_trial_and_names_what_it_missed(tmp_path):

@@ -369,14 +369,21 @@ def brazilian(
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
 class BiaxialResult:
     """Virtual biaxial tests at several confining stresses: each one's peak axial stress, its curves
-    (axial strain, axial stress Pa, confining stress held Pa, cumulative tensile and shear cracks),
-    and the Mohr-Coulomb envelope through the peaks."""
+    (axial strain, shortening positive from the platens' closure; axial stress Pa; confining stress
+    held Pa; cumulative tensile and shear cracks; lateral strain, widening positive, from the side
+    walls' distance; all from the consolidated specimen), and the Mohr-Coulomb envelope through the
+    peaks. `volumetric_strain` gives the dilatancy."""
 
     confining_pa: list
     peak_stress_pa: list
     curves: list = field(repr=False)
     fit: MohrCoulomb | None
     specimen: Specimen = field(repr=False)
+
+    def volumetric_strain(self, k: int) -> np.ndarray:
+        """The `k`-th test's area strain, compression positive (axial less lateral strain, 2D):
+        it rises while the specimen compacts and falls where it dilates as it cracks."""
+        return self.curves[k][0] - self.curves[k][5]
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab biaxial` writes them to summary.json."""
@@ -446,11 +453,13 @@ def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: flo
             break
     # Load: the platens close at `speed`; the side walls hold the confining stress.
     walls["bottom"].velocity, walls["top"].velocity = (0.0, 0.5 * speed), (0.0, -0.5 * speed)
-    h0 = size()[1]
+    w0, h0 = size()
     closed0 = walls["bottom"].displacement[1] - walls["top"].displacement[1]
+    widened = []
 
     def measure():
         w, h = size()
+        widened.append((w - w0) / w0)
         lateral = 0.5 * (servos["left"].stress(h) + servos["right"].stress(h))
         for k in ("left", "right"):
             servos[k].update(sigma3, h, 10 * speed)
@@ -458,7 +467,7 @@ def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: flo
         closed = walls["bottom"].displacement[1] - walls["top"].displacement[1] - closed0
         return closed / h0, axial, lateral
 
-    return _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    return [*_load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress), np.array(widened)]
 
 
 def biaxial(

@@ -91,14 +91,31 @@ def envelope(result: BiaxialResult) -> Figure:
     return fig
 
 
+def dilatancy(result: BiaxialResult) -> Figure:
+    """Each biaxial test's volumetric (area) strain against its axial strain, compression positive:
+    the rise is compaction, the fall after it the dilatancy of a cracking rock, which in a cut
+    under water sucks the pore pressure down."""
+    if not isinstance(result, BiaxialResult):
+        raise TypeError(f"result: a biaxial result, got {type(result).__name__}")
+    fig, ax = _figure((6.0, 4.5))
+    for k, (sigma3, columns) in enumerate(zip(result.confining_pa, result.curves)):
+        ax.plot(100.0 * columns[0], 100.0 * result.volumetric_strain(k), lw=1.2, label=f"confined at {sigma3 * MPA:g} MPa")
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set(xlabel="axial strain (%)", ylabel="volumetric strain (%, compression positive)",
+           title=f"Dilatancy — {result.specimen.rock.name}")
+    ax.legend(fontsize=8, loc="lower left")
+    return fig
+
+
 def save_lab_figures(result, out_dir) -> list[Path]:
     """Write the figures of one lab test as PNGs into `out_dir`: curve.png, and cracks.png (uniaxial,
-    Brazilian) or envelope.png (biaxial)."""
+    Brazilian) or envelope.png and dilatancy.png (biaxial)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     figures = {"curve": curve(result)}
     if isinstance(result, BiaxialResult):
         figures["envelope"] = envelope(result)
+        figures["dilatancy"] = dilatancy(result)
     else:
         figures["cracks"] = specimen_cracks(result)
     return [_save(fig, out / f"{name}.png") for name, fig in figures.items()]

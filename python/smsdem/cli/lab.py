@@ -43,6 +43,11 @@ def _lab_ucs(args) -> int:
     return 0
 
 
+def curve_file(sigma3: float) -> str:
+    """A biaxial test's curve file, named by its confining stress in MPa: curve_2MPa.csv."""
+    return f"curve_{sigma3 / 1e6:.6g}MPa.csv"
+
+
 def _jaw_ratio(text: str) -> float | None:
     """--jaw-ratio: a number, or 'flat' (None: flat platens)."""
     if text == "flat":
@@ -73,9 +78,12 @@ def _lab_biaxial(args) -> int:
     out = result_folder(args.out, overwrite=args.overwrite)
     result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
-    header = ["axial_strain", "axial_stress_pa", "confining_stress_pa", "cracks_tensile", "cracks_shear"]
+    header = ["axial_strain", "axial_stress_pa", "confining_stress_pa", "cracks_tensile", "cracks_shear", "lateral_strain",
+              "volumetric_strain"]
     s = result.summary()
-    _save(out, result, s, {f"curve_{s3:.6g}Pa.csv": (header, c) for s3, c in zip(result.confining_pa, result.curves)}, args.seed)
+    curves = {curve_file(s3): (header, [*c, result.volumetric_strain(k)])
+              for k, (s3, c) in enumerate(zip(result.confining_pa, result.curves))}
+    _save(out, result, s, curves, args.seed)
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
     fit = ("no Mohr-Coulomb fit" if s["envelope_cohesion_pa"] is None else
            f"envelope c {s['envelope_cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg")
