@@ -103,7 +103,7 @@ def dilatancy(result: BiaxialResult) -> Figure:
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set(xlabel="axial strain (%)", ylabel="volumetric strain (%, compression positive)",
            title=f"Dilatancy — {result.specimen.rock.name}")
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="best")
     return fig
 
 
