@@ -1,7 +1,7 @@
 """The paper's cutting case from Python: a wedge cutting the black SMS sample under water pressure.
 
     python examples/cutting.py                      # 60 x 24 mm block (scale 0.2), 20 MPa, 20 mm of cut
-    python examples/cutting.py --pressure 30e6 --scale 0.3
+    python examples/cutting.py --pressure 30MPa --scale 0.3 --distance 30mm
     python examples/cutting.py --smoke              # a short cut for CI, asserting physical bounds
 
 Writes the result folder (summary.json, CSV tables, VTK snapshots for ParaView, figures) and prints
@@ -16,7 +16,8 @@ import argparse
 import smsdem as sd
 
 
-def cut(scale: float, pressure: float, distance: float, progress: bool = True) -> sd.Result:
+def cut(scale: float, pressure, distance, progress: bool = True) -> sd.Result:
+    """`pressure` in Pa and `distance` in m, as numbers or text with units ("30MPa", "30mm")."""
     # The paper's block (300 x 120 mm) and cutting depth (15 mm), shrunk by `scale`; particle sizes
     # stay those of the rock (radii 0.5-0.75 mm).
     block = sd.Specimen.rectangle(width=0.30 * scale, height=0.12 * scale, rock=sd.BLACK, seed=1)
@@ -28,8 +29,8 @@ def cut(scale: float, pressure: float, distance: float, progress: bool = True) -
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scale", type=float, default=0.2, help="geometry scale, 1 = the paper's")
-    ap.add_argument("--pressure", type=float, default=20e6, help="ambient water pressure, Pa")
-    ap.add_argument("--distance", type=float, default=None, help="cut distance, m (default 0.1 m times the scale)")
+    ap.add_argument("--pressure", default="20MPa", help="ambient water pressure, Pa or e.g. 30MPa")
+    ap.add_argument("--distance", default=None, help="cut distance, m or e.g. 30mm (default 0.1 m times the scale)")
     ap.add_argument("--out", default="runs/cutting", help="result folder")
     ap.add_argument("--smoke", action="store_true", help="a short cut for CI that asserts physical bounds")
     args = ap.parse_args()

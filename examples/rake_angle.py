@@ -4,6 +4,7 @@ packing seeds, each case in its own process and folder, with the trend figures a
 angle and cutting theory for each tool beside the forces.
 
     python examples/rake_angle.py                   # rake 5 to 25 deg, scale 0.2, seeds 1 and 2 (minutes)
+    python examples/rake_angle.py --scale 0.1 --distance 0.01 --seeds 1   # a quicker look
     python examples/rake_angle.py --smoke           # two tools on a small block, for CI
 
 Writes `out`/sweep.csv (one row per case: pandas.read_csv it), `out`/figures/*_vs_rake_angle.png
@@ -18,7 +19,7 @@ import math
 import smsdem as sd
 
 
-def study(inclinations, seeds, scale: float, distance: float, out: str, progress: bool = True) -> sd.sweeps.SweepResult:
+def study(inclinations, seeds, scale: float, distance, out: str, progress: bool = True) -> sd.sweeps.SweepResult:
     cases = [sd.Case(rock="black", pressure="20MPa", scale=scale, distance=distance, inclination=i, seed=seed)
              for i in inclinations for seed in seeds]
     return sd.sweep(cases, out, progress=progress)
@@ -27,12 +28,16 @@ def study(inclinations, seeds, scale: float, distance: float, out: str, progress
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="runs/rake-angle", help="folder for the cases, sweep.csv and figures/")
+    ap.add_argument("--scale", type=float, default=0.2, help="geometry scale, 1 = the paper's block and depth")
+    ap.add_argument("--distance", default="20mm", help="cut distance, m or e.g. 20mm")
+    ap.add_argument("--seeds", default="1,2", help="packing seeds, comma-separated")
     ap.add_argument("--smoke", action="store_true", help="two tools on a small block, for CI, asserting what must hold")
     args = ap.parse_args()
     if args.smoke:
         result = study((40.0, 50.0), (1,), scale=0.1, distance=0.006, out=args.out, progress=False)
     else:
-        result = study((35.0, 40.0, 45.0, 50.0, 55.0), (1, 2), scale=0.2, distance=0.02, out=args.out)
+        seeds = [int(s) for s in args.seeds.split(",")]
+        result = study((35.0, 40.0, 45.0, 50.0, 55.0), seeds, scale=args.scale, distance=args.distance, out=args.out)
     def rake(row):
         return 90.0 - row["inclination"] - 0.5 * row["tip_angle"]
 

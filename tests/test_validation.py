@@ -220,8 +220,11 @@ def test_quantities_typed_as_text_are_taken_with_their_units_and_kept_as_numbers
     assert sd.LinearContact(modulus="3.5GPa").modulus == 3.5e9
     assert sd.Cutter.wedge(depth="3mm", speed="1m/s").depth == 3e-3
     # Where units has no suffixes for the unit, a bare number only; a milli for a mega is refused.
-    with pytest.raises(ValueError, match=r"^cutter\.tip_angle: expected a number \(degrees\), got '60deg'$"):
-        sd.Cutter.wedge(tip_angle="60deg")
+    assert sd.Cutter.wedge(tip_angle="60deg", inclination="0.7854rad").inclination == pytest.approx(45.0, abs=1e-3)
+    with pytest.raises(ValueError, match=r"^cutter\.tip_angle: unknown unit 'mm' for a quantity in degrees"):
+        sd.Cutter.wedge(tip_angle="60mm")
+    with pytest.raises(ValueError, match=r"^fluid\.viscosity: expected a number \(Pa s\), got '1mPa s'$"):
+        sd.PoreFluid(viscosity="1mPa s")
     with pytest.raises(ValueError, match=r"^contact\.modulus: unknown unit 'mPa' .* did you mean 'MPa'\?"):
         sd.LinearContact(modulus="20mPa")
     with pytest.raises(ValueError, match=r"^r_min: expected a number in m or one with a unit"):
