@@ -101,15 +101,14 @@ def test_an_interrupted_study_stops_and_goes_on_where_it_stopped(tmp_path, monke
 
     def run(self, out=None, **kw):
         calls.append((self.rock, self.pressure, kw.get("resume")))
-        if len(calls) == 2:  # the second case is interrupted (Ctrl-C) a little way in
-            self = Case(**{**self.__dict__, "distance": 0.001})
-            result = real_run(self, out, **kw)
+        result = real_run(self, out, **kw)
+        if len(calls) == 2:  # the second case is interrupted (Ctrl-C)
             result.run["interrupted"] = True
             self._save(result, out, figures=False)
-            return result
-        return real_run(Case(**{**self.__dict__, "distance": 0.001}), out, **kw)
+        return result
 
     monkeypatch.setattr(Case, "run", run)
+    monkeypatch.setattr(paper, "Case", lambda **kw: Case(distance=0.001, **kw))  # the study's cases, cut short
     with pytest.raises(KeyboardInterrupt):
         paper.run_study(0.1, tmp_path, progress=False)
     assert calls == [("black", 0.0, False), ("black", 10e6, False)]  # new folders: fresh runs

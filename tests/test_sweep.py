@@ -1,6 +1,7 @@
 """Sweeps: on a real dask.distributed LocalCluster the cases give the summaries they give run one
 by one; a failing case is retried, recorded as failed and does not stop the others; a sweep run
-again skips what finished; a worker killed mid-sweep costs nothing."""
+again skips what finished; a worker killed mid-sweep costs nothing; bad input is not retried;
+a folder run for another case is refused."""
 
 import csv
 import dataclasses
@@ -58,8 +59,9 @@ def test_a_failing_case_is_retried_recorded_and_stops_nothing_and_a_rerun_skips_
     first = sweep(cases, tmp_path, workers=2, retries=1, progress=False)
     rows = {r["case"]: r for r in first.rows}
     assert first.failed == ["bad"]
-    assert rows["bad"]["attempts"] == 2 and 'backend: "gpu" was asked for' in rows["bad"]["error"]
-    assert json.loads((tmp_path / "bad" / "failed.json").read_text())["attempts"] == 2
+    # Bad input: not retried, since the same case fails the same way.
+    assert rows["bad"]["attempts"] == 1 and 'backend: "gpu" was asked for' in rows["bad"]["error"]
+    assert json.loads((tmp_path / "bad" / "failed.json").read_text())["attempts"] == 1
     assert rows["good-0"]["status"] == rows["good-10"]["status"] == "done"
     stamp = (tmp_path / "good-0" / "summary.json").stat().st_mtime_ns
     sizes, pool = [], sweeps.local_executor
@@ -67,10 +69,64 @@ def test_a_failing_case_is_retried_recorded_and_stops_nothing_and_a_rerun_skips_
     again = sweep(cases, tmp_path, workers=2, retries=0, progress=False)
     assert sizes == [1], "the rerun's pool is sized on the one case left, which gets all the cores"
     rows = {r["case"]: r for r in again.rows}
-    assert rows["good-0"]["attempts"] == rows["good-10"]["attempts"] == 0, "finished cases are skipped"
+    assert rows["good-0"]["attempts"] == rows["good-10"]["attempts"] == 1, "finished cases keep their count, not rerun"
     assert (tmp_path / "good-0" / "summary.json").stat().st_mtime_ns == stamp
     assert rows["bad"]["attempts"] == 1 and again.failed == ["bad"], "the failed case is tried again"
     assert rows["good-10"]["mean_force_n_per_m"] == first.rows[2]["mean_force_n_per_m"]
+
+
+def test_a_case_that_fails_by_chance_is_retried_and_one_that_would_fail_again_is_not(tmp_path, monkeypatch):
+    calls, real = [], sweeps.run_case
+
+    def run_case(values, folder, attempt, progress=False):
+        calls.append((Path(folder).name, attempt))
+        if Path(folder).name == "flaky" and attempt == 1:
+            raise OSError("No space left on device")
+        if Path(folder).name == "bad":
+            raise ValueError("depth: too deep")
+        return real(values, folder, attempt, progress)
+
+    monkeypatch.setattr(sweeps, "run_case", run_case)
+    result = sweep({"flaky": small(0.0), "bad": small(10e6)}, tmp_path, workers=1, retries=2, progress=False, figures=False)
+    rows = {r["case"]: r for r in result.rows}
+    assert calls == [("flaky", 1), ("flaky", 2), ("bad", 1)]
+    assert (rows["flaky"]["status"], rows["flaky"]["attempts"]) == ("done", 2)
+    assert (rows["bad"]["status"], rows["bad"]["attempts"], rows["bad"]["error"]) == ("failed", 1, "ValueError: depth: too deep")
+
+
+def test_our_pool_holds_no_more_cases_than_workers_so_that_ctrl_c_starts_none(tmp_path, monkeypatch):
+    import concurrent.futures as cf
+
+    outstanding, most = [], []
+
+    class Counting(cf.ThreadPoolExecutor):
+        def submit(self, fn, /, *args, **kwargs):
+            outstanding.append(super().submit(fn, *args, **kwargs))
+            most.append(sum(not f.done() for f in outstanding))
+            return outstanding[-1]
+
+    monkeypatch.setattr(sweeps, "local_executor", lambda workers=None, threads=None: Counting(max_workers=workers))
+    monkeypatch.setattr(sweeps, "run_case", lambda values, folder, attempt, progress=False: time.sleep(0.05) or {})
+    result = sweep([small(p * 1e6) for p in range(5)], tmp_path, workers=2, progress=False, figures=False)
+    assert [r["status"] for r in result.rows] == ["done"] * 5
+    assert len(most) == 5 and max(most) == 2, most
+
+
+def test_a_folder_run_for_another_case_is_refused_before_the_sweep_runs_anything(tmp_path, monkeypatch):
+    sweep({"a": small(0.0)}, tmp_path, workers=1, progress=False, figures=False)
+    ran = []
+    monkeypatch.setattr(sweeps, "run_case", lambda *a, **k: ran.append(a))
+    with pytest.raises(ValueError, match=r"^out: folders hold runs of other cases than the sweep's: .*/a \(pressure 0\.0 "
+                                         r"there, 10000000\.0 here\); sweep into another folder, or remove those$"):
+        sweep({"a": small(10e6), "b": small(20e6)}, tmp_path, workers=1, progress=False)
+    assert not ran and not (tmp_path / "b").exists()
+
+
+@pytest.mark.parametrize("name", ["../escape", "a/b", "", ".", ".."])
+def test_a_case_is_named_by_one_folder_inside_the_sweep_s(name, tmp_path):
+    with pytest.raises(ValueError, match=r"^cases: a case's name is its folder inside the sweep's"):
+        sweep({name: small(0.0)}, tmp_path / "out", workers=1, progress=False)
+    assert not (tmp_path / "escape").exists()
 
 
 def test_killing_a_worker_mid_sweep_loses_nothing(cluster, tmp_path):
@@ -181,9 +237,11 @@ def test_the_sweep_command_runs_a_sweep_file_and_goes_on_from_where_it_stopped(t
     assert main(["redraw", str(out), "--along", "speed"]) == 3, "asked for, nothing drawn"
     assert "smsdem: along: the finished cases do not vary speed: no trend figures drawn" in capsys.readouterr().err
     assert sorted(p.name for p in (out / "figures").iterdir()) == figures
+    stamps = sorted(p.stat().st_mtime_ns for p in out.glob("*/summary.json"))
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "1"]) == 0
     lines = (out / "sweep.csv").read_text().splitlines()
-    assert len(lines) == 3 and all(",done,0," in line for line in lines[1:]), "the second run skips both"
+    assert len(lines) == 3 and all(",done,1," in line for line in lines[1:]), "each finished at its first attempt"
+    assert sorted(p.stat().st_mtime_ns for p in out.glob("*/summary.json")) == stamps, "the second run skips both"
     spec.write_text("[product]\npressure = 10\n")
     with pytest.raises(SystemExit, match="product.pressure: a non-empty list"):
         main(["sweep", str(spec)])

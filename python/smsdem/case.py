@@ -307,16 +307,21 @@ class Case:
             raise ValueError(f"{out}: no {CASE_FILE} here; is it a folder a case was run into?")
         return cls.from_mapping(json.loads(path.read_text()))
 
-    def check_run_in(self, out) -> None:
-        """Refuse to go on in `out` with another case than the one run there (its case.json): the
-        run would go on with the checkpoint's case while the folder named this one. The thread
-        count may differ: the numbers do not depend on it."""
+    def differences(self, out) -> list[str]:
+        """How the case run in `out` (its case.json) differs from this one, a "field X there, Y
+        here" each; none where no case was run there. The thread count is no difference: the
+        numbers do not depend on it."""
         path = Path(out) / CASE_FILE
         if not path.exists():
-            return
+            return []
         before = asdict(Case.from_mapping(json.loads(path.read_text())))
-        changed = [f"{k} {before[k]!r} there, {v!r} here" for k, v in asdict(self).items()
-                   if k != "threads" and not same_value(before[k], v)]
+        return [f"{k} {before[k]!r} there, {v!r} here" for k, v in asdict(self).items()
+                if k != "threads" and not same_value(before[k], v)]
+
+    def check_run_in(self, out) -> None:
+        """Refuse to go on in `out` with another case than the one run there (its case.json): the
+        run would go on with the checkpoint's case while the folder named this one."""
+        changed = self.differences(out)
         if changed:
             raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it "
                              f"was (smsdem cut --resume {out}) or run this case into another folder")

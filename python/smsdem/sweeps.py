@@ -4,7 +4,9 @@
 
 A sweep can always be run again: a case whose folder holds a finished summary is skipped, an
 interrupted one resumes from its checkpoint (`Case.run(resume=True)`), and a case that fails is
-retried, then recorded as failed with its error while the others go on. The table of all cases
+retried (unless its input was bad or it diverged: that would recur), then recorded as failed with
+its error while the others go on. A folder holding a run of another case than the one of its name
+is refused before anything runs. The table of all cases
 (`sweep.csv`: one row per case, its parameters, status and summary numbers) is written whenever a
 case ends, so an interrupted sweep leaves the table of what it finished.
 """
@@ -24,7 +26,7 @@ from pathlib import Path
 
 from . import _validate as check
 from .case import CASE_FILE, Case, finished, same_value
-from .errors import show_warning
+from .errors import DivergenceError, show_warning
 from .io import write_json
 
 TABLE = "sweep.csv"
@@ -91,6 +93,9 @@ def named(cases) -> dict[str, Case]:
             raise ValueError(f"cases: two cases share the folder {name!r}")
         if name in (FIGURES, TABLE, SETTINGS):
             raise ValueError(f"cases: {name!r} is the sweep's own; name the case's folder otherwise")
+        if not isinstance(name, str) or name in ("", ".", "..") or "/" in name or "\\" in name:
+            raise ValueError(f"cases: a case's name is its folder inside the sweep's, one name without / or \\, "
+                             f"not . or ..; got {name!r}")
         out[name] = case
     return out
 
@@ -110,8 +115,8 @@ class CaseInterrupted(RuntimeError):
 def run_case(values: dict, folder: str, attempt: int, progress: bool = False) -> dict:
     """One case in a worker: run (or resume) it into `folder` and return its summary. `attempt`
     only makes each try a distinct task (Dask deduplicates identical calls). A folder that is
-    there is gone on with (a case interrupted or retried); one that is not is a new case."""
-    resume = Path(folder).exists()
+    holding a case's run is gone on with (a case interrupted or retried); one without is a new case."""
+    resume = (Path(folder) / CASE_FILE).exists()
     result = Case.from_mapping(values).run(folder, progress=progress, resume=resume)
     if result.run["interrupted"]:
         raise CaseInterrupted(f"the run into {folder} was interrupted; run the sweep again to go on")
@@ -204,6 +209,15 @@ def theory_columns(summary: dict) -> dict:
     return {f"theory_{k}_n_per_m": theory.get(k) for k in ("nishimatsu", "evans")}
 
 
+def _attempts_in(table: Path) -> dict[str, int]:
+    """Each case's attempts as an earlier run of the sweep recorded them in `table` (none if absent)."""
+    try:
+        with open(table, newline="") as f:
+            return {r["case"]: int(r["attempts"]) for r in csv.DictReader(f) if (r.get("attempts") or "").isdigit()}
+    except OSError:
+        return {}
+
+
 def write_table(path: Path, rows: list[dict]) -> None:
     """`rows` as CSV (the union of their keys, in first-seen order), atomically."""
     header = list(dict.fromkeys(k for r in rows for k in r))
@@ -283,7 +297,8 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
         Processes of the default pool; default the core count. 1 runs the cases one after another
         in this process, with all the cores and a progress bar each.
     retries : int
-        Further tries of a case that raised before it is recorded as failed.
+        Further tries of a case whose run raised, before it is recorded as failed; none for bad
+        input (ValueError) or a divergence, which the same case would meet again.
     progress : bool
         Print a line as each case ends.
     figures : bool
@@ -309,9 +324,14 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / SETTINGS, {"along": along})
+    clashes = [f"{out / name} ({'; '.join(d)})" for name, case in todo.items() if (d := case.differences(out / name))]
+    if clashes:
+        raise ValueError(f"out: folders hold runs of other cases than the sweep's: {', '.join(clashes)}; sweep into "
+                         "another folder, or remove those")
     pool: list[cf.Executor] = []
     rows: dict[str, dict] = {}
     attempts = dict.fromkeys(todo, 0)
+    tried_before = _attempts_in(out / TABLE)
     running = {}
 
     def submit(name):
@@ -342,6 +362,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
         for name in todo:
             summary = finished(out / name)
             if summary is not None:
+                attempts[name] = tried_before.get(name)  # not run now: its count is the run's that finished it
                 record(name, "done", summary=summary)
             else:
                 (out / name / FAILURE).unlink(missing_ok=True)
@@ -350,9 +371,10 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
             # Sized on what is left to run, so that each case of a rerun gets its share of the cores.
             workers = min(workers or os.cpu_count() or 1, max(1, len(pending)))
         pool.append(InProcess() if inline else local_executor(workers) if own else given)
-        # In this process one case at a time, so that a Ctrl-C stops before the next one starts;
-        # an executor queues them all itself.
-        limit = 1 if inline else len(pending)
+        # Our pool gets no more cases than it has workers, so that a Ctrl-C starts none: a process
+        # pool has already handed the next queued case to a worker, which shutdown cannot cancel.
+        # A given executor (a Dask cluster) queues them all itself.
+        limit = 1 if inline else workers if own else len(pending)
         while pending or running:
             while pending and len(running) < limit:
                 submit(pending.pop(0))
@@ -364,7 +386,8 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
                 except CaseInterrupted as e:
                     raise KeyboardInterrupt(str(e)) from None
                 except Exception as e:  # the case's own error, or its worker's death
-                    if attempts[name] <= retries:
+                    # The same case gives the same numbers: bad input or a divergence would only recur.
+                    if attempts[name] <= retries and not isinstance(e, (ValueError, DivergenceError)):
                         pending.insert(0, name)
                         continue
                     error = "".join(traceback.format_exception_only(e)).strip()
