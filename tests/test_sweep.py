@@ -199,6 +199,9 @@ def test_a_case_s_folder_names_the_cutter_only_where_it_is_not_the_paper_s():
     # Kept as None, the default: the same packing as a case that leaves it out ("84mm" is not 0.12 * 0.7).
     assert Case(scale=0.7, height="84mm").height is None and Case(scale=0.7, height="84mm").block == Case(scale=0.7).block
     assert case_name(Case(scale=0.2, width="80mm", height="48mm")) == "black-0MPa-1mps-scale0.2-20mm-seed1-w80mm-h48mm"
+    # The paper's permeability given is the default: one folder, not a second run of the same case.
+    assert Case(scale=0.2, permeability="1e-15m^2").permeability is None
+    assert case_name(Case(scale=0.2, permeability="1mD")) == "black-0MPa-1mps-scale0.2-20mm-seed1-k9.86923e-16"
 
 
 def test_a_sweep_file_expands_to_its_product_and_explicit_cases():
@@ -214,8 +217,13 @@ def test_a_sweep_file_expands_to_its_product_and_explicit_cases():
     with pytest.raises(ValueError, match="share the folder"):
         expand({"case": [{"rock": "black"}, {"rock": "black"}]})
     # A permeability of its own names the folder too.
-    drained = expand({"base": {"scale": 0.05, "distance": "2mm"}, "product": {"permeability": [1e-15, "1mD"]}})
-    assert set(drained) == {"black-0MPa-1mps-scale0.05-2mm-seed1-k1e-15", "black-0MPa-1mps-scale0.05-2mm-seed1-k9.86923e-16"}
+    drained = expand({"base": {"scale": 0.05, "distance": "2mm"}, "product": {"permeability": [1e-14, "1mD"]}})
+    assert set(drained) == {"black-0MPa-1mps-scale0.05-2mm-seed1-k1e-14", "black-0MPa-1mps-scale0.05-2mm-seed1-k9.86923e-16"}
+    # A bad case names itself: which product combination, or which [[case]].
+    with pytest.raises(ValueError, match=r"^depth: .* \(in the product's depth = '9mm', pressure = '0MPa'\)$"):
+        expand({"base": {"scale": 0.05}, "product": {"depth": ["1mm", "9mm"], "pressure": ["0MPa"]}})
+    with pytest.raises(ValueError, match=r"^speed: must be > 0 \(m/s\), got -1\.0 \(in \[\[case\]\] number 2\)$"):
+        expand({"base": {"scale": 0.05}, "case": [{"speed": 1}, {"speed": -1}]})
 
 
 def test_the_sweep_command_runs_a_sweep_file_and_goes_on_from_where_it_stopped(tmp_path, capsys):

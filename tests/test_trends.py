@@ -11,7 +11,7 @@ import pytest
 from smsdem import trends
 from smsdem.case import Case
 from smsdem.sweeps import _row, case_name, trend_figures
-from smsdem.trends import AVERAGED, along_what_varies
+from smsdem.trends import AVERAGED, along_what_varies, check_along
 
 
 def small(pressure=0.0, **kw):
@@ -177,3 +177,6 @@ def test_a_sweep_s_trends_run_along_the_field_asked_for_and_a_field_not_varied_d
     assert along_what_varies(rows, along="speed") == (None, [])
     with pytest.raises(ValueError, match=r"^along: one of pressure, depth, speed, inclination, .* got 'rake'"):
         along_what_varies(rows, along="rake")
+    # The name the figures' files carry is the field's: rake_angle stands for inclination.
+    tools = [swept(small(0.0, inclination=i), 1.0) for i in (40.0, 50.0)]
+    assert check_along("rake_angle") == "inclination" and along_what_varies(tools, along="rake_angle")[0].name == "rake_angle"

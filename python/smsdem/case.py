@@ -187,6 +187,8 @@ class Case:
             check.non_negative("permeability", self.permeability, "m^2")
             if self.dry:
                 raise ValueError("permeability: a dry case has no pore fluid; give one or the other")
+            if same_value(self.permeability, SEAWATER.permeability):
+                set_(self, "permeability", None)  # the default's, as if left out: one folder and case.json, not two
         if self.dry and self.pressure != 0:
             raise ValueError(f"pressure: {self.pressure:g} Pa acts on the rock only through its pore water, and a dry "
                              "case has none; give pressure 0 or leave out dry")

@@ -74,7 +74,15 @@ def expand(spec: dict) -> dict[str, Case]:
     explicit = spec.get("case", [])
     if not isinstance(explicit, list):
         raise ValueError("case: a list of tables ([[case]] in TOML)")
-    cases = [Case.from_mapping({**base, **values}) for values in combos + explicit]
+    cases = []
+    for k, values in enumerate(combos + explicit):
+        try:
+            cases.append(Case.from_mapping({**base, **values}))
+        except ValueError as e:
+            # The case's own message, and which of the file's cases it is.
+            which = (f"the product's {', '.join(f'{key} = {v!r}' for key, v in values.items())}" if k < len(combos)
+                     else f"[[case]] number {k - len(combos) + 1}")
+            raise ValueError(f"{e} (in {which})") from None
     if not cases:
         raise ValueError("sweep file: no cases (give product lists or [[case]] tables)")
     return named(cases)
@@ -312,7 +320,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
 
     _check_not_starting_a_worker("sweep")
     check.whole("retries", retries, minimum=0)
-    check_along(along)
+    along = check_along(along)
     if workers is not None:
         check.whole("workers", workers)
     todo = named(cases)

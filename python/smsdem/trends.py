@@ -114,18 +114,21 @@ def _identity(r: dict) -> dict:
 def _shown(key: str, r: dict) -> str:
     """The case field `key` of sweep row `r` in a line's label, e.g. "speed 0.5 m/s", "depth 3 mm";
     a default left out (None) as the value it stands for."""
-    value = _value(r, key)
+    value, words = _value(r, key), key.replace("_", " ")
     if key in _SHOWN and isinstance(value, float):
         unit, factor = _SHOWN[key]
-        return f"{key} {value * factor:g} {unit}"
-    return f"{key} {value:g}" if isinstance(value, float) else f"{key} {value}"
+        return f"{words} {value * factor:g} {unit}"
+    return f"{words} {value:g}" if isinstance(value, float) else f"{words} {value}"
 
 
 def check_along(along: str | None) -> str | None:
-    """`along`, a key of SWEEP_AXES, or None (the first the cases vary)."""
+    """`along`, a key of SWEEP_AXES, or None (the first the cases vary). An axis's name in its
+    figures' files is taken for its field: "rake_angle" (force_vs_rake_angle.png) for inclination."""
+    named = {a.name: k for k, a in SWEEP_AXES.items()}
+    along = named.get(along, along) if isinstance(along, str) else along
     if along is not None and (not isinstance(along, str) or along not in SWEEP_AXES):
-        raise ValueError(f"along: one of {', '.join(SWEEP_AXES)} (a case field), or none for the first the cases vary; "
-                         f"got {along!r}")
+        raise ValueError(f"along: one of {', '.join(SWEEP_AXES)} (a case field; rake_angle for inclination), or none "
+                         f"for the first the cases vary; got {along!r}")
     return along
 
 
@@ -182,10 +185,14 @@ def _axes(title: str, ylabel: str, x: Axis):
 
 
 def _legend(fig, ax, fontsize=8) -> None:
-    """In the axes while it is short; beside them once it would hide the points (several lines)."""
-    if len(ax.get_legend_handles_labels()[0]) <= 6:
+    """In the axes while it is short; beside them once it would hide the points (several lines),
+    the figure widened by the legend's width so that the axes keep theirs."""
+    labels = ax.get_legend_handles_labels()[1]
+    if len(labels) <= 6:
         ax.legend(fontsize=fontsize)
     else:
+        # About 0.55 em a character, and room for the handles.
+        fig.set_figwidth(fig.get_figwidth() + 0.55 * fontsize / 72 * max(map(len, labels)) + 0.6)
         fig.legend(loc="outside right upper", fontsize=fontsize)
 
 
@@ -228,9 +235,12 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
             theory = _column(rs, f"theory_{name}_n_per_m", KN)
             if np.isfinite(theory).any():
                 lo, hi = np.nanmin(theory), np.nanmax(theory)
-                above = f" {lo:.0f}-{hi:.0f} kN/m, above the axis" if lo > forces[1] else ""
+                span = f"{lo:.0f}" if f"{lo:.0f}" == f"{hi:.0f}" else f"{lo:.0f}-{hi:.0f}"
+                above = f" {span} kN/m, above the axis" if lo > forces[1] else ""
+                # A line of one case is a point: a dash marks it where a line would draw nothing.
+                alone = "_" if np.isfinite(theory).sum() == 1 else None
                 ax.plot(_column(rs, x.key, x.scale), theory, style, color=_TAB20[(2 * k) % len(_TAB20)], lw=1,
-                        label=f"{rock}, {name.capitalize()} (dry){above}")
+                        marker=alone, ms=12, label=f"{rock}, {name.capitalize()} (dry){above}")
     ax.set_ylim(min(forces[0], 0.0), forces[1])  # from 0: the forces' size against the theory's
     _legend(fig, ax, fontsize=7)
     return fig
