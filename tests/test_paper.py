@@ -71,6 +71,8 @@ def test_the_report_states_the_trends_the_fits_and_the_theory(tmp_path):
     assert text.count("rises with pressure: **yes**") == 6
     assert "chips finer at 30 MPa than at 0 MPa (area-weighted median chip, d50): **yes**" in text
     assert "| black | 10 | 25.00 | 35.00 | 175.0 | 76.0 |" in text
+    assert "Dai, Li & Li (2022)" in text and "white rows give its line fit's value, marked (fit)" in text
+    assert paper._number(4.78, 1e-3) == "0.0048", "a force of a few N/m is not shown as 0.00 kN/m"
     assert "Nishimatsu" in text and "Evans" in text
     # 55 of each run's 110-113 cracks before the engagement.
     assert ("- The tool's first touch: in 2 of 8 runs its cracks reached more than halfway down the block before "

@@ -180,3 +180,4 @@ def test_a_sweep_s_trends_run_along_the_field_asked_for_and_a_field_not_varied_d
     # The name the figures' files carry is the field's: rake_angle stands for inclination.
     tools = [swept(small(0.0, inclination=i), 1.0) for i in (40.0, 50.0)]
     assert check_along("rake_angle") == "inclination" and along_what_varies(tools, along="rake_angle")[0].name == "rake_angle"
+    assert [r["rake_angle_deg"] for r in tools] == [90 - 40 - 30, 90 - 50 - 30], "sweep.csv's column beside the inclination"

@@ -15,7 +15,7 @@ import numpy as np
 from . import __version__, plot, theory, trends
 from . import _validate as check
 from .case import PAPER_DEPTH, Case
-from .materials import BLACK, ROCKS
+from .materials import BLACK
 from .result import Result
 from .sweeps import sweep, theory_columns
 
@@ -123,8 +123,12 @@ def _spread(means) -> list[str]:
 
 
 def _number(v, scale: float = 1.0, fmt: str = ".2f") -> str:
-    """`v` times `scale` formatted, or "-" for a missing value."""
-    return "-" if v is None else format(v * scale, fmt)
+    """`v` times `scale` formatted, or "-" for a missing value; a fixed-point value too small for
+    `fmt`'s digits (4.78 N/m as 0.00 kN/m) in two significant ones."""
+    if v is None:
+        return "-"
+    shown = format(v * scale, fmt)
+    return format(v * scale, ".2g") if fmt.endswith("f") and v != 0 and float(shown) == 0 else shown
 
 
 def _table(rows, scale) -> list[str]:
@@ -235,7 +239,7 @@ def _in_band(summary: dict, depth: float, what: str) -> str:
     if peak is None:
         return f"- {what}: no force peaks at 0 MPa, nothing to compare."
     inside = "inside" if low <= peak <= high else "outside"
-    return (f"- {what}: black at 0 MPa, mean peak {peak / 1e3:.2f} kN/m at {depth * 1e3:.1f} mm depth: {inside} "
+    return (f"- {what}: black at 0 MPa, mean peak {peak / 1e3:.2f} kN/m at {depth * 1e3:g} mm depth: {inside} "
             f"the band from Nishimatsu ({low / 1e3:.2f} kN/m) to Evans ({high / 1e3:.2f} kN/m), both frictionless "
             f"with Table 2's strengths.")
 
@@ -265,8 +269,11 @@ def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
         f"smsdem {__version__}, {platform.node()} ({platform.processor() or platform.machine()}), "
         f"{time.strftime('%Y-%m-%d')}; wall time {wall_time / 60:.1f} min for the runs made now.",
         f"Block {300 * scale:g} x {120 * scale:g} mm, cutting depth {15 * scale:g} mm, wedge tip 60 deg at 45 deg "
-        f"(rake 15 deg), 1 m/s, {_seed_words(seeds)}. Rocks: black = {ROCKS['black'].name}; "
-        f"white = {ROCKS['white'].name}.",
+        f"(rake 15 deg), 1 m/s, {_seed_words(seeds)}. Rocks: smsdem's presets BLACK and WHITE, calibrated in this "
+        "model to the paper's Table 2.",
+        "The paper is Dai, Li & Li (2022), J. Mar. Sci. Eng. 10(9) 1306. Its numbers here are the black sample's mean "
+        "peak forces and both samples' line fits of mean peak force against pressure, from its text on Fig. 16; its "
+        "white mean peak forces are not printed, so the white rows give its line fit's value, marked (fit)."
         "Forces scale with the cutting depth in cutting theory, so the column 'mean peak / scale' sets a reduced "
         "run beside the paper's full-scale numbers.",
         "",

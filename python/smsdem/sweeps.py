@@ -207,7 +207,9 @@ def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict
     summary["warnings"] = " ".join(summary.get("warnings", []))
     numbers = {k: v for k, v in summary.items() if isinstance(v, (int, float, str, bool)) or v is None}
     numbers.update(theory_columns(summary))  # None for a failed case
-    return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case), **numbers}
+    # The rake angle beside the inclination and tip angle it follows from: what a tool study reads.
+    return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case),
+            "rake_angle_deg": case.cutter().rake_angle, **numbers}
 
 
 def theory_columns(summary: dict) -> dict:
