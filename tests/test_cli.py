@@ -143,8 +143,12 @@ def test_a_cut_too_short_to_engage_says_how_far_to_cut(tmp_path, capsys):
     assert s["mean_force_n_per_m"] is None
     engage = s["case"]["engage_distance_m"]
     assert engage > 0.5e-3
+    said = capsys.readouterr()
     assert (f"smsdem: no forces to average: the cut engages (the tool in the rock to its full depth) at {engage * 1e3:.2f} "
-            "mm of advance and this run cut 0.50 mm; cut further\n") in capsys.readouterr().err
+            "mm of advance and this run cut 0.50 mm; cut further\n") in said.err
+    # Said before the packing: what runs, and where.
+    assert said.out.startswith(f"smsdem: black at 20 MPa, a 15 x 6 mm block (scale 0.05), cut 0.75 mm deep over 0.5 mm "
+                               f"at 1 m/s, into {tmp_path / 'run'}\n")
     assert s["warnings"][0].startswith("no forces to average")
     (shallow,) = s["warnings"][1:]  # scale 0.05: 0.75 mm deep, under a grain of 1-1.5 mm
     assert re.fullmatch(r"the cutting depth of 0.75 mm is less than the rock's mean grain \(1\.2\d mm across\): the tool "
@@ -294,7 +298,8 @@ def test_the_cutters_depth_angles_and_friction_reach_the_run(tmp_path, capsys):
     argv = ["--scale", "0.1", "--distance", "3mm", "--dry", "--depth", "2mm", "--tip-angle", "50deg", "--inclination", "40",
             "--tool-friction", "0.2", "--width", "25mm", "--height", "15mm", "--snapshot-interval", "1ms", "--quiet"]
     assert main(["cut", *argv, "--out", str(out)]) == 0
-    assert " mm |" not in capsys.readouterr().err, "--quiet: no progress bar"
+    said = capsys.readouterr()
+    assert " mm |" not in said.err and "smsdem: black" not in said.out, "--quiet: no progress bar, no case line"
     frames = re.findall(r'timestep="([^"]+)"', (out / "snapshots.pvd").read_text())
     assert len(set(frames)) == 4, "settled, then every 1 ms of the 3 ms that 3 mm take at 1 m/s, the last the end"
     s = json.loads((out / "summary.json").read_text())["case"]

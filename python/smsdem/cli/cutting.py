@@ -46,6 +46,13 @@ def _run_case(case, out, args, again: str) -> int:
         if finished(out) is not None:
             print(f"smsdem: the run in {out} is already complete; nothing to resume")
             return 0
+    if not args.quiet:
+        # Before the packing, which is a minute's silence at scale 1: what is about to run, and where.
+        width, height = case.block
+        water = "dry" if case.dry else f"at {case.pressure / 1e6:g} MPa"
+        print(f"smsdem: {case.rock} {water}, a {width * 1e3:g} x {height * 1e3:g} mm block (scale {case.scale:g}), cut "
+              f"{case.depth * 1e3:g} mm deep over {case.distance * 1e3:g} mm at {case.speed:g} m/s, into {out}"
+              f"{' (resumed)' if args.resume else ''}", flush=True)
     try:
         result = case.run(out, progress=not args.quiet, resume=bool(args.resume),
                           checkpoint_every=quantity("--checkpoint-every", args.checkpoint_every, "s"))
