@@ -94,6 +94,16 @@ def test_a_case_that_fails_by_chance_is_retried_and_one_that_would_fail_again_is
     assert (rows["bad"]["status"], rows["bad"]["attempts"], rows["bad"]["error"]) == ("failed", 1, "ValueError: depth: too deep")
 
 
+def test_each_case_of_a_sweep_in_this_process_shows_its_own_warnings(tmp_path):
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default")  # Python's: once per place and text
+        sweep([dataclasses.replace(small(p), distance=5e-4) for p in (0.0, 10e6)], tmp_path, workers=1, progress=False,
+              figures=False)
+    assert sum(str(w.message).startswith("no forces to average") for w in caught) == 2
+
+
 def test_our_pool_holds_no_more_cases_than_workers_so_that_ctrl_c_starts_none(tmp_path, monkeypatch):
     import concurrent.futures as cf
 

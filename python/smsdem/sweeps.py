@@ -125,7 +125,10 @@ def run_case(values: dict, folder: str, attempt: int, progress: bool = False) ->
     only makes each try a distinct task (Dask deduplicates identical calls). A folder that is
     holding a case's run is gone on with (a case interrupted or retried); one without is a new case."""
     resume = (Path(folder) / CASE_FILE).exists()
-    result = Case.from_mapping(values).run(folder, progress=progress, resume=resume)
+    # A fresh warnings registry for each case: run one after another in one process, the second
+    # case's warnings that read as the first's were shown for the first alone.
+    with warnings.catch_warnings():
+        result = Case.from_mapping(values).run(folder, progress=progress, resume=resume)
     if result.run["interrupted"]:
         raise CaseInterrupted(f"the run into {folder} was interrupted; run the sweep again to go on")
     return result.summary()
