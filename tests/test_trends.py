@@ -181,3 +181,6 @@ def test_a_sweep_s_trends_run_along_the_field_asked_for_and_a_field_not_varied_d
     tools = [swept(small(0.0, inclination=i), 1.0) for i in (40.0, 50.0)]
     assert check_along("rake_angle") == "inclination" and along_what_varies(tools, along="rake_angle")[0].name == "rake_angle"
     assert [r["rake_angle_deg"] for r in tools] == [90 - 40 - 30, 90 - 50 - 30], "sweep.csv's column beside the inclination"
+    # What the defaults left empty stand for: the scale's block (0.05 of 300 x 120 mm), the paper's k.
+    assert (tools[0]["width"], tools[0]["width_m"], tools[0]["height_m"], tools[0]["permeability_m2"]) == \
+        (None, pytest.approx(0.015), pytest.approx(0.006), 1e-15)

@@ -210,9 +210,12 @@ def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict
     summary["warnings"] = " ".join(summary.get("warnings", []))
     numbers = {k: v for k, v in summary.items() if isinstance(v, (int, float, str, bool)) or v is None}
     numbers.update(theory_columns(summary))  # None for a failed case
-    # The rake angle beside the inclination and tip angle it follows from: what a tool study reads.
-    return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case),
-            "rake_angle_deg": case.cutter().rake_angle, **numbers}
+    # What the case's defaults (None) stand for, and the rake angle the inclination and tip angle
+    # give: what a study reads.
+    width, height = case.block
+    derived = {"width_m": width, "height_m": height, "permeability_m2": None if case.dry else case.fluid().permeability,
+               "rake_angle_deg": case.cutter().rake_angle}
+    return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case), **derived, **numbers}
 
 
 def theory_columns(summary: dict) -> dict:
