@@ -38,20 +38,17 @@ def main():
     else:
         seeds = [int(s) for s in args.seeds.split(",")]
         result = study((35.0, 40.0, 45.0, 50.0, 55.0), seeds, scale=args.scale, distance=args.distance, out=args.out)
-    def rake(row):
-        return 90.0 - row["inclination"] - 0.5 * row["tip_angle"]
-
     print(f"{'rake deg':>8} {'seed':>4} {'mean peak kN/m':>15} {'Nishimatsu kN/m':>16} {'SE MJ/m^3':>10}")
     for row in result.rows:
         peak, se = (row.get(k) or math.nan for k in ("mean_peak_force_n_per_m", "specific_energy_j_per_m3"))
-        print(f"{rake(row):8.1f} {row['seed']:4d} {peak / 1e3:15.2f} {(row['theory_nishimatsu_n_per_m'] or math.nan) / 1e3:16.2f} "
+        print(f"{row['rake_angle_deg']:8.1f} {row['seed']:4d} {peak / 1e3:15.2f} {(row['theory_nishimatsu_n_per_m'] or math.nan) / 1e3:16.2f} "
               f"{se / 1e6:10.3f}")
     print(f"wrote {result.table} and {len(result.figures)} figures in {args.out}/figures")
     if args.smoke:
         assert not result.failed, result.failed
         assert [p.name for p in result.figures][1] == "force_vs_rake_angle.png"
         # Cutting theory for each tool: a blunter wedge (smaller rake angle) takes more force.
-        theory = sorted((rake(r), r["theory_nishimatsu_n_per_m"]) for r in result.rows)
+        theory = sorted((r["rake_angle_deg"], r["theory_nishimatsu_n_per_m"]) for r in result.rows)
         assert theory[0][1] > theory[-1][1] > 0, theory
 
 

@@ -123,13 +123,40 @@ def test_our_pool_holds_no_more_cases_than_workers_so_that_ctrl_c_starts_none(tm
 
 
 def test_a_folder_run_for_another_case_is_refused_before_the_sweep_runs_anything(tmp_path, monkeypatch):
-    sweep({"a": small(0.0)}, tmp_path, workers=1, progress=False, figures=False)
+    dry = dataclasses.replace(small(0.0), dry=True, backend="auto")
+    (row,) = sweep({"a": dry}, tmp_path, workers=1, progress=False, figures=False).rows
+    assert (row["backend"], row["run_backend"]) == ("auto", "none"), "the case's backend, and where its fluid ran"
+    settings = (tmp_path / "sweep.json").read_text()
     ran = []
     monkeypatch.setattr(sweeps, "run_case", lambda *a, **k: ran.append(a))
-    with pytest.raises(ValueError, match=r"^out: folders hold runs of other cases than the sweep's: .*/a \(pressure 0\.0 "
-                                         r"there, 10000000\.0 here\); sweep into another folder, or remove those$"):
-        sweep({"a": small(10e6), "b": small(20e6)}, tmp_path, workers=1, progress=False)
-    assert not ran and not (tmp_path / "b").exists()
+    with pytest.raises(ValueError, match=r"^out: folders hold runs of other cases than these: .*/a \(dry True there, "
+                                         r"False here\); run into another folder, or remove those$"):
+        sweep({"a": small(0.0), "b": small(20e6)}, tmp_path, workers=1, progress=False, along="pressure")
+    assert not ran and not (tmp_path / "b").exists() and (tmp_path / "sweep.json").read_text() == settings
+    # Where a case runs is no difference: the finished case is taken as it is.
+    again = sweep({"a": dataclasses.replace(dry, backend="cpu", threads=2)}, tmp_path, workers=1, progress=False, figures=False)
+    assert not ran and again.rows[0]["status"] == "done"
+    # A case.json this smsdem cannot read is named.
+    (tmp_path / "a" / "case.json").write_text("{")
+    with pytest.raises(ValueError, match=r"/a/case\.json: not a case this smsdem reads \("):
+        sweep({"a": dry}, tmp_path, workers=1, progress=False)
+
+
+def test_a_divergence_in_a_worker_process_comes_back_as_itself_not_as_a_dead_worker():
+    import concurrent.futures as cf
+    import multiprocessing
+    import pickle
+
+    from smsdem.errors import DivergenceError
+
+    e = DivergenceError("diverged at step 7", 7, 1e-6, 3)
+    e.checkpoint, e.result = Path("run/checkpoint.npz"), object()
+    back = pickle.loads(pickle.dumps(e))
+    assert (str(back), back.step, back.time, back.particle, back.checkpoint, back.result) == \
+        ("diverged at step 7", 7, 1e-6, 3, Path("run/checkpoint.npz"), None)
+    with cf.ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        raised = pool.submit(exec, "from smsdem.errors import DivergenceError\nraise DivergenceError('x', 1, 2.0, 3)")
+        assert isinstance(raised.exception(timeout=120), DivergenceError) and raised.exception().particle == 3
 
 
 @pytest.mark.parametrize("name", ["../escape", "a/b", "", ".", ".."])

@@ -34,6 +34,10 @@ _UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "width": "m", "height"
           "permeability": "m^2"}
 
 
+#: The case fields that say where a case runs, not what it computes: a run may go on with others.
+WHERE_IT_RUNS = ("threads", "backend")
+
+
 def same_value(a, b) -> bool:
     """Case values equal, floats to the 12 digits a default distance is rounded to (it was saved
     unrounded before)."""
@@ -311,14 +315,17 @@ class Case:
 
     def differences(self, out) -> list[str]:
         """How the case run in `out` (its case.json) differs from this one, a "field X there, Y
-        here" each; none where no case was run there. The thread count is no difference: the
-        numbers do not depend on it."""
+        here" each; none where no case was run there. Where it runs (WHERE_IT_RUNS) is no
+        difference: the numbers do not depend on it."""
         path = Path(out) / CASE_FILE
         if not path.exists():
             return []
-        before = asdict(Case.from_mapping(json.loads(path.read_text())))
+        try:
+            before = asdict(Case.from_mapping(json.loads(path.read_text())))
+        except ValueError as e:  # a broken file, or a case this smsdem refuses
+            raise ValueError(f"{path}: not a case this smsdem reads ({e})") from None
         return [f"{k} {before[k]!r} there, {v!r} here" for k, v in asdict(self).items()
-                if k != "threads" and not same_value(before[k], v)]
+                if k not in WHERE_IT_RUNS and not same_value(before[k], v)]
 
     def check_run_in(self, out) -> None:
         """Refuse to go on in `out` with another case than the one run there (its case.json): the

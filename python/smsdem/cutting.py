@@ -27,7 +27,8 @@ CUTTING_DAMPING = 0.1
 #: typed in mm/s that was meant in m/s.
 LONG_CUT_STEPS = 10_000_000
 
-#: A cut's end state replaces a scheduled snapshot less than this fraction of the interval before it.
+#: A cut's end state replaces a scheduled snapshot less than this fraction of the interval (or
+#: two steps) before it.
 END_SNAPSHOT_GAP = 0.01
 
 #: Particles whose centres lie within this many largest radii of the right or bottom edge are fixed.
@@ -147,7 +148,8 @@ class CuttingCase:
         would be one picture twice in ParaView's time series."""
         if self.snapshots and self.snapshots[-1].time == sim.time:
             return
-        if end and len(self.snapshots) > 1 and sim.time - self.snapshots[-1].time < END_SNAPSHOT_GAP * self.snapshot_interval:
+        near = max(END_SNAPSHOT_GAP * self.snapshot_interval, 2.5 * sim.dt)
+        if end and len(self.snapshots) > 1 and sim.time - self.snapshots[-1].time < near:
             self.snapshots.pop()
         self.snapshots.append(self.state(sim))
 

@@ -30,6 +30,18 @@ class DivergenceError(RuntimeError):
         self.result = None
         self.checkpoint = None
 
+    def __reduce__(self):
+        # Sent back from a sweep's worker process: the exception's own arguments are the message
+        # alone, so the default pickle could not rebuild it, and the pool took the worker for dead.
+        # The result stays behind (its folder holds it); the checkpoint's path comes along.
+        return _rebuilt_divergence, (str(self), self.step, self.time, self.particle, self.checkpoint)
+
+
+def _rebuilt_divergence(message: str, step: int, time: float, particle: int, checkpoint) -> DivergenceError:
+    error = DivergenceError(message, step, time, particle)
+    error.checkpoint = checkpoint
+    return error
+
 
 def show_warning(message, category, filename, lineno, file=None, line=None) -> None:
     """A warning as one line of smsdem's, for `warnings.showwarning` (Python's default adds the

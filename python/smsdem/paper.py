@@ -273,7 +273,7 @@ def write_report(rows, scale, out, wall_time: float, reference=None) -> Path:
         "model to the paper's Table 2.",
         "The paper is Dai, Li & Li (2022), J. Mar. Sci. Eng. 10(9) 1306. Its numbers here are the black sample's mean "
         "peak forces and both samples' line fits of mean peak force against pressure, from its text on Fig. 16; its "
-        "white mean peak forces are not printed, so the white rows give its line fit's value, marked (fit)."
+        "white mean peak forces are not printed, so the white rows give its line fit's value, marked (fit).",
         "Forces scale with the cutting depth in cutting theory, so the column 'mean peak / scale' sets a reduced "
         "run beside the paper's full-scale numbers.",
         "",

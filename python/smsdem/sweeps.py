@@ -186,8 +186,9 @@ def redraw(out, along: str | None = None) -> list[Path]:
 
 @dataclass
 class SweepResult:
-    """One row per case: its folder name, status ("done" or "failed"), attempts, error, the case's
-    parameters and its summary numbers."""
+    """One row per case: its folder name, status ("done" or "failed"), attempts (None for a case
+    found finished that no earlier sweep.csv lists), error, the case's parameters and its summary
+    numbers."""
 
     rows: list[dict]
     table: Path
@@ -208,6 +209,9 @@ def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict
     summary = dict(summary or {})
     # One cell: what the run warned of, sentence after sentence (the CSV has no lists).
     summary["warnings"] = " ".join(summary.get("warnings", []))
+    # Where the fluid ran ("cpu", "gpu: ...", "none"), beside the case's backend, which it would replace.
+    if "backend" in summary:
+        summary["run_backend"] = summary.pop("backend")
     numbers = {k: v for k, v in summary.items() if isinstance(v, (int, float, str, bool)) or v is None}
     numbers.update(theory_columns(summary))  # None for a failed case
     # What the case's defaults (None) stand for, and the rake angle the inclination and tip angle
@@ -314,7 +318,8 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
         in this process, with all the cores and a progress bar each.
     retries : int
         Further tries of a case whose run raised, before it is recorded as failed; none for bad
-        input (ValueError) or a divergence, which the same case would meet again.
+        input (ValueError) or a divergence, which the same case would meet again (a ValueError of
+        the machine's, such as no GPU on a Dask worker for backend="gpu", is not retried either).
     progress : bool
         Print a line as each case ends.
     figures : bool
@@ -338,12 +343,12 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     inline = own and workers == 1
     given = None if own else as_executor(executor)  # a forking pool refused before anything is written
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    write_json(out / SETTINGS, {"along": along})
     clashes = [f"{out / name} ({'; '.join(d)})" for name, case in todo.items() if (d := case.differences(out / name))]
     if clashes:
-        raise ValueError(f"out: folders hold runs of other cases than the sweep's: {', '.join(clashes)}; sweep into "
-                         "another folder, or remove those")
+        raise ValueError(f"out: folders hold runs of other cases than these: {', '.join(clashes)}; run into another "
+                         "folder, or remove those")
+    out.mkdir(parents=True, exist_ok=True)
+    write_json(out / SETTINGS, {"along": along})
     pool: list[cf.Executor] = []
     rows: dict[str, dict] = {}
     attempts = dict.fromkeys(todo, 0)

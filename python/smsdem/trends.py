@@ -93,10 +93,9 @@ def _value(r: dict, key: str):
 
 def _along(r: dict) -> dict:
     """The axes' columns of a sweep row (SI)."""
+    # The rake angle, block size and permeability are sweep.csv's own columns (sweeps._row).
     return {"ambient_pressure_pa": r["pressure"], "depth_m": r["depth"], "speed_m_per_s": r["speed"],
-            "rake_angle_deg": 90.0 - r["inclination"] - 0.5 * r["tip_angle"], "tip_angle_deg": r["tip_angle"],
-            "tool_friction": r["tool_friction"], "scale": r["scale"],
-            "width_m": _value(r, "width"), "height_m": _value(r, "height"), "permeability_m2": _value(r, "permeability")}
+            "tip_angle_deg": r["tip_angle"], "tool_friction": r["tool_friction"], "scale": r["scale"]}
 
 
 def _identity(r: dict) -> dict:

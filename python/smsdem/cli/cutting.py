@@ -172,7 +172,7 @@ def _add_folder(parser, out: str, **resume) -> None:
     parser.add_argument("--resume", **resume)
     add_overwrite(parser)
     parser.add_argument("--checkpoint-every", default="10min", help="wall time between checkpoints (default 10min)")
-    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar, nor the line saying what runs")
 
 
 def add_cutting(commands) -> None:
