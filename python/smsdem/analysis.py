@@ -79,8 +79,7 @@ def fragment_labels(n: int, bond_pairs: np.ndarray, intact: np.ndarray) -> np.nd
 
 def fixed_per_label(labels: np.ndarray, fixed: np.ndarray) -> np.ndarray:
     """How many fixed particles each fragment label holds, (max label + 1,): a label holding none is a chip."""
-    labels = np.asarray(labels)
-    return np.bincount(labels, weights=np.asarray(fixed, dtype=float), minlength=labels.max(initial=-1) + 1)
+    return np.bincount(np.asarray(labels), weights=np.asarray(fixed, dtype=float))
 
 
 def on_chips(labels: np.ndarray, fixed: np.ndarray) -> np.ndarray:
