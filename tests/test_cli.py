@@ -304,7 +304,7 @@ def test_the_cutters_depth_angles_and_friction_reach_the_run(tmp_path, capsys):
     assert len(set(frames)) == 4, "settled, then every 1 ms of the 3 ms that 3 mm take at 1 m/s, the last the end"
     s = json.loads((out / "summary.json").read_text())["case"]
     assert (s["width_m"], s["height_m"]) == pytest.approx((0.025, 0.015), abs=1e-3)  # to a grain: the packed block
-    assert (s["depth_m"], s["tip_angle_deg"], s["inclination_deg"], s["cutter_friction"]) == (0.002, 50.0, 40.0, 0.2)
+    assert (s["depth_m"], s["tip_angle_deg"], s["inclination_deg"], s["tool_friction"]) == (0.002, 50.0, 40.0, 0.2)
     assert s["rake_angle_deg"] == 90 - 40 - 50 / 2
     request = json.loads((out / "case.json").read_text())
     assert (request["depth"], request["tip_angle"], request["inclination"], request["tool_friction"]) == (0.002, 50, 40, 0.2)

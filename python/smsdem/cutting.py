@@ -108,7 +108,7 @@ class CuttingCase:
             "tip_angle_deg": cutter.tip_angle,
             "inclination_deg": cutter.inclination,
             "rake_angle_deg": cutter.rake_angle,
-            "cutter_friction": cutter.friction,
+            "tool_friction": cutter.friction,
             # Where cutting theory puts the peak force of this cut in the dry rock (its lab values).
             "cutting_theory_n_per_m": theory.for_cut(specimen.rock.macro, cutter.depth, cutter.rake_angle, cutter.friction),
             "engage_distance_m": self.engage_distance,
