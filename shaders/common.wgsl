@@ -10,7 +10,7 @@ struct Params {
     // Free-surface rule: 0 = position divergence below `threshold`, 1 = fewer kernel neighbours
     // than `threshold` (the fraction times the typical count).
     rule: u32,
-    // Laplacian: 0 = renormalised consistent operator, 1 = the paper's Eq. 11 as printed.
+    // Laplacian: 0 = renormalised consistent operator, 1 = the paper's Eq. 11 (softened as the CPU's).
     diffusion: u32,
     // 1 = clamp pressures at `floor` (cavitation).
     cavitation: u32,

@@ -114,7 +114,7 @@ class PoreFluid:
     biot_coefficient : float
         Biot coefficient alpha_B, dimensionless.
     smoothing_length : float
-        Kernel smoothing length h, m (Wendland C2, support 2h).
+        Kernel smoothing length h, m (Wendland C2, support 2h); the paper's 1.4 mm.
     cavitation : bool
         Clamp the pressure at the vapour pressure (about -0.099 MPa gauge).
     boundary : str
@@ -122,8 +122,8 @@ class PoreFluid:
         default) or "count" (fewer than `boundary_threshold`, 0.75 by default, times the typical
         number of kernel neighbours: the paper's rule).
     diffusion : str
-        "consistent" (the Laplacian, renormalised to be exact for a quadratic) or "paper" (Eq. 11 as
-        printed, which is half of it).
+        "consistent" (the Laplacian, renormalised to be exact for a quadratic) or "paper" (Eq. 11,
+        which is half of it, with the consistent form's 0.01 h^2 softening: about 1 %).
     boundary_threshold : float, optional
         See `boundary`; dimensionless.
     interval : int

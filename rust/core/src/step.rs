@@ -160,7 +160,8 @@ impl Simulation {
     }
 
     /// The crack event of bond `k`, which broke in the step being recorded: its position and normal
-    /// are the bond's contact point and normal at the end of that step.
+    /// are the bond's contact point and normal at the start of that step (before its motion pass),
+    /// the positions its forces, and so its break, came from.
     fn crack_event(&self, k: usize) -> Crack {
         let b = &self.bonds[k];
         let p = &self.particles;

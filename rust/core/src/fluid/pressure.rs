@@ -10,7 +10,8 @@
 //!   lap p_i = 4 sum_j V_j (p_j - p_i) F s_ij / sum_j V_j r^2 F s_ij with s_ij = r^2/(r^2 + 0.01 h^2).
 //!   Inside a lattice this removes a 2 % bias of the lattice sum, and near a free surface it restores
 //!   the flux lost with the cut support: it halved the consolidation error (tests/fluid_physics.rs).
-//!   The paper's Eq. 11 as printed (`Diffusion::Paper`) is the plain sum without the factor 2, half
+//!   The paper's Eq. 11 (`Diffusion::Paper`), with physics.md's 0.01 h^2 softening (about 1 %), is the
+//!   plain sum without the factor 2, half
 //!   the Laplacian (1.93 instead of 4 for x^2 + y^2 on a lattice);
 //! - symmetric gradient of the excess over the ambient pressure p0,
 //!   grad p_i = sum_j V_j ((p_i - p0) + (p_j - p0)) F dx: exactly zero at the ambient pressure, and
@@ -22,8 +23,10 @@
 //!   particle towards its neighbours, compressing it further. That fed on itself: in a cut of the
 //!   white rock at 30 MPa one grain reached 1.9 km/s and the fluid did 126 times the tool's work
 //!   (benchmarks/RESULTS.md, "A grain flung by its own pressure"). Here the own-pressure term
-//!   pushes it back, a spring (tests/fluid_physics.rs, `a_loose_grain_in_a_pore_...`). In a full,
-//!   symmetric support the two forms agree (sum_j V_j F dx = 0).
+//!   pushes it back, a spring (tests/fluid_physics.rs, `a_loose_grain_in_a_pore_...`). The two forms
+//!   differ by 2 (p_i - p0) sum_j V_j F dx, zero only where the neighbours' volumes sit
+//!   symmetrically; in a packing of unequal grains it is not, even far from a surface: the price of
+//!   the balance (docs/decisions.md; benchmarks/RESULTS.md, "The symmetric gradient's zero-order error").
 
 use super::kernel::Wendland;
 #[cfg(target_arch = "x86_64")]
@@ -36,7 +39,8 @@ use super::neighbours::KernelPairs;
 pub enum Diffusion {
     /// The renormalised consistent operator (module notes): exact for a quadratic everywhere.
     Consistent,
-    /// The paper's Eq. 11 as printed: sum_j V_j (p_j - p_i) F r^2 / (r^2 + 0.01 h^2), half the Laplacian.
+    /// The paper's Eq. 11 with physics.md's softening: sum_j V_j (p_j - p_i) F r^2 / (r^2 + 0.01 h^2),
+    /// half the Laplacian (Eq. 11 as printed has no 0.01 h^2, which changes it by about 1 %).
     Paper,
 }
 
