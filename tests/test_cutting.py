@@ -2,6 +2,7 @@
 the result folder, and a clean stop on Ctrl-C (physics.md sections 4-5)."""
 
 import json
+import math
 import re
 import warnings
 
@@ -289,6 +290,25 @@ def test_a_cut_of_tens_of_millions_of_steps_is_told_its_length_before_it_starts(
     with warnings.catch_warnings():
         warnings.filterwarnings("error", message="run: this cut")
         fast.run(distance=0.003, progress=False)
+
+
+def test_a_long_settling_counts_towards_the_long_run_warning(block, monkeypatch):
+    # settle=2 (seconds meant as milliseconds): some 20 million steps before the tool moves.
+    sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002), settle=2.0)
+    monkeypatch.setattr(sim, "step", lambda n=1: (_ for _ in ()).throw(KeyboardInterrupt))
+    settling = math.ceil(2.0 / sim.dt - 1e-9)
+    assert settling > sd.cutting.LONG_CUT_STEPS
+    with pytest.warns(RuntimeWarning, match=re.escape(f"m/s, after {settling:.3g} steps of settling), over ten times")):
+        sim.run(distance=0.001, progress=False)
+
+
+@pytest.mark.parametrize("keyword, value, said", [
+    ("snapshot_interval", 1e-9, "snapshot_interval: 1e-09 s is shorter than the time step"),
+    ("record_spacing", 1e-9, "record_spacing: 1e-09 m is less than the tool's advance in one time step"),
+])
+def test_a_snapshot_or_record_interval_under_one_step_is_refused(block, keyword, value, said):
+    with pytest.raises(ValueError, match="^" + re.escape(said)):
+        sd.Simulation(block, sd.Cutter.wedge(depth=0.002), **{keyword: value})
 
 
 def test_the_paper_wedge_has_a_15_degree_rake():

@@ -9,6 +9,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 import smsdem as sd
@@ -96,7 +97,7 @@ def test_a_folder_resumes_on_another_thread_count_to_the_same_numbers(tmp_path, 
         step(self, n)
 
     monkeypatch.setattr(sd.Simulation, "step", interrupted_step)
-    stopped = case.run(tmp_path / "switched", progress=False, checkpoint_every=1e-9)
+    stopped = case.run(tmp_path / "switched", progress=False, checkpoint_every=0.05)
     assert stopped.run["interrupted"] and 0 < stopped.cut_distance < 0.002
     monkeypatch.setattr(sd.Simulation, "step", step)
     # Gone on with on the default pool (here one thread: the block is small): the same numbers.
@@ -116,3 +117,16 @@ def test_resuming_a_folder_without_a_checkpoint_warns_at_once_and_a_sweep_s_new_
         warnings.simplefilter("always")
         sd.sweep([case], tmp_path / "sweep", workers=1, progress=False, figures=False)
     assert not [w for w in told if "no checkpoint" in str(w.message)]
+
+
+def test_a_checkpoint_taken_during_a_cut_carries_the_wall_time_spent_so_far(tmp_path):
+    # Flushed every 50 ms: the last checkpoint is from near the cut's end, not its start.
+    case = sd.Case(scale=0.1, distance=0.002, pressure=0.0, dry=True)
+    begun = time.perf_counter()
+    result = case.run(tmp_path / "run", progress=False, checkpoint_every=0.05)
+    whole = time.perf_counter() - begun
+    with np.load(tmp_path / "run" / "checkpoint.npz") as z:
+        carried = json.loads(str(z["meta"]))["case"]["wall_time"]
+    # The packing is outside the cut's wall time; the cut itself is most of it.
+    assert 0.0 < carried <= result.run["wall_time_s"] < whole
+    assert carried > 0.5 * result.run["wall_time_s"]

@@ -42,7 +42,7 @@ def save(sim, path) -> Path:
             "rock": asdict(specimen.rock), "porosity": specimen.porosity, "locked_in_stress": specimen.locked_in_stress,
             "cutter": asdict(case.cutter), "settle": case.settle, "record_spacing": case.record_spacing,
             "snapshot_interval": case.snapshot_interval, "ambient_pressure": case.description["ambient_pressure_pa"],
-            "snapshots": len(case.snapshots), "wall_time": case.wall_time,
+            "snapshots": len(case.snapshots), "wall_time": case.elapsed(),
             "settled_at": case.settled_at, "goal": case.goal,
         }
     arrays["meta"] = np.array(json.dumps(meta))

@@ -115,7 +115,9 @@ class CuttingCase:
             "settle_s": self.settle,
         }
         self.snapshots: list[Snapshot] = []
+        # Wall time (s) of the runs finished, and when the one in progress began (perf_counter).
         self.wall_time = 0.0
+        self.running_since: float | None = None
         self.tool = None
         self.settled_at: float | None = None
         # The step the cut in progress aims at (what a resumed run goes on to).
@@ -127,8 +129,17 @@ class CuttingCase:
 
     def start(self, sim) -> None:
         """Place the cutter (at rest) and set the record interval for `sim`'s time step."""
+        advance = self.cutter.speed * sim.dt
+        # Shorter than a step, either would be every step: a mistyped unit (ms for s, um for mm)
+        # that fills memory and disk with copies of one state.
+        if self.snapshot_interval < sim.dt:
+            raise ValueError(f"snapshot_interval: {self.snapshot_interval:g} s is shorter than the time step "
+                             f"({sim.dt:.3g} s); give at least that")
+        if self.record_spacing < advance:
+            raise ValueError(f"record_spacing: {self.record_spacing:g} m is less than the tool's advance in one "
+                             f"time step ({advance:.3g} m); give at least that")
         self.tool = sim.add_wall(self.cutter.polygon(self.start_tip), velocity=(0.0, 0.0), friction=self.cutter.friction)
-        sim._engine.set_record_interval(max(1, round(self.record_spacing / (self.cutter.speed * sim.dt))))
+        sim._engine.set_record_interval(max(1, round(self.record_spacing / advance)))
 
     def distance(self) -> float:
         return float(self.tool.displacement[0])
@@ -153,6 +164,12 @@ class CuttingCase:
             self.snapshots.pop()
         self.snapshots.append(self.state(sim))
 
+    def elapsed(self) -> float:
+        """Wall time (s) spent in this cut so far, the run in progress included: what a
+        checkpoint taken mid-run carries on to the run that resumes it."""
+        running = 0.0 if self.running_since is None else clock.perf_counter() - self.running_since
+        return self.wall_time + running
+
     def steps_for(self, sim, distance, duration) -> int:
         if distance is None and duration is None:
             raise ValueError("run: give distance (m) or duration (s): how far or how long to cut")
@@ -166,12 +183,17 @@ class CuttingCase:
             duration = d / self.cutter.speed
         duration = check.non_negative("duration", duration, "s")
         steps = math.ceil(duration / sim.dt - 1e-9)
-        if steps > LONG_CUT_STEPS:
+        settling = self.settle_steps(sim) if self.settled_at is None else 0
+        if steps + settling > LONG_CUT_STEPS:
+            settle = f", after {settling:.3g} steps of settling" if settling else ""
             warnings.warn(f"run: this cut is {steps:.3g} steps of {sim.dt:.3g} s ({duration:.3g} s of cutting at "
-                          f"{self.cutter.speed:g} m/s), over ten times the paper-size cut's million (an hour on two "
-                          f"cores); the paper cuts at high speed, and smsdem's default is 1 m/s", RuntimeWarning,
+                          f"{self.cutter.speed:g} m/s{settle}), over ten times the paper-size cut's million (an hour "
+                          f"on two cores); the paper cuts at high speed, and smsdem's default is 1 m/s", RuntimeWarning,
                           stacklevel=callers_level())
         return steps
+
+    def settle_steps(self, sim) -> int:
+        return math.ceil(self.settle / sim.dt - 1e-9)
 
     def run(self, sim, distance, duration, progress):
         """Settle (first call), then cut `distance` (m) or for `duration` (s); returns a Result."""
@@ -179,7 +201,7 @@ class CuttingCase:
 
         def plan():
             if self.settled_at is None:
-                sim.step(math.ceil(self.settle / sim.dt - 1e-9))
+                sim.step(self.settle_steps(sim))
                 self.tool.velocity = (self.cutter.speed, 0.0)
                 self.settled_at = sim.time
                 self.snapshot(sim)
@@ -198,7 +220,7 @@ class CuttingCase:
         interrupted; a divergence raises with the Result so far attached."""
         from .result import Result
 
-        begun = clock.perf_counter()
+        self.running_since = clock.perf_counter()
         interrupted, error = False, None
         try:
             plan()
@@ -208,7 +230,7 @@ class CuttingCase:
         except DivergenceError as e:
             error = e
         finally:
-            self.wall_time += clock.perf_counter() - begun
+            self.wall_time, self.running_since = self.elapsed(), None
         self.snapshot(sim, end=not interrupted and error is None)
         result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
         for told in result.warnings():

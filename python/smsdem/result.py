@@ -91,7 +91,7 @@ class Result:
             run={
                 "particles": len(sim), "steps": sim.steps, "dt_s": sim.dt, "backend": sim.backend,
                 "diffusion_substeps": sim.diffusion_substeps,
-                "wall_time_s": case.wall_time, "stage_times_s": sim.stage_times, "energy_j_per_m": sim.energy,
+                "wall_time_s": case.elapsed(), "stage_times_s": sim.stage_times, "energy_j_per_m": sim.energy,
                 "interrupted": interrupted, "error": error, "version": __version__,
             },
         )
