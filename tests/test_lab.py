@@ -3,6 +3,7 @@
 import dataclasses
 import json
 import math
+import re
 import subprocess
 import sys
 from unittest import mock
@@ -325,7 +326,7 @@ def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_der
 
     targets = Targets(ucs_pa=33.73e6, tensile_strength_pa=3.84e6, young_modulus_pa=9.85e9, cohesion_pa=9.31e6,
                       friction_angle_deg=32.19)
-    result = calibrate(sd.BLACK, targets, trials=1, width=0.0125, height=0.025, diameter=0.0125, seed=1, specimens=2,
+    result = calibrate("black", targets, trials=1, width=0.0125, height=0.025, diameter=0.0125, seed=1, specimens=2,
                        progress=False)
     trial = result.trials[0]
     # Each value is the mean over the packings with seeds 1 and 2, each measured as alone.
@@ -346,6 +347,13 @@ def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_der
         calibrate(sd.BLACK, targets, trials=1, specimens=0, progress=False)
     with pytest.raises(ValueError, match="disks: a whole number >= 1 of Brazilian disks"):
         calibrate(sd.BLACK, targets, trials=1, disks=0, progress=False)
+    # Refused before the packing, which is most of a one-trial search's time.
+    for bad, said in ((dict(trials=2.5), "trials: a whole number >= 1 of trials to spend, got 2.5"),
+                      (dict(trials="3"), "trials: a whole number >= 1 of trials to spend, got '3'"),
+                      (dict(seed=-1), "seed: a whole number >= 0 (the first packing's), got -1"),
+                      (dict(start="granite"), "rock: a smsdem.Rock or one of black, ")):
+        with pytest.raises(ValueError, match="^" + re.escape(said)):
+            calibrate(**{"start": sd.BLACK, "targets": targets, "trials": 1, "progress": False, **bad})
 
 
 class _ScriptedTest:

@@ -39,7 +39,7 @@ from . import _validate as check
 from .lab import biaxial, brazilian, platen_keyword, uniaxial_compression
 from .strength import mohr_coulomb_cohesion, mohr_coulomb_fit
 from .materials import Rock
-from .specimen import Specimen
+from .specimen import Specimen, _rock
 from .sweeps import as_executor
 from .units import quantity
 
@@ -243,7 +243,7 @@ def _describe(k: int, got: dict) -> str:
 
 
 def calibrate(
-    start: Rock,
+    start: Rock | str,
     targets: Targets,
     *,
     trials: int = 20,
@@ -262,7 +262,7 @@ def calibrate(
     executor=None,
 ) -> Calibration:
     """Search the moduli, bond strengths and (with a friction-angle target) the bond friction angle
-    of `start` until its virtual UCS, tensile strength, Young's modulus and the targets' cohesion and
+    of `start` (a Rock, or a name in smsdem.materials.ROCKS) until its virtual UCS, tensile strength, Young's modulus and the targets' cohesion and
     friction angle, when given, are within `tolerance` (relative) of `targets`, or `trials` trials
     are spent. The specimens (`width` x `height` m) are packed once, as many as `specimens`, with
     seeds `seed`, `seed` + 1, ..., and the Brazilian disks (of `diameter` m) likewise, as many as
@@ -275,9 +275,10 @@ def calibrate(
     per trial) when given. Each trial's lab tests run side by side, on threads here (one a core) or
     on `executor` (a concurrent.futures executor or a Dask client). Returns the best trial, with a
     message naming any target it misses and by how much."""
+    start = _rock(start)
     tolerance = check.in_range("tolerance", tolerance, 0.0, 1.0, "-")
-    if trials < 1:
-        raise ValueError(f"trials: at least 1, got {trials}")
+    trials = check.whole("trials", trials, what=" of trials to spend")
+    seed = check.whole("seed", seed, minimum=0, what=" (the first packing's)")
     wanted = targets.wanted()
     envelope = "cohesion_pa" in wanted or "friction_angle_deg" in wanted
     if envelope:

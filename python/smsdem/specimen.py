@@ -255,20 +255,23 @@ class Specimen:
     @classmethod
     def rectangle(cls, width: float, height: float, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":
         """A `width` x `height` rectangle (m), lower-left corner at the origin, of `rock` (a Rock,
-        or a name in smsdem.materials.ROCKS). `packing` goes to `pack_polygon` (porosity=, stages=, ...)."""
+        or a name in smsdem.materials.ROCKS), packed with `seed` (a whole number: the same seed, the
+        same specimen; the lab tests' default too, where smsdem.Case and `smsdem cut` take 1).
+        `packing` goes to `pack_polygon` (porosity=, stages=, ...)."""
         rock = _rock(rock)
         width, height = _fits("width", width, rock), _fits("height", height, rock)
         return cls.pack(rectangle_outline(width, height), rock, seed, **packing)
 
     @classmethod
     def disk(cls, diameter: float, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":
-        """A disk of `diameter` (m) centred at the origin (a 64-sided polygon) of `rock`."""
+        """A disk of `diameter` (m) centred at the origin (a 64-sided polygon) of `rock`, packed
+        with `seed` (as `rectangle`)."""
         rock = _rock(rock)
         return cls.pack(disk_outline(_fits("diameter", diameter, rock)), rock, seed, **packing)
 
     @classmethod
     def pack(cls, outline, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":
-        """Pack the convex polygon `outline` (m), eliminate floaters (`eliminate_floaters`), mark
+        """Pack the convex polygon `outline` (m) with `seed` (as `rectangle`), eliminate floaters (`eliminate_floaters`), mark
         the soft particles, list the particles in `spatial_order` and bond every pair closer than
         the rock's bond gap."""
         from . import _core
