@@ -31,6 +31,10 @@ def build(contact, **kw):
         (lambda x, r: {"damping": 1.0}, "damping"),
         (lambda x, r: {"velocities": np.full((len(r), 2), np.inf)}, "velocities"),
         (lambda x, r: {"fixed": [True]}, "fixed"),
+        # numpy makes True of any non-empty string: "no" would hold every particle.
+        (lambda x, r: {"fixed": ["no"] * len(r)}, "fixed: expected 16 true/false flags"),
+        (lambda x, r: {"soft": np.full(len(r), 0.5)}, "soft: expected 16 true/false flags"),
+        (lambda x, r: {"porosity": 0.2}, "porosity: 0.2 sets the pore fluid's volumes"),
         (lambda x, r: {"threads": 0}, "threads"),
         # Water pressure acts through the pore fluid: none on a dry rock, and a gauge pressure >= 0.
         (lambda x, r: {"ambient_pressure": 20e6}, "ambient_pressure"),

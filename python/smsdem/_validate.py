@@ -123,7 +123,12 @@ def points(name: str, value, n: int | None = None) -> np.ndarray:
 
 
 def per_particle(name: str, value, n: int, dtype=np.float64) -> np.ndarray:
-    """An (n,) C-contiguous copy of `value` with the given dtype."""
+    """An (n,) C-contiguous copy of `value` with the given dtype. Flags (bool) must be bools or
+    0/1: numpy makes True of any non-empty string, "no" included."""
+    if dtype is bool:
+        given = np.asarray(value)
+        if given.dtype != bool and not (np.issubdtype(given.dtype, np.integer) and np.isin(given, (0, 1)).all()):
+            raise ValueError(f"{name}: expected {n} true/false flags (a bool array, or 0 and 1), got {given.dtype} values")
     try:
         a = np.array(value, dtype=dtype, copy=True, order="C")
     except (TypeError, ValueError):

@@ -193,6 +193,9 @@ class Simulation:
             # The water's pressure reaches the grains only through the pore fluid's gradient.
             raise ValueError(f"ambient_pressure: {ambient:g} Pa acts on the rock only through a pore fluid, and a dry "
                              "simulation has none; give fluid (e.g. smsdem.SEAWATER) or leave ambient_pressure at 0")
+        if fluid is None and porosity is not None:
+            raise ValueError(f"porosity: {porosity!r} sets the pore fluid's volumes, and a dry simulation has none; "
+                             "give fluid (e.g. smsdem.SEAWATER) or leave porosity out")
         x = check.points("positions", positions)
         n = len(x)
         r = check.per_particle("radii", radii, n)
