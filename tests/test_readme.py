@@ -16,7 +16,8 @@ def test_readme_python_example_runs(tmp_path, monkeypatch):
     scope = {}
     exec(compile(blocks[0], "README.md", "exec"), scope)
     result = scope["result"]
-    assert result.cut_distance > 0.0029 and result.mean_force > 0
+    # Far enough for the means to be of several chips' cycles (more than one cutting depth engaged).
+    assert result.cut_distance > 0.0119 and result.mean_force > 0 and len(result.peaks) > 1
     assert result.snapshots[-1].pore_pressure is not None
     assert (tmp_path / "runs" / "black-20MPa" / "summary.json").is_file()
 
