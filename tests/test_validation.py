@@ -35,6 +35,9 @@ def build(contact, **kw):
         (lambda x, r: {"fixed": ["no"] * len(r)}, "fixed: expected 16 true/false flags"),
         (lambda x, r: {"soft": np.full(len(r), 0.5)}, "soft: expected 16 true/false flags"),
         (lambda x, r: {"porosity": 0.2}, "porosity: 0.2 sets the pore fluid's volumes"),
+        # 1.4 m for the paper's 1.4 mm: refused before the kernel lists are built of every pair.
+        (lambda x, r: {"fluid": sd.PoreFluid(smoothing_length=1.4), "ambient_pressure": 1e6},
+         "fluid.smoothing_length: h = 1.400e0 m is 1400 mean particle radii, at most 20"),
         (lambda x, r: {"threads": 0}, "threads"),
         # Water pressure acts through the pore fluid: none on a dry rock, and a gauge pressure >= 0.
         (lambda x, r: {"ambient_pressure": 20e6}, "ambient_pressure"),

@@ -12,6 +12,10 @@ from . import _validate as check
 #: one given in radians (1.047 for the paper's 60 degrees).
 MIN_TIP_ANGLE = 5.0
 
+#: The fastest cut taken, m/s: a mining drum's picks move at a few m/s and the paper's at 1 m/s;
+#: 1000 is most often 1000 mm/s given as m/s.
+MAX_CUTTING_SPEED = 100.0
+
 
 def wedge_polygon(tip, length: float, rake_angle: float = 15.0, tip_angle: float = 60.0) -> np.ndarray:
     """Vertices (3, 2) m of a wedge cutter moving in +x with its tip at `tip` (m).
@@ -70,6 +74,10 @@ class Cutter:
         set_(self, "friction", check.non_negative("cutter.friction", self.friction, "-"))
         length = 3.0 * self.depth if self.face_length is None else self.face_length
         set_(self, "face_length", check.positive("cutter.face_length", length, "m"))
+        if self.speed > MAX_CUTTING_SPEED:
+            raise ValueError(f"cutter.speed: {self.speed:g} m/s is faster than any cutter (at most {MAX_CUTTING_SPEED:g} "
+                             f"m/s; the paper's is 1); smsdem takes SI units ({self.speed:g} mm/s is "
+                             f"{self.speed * 1e-3:g} m/s)")
         if self.tip_angle < MIN_TIP_ANGLE:
             raise ValueError(f"cutter.tip_angle: {self.tip_angle:g} degrees is thinner than any cutter (at least "
                              f"{MIN_TIP_ANGLE:g}); angles are in degrees, not radians (the paper's wedge: 60)")

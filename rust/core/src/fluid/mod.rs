@@ -31,6 +31,11 @@ pub const CAVITATION_PRESSURE: f64 = 2.34e3 - 101.325e3;
 /// packing has about 13 inside its search radius).
 pub const MIN_NEIGHBOURS: f64 = 8.0;
 
+/// The largest smoothing length taken, in mean particle radii. The paper's 1.4 mm is 2.2 of its
+/// grains'; at 20 each particle averages over some 1,300 neighbours, no longer a local pressure,
+/// and the kernel lists grow as h^2. Above it a length is almost surely in mm given as m.
+pub const MAX_SMOOTHING_RADII: f64 = 20.0;
+
 /// The most of its stability limit one explicit diffusion step may use, judged on the particles as
 /// they are at creation: as the rock is cut its grains come closer and the Laplacian's weights
 /// grow, so half of it is kept in reserve.
@@ -112,9 +117,22 @@ impl FluidState {
         fluid.check()?;
         validate::finite("ambient_pressure", "Pa", ambient)?;
         let n = x.len();
-        let pairs = KernelPairs::new(fluid.smoothing_length, x);
-        let solid: Vec<f64> = radius.iter().map(|r| std::f64::consts::PI * r * r * THICKNESS).collect();
         let h = fluid.smoothing_length;
+        let mean_radius = radius.iter().sum::<f64>() / n as f64;
+        // Before the kernel lists, which a mistyped unit would make of every pair.
+        if h > MAX_SMOOTHING_RADII * mean_radius {
+            return Err(Error::invalid(
+                "fluid.smoothing_length",
+                format!(
+                    "h = {h:.3e} m is {:.0} mean particle radii, at most {MAX_SMOOTHING_RADII} (about {:.2e} m here; the \
+                     paper's 1.4 mm is 2.2): is a length in mm given as m?",
+                    h / mean_radius,
+                    MAX_SMOOTHING_RADII * mean_radius
+                ),
+            ));
+        }
+        let pairs = KernelPairs::new(h, x);
+        let solid: Vec<f64> = radius.iter().map(|r| std::f64::consts::PI * r * r * THICKNESS).collect();
         let porosity = match porosity {
             Some(n0) if (0.0..1.0).contains(&n0) => n0,
             Some(n0) => return Err(Error::invalid("porosity", format!("must be in [0, 1), got {n0}"))),
@@ -133,7 +151,6 @@ impl FluidState {
         let inside = |i: usize, j: usize| distance(x[i], x[j]) < 2.0 * h;
         let typical = median((0..n).map(|i| pairs.of(i).filter(|&j| inside(i, j)).count() as f64).collect());
         if typical < MIN_NEIGHBOURS {
-            let mean_radius = radius.iter().sum::<f64>() / n as f64;
             return Err(Error::invalid(
                 "fluid.smoothing_length",
                 format!(
