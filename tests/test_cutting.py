@@ -208,6 +208,13 @@ def test_a_result_folder_round_trips(cut, tmp_path):
     assert set(np.unique(last["fragment"][last["chip"]])) == set(r.fragments()["label"].tolist())
     header = (out / "force_history.csv").read_text().splitlines()[0]
     assert header == "time_s,distance_m,fx_n_per_m,fy_n_per_m,engaged,peak"
+    # The tables in memory are the files' columns, numbers included (as a DataFrame would read them).
+    for name, columns in r.tables().items():
+        written = np.genfromtxt(out / f"{name}.csv", delimiter=",", names=True, ndmin=1, dtype=None, encoding="utf-8")
+        assert list(written.dtype.names) == list(columns), name
+        for column, values in columns.items():
+            assert np.array_equal(written[column], values), (name, column)
+    assert r.tables()["force_history"]["peak"].sum() == len(r.peaks)
 
 
 def test_a_result_saved_over_an_earlier_one_leaves_none_of_its_files(cut, tmp_path):

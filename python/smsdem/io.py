@@ -135,17 +135,8 @@ def save(result, directory, *, figures: bool = True, snapshots: bool = True) -> 
 
 
 def _save_tables(result, out: Path) -> None:
-    r, f = result, result.tool_force
-    peak = np.zeros(len(r.time), bool)
-    peak[r.peaks] = True
-    write_csv(out / "force_history.csv", ["time_s", "distance_m", "fx_n_per_m", "fy_n_per_m", "engaged", "peak"],
-              [r.time, r.distance, f[:, 0], f[:, 1], r.engaged.astype(int), peak.astype(int)])
-    c = r.cracks
-    write_csv(out / "cracks.csv", ["time_s", "step", "x_m", "y_m", "mode", "i", "j", "nx", "ny", "distance_m"],
-              [c["time"], c["step"], c["x"], c["y"], c["mode"], c["i"], c["j"], c["nx"], c["ny"], r.crack_distance])
-    chips = r.fragments()
-    write_csv(out / "fragments.csv", ["label", "particles", "area_m2", "centroid_x_m", "centroid_y_m"],
-              [chips["label"], chips["particles"], chips["area"], chips["centroid"][:, 0], chips["centroid"][:, 1]])
+    for name, columns in result.tables().items():
+        write_csv(out / f"{name}.csv", list(columns), list(columns.values()))
 
 
 def _save_snapshots(result, out: Path) -> None:

@@ -269,6 +269,22 @@ class Result:
 
     # -- files -----------------------------------------------------------------------------------
 
+    def tables(self) -> dict[str, dict[str, np.ndarray]]:
+        """The CSV tables `save` writes, as columns: {"force_history": {"time_s": ..., ...},
+        "cracks": ..., "fragments": ...}, each named and in the units of its file (engaged and peak
+        are 0/1), so `pandas.DataFrame(result.tables()["cracks"])` is cracks.csv without the file."""
+        f, c, chips = self.tool_force, self.cracks, self.fragments()
+        peak = np.zeros(len(self.time), int)
+        peak[self.peaks] = 1
+        return {
+            "force_history": {"time_s": self.time, "distance_m": self.distance, "fx_n_per_m": f[:, 0],
+                              "fy_n_per_m": f[:, 1], "engaged": self.engaged.astype(int), "peak": peak},
+            "cracks": {"time_s": c["time"], "step": c["step"], "x_m": c["x"], "y_m": c["y"], "mode": c["mode"],
+                       "i": c["i"], "j": c["j"], "nx": c["nx"], "ny": c["ny"], "distance_m": self.crack_distance},
+            "fragments": {"label": chips["label"], "particles": chips["particles"], "area_m2": chips["area"],
+                          "centroid_x_m": chips["centroid"][:, 0], "centroid_y_m": chips["centroid"][:, 1]},
+        }
+
     def save(self, directory, *, figures: bool = True, snapshots: bool = True):
         """Write the result folder (io.save): summary.json, CSV tables, VTK snapshots with a .pvd
         collection (unless `snapshots` is False), PNG figures (unless `figures` is False) and
