@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -366,13 +367,24 @@ def brazilian(
     )
 
 
+class BiaxialCurve(NamedTuple):
+    """One biaxial test's curves, an entry per record from the consolidated specimen: axial strain
+    (shortening positive, from the platens' closure), axial stress Pa, confining stress held Pa,
+    cumulative tensile and shear cracks, lateral strain (widening positive, from the side walls')."""
+
+    axial_strain: np.ndarray
+    axial_stress: np.ndarray
+    confining_stress: np.ndarray
+    cracks_tensile: np.ndarray
+    cracks_shear: np.ndarray
+    lateral_strain: np.ndarray
+
+
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
 class BiaxialResult:
     """Virtual biaxial tests at several confining stresses: each one's peak axial stress, its curves
-    (axial strain, shortening positive from the platens' closure; axial stress Pa; confining stress
-    held Pa; cumulative tensile and shear cracks; lateral strain, widening positive, from the side
-    walls' distance; all from the consolidated specimen), and the Mohr-Coulomb envelope through the
-    peaks. `volumetric_strain` gives the dilatancy."""
+    (a BiaxialCurve each), and the Mohr-Coulomb envelope through the peaks. `volumetric_strain`
+    gives the dilatancy."""
 
     confining_pa: list
     peak_stress_pa: list
@@ -383,7 +395,7 @@ class BiaxialResult:
     def volumetric_strain(self, k: int) -> np.ndarray:
         """The `k`-th test's area strain, compression positive (axial less lateral strain, 2D):
         it rises while the specimen compacts and falls where it dilates as it cracks."""
-        return self.curves[k][0] - self.curves[k][5]
+        return self.curves[k].axial_strain - self.curves[k].lateral_strain
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab biaxial` writes them to summary.json."""
@@ -467,7 +479,7 @@ def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: flo
         closed = walls["bottom"].displacement[1] - walls["top"].displacement[1] - closed0
         return closed / h0, axial, lateral
 
-    return [*_load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress), np.array(widened)]
+    return BiaxialCurve(*_load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress), np.array(widened))
 
 
 def biaxial(
@@ -497,7 +509,7 @@ def biaxial(
         raise ValueError("confining: give at least one confining stress (Pa)")
     spec = _specimen(rock, specimen, _rectangle(width, height, seed))
     curves = [_biaxial_one(spec, s, speed, stop_fraction, max_strain, records, progress) for s in confining]
-    peaks = [float(c[1].max()) for c in curves]
+    peaks = [float(c.axial_stress.max()) for c in curves]
     try:
         fit = mohr_coulomb_fit(confining, peaks)
     except ValueError:

@@ -51,8 +51,8 @@ def curve(result) -> Figure:
                title=f"Brazilian disk \u2014 {rock}: tensile strength {result.tensile_strength_pa * MPA:.2f} MPa")
         _crack_axis(ax, closure, result.cracks_tensile, result.cracks_shear)
     elif isinstance(result, BiaxialResult):
-        for sigma3, columns in zip(result.confining_pa, result.curves):
-            ax.plot(100.0 * columns[0], columns[1] * MPA, lw=1.2, label=f"confined at {sigma3 * MPA:g} MPa")
+        for sigma3, curve in zip(result.confining_pa, result.curves):
+            ax.plot(100.0 * curve.axial_strain, curve.axial_stress * MPA, lw=1.2, label=f"confined at {sigma3 * MPA:g} MPa")
         ax.set(xlabel="axial strain (%)", ylabel="axial stress (MPa)", title=f"Biaxial compression \u2014 {rock}")
     else:
         raise TypeError(f"result: a result of smsdem.lab, got {type(result).__name__}")
@@ -98,8 +98,8 @@ def dilatancy(result: BiaxialResult) -> Figure:
     if not isinstance(result, BiaxialResult):
         raise TypeError(f"result: a biaxial result, got {type(result).__name__}")
     fig, ax = _figure((6.0, 4.5))
-    for k, (sigma3, columns) in enumerate(zip(result.confining_pa, result.curves)):
-        ax.plot(100.0 * columns[0], 100.0 * result.volumetric_strain(k), lw=1.2, label=f"confined at {sigma3 * MPA:g} MPa")
+    for k, (sigma3, curve) in enumerate(zip(result.confining_pa, result.curves)):
+        ax.plot(100.0 * curve.axial_strain, 100.0 * result.volumetric_strain(k), lw=1.2, label=f"confined at {sigma3 * MPA:g} MPa")
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set(xlabel="axial strain (%)", ylabel="volumetric strain (%, compression positive)",
            title=f"Dilatancy — {result.specimen.rock.name}")
