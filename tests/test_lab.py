@@ -266,7 +266,7 @@ def synthetic_lab(monkeypatch, start, response, ucs_response=0.0):
     factor to `response`; the start measures E 10 GPa, UCS 30 MPa, T 3 MPa."""
     from smsdem import calibrate as cal
 
-    def measure(rock, specimens, disks, platen_speed, confining, executor):
+    def measure(rock, specimens, disks, platen_speed, confining, executor, status=None):
         strength = rock.bond.cohesion / start.bond.cohesion
         tension = rock.bond.tensile_strength / start.bond.tensile_strength / strength
         ucs = 30e6 * strength * tension**ucs_response
@@ -399,3 +399,19 @@ def test_a_brazilian_drop_with_bonds_broken_only_under_a_jaw_is_seating_not_the_
 
     strain, load, _, tensile, _ = lab._load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False, split)
     assert list(load) == [1.0, 2.0, 0.5, 3.0, 4.0, 1.0] and tensile[-1] == 4
+
+
+def test_lab_values_takes_a_rock_s_name_and_counts_its_tests_as_they_end(monkeypatch, capsys):
+    from smsdem import calibrate as cal
+
+    # The tests themselves stand in (a constant each): what is checked is the count and the means.
+    monkeypatch.setattr(cal, "_compression", lambda rock, s, speed: {"ucs_pa": 30e6, "young_modulus_pa": 9e9})
+    monkeypatch.setattr(cal, "_splitting", lambda rock, d, speed: {"tensile_strength_pa": 3e6})
+    monkeypatch.setattr(cal, "_peaks", lambda rock, s, speed, confining: {"peak_stress_pa": [30e6 + 4 * c for c in confining]})
+    got = cal.lab_values("black", seeds=(1,), width=0.0125, height=0.025, diameter=0.0125, confining=(2e6, 5e6),
+                         progress=True)
+    said = capsys.readouterr().out
+    # One uniaxial test, four disks and two biaxial tests.
+    assert "lab tests of black: 7 of 7 done" in said and "lab tests of black: 1 of 7 done" in said
+    assert (got["ucs_pa"], got["tensile_strength_pa"]) == (30e6, 3e6)
+    assert got["friction_angle_deg"] == pytest.approx(math.degrees(math.asin(3 / 5)))  # N_phi = 4

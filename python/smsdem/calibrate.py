@@ -39,6 +39,7 @@ from . import _validate as check
 from .lab import biaxial, brazilian, platen_keyword, uniaxial_compression
 from .strength import mohr_coulomb_cohesion, mohr_coulomb_fit
 from .materials import Rock
+from .progress import StatusLine
 from .specimen import Specimen, _rock
 from .sweeps import as_executor
 from .units import quantity
@@ -169,12 +170,13 @@ _AVERAGED = ("ucs_pa", "young_modulus_pa", "tensile_strength_pa")
 MACRO = (*_AVERAGED, "friction_angle_deg", "cohesion_pa", "envelope_cohesion_pa")
 
 
-def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining, executor) -> dict:
+def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining, executor, status=None) -> dict:
     """A trial's lab tests on every specimen and disk (the biaxial ones only at `confining`, when
     given), side by side on `executor` (any concurrent.futures executor or a Dask client) or on
     threads here, one a core. The UCS, E and tensile strength are the means over the specimens, as
     a lab's are; the envelope is one Mohr-Coulomb fit through every specimen's peaks (the slope and
-    intercept of the mean peaks), NaN when none fits."""
+    intercept of the mean peaks), NaN when none fits. A `status` (progress.StatusLine) counts the
+    tests as they end, in order."""
     jobs = [(_compression, s) for s in specimens] + [(_splitting, d) for d in disks]
     # One job a biaxial test, the longest of a trial's, so that side by side they share out evenly;
     # in the order (specimen, stress) the envelope's fit reads their peaks in.
@@ -185,11 +187,18 @@ def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining
         # the GIL released (the core's pool::SERIAL_BELOW), so the cores share the tests out.
         executor = cf.ThreadPoolExecutor(min(len(jobs), os.cpu_count() or 1))
     try:
-        parts = [f.result() for f in [executor.submit(test, rock, specimen, platen_speed) for test, specimen in jobs]]
+        futures = [executor.submit(test, rock, specimen, platen_speed) for test, specimen in jobs]
+        parts = []
+        for f in futures:
+            parts.append(f.result())
+            if status is not None:
+                status.show(f"lab tests of {rock.name}: {len(parts)} of {len(jobs)} done")
     finally:
         if own:
             # Stopped (Ctrl-C), the tests not started are dropped; those running end with their test.
             executor.shutdown(cancel_futures=True)
+        if status is not None:
+            status.end()
     got = {}
     for key in _AVERAGED:
         each = [part[key] for part in parts if key in part]
@@ -208,9 +217,9 @@ def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining
     return got
 
 
-def lab_values(rock: Rock, *, seeds=(0, 1, 2), disk_seeds=None, width: float = 0.025, height: float = 0.05,
+def lab_values(rock: Rock | str, *, seeds=(0, 1, 2), disk_seeds=None, width: float = 0.025, height: float = 0.05,
                diameter: float = 0.025, confining=(2e6, 5e6, 8e6, 10e6), platen_speed: float | None = None,
-               executor=None) -> dict:
+               executor=None, progress: bool = False) -> dict:
     """The macro values of `rock` as a calibration trial measures them, on specimens (`width` x
     `height` m) packed with each of `seeds` and disks (of `diameter` m; the paper's sizes by default)
     packed with each of `disk_seeds` (by default DISKS_PER_SPECIMEN per specimen, the seeds from the
@@ -218,7 +227,11 @@ def lab_values(rock: Rock, *, seeds=(0, 1, 2), disk_seeds=None, width: float = 0
     envelope through every specimen's biaxial peaks at `confining` (Pa; the paper's 2, 5, 8, 10 MPa by
     default): friction_angle_deg, cohesion_pa (Table 2's kind) and envelope_cohesion_pa. The tests
     run side by side, on threads here (one a core) or on `executor` (a process pool that forks its
-    workers is refused, see smsdem.sweeps.as_executor)."""
+    workers is refused, see smsdem.sweeps.as_executor). `rock` is a Rock or a name in
+    smsdem.materials.ROCKS; `progress` counts the tests on stdout as they end (minutes at the
+    paper's sizes)."""
+    rock = _rock(rock)
+    progress = check.flag("progress", progress)
     executor = None if executor is None else as_executor(executor)
     confining = check.confining_stresses(confining)
     seeds = list(seeds)
@@ -226,7 +239,7 @@ def lab_values(rock: Rock, *, seeds=(0, 1, 2), disk_seeds=None, width: float = 0
         disk_seeds = range(seeds[0], seeds[0] + DISKS_PER_SPECIMEN * len(seeds))
     specimens = [Specimen.rectangle(width, height, rock, seed=k) for k in seeds]
     disks = [Specimen.disk(diameter, rock, seed=k) for k in disk_seeds]
-    return _measure(rock, specimens, disks, platen_speed, tuple(confining), executor)
+    return _measure(rock, specimens, disks, platen_speed, tuple(confining), executor, StatusLine() if progress else None)
 
 
 def _relative_error(got: float, wanted: float) -> float:
@@ -300,7 +313,8 @@ def calibrate(
     try:
         for k in range(trials):
             rock = _scaled(start, **factors)
-            got = _measure(rock, rectangles, disks, platen_speed, confining if envelope else (), executor)
+            got = _measure(rock, rectangles, disks, platen_speed, confining if envelope else (), executor,
+                           StatusLine() if progress else None)
             errors = {key: _relative_error(got[key], wanted[key]) for key in wanted}
             worst = max(abs(e) for e in errors.values())
             trial = {"trial": k, **factors, **got, "worst_relative_error": worst}
