@@ -79,6 +79,21 @@ def test_save_figures_writes_all_seven(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == sorted(f"{n}.png" for n in RUN_FIGURES)
 
 
+def test_every_figure_draws_into_a_grid_of_axes_it_is_given():
+    # A notebook's plt.subplots grid: each figure fills its own Axes of the one figure.
+    from matplotlib.figure import Figure
+
+    r = synthetic_result()
+    draw = [plot.force_history, plot.cracks, plot.cumulative_cracks, plot.fragment_sizes, plot.pore_pressure,
+            plot.boundary, plot.chips]
+    grid = Figure(figsize=(14, 10))
+    axes = grid.subplots(3, 3).ravel()
+    for f, ax in zip(draw, axes):
+        assert f(r, ax=ax) is grid
+        assert ax.has_data(), f.__name__
+    assert not any(a.has_data() for a in axes[len(draw):])
+
+
 def test_dry_run_skips_the_fluid_figures(tmp_path):
     paths = plot.save_figures(synthetic_result(wet=False), tmp_path)
     assert_pngs(paths, [n for n in RUN_FIGURES if n not in ("pore_pressure", "boundary")])

@@ -27,12 +27,12 @@ def _crack_axis(ax, x, tensile, shear):
     twin.legend(fontsize=8, loc="center right")
 
 
-def curve(result) -> Figure:
+def curve(result, *, ax=None) -> Figure:
     """The loading curve with the cumulative cracks: axial stress against axial strain for a
     uniaxial test (the UCS and the secant modulus marked), force against closure for a Brazilian
     disk (its tensile strength in the title), one stress-strain curve per confinement for biaxial
     tests."""
-    fig, ax = _figure()
+    fig, ax = _figure(ax=ax)
     rock = result.specimen.rock.name
     if isinstance(result, CompressionResult):
         strain = 100.0 * result.axial_strain
@@ -60,23 +60,23 @@ def curve(result) -> Figure:
     return fig
 
 
-def specimen_cracks(result) -> Figure:
+def specimen_cracks(result, *, ax=None) -> Figure:
     """The specimen as packed (light grey disks) with every crack of the test at the place it formed,
     tensile red and shear blue."""
     if not isinstance(result, (CompressionResult, BrazilianResult)):
         raise TypeError(f"result: a uniaxial or Brazilian result (they carry the crack log), got {type(result).__name__}")
     spec = result.specimen
-    fig, ax = _figure((5.0, 6.0) if isinstance(result, CompressionResult) else (5.5, 5.5))
+    fig, ax = _figure((5.0, 6.0) if isinstance(result, CompressionResult) else (5.5, 5.5), ax=ax)
     _draw_particles(ax, SimpleNamespace(radii=spec.radii), SimpleNamespace(positions=spec.positions), cutter=False)
     draw_cracks(ax, result.cracks, spec.radii)
     ax.set_title(f"Cracks \u2014 {spec.rock.name}")
     return fig
 
 
-def envelope(result: BiaxialResult) -> Figure:
+def envelope(result: BiaxialResult, *, ax=None) -> Figure:
     """The biaxial peaks against their confinement with the Mohr-Coulomb line fitted through them
     (sigma1 = sigma_c + q sigma3), its cohesion and friction angle in the legend."""
-    fig, ax = _figure((6.0, 4.5))
+    fig, ax = _figure((6.0, 4.5), ax=ax)
     s3 = np.asarray(result.confining_pa) * MPA
     ax.plot(s3, np.asarray(result.peak_stress_pa) * MPA, "o", color="k", label="peak stress")
     if result.fit is not None:
@@ -91,13 +91,13 @@ def envelope(result: BiaxialResult) -> Figure:
     return fig
 
 
-def dilatancy(result: BiaxialResult) -> Figure:
+def dilatancy(result: BiaxialResult, *, ax=None) -> Figure:
     """Each biaxial test's volumetric (area) strain against its axial strain, compression positive:
     the rise is compaction, the fall after it the dilatancy of a cracking rock, which in a cut
     under water sucks the pore pressure down."""
     if not isinstance(result, BiaxialResult):
         raise TypeError(f"result: a biaxial result, got {type(result).__name__}")
-    fig, ax = _figure((6.0, 4.5))
+    fig, ax = _figure((6.0, 4.5), ax=ax)
     for k, (sigma3, curve) in enumerate(zip(result.confining_pa, result.curves)):
         ax.plot(100.0 * curve.axial_strain, 100.0 * result.volumetric_strain(k), lw=1.2, label=f"confined at {sigma3 * MPA:g} MPa")
     ax.axhline(0.0, color="0.5", lw=0.8)

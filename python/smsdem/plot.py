@@ -1,9 +1,10 @@
 """Figures of one cutting run and of a pressure sweep, after Dai, Li & Li (2022).
 
 Every figure function takes a cutting result ``r`` (see :func:`save_figures` for the attributes it
-reads) and returns a :class:`matplotlib.figure.Figure`. Figures are built on ``Figure`` objects
-directly, never through pyplot, so nothing opens a window or lingers in a global registry; saving
-uses matplotlib's Agg renderer.
+reads) and returns a :class:`matplotlib.figure.Figure`; given ``ax=`` (any matplotlib Axes, a
+notebook's ``plt.subplots`` grid included), it draws there and returns that Axes' figure. Figures are
+built on ``Figure`` objects directly, never through pyplot, so nothing opens a window or lingers in a
+global registry; saving uses matplotlib's Agg renderer.
 
 Inputs are SI (m, s, N/m, Pa, J/m^3, m^2); the figures show the paper's units: positions and cut
 distance in mm, forces in kN/m, pressures in MPa, areas in mm^2 and specific energy in MJ/m^3.
@@ -41,7 +42,11 @@ def _title(r, what: str, snap=None) -> str:
     return f"{what} \u2014 {rock}, {p:g} MPa{at}"
 
 
-def _figure(size=(7.0, 4.5)) -> tuple[Figure, object]:
+def _figure(size=(7.0, 4.5), ax=None) -> tuple[Figure, object]:
+    """A new figure of `size` (inches) and its axes, or `ax`'s figure and `ax`: every figure
+    function takes `ax=` to draw into a grid of subplots (a notebook's) instead."""
+    if ax is not None:
+        return ax.figure, ax
     fig = Figure(figsize=size, layout="constrained")
     return fig, fig.add_subplot()
 
@@ -149,13 +154,13 @@ def fit_label(a: float, b: float) -> str:
 
 # ------------------------------------------------------------------------------- one-run figures
 
-def force_history(r) -> Figure:
+def force_history(r, *, ax=None) -> Figure:
     """Fx and Fy on the tool (kN/m) against cut distance (mm), Fx peaks marked, mean force and mean
     peak force as dashed lines (paper Figs. 11 and 15), a dotted one where the engaged cut they
     average begins (green), and grey ones at Nishimatsu's (dotted) and Evans's (dash-dotted) peak force
     for the tool in the dry rock where the case holds them (their values in the legend: the axis
     is the forces', and Evans's, with the tool's friction, may lie far above). Fx > 0 opposes the tool's advance."""
-    fig, ax = _figure()
+    fig, ax = _figure(ax=ax)
     d = np.asarray(r.distance) * MM
     f = np.asarray(r.tool_force) * KN
     ax.plot(d, f[:, 0], color="tab:blue", lw=0.8, label="$F_x$ (cutting)")
@@ -180,10 +185,10 @@ def force_history(r) -> Figure:
     return fig
 
 
-def cracks(r) -> Figure:
+def cracks(r, *, ax=None) -> Figure:
     """Final particles (light grey disks) with each crack as a short segment along the broken bond's
     crack plane, tensile red and shear blue, at the position where it formed (paper Fig. 12)."""
-    fig, ax = _figure((8.0, 5.0))
+    fig, ax = _figure((8.0, 5.0), ax=ax)
     snap = r.snapshots[-1]
     _draw_particles(ax, r, snap, window=_block_window(r, snap))
     draw_cracks(ax, r.cracks, r.radii)
@@ -214,11 +219,11 @@ def draw_cracks(ax, cracks, radii) -> None:
     ax.legend(handles=handles, fontsize=8, loc="lower right")
 
 
-def cumulative_cracks(r) -> Figure:
+def cumulative_cracks(r, *, ax=None) -> Figure:
     """Cumulative tensile, shear and total crack counts against cut distance (mm) (paper Fig. 13),
     with where the engaged cut begins; a crack's distance is the tool's cut distance at the time
     it formed."""
-    fig, ax = _figure()
+    fig, ax = _figure(ax=ax)
     d = np.asarray(r.distance, dtype=float)
     c, modes = _cracks(r)
     at = np.interp(c["time"], r.time, d)
@@ -236,10 +241,10 @@ def cumulative_cracks(r) -> Figure:
     return fig
 
 
-def fragment_sizes(r, bins: int = 20) -> Figure:
+def fragment_sizes(r, bins: int = 20, *, ax=None) -> Figure:
     """Histogram of chip areas (mm^2, log-spaced bins) with the cumulative fraction of chips by
     number on a twin axis (paper Fig. 18). With no chips the figure says so."""
-    fig, ax = _figure()
+    fig, ax = _figure(ax=ax)
     a = np.asarray(r.fragment_areas, dtype=float) * MM**2
     a = a[np.isfinite(a) & (a > 0)]
     ax.set_title(_title(r, "Chip sizes"))
@@ -263,13 +268,13 @@ def fragment_sizes(r, bins: int = 20) -> Figure:
     return fig
 
 
-def pore_pressure(r, depths: float = 6.0) -> Figure:
+def pore_pressure(r, depths: float = 6.0, *, ax=None) -> Figure:
     """Particles near the cutter tip coloured by gauge pore pressure (MPa), in a window ``depths``
     cutting depths wide around the tip, with a colorbar (paper Fig. 10). Needs a wet run."""
     snap = r.snapshots[-1]
     if snap.pore_pressure is None:
         raise ValueError("pore_pressure: the run was dry (snapshot.pore_pressure is None)")
-    fig, ax = _figure((7.0, 6.0))
+    fig, ax = _figure((7.0, 6.0), ax=ax)
     window = _tip_window(r, snap, depths)
     coll = _draw_particles(ax, r, snap, values=np.asarray(snap.pore_pressure) * MPA, cmap="coolwarm",
                            window=window)
@@ -282,12 +287,12 @@ def pore_pressure(r, depths: float = 6.0) -> Figure:
     return fig
 
 
-def boundary(r) -> Figure:
+def boundary(r, *, ax=None) -> Figure:
     """Particles with the fluid-boundary ones highlighted (paper Fig. 8). Needs ``snapshot.boundary``."""
     snap = r.snapshots[-1]
     if snap.boundary is None:
         raise ValueError("boundary: the snapshot has no boundary flags (dry run)")
-    fig, ax = _figure((8.0, 5.0))
+    fig, ax = _figure((8.0, 5.0), ax=ax)
     b = np.asarray(snap.boundary, dtype=bool)
     _draw_particles(ax, r, snap, colour=np.where(b, "tab:orange", GREY), window=_block_window(r, snap))
     ax.legend(handles=[Line2D([], [], ls="", marker="o", color="tab:orange", label=f"boundary ({int(b.sum())})"),
@@ -297,11 +302,11 @@ def boundary(r) -> Figure:
     return fig
 
 
-def chips(r) -> Figure:
+def chips(r, *, ax=None) -> Figure:
     """Particles coloured by fragment: the main body light grey, each chip its own qualitative colour
     (paper Fig. 17). Labels are the final snapshot's ``fragment``; as in the run's chip count, a
     piece holding a fixed particle (a stretch of the fixed base torn from the rest) is no chip."""
-    fig, ax = _figure((8.0, 5.0))
+    fig, ax = _figure((8.0, 5.0), ax=ax)
     snap = r.snapshots[-1]
     labels = np.asarray(snap.fragment)
     held = np.unique(labels[np.asarray(r.fixed, dtype=bool)])
