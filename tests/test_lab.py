@@ -239,6 +239,8 @@ def test_calibration_targets_come_from_toml(tmp_path):
         Targets.from_toml(f)
     with pytest.raises(ValueError, match="^friction_angle_deg: must be in"):
         Targets(33.73e6, 3.84e6, 9.85e9, friction_angle_deg=95.0)
+    with pytest.raises(ValueError, match="^friction_angle_deg: 0.56 degrees is below any rock's .* not radians"):
+        Targets(33.73e6, 3.84e6, 9.85e9, friction_angle_deg=0.56)
     with pytest.raises(ValueError, match="^ucs_pa: 33.73 Pa is implausibly small"):
         Targets(33.73, 3.84e6, 9.85e9)
 

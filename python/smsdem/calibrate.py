@@ -66,6 +66,11 @@ BOND_FRICTION_RANGE = (0.0, 60.0)
 DISKS_PER_SPECIMEN = 4
 
 
+#: The lowest friction angle a target may ask, degrees: rocks' are 20-60 (Table 2's 29.7 and 32.2),
+#: and one under it is most often given in radians (0.56 for 32 degrees).
+MIN_TARGET_FRICTION_ANGLE = 5.0
+
+
 @dataclass(frozen=True)
 class Targets:
     """Macro properties to meet: UCS, tensile strength, Young's modulus and, optionally, the
@@ -83,7 +88,11 @@ class Targets:
             if getattr(self, name) is not None:
                 set_(self, name, check.pascals(name, getattr(self, name)))
         if self.friction_angle_deg is not None:
-            set_(self, "friction_angle_deg", check.in_range("friction_angle_deg", self.friction_angle_deg, 0.0, 90.0, "degrees"))
+            phi = check.in_range("friction_angle_deg", self.friction_angle_deg, 0.0, 90.0, "degrees")
+            if phi < MIN_TARGET_FRICTION_ANGLE:
+                raise ValueError(f"friction_angle_deg: {phi:g} degrees is below any rock's (at least "
+                                 f"{MIN_TARGET_FRICTION_ANGLE:g} taken); angles are in degrees, not radians")
+            set_(self, "friction_angle_deg", phi)
 
     def wanted(self) -> dict:
         """The targets given, by name."""
