@@ -226,12 +226,16 @@ def test_quantities_typed_as_text_are_taken_with_their_units_and_kept_as_numbers
     assert (case.depth, case.tip_angle, case.inclination, case.tool_friction) == (2e-3, 50.0, 40.0, 0.3)
     assert sd.LinearContact(modulus="3.5GPa").modulus == 3.5e9
     assert sd.Cutter.wedge(depth="3mm", speed="1m/s").depth == 3e-3
+    # A viscosity as people write it; a megapascal-second is refused as a milli mistyped.
+    assert [sd.PoreFluid(viscosity=v).viscosity for v in ("1mPa s", "1 mPa.s", "1cP", "0.001 Pa s")] == [1e-3] * 4
+    with pytest.raises(ValueError, match=r"^fluid\.viscosity: unknown unit 'MPa s' .* did you mean 'mPa s'"):
+        sd.PoreFluid(viscosity="1MPa s")
     # Where units has no suffixes for the unit, a bare number only; a milli for a mega is refused.
     assert sd.Cutter.wedge(tip_angle="60deg", inclination="0.7854rad").inclination == pytest.approx(45.0, abs=1e-3)
     with pytest.raises(ValueError, match=r"^cutter\.tip_angle: unknown unit 'mm' for a quantity in degrees"):
         sd.Cutter.wedge(tip_angle="60mm")
-    with pytest.raises(ValueError, match=r"^fluid\.viscosity: expected a number \(Pa s\), got '1mPa s'$"):
-        sd.PoreFluid(viscosity="1mPa s")
+    with pytest.raises(ValueError, match=r"^density: expected a number \(kg/m\^3\), got '3050kg/m\^3'$"):
+        dataclasses.replace(sd.BLACK, density="3050kg/m^3")
     with pytest.raises(ValueError, match=r"^contact\.modulus: unknown unit 'mPa' .* did you mean 'MPa'\?"):
         sd.LinearContact(modulus="20mPa")
     with pytest.raises(ValueError, match=r"^r_min: expected a number in m or one with a unit"):

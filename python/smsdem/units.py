@@ -2,7 +2,7 @@
 "15 mm", "1 m/s"), converted to SI: by the CLI, case files and every quantity of the API
 (smsdem._validate.number).
 
-Suffixes are SI's, case and all ("MPa", "mm", "m^2", "mD"; angles "deg" or "rad"). One that differs from them only in case is
+Suffixes are SI's, case and all ("MPa", "mm", "m^2", "mD", "mPa s"; angles "deg" or "rad"). One that differs from them only in case is
 taken ("kpa", "MPA"), except where the case of a leading m is the prefix: "mPa" (and "mpa") is a
 millipascal and "Mm" a megametre, neither of which a user of this package means, so both are
 refused, naming the spelling they were likely meant as."""
@@ -20,11 +20,13 @@ UNITS = {
     "s": {"s": 1.0, "ms": 1e-3, "us": 1e-6, "min": 60.0, "h": 3600.0},
     "m^2": {"m^2": 1.0, "m2": 1.0, "D": 9.869233e-13, "darcy": 9.869233e-13, "mD": 9.869233e-16},
     "degrees": {"deg": 1.0, "degrees": 1.0, "rad": 180.0 / math.pi},
+    "Pa s": {"Pa s": 1.0, "Pa.s": 1.0, "mPa s": 1e-3, "mPa.s": 1e-3, "cP": 1e-3},
     "-": {},
 }
 
-# A suffix starts with a letter or a slash and may hold a power ("m^2", "m2").
-_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*((?:[a-zA-Z/][a-zA-Z/^0-9]*)?)\s*$")
+# A suffix starts with a letter or a slash and may hold a power ("m^2", "m2") and a second unit
+# after a dot or a space ("Pa.s", "mPa s").
+_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*((?:[a-zA-Z/][a-zA-Z/^0-9]*(?:[. ][a-zA-Z]+)?)?)\s*$")
 
 
 def quantity(name: str, value, unit: str) -> float:
@@ -66,4 +68,5 @@ def _factor(name: str, value, suffix: str, unit: str) -> float:
 
 
 def _example(unit: str) -> str:
-    return {"Pa": "20MPa", "m": "15mm", "m/s": "1m/s", "s": "5ms", "m^2": "1e-15m^2 or 1mD", "degrees": "60deg"}[unit]
+    return {"Pa": "20MPa", "m": "15mm", "m/s": "1m/s", "s": "5ms", "m^2": "1e-15m^2 or 1mD", "degrees": "60deg",
+            "Pa s": "1mPa s"}[unit]
