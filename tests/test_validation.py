@@ -208,6 +208,15 @@ def test_a_pressure_or_platen_speed_typed_in_other_units_is_refused_with_a_hint(
         make(contact)
 
 
+def test_a_run_s_flags_are_bools_checked_before_the_packing(monkeypatch):
+    import smsdem.case as case_module
+
+    monkeypatch.setattr(case_module.Case, "specimen", lambda self: pytest.fail("packed before the flags were checked"))
+    for flag in ("progress", "resume", "overwrite"):
+        with pytest.raises(ValueError, match=rf"^{flag}: true or false, got 'yes'"):
+            sd.Case(scale=0.1).run(**{flag: "yes"})
+
+
 def test_zero_and_a_kilopascal_to_200_mpa_are_taken():
     assert sd.Case(pressure=0).pressure == 0.0 and sd.Case(pressure="1kPa").pressure == 1e3 and sd.Case(pressure="200MPa").pressure == 200e6
 

@@ -265,7 +265,10 @@ class Case:
         from .io import make_room_for_run, write_json
         from .simulation import Simulation
 
-        every = check.positive("checkpoint_every", checkpoint_every, "s")  # before the packing, which takes minutes
+        # Before the packing, which takes minutes.
+        every = check.positive("checkpoint_every", checkpoint_every, "s")
+        progress, resume, overwrite = (check.flag(k, v) for k, v in (("progress", progress), ("resume", resume),
+                                                                      ("overwrite", overwrite)))
         out = None if out is None else Path(out)
         checkpoint = None if out is None else out / CHECKPOINT
         if resume and out is not None:

@@ -248,6 +248,7 @@ class Simulation:
         it between chunks of steps with everything recorded kept (Result.run["interrupted"]), and
         a DivergenceError carries the Result so far as its `result`. Otherwise returns None.
         """
+        progress = check.flag("progress", progress)
         if self._case is not None:
             return self._case.run(self, distance, duration, progress)
         if distance is not None:
@@ -277,7 +278,7 @@ class Simulation:
         that run was aiming at; returns the Result (cutting simulations only)."""
         if self._case is None:
             raise ValueError("resume: only a cutting simulation (built with a Cutter) has a cut to resume")
-        return self._case.resume(self, progress)
+        return self._case.resume(self, check.flag("progress", progress))
 
     @property
     def cutter(self) -> Wall | None:
