@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import smsdem as sd
-from smsdem import jaws, lab, strength
+from smsdem import gauges, jaws, lab, strength
 
 
 def test_lab_data_formulas():
@@ -76,19 +76,19 @@ def test_the_lateral_strain_is_the_bands_widening_whatever_its_drift_rotation_or
     gradient = np.array([[1e-4, -2e-3], [2e-3, -3e-4]])
     x = x0 + (x0 - x0.mean(axis=0)) @ gradient.T + [5e-6, -1e-6]
     inside = np.arange(len(x0))
-    assert lab._lateral_strain(x, x0, inside) == pytest.approx(1e-4, rel=1e-9)
+    assert gauges.lateral_strain(x, x0, inside) == pytest.approx(1e-4, rel=1e-9)
     # One edge grain pushed out by 20 um: the width between the outermost grains (the reading
     # before the fit) makes the strain several times what it is; the fit moves by 11 %.
     edge = int(np.argmax(x0[:, 0]))
     x[edge, 0] += 20e-6
-    assert lab._lateral_strain(x, x0, inside) == pytest.approx(1e-4, rel=0.15)
+    assert gauges.lateral_strain(x, x0, inside) == pytest.approx(1e-4, rel=0.15)
     r = np.full(len(x0), 1e-4)
-    assert lab._width_at_mid_height(x, r, 0.0125, 1.0) / lab._width_at_mid_height(x0, r, 0.0125, 1.0) - 1 > 5e-4
+    assert gauges.width_at_mid_height(x, r, 0.0125, 1.0) / gauges.width_at_mid_height(x0, r, 0.0125, 1.0) - 1 > 5e-4
     # Too few particles, or all in one column: no strain is read, rather than a minimum-norm guess.
-    assert np.isnan(lab._lateral_strain(x, x0, inside[:2]))
+    assert np.isnan(gauges.lateral_strain(x, x0, inside[:2]))
     column = x0.copy()
     column[:, 0] = 0.01
-    assert np.isnan(lab._lateral_strain(column + 1e-6, column, inside))
+    assert np.isnan(gauges.lateral_strain(column + 1e-6, column, inside))
 
 
 def _assert_pngs(folder, *names):

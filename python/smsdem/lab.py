@@ -9,13 +9,13 @@ strength).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
 from . import _validate as check
+from . import gauges
 from .materials import Rock
 from .progress import StatusLine
 from .jaws import add_jaws, box_centre
@@ -36,7 +36,7 @@ class CompressionResult:
     axial_strain (shortening positive, from the platens' closure), gauge_strain (the shortening
     between two bands of particles at a quarter and three quarters of the height, as an
     extensometer on the specimen reads it), lateral_strain (widening positive, of the particles in
-    the middle half of the height, `_lateral_strain`), axial_stress (Pa),
+    the middle half of the height, `gauges.lateral_strain`), axial_stress (Pa),
     cracks_tensile, cracks_shear (cumulative counts); ucs_pa (the peak stress), young_modulus_pa
     (secant at half the peak, from the platens' closure, on which the presets are
     calibrated), poisson_ratio (lateral over axial strain there); young_modulus_gauge_pa and
@@ -77,44 +77,6 @@ class CompressionResult:
             "cracks_tensile": int(self.cracks_tensile[-1]) if len(self.cracks_tensile) else 0,
             "cracks_shear": int(self.cracks_shear[-1]) if len(self.cracks_shear) else 0,
         }
-
-
-def _width_at_mid_height(x: np.ndarray, r: np.ndarray, y_mid: float, band: float) -> float:
-    """Width of the specimen in the band |y - y_mid| < band: between the mean outer edges of the
-    three outermost particles on each side, m."""
-    inside = np.abs(x[:, 1] - y_mid) < band
-    left = np.sort(x[inside, 0] - r[inside])[:3].mean()
-    right = np.sort(x[inside, 0] + r[inside])[-3:].mean()
-    return right - left
-
-
-def _lateral_strain(x: np.ndarray, x0: np.ndarray, inside: np.ndarray) -> float:
-    """Widening strain (positive) of the particles `inside` (indices) from positions `x0` to `x`
-    (m): the slope d u_x / d x of the least-squares fit u_x = a + b x + c y of their displacements,
-    a strain gauge as wide as the specimen. A fit over every particle of the band, where the
-    outermost grains alone would be read by one of them shifting (Poisson's ratios past 0.5 in
-    benchmarks/RESULTS.md, "Young's modulus between the platens and inside the specimen"); the c y
-    term takes out a rotation or shear of the band, the a term its drift."""
-    design = np.column_stack([np.ones(len(inside)), x0[inside, 0], x0[inside, 1]])
-    fit, _, rank, _ = np.linalg.lstsq(design, x[inside, 0] - x0[inside, 0], rcond=None)
-    # Fewer than three particles, or all in a line: no plane through them, no strain to read.
-    return float(fit[1]) if rank == 3 else math.nan
-
-
-def _gauge_bands(x: np.ndarray, y_mid: float, offset: float, r_max: float) -> tuple[np.ndarray, np.ndarray]:
-    """The particles (centres `x`, m) whose centres lie within one largest radius `r_max` of the
-    heights `y_mid` -/+ `offset` (m): the lower and upper bands an extensometer's strain is read
-    between, far enough from the platens that their contacts and the seating of the specimen's
-    ends do not enter it."""
-    return tuple(np.flatnonzero(np.abs(x[:, 1] - (y_mid + s * offset)) < r_max) for s in (-1, 1))
-
-
-def _gauge_strain(x: np.ndarray, x0: np.ndarray, bands: tuple[np.ndarray, np.ndarray]) -> float:
-    """Shortening between the mean heights of the two `bands` (particle indices) at positions `x`
-    against those at `x0` (m), over the initial distance between them (shortening positive)."""
-    lower, upper = bands
-    length0 = x0[upper, 1].mean() - x0[lower, 1].mean()
-    return float(1.0 - (x[upper, 1].mean() - x[lower, 1].mean()) / length0)
 
 
 def _platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
@@ -237,15 +199,15 @@ def uniaxial_compression(
     sim = spec.simulation(damping=0.7)
     bottom, top, gap0 = _platens(sim, x0, r, speed)
     y_mid, band = (x0[:, 1] - r).min() + 0.5 * gap0, 0.25 * gap0
-    w0 = _width_at_mid_height(x0, r, y_mid, band)
-    gauge = _gauge_bands(x0, y_mid, 0.25 * gap0, spec.rock.r_max)
+    w0 = gauges.width_at_mid_height(x0, r, y_mid, band)
+    gauge = gauges.gauge_bands(x0, y_mid, 0.25 * gap0, spec.rock.r_max)
     middle = np.flatnonzero(np.abs(x0[:, 1] - y_mid) < band)
 
     def measure():
         strain = (bottom.displacement[1] - top.displacement[1]) / gap0
         stress = 0.5 * (top.force[1] - bottom.force[1]) / w0
         x = sim.positions
-        return strain, stress, (_lateral_strain(x, x0, middle), _gauge_strain(x, x0, gauge))
+        return strain, stress, (gauges.lateral_strain(x, x0, middle), gauges.gauge_strain(x, x0, gauge))
 
     chunk = max(1, round(0.01 * gap0 / speed / records / sim.dt))
     strain, stress, extra, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)

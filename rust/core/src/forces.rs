@@ -1,11 +1,12 @@
-//! Stages 2 and 3 of a step: the loops that apply the bond and contact laws to every pair. The pair
-//! pass runs in parallel and writes one `PairLoad` per pair; particle-wall contacts are few and run
-//! serially. The motion stage sums both per particle (`gather`).
+//! Stages 2 and 3 of architecture.md (bonds, contacts): the loops that apply the bond and contact
+//! laws to every pair. The pair pass runs in parallel and writes one `PairLoad` per pair;
+//! particle-wall contacts are few and run serially. step.rs's "walls and sums" then sums both per
+//! particle (`gather`).
 
 use rayon::prelude::*;
 
 use crate::bond::parallel::{bond_failure, update_bond, ParallelBond};
-use crate::contact::linear::{linear_contact, pair_stiffness, wall_stiffness, LinearContact};
+use crate::contact::linear::{linear_contact, pair_stiffness, spring_energy, wall_stiffness, LinearContact};
 use crate::gather::ParticleLoad;
 use crate::kinematics::{disk_pair_frame, pair_load, relative_velocity, PairFrame, PairLoad};
 use crate::state::{Bond, Contact, Particles};
@@ -145,7 +146,7 @@ pub fn wall_pass(
             taken[m] = true;
             contacts[m].shear
         });
-        let (kn, ks) = wall_stiffness(law, r);
+        let (kn, ks) = wall_stiffness(law);
         let (_, vs) = relative_velocity(&f, p.velocity[q], p.angular_velocity[q], wall.velocity, 0.0);
         let res = linear_contact(-f.gap, vs * dt, shear_old, kn, ks, wall.friction);
         dissipated += res.dissipated;
@@ -158,7 +159,7 @@ pub fn wall_pass(
     }
     // The shear springs of contacts that ended, and were not carried on, give up their energy.
     for (o, _) in contacts.iter().zip(&taken).filter(|(_, &t)| !t) {
-        dissipated += 0.5 * o.shear * o.shear / wall_stiffness(law, p.radius[o.particle as usize]).1;
+        dissipated += spring_energy(o.shear, wall_stiffness(law).1);
     }
     next.sort_unstable_by_key(WallContact::key);
     *contacts = next;

@@ -88,7 +88,7 @@ impl Loads<'_> {
     }
 
     /// Total force (N/m) and moment (N m/m) on particle `p`: its pair loads in ascending pair order,
-    /// then its extra loads from `*cursor` on (which moves past them), then the field. Call for
+    /// then the field, then its extra loads from `*cursor` on (which moves past them). Call for
     /// ascending `p`.
     #[inline]
     pub fn sum(&self, p: usize, cursor: &mut usize) -> ([f64; 2], f64) {

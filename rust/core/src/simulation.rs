@@ -301,11 +301,10 @@ impl Simulation {
     /// step on; the elastic energy of those overlaps enters the ledger as work done on the assembly.
     pub fn add_wall(&mut self, wall: Wall) -> usize {
         let p = &self.particles;
-        let kn = |q: usize| wall_stiffness(&self.config.contact, p.radius[q]).0;
+        let kn = wall_stiffness(&self.config.contact).0;
         self.ledger.boundary_work += (0..p.len())
             .map(|q| (p.radius[q] - wall.distance(p.position[q])).max(0.0))
-            .enumerate()
-            .map(|(q, overlap)| 0.5 * kn(q) * overlap * overlap)
+            .map(|overlap| 0.5 * kn * overlap * overlap)
             .sum::<f64>();
         self.walls.push(wall);
         self.wall_history.push(WallHistory::default());
@@ -381,7 +380,7 @@ impl Simulation {
             .wall_contacts
             .iter()
             .map(|c| {
-                let (kn, ks) = wall_stiffness(law, p.radius[c.particle as usize]);
+                let (kn, ks) = wall_stiffness(law);
                 contact_strain_energy(c.normal, c.shear, kn, ks)
             })
             .sum();

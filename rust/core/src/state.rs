@@ -24,7 +24,8 @@ pub struct Particles {
     pub inertia: Vec<f64>,
     /// Fixed particles move with their prescribed velocity and ignore forces.
     pub fixed: Vec<bool>,
-    /// Resultant contact and bond force of the last step, before damping, N/m.
+    /// Resultant force of the last step (bonds, contacts, walls and the pore pressure), before
+    /// damping, N/m.
     pub force: Vec<[f64; 2]>,
     /// Resultant moment of the last step, before damping, N m/m.
     pub torque: Vec<f64>,

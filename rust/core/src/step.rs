@@ -1,7 +1,8 @@
 //! One time step: the ordered stages of architecture.md, one line and one comment each. Timing
 //! wraps the stages; the physics is in the modules they call.
 //!
-//! Stages 2 and 3 of architecture.md (bonds, then contacts) run as one pass over the pair list: a
+//! Stages 2 and 3 of architecture.md (bonds, then contacts) run as one pass over the pair list,
+//! "pairs" below, with the walls' contacts and the per-particle sums after it ("walls and sums"): a
 //! bonded pair is also a contact pair, and evaluating both from one frame with one summed load cut
 //! the time of a step on the paper's block by a quarter (benchmarks/RESULTS.md). Within each pair
 //! the bond still acts before the contact, so the physics is that of the two stages in order.

@@ -15,7 +15,7 @@ pub fn critical_time_step(p: &Particles, contacts: &[Contact], bonds: &[Bond], l
     let mut k_tran = vec![0.0; n];
     let mut k_rot = vec![0.0; n];
     for q in 0..n {
-        let (kn, ks) = wall_stiffness(law, p.radius[q]);
+        let (kn, ks) = wall_stiffness(law);
         k_tran[q] += kn;
         k_rot[q] += ks * p.radius[q] * p.radius[q];
     }

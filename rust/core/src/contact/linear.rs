@@ -22,9 +22,10 @@ pub fn pair_stiffness(c: &LinearContact, ri: f64, rj: f64) -> (f64, f64) {
     (kn, kn / c.stiffness_ratio)
 }
 
-/// Normal and shear stiffness of a disk-wall contact, N/m: A = 2 R t, L = R, so kn = 2 E* t.
+/// Normal and shear stiffness of a disk-wall contact, N/m: A = 2 R t, L = R, so kn = 2 E* t
+/// whatever the radius.
 #[inline]
-pub fn wall_stiffness(c: &LinearContact, _r: f64) -> (f64, f64) {
+pub fn wall_stiffness(c: &LinearContact) -> (f64, f64) {
     let kn = 2.0 * THICKNESS * c.modulus;
     (kn, kn / c.stiffness_ratio)
 }
@@ -49,7 +50,7 @@ pub struct ContactForce {
 #[inline]
 pub fn linear_contact(overlap: f64, shear_increment: f64, shear_old: f64, kn: f64, ks: f64, friction: f64) -> ContactForce {
     if overlap <= 0.0 {
-        return ContactForce { normal: 0.0, shear: 0.0, dissipated: 0.5 * shear_old * shear_old / ks };
+        return ContactForce { normal: 0.0, shear: 0.0, dissipated: spring_energy(shear_old, ks) };
     }
     let normal = kn * overlap;
     let trial = shear_old - ks * shear_increment;
@@ -62,10 +63,17 @@ pub fn linear_contact(overlap: f64, shear_increment: f64, shear_old: f64, kn: f6
     ContactForce { normal, shear, dissipated }
 }
 
+/// Energy a linear spring of `stiffness` (N/m) holds under `force` (N/m), J/m: F^2/(2 k). A shear
+/// spring gives it up when its contact opens or leaves the lists.
+#[inline]
+pub fn spring_energy(force: f64, stiffness: f64) -> f64 {
+    0.5 * force * force / stiffness
+}
+
 /// Elastic energy stored in a linear contact, J/m: Fn^2/(2 kn) + Fs^2/(2 ks).
 #[inline]
 pub fn contact_strain_energy(normal: f64, shear: f64, kn: f64, ks: f64) -> f64 {
-    0.5 * normal * normal / kn + 0.5 * shear * shear / ks
+    spring_energy(normal, kn) + spring_energy(shear, ks)
 }
 
 #[cfg(test)]
@@ -78,7 +86,7 @@ mod tests {
         let (kn, ks) = pair_stiffness(&c, 1e-3, 3e-3);
         assert!((kn - 2e-3 * 1e9 / 4e-3).abs() < 1e-6);
         assert_eq!(ks, kn / 2.0);
-        assert_eq!(wall_stiffness(&c, 1e-3).0, 2e9);
+        assert_eq!(wall_stiffness(&c).0, 2e9);
     }
 
     #[test]

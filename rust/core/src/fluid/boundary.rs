@@ -4,8 +4,9 @@
 //! carry the coupling force of the gradient to their interior neighbours: with no force on them, a
 //! suction inside pulls the second layer away from the surface layer and the ambient water's
 //! confinement never reaches the surface, so every new crack face spalls; in the cutting case that
-//! made the fluid do tens of times more work on the rock than the tool did (issue 4's notes and
-//! `a_suction_inside_confines_the_surface_layer` in tests/fluid_physics.rs). The paper's rule is
+//! made the fluid do tens of times more work on the rock than the tool did
+//! (benchmarks/RESULTS.md, "Free-surface particles and the fluid's work", and
+//! `a_suction_inside_confines_the_surface_layer` in rust/core/tests/fluid_physics.rs). The paper's rule is
 //! `PoreFluid::boundary_force = false`. The default detection rule
 //! is the position divergence div r_i = -sum_j V_j |x_ij| dW/dr, about 2 inside (the divergence of x
 //! in 2D) and lower where the kernel support is cut by a free surface. The paper's rule counts the

@@ -15,17 +15,6 @@ pub fn wendland(r: f64, h: f64) -> f64 {
     7.0 / (4.0 * PI * h * h) * a * a * a * a * (2.0 * q + 1.0)
 }
 
-/// -(dW/dr)/r = 35/(4 pi h^4) (1 - q/2)^3, 1/m^4: the gradient of W(x_i - x_j) with respect to x_i
-/// is this factor times (x_j - x_i). Finite at r = 0, so no division by the distance is needed.
-#[inline]
-pub fn gradient_factor(r: f64, h: f64) -> f64 {
-    if r >= 2.0 * h {
-        0.0
-    } else {
-        Wendland::new(h).gradient_factor(r)
-    }
-}
-
 /// The kernel of one smoothing length with its constants worked out once, for the hot loops.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wendland {
@@ -40,7 +29,9 @@ impl Wendland {
         Wendland { inv_h: 1.0 / h, gradient_scale: 35.0 / (4.0 * PI * h * h * h * h) }
     }
 
-    /// `gradient_factor(r, h)` for r < 2h, without a division; of one distance or of lanes of them.
+    /// -(dW/dr)/r = 35/(4 pi h^4) (1 - q/2)^3, 1/m^4, for r < 2h (the caller keeps to the support):
+    /// the gradient of W(x_i - x_j) with respect to x_i is this factor times (x_j - x_i). Finite at
+    /// r = 0, so no division by the distance is needed; of one distance or of lanes of them.
     #[inline(always)]
     pub fn gradient_factor<T: Real>(&self, r: T) -> T {
         let a = T::splat(1.0) - T::splat(0.5) * r * T::splat(self.inv_h);
@@ -68,9 +59,9 @@ mod tests {
             let r = q * h;
             let e = 1e-9;
             let dw_dr = (wendland(r + e, h) - wendland(r - e, h)) / (2.0 * e);
-            assert!((-gradient_factor(r, h) * r / dw_dr - 1.0).abs() < 1e-5);
+            assert!((-Wendland::new(h).gradient_factor(r) * r / dw_dr - 1.0).abs() < 1e-5);
         }
         assert_eq!(wendland(2.0 * h, h), 0.0);
-        assert_eq!(gradient_factor(2.5 * h, h), 0.0);
+        assert_eq!(Wendland::new(h).gradient_factor(2.0 * h), 0.0);
     }
 }

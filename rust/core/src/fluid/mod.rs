@@ -3,7 +3,8 @@
 //!
 //! dp/dt = D lap(p) - alpha_B M d(eps_v)/dt with D = M k / mu, integrated explicitly; boundary
 //! particles held at the ambient pressure; pressures clamped at the cavitation limit; the force
-//! -grad p pi R^2 t on every interior particle acts on the DEM in the next step.
+//! -grad p pi R^2 t on every particle, free-surface ones included unless
+//! `PoreFluid::boundary_force` is false (boundary.rs), acts on the DEM in the next step.
 
 pub mod boundary;
 pub mod kernel;

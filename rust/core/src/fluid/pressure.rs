@@ -1,6 +1,6 @@
 //! The smoothed-particle operators of the pore-pressure equation (physics.md section 2), evaluated
 //! at one particle from its kernel neighbours. With grad_i W_ij = F_ij (x_j - x_i), F the kernel's
-//! gradient factor (`kernel::gradient_factor`), and dx = x_j - x_i, r = |dx|:
+//! gradient factor (`kernel::Wendland::gradient_factor`), and dx = x_j - x_i, r = |dx|:
 //!
 //! - position divergence  div r_i = sum_j V_j F r^2 (= -sum_j V_j |x_ij| dW/dr);
 //! - corrected strain rate eps_v_dot_i = tr(G M^-1), G = sum_j V_j F (v_j - v_i) (x) dx and
@@ -33,6 +33,10 @@ use super::kernel::Wendland;
 use super::lanes::Avx2;
 use super::lanes::Lanes;
 use super::neighbours::KernelPairs;
+
+/// The Laplacian's softening of r^2 in its denominator, in h^2 (physics.md: r^2 + 0.01 h^2), which
+/// keeps a neighbour almost on top of a particle from weighing without bound.
+pub const LAPLACIAN_SOFTENING: f64 = 0.01;
 
 /// The Laplacian operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -178,7 +182,7 @@ fn first_pass<V: Lanes<N>, const N: usize>(
 ) -> [LocalFields; N] {
     let (start, listed) = k.lists();
     let flat: &[f64] = bytemuck::cast_slice(sites);
-    let (support2, soft, kernel) = (V::splat(4.0 * k.h * k.h), V::splat(0.01 * k.h * k.h), Wendland::new(k.h));
+    let (support2, soft, kernel) = (V::splat(4.0 * k.h * k.h), V::splat(LAPLACIAN_SOFTENING * k.h * k.h), Wendland::new(k.h));
     let (mut own, mut begin, mut len) = ([0; N], [0; N], [0; N]);
     for l in 0..N {
         own[l] = (first + l).min(sites.len() - 1);
@@ -256,7 +260,7 @@ pub fn laplacian_weight(i: usize, x: &[[f64; 2]], volume: &[f64], k: &KernelPair
     for j in k.of(i) {
         let r2 = (x[j][0] - x[i][0]).powi(2) + (x[j][1] - x[i][1]).powi(2);
         if r2 < 4.0 * h2 {
-            let damped = volume[j] * kernel.gradient_factor(r2.sqrt()) * r2 / (r2 + 0.01 * h2);
+            let damped = volume[j] * kernel.gradient_factor(r2.sqrt()) * r2 / (r2 + LAPLACIAN_SOFTENING * h2);
             sum += damped;
             normaliser += damped * r2;
         }

@@ -5,6 +5,8 @@
 
 use bytemuck::{Pod, Zeroable};
 
+use crate::fluid::pressure::Site;
+
 /// The uniform parameter block (WGSL `Params`): six u32 then eleven f64, 112 bytes, no padding.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
@@ -28,15 +30,8 @@ pub struct Params {
     pub threshold: f64,
 }
 
-/// WGSL `Site`: 48 bytes (vec2<f64> aligns to 16).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
-pub struct Site {
-    pub x: [f64; 2],
-    pub v: [f64; 2],
-    pub p: f64,
-    pub volume: f64,
-}
+// WGSL's `Site` is the CPU's, 48 bytes: vec2<f64> aligns to 16, and x, v, p, volume fill it.
+const _: () = assert!(std::mem::size_of::<Site>() == 48);
 
 /// Bytes of the outputs read back per particle: pressure and strain rate (f64), force (2 f64),
 /// boundary flag (u32).

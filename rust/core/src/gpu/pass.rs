@@ -4,12 +4,12 @@
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
-use super::buffers::{Buffers, Params, Site, READBACK_PER_PARTICLE};
+use super::buffers::{Buffers, Params, READBACK_PER_PARTICLE};
 use super::{GpuFluid, Readback};
 use crate::error::Error;
 use crate::fluid::boundary::BoundaryRule;
 use crate::fluid::kernel::Wendland;
-use crate::fluid::pressure::Diffusion;
+use crate::fluid::pressure::{Diffusion, Site, LAPLACIAN_SOFTENING};
 use crate::fluid::{FluidState, CAVITATION_PRESSURE};
 use crate::state::THICKNESS;
 
@@ -220,7 +220,7 @@ fn params(s: &FluidState, n: usize, elapsed: f64) -> Params {
         inv_h: kernel.inv_h,
         gradient_scale: kernel.gradient_scale,
         support2: 4.0 * h * h,
-        soft: 0.01 * h * h,
+        soft: LAPLACIAN_SOFTENING * h * h,
         elapsed,
         step: advance.dt,
         diffusivity: advance.diffusivity,

@@ -6,7 +6,7 @@
 
 use rayon::prelude::*;
 
-use crate::contact::linear::{pair_stiffness, LinearContact};
+use crate::contact::linear::{pair_stiffness, spring_energy, LinearContact};
 use crate::forces::NO_BOND;
 use crate::neighbor::grid::pairs_within;
 use crate::state::{Bond, Contact, Particles};
@@ -79,7 +79,7 @@ impl Verlet {
         let listed = &*contacts;
         let released = (old.iter().filter(|c| c.shear != 0.0))
             .filter(|c| listed.binary_search_by_key(&(c.i, c.j), |n| (n.i, n.j)).is_err())
-            .map(|c| 0.5 * c.shear * c.shear / pair_stiffness(law, p.radius[c.i as usize], p.radius[c.j as usize]).1)
+            .map(|c| spring_energy(c.shear, pair_stiffness(law, p.radius[c.i as usize], p.radius[c.j as usize]).1))
             .sum();
         *candidates = wall_candidates(p, walls, self.skin);
         self.reference.clone_from(&p.position);
