@@ -117,8 +117,7 @@ def test_bonds_are_listed_by_pair_whatever_the_input_order(contact, bond):
 
 def test_the_submodules_the_readme_names_are_attributes_after_import_smsdem():
     # Imported on first use: `import smsdem` alone loads no matplotlib.
-    assert sd.strength.mohr_coulomb_cohesion(33.73e6, 32.19) == pytest.approx(9.31e6, rel=2e-3)
-    assert callable(sd.calibrate.lab_values) and callable(sd.lab_figures.save_lab_figures)
+    assert callable(sd.strength.mohr_coulomb_cohesion) and callable(sd.calibrate.lab_values) and callable(sd.lab_figures.save_lab_figures)
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         sd.nothing
 

@@ -117,7 +117,7 @@ def test_a_modulus_given_in_gpa_is_refused_with_a_hint():
 
 @SETTINGS
 @given(density=either(st.floats(1000, 5000)), r_min=either(st.floats(1e-4, 4e-4)), r_max=either(st.floats(5e-4, 1e-3)),
-       soft_fraction=either(st.floats(0, 1)), soft_factor=either(st.floats(0, 1)),
+       soft_fraction=either(st.floats(0, 1)), soft_factor=either(st.floats(0, 1, exclude_min=True)),
        soft_rule=either(st.sampled_from(["either", "both"])), bond_gap=either(st.floats(0, 1e-4)))
 def test_rock(**drawn):
     builds_or_names(lambda **v: sd.Rock(name="r", contact=sd.BLACK.contact, bond=sd.BLACK.bond, **v), drawn)

@@ -59,9 +59,14 @@ def test_a_damaged_result_folder_loads_or_is_refused(saved, tmp_path, cut, flips
     shutil.copytree(saved / "run", folder)
     (folder / "result.npz").write_bytes(damage((saved / "run" / "result.npz").read_bytes(), cut, flips))
     try:
-        sd.Result.load(folder)
+        loaded = sd.Result.load(folder)
     except ValueError:
-        pass
+        return
+    # Loaded: then it is the saved result (a flip inside zip padding changes nothing).
+    good = sd.Result.load(saved / "run")
+    assert loaded.summary() == good.summary()
+    for name in ("time", "tool_force", "cracks", "positions", "bond_pairs"):
+        assert np.array_equal(getattr(loaded, name), getattr(good, name)), name
 
 
 @pytest.mark.parametrize("offset, bits", [(8, 0x01), (8, 0x40), (10, 0x01)],

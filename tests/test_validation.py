@@ -35,6 +35,8 @@ def build(contact, **kw):
         (lambda x, r: {"fixed": ["no"] * len(r)}, "fixed: expected 16 true/false flags"),
         (lambda x, r: {"soft": np.full(len(r), 0.5)}, "soft: expected 16 true/false flags"),
         (lambda x, r: {"porosity": 0.2}, "porosity: 0.2 sets the pore fluid's volumes"),
+        # A soft bond of no strength is no bond: (0, 1], as documented.
+        (lambda x, r: {"soft_factor": 0.0}, "soft_factor: must be in \\(0, 1\\] \\(-\\), got 0"),
         # 1.4 m for the paper's 1.4 mm: refused before the kernel lists are built of every pair.
         (lambda x, r: {"fluid": sd.PoreFluid(smoothing_length=1.4), "ambient_pressure": 1e6},
          "fluid.smoothing_length: h = 1.400e0 m is 1400 mean particle radii, at most 20"),

@@ -19,7 +19,7 @@ from .progress import cut_bar
 from .tools import Cutter
 
 #: PFC local damping for dynamic cutting: low, so chips fly and the force history keeps its
-#: saw-tooth (the lab tests use 0.7, which would hold the chips back); physics.md section 1.
+#: saw-tooth (the lab tests' specimen.LAB_DAMPING, 0.7, would hold the chips back); physics.md section 1.
 CUTTING_DAMPING = 0.1
 
 #: A cut of more steps than this, ten times the paper-size cut (0.1 m at 1 m/s, about a million

@@ -19,7 +19,7 @@ from . import gauges
 from .materials import Rock
 from .progress import StatusLine
 from .jaws import add_jaws, box_centre
-from .specimen import Specimen, _rock
+from .specimen import LAB_DAMPING, Specimen, _rock
 from .strength import MohrCoulomb, brazilian_tensile_strength, mohr_coulomb_fit
 
 
@@ -196,7 +196,7 @@ def uniaxial_compression(
     speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
     spec = _specimen(rock, specimen, _rectangle(width, height, seed))
     x0, r = spec.positions, spec.radii
-    sim = spec.simulation(damping=0.7)
+    sim = spec.simulation(damping=LAB_DAMPING)
     bottom, top, gap0 = _platens(sim, x0, r, speed)
     y_mid, band = (x0[:, 1] - r).min() + 0.5 * gap0, 0.25 * gap0
     w0 = gauges.width_at_mid_height(x0, r, y_mid, band)
@@ -300,7 +300,7 @@ def brazilian(
     if jaw_ratio is not None and not jaw_ratio > 1.0:
         raise ValueError(f"jaw_ratio: the jaws must be wider than the disk, a radius ratio > 1, got {jaw_ratio}")
     spec = _specimen(rock, specimen, lambda rock: Specimen.disk(_size("diameter", diameter), rock, seed=seed))
-    sim = spec.simulation(damping=0.7)
+    sim = spec.simulation(damping=LAB_DAMPING)
     x, r = spec.positions, spec.radii
     bottom, top, gap0 = _platens(sim, x, r, speed) if jaw_ratio is None else add_jaws(sim, x, r, speed, jaw_ratio)
 
@@ -401,7 +401,7 @@ class _Servo:
 
 def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: float, max_strain: float,
                  records: int, progress: bool):
-    sim = spec.simulation(damping=0.7)
+    sim = spec.simulation(damping=LAB_DAMPING)
     x, r = spec.positions, spec.radii
     lo, hi = (x - r[:, None]).min(axis=0), (x + r[:, None]).max(axis=0)
     span = hi - lo

@@ -196,7 +196,7 @@ class Rock:
     soft_fraction : float
         Fraction of particles that are soft (the paper's mixed bonds: 0.4), dimensionless.
     soft_factor : float
-        Strength factor of a soft bond (the paper: 0.05), dimensionless.
+        Strength factor of a soft bond (the paper: 0.05), dimensionless, in (0, 1].
     soft_rule : str
         Which bonds are soft: "either" (touching a soft particle, physics.md's reading of the paper)
         or "both" (joining two soft particles).
@@ -234,7 +234,7 @@ class Rock:
         if self.r_max < self.r_min:
             raise ValueError(f"r_max: must be >= r_min ({self.r_min} m), got {self.r_max} m")
         set_(self, "soft_fraction", check.in_range("soft_fraction", self.soft_fraction, 0.0, 1.0, "-", hi_open=False))
-        set_(self, "soft_factor", check.in_range("soft_factor", self.soft_factor, 0.0, 1.0, "-", hi_open=False))
+        set_(self, "soft_factor", check.in_range("soft_factor", self.soft_factor, 0.0, 1.0, "-", lo_open=True, hi_open=False))
         set_(self, "bond_gap", check.non_negative("bond_gap", self.bond_gap, "m"))
         if self.soft_rule not in ("either", "both"):
             raise ValueError(f'soft_rule: "either" or "both", got {self.soft_rule!r}')

@@ -200,7 +200,7 @@ class Simulation:
         n = len(x)
         r = check.per_particle("radii", radii, n)
         soft_mask = np.zeros(n, bool) if soft is None else check.per_particle("soft", soft, n, dtype=bool)
-        soft_factor = check.in_range("soft_factor", soft_factor, 0.0, 1.0, "-", hi_open=False)
+        soft_factor = check.in_range("soft_factor", soft_factor, 0.0, 1.0, "-", lo_open=True, hi_open=False)
         pairs = mixed_bonds.bond_pairs(x, r, bond, bond_pairs, bond_gap)
         kwargs = mixed_bonds.engine_arguments(pairs, bond, soft_mask, soft_factor, soft_rule)
         fixed = None if fixed is None else check.per_particle("fixed", fixed, n, dtype=bool)
@@ -388,7 +388,8 @@ class Simulation:
 
     @property
     def forces(self) -> np.ndarray:
-        """Resultant contact and bond force of the last step, before damping, (n, 2) N/m."""
+        """Resultant force of the last step (bonds, contacts, walls and the pore pressure), before
+        damping, (n, 2) N/m."""
         return frozen(self._engine.forces())
 
     @property

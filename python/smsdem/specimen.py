@@ -234,6 +234,11 @@ def pack_rectangle(width: float, height: float, r_min: float, r_max: float, **kw
     return pack_polygon(rectangle_outline(width, height), r_min, r_max, **kw)
 
 
+#: PFC local damping of the quasi-static lab tests (physics.md section 1): high, so the specimen
+#: follows the platens without ringing; the cut's is smsdem.cutting.CUTTING_DAMPING.
+LAB_DAMPING = 0.7
+
+
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
 class Specimen:
     """A bonded specimen of a rock: its particles, soft flags and bonds, ready to simulate.
@@ -305,9 +310,10 @@ class Specimen:
         return (f"Specimen(rock={self.rock.name!r}, {len(self)} particles, {len(self.bond_pairs)} bonds, "
                 f"outline {size[0]:g} x {size[1]:g} m, porosity {self.porosity:.3f})")
 
-    def simulation(self, *, fixed=None, damping: float = 0.7, **kw):
+    def simulation(self, *, fixed=None, damping: float = LAB_DAMPING, **kw):
         """A Simulation of this specimen with the rock's laws and mixed bonds. `damping` is PFC's
-        local damping (0.7 for quasi-static lab tests); `kw` goes to Simulation.from_particles."""
+        local damping, dimensionless (LAB_DAMPING by default, the lab tests'); `kw` goes to
+        Simulation.from_particles."""
         from .simulation import Simulation
 
         rock = self.rock
