@@ -26,7 +26,8 @@ fn wgsl_layout(name: &str) -> (Vec<(String, usize)>, usize) {
 
 #[test]
 fn the_host_structs_match_their_wgsl_mirrors() {
-    use smsdem_core::gpu::buffers::{Params, Site};
+    use smsdem_core::fluid::pressure::Site;
+    use smsdem_core::gpu::buffers::Params;
     use std::mem::{offset_of, size_of};
     let params = [
         ("n", offset_of!(Params, n)),
