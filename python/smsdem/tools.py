@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -106,8 +106,3 @@ class Cutter:
     def polygon(self, tip) -> np.ndarray:
         """Vertices (3, 2) m of the cutter with its tip at `tip` (m)."""
         return wedge_polygon(tip, self.face_length, rake_angle=self.rake_angle, tip_angle=self.tip_angle)
-
-    def scaled(self, factor: float) -> "Cutter":
-        """This cutter with its depth and face length multiplied by `factor` (dimensionless)."""
-        f = check.positive("scale", factor, "-")
-        return replace(self, depth=self.depth * f, face_length=self.face_length * f)
