@@ -15,13 +15,8 @@ import pytest
 import smsdem as sd
 from smsdem import lab
 from smsdem.calibrate import DISKS_PER_SPECIMEN, lab_values
+from smsdem.materials import TABLE_2
 
-TABLE_2 = {
-    "black": {"ucs_pa": 33.73e6, "tensile_strength_pa": 3.84e6, "young_modulus_pa": 9.85e9, "cohesion_pa": 9.31e6,
-              "friction_angle_deg": 32.19},
-    "white": {"ucs_pa": 20.57e6, "tensile_strength_pa": 2.25e6, "young_modulus_pa": 1.98e9, "cohesion_pa": 5.98e6,
-              "friction_angle_deg": 29.67},
-}
 PRESETS = {"black": sd.BLACK, "white": sd.WHITE}
 
 

@@ -287,6 +287,15 @@ PAPER_WHITE = Rock(
     bond=ParallelBond(modulus=5e9, tensile_strength=7.8e6, cohesion=6.8e6, stiffness_ratio=0.8),
 )
 
+#: The paper's Table 2, the lab values of its two SMS samples (Pa and degrees), named as a Rock's
+#: macro values are: what the presets are calibrated to and what cutting theory takes.
+TABLE_2 = {
+    "black": {"ucs_pa": 33.73e6, "tensile_strength_pa": 3.84e6, "young_modulus_pa": 9.85e9, "cohesion_pa": 9.31e6,
+              "friction_angle_deg": 32.19},
+    "white": {"ucs_pa": 20.57e6, "tensile_strength_pa": 2.25e6, "young_modulus_pa": 1.98e9, "cohesion_pa": 5.98e6,
+              "friction_angle_deg": 29.67},
+}
+
 #: The black SMS sample calibrated in this model to the paper's Table 2 (UCS 33.73 MPa, tensile
 #: strength 3.84 MPa, Young's modulus 9.85 GPa, cohesion 9.31 MPa, friction angle 32.19 deg), each
 #: value the mean over three packings (seeds 0, 1, 2) of the paper's specimens (25 x 50 mm; biaxial at

@@ -15,7 +15,7 @@ import numpy as np
 from . import __version__, plot, theory, trends
 from . import _validate as check
 from .case import PAPER_DEPTH, Case
-from .materials import BLACK
+from .materials import BLACK, TABLE_2
 from .result import Result
 from .sweeps import sweep, theory_columns
 
@@ -27,8 +27,6 @@ ROCK_NAMES = ("black", "white")
 PAPER_BLACK_PEAKS_KN = (57.6, 76.0, 85.2, 102.0)
 PAPER_FITS = {"black": (1.43, 58.7), "white": (0.72, 62.99)}
 PAPER_BLACK_MEAN_RISE = (0.0, 0.308, 0.552, 0.978)
-#: Table 2: the black sample's cohesion (Pa), friction angle (deg) and tensile strength (Pa).
-TABLE2_BLACK = {"cohesion": 9.31e6, "friction_angle": 32.19, "tensile": 3.84e6}
 
 
 def run_study(scale: float, out, *, seeds=(1,), threads: int | None = None, progress: bool = True,
@@ -206,15 +204,15 @@ def _disagreements(rows, scale, seeds, runs) -> list[str]:
 def _theory(scale, rows, reference=None) -> list[str]:
     psi = math.degrees(math.atan(0.5))
     depth = PAPER_DEPTH * scale
-    t2 = TABLE2_BLACK
+    t2 = TABLE_2["black"]
     own = BLACK.macro
     lines = ["| formula | c, phi or sigma_t from | tool friction | at 15 mm kN/m | at this depth kN/m |", "|---|---|---|---|---|"]
-    for label, c, phi in (("Table 2", t2["cohesion"], t2["friction_angle"]),
+    for label, c, phi in (("Table 2", t2["cohesion_pa"], t2["friction_angle_deg"]),
                           ("the BLACK preset's lab tests", own["cohesion_pa"], own["friction_angle_deg"])):
         for fr, name in ((0.0, "none"), (psi, "mu = 0.5")):
             full, here = (theory.nishimatsu(c, phi, d, 15.0, fr) / 1e3 for d in (PAPER_DEPTH, depth))
             lines.append(f"| Nishimatsu | {label} (c {c / 1e6:.2f} MPa, phi {phi:.1f} deg) | {name} | {full:.1f} | {here:.2f} |")
-    for label, tensile in (("Table 2", t2["tensile"]), ("the BLACK preset's lab tests", own["tensile_strength_pa"])):
+    for label, tensile in (("Table 2", t2["tensile_strength_pa"]), ("the BLACK preset's lab tests", own["tensile_strength_pa"])):
         for fr, name in ((0.0, "none"), (psi, "mu = 0.5")):
             full, here = (theory.evans(tensile, d, 15.0, fr) / 1e3 for d in (PAPER_DEPTH, depth))
             lines.append(f"| Evans | {label} (sigma_t {tensile / 1e6:.2f} MPa) | {name} | {full:.1f} | {here:.2f} |")
@@ -232,9 +230,9 @@ def _theory(scale, rows, reference=None) -> list[str]:
 def _in_band(summary: dict, depth: float, what: str) -> str:
     """Whether a 0 MPa black run's mean peak force lies between Nishimatsu's and Evans's forces
     (frictionless, Table 2 strengths) at its cutting depth `depth` (m)."""
-    t2 = TABLE2_BLACK
-    low = theory.nishimatsu(t2["cohesion"], t2["friction_angle"], depth, 15.0, 0.0)
-    high = theory.evans(t2["tensile"], depth, 15.0, 0.0)
+    t2 = TABLE_2["black"]
+    low = theory.nishimatsu(t2["cohesion_pa"], t2["friction_angle_deg"], depth, 15.0, 0.0)
+    high = theory.evans(t2["tensile_strength_pa"], depth, 15.0, 0.0)
     peak = summary["mean_peak_force_n_per_m"]
     if peak is None:
         return f"- {what}: no force peaks at 0 MPa, nothing to compare."
