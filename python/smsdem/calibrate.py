@@ -284,7 +284,8 @@ def calibrate(
     executor=None,
 ) -> Calibration:
     """Search the moduli, bond strengths and (with a friction-angle target) the bond friction angle
-    of `start` (a Rock, or a name in smsdem.materials.ROCKS) until its virtual UCS, tensile strength, Young's modulus and the targets' cohesion and
+    of `start` (a Rock, or a name in smsdem.materials.ROCKS) until its virtual UCS, tensile
+    strength, Young's modulus and the targets' cohesion and
     friction angle, when given, are within `tolerance` (relative) of `targets`, or `trials` trials
     are spent. The specimens (`width` x `height` m) are packed once, as many as `specimens`, with
     seeds `seed`, `seed` + 1, ..., and the Brazilian disks (of `diameter` m) likewise, as many as

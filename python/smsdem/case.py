@@ -267,8 +267,8 @@ class Case:
 
         # Before the packing, which takes minutes.
         every = check.positive("checkpoint_every", checkpoint_every, "s")
-        progress, resume, overwrite = (check.flag(k, v) for k, v in (("progress", progress), ("resume", resume),
-                                                                      ("overwrite", overwrite)))
+        progress = check.flag("progress", progress)
+        resume, overwrite = check.flag("resume", resume), check.flag("overwrite", overwrite)
         out = None if out is None else Path(out)
         checkpoint = None if out is None else out / CHECKPOINT
         if resume and out is not None:
