@@ -14,6 +14,7 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from smsdem import sweeps
@@ -299,6 +300,11 @@ def test_a_case_too_short_to_engage_says_so_in_the_table(tmp_path):
     assert row["status"] == "done" and row["mean_force_n_per_m"] is None
     assert row["warnings"].startswith("no forces to average: the cut engages")
     assert "no forces to average" in result.table.read_text()
+    # The warning's text has commas; the file's cell has semicolons, so numpy's reader, which
+    # knows no quoting, reads the table as pandas does.
+    assert "," in row["warnings"]
+    table = np.genfromtxt(result.table, delimiter=",", names=True, dtype=None, encoding="utf-8", ndmin=1)
+    assert table["warnings"][0] == row["warnings"].replace(",", ";") and table["status"][0] == "done"
 
 
 def test_a_calibration_on_the_cluster_gives_the_trials_it_gives_here(cluster):

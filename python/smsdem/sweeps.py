@@ -239,14 +239,20 @@ def _attempts_in(table: Path) -> dict[str, int]:
 
 
 def write_table(path: Path, rows: list[dict]) -> None:
-    """`rows` as CSV (the union of their keys, in first-seen order), atomically."""
+    """`rows` as CSV (the union of their keys, in first-seen order), atomically. Text cells have
+    their commas as semicolons and their line breaks as spaces: numpy.genfromtxt, which knows no
+    quoting, reads the file as pandas does."""
     header = list(dict.fromkeys(k for r in rows for k in r))
     tmp = path.with_suffix(".csv.tmp")
     with open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, header)
         w.writeheader()
-        w.writerows(rows)
+        w.writerows({k: _plain(v) for k, v in r.items()} for r in rows)
     tmp.replace(path)
+
+
+def _plain(value):
+    return " ".join(value.replace(",", ";").splitlines()) if isinstance(value, str) else value
 
 
 def local_executor(workers: int | None = None, threads: int | None = None) -> cf.Executor:
