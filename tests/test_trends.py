@@ -48,10 +48,11 @@ def test_the_pressure_trends_are_three_files_with_line_fits(tmp_path):
     one_rock = trends.force_trend_figure([r for r in sweep_rows() if r["rock"] == "black"])
     assert not one_rock.legends and len(one_rock.axes[0].get_legend().get_texts()) == 4
     texts = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert "y = 1.43x + 58.70" in texts  # black mean force
-    assert "y = 2.86x + 68.70" in texts  # black mean peak force
-    assert "y = 0.80x + 30.00" in texts  # white mean force
-    fits = [tuple(map(float, m.groups())) for t in texts if (m := re.fullmatch(r"y = (\S+)x \+ (\S+)", t))]
+    # Each fit says which line it is of, and its units.
+    assert "black, mean force fit: y = 1.43x + 58.70 (kN/m, x in MPa)" in texts
+    assert "black, mean peak force fit: y = 2.86x + 68.70 (kN/m, x in MPa)" in texts
+    assert "white, mean force fit: y = 0.80x + 30.00 (kN/m, x in MPa)" in texts
+    fits = [tuple(map(float, m.groups())) for t in texts if (m := re.search(r"fit: y = (\S+)x \+ (\S+) ", t))]
     assert len(fits) == 4
 
 
@@ -112,7 +113,7 @@ def test_at_one_pressure_a_sweep_s_trends_run_along_what_it_varies(field, values
     assert {m["rock"] for m in means} == {"black"}
     fig = trends.force_trend_figure(means, axis)
     assert fig.axes[0].get_xscale() == ("log" if axis.log else "linear")
-    fits = [t.get_text() for t in fig.axes[0].get_legend().get_texts() if t.get_text().startswith("y =")]
+    fits = [t.get_text() for t in fig.axes[0].get_legend().get_texts() if " fit: y =" in t.get_text()]
     assert len(fits) == (0 if axis.log else 2), "no straight line through a logarithmic axis"
 
 

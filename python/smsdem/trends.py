@@ -27,6 +27,11 @@ class Axis:
     scale: float = 1.0
     log: bool = False
 
+    @property
+    def unit(self) -> str:
+        """The label's unit, the text of its closing parentheses; "" for a dimensionless axis."""
+        return self.label[self.label.rfind("(") + 1:-1] if self.label.endswith(")") else ""
+
 
 PRESSURE = Axis("ambient_pressure_pa", "pressure", "ambient pressure (MPa)", MPA)
 
@@ -227,7 +232,9 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
             a, b = fit_line(p, f)
             if np.isfinite(a) and not x.log:
                 xs = np.array([np.nanmin(p), np.nanmax(p)])
-                ax.plot(xs, a * xs + b, "--", color=colour, lw=1, label=fit_label(a, b))
+                # Which line the fit is of, and its units: the colour alone does not say.
+                units = f"kN/m, x in {x.unit}" if x.unit else "kN/m"
+                ax.plot(xs, a * xs + b, "--", color=colour, lw=1, label=f"{rock}, {name} fit: {fit_label(a, b)} ({units})")
     forces = ax.get_ylim()
     for k, (rock, rs) in enumerate(lines.items()):
         for name, style in THEORY_STYLES.items():
