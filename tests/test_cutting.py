@@ -25,7 +25,7 @@ def cut(block):
     return sim, result
 
 
-def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut):
+def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut, block):
     sim, r = cut
     s = r.summary()
     assert s["mean_force_n_per_m"] > 0, "the rock must resist the tool's advance"
@@ -45,6 +45,7 @@ def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut):
     assert e["boundary_work"] == pytest.approx(s["tool_work_j_per_m"], rel=1e-3)
     assert s["specific_energy_j_per_m3"] == pytest.approx(e["boundary_work"] / r.removed_area, rel=1e-3)
     assert s["backend"] == "none" and s["particles"] == len(sim)
+    assert s["case"]["fluid"] is None and s["case"]["porosity"] == block.porosity
     # The largest engaged force bounds every peak and the mean.
     assert s["max_force_n_per_m"] >= max(r.tool_force[r.peaks, 0].max(), s["mean_force_n_per_m"])
 
@@ -114,8 +115,22 @@ def test_a_result_folder_round_trips(cut, tmp_path):
 
     _, _, last = vtk.read_particles(out / "snapshots" / f"particles_{len(r.snapshots) - 1:04d}.vtp")
     assert set(np.unique(last["fragment"][last["chip"]])) == set(r.fragments()["label"].tolist())
+    # Each frame's files: its time and cut as FieldData, the intact bonds alone (by their index),
+    # and the cracks so far with their bonds' normals.
+    end, frame = r.snapshots[-1], len(r.snapshots) - 1
+    for kind in ("particles", "bonds", "cracks", "cutter"):
+        field = vtk.read_polydata(out / "snapshots" / f"{kind}_{frame:04d}.vtp")["field_data"]
+        assert {k: a.tolist() for k, a in field.items()} == {"TimeValue": [end.time], "distance_m": [end.distance]}, kind
+    bonds = vtk.read_polydata(out / "snapshots" / f"bonds_{frame:04d}.vtp")
+    assert np.array_equal(bonds["cell_data"]["bond"], np.flatnonzero(end.bond_intact))
+    assert np.array_equal(bonds["Lines"][0].reshape(-1, 2), r.bond_pairs[end.bond_intact])
+    cracks = vtk.read_polydata(out / "snapshots" / f"cracks_{frame:04d}.vtp")["point_data"]
+    assert np.array_equal(cracks["normal"][:, :2], np.column_stack([r.cracks["nx"], r.cracks["ny"]]))
+    assert np.array_equal(cracks["time_s"], r.cracks["time"])
     header = (out / "force_history.csv").read_text().splitlines()[0]
     assert header == "time_s,distance_m,fx_n_per_m,fy_n_per_m,engaged,peak"
+    # The records before the tool touches the rock read 0, not the negated empty sum's -0.0.
+    assert r.tool_force[0, 0] == 0 and ",-0.0," not in (out / "force_history.csv").read_text()
     # The tables in memory are the files' columns, numbers included (as a DataFrame would read them).
     for name, columns in r.tables().items():
         written = np.genfromtxt(out / f"{name}.csv", delimiter=",", names=True, ndmin=1, dtype=None, encoding="utf-8")
@@ -304,6 +319,10 @@ def test_a_wet_cut_gives_the_same_numbers_on_one_thread_or_two(block):
         sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002), fluid=sd.SEAWATER, ambient_pressure=20e6, threads=threads)
         runs.append(sim.run(distance=0.002))
     one, two = runs
+    # The summary states the water the pressures followed, in SI with units in the keys.
+    fluid = one.summary()["case"]["fluid"]
+    assert fluid == sd.SEAWATER.description() and fluid["permeability_m2"] == sd.SEAWATER.permeability
+    assert fluid["diffusivity_m2_per_s"] == pytest.approx(2e9 * 1e-15 / 1e-3)
     assert np.array_equal(one.tool_force, two.tool_force)
     assert np.array_equal(one.cracks, two.cracks)
     assert np.array_equal(one.snapshots[-1].pore_pressure, two.snapshots[-1].pore_pressure)

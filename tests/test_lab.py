@@ -108,6 +108,10 @@ def test_cli_writes_the_ucs_summary(tmp_path):
     assert (s["rock"], s["width_m"], s["height_m"], s["seed"]) == (sd.PAPER_BLACK.name, pytest.approx(0.0125), pytest.approx(0.025), 1)
     assert (tmp_path / "curve.csv").read_text().startswith("axial_strain,lateral_strain,axial_stress_pa")
     _assert_pngs(tmp_path / "figures", "curve", "cracks")
+    # The crack log, one row a broken bond, as a cut's cracks.csv has it: the summary's counts.
+    cracks = np.genfromtxt(tmp_path / "cracks.csv", delimiter=",", names=True, dtype=None, encoding="utf-8")
+    assert cracks.dtype.names == ("time_s", "step", "x_m", "y_m", "mode", "i", "j", "nx", "ny")
+    assert ((cracks["mode"] == "tensile").sum(), (cracks["mode"] == "shear").sum()) == (s["cracks_tensile"], s["cracks_shear"])
 
 
 def _segment_distance(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -160,8 +164,9 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
         check=True, capture_output=True,
     )
     s = json.loads((tmp_path / "summary.json").read_text())
-    assert s["tensile_strength_pa"] == pytest.approx(r.tensile_strength_pa)
+    assert s["tensile_strength_pa"] == pytest.approx(r.tensile_strength_pa) and s["porosity"] == r.specimen.porosity
     _assert_pngs(tmp_path / "figures", "curve", "cracks")
+    assert len((tmp_path / "cracks.csv").read_text().splitlines()) == 1 + len(r.cracks)
     # The crack log the figure draws is the test's: its count is the curve's last.
     assert len(r.cracks) == r.cracks_tensile[-1] + r.cracks_shear[-1]
 
@@ -180,10 +185,15 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
     assert s["envelope_cohesion_pa"] == pytest.approx(fit.cohesion_pa)
     assert s["envelope_ucs_pa"] == pytest.approx(fit.ucs_pa)
     _assert_pngs(tmp_path / "figures", "curve", "envelope", "dilatancy")
+    assert s["platen_speed_m_per_s"] == 0.05 and 0.1 < s["porosity"] < 0.3
     compaction = []
-    for sigma3 in (2, 5):
-        curve = np.loadtxt(tmp_path / f"curve_{sigma3}MPa.csv", delimiter=",", skiprows=1)
-        strain, stress, held, lateral, volumetric = curve[:, 0], curve[:, 1], curve[:, 2], curve[:, 5], curve[:, 6]
+    for k, sigma3 in enumerate((2, 5)):
+        curve = np.genfromtxt(tmp_path / f"curve_{sigma3}MPa.csv", delimiter=",", names=True)
+        # The uniaxial test's curve.csv columns first, in its order.
+        assert curve.dtype.names[:5] == ("axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear")
+        assert (s["cracks_tensile"][k], s["cracks_shear"][k]) == (curve["cracks_tensile"][-1], curve["cracks_shear"][-1])
+        strain, stress, held = curve["axial_strain"], curve["axial_stress_pa"], curve["confining_stress_pa"]
+        lateral, volumetric = curve["lateral_strain"], curve["volumetric_strain"]
         # The servo holds the side walls at the confining stress while the platens load.
         assert np.median(held) == pytest.approx(sigma3 * 1e6, rel=0.05)
         assert np.allclose(volumetric, strain - lateral)

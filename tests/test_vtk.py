@@ -53,12 +53,12 @@ def test_particles_xml_structure(tmp_path):
     assert p.get("NumberOfPoints") == "17" and p.get("NumberOfVerts") == "17"
     assert p.get("NumberOfLines") == "0" and p.get("NumberOfPolys") == "0"
     pd = p.find("PointData")
-    assert pd.get("Scalars") == "radius"
+    assert pd.get("Scalars") == "radius_m"
     types = {e.get("Name"): (e.get("type"), e.get("NumberOfComponents")) for e in pd.findall("DataArray")}
-    assert types == {"radius": ("Float64", "1"), "fixed": ("UInt8", "1"), "id": ("Int64", "1"),
+    assert types == {"radius_m": ("Float64", "1"), "fixed": ("UInt8", "1"), "id": ("Int64", "1"),
                      "big": ("Int64", "1"), "pressure": ("Float64", "1"), "velocity": ("Float64", "3")}
     # one base64 block: uint64 byte count + raw little-endian values
-    el = next(e for e in pd.findall("DataArray") if e.get("Name") == "radius")
+    el = next(e for e in pd.findall("DataArray") if e.get("Name") == "radius_m")
     assert el.get("format") == "binary"
     blob = base64.b64decode(el.text.strip())
     assert np.frombuffer(blob[:8], "<u8")[0] == 17 * 8 == len(blob) - 8
@@ -109,6 +109,21 @@ def test_cracks_including_zero(tmp_path):
         assert {k: a.shape for k, a in data["point_data"].items()} == {"tensile": (0,), "time": (0,), "step": (0,)}
 
 
+def test_field_data_round_trip(tmp_path):
+    """One number per name for the whole file, in every kind of file; none writes no block."""
+    x, r, _ = particles(n=4)
+    when = {"TimeValue": 1.25e-5, "distance_m": -0.0}
+    vtk.write_particles(tmp_path / "p.vtp", x, r, field_data=when)
+    vtk.write_bonds(tmp_path / "b.vtp", x, [[0, 1]], field_data=when)
+    vtk.write_polygon(tmp_path / "t.vtp", x[:3], field_data=when)
+    for name in ("p", "b", "t"):
+        data = vtk.read_polydata(tmp_path / f"{name}.vtp")
+        assert {k: a.tolist() for k, a in data["field_data"].items()} == {k: [v] for k, v in when.items()}, name
+    vtk.write_particles(tmp_path / "bare.vtp", x, r)
+    assert ET.parse(tmp_path / "bare.vtp").getroot().find("PolyData/FieldData") is None
+    assert vtk.read_polydata(tmp_path / "bare.vtp")["field_data"] == {}
+
+
 def test_polygon(tmp_path):
     wedge = np.array([[0.0, 0.0], [-1e-2, 2e-2], [1e-2, 2e-2]])
     vtk.write_polygon(tmp_path / "t.vtp", np.vstack([wedge, wedge[:1]]))  # closing vertex dropped
@@ -148,8 +163,10 @@ def test_bad_inputs_name_the_field(tmp_path):
         vtk.write_particles(out, x, r, {"velocity": np.zeros((8, 3))})
     with pytest.raises(ValueError, match="'label'"):
         vtk.write_particles(out, x, r, {"label": np.array(["a"] * 8)})
-    with pytest.raises(ValueError, match="'radius'"):
-        vtk.write_particles(out, x, r, {"radius": r})
+    with pytest.raises(ValueError, match="'radius_m'"):
+        vtk.write_particles(out, x, r, {"radius_m": r})
+    with pytest.raises(ValueError, match="'TimeValue'"):
+        vtk.write_particles(out, x, r, field_data={"TimeValue": float("nan")})
     with pytest.raises(ValueError, match="radii"):
         vtk.write_particles(out, x, r[:-1])
     with pytest.raises(ValueError, match="positions"):
@@ -200,9 +217,9 @@ def test_read_with_vtk_package(tmp_path):
     reader.Update()
     out = reader.GetOutput()
     assert out.GetNumberOfPoints() == 20 and out.GetNumberOfVerts() == 20
-    assert np.array_equal(vtk_to_numpy(out.GetPointData().GetArray("radius")), r)
+    assert np.array_equal(vtk_to_numpy(out.GetPointData().GetArray("radius_m")), r)
     assert np.array_equal(vtk_to_numpy(out.GetPointData().GetArray("id")), fields["id"])
-    assert out.GetPointData().GetScalars().GetName() == "radius"
+    assert out.GetPointData().GetScalars().GetName() == "radius_m"
     # 2D vectors go out with a zero z, as ParaView's glyphs and its Calculator expect.
     velocity = vtk_to_numpy(out.GetPointData().GetArray("velocity"))
     assert np.array_equal(velocity[:, :2], fields["velocity"]) and not velocity[:, 2].any()
@@ -210,7 +227,14 @@ def test_read_with_vtk_package(tmp_path):
     reader.SetFileName(str(tmp_path / "b.vtp"))
     reader.Update()
     assert reader.GetOutput().GetNumberOfLines() == 2
-    vtk.write_cracks(tmp_path / "c.vtp", x[:3], {"mode": np.array([0, 1, 0], dtype=np.int32)})
+    vtk.write_cracks(tmp_path / "c.vtp", x[:3], {"mode": np.array([0, 1, 0], dtype=np.int32)},
+                     {"TimeValue": 2.5e-3, "distance_m": 1e-3})
+    reader.SetFileName(str(tmp_path / "c.vtp"))
+    reader.Update()
+    # A frame's time, read the way ParaView reads it: FieldData's TimeValue.
+    field = reader.GetOutput().GetFieldData()
+    assert vtk_to_numpy(field.GetArray("TimeValue")).tolist() == [2.5e-3]
+    assert vtk_to_numpy(field.GetArray("distance_m")).tolist() == [1e-3]
     vtk.write_cracks(tmp_path / "none.vtp", np.zeros((0, 2)), {"mode": np.zeros(0, dtype=np.int32)})
     vtk.write_polygon(tmp_path / "tool.vtp", [[0, 0], [1, 0], [1, 1], [0, 0]])
     counts = {}

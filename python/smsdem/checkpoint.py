@@ -91,7 +91,8 @@ def _cutting_case(meta: dict, z, sim):
     specimen = Specimen(rock=rock, porosity=meta["porosity"], locked_in_stress=meta["locked_in_stress"],
                         **{name: z[f"specimen_{name}"] for name in _SPECIMEN_ARRAYS})
     case = CuttingCase(specimen, Cutter(**meta["cutter"]), settle=meta["settle"], record_spacing=meta["record_spacing"],
-                       snapshot_interval=meta["snapshot_interval"], ambient_pressure=meta["ambient_pressure"])
+                       snapshot_interval=meta["snapshot_interval"], ambient_pressure=meta["ambient_pressure"],
+                       fluid=sim.fluid)
     case.tool = sim.walls[0]
     case.snapshots = read_snapshots(z, meta["snapshots"])
     case.wall_time, case.settled_at, case.goal = meta["wall_time"], meta["settled_at"], meta["goal"]

@@ -78,7 +78,7 @@ class CuttingCase:
     starts, the fixed particles, the record and snapshot schedules, and the case description."""
 
     def __init__(self, specimen, cutter: Cutter, *, settle: float, record_spacing: float, snapshot_interval: float,
-                 ambient_pressure: float):
+                 ambient_pressure: float, fluid=None):
         if not isinstance(cutter, Cutter):
             raise ValueError(f"cutter: expected a smsdem.Cutter, got {type(cutter).__name__}")
         self.specimen = specimen
@@ -113,6 +113,9 @@ class CuttingCase:
             "cutting_theory_n_per_m": theory.for_cut(specimen.rock.macro, cutter.depth, cutter.rake_angle, cutter.friction),
             "engage_distance_m": self.engage_distance,
             "settle_s": self.settle,
+            "porosity": specimen.porosity,
+            # The pore water's constants (None when dry): what the run's pressures followed.
+            "fluid": None if fluid is None else fluid.description(),
         }
         self.snapshots: list[Snapshot] = []
         # Wall time (s) of the runs finished, and when the one in progress began (perf_counter).

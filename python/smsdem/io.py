@@ -145,17 +145,22 @@ def _save_snapshots(result, out: Path) -> None:
     entries = []
     c = result.cracks
     for k, s in enumerate(result.snapshots):
-        fields_ = {"velocity": s.velocities, "fragment": s.fragment, "chip": analysis.on_chips(s.fragment, result.fixed),
-                   "soft": result.soft, "fixed": result.fixed}
+        # The arrays' names carry their units, as the CSV columns' do; each file its time and cut.
+        when = {"TimeValue": s.time, "distance_m": s.distance}
+        fields_ = {"velocity_m_per_s": s.velocities, "fragment": s.fragment,
+                   "chip": analysis.on_chips(s.fragment, result.fixed), "soft": result.soft, "fixed": result.fixed}
         if s.pore_pressure is not None:
-            fields_.update(pore_pressure=s.pore_pressure, boundary=s.boundary)
+            fields_.update(pore_pressure_pa=s.pore_pressure, boundary=s.boundary)
         names = [f"particles_{k:04d}.vtp", f"bonds_{k:04d}.vtp", f"cracks_{k:04d}.vtp", f"cutter_{k:04d}.vtp"]
-        vtk.write_particles(folder / names[0], s.positions, result.radii, fields_)
-        vtk.write_bonds(folder / names[1], s.positions, result.bond_pairs, {"intact": s.bond_intact})
+        vtk.write_particles(folder / names[0], s.positions, result.radii, fields_, when)
+        # The intact bonds alone: a broken one drawn between its grains, flown apart, crosses the block.
+        intact = np.flatnonzero(s.bond_intact)
+        vtk.write_bonds(folder / names[1], s.positions, result.bond_pairs[intact], {"bond": intact}, when)
         so_far = c[c["time"] <= s.time]
         vtk.write_cracks(folder / names[2], np.column_stack([so_far["x"], so_far["y"]]),
-                         {"tensile": so_far["mode"] == "tensile", "time": so_far["time"], "step": so_far["step"]})
-        vtk.write_polygon(folder / names[3], s.cutter)
+                         {"tensile": so_far["mode"] == "tensile", "time_s": so_far["time"], "step": so_far["step"],
+                          "normal": np.column_stack([so_far["nx"], so_far["ny"]])}, when)
+        vtk.write_polygon(folder / names[3], s.cutter, when)
         entries += [(s.time, part, f"snapshots/{name}") for part, name in enumerate(names)]
     # Those of an earlier, longer result saved here would lie beside these as if of this run.
     _remove_snapshots(folder, keep=len(result.snapshots))

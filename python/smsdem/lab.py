@@ -255,6 +255,7 @@ class BrazilianResult:
             "test": "Brazilian",
             "rock": self.specimen.rock.name,
             "particles": len(self.specimen),
+            "porosity": self.specimen.porosity,
             "diameter_m": self.diameter,
             "platen_speed_m_per_s": self.platen_speed,
             "jaw_ratio": self.jaw_ratio,
@@ -345,13 +346,14 @@ class BiaxialCurve(NamedTuple):
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
 class BiaxialResult:
     """Virtual biaxial tests at several confining stresses: each one's peak axial stress, its curves
-    (a BiaxialCurve each), and the Mohr-Coulomb envelope through the peaks. `volumetric_strain`
-    gives the dilatancy."""
+    (a BiaxialCurve each), and the Mohr-Coulomb envelope through the peaks; platen_speed (m/s, the
+    closing speed of the two platens together). `volumetric_strain` gives the dilatancy."""
 
     confining_pa: list
     peak_stress_pa: list
     curves: list = field(repr=False)
     fit: MohrCoulomb | None
+    platen_speed: float
     specimen: Specimen = field(repr=False)
 
     def volumetric_strain(self, k: int) -> np.ndarray:
@@ -366,8 +368,13 @@ class BiaxialResult:
             "rock": self.specimen.rock.name,
             **_dimensions(self.specimen),
             "particles": len(self.specimen),
+            "porosity": self.specimen.porosity,
+            "platen_speed_m_per_s": self.platen_speed,
             "confining_pa": self.confining_pa,
             "peak_stress_pa": self.peak_stress_pa,
+            # Each test's cracks when it stopped, in the order of confining_pa.
+            "cracks_tensile": [int(c.cracks_tensile[-1]) if len(c.cracks_tensile) else 0 for c in self.curves],
+            "cracks_shear": [int(c.cracks_shear[-1]) if len(c.cracks_shear) else 0 for c in self.curves],
             # The envelope's own intercept: Table 2's cohesion is the line of slope phi through the
             # uniaxial test's strength instead (mohr_coulomb_cohesion), as `calibrate` reports it.
             "envelope_cohesion_pa": None if self.fit is None else self.fit.cohesion_pa,
@@ -476,4 +483,5 @@ def biaxial(
         fit = mohr_coulomb_fit(confining, peaks)
     except ValueError:
         fit = None
-    return BiaxialResult(confining_pa=confining, peak_stress_pa=peaks, curves=curves, fit=fit, specimen=spec)
+    return BiaxialResult(confining_pa=confining, peak_stress_pa=peaks, curves=curves, fit=fit, platen_speed=speed,
+                         specimen=spec)

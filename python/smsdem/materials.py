@@ -170,6 +170,14 @@ class PoreFluid:
         """Pressure diffusivity D = M k / mu, m^2/s."""
         return self.biot_modulus * self.permeability / self.viscosity
 
+    def description(self) -> dict:
+        """The fluid as a run's summary states it: SI keys with their units."""
+        return {"biot_modulus_pa": self.biot_modulus, "permeability_m2": self.permeability,
+                "viscosity_pa_s": self.viscosity, "diffusivity_m2_per_s": self.diffusivity,
+                "biot_coefficient": self.biot_coefficient, "smoothing_length_m": self.smoothing_length,
+                "cavitation": self.cavitation, "boundary": self.boundary, "boundary_threshold": self.boundary_threshold,
+                "diffusion": self.diffusion, "interval_steps": self.interval, "boundary_force": self.boundary_force}
+
     def _core(self) -> dict:
         """The fields as the compiled core takes them."""
         return {name: getattr(self, name) for name in self.__dataclass_fields__}

@@ -18,6 +18,13 @@ WALL_HISTORY_DTYPE = np.dtype(
 )
 
 
+def crack_columns(cracks: np.ndarray) -> dict[str, np.ndarray]:
+    """A crack log (CRACK_DTYPE) as the columns of a cracks.csv, named with their units."""
+    c = cracks
+    return {"time_s": c["time"], "step": c["step"], "x_m": c["x"], "y_m": c["y"], "mode": c["mode"], "i": c["i"],
+            "j": c["j"], "nx": c["nx"], "ny": c["ny"]}
+
+
 def frozen(a: np.ndarray) -> np.ndarray:
     a.flags.writeable = False
     return a

@@ -10,6 +10,7 @@ import numpy as np
 
 from . import analysis
 from .cutting import Snapshot
+from .records import crack_columns
 
 
 @dataclass(eq=False)  # its arrays have no single truth value: `==` is identity
@@ -273,14 +274,14 @@ class Result:
         """The CSV tables `save` writes, as columns: {"force_history": {"time_s": ..., ...},
         "cracks": ..., "fragments": ...}, each named and in the units of its file (engaged and peak
         are 0/1), so `pandas.DataFrame(result.tables()["cracks"])` is cracks.csv without the file."""
-        f, c, chips = self.tool_force, self.cracks, self.fragments()
+        # + 0.0: the untouched tool's force is the negated empty sum, -0.0, which a file would print.
+        f, c, chips = self.tool_force + 0.0, self.cracks, self.fragments()
         peak = np.zeros(len(self.time), int)
         peak[self.peaks] = 1
         return {
             "force_history": {"time_s": self.time, "distance_m": self.distance, "fx_n_per_m": f[:, 0],
                               "fy_n_per_m": f[:, 1], "engaged": self.engaged.astype(int), "peak": peak},
-            "cracks": {"time_s": c["time"], "step": c["step"], "x_m": c["x"], "y_m": c["y"], "mode": c["mode"],
-                       "i": c["i"], "j": c["j"], "nx": c["nx"], "ny": c["ny"], "distance_m": self.crack_distance},
+            "cracks": {**crack_columns(c), "distance_m": self.crack_distance},
             "fragments": {"label": chips["label"], "particles": chips["particles"], "area_m2": chips["area"],
                           "centroid_x_m": chips["centroid"][:, 0], "centroid_y_m": chips["centroid"][:, 1]},
         }

@@ -85,8 +85,9 @@ class Simulation:
             raise ValueError(f"specimen: expected a smsdem.Specimen, got {type(specimen).__name__}")
         if cutter is None:
             raise ValueError("cutter: a cutting simulation needs a smsdem.Cutter (Simulation.from_particles builds others)")
+        _check_fluid(fluid)  # before the case, which describes it
         case = CuttingCase(specimen, cutter, settle=settle, record_spacing=record_spacing,
-                           snapshot_interval=snapshot_interval, ambient_pressure=ambient_pressure)
+                           snapshot_interval=snapshot_interval, ambient_pressure=ambient_pressure, fluid=fluid)
         built = specimen.simulation(
             fixed=case.fixed, damping=CUTTING_DAMPING if damping is None else damping, fluid=fluid,
             ambient_pressure=ambient_pressure, porosity=specimen.porosity if fluid is not None else None, dt=dt,
@@ -186,8 +187,7 @@ class Simulation:
             raise ValueError(f"contact: expected a LinearContact, got {type(contact).__name__}")
         if bond is not None and not isinstance(bond, ParallelBond):
             raise ValueError(f"bond: expected a ParallelBond or None, got {type(bond).__name__}")
-        if fluid is not None and not isinstance(fluid, PoreFluid):
-            raise ValueError(f"fluid: expected a PoreFluid or None, got {type(fluid).__name__}")
+        _check_fluid(fluid)
         ambient = check.water_pressure("ambient_pressure", ambient_pressure)
         if fluid is None and ambient != 0:
             # The water's pressure reaches the grains only through the pore fluid's gradient.
@@ -495,3 +495,8 @@ class Simulation:
         """Wall-clock seconds spent so far in each stage of the step; on the GPU also the fluid's
         phases (fluid_upload, fluid_compute, fluid_download)."""
         return self._engine.stage_times()
+
+
+def _check_fluid(fluid) -> None:
+    if fluid is not None and not isinstance(fluid, PoreFluid):
+        raise ValueError(f"fluid: expected a PoreFluid or None, got {type(fluid).__name__}")

@@ -6,7 +6,10 @@ to ``path + ".tmp"`` and renamed, so an interrupted run never leaves a half-writ
 
 Field arrays map to VTK types as: bool -> UInt8, integer -> Int64, float -> Float64; an (n, 2)
 array becomes a 3-component vector with z = 0. In ParaView, apply Glyph (sphere, scale by
-"radius", scale factor 2) to a particles file to see the particles at their true size.
+"radius_m", scale factor 2) to a particles file to see the particles at their true size.
+
+Each file may carry FieldData: one value per name for the whole file. "TimeValue" is the name
+ParaView and VTK's readers take as the file's time, so one frame opened alone still knows it.
 """
 
 from __future__ import annotations
@@ -24,6 +27,8 @@ _HEADER = np.dtype("<u8")
 _READ_TYPES = {"Int8": "<i1", "UInt8": "<u1", "Int16": "<i2", "UInt16": "<u2", "Int32": "<i4",
                "UInt32": "<u4", "Int64": "<i8", "UInt64": "<u8", "Float32": "<f4", "Float64": "<f8"}
 _CELL_KINDS = ("Verts", "Lines", "Strips", "Polys")
+#: The particles' radius array, m: the writer's own, and the Scalars ParaView's Glyph scales by.
+RADIUS = "radius_m"
 
 
 def _points(name, value, min_count=0):
@@ -67,12 +72,14 @@ def _fields(fields, n, reserved=()):
     return {name: _field(name, value, n) for name, value in (fields or {}).items()}
 
 
-def _data_array(vtype, a, name):
+def _data_array(vtype, a, name, tuples=False):
+    """One binary DataArray; `tuples` states its length, as FieldData's arrays must."""
     a = np.ascontiguousarray(a)
     comps = 1 if a.ndim == 1 else a.shape[1]
     raw = a.tobytes()
     payload = base64.b64encode(np.array(len(raw), _HEADER).tobytes() + raw).decode("ascii")
-    return (f'<DataArray type="{vtype}" Name={quoteattr(name)} NumberOfComponents="{comps}" '
+    count = f' NumberOfTuples="{len(a)}"' if tuples else ""
+    return (f'<DataArray type="{vtype}" Name={quoteattr(name)} NumberOfComponents="{comps}"{count} '
             f'format="binary">{payload}</DataArray>\n')
 
 
@@ -98,15 +105,29 @@ def _atomic_write(path, text):
         raise
 
 
-def _write_polydata(path, xy, cells, point_data=None, cell_data=None, scalars=None):
-    """cells: {"Verts"|"Lines"|"Polys": (connectivity, offsets)}; None means one vertex per point."""
+def _field_data(values):
+    """The FieldData block of {name: one finite number} (empty without any)."""
+    if not values:
+        return ""
+    arrays = []
+    for name, value in values.items():
+        v = float(value)
+        if not math.isfinite(v):
+            raise ValueError(f"field data {name!r} must be finite, got {value!r}")
+        arrays.append(_data_array("Float64", np.array([v], "<f8"), name, tuples=True))
+    return "<FieldData>\n" + "".join(arrays) + "</FieldData>\n"
+
+
+def _write_polydata(path, xy, cells, point_data=None, cell_data=None, scalars=None, field_data=None):
+    """cells: {"Verts"|"Lines"|"Polys": (connectivity, offsets)}; None means one vertex per point;
+    field_data: {name: number} for the whole file ("TimeValue": its time, s)."""
     cells = cells or {"Verts": (np.arange(len(xy)), np.arange(1, len(xy) + 1))}
     xyz = np.column_stack([xy, np.zeros(len(xy))])
     counts = {k: len(cells[k][1]) if k in cells else 0 for k in _CELL_KINDS}
     piece = " ".join([f'NumberOfPoints="{len(xy)}"'] + [f'NumberOf{k}="{c}"' for k, c in counts.items()])
     parts = ['<?xml version="1.0"?>\n',
              '<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" header_type="UInt64">\n',
-             f"<PolyData>\n<Piece {piece}>\n",
+             "<PolyData>\n", _field_data(field_data), f"<Piece {piece}>\n",
              _attribute_block("PointData", point_data or {}, scalars),
              _attribute_block("CellData", cell_data or {}),
              "<Points>\n", _data_array("Float64", xyz, "Points"), "</Points>\n"]
@@ -118,21 +139,23 @@ def _write_polydata(path, xy, cells, point_data=None, cell_data=None, scalars=No
     _atomic_write(path, "".join(parts))
 
 
-def write_particles(path, positions, radii, fields=None):
-    """One vertex per particle, with PointData "radius" (the active Scalars) plus `fields`."""
+def write_particles(path, positions, radii, fields=None, field_data=None):
+    """One vertex per particle, with PointData "radius_m" (the active Scalars) plus `fields`, and
+    FieldData `field_data` ({name: number}, e.g. "TimeValue")."""
     x = _points("positions", positions)
     r = np.asarray(radii, dtype=float)
     if r.shape != (len(x),):
         raise ValueError(f"radii must have shape ({len(x)},), got {r.shape}")
     if not np.all(np.isfinite(r)) or np.any(r <= 0):
         raise ValueError("radii must be finite and positive")
-    data = {"radius": ("Float64", r.astype("<f8"))}
-    data.update(_fields(fields, len(x), reserved=("radius",)))
-    _write_polydata(path, x, None, point_data=data, scalars="radius")
+    data = {RADIUS: ("Float64", r.astype("<f8"))}
+    data.update(_fields(fields, len(x), reserved=(RADIUS,)))
+    _write_polydata(path, x, None, point_data=data, scalars=RADIUS, field_data=field_data)
 
 
-def write_bonds(path, positions, pairs, fields=None):
-    """One line cell per bond (pairs (m, 2) indices into positions) with CellData `fields`."""
+def write_bonds(path, positions, pairs, fields=None, field_data=None):
+    """One line cell per bond (pairs (m, 2) indices into positions) with CellData `fields` and
+    FieldData `field_data`."""
     x = _points("positions", positions)
     p = np.asarray(pairs)
     if p.size == 0:
@@ -143,21 +166,23 @@ def write_bonds(path, positions, pairs, fields=None):
         raise ValueError(f"pairs index out of range for {len(x)} positions")
     m = len(p)
     cells = {"Lines": (p.astype(np.int64).ravel(), 2 * np.arange(1, m + 1))}
-    _write_polydata(path, x, cells, cell_data=_fields(fields, m))
+    _write_polydata(path, x, cells, cell_data=_fields(fields, m), field_data=field_data)
 
 
-def write_cracks(path, points, fields=None):
-    """One vertex per crack at `points` (m, 2) with PointData `fields`; m may be 0."""
+def write_cracks(path, points, fields=None, field_data=None):
+    """One vertex per crack at `points` (m, 2) with PointData `fields` and FieldData
+    `field_data`; m may be 0."""
     x = _points("points", points)
-    _write_polydata(path, x, None, point_data=_fields(fields, len(x)))
+    _write_polydata(path, x, None, point_data=_fields(fields, len(x)), field_data=field_data)
 
 
-def write_polygon(path, vertices):
-    """A closed polygon (e.g. the cutter) as one Polys cell; a repeated closing vertex is dropped."""
+def write_polygon(path, vertices, field_data=None):
+    """A closed polygon (e.g. the cutter) as one Polys cell, with FieldData `field_data`; a
+    repeated closing vertex is dropped."""
     v = _points("vertices", vertices, min_count=3)
     if len(v) > 3 and np.array_equal(v[0], v[-1]):
         v = v[:-1]
-    _write_polydata(path, v, {"Polys": (np.arange(len(v)), [len(v)])})
+    _write_polydata(path, v, {"Polys": (np.arange(len(v)), [len(v)])}, field_data=field_data)
 
 
 def write_collection(path, entries):
@@ -211,8 +236,9 @@ def _decode(el, header_dtype):
 def read_polydata(path):
     """Parse a .vtp written by this module (or any inline, uncompressed one).
 
-    Returns a dict: "points" (n, 3), "point_data" and "cell_data" {name: array},
-    and for each of "Verts", "Lines", "Strips", "Polys": (connectivity, offsets).
+    Returns a dict: "points" (n, 3), "point_data" and "cell_data" {name: array}, "field_data"
+    {name: array of its tuples}, and for each of "Verts", "Lines", "Strips", "Polys":
+    (connectivity, offsets).
     """
     root = ET.parse(os.fspath(path)).getroot()
     if root.get("type") != "PolyData" or root.get("compressor"):
@@ -221,7 +247,8 @@ def read_polydata(path):
         raise ValueError("BigEndian files are not supported")
     header = np.dtype("<u8" if root.get("header_type") == "UInt64" else "<u4")
     piece = root.find("PolyData/Piece")
-    out = {"points": _decode(piece.find("Points/DataArray"), header).reshape(-1, 3)}
+    out = {"points": _decode(piece.find("Points/DataArray"), header).reshape(-1, 3),
+           "field_data": {e.get("Name"): _decode(e, header) for e in root.findall("PolyData/FieldData/DataArray")}}
     for tag, key in (("PointData", "point_data"), ("CellData", "cell_data")):
         out[key] = {e.get("Name"): _decode(e, header) for e in piece.findall(f"{tag}/DataArray")}
     empty = np.zeros(0, np.int64)
@@ -238,9 +265,9 @@ def read_particles(path):
     """
     data = read_polydata(path)
     fields = data["point_data"]
-    if "radius" not in fields:
-        raise ValueError(f"{os.fspath(path)} has no 'radius' point array")
-    radii = fields.pop("radius")
+    if RADIUS not in fields:
+        raise ValueError(f"{os.fspath(path)} has no {RADIUS!r} point array")
+    radii = fields.pop(RADIUS)
     for name, a in fields.items():
         if a.dtype == np.uint8:
             fields[name] = a.astype(bool)

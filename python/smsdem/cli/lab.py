@@ -7,18 +7,23 @@ from pathlib import Path
 
 from ..io import write_csv, write_json as _write_json
 from ..materials import ROCKS
+from ..records import crack_columns
 from .common import add_overwrite, add_workers, executor_for, result_folder, si_value, stresses, workers_option
 
 
 def _save(out: Path, result, summary: dict, curves: dict, seed: int) -> Path:
     """Write each curve (file name -> (column names, columns): crack counts stay whole numbers),
-    summary.json with the packing's `seed` (what reruns the test) and the lab test's figures
-    (figures/*.png) of `result` into `out`."""
+    the crack log as cracks.csv (where the test keeps one), summary.json with the packing's
+    `seed` (what reruns the test) and the lab test's figures (figures/*.png) of `result` into
+    `out`."""
     from ..lab_figures import save_lab_figures
 
     out.mkdir(parents=True, exist_ok=True)
     for name, (header, columns) in curves.items():
         write_csv(out / name, header, columns)
+    if getattr(result, "cracks", None) is not None:  # the biaxial tests keep counts, not logs
+        columns = crack_columns(result.cracks)
+        write_csv(out / "cracks.csv", list(columns), list(columns.values()))
     _write_json(out / "summary.json", {**summary, "seed": seed})
     save_lab_figures(result, out / "figures")
     return out
@@ -78,10 +83,12 @@ def _lab_biaxial(args) -> int:
     out = result_folder(args.out, overwrite=args.overwrite)
     result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
-    header = ["axial_strain", "axial_stress_pa", "confining_stress_pa", "cracks_tensile", "cracks_shear", "lateral_strain",
+    # The uniaxial test's curve.csv columns first, in its order, then the biaxial test's own.
+    header = ["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear", "confining_stress_pa",
               "volumetric_strain"]
     s = result.summary()
-    curves = {curve_file(s3): (header, [*c, result.volumetric_strain(k)])
+    curves = {curve_file(s3): (header, [c.axial_strain, c.lateral_strain, c.axial_stress, c.cracks_tensile, c.cracks_shear,
+                                        c.confining_stress, result.volumetric_strain(k)])
               for k, (s3, c) in enumerate(zip(result.confining_pa, result.curves))}
     _save(out, result, s, curves, args.seed)
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
