@@ -5,7 +5,7 @@ in one JSON file. It builds nothing.
 
 Here, once (the device has no Rust and no Vulkan loader, and reaches nothing):
 
-    maturin build --release -o .whl            # the abi3 wheel; .whl/ and .gl/ in .git/info/exclude
+    maturin build --release -o .whl            # the abi3 wheel; .whl/ and .gl/ are in .gitignore
     (see the device README for fetching the loader's .deb files into .gl/)
 
 There, one command (carry .whl and .gl):
