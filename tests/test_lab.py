@@ -184,7 +184,7 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
     fit = strength.mohr_coulomb_fit([2e6, 5e6], [low, high])
     assert s["envelope_cohesion_pa"] == pytest.approx(fit.cohesion_pa)
     assert s["envelope_ucs_pa"] == pytest.approx(fit.ucs_pa)
-    _assert_pngs(tmp_path / "figures", "curve", "envelope", "dilatancy")
+    _assert_pngs(tmp_path / "figures", "curve", "envelope", "dilatancy", "cracks_2MPa", "cracks_5MPa")
     assert s["platen_speed_m_per_s"] == 0.05 and 0.1 < s["porosity"] < 0.3
     compaction = []
     for k, sigma3 in enumerate((2, 5)):
@@ -192,6 +192,10 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
         # The uniaxial test's curve.csv columns first, in its order.
         assert curve.dtype.names[:5] == ("axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear")
         assert (s["cracks_tensile"][k], s["cracks_shear"][k]) == (curve["cracks_tensile"][-1], curve["cracks_shear"][-1])
+        # Each test's crack log, one row a broken bond, as a cut's cracks.csv has it: the summary's counts.
+        cracks = np.genfromtxt(tmp_path / f"cracks_{sigma3}MPa.csv", delimiter=",", names=True, dtype=None, encoding="utf-8")
+        assert (cracks["mode"] == "tensile").sum() == s["cracks_tensile"][k] > 0
+        assert (cracks["mode"] == "shear").sum() == s["cracks_shear"][k]
         strain, stress, held = curve["axial_strain"], curve["axial_stress_pa"], curve["confining_stress_pa"]
         lateral, volumetric = curve["lateral_strain"], curve["volumetric_strain"]
         # The servo holds the side walls at the confining stress while the platens load.

@@ -295,7 +295,7 @@ def test_one_confining_stress_is_taken_as_one_not_as_the_characters_of_its_text(
     from smsdem import lab
 
     # Not the loading under test: each test's "curve" peaks at three times its confining stress.
-    monkeypatch.setattr(lab, "_biaxial_one", lambda spec, s, *a: lab.BiaxialCurve(*[np.zeros(2)] * 6)._replace(
+    monkeypatch.setattr(lab, "_biaxial_one", lambda spec, s, *a: lab.BiaxialCurve(*[np.zeros(2)] * 7)._replace(
         axial_stress=np.array([0.0, 3 * s])))
     monkeypatch.setattr(lab, "_specimen", lambda *a: None)
     assert lab.biaxial(sd.BLACK, confining="2MPa").confining_pa == [2e6]

@@ -333,7 +333,8 @@ def brazilian(
 class BiaxialCurve(NamedTuple):
     """One biaxial test's curves, an entry per record from the consolidated specimen: axial strain
     (shortening positive, from the platens' closure), axial stress Pa, confining stress held Pa,
-    cumulative tensile and shear cracks, lateral strain (widening positive, from the side walls')."""
+    cumulative tensile and shear cracks, lateral strain (widening positive, from the side walls');
+    cracks, the crack log of the test, consolidation included (Simulation.cracks)."""
 
     axial_strain: np.ndarray
     axial_stress: np.ndarray
@@ -341,6 +342,7 @@ class BiaxialCurve(NamedTuple):
     cracks_tensile: np.ndarray
     cracks_shear: np.ndarray
     lateral_strain: np.ndarray
+    cracks: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
@@ -448,7 +450,13 @@ def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: flo
         closed = walls["bottom"].displacement[1] - walls["top"].displacement[1] - closed0
         return closed / h0, axial, lateral
 
-    return BiaxialCurve(*_load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress), np.array(widened))
+    loaded = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    return BiaxialCurve(*loaded, lateral_strain=np.array(widened), cracks=sim.cracks)
+
+
+def confinement(sigma3: float) -> str:
+    """A biaxial test's name in its files, its confining stress (Pa) in MPa: "2MPa"."""
+    return f"{sigma3 / 1e6:.6g}MPa"
 
 
 def biaxial(

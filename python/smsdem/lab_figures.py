@@ -13,7 +13,7 @@ from types import SimpleNamespace
 import numpy as np
 from matplotlib.figure import Figure
 
-from .lab import BiaxialResult, BrazilianResult, CompressionResult
+from .lab import BiaxialResult, BrazilianResult, CompressionResult, confinement
 from .plot import KN, MM, MODE_COLOURS, MPA, _draw_particles, _figure, _save, draw_cracks
 
 
@@ -60,16 +60,22 @@ def curve(result, *, ax=None) -> Figure:
     return fig
 
 
-def specimen_cracks(result, *, ax=None) -> Figure:
+def specimen_cracks(result, *, test: int | None = None, ax=None) -> Figure:
     """The specimen as packed (light grey disks) with every crack of the test at the place it formed,
-    tensile red and shear blue."""
-    if not isinstance(result, (CompressionResult, BrazilianResult)):
-        raise TypeError(f"result: a uniaxial or Brazilian result (they carry the crack log), got {type(result).__name__}")
+    tensile red and shear blue; of a biaxial result, the `test`-th test's (by confining_pa's order)."""
+    if isinstance(result, BiaxialResult):
+        if test is None:
+            raise TypeError("test: which biaxial test's cracks (an index into confining_pa)")
+        cracks, confined = result.curves[test].cracks, f", confined at {result.confining_pa[test] * MPA:g} MPa"
+    elif isinstance(result, (CompressionResult, BrazilianResult)):
+        cracks, confined = result.cracks, ""
+    else:
+        raise TypeError(f"result: a result of smsdem.lab, got {type(result).__name__}")
     spec = result.specimen
-    fig, ax = _figure((5.0, 6.0) if isinstance(result, CompressionResult) else (5.5, 5.5), ax=ax)
+    fig, ax = _figure((5.5, 5.5) if isinstance(result, BrazilianResult) else (5.0, 6.0), ax=ax)
     _draw_particles(ax, SimpleNamespace(radii=spec.radii), SimpleNamespace(positions=spec.positions), cutter=False)
-    draw_cracks(ax, result.cracks, spec.radii)
-    ax.set_title(f"Cracks \u2014 {spec.rock.name}")
+    draw_cracks(ax, cracks, spec.radii)
+    ax.set_title(f"Cracks \u2014 {spec.rock.name}{confined}")
     return fig
 
 
@@ -109,13 +115,15 @@ def dilatancy(result: BiaxialResult, *, ax=None) -> Figure:
 
 def save_lab_figures(result, out_dir) -> list[Path]:
     """Write the figures of one lab test as PNGs into `out_dir`: curve.png, and cracks.png (uniaxial,
-    Brazilian) or envelope.png and dilatancy.png (biaxial)."""
+    Brazilian) or envelope.png, dilatancy.png and each test's cracks_2MPa.png (biaxial)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     figures = {"curve": curve(result)}
     if isinstance(result, BiaxialResult):
         figures["envelope"] = envelope(result)
         figures["dilatancy"] = dilatancy(result)
+        for k, sigma3 in enumerate(result.confining_pa):
+            figures[f"cracks_{confinement(sigma3)}"] = specimen_cracks(result, test=k)
     else:
         figures["cracks"] = specimen_cracks(result)
     return [_save(fig, out / f"{name}.png") for name, fig in figures.items()]

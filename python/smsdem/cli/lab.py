@@ -11,9 +11,9 @@ from ..records import crack_columns
 from .common import add_overwrite, add_workers, executor_for, result_folder, si_value, stresses, workers_option
 
 
-def _save(out: Path, result, summary: dict, curves: dict, seed: int) -> Path:
+def _save(out: Path, result, summary: dict, curves: dict, cracks: dict, seed: int) -> Path:
     """Write each curve (file name -> (column names, columns): crack counts stay whole numbers),
-    the crack log as cracks.csv (where the test keeps one), summary.json with the packing's
+    each crack log (file name -> Simulation.cracks rows), summary.json with the packing's
     `seed` (what reruns the test) and the lab test's figures (figures/*.png) of `result` into
     `out`."""
     from ..lab_figures import save_lab_figures
@@ -21,9 +21,9 @@ def _save(out: Path, result, summary: dict, curves: dict, seed: int) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     for name, (header, columns) in curves.items():
         write_csv(out / name, header, columns)
-    if getattr(result, "cracks", None) is not None:  # the biaxial tests keep counts, not logs
-        columns = crack_columns(result.cracks)
-        write_csv(out / "cracks.csv", list(columns), list(columns.values()))
+    for name, log in cracks.items():
+        columns = crack_columns(log)
+        write_csv(out / name, list(columns), list(columns.values()))
     _write_json(out / "summary.json", {**summary, "seed": seed})
     save_lab_figures(result, out / "figures")
     return out
@@ -41,16 +41,11 @@ def _lab_ucs(args) -> int:
     curve = (["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear", "gauge_strain"],
              [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear,
               result.gauge_strain])
-    _save(out, result, s, {"curve.csv": curve}, args.seed)
+    _save(out, result, s, {"curve.csv": curve}, {"cracks.csv": result.cracks}, args.seed)
     print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f} "
           f"(between the specimen's gauge bands {s['young_modulus_gauge_pa'] / 1e9:.2f} GPa, {s['poisson_ratio_gauge']:.3f}); "
           f"wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
-
-
-def curve_file(sigma3: float) -> str:
-    """A biaxial test's curve file, named by its confining stress in MPa: curve_2MPa.csv."""
-    return f"curve_{sigma3 / 1e6:.6g}MPa.csv"
 
 
 def _jaw_ratio(text: str) -> float | None:
@@ -71,13 +66,13 @@ def _lab_brazilian(args) -> int:
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
     curve = (["closure_m", "force_n_per_m", "cracks_tensile", "cracks_shear"],
              [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
-    _save(out, result, result.summary(), {"curve.csv": curve}, args.seed)
+    _save(out, result, result.summary(), {"curve.csv": curve}, {"cracks.csv": result.cracks}, args.seed)
     print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
 
 
 def _lab_biaxial(args) -> int:
-    from ..lab import biaxial, platen_keyword
+    from ..lab import biaxial, confinement, platen_keyword
 
     confining = stresses("lab biaxial", args.confining)
     out = result_folder(args.out, overwrite=args.overwrite)
@@ -87,10 +82,11 @@ def _lab_biaxial(args) -> int:
     header = ["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear", "confining_stress_pa",
               "volumetric_strain"]
     s = result.summary()
-    curves = {curve_file(s3): (header, [c.axial_strain, c.lateral_strain, c.axial_stress, c.cracks_tensile, c.cracks_shear,
+    curves = {f"curve_{confinement(s3)}.csv": (header, [c.axial_strain, c.lateral_strain, c.axial_stress, c.cracks_tensile, c.cracks_shear,
                                         c.confining_stress, result.volumetric_strain(k)])
               for k, (s3, c) in enumerate(zip(result.confining_pa, result.curves))}
-    _save(out, result, s, curves, args.seed)
+    cracks = {f"cracks_{confinement(s3)}.csv": c.cracks for s3, c in zip(result.confining_pa, result.curves)}
+    _save(out, result, s, curves, cracks, args.seed)
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
     fit = ("no Mohr-Coulomb fit" if s["envelope_cohesion_pa"] is None else
            f"envelope c {s['envelope_cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg")
