@@ -102,6 +102,19 @@ def test_input_found_by_the_constructor_properties_is_refused_naming_it(contact,
         make(contact)
 
 
+@pytest.mark.parametrize("make, message", [
+    (lambda c: build(sd.BLACK), r"^contact: expected a smsdem\.LinearContact, got Rock$"),
+    (lambda c: build(c, bond=sd.BLACK.contact), r"^bond: expected a smsdem\.ParallelBond or None, got LinearContact$"),
+    (lambda c: build(c, fluid="seawater"), r"^fluid: expected a smsdem\.PoreFluid or None, got str$"),
+    (lambda c: sd.Simulation(sd.BLACK, sd.Cutter.wedge()), r"^specimen: expected a smsdem\.Specimen, got Rock$"),
+    (lambda c: sd.Simulation(sd.Specimen.rectangle(0.012, 0.006, "black", seed=1), "wedge"),
+     r"^cutter: expected a smsdem\.Cutter, got str$"),
+])
+def test_an_object_of_the_wrong_kind_is_refused_naming_what_was_expected(contact, make, message):
+    with pytest.raises(ValueError, match=message):
+        make(contact)
+
+
 def test_a_cut_record_longer_than_the_cut_is_refused():
     block = sd.Specimen.rectangle(0.012, 0.006, "black", seed=1)
     with pytest.raises(ValueError, match=r"^record_spacing: 10 m is longer than the longest cut of this block"):

@@ -45,6 +45,14 @@ def flag(name: str, value) -> bool:
     return bool(value)
 
 
+def instance(name: str, value, kind: type, *, optional: bool = False):
+    """`value` if it is a smsdem `kind` (or None, where `optional`)."""
+    if not isinstance(value, kind) and not (optional and value is None):
+        raise ValueError(f"{name}: expected a smsdem.{kind.__name__}{' or None' if optional else ''}, "
+                         f"got {type(value).__name__}")
+    return value
+
+
 def positive(name: str, value, unit: str) -> float:
     v = number(name, value, unit)
     if v <= 0:

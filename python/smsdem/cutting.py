@@ -79,10 +79,8 @@ class CuttingCase:
 
     def __init__(self, specimen, cutter: Cutter, *, settle: float, record_spacing: float, snapshot_interval: float,
                  ambient_pressure: float, fluid=None):
-        if not isinstance(cutter, Cutter):
-            raise ValueError(f"cutter: expected a smsdem.Cutter, got {type(cutter).__name__}")
         self.specimen = specimen
-        self.cutter = cutter
+        self.cutter = check.instance("cutter", cutter, Cutter)
         self.settle = check.non_negative("settle", settle, "s")
         self.record_spacing = check.positive("record_spacing", record_spacing, "m")
         self.snapshot_interval = check.positive("snapshot_interval", snapshot_interval, "s")

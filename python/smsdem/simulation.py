@@ -81,11 +81,10 @@ class Simulation:
         from .cutting import CUTTING_DAMPING, CuttingCase
         from .specimen import Specimen
 
-        if not isinstance(specimen, Specimen):
-            raise ValueError(f"specimen: expected a smsdem.Specimen, got {type(specimen).__name__}")
+        check.instance("specimen", specimen, Specimen)
         if cutter is None:
             raise ValueError("cutter: a cutting simulation needs a smsdem.Cutter (Simulation.from_particles builds others)")
-        _check_fluid(fluid)  # before the case, which describes it
+        check.instance("fluid", fluid, PoreFluid, optional=True)  # before the case, which describes it
         case = CuttingCase(specimen, cutter, settle=settle, record_spacing=record_spacing,
                            snapshot_interval=snapshot_interval, ambient_pressure=ambient_pressure, fluid=fluid)
         built = specimen.simulation(
@@ -183,11 +182,9 @@ class Simulation:
         backend : str
             Where the pore-pressure passes run: "auto", "cpu" or "gpu" (smsdem.backend explains).
         """
-        if not isinstance(contact, LinearContact):
-            raise ValueError(f"contact: expected a LinearContact, got {type(contact).__name__}")
-        if bond is not None and not isinstance(bond, ParallelBond):
-            raise ValueError(f"bond: expected a ParallelBond or None, got {type(bond).__name__}")
-        _check_fluid(fluid)
+        check.instance("contact", contact, LinearContact)
+        check.instance("bond", bond, ParallelBond, optional=True)
+        check.instance("fluid", fluid, PoreFluid, optional=True)
         ambient = check.water_pressure("ambient_pressure", ambient_pressure)
         if fluid is None and ambient != 0:
             # The water's pressure reaches the grains only through the pore fluid's gradient.
@@ -495,8 +492,3 @@ class Simulation:
         """Wall-clock seconds spent so far in each stage of the step; on the GPU also the fluid's
         phases (fluid_upload, fluid_compute, fluid_download)."""
         return self._engine.stage_times()
-
-
-def _check_fluid(fluid) -> None:
-    if fluid is not None and not isinstance(fluid, PoreFluid):
-        raise ValueError(f"fluid: expected a PoreFluid or None, got {type(fluid).__name__}")
