@@ -5,7 +5,7 @@
 
 use rayon::prelude::*;
 
-use crate::bond::parallel::{bond_failure, update_bond, ParallelBond};
+use crate::bond::parallel::{bond_failure, bond_released_energy, update_bond, ParallelBond};
 use crate::contact::linear::{linear_contact, pair_stiffness, spring_energy, wall_stiffness, LinearContact};
 use crate::gather::ParticleLoad;
 use crate::kinematics::{disk_pair_frame, pair_load, relative_velocity, PairFrame, PairLoad};
@@ -18,11 +18,12 @@ pub const CHUNK: usize = 1024;
 /// Marks a Verlet pair without a bond.
 pub const NO_BOND: u32 = u32::MAX;
 
-/// What the pair pass found: the bonds that broke (indices, ascending) and the energy dissipated by
-/// slip and by opening contacts, J/m.
+/// What the pair pass found: the bonds that broke (indices, ascending), the elastic energy they
+/// released and the energy dissipated by slip and by opening contacts, J/m.
 #[derive(Debug, Default)]
 pub struct PairTally {
     pub broken: Vec<u32>,
+    pub released: f64,
     pub dissipated: f64,
 }
 
@@ -76,10 +77,12 @@ pub fn pair_pass(
                 let (vn, vs) = relative_velocity(&f, p.velocity[i], wi, p.velocity[j], wj);
                 let (mut normal, mut shear, mut moment) = (0.0, 0.0, 0.0);
                 if let (Some(b), Some(law)) = (bond.as_mut(), bond_law) {
-                    b.load = update_bond(b.load, &b.geometry, vn * dt, vs * dt, (wj - wi) * dt);
+                    let before = b.load;
+                    b.load = update_bond(before, &b.geometry, vn * dt, vs * dt, (wj - wi) * dt);
                     if bond_failure(&b.load, &b.geometry, &b.strength, law).is_some() {
                         b.intact = false;
                         tally.broken.push(c.bond);
+                        tally.released += bond_released_energy(&before, &b.load, &b.geometry);
                     } else {
                         (normal, shear, moment) = (-b.load.normal, b.load.shear, b.load.moment);
                     }
@@ -101,6 +104,7 @@ pub fn pair_pass(
         .collect();
     tallies.into_iter().fold(PairTally::default(), |mut all, t| {
         all.broken.extend(t.broken);
+        all.released += t.released;
         all.dissipated += t.dissipated;
         all
     })

@@ -9,7 +9,7 @@
 
 use std::time::{Duration, Instant};
 
-use crate::bond::parallel::{bond_failure, bond_strain_energy, Failure};
+use crate::bond::parallel::{bond_failure, Failure};
 use crate::error::Error;
 use crate::forces;
 use crate::gather::{sum_loads, Adjacency, Loads};
@@ -77,6 +77,7 @@ impl Simulation {
         let pairs =
             forces::pair_pass(&self.particles, &mut self.contacts, &mut self.bonds, &self.bond_chunks, laws, dt, &mut self.contact_loads);
         self.log_cracks(&pairs.broken);
+        self.ledger.bond_break += pairs.released;
         self.timers.pairs += lap(&mut clock);
         // (the fluid update begun last step ran on the GPU meanwhile; its force is needed now)
         self.collect_fluid();
@@ -136,9 +137,7 @@ impl Simulation {
         for &k in broken {
             let crack = self.crack_event(k as usize);
             self.cracks.push(crack);
-            let b = &mut self.bonds[k as usize];
-            self.ledger.bond_break += bond_strain_energy(&b.load, &b.geometry);
-            b.load = Default::default();
+            self.bonds[k as usize].load = Default::default();
         }
     }
 

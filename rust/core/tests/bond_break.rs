@@ -4,7 +4,7 @@
 
 mod common;
 use common::*;
-use smsdem_core::{BondInput, BondStrength, Config, CrackMode, ParallelBond, ParticleInput, Simulation};
+use smsdem_core::{BondInput, BondStrength, Config, CrackMode, LinearContact, ParallelBond, ParticleInput, Simulation};
 
 const R: f64 = 1e-3;
 const MODULUS: f64 = 10e9;
@@ -174,4 +174,43 @@ fn a_free_bent_pair_rocks_at_the_frequency_of_its_bending_stiffness() {
     let p = sim.particles();
     assert_eq!(p.position[1], [2.0 * R, 0.0], "bending alone moves neither centre");
     assert_eq!(p.angular_velocity[0], -p.angular_velocity[1]);
+}
+
+/// A free bonded pair flying apart (and counter-rotating, which bends the bond) with no damping and
+/// frictionless contacts, so that the bond's strain energy is all it can lose, at a step `dt_fraction`
+/// of the critical estimate.
+fn free_pair_flying_apart(dt_fraction: f64) -> Simulation {
+    let particles = |dt| {
+        let input = ParticleInput {
+            position: vec![[0.0, 0.0], [2.0 * R, 0.0]],
+            radius: vec![R, R],
+            velocity: Some(vec![[-2.5, 0.0], [2.5, 0.0]]),
+            angular_velocity: Some(vec![-1e3, 1e3]),
+            ..Default::default()
+        };
+        let bonds = BondInput { pairs: vec![[0, 1]], strength: vec![STRENGTH] };
+        let law = LinearContact { friction: 0.0, ..contact(1e9) };
+        build(Config { dt, ..config(law, Some(bond_law(MODULUS, 1.0)), 0.0) }, input, bonds)
+    };
+    let estimate = particles(None).dt() / 0.8;
+    particles(Some(dt_fraction * estimate))
+}
+
+#[test]
+fn a_free_bond_breaking_releases_the_energy_the_leapfrog_stored_and_no_more() {
+    // The leapfrog keeps 1/2 m v(n-1/2) v(n+1/2) + F_n^2 / 2k exactly for a linear spring, so the
+    // ledger balances to round-off while the bond holds; the step that breaks it drops the load
+    // F_n it computed and never applied, whose energy the particles never gave up: the bond had
+    // released F_(n-1) F_n / 2k, not F_n^2 / 2k (half a step's work, F_n v dt / 2, too much).
+    for dt_fraction in [0.02, 0.05, 0.1] {
+        let mut sim = free_pair_flying_apart(dt_fraction);
+        sim.step(1).unwrap();
+        let e0 = sim.energy().balance();
+        run_until_broken(&mut sim);
+        assert!(sim.cracks()[0].step > 2, "at {dt_fraction} of the critical step it broke in step {}", sim.cracks()[0].step);
+        sim.step(10).unwrap();
+        let e = sim.energy();
+        assert!(e.bond_break > 0.1 * e0, "the bond held much of the energy before it broke: {e:?}");
+        assert!((e.balance() / e0 - 1.0).abs() < 1e-9, "at {dt_fraction} of the critical step: {e:?}, initially {e0:.9e} J/m");
+    }
 }

@@ -104,7 +104,17 @@ pub fn bond_failure(load: &BondLoad, g: &BondGeometry, s: &BondStrength, b: &Par
 /// Elastic energy stored in a bond, J/m: Fn^2/(2 kn) + Fs^2/(2 ks) + M^2/(2 km).
 #[inline]
 pub fn bond_strain_energy(load: &BondLoad, g: &BondGeometry) -> f64 {
-    0.5 * (load.normal * load.normal / g.kn + load.shear * load.shear / g.ks + load.moment * load.moment / g.km)
+    bond_released_energy(load, load, g)
+}
+
+/// Elastic energy a bond gives up when it breaks in the step whose update took its load from
+/// `before` to `after`, J/m: Fn Fn'/(2 kn) + Fs Fs'/(2 ks) + M M'/(2 km). The leapfrog's kinetic
+/// energy 1/2 m v(n-1/2) v(n+1/2) and a spring's F^2/(2k) add up exactly, and the breaking load
+/// `after` is never applied: booking its F'^2/(2k) would add half a step's work, F' v dt / 2,
+/// that the particles never gave up.
+#[inline]
+pub fn bond_released_energy(before: &BondLoad, after: &BondLoad, g: &BondGeometry) -> f64 {
+    0.5 * (before.normal * after.normal / g.kn + before.shear * after.shear / g.ks + before.moment * after.moment / g.km)
 }
 
 #[cfg(test)]
