@@ -257,6 +257,9 @@ def test_calibration_targets_come_from_toml(tmp_path):
         Targets(33.73e6, 3.84e6, 9.85e9, friction_angle_deg=0.56)
     with pytest.raises(ValueError, match="^ucs_pa: 33.73 Pa is implausibly small"):
         Targets(33.73, 3.84e6, 9.85e9)
+    with pytest.raises(ValueError, match=r"^tensile_strength_pa: 3.373e\+07 Pa is not below the UCS \(3.84e\+06 Pa\); are "
+                                         r"the two swapped\?$"):
+        Targets(3.84e6, 33.73e6, 9.85e9)
 
 
 def test_the_friction_angle_lever_moves_phi_b_part_of_the_angle_missed_within_its_range():

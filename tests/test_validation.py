@@ -187,12 +187,12 @@ def test_a_missing_checkpoint_is_said_to_be_missing_not_damaged(tmp_path):
         sd.Simulation.load_checkpoint(missing)
 
 
-def test_a_case_given_a_rock_object_says_it_takes_a_preset_name_and_where_a_rock_goes():
-    with pytest.raises(ValueError, match=r"^rock: a Case takes a preset's name, one of black, .* got the Rock 'black'; "
-                                         r"a smsdem\.Rock of your own goes to smsdem\.Simulation\(smsdem\.Specimen"):
-        sd.Case(rock=sd.BLACK)
-    with pytest.raises(ValueError, match=r"^rock: a Case takes a preset's name, .* got 'granite'"):
+def test_a_case_of_an_unknown_rock_names_the_presets_and_rock_files():
+    with pytest.raises(ValueError, match=r"^rock: one of black, paper-black, paper-white, white, a rock file \(\.json or "
+                                         r"\.toml, as smsdem calibrate writes\) or a smsdem\.Rock, got 'granite'$"):
         sd.Case(rock="granite")
+    with pytest.raises(ValueError, match=r"^rock: no rock file granite\.toml$"):
+        sd.Case(rock="granite.toml")
 
 
 @pytest.mark.parametrize("make, message", [
@@ -258,8 +258,9 @@ def test_quantities_typed_as_text_are_taken_with_their_units_and_kept_as_numbers
     assert sd.Cutter.wedge(tip_angle="60deg", inclination="0.7854rad").inclination == pytest.approx(45.0, abs=1e-3)
     with pytest.raises(ValueError, match=r"^cutter\.tip_angle: unknown unit 'mm' for a quantity in degrees"):
         sd.Cutter.wedge(tip_angle="60mm")
-    with pytest.raises(ValueError, match=r"^density: expected a number \(kg/m\^3\), got '3050kg/m\^3'$"):
-        dataclasses.replace(sd.BLACK, density="3050kg/m^3")
+    assert [dataclasses.replace(sd.BLACK, density=v, macro={}).density for v in ("3050kg/m^3", "3.05 g/cm3")] == [3050.0] * 2
+    with pytest.raises(ValueError, match=r"^density: unknown unit 'kg' for a quantity in kg/m\^3"):
+        dataclasses.replace(sd.BLACK, density="3050 kg")
     with pytest.raises(ValueError, match=r"^contact\.modulus: unknown unit 'mPa' .* did you mean 'MPa'\?"):
         sd.LinearContact(modulus="20mPa")
     with pytest.raises(ValueError, match=r"^r_min: expected a number in m or one with a unit"):

@@ -38,9 +38,9 @@ from pathlib import Path
 from . import _validate as check
 from .lab import biaxial, brazilian, platen_keyword, uniaxial_compression
 from .strength import mohr_coulomb_cohesion, mohr_coulomb_fit
-from .materials import Rock
+from .materials import Rock, rock_named
 from .progress import StatusLine
-from .specimen import Specimen, _rock
+from .specimen import Specimen
 from .sweeps import as_executor
 from .units import quantity
 
@@ -87,6 +87,10 @@ class Targets:
         for name in ("ucs_pa", "tensile_strength_pa", "young_modulus_pa", "cohesion_pa"):
             if getattr(self, name) is not None:
                 set_(self, name, check.pascals(name, getattr(self, name)))
+        if self.tensile_strength_pa >= self.ucs_pa:
+            # Rocks are 5 to 20 times weaker in tension: the two given the other way round.
+            raise ValueError(f"tensile_strength_pa: {self.tensile_strength_pa:g} Pa is not below the UCS "
+                             f"({self.ucs_pa:g} Pa); are the two swapped?")
         if self.friction_angle_deg is not None:
             phi = check.in_range("friction_angle_deg", self.friction_angle_deg, 0.0, 90.0, "degrees")
             if phi < MIN_TARGET_FRICTION_ANGLE:
@@ -134,13 +138,17 @@ def _scaled(rock: Rock, stiffness: float, strength: float, tension: float, bond_
 
 @dataclass
 class Calibration:
-    """The search's outcome: the best rock, what it achieved, every trial, and what was missed."""
+    """The search's outcome: the best rock, what it achieved (the mean over the search's packings:
+    another packing's scatters about it), every trial, which was the best, what was missed, and
+    the search's setup (the start rock, the targets, the specimens and their seeds)."""
 
     rock: Rock
     achieved: dict
     errors: dict
     trials: list = field(repr=False)
     message: str
+    best_trial: int = 0
+    setup: dict = field(default_factory=dict)
 
     def summary(self) -> dict:
         r = self.rock
@@ -154,7 +162,9 @@ class Calibration:
             "achieved": self.achieved,
             "relative_errors": self.errors,
             "trials": len(self.trials),
+            "best_trial": self.best_trial,
             "message": self.message,
+            **self.setup,
         }
 
 
@@ -236,10 +246,10 @@ def lab_values(rock: Rock | str, *, seeds=(0, 1, 2), disk_seeds=None, width: flo
     envelope through every specimen's biaxial peaks at `confining` (Pa; the paper's 2, 5, 8, 10 MPa by
     default): friction_angle_deg, cohesion_pa (Table 2's kind) and envelope_cohesion_pa. The tests
     run side by side, on threads here (one a core) or on `executor` (a process pool that forks its
-    workers is refused, see smsdem.sweeps.as_executor). `rock` is a Rock or a name in
-    smsdem.materials.ROCKS; `progress` counts the tests on stdout as they end (minutes at the
+    workers is refused, see smsdem.sweeps.as_executor). `rock` is a Rock, a name in
+    smsdem.materials.ROCKS or a rock file (materials.rock_named); `progress` counts the tests on stdout as they end (minutes at the
     paper's sizes)."""
-    rock = _rock(rock)
+    rock = rock_named(rock)
     progress = check.flag("progress", progress)
     executor = None if executor is None else as_executor(executor)
     confining = check.confining_stresses(confining)
@@ -284,7 +294,7 @@ def calibrate(
     executor=None,
 ) -> Calibration:
     """Search the moduli, bond strengths and (with a friction-angle target) the bond friction angle
-    of `start` (a Rock, or a name in smsdem.materials.ROCKS) until its virtual UCS, tensile
+    of `start` (a Rock, a name in smsdem.materials.ROCKS or a rock file, materials.rock_named) until its virtual UCS, tensile
     strength, Young's modulus and the targets' cohesion and
     friction angle, when given, are within `tolerance` (relative) of `targets`, or `trials` trials
     are spent. The specimens (`width` x `height` m) are packed once, as many as `specimens`, with
@@ -298,10 +308,12 @@ def calibrate(
     per trial) when given. Each trial's lab tests run side by side, on threads here (one a core) or
     on `executor` (a concurrent.futures executor or a Dask client). Returns the best trial, with a
     message naming any target it misses and by how much."""
-    start = _rock(start)
+    start = rock_named(start)
     tolerance = check.in_range("tolerance", tolerance, 0.0, 1.0, "-")
     trials = check.whole("trials", trials, what=" of trials to spend")
     seed = check.whole("seed", seed, minimum=0, what=" (the first packing's)")
+    width, height, diameter = (check.positive(k, v, "m") for k, v in (("width", width), ("height", height),
+                                                                       ("diameter", diameter)))
     wanted = targets.wanted()
     envelope = "cohesion_pa" in wanted or "friction_angle_deg" in wanted
     if envelope:
@@ -318,7 +330,13 @@ def calibrate(
     executor = None if executor is None else as_executor(executor)
     rectangles = [Specimen.rectangle(width, height, start, seed=seed + k) for k in range(specimens)]
     disks = [Specimen.disk(diameter, start, seed=seed + k) for k in range(disks)]
+    setup = {"start": start.name, "targets": wanted, "tolerance": tolerance, "width_m": width, "height_m": height,
+             "diameter_m": diameter, "seeds": [seed + k for k in range(specimens)],
+             "disk_seeds": [seed + k for k in range(len(disks))], "confining_pa": confining if envelope else [],
+             "platen_speed_m_per_s": platen_speed}
     history, best = [], None
+    if record:
+        Path(record).parent.mkdir(parents=True, exist_ok=True)  # only now: refused input leaves no folder
     log = open(record, "a") if record else None
     try:
         for k in range(trials):
@@ -335,14 +353,14 @@ def calibrate(
             if progress:
                 print(f"{_describe(k, got)}, worst error {100 * worst:5.1f} %", flush=True)
             if best is None or worst < best[0]:
-                best = (worst, rock, got, errors)
+                best = (worst, rock, got, errors, k)
             if worst <= tolerance:
                 break
             _step(factors, history, wanted)
     finally:
         if log:
             log.close()
-    worst, rock, got, errors = best
+    worst, rock, got, errors, best_trial = best
     missed = [f"{key} by {100 * e:+.1f} %" for key, e in errors.items() if abs(e) > tolerance]
     message = "all targets met" if not missed else "missed " + ", ".join(missed)
     response = tension_response(history)
@@ -352,7 +370,8 @@ def calibrate(
                     f"the packing's structure does: the bond gap (Rock.bond_gap, m; a wider one raises UCS/T)")
     macro = {k: v for k, v in got.items() if k in MACRO}
     rock = dataclasses.replace(rock, name=name or f"{start.name}, calibrated", macro=macro)
-    return Calibration(rock=rock, achieved=got, errors=errors, trials=history, message=message)
+    return Calibration(rock=rock, achieved=got, errors=errors, trials=history, message=message, best_trial=best_trial,
+                       setup=setup)
 
 
 def _t_over_ucs(values: dict) -> float:

@@ -15,7 +15,7 @@ from ._core import MAX_THREADS
 from . import _validate as check
 from . import backend as backends
 from .cutting import check_depth, max_cut
-from .materials import ROCKS, SEAWATER, Rock
+from .materials import ROCKS, SEAWATER, Rock, rock_named
 from .specimen import MIN_SPAN_RADII
 from .units import quantity
 
@@ -63,9 +63,11 @@ class Case:
 
     Parameters
     ----------
-    rock : str
-        A name in smsdem.materials.ROCKS ("black", "white", "paper-black", "paper-white"); a
-        smsdem.Rock of one's own goes to Simulation(Specimen.rectangle(...), cutter) instead.
+    rock : str or Rock
+        A name in smsdem.materials.ROCKS ("black", "white", "paper-black", "paper-white"), or a
+        rock of one's own: a smsdem.Rock, a rock file's path (.json as `smsdem calibrate` and
+        Rock.save write it, or .toml) or a table of a Rock's fields; the Case keeps it as a Rock,
+        and case.json holds all of it.
     pressure : float or str
         Ambient (gauge) water pressure, Pa: 0 (a dry case must have 0: the pressure acts through
         the pore water) or 1 kPa to 200 MPa (less is refused as MPa typed for Pa, more as no sea's).
@@ -112,7 +114,7 @@ class Case:
         Where the pore-pressure passes run: "auto", "cpu" or "gpu" (smsdem.backend explains).
     """
 
-    rock: str = "black"
+    rock: str | Rock = "black"
     pressure: float = 0.0
     speed: float = 1.0
     scale: float = 1.0
@@ -133,12 +135,9 @@ class Case:
     def __post_init__(self):
         set_ = object.__setattr__
         backends.check(self.backend)
-        if not isinstance(self.rock, str) or self.rock not in ROCKS:
-            # A case is saved as case.json and resumed from it: it names its rock, as a case file does.
-            got = f"the Rock {self.rock.name!r}" if isinstance(self.rock, Rock) else repr(self.rock)
-            raise ValueError(f"rock: a Case takes a preset's name, one of {', '.join(sorted(ROCKS))}, got {got}; a "
-                             "smsdem.Rock of your own goes to smsdem.Simulation(smsdem.Specimen.rectangle(width, height, "
-                             "rock), cutter)")
+        if not (isinstance(self.rock, str) and self.rock in ROCKS):
+            # An own rock is kept whole: case.json holds it, and a resume needs no other file.
+            set_(self, "rock", rock_named(self.rock))
         for name, unit in _UNITS.items():
             value = getattr(self, name)
             if value is not None:
@@ -154,7 +153,7 @@ class Case:
         if self.depth is None:
             set_(self, "depth", self.paper_depth)
         check.positive("depth", self.depth, "m")
-        r_max = ROCKS[self.rock].r_max
+        r_max = self.material.r_max
         for name, how, paper in (("height", "high", PAPER_HEIGHT), ("width", "wide", PAPER_WIDTH)):
             size = getattr(self, name)
             if size is not None and same_value(check.positive(name, size, "m"), paper * self.scale):
@@ -163,10 +162,10 @@ class Case:
                 size = None
             if size is None and paper * self.scale < MIN_SPAN_RADII * r_max:
                 raise ValueError(f"scale: {self.scale:g} makes the block {paper * self.scale * 1e3:.3g} mm {how}, under "
-                                 f"four diameters of the {self.rock} rock's largest disks; at least "
+                                 f"four diameters of the {self.rock_name} rock's largest disks; at least "
                                  f"{MIN_SPAN_RADII * r_max / paper:.3g}")
             if size is not None and size < MIN_SPAN_RADII * r_max:
-                raise ValueError(f"{name}: {size * 1e3:.3g} mm is under four diameters of the {self.rock} rock's largest "
+                raise ValueError(f"{name}: {size * 1e3:.3g} mm is under four diameters of the {self.rock_name} rock's largest "
                                  f"disks; at least {MIN_SPAN_RADII * r_max * 1e3:.3g} mm")
             if size is not None and size > MAX_BLOCK:
                 raise ValueError(f"{name}: {size:g} m is over {MAX_BLOCK:g} m, millions of grains (a size in mm given "
@@ -210,6 +209,16 @@ class Case:
                 PAPER_HEIGHT * self.scale if self.height is None else self.height)
 
     @property
+    def material(self) -> Rock:
+        """The Rock this case cuts."""
+        return rock_named(self.rock)
+
+    @property
+    def rock_name(self) -> str:
+        """The rock's name: the preset's ("black"), or an own Rock's."""
+        return self.rock if isinstance(self.rock, str) else self.rock.name
+
+    @property
     def paper_depth(self) -> float:
         """The paper's cutting depth at this case's scale, m (the default `depth`)."""
         return float(f"{PAPER_DEPTH * self.scale:.12g}")
@@ -226,15 +235,20 @@ class Case:
     @classmethod
     def from_toml(cls, path, **overrides) -> "Case":
         """A case file: TOML with the field names as keys, e.g. rock = "white", pressure = "30MPa";
-        `overrides` replace keys of the file."""
+        `overrides` replace keys of the file. A rock file it names (rock = "mine.toml") is found
+        beside it."""
         with open(path, "rb") as f:
-            return cls.from_mapping({**tomllib.load(f), **overrides})
+            values = {**tomllib.load(f), **overrides}
+        rock = values.get("rock")
+        if isinstance(rock, str) and rock not in ROCKS and "rock" not in overrides:
+            values["rock"] = str(Path(path).parent / rock)
+        return cls.from_mapping(values)
 
     def specimen(self):
         """The block this case cuts, packed and bonded (smsdem.Specimen; seconds to minutes)."""
         from .specimen import Specimen
 
-        return Specimen.rectangle(*self.block, ROCKS[self.rock], seed=self.seed,
+        return Specimen.rectangle(*self.block, self.material, seed=self.seed,
                                   threads=self.threads)
 
     def fluid(self):

@@ -39,7 +39,7 @@ def save(sim, path) -> Path:
         arrays.update({f"specimen_{name}": getattr(specimen, name) for name in _SPECIMEN_ARRAYS})
         arrays.update(snapshot_arrays(case.snapshots))
         meta["case"] = {
-            "rock": asdict(specimen.rock), "porosity": specimen.porosity, "locked_in_stress": specimen.locked_in_stress,
+            "rock": specimen.rock.to_dict(), "porosity": specimen.porosity, "locked_in_stress": specimen.locked_in_stress,
             "cutter": asdict(case.cutter), "settle": case.settle, "record_spacing": case.record_spacing,
             "snapshot_interval": case.snapshot_interval, "ambient_pressure": case.description["ambient_pressure_pa"],
             "snapshots": len(case.snapshots), "wall_time": case.elapsed(),
@@ -86,8 +86,7 @@ def _cutting_case(meta: dict, z, sim):
     from .specimen import Specimen
     from .tools import Cutter
 
-    r = dict(meta["rock"])
-    rock = Rock(**{**r, "contact": LinearContact(**r["contact"]), "bond": ParallelBond(**r["bond"])})
+    rock = Rock.from_dict(meta["rock"])
     specimen = Specimen(rock=rock, porosity=meta["porosity"], locked_in_stress=meta["locked_in_stress"],
                         **{name: z[f"specimen_{name}"] for name in _SPECIMEN_ARRAYS})
     case = CuttingCase(specimen, Cutter(**meta["cutter"]), settle=meta["settle"], record_spacing=meta["record_spacing"],

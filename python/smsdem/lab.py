@@ -16,10 +16,10 @@ import numpy as np
 
 from . import _validate as check
 from . import gauges
-from .materials import Rock
+from .materials import Rock, rock_named
 from .progress import StatusLine
 from .jaws import add_jaws, box_centre
-from .specimen import LAB_DAMPING, Specimen, _rock
+from .specimen import LAB_DAMPING, Specimen
 from .strength import MohrCoulomb, brazilian_tensile_strength, mohr_coulomb_fit
 
 
@@ -138,7 +138,7 @@ MAX_SPECIMEN_SIZE = 1.0
 
 def _specimen(rock: Rock | str, specimen: Specimen | None, pack) -> Specimen:
     """The specimen a test loads: `specimen` if given, which must be of `rock`, else `pack(rock)`."""
-    rock = _rock(rock)
+    rock = rock_named(rock)
     if specimen is None:
         return pack(rock)
     if specimen.rock != rock:

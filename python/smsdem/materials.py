@@ -5,10 +5,13 @@ Every parameter is in SI units; the docstrings give each unit. Forces are per me
 
 from __future__ import annotations
 
+import json
 import math
+import tomllib
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import MISSING, asdict, dataclass, field, fields
+from pathlib import Path
 
 from . import _validate as check
 from .backend import callers_level
@@ -248,6 +251,51 @@ class Rock:
             raise ValueError(f'soft_rule: "either" or "both", got {self.soft_rule!r}')
         set_(self, "macro", _LabValues.of(self))
 
+    def to_dict(self) -> dict:
+        """The rock's fields, its laws' as tables of theirs: what `save` writes and `from_dict` reads."""
+        return {**asdict(self), "macro": dict(self.macro)}
+
+    @classmethod
+    def from_dict(cls, values: Mapping, source: str = "rock") -> Rock:
+        """A rock from a mapping of its fields (SI numbers or text with units), `contact` and
+        `bond` mappings of their laws' fields; unknown keys are refused, naming them and `source`."""
+        values = dict(values)
+        for key, law in (("", cls), ("contact.", LinearContact), ("bond.", ParallelBond)):
+            given = values if not key else values.get(key[:-1])
+            if key and not isinstance(given, Mapping):
+                raise ValueError(f"{source}: {key[:-1]} must be a table of the {law.__name__}'s fields "
+                                 f"({', '.join(f.name for f in fields(law))}), got {given!r}")
+            unknown = sorted(set(given) - {f.name for f in fields(law)})
+            if unknown:
+                raise ValueError(f"{source}: unknown keys {', '.join(key + k for k in unknown)} (known: "
+                                 f"{', '.join(key + f.name for f in fields(law))})")
+            missing = [f.name for f in fields(law) if f.name not in given and f.default is MISSING
+                       and f.default_factory is MISSING]
+            if missing:
+                raise ValueError(f"{source}: no {', '.join(key + k for k in missing)} given")
+        return cls(**{**values, "contact": LinearContact(**values["contact"]), "bond": ParallelBond(**values["bond"])})
+
+    @classmethod
+    def load(cls, path) -> Rock:
+        """A rock file: JSON as `save` writes it, or TOML with the same keys (the laws as [contact]
+        and [bond] tables); its name is the file's stem where it gives none."""
+        path = Path(path)
+        try:
+            with open(path, "rb") as f:
+                values = tomllib.load(f) if path.suffix == ".toml" else json.load(f)
+        except (OSError, ValueError) as e:  # unreadable, or not TOML / JSON
+            raise ValueError(f"rock: cannot read the rock file {path} ({e})") from None
+        if not isinstance(values, Mapping):
+            raise ValueError(f"rock: {path} holds no table of a rock's fields")
+        return cls.from_dict({"name": path.stem, **values}, source=str(path))
+
+    def save(self, path) -> Path:
+        """Write the rock as JSON (`Rock.load` and `--rock FILE` read it): its micro parameters and
+        what it achieved in the lab tests (macro)."""
+        path = Path(path)
+        path.write_text(json.dumps(self.to_dict(), indent=2) + "\n")
+        return path
+
 
 class _LabValues(dict):
     """A rock's macro values and the micro parameters they were measured with, so that a copy of
@@ -365,3 +413,20 @@ WHITE = Rock(
 #: The rocks the CLI and case files name: the calibrated black and white samples; "paper-black" and
 #: "paper-white" are Table 3 as printed.
 ROCKS = {"black": BLACK, "white": WHITE, "paper-black": PAPER_BLACK, "paper-white": PAPER_WHITE}
+
+
+def rock_named(rock) -> Rock:
+    """The Rock that `rock` stands for: a Rock, a name in ROCKS, a mapping of a Rock's fields, or
+    the path of a rock file (.json or .toml, `Rock.load`)."""
+    if isinstance(rock, Rock):
+        return rock
+    if isinstance(rock, str) and rock in ROCKS:
+        return ROCKS[rock]
+    if isinstance(rock, Mapping):
+        return Rock.from_dict(rock)
+    if isinstance(rock, (str, Path)) and Path(rock).suffix in (".json", ".toml"):
+        if not Path(rock).is_file():
+            raise ValueError(f"rock: no rock file {rock}")
+        return Rock.load(rock)
+    raise ValueError(f"rock: one of {', '.join(sorted(ROCKS))}, a rock file (.json or .toml, as smsdem calibrate "
+                     f"writes) or a smsdem.Rock, got {rock!r}")

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as check
-from .materials import Rock
+from .materials import Rock, rock_named
 
 
 def hexagonal_lattice(cols: int, rows: int, radius: float) -> np.ndarray:
@@ -195,17 +195,6 @@ def spatial_order(x: np.ndarray, cell: float) -> np.ndarray:
     return np.argsort(_spread_bits(c[:, 0]) | (_spread_bits(c[:, 1]) << 1), kind="stable")
 
 
-def _rock(rock) -> Rock:
-    """`rock` as a Rock: one already, or a name in ROCKS."""
-    from .materials import ROCKS
-
-    if isinstance(rock, Rock):
-        return rock
-    if isinstance(rock, str) and rock in ROCKS:
-        return ROCKS[rock]
-    raise ValueError(f"rock: a smsdem.Rock or one of {', '.join(sorted(ROCKS))}, got {rock!r}")
-
-
 def _fits(name: str, length, rock: Rock) -> float:
     """A specimen dimension (m), refused under the four largest diameters `pack_polygon` needs."""
     least = MIN_SPAN_RADII * rock.r_max
@@ -260,10 +249,10 @@ class Specimen:
     @classmethod
     def rectangle(cls, width: float, height: float, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":
         """A `width` x `height` rectangle (m), lower-left corner at the origin, of `rock` (a Rock,
-        or a name in smsdem.materials.ROCKS), packed with `seed` (a whole number: the same seed, the
+        a name in smsdem.materials.ROCKS or a rock file: materials.rock_named), packed with `seed` (a whole number: the same seed, the
         same specimen; the lab tests' default too, where smsdem.Case and `smsdem cut` take 1).
         `packing` goes to `pack_polygon` (porosity=, stages=, ...)."""
-        rock = _rock(rock)
+        rock = rock_named(rock)
         width, height = _fits("width", width, rock), _fits("height", height, rock)
         return cls.pack(rectangle_outline(width, height), rock, seed, **packing)
 
@@ -271,7 +260,7 @@ class Specimen:
     def disk(cls, diameter: float, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":
         """A disk of `diameter` (m) centred at the origin (a 64-sided polygon) of `rock`, packed
         with `seed` (as `rectangle`)."""
-        rock = _rock(rock)
+        rock = rock_named(rock)
         return cls.pack(disk_outline(_fits("diameter", diameter, rock)), rock, seed, **packing)
 
     @classmethod
@@ -281,7 +270,7 @@ class Specimen:
         the rock's bond gap."""
         from . import _core
 
-        rock = _rock(rock)
+        rock = rock_named(rock)
         outline = check.points("outline", outline)
         x, r = pack_polygon(outline, rock.r_min, rock.r_max, seed=seed, **packing)
         x, r = eliminate_floaters(x, r, outline, rock.bond_gap, rock.r_max, threads=packing.get("threads"))

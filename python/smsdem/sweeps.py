@@ -19,6 +19,7 @@ import itertools
 import json
 import multiprocessing
 import os
+import re
 import traceback
 import warnings
 from dataclasses import asdict, dataclass, field
@@ -42,7 +43,8 @@ def case_name(case: Case) -> str:
     -w400mm and -h240mm (the block's width and height), -depth5mm, -tip50deg, -incl40deg, -mu0.3
     (the tool's friction) and -k1e-13 (a permeability, m^2) where the case has its own, and -dry
     without pore fluid."""
-    name = (f"{case.rock}-{case.pressure / 1e6:g}MPa-{case.speed:g}mps-scale{case.scale:g}-"
+    rock = re.sub(r"[^A-Za-z0-9._-]+", "-", case.rock_name).strip("-")  # an own rock's name may hold anything
+    name = (f"{rock}-{case.pressure / 1e6:g}MPa-{case.speed:g}mps-scale{case.scale:g}-"
             f"{case.distance * 1e3:g}mm-seed{case.seed}")
     default = Case.__dataclass_fields__
     for key, tag in (("width", "w"), ("height", "h")):
@@ -219,7 +221,8 @@ def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict
     width, height = case.block
     derived = {"width_m": width, "height_m": height, "permeability_m2": None if case.dry else case.fluid().permeability,
                "rake_angle_deg": case.cutter().rake_angle}
-    return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case), **derived, **numbers}
+    return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case), "rock": case.rock_name,
+            **derived, **numbers}
 
 
 def theory_columns(summary: dict) -> dict:

@@ -21,6 +21,7 @@ UNITS = {
     "m^2": {"m^2": 1.0, "m2": 1.0, "D": 9.869233e-13, "darcy": 9.869233e-13, "mD": 9.869233e-16},
     "degrees": {"deg": 1.0, "degrees": 1.0, "rad": 180.0 / math.pi},
     "Pa s": {"Pa s": 1.0, "Pa.s": 1.0, "mPa s": 1e-3, "mPa.s": 1e-3, "cP": 1e-3},
+    "kg/m^3": {"kg/m^3": 1.0, "kg/m3": 1.0, "g/cm^3": 1e3, "g/cm3": 1e3, "t/m^3": 1e3, "t/m3": 1e3},
     "-": {},
 }
 
@@ -69,4 +70,4 @@ def _factor(name: str, value, suffix: str, unit: str) -> float:
 
 def _example(unit: str) -> str:
     return {"Pa": "20MPa", "m": "15mm", "m/s": "1m/s", "s": "5ms", "m^2": "1e-15m^2 or 1mD", "degrees": "60deg",
-            "Pa s": "1mPa s"}[unit]
+            "Pa s": "1mPa s", "kg/m^3": "3050kg/m^3 or 3.05g/cm^3"}[unit]

@@ -37,6 +37,18 @@ def result_folder(path, option: str = "--out", *, overwrite: bool | None = None,
     return out
 
 
+def rock_argument(text: str) -> str:
+    """--rock: a preset's name or a rock file's path, refused at once where it is neither (the
+    command resolves it again: materials.rock_named)."""
+    from ..materials import rock_named
+
+    try:
+        rock_named(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e).removeprefix("rock: ")) from None
+    return text
+
+
 def add_overwrite(parser) -> None:
     parser.add_argument("--overwrite", action="store_true",
                         help="replace an earlier run in the result folder (refused without this: its results would be lost)")

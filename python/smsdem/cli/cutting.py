@@ -10,9 +10,8 @@ from pathlib import Path
 
 from .. import _validate as check
 from ..backend import BACKENDS
-from ..materials import ROCKS
 from ..units import quantity
-from .common import add_overwrite, add_workers, executor_for, result_folder, workers_option
+from .common import add_overwrite, add_workers, executor_for, result_folder, rock_argument, workers_option
 
 #: The built-in reduced case `smsdem cut` runs with no arguments: the black sample at 20 MPa, the
 #: paper's geometry at a fifth of its size (60 x 24 mm, 3 mm deep), 20 mm of cut (a few minutes).
@@ -50,7 +49,7 @@ def _run_case(case, out, args, again: str) -> int:
         # Before the packing, which is a minute's silence at scale 1: what is about to run, and where.
         width, height = case.block
         water = "dry" if case.dry else f"at {case.pressure / 1e6:g} MPa"
-        print(f"smsdem: {case.rock} {water}, a {width * 1e3:g} x {height * 1e3:g} mm block (scale {case.scale:g}), cut "
+        print(f"smsdem: {case.rock_name} {water}, a {width * 1e3:g} x {height * 1e3:g} mm block (scale {case.scale:g}), cut "
               f"{case.depth * 1e3:g} mm deep over {case.distance * 1e3:g} mm at {case.speed:g} m/s, into {out}"
               f"{' (resumed)' if args.resume else ''}", flush=True)
     try:
@@ -178,7 +177,9 @@ def _add_folder(parser, out: str, **resume) -> None:
 def add_cutting(commands) -> None:
     cut = commands.add_parser("cut", help="a wedge cutting a rock block under water pressure (no options: a reduced case)",
                               description="Values take SI numbers or unit suffixes: 20MPa, 15mm, 1m/s.")
-    cut.add_argument("--rock", choices=sorted(ROCKS), help="default black (calibrated to the paper's Table 2)")
+    cut.add_argument("--rock", type=rock_argument, help="black, white (calibrated to the paper's Table 2; default black), "
+                                                       "paper-black, paper-white (Table 3 as printed) or a rock file "
+                                                       "(.json as smsdem calibrate writes it, or .toml)")
     cut.add_argument("--pressure", help="ambient water pressure, e.g. 20MPa (default 20MPa)")
     cut.add_argument("--speed", help="cutting speed, e.g. 1m/s (default 1)")
     cut.add_argument("--scale", help="the paper's 300 x 120 mm block and 15 mm depth shrunk by this (default 0.2)")

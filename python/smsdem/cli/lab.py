@@ -6,9 +6,10 @@ import argparse
 from pathlib import Path
 
 from ..io import write_csv, write_json as _write_json
-from ..materials import ROCKS
+from ..materials import rock_named
 from ..records import crack_columns
-from .common import add_overwrite, add_workers, executor_for, result_folder, si_value, stresses, workers_option
+from .common import (add_overwrite, add_workers, executor_for, result_folder, rock_argument, si_value, stresses,
+                     workers_option)
 
 
 def _save(out: Path, result, summary: dict, curves: dict, cracks: dict, seed: int) -> Path:
@@ -34,7 +35,7 @@ def _lab_ucs(args) -> int:
 
     out = result_folder(args.out, overwrite=args.overwrite)
     result = uniaxial_compression(
-        ROCKS[args.rock], width=args.width, height=args.height, seed=args.seed, **platen_keyword(args.platen_speed),
+        rock_named(args.rock), width=args.width, height=args.height, seed=args.seed, **platen_keyword(args.platen_speed),
         progress=not args.quiet,
     )
     s = result.summary()
@@ -62,7 +63,7 @@ def _lab_brazilian(args) -> int:
     from ..lab import brazilian, platen_keyword
 
     out = result_folder(args.out, overwrite=args.overwrite)
-    result = brazilian(ROCKS[args.rock], diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
+    result = brazilian(rock_named(args.rock), diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
     curve = (["closure_m", "force_n_per_m", "cracks_tensile", "cracks_shear"],
              [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
@@ -76,7 +77,7 @@ def _lab_biaxial(args) -> int:
 
     confining = stresses("lab biaxial", args.confining)
     out = result_folder(args.out, overwrite=args.overwrite)
-    result = biaxial(ROCKS[args.rock], confining, width=args.width, height=args.height, seed=args.seed,
+    result = biaxial(rock_named(args.rock), confining, width=args.width, height=args.height, seed=args.seed,
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
     # The uniaxial test's curve.csv columns first, in its order, then the biaxial test's own.
     header = ["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear", "confining_stress_pa",
@@ -107,13 +108,15 @@ def _calibrate(args) -> int:
     if args.disks is not None and args.disks < 1:
         raise SystemExit(f"smsdem calibrate: --disks: at least 1, got {args.disks}")
     out = result_folder(args.out, overwrite=args.overwrite)
-    out.mkdir(parents=True, exist_ok=True)
     with executor_for("calibrate", args.scheduler, workers_option(args, "calibrate")) as executor:
-        result = calibrate(ROCKS[args.start], targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
-                           specimens=args.specimens, disks=args.disks, confining=confining, record=out / "trials.jsonl",
+        result = calibrate(rock_named(args.start), targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
+                           specimens=args.specimens, disks=args.disks, confining=confining, width=args.width,
+                           height=args.height, diameter=args.diameter, record=out / "trials.jsonl",
                            progress=not args.quiet, executor=executor)
-    _write_json(out / "summary.json", result.summary())
-    print(f"{result.message}; wrote {out / 'summary.json'} and {out / 'trials.jsonl'}")
+    result.rock.save(out / "rock.json")
+    _write_json(out / "summary.json", {**result.summary(), "rock_file": "rock.json"})
+    print(f"{result.message}; wrote {out / 'summary.json'}, {out / 'trials.jsonl'} and the best rock as "
+          f"{out / 'rock.json'} (--rock {out / 'rock.json'})")
     return 0 if result.message == "all targets met" else 3
 
 
@@ -121,8 +124,14 @@ def add_calibrate(commands) -> None:
     cal = commands.add_parser("calibrate", help="search micro parameters that meet lab targets (UCS, tensile, E, c, phi)")
     cal.add_argument("--targets", required=True, help="TOML file with ucs_pa, tensile_strength_pa, young_modulus_pa "
                                                       "and optionally cohesion_pa, friction_angle_deg")
-    cal.add_argument("--out", required=True, help="folder for summary.json and trials.jsonl (one line a trial)")
-    cal.add_argument("--start", choices=sorted(ROCKS), default="paper-black", help="the rock whose parameters the search starts from (default paper-black: Table 3 as printed)")
+    cal.add_argument("--out", required=True, help="folder for summary.json, trials.jsonl (one line a trial) and rock.json "
+                                                  "(the best rock, for --rock)")
+    cal.add_argument("--start", type=rock_argument, default="paper-black",
+                     help="the rock whose parameters the search starts from: a preset or a rock file (default "
+                          "paper-black: Table 3 as printed)")
+    cal.add_argument("--width", type=si_value("m"), default=0.025, help="the UCS and biaxial specimens' width, m or e.g. 25mm (default 25 mm)")
+    cal.add_argument("--height", type=si_value("m"), default=0.05, help="their height (default 50 mm)")
+    cal.add_argument("--diameter", type=si_value("m"), default=0.025, help="the Brazilian disks' diameter (default 25 mm)")
     cal.add_argument("--trials", type=int, default=20, help="most trials to run (default 20)")
     cal.add_argument("--tolerance", type=float, default=0.05, help="relative error accepted on every target (default 0.05)")
     cal.add_argument("--seed", type=int, default=0, help="packing seed (of the first specimen; default 0)")
@@ -140,9 +149,10 @@ def add_calibrate(commands) -> None:
 
 
 def _common(parser) -> None:
-    parser.add_argument("--rock", choices=sorted(ROCKS), default="black",
+    parser.add_argument("--rock", type=rock_argument, default="black",
                         help="black, white: calibrated to the paper's Table 2 (UCS, tensile strength, E, c, phi); "
-                             "paper-black, paper-white: Table 3 as printed")
+                             "paper-black, paper-white: Table 3 as printed; or a rock file (.json as smsdem calibrate "
+                             "writes it, or .toml)")
     parser.add_argument("--out", required=True, help="folder for summary.json, the curves (CSV) and figures/")
     parser.add_argument("--seed", type=int, default=0, help="packing seed (default 0)")
     parser.add_argument("--platen-speed", type=si_value("m/s"),
