@@ -37,7 +37,7 @@ def main():
     if args.smoke:
         args.scale, args.distance = 0.1, 0.006
     result = cut(args.scale, args.pressure, args.distance or 0.1 * args.scale, progress=not args.smoke)
-    result.save(args.out)
+    result.save(args.out, overwrite=True)  # the example's own folder: each run replaces the last
     s = result.summary()
     print(f"{s['particles']} particles, {s['steps']} steps, {s['wall_time_s']:.0f} s; cut {s['cut_distance_m'] * 1e3:.1f} mm")
     print(f"mean force {(s['mean_force_n_per_m'] or float('nan')) / 1e3:.2f} kN/m; mean peak force "

@@ -410,13 +410,16 @@ def test_a_damaged_checkpoint_is_refused(block, tmp_path):
         sd.Simulation.load_checkpoint(tmp_path / "other.npz")
 
 
-def test_a_result_saved_into_another_run_s_folder_replaces_that_run_whole_with_a_warning(cut, tmp_path):
+def test_a_result_saved_into_another_run_s_folder_is_refused_or_replaces_that_run_whole(cut, tmp_path):
     _, result = cut
     (tmp_path / "case.json").write_text('{"pressure": 30e6}')  # another case's run, killed before its first save
     (tmp_path / "checkpoint.npz").write_text("that run's state")
     (tmp_path / "my_notes.txt").write_text("a person's own")
-    with pytest.warns(UserWarning, match=r"held another run \(case\.json, checkpoint\.npz\)"):
+    with pytest.raises(ValueError, match=rf"^directory: {tmp_path} holds an earlier run \(case\.json, checkpoint\.npz\); "
+                                         r"give another folder or overwrite=True to replace it$"):
         result.save(tmp_path, figures=False)
+    assert (tmp_path / "case.json").read_text() == '{"pressure": 30e6}', "refused before anything is written"
+    result.save(tmp_path, figures=False, overwrite=True)
     assert not (tmp_path / "case.json").exists() and not (tmp_path / "checkpoint.npz").exists()
     assert (tmp_path / "my_notes.txt").exists() and sd.Result.load(tmp_path).summary() == result.summary()
     # The same result saved again: nothing to replace, no warning; a folder's case.json beside it

@@ -20,7 +20,6 @@ import os
 import re
 import shutil
 import tokenize
-import warnings
 import zipfile
 import zlib
 from dataclasses import fields
@@ -80,10 +79,10 @@ def make_room_for_run(out: Path, name: str, *, overwrite: bool, resume: str, rep
 _RUN_IDENTITY = ("case", "steps", "wall_time_s")
 
 
-def replace_other_run(out: Path, result) -> None:
-    """Remove, with a warning, the files of a run in `out` that is not `result` (its summary.json
-    is another's, or there is none beside a case.json, checkpoint or calibration): saving `result`
-    there would leave them describing another run beside its numbers."""
+def replace_other_run(out: Path, result, overwrite: bool) -> None:
+    """Refuse a folder `out` holding a run that is not `result` (its summary.json is another's, or
+    there is none beside a case.json, checkpoint or calibration), or with `overwrite` remove that
+    run's files: saving `result` there would leave them describing another run beside its numbers."""
     try:
         stored = json.loads((out / "summary.json").read_text())
     except (OSError, ValueError):
@@ -91,11 +90,7 @@ def replace_other_run(out: Path, result) -> None:
     now = json.loads(_json_text(result.summary()))  # as the file would hold it
     if isinstance(stored, dict) and all(k in stored and stored[k] == now[k] for k in _RUN_IDENTITY):
         return
-    held = [marker for marker in _RUN_MARKERS if (out / marker).exists()]
-    if held:
-        warnings.warn(f"{out} held another run ({', '.join(held)}); its files are replaced by this result's",
-                      stacklevel=3)
-        make_room_for_run(out, "directory", overwrite=True, resume="", replace="")
+    make_room_for_run(out, "directory", overwrite=overwrite, resume="", replace="overwrite=True")
 
 
 def write_csv(path: Path, header: list[str], columns: list) -> None:

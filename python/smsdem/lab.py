@@ -192,7 +192,8 @@ def uniaxial_compression(
     it moves BLACK's UCS by 0.1 %, benchmarks/rates.py) until the stress falls below `stop_fraction` of
     its peak or the strain reaches `max_strain`. The paper's specimen is 25 x 50 mm (the default).
     `records` sets the expected number of curve points up to a strain of 1 %. A packed `specimen`
-    of `rock` is loaded instead of packing one (then `width`, `height` and `seed` are not used)."""
+    of `rock` is loaded instead of packing one (then `width`, `height` and `seed` are not used).
+    `progress` shows a status line (strain, stress, peak, cracks) as it loads."""
     speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
     spec = _specimen(rock, specimen, _rectangle(width, height, seed))
     x0, r = spec.positions, spec.radii
@@ -295,7 +296,8 @@ def brazilian(
     falls before the disk splits: a third to a half below the jaws' value for BLACK
     (benchmarks/RESULTS.md, "The Brazilian test between curved jaws"). The tensile strength is
     the paper's Eq. 2 with the peak force per metre, 2 F / (pi D). A packed `specimen` of `rock`
-    is split instead of packing one (then `diameter` and `seed` are not used)."""
+    is split instead of packing one (then `diameter` and `seed` are not used). `progress` shows a
+    status line (the closure over the diameter, force, peak, cracks) as it loads."""
     speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
     jaw_ratio = None if jaw_ratio is None else check.positive("jaw_ratio", jaw_ratio, "-")
     if jaw_ratio is not None and not jaw_ratio > 1.0:
@@ -479,7 +481,8 @@ def biaxial(
     it, until the axial stress falls below `stop_fraction` of its peak. The peaks give the
     Mohr-Coulomb envelope (`mohr_coulomb_fit`; None when it cannot be fitted). The servo acts at
     every record: `records` per 1 % of strain. A packed `specimen` of `rock` is loaded instead of
-    packing one (then `width`, `height` and `seed` are not used)."""
+    packing one (then `width`, `height` and `seed` are not used). `progress` shows a status line
+    (strain, stress, peak, cracks) as each test loads."""
     speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
     confining = check.confining_stresses(confining)
     if not confining:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import _validate as check
 from . import analysis
 from .cutting import Snapshot
 from .records import crack_columns
@@ -286,18 +287,19 @@ class Result:
                           "centroid_x_m": chips["centroid"][:, 0], "centroid_y_m": chips["centroid"][:, 1]},
         }
 
-    def save(self, directory, *, figures: bool = True, snapshots: bool = True):
+    def save(self, directory, *, figures: bool = True, snapshots: bool = True, overwrite: bool = False):
         """Write the result folder (io.save): summary.json, CSV tables, VTK snapshots with a .pvd
         collection (unless `snapshots` is False), PNG figures (unless `figures` is False) and
         result.npz (what `load` reads). Returns the folder's Path.
 
-        A folder holding another run is replaced, with a warning: all that run's files go (its
-        case.json and checkpoint.npz too, which would otherwise resume or describe that run
-        beside this one's numbers). Saving this result there again (the same case, steps and wall
-        time in its summary.json) keeps the folder's other files."""
+        A folder holding another run is refused before anything is written, as `smsdem cut` and
+        Case.run refuse it; `overwrite` removes all that run's files first (its case.json and
+        checkpoint.npz too, which would otherwise resume or describe that run beside this one's
+        numbers). Saving this result there again (the same case, steps and wall time in its
+        summary.json) keeps the folder's other files."""
         from . import io
 
-        io.replace_other_run(Path(directory), self)
+        io.replace_other_run(Path(directory), self, check.flag("overwrite", overwrite))
         return io.save(self, directory, figures=figures, snapshots=snapshots)
 
     @classmethod
