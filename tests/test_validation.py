@@ -1,6 +1,8 @@
 """Bad input is refused with a ValueError naming the parameter before any step; a diverging run
 stops with the step and particle and keeps what it recorded."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -95,6 +97,9 @@ def test_a_modulus_in_gpa_by_mistake_gets_a_hint():
     (lambda c: sd.PoreFluid(interval=2.0), r"^fluid\.interval: a whole number >= 1 of DEM steps, got 2\.0"),
     (lambda c: sd.Specimen.rectangle(0.01, 0.01, "black", seed=[1, 2]), r"^seed: a whole number >= 0"),
     (lambda c: sd.Specimen.rectangle(0.01, 0.01, "black", stages=0), r"^stages: a whole number >= 1"),
+    (lambda c: dataclasses.replace(sd.BLACK, r_min=0.5, r_max=0.75),
+     r"^r_min: 0\.5 m is no grain's radius \(at most 0\.1 m taken\); smsdem takes SI units \(0\.5 mm is 0\.0005 m\)$"),
+    (lambda c: sd.Cutter.wedge(depth=2.25), r"^cutter\.depth: 2\.25 m is no cutting depth .*\(2\.25 mm is 0\.00225 m\)$"),
 ])
 def test_input_found_by_the_constructor_properties_is_refused_naming_it(contact, make, message):
     """Each of these once ran (a bool as 1 kg/m^3), hung (a million threads) or raised the wrong error."""
@@ -237,8 +242,6 @@ def test_zero_and_a_kilopascal_to_200_mpa_are_taken():
 
 
 def test_quantities_typed_as_text_are_taken_with_their_units_and_kept_as_numbers():
-    import dataclasses
-
     from smsdem.calibrate import Targets
 
     targets = Targets(ucs_pa="33.73MPa", tensile_strength_pa="3.84e6", young_modulus_pa="9.85 GPa",
@@ -281,7 +284,6 @@ def test_a_case_keeps_python_ints_and_the_lab_values_confining_stresses_are_chec
 
 
 def test_a_rock_copied_with_other_micro_parameters_drops_the_lab_values_it_was_not_measured_with():
-    import dataclasses
     import pickle
 
     from smsdem import theory

@@ -53,6 +53,20 @@ def instance(name: str, value, kind: type, *, optional: bool = False):
     return value
 
 
+#: The longest length taken for a grain's radius or a cut's depth, m: either above it is a length in
+#: mm given as m (a block is at most 1 m across).
+_MAX_SMALL_LENGTH = 0.1
+
+
+def small_length(name: str, value, what: str) -> float:
+    """A positive length in m of a grain or a cut (`what`), refused above _MAX_SMALL_LENGTH."""
+    v = positive(name, value, "m")
+    if v > _MAX_SMALL_LENGTH:
+        raise ValueError(f"{name}: {v:g} m is no {what} (at most {_MAX_SMALL_LENGTH:g} m taken); smsdem takes SI "
+                         f"units ({v:g} mm is {v * 1e-3:g} m)")
+    return v
+
+
 def positive(name: str, value, unit: str) -> float:
     v = number(name, value, unit)
     if v <= 0:

@@ -240,8 +240,8 @@ class Rock:
     def __post_init__(self):
         set_ = object.__setattr__
         set_(self, "density", check.density("density", self.density))
-        set_(self, "r_min", check.positive("r_min", self.r_min, "m"))
-        set_(self, "r_max", check.positive("r_max", self.r_max, "m"))
+        set_(self, "r_min", check.small_length("r_min", self.r_min, "grain's radius"))
+        set_(self, "r_max", check.small_length("r_max", self.r_max, "grain's radius"))
         if self.r_max < self.r_min:
             raise ValueError(f"r_max: must be >= r_min ({self.r_min} m), got {self.r_max} m")
         set_(self, "soft_fraction", check.in_range("soft_fraction", self.soft_fraction, 0.0, 1.0, "-", hi_open=False))

@@ -69,7 +69,7 @@ class Cutter:
         set_ = object.__setattr__
         set_(self, "tip_angle", check.in_range("cutter.tip_angle", self.tip_angle, 0.0, 180.0, "degrees", lo_open=True))
         set_(self, "inclination", check.in_range("cutter.inclination", self.inclination, 0.0, 90.0, "degrees"))
-        set_(self, "depth", check.positive("cutter.depth", self.depth, "m"))
+        set_(self, "depth", check.small_length("cutter.depth", self.depth, "cutting depth"))
         set_(self, "speed", check.positive("cutter.speed", self.speed, "m/s"))
         set_(self, "friction", check.non_negative("cutter.friction", self.friction, "-"))
         length = 3.0 * self.depth if self.face_length is None else self.face_length
