@@ -229,6 +229,12 @@ class Result:
         (tool_work, F_R its mean force over the cut distance L) over the removed area."""
         return analysis.specific_energy(self.tool_work, self.removed_area)
 
+    def specific_energy_groove(self) -> float:
+        """The tool's work over the groove it swept, its depth times the cut distance, J/m^3: a
+        cutting head's specific energy, which chips broken off below the groove (a first touch
+        that cracked the block) do not dilute, as they dilute the paper's."""
+        return analysis.specific_energy(self.tool_work, self.case.get("depth_m", 0.0) * self.cut_distance)
+
     @property
     def positions(self) -> np.ndarray:
         """Final positions, (N, 2) m."""
@@ -248,6 +254,7 @@ class Result:
             "max_force_n_per_m": self.max_force,
             "peak_method": analysis.PEAK_METHOD,
             "specific_energy_j_per_m3": self.specific_energy(),
+            "specific_energy_groove_j_per_m3": self.specific_energy_groove(),
             "tool_work_j_per_m": self.tool_work,
             "removed_area_m2": self.removed_area,
             "cracks_tensile": tensile,
