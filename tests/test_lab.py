@@ -169,6 +169,14 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     assert len((tmp_path / "cracks.csv").read_text().splitlines()) == 1 + len(r.cracks)
     # The crack log the figure draws is the test's: its count is the curve's last.
     assert len(r.cracks) == r.cracks_tensile[-1] + r.cracks_shear[-1]
+    # From Python, the folder the CLI wrote, less the seed it was told (a Specimen does not keep one).
+    mine = r.save(tmp_path / "py", figures=False)
+    for name in ("curve.csv", "cracks.csv"):
+        assert (mine / name).read_text() == (tmp_path / name).read_text(), name
+    assert json.loads((mine / "summary.json").read_text()) == {k: v for k, v in s.items() if k != "seed"}
+    with pytest.raises(ValueError, match=r"^out: .* holds an earlier run \(summary\.json\); give another folder or overwrite=True"):
+        r.save(mine)
+    assert (r.save(mine, overwrite=True) / "figures" / "curve.png").exists()
 
 
 def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
@@ -370,7 +378,7 @@ def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_der
     for bad, said in ((dict(trials=2.5), "trials: a whole number >= 1 of trials to spend, got 2.5"),
                       (dict(trials="3"), "trials: a whole number >= 1 of trials to spend, got '3'"),
                       (dict(seed=-1), "seed: a whole number >= 0 (the first packing's), got -1"),
-                      (dict(start="granite"), "rock: a smsdem.Rock or one of black, ")):
+                      (dict(start="granite"), "rock: one of black, paper-black, paper-white, white, a rock file")):
         with pytest.raises(ValueError, match="^" + re.escape(said)):
             calibrate(**{"start": sd.BLACK, "targets": targets, "trials": 1, "progress": False, **bad})
 

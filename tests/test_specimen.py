@@ -60,7 +60,8 @@ def test_a_rock_is_a_preset_or_its_name():
     by_name = sd.Specimen.rectangle(0.012, 0.006, "black", seed=3)
     assert by_name.rock is sd.BLACK
     np.testing.assert_array_equal(by_name.positions, sd.Specimen.rectangle(0.012, 0.006, sd.BLACK, seed=3).positions)
-    with pytest.raises(ValueError, match=r"^rock: a smsdem.Rock or one of black, paper-black, paper-white, white, got 'blak'"):
+    with pytest.raises(ValueError, match=r"^rock: one of black, paper-black, paper-white, white, a rock file \(\.json or "
+                                         r"\.toml, as smsdem calibrate writes\) or a smsdem\.Rock, got 'blak'$"):
         sd.Specimen.rectangle(0.012, 0.006, "blak")
 
 

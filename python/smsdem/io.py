@@ -34,8 +34,9 @@ from .cutting import Snapshot
 #: of note (a cut its case.json, a calibration its trials), so a folder holding one of them holds an
 #: earlier run.
 _RUN_MARKERS = ("summary.json", "case.json", "checkpoint.npz", "trials.jsonl")
-_RUN_FILES = (*_RUN_MARKERS, "result.npz", "force_history.csv", "cracks.csv", "fragments.csv", "snapshots.pvd", "curve.csv")
-_RUN_PATTERNS = ("curve_*Pa.csv",)
+_RUN_FILES = (*_RUN_MARKERS, "result.npz", "force_history.csv", "cracks.csv", "fragments.csv", "snapshots.pvd", "curve.csv",
+              "rock.json")
+_RUN_PATTERNS = ("curve_*Pa.csv", "cracks_*Pa.csv")
 _RUN_FOLDERS = ("figures", "snapshots")
 
 _SNAPSHOT_ARRAYS = ("positions", "velocities", "pore_pressure", "boundary", "fragment", "bond_intact", "cutter")

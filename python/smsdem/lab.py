@@ -19,6 +19,7 @@ from . import gauges
 from .materials import Rock, rock_named
 from .progress import StatusLine
 from .jaws import add_jaws, box_centre
+from .lab_files import SavedToFolder
 from .specimen import LAB_DAMPING, Specimen
 from .strength import MohrCoulomb, brazilian_tensile_strength, mohr_coulomb_fit
 
@@ -30,7 +31,7 @@ def _dimensions(specimen: Specimen) -> dict:
 
 
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
-class CompressionResult:
+class CompressionResult(SavedToFolder):
     """A virtual uniaxial compression test: the curves (one entry per record) and what they give.
 
     axial_strain (shortening positive, from the platens' closure), gauge_strain (the shortening
@@ -234,7 +235,7 @@ def uniaxial_compression(
 
 
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
-class BrazilianResult:
+class BrazilianResult(SavedToFolder):
     """A virtual Brazilian test: jaw closure (m) and force (N per metre of thickness) per record,
     cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa; jaw_ratio is the jaws'
     radius over the disk's (None: flat platens); cracks, the crack log (Simulation.cracks)."""
@@ -348,7 +349,7 @@ class BiaxialCurve(NamedTuple):
 
 
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
-class BiaxialResult:
+class BiaxialResult(SavedToFolder):
     """Virtual biaxial tests at several confining stresses: each one's peak axial stress, its curves
     (a BiaxialCurve each), and the Mohr-Coulomb envelope through the peaks; platen_speed (m/s, the
     closing speed of the two platens together). `volumetric_strain` gives the dilatancy."""
@@ -454,11 +455,6 @@ def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: flo
 
     loaded = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
     return BiaxialCurve(*loaded, lateral_strain=np.array(widened), cracks=sim.cracks)
-
-
-def confinement(sigma3: float) -> str:
-    """A biaxial test's name in its files, its confining stress (Pa) in MPa: "2MPa"."""
-    return f"{sigma3 / 1e6:.6g}MPa"
 
 
 def biaxial(

@@ -13,7 +13,8 @@ from types import SimpleNamespace
 import numpy as np
 from matplotlib.figure import Figure
 
-from .lab import BiaxialResult, BrazilianResult, CompressionResult, confinement
+from .lab import BiaxialResult, BrazilianResult, CompressionResult
+from .lab_files import confinement
 from .plot import KN, MM, MODE_COLOURS, MPA, _draw_particles, _figure, _save, draw_cracks
 
 

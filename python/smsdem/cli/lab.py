@@ -3,31 +3,12 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from ..io import write_csv, write_json as _write_json
+from ..io import write_json as _write_json
+from ..lab_files import save
 from ..materials import rock_named
-from ..records import crack_columns
 from .common import (add_overwrite, add_workers, executor_for, result_folder, rock_argument, si_value, stresses,
                      workers_option)
-
-
-def _save(out: Path, result, summary: dict, curves: dict, cracks: dict, seed: int) -> Path:
-    """Write each curve (file name -> (column names, columns): crack counts stay whole numbers),
-    each crack log (file name -> Simulation.cracks rows), summary.json with the packing's
-    `seed` (what reruns the test) and the lab test's figures (figures/*.png) of `result` into
-    `out`."""
-    from ..lab_figures import save_lab_figures
-
-    out.mkdir(parents=True, exist_ok=True)
-    for name, (header, columns) in curves.items():
-        write_csv(out / name, header, columns)
-    for name, log in cracks.items():
-        columns = crack_columns(log)
-        write_csv(out / name, list(columns), list(columns.values()))
-    _write_json(out / "summary.json", {**summary, "seed": seed})
-    save_lab_figures(result, out / "figures")
-    return out
 
 
 def _lab_ucs(args) -> int:
@@ -39,10 +20,7 @@ def _lab_ucs(args) -> int:
         progress=not args.quiet,
     )
     s = result.summary()
-    curve = (["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear", "gauge_strain"],
-             [result.axial_strain, result.lateral_strain, result.axial_stress, result.cracks_tensile, result.cracks_shear,
-              result.gauge_strain])
-    _save(out, result, s, {"curve.csv": curve}, {"cracks.csv": result.cracks}, args.seed)
+    save(result, out, seed=args.seed)
     print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f} "
           f"(between the specimen's gauge bands {s['young_modulus_gauge_pa'] / 1e9:.2f} GPa, {s['poisson_ratio_gauge']:.3f}); "
           f"wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
@@ -65,29 +43,20 @@ def _lab_brazilian(args) -> int:
     out = result_folder(args.out, overwrite=args.overwrite)
     result = brazilian(rock_named(args.rock), diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
-    curve = (["closure_m", "force_n_per_m", "cracks_tensile", "cracks_shear"],
-             [result.closure, result.force, result.cracks_tensile, result.cracks_shear])
-    _save(out, result, result.summary(), {"curve.csv": curve}, {"cracks.csv": result.cracks}, args.seed)
+    save(result, out, seed=args.seed)
     print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
 
 
 def _lab_biaxial(args) -> int:
-    from ..lab import biaxial, confinement, platen_keyword
+    from ..lab import biaxial, platen_keyword
 
     confining = stresses("lab biaxial", args.confining)
     out = result_folder(args.out, overwrite=args.overwrite)
     result = biaxial(rock_named(args.rock), confining, width=args.width, height=args.height, seed=args.seed,
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
-    # The uniaxial test's curve.csv columns first, in its order, then the biaxial test's own.
-    header = ["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear", "confining_stress_pa",
-              "volumetric_strain"]
     s = result.summary()
-    curves = {f"curve_{confinement(s3)}.csv": (header, [c.axial_strain, c.lateral_strain, c.axial_stress, c.cracks_tensile, c.cracks_shear,
-                                        c.confining_stress, result.volumetric_strain(k)])
-              for k, (s3, c) in enumerate(zip(result.confining_pa, result.curves))}
-    cracks = {f"cracks_{confinement(s3)}.csv": c.cracks for s3, c in zip(result.confining_pa, result.curves)}
-    _save(out, result, s, curves, cracks, args.seed)
+    save(result, out, seed=args.seed)
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
     fit = ("no Mohr-Coulomb fit" if s["envelope_cohesion_pa"] is None else
            f"envelope c {s['envelope_cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg")

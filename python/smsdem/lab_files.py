@@ -1,0 +1,82 @@
+"""The folder a virtual lab test writes (`smsdem lab`, a lab result's `save`): summary.json, its
+curves and crack logs as CSV (pandas.read_csv, numpy.genfromtxt) and its figures/.
+
+Strains are fractions (shortening, widening and compaction positive), stresses Pa, forces N/m;
+the crack logs have a cut's cracks.csv columns. A biaxial result writes each confinement's files,
+named by its confining stress: curve_2MPa.csv, cracks_2MPa.csv, figures/cracks_2MPa.png.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .io import make_room_for_run, write_csv, write_json
+from .records import crack_columns
+
+#: The uniaxial curve's columns; the biaxial curves take them in this order, then their own.
+_COMPRESSION = ["axial_strain", "lateral_strain", "axial_stress_pa", "cracks_tensile", "cracks_shear"]
+
+
+def confinement(sigma3: float) -> str:
+    """A biaxial test's name in its files, its confining stress (Pa) in MPa: "2MPa"."""
+    return f"{sigma3 / 1e6:.6g}MPa"
+
+
+def curves(result) -> dict[str, tuple[list[str], list]]:
+    """The curve files of a lab result: file name -> (column names, columns)."""
+    from .lab import BiaxialResult, BrazilianResult, CompressionResult
+
+    if isinstance(result, CompressionResult):
+        r = result
+        return {"curve.csv": ([*_COMPRESSION, "gauge_strain"], [r.axial_strain, r.lateral_strain, r.axial_stress,
+                                                                 r.cracks_tensile, r.cracks_shear, r.gauge_strain])}
+    if isinstance(result, BrazilianResult):
+        r = result
+        return {"curve.csv": (["closure_m", "force_n_per_m", "cracks_tensile", "cracks_shear"],
+                              [r.closure, r.force, r.cracks_tensile, r.cracks_shear])}
+    if isinstance(result, BiaxialResult):
+        header = [*_COMPRESSION, "confining_stress_pa", "volumetric_strain"]
+        return {f"curve_{confinement(s3)}.csv": (header, [c.axial_strain, c.lateral_strain, c.axial_stress, c.cracks_tensile,
+                                                          c.cracks_shear, c.confining_stress, result.volumetric_strain(k)])
+                for k, (s3, c) in enumerate(zip(result.confining_pa, result.curves))}
+    raise TypeError(f"result: a result of smsdem.lab, got {type(result).__name__}")
+
+
+def crack_logs(result) -> dict:
+    """The crack log files of a lab result: file name -> Simulation.cracks rows."""
+    from .lab import BiaxialResult
+
+    if isinstance(result, BiaxialResult):
+        return {f"cracks_{confinement(s3)}.csv": c.cracks for s3, c in zip(result.confining_pa, result.curves)}
+    return {"cracks.csv": result.cracks}
+
+
+class SavedToFolder:
+    """What a lab result can do with its folder."""
+
+    def save(self, out, *, overwrite: bool = False, figures: bool = True) -> Path:
+        """Write the folder `smsdem lab` writes into `out`: summary.json, the curves and crack logs as
+        CSV, figures/ (an earlier run there is refused unless `overwrite`)."""
+        return save(self, out, overwrite=overwrite, figures=figures)
+
+
+def save(result, out, *, overwrite: bool = False, figures: bool = True, **summary) -> Path:
+    """Write `result`'s folder into `out` (a folder holding an earlier run is refused unless
+    `overwrite`, which removes that run's files first); `summary` adds entries to summary.json
+    (the CLI its packing's seed). Returns the folder's Path."""
+    from . import _validate as check
+    from .lab_figures import save_lab_figures
+
+    out = Path(out)
+    files = curves(result)  # refuses what is no lab result before anything is touched
+    make_room_for_run(out, "out", overwrite=check.flag("overwrite", overwrite), resume="", replace="overwrite=True")
+    out.mkdir(parents=True, exist_ok=True)
+    for name, (header, columns) in files.items():
+        write_csv(out / name, header, columns)
+    for name, log in crack_logs(result).items():
+        columns = crack_columns(log)
+        write_csv(out / name, list(columns), list(columns.values()))
+    write_json(out / "summary.json", {**result.summary(), **summary})
+    if figures:
+        save_lab_figures(result, out / "figures")
+    return out
