@@ -442,3 +442,21 @@ def test_lab_values_takes_a_rock_s_name_and_counts_its_tests_as_they_end(monkeyp
     assert "lab tests of black: 7 of 7 done" in said and "lab tests of black: 1 of 7 done" in said
     assert (got["ucs_pa"], got["tensile_strength_pa"]) == (30e6, 3e6)
     assert got["friction_angle_deg"] == pytest.approx(math.degrees(math.asin(3 / 5)))  # N_phi = 4
+
+
+def test_a_search_that_only_moves_away_returns_its_start_and_says_so(monkeypatch):
+    from smsdem import calibrate as cal
+
+    # A rock whose UCS falls as its bonds strengthen (as one packing's scatter can make it seem).
+    def measure(rock, specimens, disks, platen_speed, confining, executor, status=None):
+        ucs = 30e6 * sd.BLACK.bond.cohesion / rock.bond.cohesion
+        return {"young_modulus_pa": 10e9, "ucs_pa": ucs, "tensile_strength_pa": 0.1 * ucs}
+
+    monkeypatch.setattr(cal, "_measure", measure)
+    monkeypatch.setattr(cal, "Specimen", mock.Mock())
+    result = cal.calibrate(sd.BLACK, cal.Targets(ucs_pa=45e6, tensile_strength_pa=4.5e6, young_modulus_pa=10e9), trials=3,
+                           progress=False)
+    worst = [t["worst_relative_error"] for t in result.trials]
+    assert worst[0] < worst[1] < worst[2] and result.best_trial == 0 and result.achieved["ucs_pa"] == 30e6
+    assert result.message.startswith("missed ucs_pa by -33.3 %") and "; no trial improved on the start (worst errors " \
+        f"{', '.join(f'{100 * w:.0f}' for w in worst)} %), which is returned" in result.message

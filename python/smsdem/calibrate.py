@@ -368,6 +368,11 @@ def calibrate(
         message += (f"; the tension factor was held at {factors['tension']:.3g}: T/UCS responds to it by only {response:.2f} "
                     f"(d ln(T/UCS) / d ln(bond tensile strength)), so the bond tensile strength does not set T/UCS here; "
                     f"the packing's structure does: the bond gap (Rock.bond_gap, m; a wider one raises UCS/T)")
+    if missed and best_trial == 0 and len(history) > 1:
+        worsts = ", ".join(f"{100 * t['worst_relative_error']:.0f}" for t in history)
+        message += (f"; no trial improved on the start (worst errors {worsts} %), which is returned: the lab values "
+                    f"did not follow the levers, as where one packing's scatter (specimens, disks) outweighs their "
+                    f"steps or the specimens are too few grains across; more specimens and disks, or larger ones")
     macro = {k: v for k, v in got.items() if k in MACRO}
     rock = dataclasses.replace(rock, name=name or f"{start.name}, calibrated", macro=macro)
     return Calibration(rock=rock, achieved=got, errors=errors, trials=history, message=message, best_trial=best_trial,
