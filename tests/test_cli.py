@@ -381,3 +381,13 @@ def test_a_cut_stopped_by_ctrl_c_exits_130_and_says_how_to_go_on(tmp_path, capsy
     assert f"(interrupted: the records so far are saved; `smsdem cut --resume {out}` goes on from the last checkpoint)" \
         in capsys.readouterr().out
     assert json.loads((out / "summary.json").read_text())["interrupted"]
+
+
+@pytest.mark.parametrize("argv, command", [(["cut", "--rok", "white"], "smsdem cut"),
+                                           (["lab", "ucs", "--out", "x", "--widht", "2"], "smsdem lab ucs")])
+def test_an_unknown_option_gets_its_command_s_usage(argv, command, capsys):
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and err.startswith(f"usage: {command} [-h] [--rock ROCK]")
+    assert err.endswith(f"{command}: error: unrecognized arguments: {' '.join(argv[-2:])}\n")

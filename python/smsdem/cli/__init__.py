@@ -28,6 +28,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _command_parser(parser: argparse.ArgumentParser, args) -> argparse.ArgumentParser:
+    """The parser of the innermost command `args` were parsed for (`smsdem lab ucs`'s for it)."""
+    for action in parser._actions:  # argparse keeps its subcommands only there
+        if isinstance(action, argparse._SubParsersAction) and getattr(args, action.dest, None) in action.choices:
+            return _command_parser(action.choices[getattr(args, action.dest)], args)
+    return parser
+
+
 def _glued(argv: list[str]) -> list[str]:
     """`argv` with `--option -5MPa` as `--option=-5MPa`. argparse takes a value that starts with a
     dash for an option, unless it is a bare negative number, and says only that the option
@@ -45,7 +53,10 @@ def _glued(argv: list[str]) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(_glued(sys.argv[1:] if argv is None else argv))
+    args, unknown = parser.parse_known_args(_glued(sys.argv[1:] if argv is None else argv))
+    if unknown:
+        # The command's own usage, with its options, not the top level's list of commands.
+        _command_parser(parser, args).error(f"unrecognized arguments: {' '.join(unknown)}")
     run = getattr(args, "run", None)
     if run is None:
         parser.print_help(sys.stdout)
