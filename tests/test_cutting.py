@@ -44,8 +44,10 @@ def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut, block)
     # removed area.
     assert e["boundary_work"] == pytest.approx(s["tool_work_j_per_m"], rel=1e-3)
     assert s["specific_energy_j_per_m3"] == pytest.approx(e["boundary_work"] / r.removed_area, rel=1e-3)
-    # The groove the 2 mm deep tool swept: what a cutting head's specific energy divides by.
-    assert s["specific_energy_groove_j_per_m3"] == pytest.approx(e["boundary_work"] / (0.002 * s["cut_distance_m"]), rel=1e-3)
+    # The groove the 2 mm deep tool swept, from the block's face (its tip starts one largest radius
+    # clear of it): what a cutting head's specific energy divides by.
+    groove = 0.002 * (s["cut_distance_m"] - block.rock.r_max)
+    assert s["specific_energy_groove_j_per_m3"] == pytest.approx(e["boundary_work"] / groove, rel=1e-3)
     assert s["backend"] == "none" and s["particles"] == len(sim)
     assert s["case"]["fluid"] is None and s["case"]["porosity"] == block.porosity
     # The largest engaged force bounds every peak and the mean.

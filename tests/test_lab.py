@@ -169,11 +169,11 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     assert len((tmp_path / "cracks.csv").read_text().splitlines()) == 1 + len(r.cracks)
     # The crack log the figure draws is the test's: its count is the curve's last.
     assert len(r.cracks) == r.cracks_tensile[-1] + r.cracks_shear[-1]
-    # From Python, the folder the CLI wrote, less the seed it was told (a Specimen does not keep one).
+    # From Python, the folder the CLI wrote, its packing's seed included.
     mine = r.save(tmp_path / "py", figures=False)
     for name in ("curve.csv", "cracks.csv"):
         assert (mine / name).read_text() == (tmp_path / name).read_text(), name
-    assert json.loads((mine / "summary.json").read_text()) == {k: v for k, v in s.items() if k != "seed"}
+    assert json.loads((mine / "summary.json").read_text()) == s and s["seed"] == 1
     with pytest.raises(ValueError, match=r"^out: .* holds an earlier run \(summary\.json\); give another folder or overwrite=True"):
         r.save(mine)
     assert (r.save(mine, overwrite=True) / "figures" / "curve.png").exists()
@@ -455,7 +455,8 @@ def test_a_search_that_only_moves_away_returns_its_start_and_says_so(monkeypatch
     monkeypatch.setattr(cal, "_measure", measure)
     monkeypatch.setattr(cal, "Specimen", mock.Mock())
     result = cal.calibrate(sd.BLACK, cal.Targets(ucs_pa=45e6, tensile_strength_pa=4.5e6, young_modulus_pa=10e9), trials=3,
-                           progress=False)
+                           platen_speed="50mm/s", progress=False)
+    assert json.loads(json.dumps(result.summary()))["platen_speed_m_per_s"] == 0.05, "SI, and JSON's"
     worst = [t["worst_relative_error"] for t in result.trials]
     assert worst[0] < worst[1] < worst[2] and result.best_trial == 0 and result.achieved["ucs_pa"] == 30e6
     assert result.message.startswith("missed ucs_pa by -33.3 %") and "; no trial improved on the start (worst errors " \

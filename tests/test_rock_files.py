@@ -10,7 +10,7 @@ import pytest
 
 import smsdem as sd
 from smsdem.materials import rock_named
-from smsdem.sweeps import case_name
+from smsdem.sweeps import case_name, expand
 
 MINE = """name = "mine (a 45 MPa sulfide)"
 density = "2.9g/cm3"
@@ -32,7 +32,18 @@ def test_a_rock_saved_loads_as_the_same_rock_with_its_lab_values(tmp_path):
     loaded = sd.Rock.load(sd.BLACK.save(tmp_path / "black.json"))
     assert loaded == sd.BLACK and loaded.name == sd.BLACK.name
     assert dict(loaded.macro) == dict(sd.BLACK.macro), "what it achieved in the lab travels with it"
-    assert rock_named(str(tmp_path / "black.json")) == sd.BLACK
+    assert rock_named(str(tmp_path / "black.json")) == sd.BLACK == rock_named(tmp_path / "black.json")
+    with pytest.raises(ValueError, match=r"^path: a rock is saved as JSON, to a \.json file, got .*black\.toml$"):
+        sd.BLACK.save(tmp_path / "black.toml")
+
+
+def test_a_rock_file_edited_since_its_lab_values_were_measured_drops_them(tmp_path):
+    values = json.loads(sd.BLACK.save(tmp_path / "black.json").read_text())
+    values["bond"]["tensile_strength"] *= 2
+    (tmp_path / "STRONGER.JSON").write_text(json.dumps(values))
+    with pytest.warns(UserWarning, match=r"its lab values \(macro\) were measured with another bond; they are dropped"):
+        stronger = rock_named(str(tmp_path / "STRONGER.JSON"))  # a suffix in capitals is a rock file too
+    assert stronger.macro == {} and stronger.bond.tensile_strength == 2 * sd.BLACK.bond.tensile_strength
 
 
 def test_a_rock_file_in_toml_takes_units_and_the_laws_as_tables(tmp_path):
@@ -49,7 +60,7 @@ def test_a_rock_file_in_toml_takes_units_and_the_laws_as_tables(tmp_path):
     (MINE.replace('cohesion = "560MPa"\n', ""), r"no bond\.cohesion given$"),
     (MINE.replace("[contact]\n", "").replace('modulus = "1.4GPa"\n', ""), r"no contact given$"),
     (MINE.replace("soft_fraction", "soft_fractoin"), r"unknown keys soft_fractoin \(known: name, density, "),
-    (MINE.replace('"1.4GPa"', "1.4"), r"^contact\.modulus: 1\.4 Pa is implausibly small"),
+    (MINE.replace('"1.4GPa"', "1.4"), r"bad\.toml: contact\.modulus: 1\.4 Pa is implausibly small"),
     ("density = [", r"^rock: cannot read the rock file .*bad\.toml"),
 ])
 def test_a_bad_rock_file_is_refused_naming_the_key(tmp_path, text, message):
@@ -70,6 +81,29 @@ def test_a_case_keeps_an_own_rock_whole_in_case_json_and_a_case_file_finds_its_r
     assert again == case and again.rock.bond == mine.bond
     assert case_name(case) == "mine-a-45-MPa-sulfide-0MPa-1mps-scale0.1-10mm-seed1"
     assert sd.Case(rock="white").rock == "white" and sd.Case().material is sd.BLACK, "a preset stays its name"
+    assert sd.Case(rock=sd.WHITE) == sd.Case(rock="white") and sd.Case(rock=sd.WHITE).rock == "white", "a preset's Rock too"
+    (tmp_path / "typo.toml").write_text('rock = "blak"\n')
+    with pytest.raises(ValueError, match=r"^rock: one of black, .* got 'blak'$"):
+        sd.Case.from_toml(tmp_path / "typo.toml")
+
+
+def test_a_run_of_an_own_rock_names_the_field_another_case_changes(tmp_path):
+    (tmp_path / "mine.toml").write_text(MINE)
+    mine = sd.Rock.load(tmp_path / "mine.toml")
+    (tmp_path / "run").mkdir()
+    (tmp_path / "run" / "case.json").write_text(json.dumps(dataclasses.asdict(sd.Case(rock=mine, scale=0.1))))
+    # Its lab values are not what the case computes: re-measured, it is the same case.
+    assert sd.Case(rock=dataclasses.replace(mine, macro={"ucs_pa": 45e6}), scale=0.1).differences(tmp_path / "run") == []
+    weaker = dataclasses.replace(mine, bond=dataclasses.replace(mine.bond, cohesion=5e8))
+    assert sd.Case(rock=weaker, scale=0.1).differences(tmp_path / "run") == ["rock.bond.cohesion 560000000.0 there, 500000000.0 here"]
+
+
+def test_a_sweep_file_finds_its_rock_files_beside_it_and_names_folders_by_the_rock(tmp_path):
+    (tmp_path / "mine.toml").write_text(MINE)
+    cases = expand({"base": {"scale": 0.1}, "product": {"rock": ["black", "mine.toml"]}}, tmp_path)
+    assert list(cases) == ["black-0MPa-1mps-scale0.1-10mm-seed1", "mine-a-45-MPa-sulfide-0MPa-1mps-scale0.1-10mm-seed1"]
+    odd = dataclasses.replace(sd.Rock.load(tmp_path / "mine.toml"), name="(!)")
+    assert case_name(sd.Case(rock=odd, scale=0.1)) == "rock-0MPa-1mps-scale0.1-10mm-seed1"
 
 
 def test_the_cli_tests_and_cuts_a_rock_file_and_calibrate_writes_one(tmp_path):

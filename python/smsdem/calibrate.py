@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .lab import biaxial, brazilian, platen_keyword, uniaxial_compression
+from .lab import biaxial, brazilian, checked_platen_speed, platen_keyword, specimen_size, uniaxial_compression
 from .strength import mohr_coulomb_cohesion, mohr_coulomb_fit
 from .materials import Rock, rock_named
 from .progress import StatusLine
@@ -87,7 +87,7 @@ class Targets:
         for name in ("ucs_pa", "tensile_strength_pa", "young_modulus_pa", "cohesion_pa"):
             if getattr(self, name) is not None:
                 set_(self, name, check.pascals(name, getattr(self, name)))
-        if self.tensile_strength_pa >= self.ucs_pa:
+        if self.tensile_strength_pa is not None and self.ucs_pa is not None and self.tensile_strength_pa >= self.ucs_pa:
             # Rocks are 5 to 20 times weaker in tension: the two given the other way round.
             raise ValueError(f"tensile_strength_pa: {self.tensile_strength_pa:g} Pa is not below the UCS "
                              f"({self.ucs_pa:g} Pa); are the two swapped?")
@@ -312,8 +312,8 @@ def calibrate(
     tolerance = check.in_range("tolerance", tolerance, 0.0, 1.0, "-")
     trials = check.whole("trials", trials, what=" of trials to spend")
     seed = check.whole("seed", seed, minimum=0, what=" (the first packing's)")
-    width, height, diameter = (check.positive(k, v, "m") for k, v in (("width", width), ("height", height),
-                                                                       ("diameter", diameter)))
+    width, height, diameter = (specimen_size(k, v) for k, v in (("width", width), ("height", height), ("diameter", diameter)))
+    platen_speed = None if platen_speed is None else checked_platen_speed(platen_speed)
     wanted = targets.wanted()
     envelope = "cohesion_pa" in wanted or "friction_angle_deg" in wanted
     if envelope:

@@ -38,6 +38,14 @@ _UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "width": "m", "height"
 WHERE_IT_RUNS = ("threads", "backend")
 
 
+def beside(values: dict, folder: Path) -> dict:
+    """Case `values` read from a file in `folder`, a rock file they name found there."""
+    rock = values.get("rock")
+    if isinstance(rock, str) and Path(rock).suffix.lower() in (".json", ".toml"):
+        return {**values, "rock": str(folder / rock)}
+    return values
+
+
 def same_value(a, b) -> bool:
     """Case values equal, floats to the 12 digits a default distance is rounded to (it was saved
     unrounded before)."""
@@ -136,8 +144,10 @@ class Case:
         set_ = object.__setattr__
         backends.check(self.backend)
         if not (isinstance(self.rock, str) and self.rock in ROCKS):
-            # An own rock is kept whole: case.json holds it, and a resume needs no other file.
-            set_(self, "rock", rock_named(self.rock))
+            # An own rock is kept whole: case.json holds it, and a resume needs no other file. A
+            # preset given as its Rock is named, as it would be in a case file: one case, one folder.
+            rock = rock_named(self.rock)
+            set_(self, "rock", next((k for k, r in ROCKS.items() if r == rock and r.name == rock.name), rock))
         for name, unit in _UNITS.items():
             value = getattr(self, name)
             if value is not None:
@@ -239,10 +249,7 @@ class Case:
         beside it."""
         with open(path, "rb") as f:
             values = {**tomllib.load(f), **overrides}
-        rock = values.get("rock")
-        if isinstance(rock, str) and rock not in ROCKS and "rock" not in overrides:
-            values["rock"] = str(Path(path).parent / rock)
-        return cls.from_mapping(values)
+        return cls.from_mapping(beside(values, Path(path).parent) if "rock" not in overrides else values)
 
     def specimen(self):
         """The block this case cuts, packed and bonded (smsdem.Specimen; seconds to minutes)."""
@@ -341,8 +348,7 @@ class Case:
             before = asdict(Case.from_mapping(json.loads(path.read_text())))
         except ValueError as e:  # a broken file, or a case this smsdem refuses
             raise ValueError(f"{path}: not a case this smsdem reads ({e})") from None
-        return [f"{k} {before[k]!r} there, {v!r} here" for k, v in asdict(self).items()
-                if k not in WHERE_IT_RUNS and not same_value(before[k], v)]
+        return _changes(before, asdict(self))
 
     def check_run_in(self, out) -> None:
         """Refuse to go on in `out` with another case than the one run there (its case.json): the
@@ -365,3 +371,19 @@ class Case:
 
         result.case["request"] = asdict(self)
         return save(result, out, figures=figures, snapshots=figures)  # into its own folder: its case.json stays
+
+
+
+def _changes(before: dict, now: dict, prefix: str = "") -> list[str]:
+    """"field X there, Y here" for each field of `now` that differs from `before`'s, an own rock's
+    field by field (rock.bond.cohesion ...). Its lab values (macro) are not what a case computes."""
+    out = []
+    for k, v in now.items():
+        was = before.get(k)
+        if k == "macro" or prefix == "" and k in WHERE_IT_RUNS:
+            continue
+        if isinstance(v, dict) and isinstance(was, dict):
+            out += _changes(was, v, f"{prefix}{k}.")
+        elif not same_value(was, v):
+            out.append(f"{prefix}{k} {was!r} there, {v!r} here")
+    return out

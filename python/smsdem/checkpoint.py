@@ -40,6 +40,7 @@ def save(sim, path) -> Path:
         arrays.update(snapshot_arrays(case.snapshots))
         meta["case"] = {
             "rock": specimen.rock.to_dict(), "porosity": specimen.porosity, "locked_in_stress": specimen.locked_in_stress,
+            "seed": specimen.seed,
             "cutter": asdict(case.cutter), "settle": case.settle, "record_spacing": case.record_spacing,
             "snapshot_interval": case.snapshot_interval, "ambient_pressure": case.description["ambient_pressure_pa"],
             "snapshots": len(case.snapshots), "wall_time": case.elapsed(),
@@ -87,7 +88,7 @@ def _cutting_case(meta: dict, z, sim):
     from .tools import Cutter
 
     rock = Rock.from_dict(meta["rock"])
-    specimen = Specimen(rock=rock, porosity=meta["porosity"], locked_in_stress=meta["locked_in_stress"],
+    specimen = Specimen(rock=rock, porosity=meta["porosity"], locked_in_stress=meta["locked_in_stress"], seed=meta.get("seed"),
                         **{name: z[f"specimen_{name}"] for name in _SPECIMEN_ARRAYS})
     case = CuttingCase(specimen, Cutter(**meta["cutter"]), settle=meta["settle"], record_spacing=meta["record_spacing"],
                        snapshot_interval=meta["snapshot_interval"], ambient_pressure=meta["ambient_pressure"],

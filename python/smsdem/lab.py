@@ -24,10 +24,10 @@ from .specimen import LAB_DAMPING, Specimen
 from .strength import MohrCoulomb, brazilian_tensile_strength, mohr_coulomb_fit
 
 
-def _dimensions(specimen: Specimen) -> dict:
-    """The width and height (m) of the rectangle a specimen was packed in."""
+def _packing(specimen: Specimen) -> dict:
+    """The width and height (m) of the rectangle a specimen was packed in, and its packing's seed."""
     width, height = (specimen.outline.max(axis=0) - specimen.outline.min(axis=0)).tolist()
-    return {"width_m": width, "height_m": height}
+    return {"width_m": width, "height_m": height, "seed": specimen.seed}
 
 
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
@@ -66,7 +66,7 @@ class CompressionResult(SavedToFolder):
         return {
             "test": "uniaxial compression",
             "rock": self.specimen.rock.name,
-            **_dimensions(self.specimen),
+            **_packing(self.specimen),
             "particles": len(self.specimen),
             "porosity": self.specimen.porosity,
             "platen_speed_m_per_s": self.platen_speed,
@@ -148,7 +148,7 @@ def _specimen(rock: Rock | str, specimen: Specimen | None, pack) -> Specimen:
     return specimen
 
 
-def _size(name: str, value: float) -> float:
+def specimen_size(name: str, value: float) -> float:
     """A lab specimen's dimension, m: positive and at most MAX_SPECIMEN_SIZE."""
     v = check.positive(name, value, "m")
     if v > MAX_SPECIMEN_SIZE:
@@ -159,7 +159,7 @@ def _size(name: str, value: float) -> float:
 
 def _rectangle(width: float, height: float, seed: int):
     """What `_specimen` packs when no specimen is given: a `width` x `height` (m) rectangle."""
-    return lambda rock: Specimen.rectangle(_size("width", width), _size("height", height), rock, seed=seed)
+    return lambda rock: Specimen.rectangle(specimen_size("width", width), specimen_size("height", height), rock, seed=seed)
 
 
 def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float, records: int) -> tuple[float, float, float]:
@@ -167,12 +167,17 @@ def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float,
     check.whole("records", records, what=" (curve points per 1 % of strain)")
     stop_fraction = check.in_range("stop_fraction", stop_fraction, 0.0, 1.0, "-")
     max_strain = check.positive("max_strain", max_strain, "-")
+    return checked_platen_speed(platen_speed), stop_fraction, max_strain
+
+
+def checked_platen_speed(platen_speed) -> float:
+    """A platen speed, m/s: positive and at most MAX_PLATEN_SPEED."""
     v = check.positive("platen_speed", platen_speed, "m/s")
     if v > MAX_PLATEN_SPEED:
         raise ValueError(f"platen_speed: {v:g} m/s is faster than a quasi-static test takes (at most "
                          f"{MAX_PLATEN_SPEED:g} m/s; the defaults are 0.025 and 0.05); smsdem takes SI units "
                          f"({v:g} mm/s is {v * 1e-3:g} m/s)")
-    return v, stop_fraction, max_strain
+    return v
 
 
 def uniaxial_compression(
@@ -259,6 +264,7 @@ class BrazilianResult(SavedToFolder):
             "particles": len(self.specimen),
             "porosity": self.specimen.porosity,
             "diameter_m": self.diameter,
+            "seed": self.specimen.seed,
             "platen_speed_m_per_s": self.platen_speed,
             "jaw_ratio": self.jaw_ratio,
             "peak_force_n_per_m": float(self.force.max()),
@@ -303,7 +309,7 @@ def brazilian(
     jaw_ratio = None if jaw_ratio is None else check.positive("jaw_ratio", jaw_ratio, "-")
     if jaw_ratio is not None and not jaw_ratio > 1.0:
         raise ValueError(f"jaw_ratio: the jaws must be wider than the disk, a radius ratio > 1, got {jaw_ratio}")
-    spec = _specimen(rock, specimen, lambda rock: Specimen.disk(_size("diameter", diameter), rock, seed=seed))
+    spec = _specimen(rock, specimen, lambda rock: Specimen.disk(specimen_size("diameter", diameter), rock, seed=seed))
     sim = spec.simulation(damping=LAB_DAMPING)
     x, r = spec.positions, spec.radii
     bottom, top, gap0 = _platens(sim, x, r, speed) if jaw_ratio is None else add_jaws(sim, x, r, speed, jaw_ratio)
@@ -371,7 +377,7 @@ class BiaxialResult(SavedToFolder):
         return {
             "test": "biaxial",
             "rock": self.specimen.rock.name,
-            **_dimensions(self.specimen),
+            **_packing(self.specimen),
             "particles": len(self.specimen),
             "porosity": self.specimen.porosity,
             "platen_speed_m_per_s": self.platen_speed,

@@ -60,10 +60,9 @@ class SavedToFolder:
         return save(self, out, overwrite=overwrite, figures=figures)
 
 
-def save(result, out, *, overwrite: bool = False, figures: bool = True, **summary) -> Path:
+def save(result, out, *, overwrite: bool = False, figures: bool = True) -> Path:
     """Write `result`'s folder into `out` (a folder holding an earlier run is refused unless
-    `overwrite`, which removes that run's files first); `summary` adds entries to summary.json
-    (the CLI its packing's seed). Returns the folder's Path."""
+    `overwrite`, which removes that run's files first). Returns the folder's Path."""
     from . import _validate as check
     from .lab_figures import save_lab_figures
 
@@ -76,7 +75,7 @@ def save(result, out, *, overwrite: bool = False, figures: bool = True, **summar
     for name, log in crack_logs(result).items():
         columns = crack_columns(log)
         write_csv(out / name, list(columns), list(columns.values()))
-    write_json(out / "summary.json", {**result.summary(), **summary})
+    write_json(out / "summary.json", result.summary())
     if figures:
         save_lab_figures(result, out / "figures")
     return out

@@ -252,14 +252,24 @@ class Rock:
         set_(self, "macro", _LabValues.of(self))
 
     def to_dict(self) -> dict:
-        """The rock's fields, its laws' as tables of theirs: what `save` writes and `from_dict` reads."""
-        return {**asdict(self), "macro": dict(self.macro)}
+        """The rock's fields, its laws' as tables of theirs, and the micro parameters its lab values
+        were measured with (`MEASURED_WITH`): what `save` writes and `from_dict` reads."""
+        out = {**asdict(self), "macro": dict(self.macro)}
+        if self.macro:
+            out[MEASURED_WITH] = asdict(self, dict_factory=lambda kv: {k: v for k, v in kv if k not in ("name", "macro")})
+        return out
 
     @classmethod
     def from_dict(cls, values: Mapping, source: str = "rock") -> Rock:
         """A rock from a mapping of its fields (SI numbers or text with units), `contact` and
-        `bond` mappings of their laws' fields; unknown keys are refused, naming them and `source`."""
+        `bond` mappings of their laws' fields; unknown keys are refused, naming them and `source`.
+        Lab values (macro) measured with other micro parameters than the rock's (a file edited
+        since it was saved) are dropped with a warning, as `dataclasses.replace` drops them."""
         values = dict(values)
+        measured = values.pop(MEASURED_WITH, None)
+        if isinstance(measured, Mapping) and isinstance(values.get("macro"), Mapping) and values["macro"]:
+            values["macro"] = _LabValues(values["macro"])
+            values["macro"].micro = _micro(cls.from_dict({"name": "", **measured}, f"{source}: {MEASURED_WITH}"))
         for key, law in (("", cls), ("contact.", LinearContact), ("bond.", ParallelBond)):
             given = values if not key else values.get(key[:-1])
             if key and not isinstance(given, Mapping):
@@ -273,7 +283,10 @@ class Rock:
                        and f.default_factory is MISSING]
             if missing:
                 raise ValueError(f"{source}: no {', '.join(key + k for k in missing)} given")
-        return cls(**{**values, "contact": LinearContact(**values["contact"]), "bond": ParallelBond(**values["bond"])})
+        try:
+            return cls(**{**values, "contact": LinearContact(**values["contact"]), "bond": ParallelBond(**values["bond"])})
+        except (TypeError, ValueError) as e:  # a field's own check, named where it was read
+            raise ValueError(f"{source}: {e}") from None
 
     @classmethod
     def load(cls, path) -> Rock:
@@ -282,7 +295,7 @@ class Rock:
         path = Path(path)
         try:
             with open(path, "rb") as f:
-                values = tomllib.load(f) if path.suffix == ".toml" else json.load(f)
+                values = tomllib.load(f) if path.suffix.lower() == ".toml" else json.load(f)
         except (OSError, ValueError) as e:  # unreadable, or not TOML / JSON
             raise ValueError(f"rock: cannot read the rock file {path} ({e})") from None
         if not isinstance(values, Mapping):
@@ -290,11 +303,22 @@ class Rock:
         return cls.from_dict({"name": path.stem, **values}, source=str(path))
 
     def save(self, path) -> Path:
-        """Write the rock as JSON (`Rock.load` and `--rock FILE` read it): its micro parameters and
-        what it achieved in the lab tests (macro)."""
+        """Write the rock as JSON to `path` (a .json file; `Rock.load` and `--rock FILE` read it):
+        its micro parameters and what it achieved in the lab tests (macro)."""
         path = Path(path)
+        if path.suffix.lower() != ".json":
+            raise ValueError(f"path: a rock is saved as JSON, to a .json file, got {path}")
         path.write_text(json.dumps(self.to_dict(), indent=2) + "\n")
         return path
+
+
+#: The key of a rock file's micro parameters that its lab values were measured with.
+MEASURED_WITH = "macro_measured_with"
+
+
+def _micro(rock: Rock) -> dict:
+    """A rock's micro parameters: every field but its name and lab values."""
+    return {f.name: getattr(rock, f.name) for f in fields(rock) if f.name not in ("name", "macro")}
 
 
 class _LabValues(dict):
@@ -308,7 +332,7 @@ class _LabValues(dict):
     def of(cls, rock: Rock) -> _LabValues:
         """`rock.macro` tied to `rock`'s micro parameters; empty, with a warning, where it was
         measured with others. A plain dict is taken as the rock's own."""
-        micro = {f.name: getattr(rock, f.name) for f in fields(rock) if f.name not in ("name", "macro")}
+        micro = _micro(rock)
         if rock.macro is None:
             values = {}
         elif isinstance(rock.macro, Mapping):
@@ -424,7 +448,7 @@ def rock_named(rock) -> Rock:
         return ROCKS[rock]
     if isinstance(rock, Mapping):
         return Rock.from_dict(rock)
-    if isinstance(rock, (str, Path)) and Path(rock).suffix in (".json", ".toml"):
+    if isinstance(rock, (str, Path)) and Path(rock).suffix.lower() in (".json", ".toml"):
         if not Path(rock).is_file():
             raise ValueError(f"rock: no rock file {rock}")
         return Rock.load(rock)

@@ -230,10 +230,13 @@ class Result:
         return analysis.specific_energy(self.tool_work, self.removed_area)
 
     def specific_energy_groove(self) -> float:
-        """The tool's work over the groove it swept, its depth times the cut distance, J/m^3: a
-        cutting head's specific energy, which chips broken off below the groove (a first touch
-        that cracked the block) do not dilute, as they dilute the paper's."""
-        return analysis.specific_energy(self.tool_work, self.case.get("depth_m", 0.0) * self.cut_distance)
+        """The tool's work over the groove it swept, its depth times its advance inside the block
+        (the cut distance less the start's clearance), J/m^3: a cutting head's specific energy,
+        which chips broken off below the groove (a first touch that cracked the block) do not
+        dilute, as they dilute the paper's."""
+        depth = self.case.get("depth_m", 0.0)
+        clearance = self.case.get("engage_distance_m", depth) - depth  # the tip starts this far from the block
+        return analysis.specific_energy(self.tool_work, depth * max(self.cut_distance - clearance, 0.0))
 
     @property
     def positions(self) -> np.ndarray:

@@ -234,7 +234,8 @@ class Specimen:
 
     Attributes: positions (n, 2) m, radii (n,) m, soft (n,) bool, bond_pairs (m, 2), outline (k, 2) m
     (the container it was packed in), porosity (2D, dimensionless), locked_in_stress (mean normal
-    stress held by the contacts as packed, with the rock's contact stiffness, Pa).
+    stress held by the contacts as packed, with the rock's contact stiffness, Pa), seed (the
+    packing's; None where it was built from arrays).
     """
 
     rock: Rock
@@ -245,6 +246,7 @@ class Specimen:
     outline: np.ndarray
     porosity: float
     locked_in_stress: float
+    seed: int | None = None
 
     @classmethod
     def rectangle(cls, width: float, height: float, rock: Rock | str, seed: int = 0, **packing) -> "Specimen":
@@ -288,6 +290,7 @@ class Specimen:
             outline=outline,
             porosity=1.0 - float(np.pi * (r**2).sum() / area),
             locked_in_stress=_mean_contact_stress(x, r, rock.contact.modulus, area),
+            seed=int(seed),
         )
 
     def __len__(self) -> int:

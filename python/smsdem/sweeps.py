@@ -26,7 +26,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .case import CASE_FILE, Case, finished, same_value
+from .case import CASE_FILE, Case, beside, finished, same_value
 from .errors import DivergenceError, show_warning
 from .io import write_json
 
@@ -43,7 +43,7 @@ def case_name(case: Case) -> str:
     -w400mm and -h240mm (the block's width and height), -depth5mm, -tip50deg, -incl40deg, -mu0.3
     (the tool's friction) and -k1e-13 (a permeability, m^2) where the case has its own, and -dry
     without pore fluid."""
-    rock = re.sub(r"[^A-Za-z0-9._-]+", "-", case.rock_name).strip("-")  # an own rock's name may hold anything
+    rock = re.sub(r"[^A-Za-z0-9._-]+", "-", case.rock_name).strip("-.") or "rock"  # an own rock's name may hold anything
     name = (f"{rock}-{case.pressure / 1e6:g}MPa-{case.speed:g}mps-scale{case.scale:g}-"
             f"{case.distance * 1e3:g}mm-seed{case.seed}")
     default = Case.__dataclass_fields__
@@ -60,10 +60,11 @@ def case_name(case: Case) -> str:
     return name + ("-dry" if case.dry else "")
 
 
-def expand(spec: dict) -> dict[str, Case]:
+def expand(spec: dict, folder=None) -> dict[str, Case]:
     """The cases of a sweep file's contents: `base` (fields every case shares), `product` (lists
     of values, every combination a case) and `case` (a list of explicit cases), each case the base
-    updated with its own values."""
+    updated with its own values; a rock file they name is found in `folder` (the sweep file's),
+    as a case file's beside it."""
     unknown = sorted(set(spec) - {"base", "product", "case", "out", "along"})
     if unknown:
         raise ValueError(f"sweep file: unknown keys {', '.join(unknown)} (known: base, product, case, out, along)")
@@ -79,7 +80,8 @@ def expand(spec: dict) -> dict[str, Case]:
     cases = []
     for k, values in enumerate(combos + explicit):
         try:
-            cases.append(Case.from_mapping({**base, **values}))
+            given = {**base, **values}
+            cases.append(Case.from_mapping(given if folder is None else beside(given, Path(folder))))
         except ValueError as e:
             # The case's own message, and which of the file's cases it is.
             which = (f"the product's {', '.join(f'{key} = {v!r}' for key, v in values.items())}" if k < len(combos)

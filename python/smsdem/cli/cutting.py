@@ -253,7 +253,7 @@ def _sweep(args) -> int:
     try:
         with open(args.file, "rb") as f:
             spec = tomllib.load(f)
-        cases = expand(spec)
+        cases = expand(spec, Path(args.file).parent)
     except (OSError, tomllib.TOMLDecodeError, ValueError) as e:
         raise SystemExit(f"smsdem sweep: {args.file}: {e}")
     out = result_folder(args.out or spec.get("out") or Path("runs") / Path(args.file).stem, "--out" if args.out else "out")

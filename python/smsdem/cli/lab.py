@@ -20,7 +20,7 @@ def _lab_ucs(args) -> int:
         progress=not args.quiet,
     )
     s = result.summary()
-    save(result, out, seed=args.seed)
+    save(result, out)
     print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f} "
           f"(between the specimen's gauge bands {s['young_modulus_gauge_pa'] / 1e9:.2f} GPa, {s['poisson_ratio_gauge']:.3f}); "
           f"wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
@@ -43,7 +43,7 @@ def _lab_brazilian(args) -> int:
     out = result_folder(args.out, overwrite=args.overwrite)
     result = brazilian(rock_named(args.rock), diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
-    save(result, out, seed=args.seed)
+    save(result, out)
     print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
 
@@ -56,7 +56,7 @@ def _lab_biaxial(args) -> int:
     result = biaxial(rock_named(args.rock), confining, width=args.width, height=args.height, seed=args.seed,
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
     s = result.summary()
-    save(result, out, seed=args.seed)
+    save(result, out)
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
     fit = ("no Mohr-Coulomb fit" if s["envelope_cohesion_pa"] is None else
            f"envelope c {s['envelope_cohesion_pa'] / 1e6:.2f} MPa, phi {s['friction_angle_deg']:.1f} deg")
