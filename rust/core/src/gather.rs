@@ -4,6 +4,7 @@
 //! ascending pair order, read through a compressed adjacency (CSR), and its wall loads. No atomics,
 //! no scatter races: the sums are bit-identical for any thread count.
 
+use crate::csr::pair_ends;
 use crate::kinematics::PairLoad;
 
 /// For each particle, the pairs it belongs to, as `pair << 1 | side` (side 1 when it is j).
@@ -16,24 +17,7 @@ pub struct Adjacency {
 impl Adjacency {
     /// Adjacency of `n` particles over pairs given by `ends(k) = (i, j)`, by counting sort.
     pub fn build(n: usize, pairs: usize, ends: impl Fn(usize) -> (u32, u32)) -> Self {
-        let mut start = vec![0u32; n + 1];
-        for k in 0..pairs {
-            let (i, j) = ends(k);
-            start[i as usize + 1] += 1;
-            start[j as usize + 1] += 1;
-        }
-        for p in 0..n {
-            start[p + 1] += start[p];
-        }
-        let mut fill = start.clone();
-        let mut entries = vec![0u32; 2 * pairs];
-        for k in 0..pairs {
-            let (i, j) = ends(k);
-            entries[fill[i as usize] as usize] = (k as u32) << 1;
-            fill[i as usize] += 1;
-            entries[fill[j as usize] as usize] = (k as u32) << 1 | 1;
-            fill[j as usize] += 1;
-        }
+        let (start, entries) = pair_ends(n, pairs, ends, |k, side| (k as u32) << 1 | side);
         Adjacency { start, entries }
     }
 

@@ -12,6 +12,7 @@
 pub mod bond;
 pub mod checkpoint;
 pub mod contact;
+pub mod csr;
 pub mod error;
 pub mod fluid;
 pub mod forces;

@@ -4,6 +4,7 @@
 //! weight of each entry for the gradient pass (a separate pass storing a factor per pair was
 //! measured slower).
 
+use crate::csr::pair_ends;
 use crate::neighbor::grid::pairs_within;
 
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -44,23 +45,9 @@ impl KernelPairs {
         let clock = std::time::Instant::now();
         let centres = vec![0.0; x.len()];
         let pairs = pairs_within(x, &centres, 2.0 * self.h + self.skin);
-        // Counting sort of both ends of every pair into per-particle lists, in ascending order.
-        self.start = vec![0; x.len() + 1];
-        for &[i, j] in &pairs {
-            self.start[i as usize + 1] += 1;
-            self.start[j as usize + 1] += 1;
-        }
-        for k in 0..x.len() {
-            self.start[k + 1] += self.start[k];
-        }
-        let mut fill = self.start.clone();
-        self.neighbours = vec![0; 2 * pairs.len()];
-        for &[i, j] in &pairs {
-            for (a, b) in [(i, j), (j, i)] {
-                self.neighbours[fill[a as usize] as usize] = b;
-                fill[a as usize] += 1;
-            }
-        }
+        // Each particle lists the other end of each of its pairs, then in ascending order.
+        let ends = |k: usize| (pairs[k][0], pairs[k][1]);
+        (self.start, self.neighbours) = pair_ends(x.len(), pairs.len(), ends, |k, side| pairs[k][1 - side as usize]);
         for i in 0..x.len() {
             self.neighbours[self.start[i] as usize..self.start[i + 1] as usize].sort_unstable();
         }

@@ -7,6 +7,8 @@
 
 use rayon::prelude::*;
 
+use crate::csr::group_by_key;
+
 /// Particles per parallel work item in neighbour searches.
 const CHUNK: usize = 512;
 
@@ -36,20 +38,9 @@ impl CellGrid {
         }
         let nx = (span[0] / cell_size) as usize + 1;
         let ny = (span[1] / cell_size) as usize + 1;
-        let mut grid = CellGrid { origin: lo, cell_size, nx, ny, cell_start: vec![0; nx * ny + 1], members: Vec::new() };
+        let mut grid = CellGrid { origin: lo, cell_size, nx, ny, cell_start: Vec::new(), members: Vec::new() };
         let cells: Vec<u32> = positions.par_iter().map(|x| grid.cell_index(*x) as u32).collect();
-        for &c in &cells {
-            grid.cell_start[c as usize + 1] += 1;
-        }
-        for c in 0..nx * ny {
-            grid.cell_start[c + 1] += grid.cell_start[c];
-        }
-        let mut fill = grid.cell_start.clone();
-        grid.members = vec![0; positions.len()];
-        for (k, &c) in cells.iter().enumerate() {
-            grid.members[fill[c as usize] as usize] = k as u32;
-            fill[c as usize] += 1;
-        }
+        (grid.cell_start, grid.members) = group_by_key(nx * ny, || cells.iter().enumerate().map(|(k, &c)| (c, k as u32)));
         grid
     }
 
