@@ -72,3 +72,16 @@ def test_specimens_list_their_particles_in_spatial_order():
     assert np.abs(i - j).mean() < 0.05 * len(spec)
     order = sd.specimen.spatial_order(spec.positions, 0.003)
     assert sorted(order) == list(range(len(spec)))
+
+
+def test_the_packing_shows_its_stage_when_asked_and_packs_the_same(capsys):
+    quiet = sd.Specimen.rectangle(0.012, 0.006, "black", seed=3)
+    capsys.readouterr()
+    shown = sd.Specimen.rectangle(0.012, 0.006, "black", seed=3, progress=True)
+    out = capsys.readouterr().out
+    np.testing.assert_array_equal(shown.positions, quiet.positions)
+    # Not a terminal: the first line and the last, then the line ended.
+    assert out.startswith("packing ") and " disks: growing them, stage 1 of 8\n" in out
+    assert out.endswith(" disks: relieving their overlaps   \n")
+    with pytest.raises(ValueError, match=r"^progress: true or false, got 'yes'"):
+        sd.Specimen.rectangle(0.012, 0.006, "black", progress="yes")

@@ -251,12 +251,12 @@ class Case:
             values = {**tomllib.load(f), **overrides}
         return cls.from_mapping(beside(values, Path(path).parent) if "rock" not in overrides else values)
 
-    def specimen(self):
-        """The block this case cuts, packed and bonded (smsdem.Specimen; seconds to minutes)."""
+    def specimen(self, progress: bool = False):
+        """The block this case cuts, packed and bonded (smsdem.Specimen; seconds to minutes;
+        `progress` shows the packing's stage)."""
         from .specimen import Specimen
 
-        return Specimen.rectangle(*self.block, self.material, seed=self.seed,
-                                  threads=self.threads)
+        return Specimen.rectangle(*self.block, self.material, seed=self.seed, threads=self.threads, progress=progress)
 
     def fluid(self):
         """The pore water of the case: None when dry, else SEAWATER with the case's permeability."""
@@ -305,7 +305,7 @@ class Case:
             sim = Simulation.load_checkpoint(checkpoint)
             sim._engine.set_threads(self.threads)  # this machine's count: the numbers do not depend on it
         if sim is None:
-            specimen = self.specimen()
+            specimen = self.specimen(progress=progress)
             try:
                 sim = Simulation(specimen, self.cutter(), fluid=self.fluid(), ambient_pressure=self.pressure,
                                  snapshot_interval=self.snapshot_interval, threads=self.threads, backend=self.backend)

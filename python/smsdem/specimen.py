@@ -8,6 +8,7 @@ import numpy as np
 
 from . import _validate as check
 from .materials import Rock, rock_named
+from .progress import StatusLine
 
 
 def hexagonal_lattice(cols: int, rows: int, radius: float) -> np.ndarray:
@@ -65,6 +66,7 @@ def pack_polygon(
     steps_per_stage: int = 2000,
     max_overlap: float = 1e-4,
     threads: int | None = None,
+    progress: bool = False,
 ) -> tuple[np.ndarray, np.ndarray]:
     """A dense random packing of disks inside the convex polygon `outline` ((k, 2) m,
     counter-clockwise), by radius expansion (PFC's material genesis).
@@ -75,7 +77,8 @@ def pack_polygon(
     local damping after each. Where that over-fills it, all radii then shrink by a common factor
     until the mean overlap of touching pairs is below `max_overlap` (a fraction of the sum of their
     radii), so that little stress is locked in; the porosity rises by about twice that shrinkage.
-    Returns (positions (n, 2) m, radii (n,) m). Seeded and reproducible.
+    Returns (positions (n, 2) m, radii (n,) m). Seeded and reproducible. `progress` shows which
+    stage it is in (a minute's packing at the paper's block).
     """
     outline = check.points("outline", outline)
     lo, hi = check.positive("r_min", r_min, "m"), check.positive("r_max", r_max, "m")
@@ -90,6 +93,7 @@ def pack_polygon(
     steps_per_stage = check.whole("steps_per_stage", steps_per_stage)
     seed = check.whole("seed", seed, minimum=0)
     max_overlap = check.positive("max_overlap", max_overlap, "-")
+    line = StatusLine() if check.flag("progress", progress) else None
     mean_area = np.pi * (hi**3 - lo**3) / (3 * (hi - lo)) if hi > lo else np.pi * lo**2
     n = int(round(phi * _polygon_area(outline) / mean_area))
     if n > MAX_PACKED:
@@ -103,9 +107,16 @@ def pack_polygon(
         x = np.vstack([x, trial[_inside(outline, trial, hi)]])
     x = x[:n]
     # One stage grows the disks to full size at once (linspace's one point would be its start).
-    for scale in np.linspace(0.4, 1.0, stages) if stages > 1 else [1.0]:
+    for k, scale in enumerate(np.linspace(0.4, 1.0, stages) if stages > 1 else [1.0]):
+        if line is not None:
+            line.show(f"packing {n:,} disks: growing them, stage {k + 1} of {stages}")
         x = _relax(x, radii * scale, outline, steps_per_stage, threads)
-    return _relieve_overlap(x, radii, outline, max_overlap, steps_per_stage, threads)
+    if line is not None:
+        line.show(f"packing {n:,} disks: relieving their overlaps   ")
+    packed = _relieve_overlap(x, radii, outline, max_overlap, steps_per_stage, threads)
+    if line is not None:
+        line.end()
+    return packed
 
 
 def _relax(x: np.ndarray, r: np.ndarray, outline: np.ndarray, steps: int, threads: int | None) -> np.ndarray:
@@ -253,7 +264,7 @@ class Specimen:
         """A `width` x `height` rectangle (m), lower-left corner at the origin, of `rock` (a Rock,
         a name in smsdem.materials.ROCKS or a rock file: materials.rock_named), packed with `seed` (a whole number: the same seed, the
         same specimen; the lab tests' default too, where smsdem.Case and `smsdem cut` take 1).
-        `packing` goes to `pack_polygon` (porosity=, stages=, ...)."""
+        `packing` goes to `pack_polygon` (porosity=, stages=, progress=, ...)."""
         rock = rock_named(rock)
         width, height = _fits("width", width, rock), _fits("height", height, rock)
         return cls.pack(rectangle_outline(width, height), rock, seed, **packing)
