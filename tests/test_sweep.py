@@ -74,6 +74,14 @@ def test_a_failing_case_is_retried_recorded_and_stops_nothing_and_a_rerun_skips_
     assert (tmp_path / "good-0" / "summary.json").stat().st_mtime_ns == stamp
     assert rows["bad"]["attempts"] == 1 and again.failed == ["bad"], "the failed case is tried again"
     assert rows["good-10"]["mean_force_n_per_m"] == first.rows[2]["mean_force_n_per_m"]
+    # The tables as the README reads them, with pandas.
+    import pandas as pd
+
+    table = pd.read_csv(tmp_path / "sweep.csv")
+    assert list(table["case"]) == list(again.dataframe()["case"]) == [r["case"] for r in again.rows]
+    assert table.set_index("case").loc["good-10", "mean_force_n_per_m"] == pytest.approx(rows["good-10"]["mean_force_n_per_m"])
+    history = pd.read_csv(tmp_path / "good-0" / "force_history.csv")
+    assert list(history.columns) == ["time_s", "distance_m", "fx_n_per_m", "fy_n_per_m", "engaged", "peak"] and len(history) > 0
 
 
 def test_a_case_that_fails_by_chance_is_retried_and_one_that_would_fail_again_is_not(tmp_path, monkeypatch):
