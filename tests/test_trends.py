@@ -71,6 +71,21 @@ def test_the_trend_figures_draw_the_spread_over_seeds_as_error_bars():
     assert [seg[1][1] - seg[0][1] for seg in se.containers[0].lines[2][0].get_segments()] == pytest.approx([1.0] * 4)
 
 
+def test_the_specific_energy_per_groove_is_drawn_dashed_beside_the_paper_s_where_the_rows_carry_it():
+    rows = sweep_rows()
+    ax = trends.specific_energy_figure(rows).axes[0]
+    assert len(ax.get_lines()) == 2, "summaries from before the groove's: the paper's SE alone"
+    for row in rows:
+        row["specific_energy_groove_j_per_m3"] = 10 * row["specific_energy_j_per_m3"]
+    fig = trends.specific_energy_figure(rows)
+    lines = fig.axes[0].get_lines()
+    assert [line.get_linestyle() for line in lines] == ["-", "--", "-", "--"]
+    assert lines[1].get_color() == lines[0].get_color() and list(lines[1].get_ydata()) == pytest.approx([30, 35, 40, 50])
+    labels = [t.get_text() for t in (fig.legends or [fig.axes[0].get_legend()])[0].get_texts()]
+    assert labels == ["black, per chip area", "black, per groove (depth x advance)", "white, per chip area",
+                      "white, per groove (depth x advance)"]
+
+
 def test_zero_shear_cracks_give_nan_ratio(tmp_path):
     ax = trends.crack_ratio_figure(sweep_rows(zero_shear=True)).axes[0]
     black = ax.get_lines()[0].get_ydata()

@@ -62,7 +62,8 @@ _SHOWN = {"pressure": ("MPa", MPA), "depth": ("mm", 1e3), "distance": ("mm", 1e3
           "permeability": ("m^2", 1.0)}
 
 #: The summary values averaged over packing seeds in the trend figures and the paper's report.
-AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "cracks_tensile", "cracks_shear",
+AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "specific_energy_groove_j_per_m3",
+            "cracks_tensile", "cracks_shear",
             "tensile_shear_ratio", "fragments", "fragments_of_one_grain", "fragment_area_d50_m2",
             "theory_nishimatsu_n_per_m", "theory_evans_n_per_m")
 
@@ -253,13 +254,17 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
 
 
 def specific_energy_figure(rows, x: Axis = PRESSURE) -> Figure:
-    """Specific energy (MJ/m^3) against `x`, one line per rock (paper Fig. 19), with error bars of
-    one standard deviation over the packing seeds where the rows carry them."""
+    """Specific energy (MJ/m^3) against `x`, one line per rock (paper Fig. 19: the work per chip
+    area) and, dashed in its colour, per the groove's area (where the rows carry it), with error
+    bars of one standard deviation over the packing seeds where the rows carry them."""
     fig, ax = _axes("Specific energy", "specific energy (MJ/m$^3$)", x)
-    key = "specific_energy_j_per_m3"
+    key, groove = "specific_energy_j_per_m3", "specific_energy_groove_j_per_m3"
     for rock, rs in _by_line(rows, x).items():
-        ax.errorbar(_column(rs, x.key, x.scale), _column(rs, key, MPA), yerr=_spread(rs, key, MPA), fmt="o-", capsize=3,
-                    label=rock)
+        line = ax.errorbar(_column(rs, x.key, x.scale), _column(rs, key, MPA), yerr=_spread(rs, key, MPA), fmt="o-",
+                           capsize=3, label=f"{rock}, per chip area")
+        if any(r.get(groove) is not None for r in rs):  # a summary saved before it was added has none
+            ax.errorbar(_column(rs, x.key, x.scale), _column(rs, groove, MPA), yerr=_spread(rs, groove, MPA), fmt="s--",
+                        capsize=3, color=line[0].get_color(), label=f"{rock}, per groove (depth x advance)")
     _legend(fig, ax)
     return fig
 
