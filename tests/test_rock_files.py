@@ -53,6 +53,14 @@ def test_a_rock_file_in_toml_takes_units_and_the_laws_as_tables(tmp_path):
     assert rock.r_min == sd.BLACK.r_min and rock.macro == {}, "what it leaves out takes a Rock's defaults"
     (tmp_path / "bare.toml").write_text(MINE.replace('name = "mine (a 45 MPa sulfide)"\n', ""))
     assert sd.Rock.load(tmp_path / "bare.toml").name == "bare", "unnamed, it is named by its file"
+    # Its lab values, as a lab reports them, give the cutting theory of a case of it.
+    (tmp_path / "measured.toml").write_text(MINE + '[macro]\ncohesion_pa = "12MPa"\nfriction_angle_deg = 35\n'
+                                                   'tensile_strength_pa = "4.5MPa"\n')
+    measured = sd.Rock.load(tmp_path / "measured.toml")
+    assert dict(measured.macro) == {"cohesion_pa": 12e6, "friction_angle_deg": 35.0, "tensile_strength_pa": 4.5e6}
+    from smsdem import theory
+
+    assert theory.for_cut(measured.macro, 3e-3, 15.0, 0.5) is not None and theory.for_cut(rock.macro, 3e-3, 15.0, 0.5) is None
 
 
 @pytest.mark.parametrize("text, message", [

@@ -100,6 +100,9 @@ def test_a_modulus_in_gpa_by_mistake_gets_a_hint():
     (lambda c: dataclasses.replace(sd.BLACK, r_min=0.5, r_max=0.75),
      r"^r_min: 0\.5 m is no grain's radius \(at most 0\.1 m taken\); smsdem takes SI units \(0\.5 mm is 0\.0005 m\)$"),
     (lambda c: sd.Cutter.wedge(depth=2.25), r"^cutter\.depth: 2\.25 m is no cutting depth .*\(2\.25 mm is 0\.00225 m\)$"),
+    # A review's rock file: 0.3 for 0.3 mm bonded every grain to every other (29,403 bonds for 243).
+    (lambda c: dataclasses.replace(sd.BLACK, bond_gap=0.3, macro={}),
+     r"^bond_gap: 0\.3 m is more than a grain's diameter \(0\.0015 m\); smsdem takes SI units \(0\.3 mm is 0\.0003 m\)$"),
 ])
 def test_input_found_by_the_constructor_properties_is_refused_naming_it(contact, make, message):
     """Each of these once ran (a bool as 1 kg/m^3), hung (a million threads) or raised the wrong error."""

@@ -356,7 +356,8 @@ class Case:
         changed = self.differences(out)
         if changed:
             raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it "
-                             f"was (smsdem cut --resume {out}) or run this case into another folder")
+                             f"was (smsdem cut --resume {out}, or smsdem run with its case file and --resume) or run this case "
+                             "into another folder")
 
     def _flush(self, sim, out: Path) -> None:
         """The checkpoint and the records so far, so a run killed from here on loses nothing more."""

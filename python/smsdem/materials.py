@@ -212,7 +212,7 @@ class Rock:
         Which bonds are soft: "either" (touching a soft particle, physics.md's reading of the paper)
         or "both" (joining two soft particles).
     bond_gap : float
-        Pairs closer than this (surface gap, m) are bonded when a specimen is made.
+        Pairs closer than this (surface gap, m, at most 2 r_max) are bonded when a specimen is made.
     macro : dict or None
         What the rock achieved in the virtual lab tests, for a calibrated preset (else empty; None
         is read as empty): keys
@@ -247,6 +247,10 @@ class Rock:
         set_(self, "soft_fraction", check.in_range("soft_fraction", self.soft_fraction, 0.0, 1.0, "-", hi_open=False))
         set_(self, "soft_factor", check.in_range("soft_factor", self.soft_factor, 0.0, 1.0, "-", lo_open=True, hi_open=False))
         set_(self, "bond_gap", check.non_negative("bond_gap", self.bond_gap, "m"))
+        if self.bond_gap > 2.0 * self.r_max:
+            # Past a grain's diameter a bond joins grains with others between them.
+            raise ValueError(f"bond_gap: {self.bond_gap:g} m is more than a grain's diameter ({2 * self.r_max:g} m); "
+                             f"smsdem takes SI units ({self.bond_gap:g} mm is {self.bond_gap * 1e-3:g} m)")
         if self.soft_rule not in ("either", "both"):
             raise ValueError(f'soft_rule: "either" or "both", got {self.soft_rule!r}')
         set_(self, "macro", _LabValues.of(self))
@@ -336,7 +340,10 @@ class _LabValues(dict):
         if rock.macro is None:
             values = {}
         elif isinstance(rock.macro, Mapping):
-            values = dict(rock.macro)
+            # Text as a file may give it ("34MPa": Pa for *_pa, degrees for *_deg) as numbers; a
+            # number stays as it is (nan or None: not measured, as a calibration may leave phi).
+            unit = lambda k: "Pa" if k.endswith("_pa") else "degrees" if k.endswith("_deg") else "-"  # noqa: E731
+            values = {k: check.number(f"macro.{k}", v, unit(k)) if isinstance(v, str) else v for k, v in rock.macro.items()}
         else:
             raise TypeError(f"macro: a dict of lab values (keys such as ucs_pa), got {type(rock.macro).__name__}")
         measured = getattr(rock.macro, "micro", None) or micro
