@@ -391,3 +391,11 @@ def test_an_unknown_option_gets_its_command_s_usage(argv, command, capsys):
     err = capsys.readouterr().err
     assert e.value.code == 2 and err.startswith(f"usage: {command} [-h] [--rock ROCK]")
     assert err.endswith(f"{command}: error: unrecognized arguments: {' '.join(argv[-2:])}\n")
+
+
+def test_a_sweep_file_s_along_is_refused_naming_the_file_before_any_work(tmp_path):
+    cases = tmp_path / "cases.toml"
+    cases.write_text('along = "deph"\n[base]\nscale = 0.05\n[product]\npressure = [0, 1e6]\n')
+    with pytest.raises(SystemExit, match=rf"^smsdem sweep: {cases}: along: one of pressure, depth, .* got 'deph'$"):
+        main(["sweep", str(cases), "--out", str(tmp_path / "out")])
+    assert not (tmp_path / "out").exists()

@@ -249,11 +249,13 @@ def add_cutting(commands) -> None:
 
 def _sweep(args) -> int:
     from ..sweeps import expand, sweep
+    from ..trends import check_along
 
     try:
         with open(args.file, "rb") as f:
             spec = tomllib.load(f)
         cases = expand(spec, Path(args.file).parent)
+        check_along(spec.get("along"))  # here, to be said with the file's name
     except (OSError, tomllib.TOMLDecodeError, ValueError) as e:
         raise SystemExit(f"smsdem sweep: {args.file}: {e}")
     out = result_folder(args.out or spec.get("out") or Path("runs") / Path(args.file).stem, "--out" if args.out else "out")
