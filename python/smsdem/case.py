@@ -147,7 +147,7 @@ class Case:
             # An own rock is kept whole: case.json holds it, and a resume needs no other file. A
             # preset given as its Rock is named, as it would be in a case file: one case, one folder.
             rock = rock_named(self.rock)
-            set_(self, "rock", next((k for k, r in ROCKS.items() if r == rock and r.name == rock.name), rock))
+            set_(self, "rock", next((k for k, r in ROCKS.items() if r == rock), rock))  # == compares the names too
         for name, unit in _UNITS.items():
             value = getattr(self, name)
             if value is not None:
@@ -372,7 +372,6 @@ class Case:
 
         result.case["request"] = asdict(self)
         return save(result, out, figures=figures, snapshots=figures)  # into its own folder: its case.json stays
-
 
 
 def _changes(before: dict, now: dict, prefix: str = "") -> list[str]:

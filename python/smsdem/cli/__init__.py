@@ -53,7 +53,9 @@ def _glued(argv: list[str]) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args, unknown = parser.parse_known_args(_glued(sys.argv[1:] if argv is None else argv))
+    with warnings.catch_warnings():
+        warnings.showwarning = show_warning  # a rock file read as an option warns as the run does
+        args, unknown = parser.parse_known_args(_glued(sys.argv[1:] if argv is None else argv))
     if unknown:
         # The command's own usage, with its options, not the top level's list of commands.
         _command_parser(parser, args).error(f"unrecognized arguments: {' '.join(unknown)}")

@@ -37,16 +37,15 @@ def result_folder(path, option: str = "--out", *, overwrite: bool | None = None,
     return out
 
 
-def rock_argument(text: str) -> str:
-    """--rock: a preset's name or a rock file's path, refused at once where it is neither (the
-    command resolves it again: materials.rock_named)."""
-    from ..materials import rock_named
+def rock_argument(text: str):
+    """--rock: a preset's name, kept as it is, or a rock file's path, read into its Rock once
+    (materials.rock_named), refused at once where it is neither."""
+    from ..materials import ROCKS, rock_named
 
     try:
-        rock_named(text)
+        return text if text in ROCKS else rock_named(text)
     except ValueError as e:
         raise argparse.ArgumentTypeError(str(e).removeprefix("rock: ")) from None
-    return text
 
 
 def add_overwrite(parser) -> None:

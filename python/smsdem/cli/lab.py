@@ -6,7 +6,6 @@ import argparse
 
 from ..io import write_json as _write_json
 from ..lab_files import save
-from ..materials import rock_named
 from .common import (add_overwrite, add_workers, executor_for, result_folder, rock_argument, si_value, stresses,
                      workers_option)
 
@@ -16,7 +15,7 @@ def _lab_ucs(args) -> int:
 
     out = result_folder(args.out, overwrite=args.overwrite)
     result = uniaxial_compression(
-        rock_named(args.rock), width=args.width, height=args.height, seed=args.seed, **platen_keyword(args.platen_speed),
+        args.rock, width=args.width, height=args.height, seed=args.seed, **platen_keyword(args.platen_speed),
         progress=not args.quiet,
     )
     s = result.summary()
@@ -41,7 +40,7 @@ def _lab_brazilian(args) -> int:
     from ..lab import brazilian, platen_keyword
 
     out = result_folder(args.out, overwrite=args.overwrite)
-    result = brazilian(rock_named(args.rock), diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
+    result = brazilian(args.rock, diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
                        **platen_keyword(args.platen_speed), progress=not args.quiet)
     save(result, out)
     print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
@@ -53,7 +52,7 @@ def _lab_biaxial(args) -> int:
 
     confining = stresses("lab biaxial", args.confining)
     out = result_folder(args.out, overwrite=args.overwrite)
-    result = biaxial(rock_named(args.rock), confining, width=args.width, height=args.height, seed=args.seed,
+    result = biaxial(args.rock, confining, width=args.width, height=args.height, seed=args.seed,
                      **platen_keyword(args.platen_speed), progress=not args.quiet)
     s = result.summary()
     save(result, out)
@@ -78,7 +77,7 @@ def _calibrate(args) -> int:
         raise SystemExit(f"smsdem calibrate: --disks: at least 1, got {args.disks}")
     out = result_folder(args.out, overwrite=args.overwrite)
     with executor_for("calibrate", args.scheduler, workers_option(args, "calibrate")) as executor:
-        result = calibrate(rock_named(args.start), targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
+        result = calibrate(args.start, targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
                            specimens=args.specimens, disks=args.disks, confining=confining, width=args.width,
                            height=args.height, diameter=args.diameter, record=out / "trials.jsonl",
                            progress=not args.quiet, executor=executor)
