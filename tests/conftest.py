@@ -51,3 +51,18 @@ def lattice_block(cols=30, rows=12, radius=R, jitter=0.0, seed=0):
     x = sd.hexagonal_lattice(cols, rows, radius)
     r = radius * (1.0 - jitter * np.random.default_rng(seed).random(len(x)))
     return x, r
+
+
+def assert_plain(value, where="summary"):
+    """`value` holds only what json writes as it is read back: dicts, lists, str, bool, None and
+    Python ints and finite floats (no numpy scalars, whose repr is np.float64(...), and no NaN,
+    which json writes as a token other JSON readers refuse)."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            assert_plain(v, f"{where}[{k!r}]")
+    elif isinstance(value, list):
+        for k, v in enumerate(value):
+            assert_plain(v, f"{where}[{k}]")
+    else:
+        assert type(value) in (str, bool, int, float, type(None)), f"{where}: {type(value).__name__} {value!r}"
+        assert not isinstance(value, float) or np.isfinite(value), f"{where}: {value!r}"

@@ -11,6 +11,7 @@ import pytest
 
 import smsdem as sd
 from smsdem.cutting import Snapshot
+from conftest import assert_plain
 
 
 @pytest.fixture(scope="module")
@@ -28,6 +29,7 @@ def cut(block):
 def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut, block):
     sim, r = cut
     s = r.summary()
+    assert_plain(s)
     assert s["mean_force_n_per_m"] > 0, "the rock must resist the tool's advance"
     assert s["cracks_tensile"] + s["cracks_shear"] > 0
     # The crack evolution: by the last record, every crack the summary counts, by mode.

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 import smsdem as sd
-from smsdem import gauges, jaws, lab, strength
+from conftest import assert_plain
+from smsdem import gauges, jaws, lab, lab_loading, strength
 
 
 def test_lab_data_formulas():
@@ -33,6 +34,7 @@ def test_mohr_coulomb_fit_recovers_the_papers_black_sample():
     assert fit.cohesion_pa == pytest.approx(c, rel=1e-9)
     assert fit.friction_angle_deg == pytest.approx(32.19, rel=1e-9)
     assert fit.ucs_pa == pytest.approx(33.73e6, rel=1e-3)
+    assert_plain(dataclasses.asdict(fit), "fit")
     # Both samples' Table 2 cohesions are the line of slope phi through their UCS, to four digits.
     assert strength.mohr_coulomb_cohesion(33.73e6, 32.19) == pytest.approx(9.31e6, rel=5e-4)
     assert strength.mohr_coulomb_cohesion(20.57e6, 29.67) == pytest.approx(5.98e6, rel=5e-4)
@@ -67,6 +69,7 @@ def test_uniaxial_compression_rises_peaks_and_fails(compression):
     s = r.summary()
     assert {"ucs_pa", "young_modulus_pa", "poisson_ratio", "young_modulus_gauge_pa", "poisson_ratio_gauge", "cracks_tensile",
             "cracks_shear"} <= set(s)
+    assert_plain(s)
 
 
 def test_the_lateral_strain_is_the_bands_widening_whatever_its_drift_rotation_or_one_grain_doing():
@@ -156,6 +159,7 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     assert r.tensile_strength_pa == pytest.approx(2 * r.force.max() / (math.pi * r.diameter))
     assert r.force[-1] < 0.7 * r.force.max() and r.cracks_tensile[-1] > 0
     assert 0.0122 < r.diameter < 0.0126
+    assert_plain(r.summary())
     assert r == r and r != dataclasses.replace(r) and r.specimen != dataclasses.replace(r.specimen)  # identity, not arrays
     assert repr(r).startswith("BrazilianResult(tensile_strength_pa=") and len(repr(r)) < 200, "its numbers, not its curves"
     subprocess.run(
@@ -225,6 +229,7 @@ def test_calibration_records_every_trial_and_names_what_it_missed(tmp_path):
     record = tmp_path / "trials.jsonl"
     result = calibrate(sd.PAPER_BLACK, targets, trials=3, width=0.0125, height=0.025, diameter=0.0125, seed=1,
                        record=record, progress=False)
+    assert_plain(result.summary())
     lines = [json.loads(line) for line in record.read_text().splitlines()]
     assert [t["trial"] for t in lines] == [0, 1, 2] == [t["trial"] for t in result.trials]
     best = min(lines, key=lambda t: t["worst_relative_error"])
@@ -410,7 +415,7 @@ def test_a_load_drop_with_no_bond_broken_is_settling_not_failure():
     # The load falls below half at the third record with no crack (a particle slipping under a platen),
     # rises past it, and falls again once bonds break: the test stops only at the second drop.
     sim = _ScriptedTest(loads=[1.0, 2.0, 0.8, 3.0, 4.0, 1.5, 9.0], cracks=[0, 0, 0, 0, 2, 5, 5])
-    strain, load, _, tensile, _ = lab._load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False)
+    strain, load, _, tensile, _ = lab_loading.load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False)
     assert list(load) == [1.0, 2.0, 0.8, 3.0, 4.0, 1.5] and load.max() == 4.0 and tensile[-1] == 5
 
 
@@ -424,7 +429,7 @@ def test_a_brazilian_drop_with_bonds_broken_only_under_a_jaw_is_seating_not_the_
     def split(cracks):
         return bool((np.hypot(cracks["x"], cracks["y"]) < 0.25 * 0.025).any())
 
-    strain, load, _, tensile, _ = lab._load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False, split)
+    strain, load, _, tensile, _ = lab_loading.load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False, split)
     assert list(load) == [1.0, 2.0, 0.5, 3.0, 4.0, 1.0] and tensile[-1] == 4
 
 

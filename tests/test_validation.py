@@ -316,7 +316,7 @@ def test_one_confining_stress_is_taken_as_one_not_as_the_characters_of_its_text(
     # Not the loading under test: each test's "curve" peaks at three times its confining stress.
     monkeypatch.setattr(lab, "_biaxial_one", lambda spec, s, *a: lab.BiaxialCurve(*[np.zeros(2)] * 7)._replace(
         axial_stress=np.array([0.0, 3 * s])))
-    monkeypatch.setattr(lab, "_specimen", lambda *a: None)
+    monkeypatch.setattr(lab, "specimen_for", lambda *a: None)
     assert lab.biaxial(sd.BLACK, confining="2MPa").confining_pa == [2e6]
     assert lab.biaxial(sd.BLACK, confining=5e6).peak_stress_pa == [15e6]
     with pytest.raises(ValueError, match=r"^confining: 2 Pa is implausibly small for a confining stress"):

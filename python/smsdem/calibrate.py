@@ -36,7 +36,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .lab import biaxial, brazilian, checked_platen_speed, platen_keyword, specimen_size, uniaxial_compression
+from .io import json_ready
+from .lab import biaxial, brazilian, uniaxial_compression
+from .lab_loading import checked_platen_speed, platen_keyword, specimen_size
 from .strength import mohr_coulomb_cohesion, mohr_coulomb_fit
 from .materials import Rock, rock_named
 from .progress import StatusLine
@@ -151,8 +153,9 @@ class Calibration:
     setup: dict = field(default_factory=dict)
 
     def summary(self) -> dict:
+        """The calibration's numbers as `smsdem calibrate` writes them to summary.json, JSON-ready."""
         r = self.rock
-        return {
+        return json_ready({
             "rock": r.name,
             "contact_modulus_pa": r.contact.modulus,
             "bond_modulus_pa": r.bond.modulus,
@@ -165,7 +168,7 @@ class Calibration:
             "best_trial": self.best_trial,
             "message": self.message,
             **self.setup,
-        }
+        })
 
 
 def _compression(rock: Rock, specimen: Specimen, platen_speed: float | None) -> dict:

@@ -49,6 +49,22 @@ def write_json(path: Path, data: dict) -> None:
     tmp.replace(path)
 
 
+def json_ready(v):
+    """A JSON-ready copy of `v`: numpy scalars and arrays as Python numbers and lists, NaN and
+    infinities as None (JSON has neither), in dicts, lists and tuples too."""
+    if isinstance(v, dict):
+        return {k: json_ready(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return [json_ready(x) for x in v]
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v) if np.isfinite(v) else None
+    if isinstance(v, np.integer):
+        return int(v)
+    return v
+
+
 def _json_text(data: dict) -> str:
     return json.dumps(data, indent=2) + "\n"
 

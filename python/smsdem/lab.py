@@ -16,18 +16,13 @@ import numpy as np
 
 from . import _validate as check
 from . import gauges
-from .materials import Rock, rock_named
-from .progress import StatusLine
 from .jaws import add_jaws, box_centre
+from .io import json_ready
 from .lab_files import SavedToFolder
+from .lab_loading import check_loading, load_to_failure, packing_extent, platens, rectangle_packer, specimen_for, specimen_size
+from .materials import Rock
 from .specimen import LAB_DAMPING, Specimen
 from .strength import MohrCoulomb, brazilian_tensile_strength, mohr_coulomb_fit
-
-
-def _packing(specimen: Specimen) -> dict:
-    """The width and height (m) of the rectangle a specimen was packed in, and its packing's seed."""
-    width, height = (specimen.outline.max(axis=0) - specimen.outline.min(axis=0)).tolist()
-    return {"width_m": width, "height_m": height, "seed": specimen.seed}
 
 
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
@@ -63,10 +58,10 @@ class CompressionResult(SavedToFolder):
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab ucs` writes them to summary.json."""
-        return {
+        return json_ready({
             "test": "uniaxial compression",
             "rock": self.specimen.rock.name,
-            **_packing(self.specimen),
+            **packing_extent(self.specimen),
             "particles": len(self.specimen),
             "porosity": self.specimen.porosity,
             "platen_speed_m_per_s": self.platen_speed,
@@ -77,107 +72,7 @@ class CompressionResult(SavedToFolder):
             "poisson_ratio_gauge": self.poisson_ratio_gauge,
             "cracks_tensile": int(self.cracks_tensile[-1]) if len(self.cracks_tensile) else 0,
             "cracks_shear": int(self.cracks_shear[-1]) if len(self.cracks_shear) else 0,
-        }
-
-
-def _platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
-    """Two frictionless horizontal platens touching the specimen's bottom and top, closing at `speed`
-    (m/s, both together). Returns (bottom, top, initial gap in m)."""
-    bottom_y, top_y = (x[:, 1] - r).min(), (x[:, 1] + r).max()
-    span = x[:, 0].max() - x[:, 0].min()
-    left, right = x[:, 0].min() - span, x[:, 0].max() + span
-    bottom = sim.add_wall([[left, bottom_y], [right, bottom_y]], velocity=(0.0, 0.5 * speed), friction=0.0)
-    top = sim.add_wall([[left, top_y], [right, top_y]], velocity=(0.0, -0.5 * speed), friction=0.0)
-    return bottom, top, top_y - bottom_y
-
-
-def _load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: float, progress: bool,
-                     is_failure=None, unit: str = "Pa"):
-    """Steps `chunk` steps at a time; `measure()` gives (strain, load in `unit`, extra) after each. Stops when
-    the load has fallen below `stop_fraction` of its peak with bonds broken, or the strain reached
-    `max_strain`: a drop before any bond breaks is particles settling under a platen (a slowly
-    loaded disk does it), not failure. With `is_failure`, a drop counts only where
-    `is_failure(cracks)` says the bonds broken since the peak (Simulation.cracks rows) are the
-    specimen's failure, not a local one. Returns the records as arrays: strain, load, extra,
-    cumulative tensile and shear cracks."""
-    rows, peak, cracks_at_peak = [], 0.0, 0
-    line = StatusLine() if progress else None
-    while True:
-        sim.step(chunk)
-        strain, load, extra = measure()
-        cracks = sim.cracks
-        count = len(cracks["mode"])
-        tensile = int((cracks["mode"] == "tensile").sum())
-        rows.append((strain, load, extra, tensile, count - tensile))
-        if load > peak:
-            peak, cracks_at_peak = load, count
-        if line is not None:
-            line.show(f"strain {strain:.2e}  load {load:10.4g} {unit}  peak {peak:10.4g} {unit}  cracks {count}")
-        dropped = count > 0 and load < stop_fraction * peak
-        if dropped and (is_failure is None or is_failure(cracks[cracks_at_peak:])) or strain >= max_strain:
-            break
-    if line is not None:
-        line.end()
-    return [np.array(column) for column in zip(*rows)]
-
-
-def platen_keyword(platen_speed: float | None) -> dict:
-    """`platen_speed` (m/s) as a keyword for a test, or none when None: the test's own default."""
-    return {} if platen_speed is None else {"platen_speed": platen_speed}
-
-
-#: The fastest platens the quasi-static tests take, m/s: 40 times the uniaxial and Brazilian
-#: defaults and 20 times the biaxial's. At the defaults halving the speed moves the strengths by
-#: under 1 % (benchmarks/rates.py); nothing shows the tests measure the rock's strength much faster,
-#: and 25 typed for 25 mm/s is the likelier mistake.
-MAX_PLATEN_SPEED = 1.0
-
-#: The largest lab specimen packed, m: the paper's are 25-50 mm, and the rocks' disks fill some
-#: 700,000 disks per square metre (hours of packing); above it a length is almost surely in mm given as m.
-MAX_SPECIMEN_SIZE = 1.0
-
-
-def _specimen(rock: Rock | str, specimen: Specimen | None, pack) -> Specimen:
-    """The specimen a test loads: `specimen` if given, which must be of `rock`, else `pack(rock)`."""
-    rock = rock_named(rock)
-    if specimen is None:
-        return pack(rock)
-    if specimen.rock != rock:
-        raise ValueError(f"specimen: packed and bonded as {specimen.rock.name!r}, but the test is of {rock.name!r}; "
-                         f"dataclasses.replace(specimen, rock=rock) tests its packing with this rock's micro parameters")
-    return specimen
-
-
-def specimen_size(name: str, value: float) -> float:
-    """A lab specimen's dimension, m: positive and at most MAX_SPECIMEN_SIZE."""
-    v = check.positive(name, value, "m")
-    if v > MAX_SPECIMEN_SIZE:
-        raise ValueError(f"{name}: {v:g} m for a lab specimen, at most {MAX_SPECIMEN_SIZE:g} m (the paper's are 25 x 50 mm "
-                         f"and a 25 mm disk): is a length in mm given as m? ({v:g} mm is {v * 1e-3:g} m)")
-    return v
-
-
-def _rectangle(width: float, height: float, seed: int):
-    """What `_specimen` packs when no specimen is given: a `width` x `height` (m) rectangle."""
-    return lambda rock: Specimen.rectangle(specimen_size("width", width), specimen_size("height", height), rock, seed=seed)
-
-
-def _check_loading(platen_speed: float, stop_fraction: float, max_strain: float, records: int) -> tuple[float, float, float]:
-    """The platen speed (m/s), stop fraction and largest strain of a test, checked."""
-    check.whole("records", records, what=" (curve points per 1 % of strain)")
-    stop_fraction = check.in_range("stop_fraction", stop_fraction, 0.0, 1.0, "-")
-    max_strain = check.positive("max_strain", max_strain, "-")
-    return checked_platen_speed(platen_speed), stop_fraction, max_strain
-
-
-def checked_platen_speed(platen_speed) -> float:
-    """A platen speed, m/s: positive and at most MAX_PLATEN_SPEED."""
-    v = check.positive("platen_speed", platen_speed, "m/s")
-    if v > MAX_PLATEN_SPEED:
-        raise ValueError(f"platen_speed: {v:g} m/s is faster than a quasi-static test takes (at most "
-                         f"{MAX_PLATEN_SPEED:g} m/s; the defaults are 0.025 and 0.05); smsdem takes SI units "
-                         f"({v:g} mm/s is {v * 1e-3:g} m/s)")
-    return v
+        })
 
 
 def uniaxial_compression(
@@ -200,11 +95,11 @@ def uniaxial_compression(
     `records` sets the expected number of curve points up to a strain of 1 %. A packed `specimen`
     of `rock` is loaded instead of packing one (then `width`, `height` and `seed` are not used).
     `progress` shows a status line (strain, stress, peak, cracks) as it loads."""
-    speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
-    spec = _specimen(rock, specimen, _rectangle(width, height, seed))
+    speed, stop_fraction, max_strain = check_loading(platen_speed, stop_fraction, max_strain, records)
+    spec = specimen_for(rock, specimen, rectangle_packer(width, height, seed))
     x0, r = spec.positions, spec.radii
     sim = spec.simulation(damping=LAB_DAMPING)
-    bottom, top, gap0 = _platens(sim, x0, r, speed)
+    bottom, top, gap0 = platens(sim, x0, r, speed)
     y_mid, band = (x0[:, 1] - r).min() + 0.5 * gap0, 0.25 * gap0
     w0 = gauges.width_at_mid_height(x0, r, y_mid, band)
     gauge = gauges.gauge_bands(x0, y_mid, 0.25 * gap0, spec.rock.r_max)
@@ -217,7 +112,7 @@ def uniaxial_compression(
         return strain, stress, (gauges.lateral_strain(x, x0, middle), gauges.gauge_strain(x, x0, gauge))
 
     chunk = max(1, round(0.01 * gap0 / speed / records / sim.dt))
-    strain, stress, extra, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    strain, stress, extra, tensile, shear = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
     lateral, gauged = extra.T
     peak = float(stress.max())
     half = int(np.argmax(stress >= 0.5 * peak))
@@ -258,7 +153,7 @@ class BrazilianResult(SavedToFolder):
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab brazilian` writes them to summary.json."""
-        return {
+        return json_ready({
             "test": "Brazilian",
             "rock": self.specimen.rock.name,
             "particles": len(self.specimen),
@@ -271,7 +166,7 @@ class BrazilianResult(SavedToFolder):
             "tensile_strength_pa": self.tensile_strength_pa,
             "cracks_tensile": int(self.cracks_tensile[-1]),
             "cracks_shear": int(self.cracks_shear[-1]),
-        }
+        })
 
 
 def brazilian(
@@ -305,14 +200,14 @@ def brazilian(
     the paper's Eq. 2 with the peak force per metre, 2 F / (pi D). A packed `specimen` of `rock`
     is split instead of packing one (then `diameter` and `seed` are not used). `progress` shows a
     status line (the closure over the diameter, force, peak, cracks) as it loads."""
-    speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
+    speed, stop_fraction, max_strain = check_loading(platen_speed, stop_fraction, max_strain, records)
     jaw_ratio = None if jaw_ratio is None else check.positive("jaw_ratio", jaw_ratio, "-")
     if jaw_ratio is not None and not jaw_ratio > 1.0:
         raise ValueError(f"jaw_ratio: the jaws must be wider than the disk, a radius ratio > 1, got {jaw_ratio}")
-    spec = _specimen(rock, specimen, lambda rock: Specimen.disk(specimen_size("diameter", diameter), rock, seed=seed))
+    spec = specimen_for(rock, specimen, lambda rock: Specimen.disk(specimen_size("diameter", diameter), rock, seed=seed))
     sim = spec.simulation(damping=LAB_DAMPING)
     x, r = spec.positions, spec.radii
-    bottom, top, gap0 = _platens(sim, x, r, speed) if jaw_ratio is None else add_jaws(sim, x, r, speed, jaw_ratio)
+    bottom, top, gap0 = platens(sim, x, r, speed) if jaw_ratio is None else add_jaws(sim, x, r, speed, jaw_ratio)
 
     def measure():
         closure = bottom.displacement[1] - top.displacement[1]
@@ -324,7 +219,7 @@ def brazilian(
     def split(cracks) -> bool:
         return bool((np.hypot(cracks["x"] - centre[0], cracks["y"] - centre[1]) < 0.25 * gap0).any())
 
-    _, force, closure, tensile, shear = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress, split, "N/m")
+    _, force, closure, tensile, shear = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress, split, "N/m")
     return BrazilianResult(
         closure=closure,
         force=force,
@@ -374,10 +269,10 @@ class BiaxialResult(SavedToFolder):
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab biaxial` writes them to summary.json."""
-        return {
+        return json_ready({
             "test": "biaxial",
             "rock": self.specimen.rock.name,
-            **_packing(self.specimen),
+            **packing_extent(self.specimen),
             "particles": len(self.specimen),
             "porosity": self.specimen.porosity,
             "platen_speed_m_per_s": self.platen_speed,
@@ -391,7 +286,7 @@ class BiaxialResult(SavedToFolder):
             "envelope_cohesion_pa": None if self.fit is None else self.fit.cohesion_pa,
             "envelope_ucs_pa": None if self.fit is None else self.fit.ucs_pa,
             "friction_angle_deg": None if self.fit is None else self.fit.friction_angle_deg,
-        }
+        })
 
 
 class _Servo:
@@ -459,7 +354,7 @@ def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: flo
         closed = walls["bottom"].displacement[1] - walls["top"].displacement[1] - closed0
         return closed / h0, axial, lateral
 
-    loaded = _load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    loaded = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
     return BiaxialCurve(*loaded, lateral_strain=np.array(widened), cracks=sim.cracks)
 
 
@@ -485,11 +380,11 @@ def biaxial(
     every record: `records` per 1 % of strain. A packed `specimen` of `rock` is loaded instead of
     packing one (then `width`, `height` and `seed` are not used). `progress` shows a status line
     (strain, stress, peak, cracks) as each test loads."""
-    speed, stop_fraction, max_strain = _check_loading(platen_speed, stop_fraction, max_strain, records)
+    speed, stop_fraction, max_strain = check_loading(platen_speed, stop_fraction, max_strain, records)
     confining = check.confining_stresses(confining)
     if not confining:
         raise ValueError("confining: give at least one confining stress (Pa)")
-    spec = _specimen(rock, specimen, _rectangle(width, height, seed))
+    spec = specimen_for(rock, specimen, rectangle_packer(width, height, seed))
     curves = [_biaxial_one(spec, s, speed, stop_fraction, max_strain, records, progress) for s in confining]
     peaks = [float(c.axial_stress.max()) for c in curves]
     try:

@@ -11,6 +11,7 @@ import numpy as np
 from . import _validate as check
 from . import analysis
 from .cutting import Snapshot
+from .io import json_ready
 from .records import crack_columns
 
 
@@ -273,8 +274,8 @@ class Result:
             "fragment_area_largest_m2": float(areas[0]) if len(areas) else None,
             "cut_distance_m": self.cut_distance,
         }
-        out = {k: _json(v) for k, v in numbers.items()}
-        out.update({k: _json(v) for k, v in self.run.items()})
+        out = json_ready(numbers)
+        out.update(json_ready(self.run))
         out["warnings"] = self.warnings()
         out["case"] = self.case
         return out
@@ -319,13 +320,3 @@ class Result:
 
         return io.load(directory)
 
-
-def _json(v):
-    """A JSON-ready copy of `v`: numpy scalars as Python numbers, NaN as None."""
-    if isinstance(v, dict):
-        return {k: _json(x) for k, x in v.items()}
-    if isinstance(v, (float, np.floating)):
-        return None if not np.isfinite(v) else float(v)
-    if isinstance(v, np.integer):
-        return int(v)
-    return v

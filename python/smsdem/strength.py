@@ -49,8 +49,8 @@ def mohr_coulomb_fit(sigma3, sigma1) -> MohrCoulomb:
         raise ValueError("sigma3, sigma1: need at least two tests at different confining stresses, one peak each (Pa)")
     if not (np.isfinite(s3).all() and np.isfinite(s1).all()):
         raise ValueError("sigma3, sigma1: every stress must be a finite number (Pa)")
-    q, ucs = np.polyfit(s3, s1, 1)
+    q, ucs = (float(v) for v in np.polyfit(s3, s1, 1))  # Python floats: a summary prints and writes them
     if q <= 1.0:
         raise ValueError(f"sigma1: the peaks rise with confinement at a slope of {q:.3f} <= 1: no friction angle fits")
     phi = math.degrees(math.asin((q - 1.0) / (q + 1.0)))
-    return MohrCoulomb(mohr_coulomb_cohesion(ucs, phi), phi, float(ucs), float(q))
+    return MohrCoulomb(mohr_coulomb_cohesion(ucs, phi), phi, ucs, q)

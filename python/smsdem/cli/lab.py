@@ -11,7 +11,8 @@ from .common import (add_overwrite, add_workers, executor_for, result_folder, ro
 
 
 def _lab_ucs(args) -> int:
-    from ..lab import platen_keyword, uniaxial_compression
+    from ..lab import uniaxial_compression
+    from ..lab_loading import platen_keyword
 
     out = result_folder(args.out, overwrite=args.overwrite)
     result = uniaxial_compression(
@@ -37,7 +38,8 @@ def _jaw_ratio(text: str) -> float | None:
 
 
 def _lab_brazilian(args) -> int:
-    from ..lab import brazilian, platen_keyword
+    from ..lab import brazilian
+    from ..lab_loading import platen_keyword
 
     out = result_folder(args.out, overwrite=args.overwrite)
     result = brazilian(args.rock, diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
@@ -48,7 +50,8 @@ def _lab_brazilian(args) -> int:
 
 
 def _lab_biaxial(args) -> int:
-    from ..lab import biaxial, platen_keyword
+    from ..lab import biaxial
+    from ..lab_loading import platen_keyword
 
     confining = stresses("lab biaxial", args.confining)
     out = result_folder(args.out, overwrite=args.overwrite)

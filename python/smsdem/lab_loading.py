@@ -1,0 +1,118 @@
+"""How the virtual lab tests load a specimen (the tests themselves are in `lab`): rigid platens, the
+loop that loads to failure, the specimen a test is given or packs, and the checks of a test's
+loading inputs, in SI units."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _validate as check
+from .materials import Rock, rock_named
+from .progress import StatusLine
+from .specimen import Specimen
+
+
+def packing_extent(specimen: Specimen) -> dict:
+    """The width and height (m) of the rectangle a specimen was packed in, and its packing's seed."""
+    width, height = (specimen.outline.max(axis=0) - specimen.outline.min(axis=0)).tolist()
+    return {"width_m": width, "height_m": height, "seed": specimen.seed}
+
+
+def platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
+    """Two frictionless horizontal platens touching the specimen's bottom and top, closing at `speed`
+    (m/s, both together). Returns (bottom, top, initial gap in m)."""
+    bottom_y, top_y = (x[:, 1] - r).min(), (x[:, 1] + r).max()
+    span = x[:, 0].max() - x[:, 0].min()
+    left, right = x[:, 0].min() - span, x[:, 0].max() + span
+    bottom = sim.add_wall([[left, bottom_y], [right, bottom_y]], velocity=(0.0, 0.5 * speed), friction=0.0)
+    top = sim.add_wall([[left, top_y], [right, top_y]], velocity=(0.0, -0.5 * speed), friction=0.0)
+    return bottom, top, top_y - bottom_y
+
+
+def load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: float, progress: bool,
+                     is_failure=None, unit: str = "Pa"):
+    """Steps `chunk` steps at a time; `measure()` gives (strain, load in `unit`, extra) after each. Stops when
+    the load has fallen below `stop_fraction` of its peak with bonds broken, or the strain reached
+    `max_strain`: a drop before any bond breaks is particles settling under a platen (a slowly
+    loaded disk does it), not failure. With `is_failure`, a drop counts only where
+    `is_failure(cracks)` says the bonds broken since the peak (Simulation.cracks rows) are the
+    specimen's failure, not a local one. Returns the records as arrays: strain, load, extra,
+    cumulative tensile and shear cracks."""
+    rows, peak, cracks_at_peak = [], 0.0, 0
+    line = StatusLine() if progress else None
+    while True:
+        sim.step(chunk)
+        strain, load, extra = measure()
+        cracks = sim.cracks
+        count = len(cracks["mode"])
+        tensile = int((cracks["mode"] == "tensile").sum())
+        rows.append((strain, load, extra, tensile, count - tensile))
+        if load > peak:
+            peak, cracks_at_peak = load, count
+        if line is not None:
+            line.show(f"strain {strain:.2e}  load {load:10.4g} {unit}  peak {peak:10.4g} {unit}  cracks {count}")
+        dropped = count > 0 and load < stop_fraction * peak
+        if dropped and (is_failure is None or is_failure(cracks[cracks_at_peak:])) or strain >= max_strain:
+            break
+    if line is not None:
+        line.end()
+    return [np.array(column) for column in zip(*rows)]
+
+
+def platen_keyword(platen_speed: float | None) -> dict:
+    """`platen_speed` (m/s) as a keyword for a test, or none when None: the test's own default."""
+    return {} if platen_speed is None else {"platen_speed": platen_speed}
+
+
+#: The fastest platens the quasi-static tests take, m/s: 40 times the uniaxial and Brazilian
+#: defaults and 20 times the biaxial's. At the defaults halving the speed moves the strengths by
+#: under 1 % (benchmarks/rates.py); nothing shows the tests measure the rock's strength much faster,
+#: and 25 typed for 25 mm/s is the likelier mistake.
+MAX_PLATEN_SPEED = 1.0
+
+#: The largest lab specimen packed, m: the paper's are 25-50 mm, and the rocks' disks fill some
+#: 700,000 disks per square metre (hours of packing); above it a length is almost surely in mm given as m.
+MAX_SPECIMEN_SIZE = 1.0
+
+
+def specimen_for(rock: Rock | str, specimen: Specimen | None, pack) -> Specimen:
+    """The specimen a test loads: `specimen` if given, which must be of `rock`, else `pack(rock)`."""
+    rock = rock_named(rock)
+    if specimen is None:
+        return pack(rock)
+    if specimen.rock != rock:
+        raise ValueError(f"specimen: packed and bonded as {specimen.rock.name!r}, but the test is of {rock.name!r}; "
+                         f"dataclasses.replace(specimen, rock=rock) tests its packing with this rock's micro parameters")
+    return specimen
+
+
+def specimen_size(name: str, value: float) -> float:
+    """A lab specimen's dimension, m: positive and at most MAX_SPECIMEN_SIZE."""
+    v = check.positive(name, value, "m")
+    if v > MAX_SPECIMEN_SIZE:
+        raise ValueError(f"{name}: {v:g} m for a lab specimen, at most {MAX_SPECIMEN_SIZE:g} m (the paper's are 25 x 50 mm "
+                         f"and a 25 mm disk): is a length in mm given as m? ({v:g} mm is {v * 1e-3:g} m)")
+    return v
+
+
+def rectangle_packer(width: float, height: float, seed: int):
+    """What `specimen_for` packs when no specimen is given: a `width` x `height` (m) rectangle."""
+    return lambda rock: Specimen.rectangle(specimen_size("width", width), specimen_size("height", height), rock, seed=seed)
+
+
+def check_loading(platen_speed: float, stop_fraction: float, max_strain: float, records: int) -> tuple[float, float, float]:
+    """The platen speed (m/s), stop fraction and largest strain of a test, checked."""
+    check.whole("records", records, what=" (curve points per 1 % of strain)")
+    stop_fraction = check.in_range("stop_fraction", stop_fraction, 0.0, 1.0, "-")
+    max_strain = check.positive("max_strain", max_strain, "-")
+    return checked_platen_speed(platen_speed), stop_fraction, max_strain
+
+
+def checked_platen_speed(platen_speed) -> float:
+    """A platen speed, m/s: positive and at most MAX_PLATEN_SPEED."""
+    v = check.positive("platen_speed", platen_speed, "m/s")
+    if v > MAX_PLATEN_SPEED:
+        raise ValueError(f"platen_speed: {v:g} m/s is faster than a quasi-static test takes (at most "
+                         f"{MAX_PLATEN_SPEED:g} m/s; the defaults are 0.025 and 0.05); smsdem takes SI units "
+                         f"({v:g} mm/s is {v * 1e-3:g} m/s)")
+    return v
