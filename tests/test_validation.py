@@ -30,6 +30,9 @@ def build(contact, **kw):
         (lambda x, r: {"density": 0.0}, "density"),
         (lambda x, r: {"density": -2650.0}, "density"),
         (lambda x, r: {"dt": 1.0}, "dt"),
+        # A step a million times under the critical one: a run of steps past counting (a record
+        # interval overflowed u64).
+        (lambda x, r: {"dt": 1e-14}, "dt: 1.0000e-14 s is under 1e-4 of the critical time step"),
         (lambda x, r: {"damping": 1.0}, "damping"),
         (lambda x, r: {"velocities": np.full((len(r), 2), np.inf)}, "velocities"),
         (lambda x, r: {"fixed": [True]}, "fixed"),

@@ -16,6 +16,9 @@ MIN_TIP_ANGLE = 5.0
 #: 1000 is most often 1000 mm/s given as m/s.
 MAX_CUTTING_SPEED = 100.0
 
+#: The slowest cut taken, m/s: at 0.1 mm/s a 10 mm cut is 100 s of the rock's time, some 1e9 steps.
+MIN_CUTTING_SPEED = 1e-4
+
 
 def wedge_polygon(tip, length: float, rake_angle: float = 15.0, tip_angle: float = 60.0) -> np.ndarray:
     """Vertices (3, 2) m of a wedge cutter moving in +x with its tip at `tip` (m).
@@ -78,6 +81,10 @@ class Cutter:
             raise ValueError(f"cutter.speed: {self.speed:g} m/s is faster than any cutter (at most {MAX_CUTTING_SPEED:g} "
                              f"m/s; the paper's is 1); smsdem takes SI units ({self.speed:g} mm/s is "
                              f"{self.speed * 1e-3:g} m/s)")
+        if self.speed < MIN_CUTTING_SPEED:
+            raise ValueError(f"cutter.speed: {self.speed:g} m/s is slower than a run can cut (at least {MIN_CUTTING_SPEED:g} "
+                             f"m/s: a 10 mm cut at it is 100 s of the rock's time, some 1e9 time steps; the paper's "
+                             f"is 1 m/s)")
         if self.tip_angle < MIN_TIP_ANGLE:
             raise ValueError(f"cutter.tip_angle: {self.tip_angle:g} degrees is thinner than any cutter (at least "
                              f"{MIN_TIP_ANGLE:g}); angles are in degrees, not radians (the paper's wedge: 60)")

@@ -22,6 +22,10 @@ use crate::wall::{Wall, WallCandidate, WallContact};
 /// Fraction of the critical time step used when the user gives none.
 pub const DEFAULT_SAFETY: f64 = 0.8;
 
+/// The smallest fraction of the critical time step a given `dt` may be: below it a run takes over
+/// ten thousand steps where one would do, and its step counts outgrow what a run can take.
+pub const MIN_DT_FRACTION: f64 = 1e-4;
+
 /// Settings of a simulation, all in SI units.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Config {
@@ -247,6 +251,17 @@ impl Simulation {
                             "{dt:.4e} s is above the critical time step {:.4e} s (min sqrt(m/k) over the particles, set by \
                              the density, the radii and the contact and bond stiffnesses): the run would diverge",
                             sim.critical_dt
+                        ),
+                    ));
+                }
+                if dt < MIN_DT_FRACTION * sim.critical_dt {
+                    return Err(Error::invalid(
+                        "dt",
+                        format!(
+                            "{dt:.4e} s is under {MIN_DT_FRACTION:e} of the critical time step {:.4e} s: over ten thousand \
+                             steps where one would do; give at least {:.4e} s",
+                            sim.critical_dt,
+                            MIN_DT_FRACTION * sim.critical_dt
                         ),
                     ));
                 }
