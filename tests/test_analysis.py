@@ -78,6 +78,24 @@ def test_fragments_of_a_hand_built_bond_graph():
     assert f["label"].tolist() == [1] and f["main_body_area"] == pytest.approx(4.25 * np.pi * 1e-6)
 
 
+def test_a_chip_cracked_free_where_it_lies_is_in_place_and_one_pushed_off_is_not():
+    # Main body 0-1 (1 fixed), chip 2-3, single grain 4; labels 1 and 3 are no particle's.
+    labels = np.array([0, 0, 2, 2, 4])
+    radii = np.array([1.0, 1.0, 2.0, 1.0, 1.0]) * 1e-3
+    fixed = np.array([False, True, False, False, False])
+    start = np.column_stack([np.arange(5) * 4e-3, np.zeros(5)])
+    end = start.copy()
+    end[2] += [3e-3, 4e-3]  # 5 mm
+    end[3] += [0.0, 1e-3]
+    end[4] += [0.5e-3, 0.0]  # 0.5 mm, under half the mean radius of 1.2 mm
+    f = analysis.fragments(labels, radii, fixed, end, start)
+    assert f["label"].tolist() == [2, 4], "a label no particle holds is no chip"
+    # The chip's grains moved 5 and 1 mm, weighted by their areas 4:1.
+    assert f["displacement"] == pytest.approx([(4 * 5e-3 + 1e-3) / 5, 0.5e-3])
+    assert f["in_place"].tolist() == [False, True]
+    assert analysis.IN_PLACE_RADII * radii.mean() == pytest.approx(0.6e-3)
+
+
 def test_fragment_labels_refuse_a_pair_outside_the_particles():
     with pytest.raises(ValueError, match="pairs: pair 0"):
         analysis.fragment_labels(2, np.array([[0, 5]]), np.array([True]))

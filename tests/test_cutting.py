@@ -98,6 +98,18 @@ def test_the_main_body_and_chips_partition_the_particles(cut):
     total = np.pi * (r.radii**2).sum()
     assert f["main_body_area"] + f["area"].sum() == pytest.approx(total)
     assert r.removed_area == pytest.approx(f["area"].sum())
+    # Each chip's displacement since the settled state, from the snapshots; those that moved under
+    # half a mean grain radius were cracked free where they lie.
+    start, end = r.snapshots[0].positions, r.snapshots[-1].positions
+    for label, moved in zip(f["label"], f["displacement"]):
+        on = r.snapshots[-1].fragment == label
+        assert moved == pytest.approx(np.average(np.hypot(*(end[on] - start[on]).T), weights=r.radii[on] ** 2))
+    assert np.array_equal(f["in_place"], f["displacement"] < 0.5 * r.radii.mean())
+    assert 0 < f["in_place"].sum() < len(f["label"]), "the tool pushes some chips off, and leaves cracked ones in place"
+    s = r.summary()
+    assert s["fragments_in_place"] == f["in_place"].sum()
+    assert s["fragment_area_in_place_m2"] == pytest.approx(f["area"][f["in_place"]].sum())
+    assert np.array_equal(r.on_chips(), np.isin(r.snapshots[-1].fragment, f["label"]))
 
 
 def test_a_result_folder_round_trips(cut, tmp_path):
@@ -107,8 +119,14 @@ def test_a_result_folder_round_trips(cut, tmp_path):
                  "figures/force_history.png", "figures/chips.png"):
         assert (out / name).is_file(), name
     assert len(list((out / "snapshots").glob("particles_*.vtp"))) == len(r.snapshots)
+    header = (out / "fragments.csv").read_text().splitlines()[0]
+    assert header == "label,particles,area_m2,centroid_x_m,centroid_y_m,displacement_m,in_place"
+    assert repr(r.snapshots[-1]).startswith("<Snapshot at ") and len(repr(r.snapshots[-1])) < 120, "not its arrays"
     back = sd.Result.load(out)
     assert back.summary() == json.loads((out / "summary.json").read_text())
+    # The rock as run, all of it, read back from the file: a preset's micro parameters and lab values.
+    rock = sd.Rock.from_dict(json.loads((out / "summary.json").read_text())["case"]["rock_parameters"])
+    assert rock == sd.BLACK and rock.bond == sd.BLACK.bond and rock.macro == sd.BLACK.macro
     assert back.summary() == r.summary()
     for name in ("time", "distance", "tool_force", "cracks", "radii", "fixed", "bond_pairs"):
         assert np.array_equal(getattr(back, name), getattr(r, name)), name

@@ -5,7 +5,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from smsdem import plot
+from smsdem import analysis, plot
 
 RUN_FIGURES = ["force_history", "cracks", "cumulative_cracks", "fragment_sizes", "pore_pressure",
                "boundary", "chips"]
@@ -54,14 +54,16 @@ def synthetic_result(*, wet=True, n_cracks=(4, 3), chips=True):
         pore_pressure=(20e6 * x[:, 1] / top - 5e6) if wet else None,
         boundary=(x[:, 1] > top - rad) if wet else None,
         fragment=fragment, bond_intact=np.ones(n - 1, dtype=bool), cutter=cutter)
-    return SimpleNamespace(
+    r = SimpleNamespace(
         time=t, distance=d, tool_force=np.column_stack([fx, fy]), peaks=peaks,
         mean_force=float(fx.mean()), mean_peak_force=float(fx[peaks].mean()) if peaks.size else float("nan"),
-        cracks=cr, radii=radii, initial_positions=x.copy(), soft=np.zeros(n, bool), fixed=np.zeros(n, bool),
+        cracks=cr, radii=radii, initial_positions=x.copy(), soft=np.zeros(n, bool), fixed=x[:, 1] == 0.0,
         snapshots=[snap], bond_pairs=np.column_stack([np.arange(n - 1), np.arange(1, n)]),
         fragment_areas=areas, main_body_label=0,
         case={"rock": "black", "ambient_pressure_pa": 20e6, "speed_m_per_s": 0.1, "depth_m": 2e-3,
               "engage_distance_m": 3e-3})
+    r.on_chips = lambda k=-1: analysis.on_chips(r.snapshots[k].fragment, r.fixed)  # as Result's
+    return r
 
 
 def assert_pngs(paths, names):
@@ -169,6 +171,16 @@ def test_pore_pressure_zooms_on_the_tool_tip():
     assert ax.get_ylim() == pytest.approx((tip[1] - half, tip[1] + half))
 
 
+def test_the_state_figures_draw_the_snapshot_asked_for():
+    r = synthetic_result()
+    start = r.snapshots[0]
+    r.snapshots = [SimpleNamespace(**{**vars(start), "distance": 0.0, "fragment": np.zeros_like(start.fragment)}), start]
+    for draw in (plot.pore_pressure, plot.boundary, plot.chips):
+        assert "at 10.0 mm of cut" in draw(r).axes[0].get_title(), draw.__name__
+        assert "at 0.0 mm of cut" in draw(r, snapshot=0).axes[0].get_title(), draw.__name__
+    assert plot.chips(r, snapshot=0).axes[0].get_title().startswith("Chips (0)")
+
+
 def test_chips_colours_main_body_grey():
     r = synthetic_result()
     coll = plot.chips(r).axes[0].collections[0]
@@ -181,7 +193,7 @@ def test_chips_colours_main_body_grey():
 def test_a_torn_stretch_of_the_fixed_base_is_grey_and_not_counted_as_a_chip():
     r = synthetic_result()
     snap = r.snapshots[-1]
-    r.fixed[:] = snap.positions[:, 1] == 0.0  # the bottom row is fixed
+    assert np.array_equal(r.fixed, snap.positions[:, 1] == 0.0), "the bottom row is fixed"
     torn = r.fixed & (snap.positions[:, 0] < 0.005)
     snap.fragment[torn] = 9  # a stretch of it torn from the main body, with no chip's count
     fig = plot.chips(r)

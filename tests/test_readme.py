@@ -1,12 +1,14 @@
-"""The README's Python example runs as written."""
+"""The README's examples run as written, and the citation file names what is installed."""
 
 import re
 from pathlib import Path
 
+import smsdem as sd
 from smsdem.case import Case
 from smsdem.sweeps import TABLE, SweepResult, _row
 
-README = Path(__file__).resolve().parent.parent / "README.md"
+ROOT = Path(__file__).resolve().parent.parent
+README = ROOT / "README.md"
 
 
 def test_readme_python_example_runs(tmp_path, monkeypatch):
@@ -46,3 +48,9 @@ def test_readme_sweep_example_names_columns_the_table_has(tmp_path):
     case = Case(scale=0.05, distance=0.0005, threads=1, backend="cpu")
     row = _row("a", case, "done", 1, None, case.run(tmp_path, progress=False).summary())
     assert {c.strip(' "') for c in columns.split(",")} <= set(row)
+
+
+def test_the_citation_file_names_the_version_installed():
+    text = (ROOT / "CITATION.cff").read_text()
+    assert re.search(r'^version: "([^"]+)"$', text, re.M).group(1) == sd.__version__
+    assert re.search(r"^cff-version: 1\.2\.0$", text, re.M)

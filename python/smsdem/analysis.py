@@ -88,12 +88,22 @@ def on_chips(labels: np.ndarray, fixed: np.ndarray) -> np.ndarray:
     return fixed_per_label(labels, fixed)[np.asarray(labels)] == 0
 
 
-def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, positions: np.ndarray) -> dict:
+#: A chip whose grains moved on average less than this fraction of the packing's mean grain radius
+#: since the cut began is "in place": cracked free but not yet moved off. Elastic motion under the
+#: tool is a tenth of a radius or less (strains of 1e-3 over the block); a pushed chip moves far more.
+IN_PLACE_RADII = 0.5
+
+
+def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, positions: np.ndarray,
+              start: np.ndarray | None = None) -> dict:
     """The chips of a fragment labelling: every component holding no fixed particle.
 
     Returns main_body_label (the component with the most fixed particles), main_body_area (m^2, the
     disks of every component holding a fixed particle), and per chip: label, particles, area (m^2,
-    the sum of its disks' areas) and centroid (m, area-weighted), largest first.
+    the sum of its disks' areas) and centroid (m, area-weighted), largest first. With `start`, the
+    particles' positions when the cut began ((N, 2) m), also each chip's displacement (m, the
+    area-weighted mean of its grains' distances from there) and in_place (it moved less than
+    IN_PLACE_RADII of the mean grain radius: cracks cut it free where it lies).
     """
     labels = np.asarray(labels)
     area = np.pi * np.asarray(radii) ** 2
@@ -102,9 +112,9 @@ def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, position
     held = fixed_per_label(labels, fixed)
     cx = np.bincount(labels, weights=area * positions[:, 0])
     cy = np.bincount(labels, weights=area * positions[:, 1])
-    chip = np.flatnonzero(held == 0)
+    chip = np.flatnonzero((held == 0) & (count > 0))  # a label no particle has is no chip
     chip = chip[np.argsort(-areas[chip], kind="stable")]
-    return {
+    out = {
         "main_body_label": int(np.argmax(held)) if held.any() else -1,
         "main_body_area": float(areas[held > 0].sum()),
         "label": chip,
@@ -112,6 +122,11 @@ def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, position
         "area": areas[chip],
         "centroid": np.column_stack([cx[chip] / areas[chip], cy[chip] / areas[chip]]),
     }
+    if start is not None:
+        moved = np.hypot(*(np.asarray(positions) - np.asarray(start)).T)
+        out["displacement"] = np.bincount(labels, weights=area * moved)[chip] / areas[chip]
+        out["in_place"] = out["displacement"] < IN_PLACE_RADII * float(np.mean(radii))
+    return out
 
 
 def area_median(areas: np.ndarray) -> float:

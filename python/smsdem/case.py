@@ -106,7 +106,9 @@ class Case:
     seed : int
         Packing seed.
     dry : bool
-        Leave out the pore fluid (the DEM alone).
+        Leave out the pore fluid (the DEM alone). The paper's 0 MPa case is pressure 0 with its
+        pore water (the default): a compressed pore's pressure still rises, and dilation can suck
+        it down only to the cavitation floor, about -0.1 MPa gauge (physics.md section 2).
     permeability : float or str, optional
         Intrinsic permeability of the rock, m^2 (or "100mD"); default SEAWATER's, the paper's
         1e-15. It sets how fast the pore pressure drains, D = M k / mu: at the paper's the cut zone

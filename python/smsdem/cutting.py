@@ -38,8 +38,17 @@ FIXED_LAYER = 2.0
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
 class Snapshot:
     """The state at one instant: time (s), distance cut (m), positions (N, 2) m, velocities
-    (N, 2) m/s, pore_pressure (N,) Pa gauge and boundary (N,) bool (None when dry), fragment
-    (N,) int labels, bond_intact (m,) bool, cutter (k, 2) m vertices."""
+    (N, 2) m/s, pore_pressure (N,) Pa gauge (above the atmosphere's: a grain at rest is at the
+    ambient water pressure, Result.case["ambient_pressure_pa"], which its excess is measured
+    from) and boundary (N,) bool (None when dry), fragment (N,) int labels (numbered afresh in
+    each snapshot; Result.on_chips(k) says which particles are on chips), bond_intact (m,) bool,
+    cutter (k, 2) m vertices."""
+
+    def __repr__(self) -> str:
+        # The arrays would fill a notebook's page.
+        wet = "dry" if self.pore_pressure is None else "wet"
+        return (f"<Snapshot at {self.time:.6g} s, {self.distance * 1e3:.3g} mm cut: {len(self.positions)} particles, "
+                f"{int(self.bond_intact.sum())} intact bonds, {wet}>")
 
     time: float
     distance: float
@@ -98,6 +107,9 @@ class CuttingCase:
                              f"({self.max_distance:.4g} m): no record would be written")
         self.description = {
             "rock": specimen.rock.name,
+            # All of the rock as run, a rock file's table (Rock.from_dict reads it): a preset's name
+            # alone would not say which micro parameters a later version's preset replaced.
+            "rock_parameters": specimen.rock.to_dict(),
             "ambient_pressure_pa": check.number("ambient_pressure", ambient_pressure, "Pa"),
             "width_m": float(np.ptp(outline[:, 0])),
             "height_m": float(np.ptp(outline[:, 1])),

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import analysis, vtk
+from . import vtk
 from .cutting import Snapshot
 
 #: What a run writes into its result folder. Each writes one of the first four before anything else
@@ -160,7 +160,7 @@ def _save_snapshots(result, out: Path) -> None:
         # The arrays' names carry their units, as the CSV columns' do; each file its time and cut.
         when = {"TimeValue": s.time, "distance_m": s.distance}
         fields_ = {"velocity_m_per_s": s.velocities, "fragment": s.fragment,
-                   "chip": analysis.on_chips(s.fragment, result.fixed), "soft": result.soft, "fixed": result.fixed}
+                   "chip": result.on_chips(k), "soft": result.soft, "fixed": result.fixed}
         if s.pore_pressure is not None:
             fields_.update(pore_pressure_pa=s.pore_pressure, boundary=s.boundary)
         names = [f"particles_{k:04d}.vtp", f"bonds_{k:04d}.vtp", f"cracks_{k:04d}.vtp", f"cutter_{k:04d}.vtp"]

@@ -268,10 +268,11 @@ def fragment_sizes(r, bins: int = 20, *, ax=None) -> Figure:
     return fig
 
 
-def pore_pressure(r, depths: float = 6.0, *, ax=None) -> Figure:
-    """Particles near the cutter tip coloured by gauge pore pressure (MPa), in a window ``depths``
-    cutting depths wide around the tip, with a colorbar (paper Fig. 10). Needs a wet run."""
-    snap = r.snapshots[-1]
+def pore_pressure(r, depths: float = 6.0, *, snapshot: int = -1, ax=None) -> Figure:
+    """Particles near the cutter tip coloured by gauge pore pressure (MPa; the ambient's at rest),
+    in a window ``depths`` cutting depths wide around the tip, with a colorbar (paper Fig. 10), in
+    the ``snapshot``-th of ``r.snapshots`` (the last by default). Needs a wet run."""
+    snap = r.snapshots[snapshot]
     if snap.pore_pressure is None:
         raise ValueError("pore_pressure: the run was dry (snapshot.pore_pressure is None)")
     fig, ax = _figure((7.0, 6.0), ax=ax)
@@ -287,9 +288,10 @@ def pore_pressure(r, depths: float = 6.0, *, ax=None) -> Figure:
     return fig
 
 
-def boundary(r, *, ax=None) -> Figure:
-    """Particles with the fluid-boundary ones highlighted (paper Fig. 8). Needs ``snapshot.boundary``."""
-    snap = r.snapshots[-1]
+def boundary(r, *, snapshot: int = -1, ax=None) -> Figure:
+    """Particles with the fluid-boundary ones highlighted (paper Fig. 8), in the ``snapshot``-th of
+    ``r.snapshots`` (the last by default). Needs a wet run."""
+    snap = r.snapshots[snapshot]
     if snap.boundary is None:
         raise ValueError("boundary: the snapshot has no boundary flags (dry run)")
     fig, ax = _figure((8.0, 5.0), ax=ax)
@@ -302,15 +304,15 @@ def boundary(r, *, ax=None) -> Figure:
     return fig
 
 
-def chips(r, *, ax=None) -> Figure:
+def chips(r, *, snapshot: int = -1, ax=None) -> Figure:
     """Particles coloured by fragment: the main body light grey, each chip its own qualitative colour
-    (paper Fig. 17). Labels are the final snapshot's ``fragment``; as in the run's chip count, a
-    piece holding a fixed particle (a stretch of the fixed base torn from the rest) is no chip."""
+    (paper Fig. 17), in the ``snapshot``-th of ``r.snapshots`` (the last by default). As in the
+    run's chip count, a piece holding a fixed particle (a stretch of the fixed base torn from the
+    rest) is no chip."""
     fig, ax = _figure((8.0, 5.0), ax=ax)
-    snap = r.snapshots[-1]
+    snap = r.snapshots[snapshot]
     labels = np.asarray(snap.fragment)
-    held = np.unique(labels[np.asarray(r.fixed, dtype=bool)])
-    chip = (labels != r.main_body_label) & ~np.isin(labels, held)
+    chip = r.on_chips(snapshot)
     _, rank = np.unique(labels[chip], return_inverse=True)
     palette = np.concatenate([_TAB20[0::2], _TAB20[1::2]])  # strong colours first, then the pale ones
     colours = np.tile(to_rgba(GREY)[:3], (len(labels), 1))

@@ -22,7 +22,9 @@ class Result:
     Attributes
     ----------
     case : dict
-        The case: rock, ambient_pressure_pa, width_m, height_m, depth_m, speed_m_per_s, angles,
+        The case: rock (its name), rock_parameters (all of the rock as run, the table of a rock
+        file: `Rock.from_dict(result.case["rock_parameters"])` is the rock, micro parameters and
+        lab values), ambient_pressure_pa, width_m, height_m, depth_m, speed_m_per_s, angles,
         engage_distance_m (cut distance from which the cut counts as engaged),
         cutting_theory_n_per_m (Nishimatsu's and Evans's peak force, N/m, for this tool in the dry
         rock, from its lab values; None for a rock without them), ...
@@ -60,8 +62,8 @@ class Result:
     _fragments: dict = field(init=False, repr=False)
 
     def __post_init__(self):
-        last = self.snapshots[-1]
-        self._fragments = analysis.fragments(last.fragment, self.radii, self.fixed, last.positions)
+        first, last = self.snapshots[0], self.snapshots[-1]
+        self._fragments = analysis.fragments(last.fragment, self.radii, self.fixed, last.positions, first.positions)
 
     def __repr__(self) -> str:
         # The arrays would fill a notebook's page; the numbers the run is read for instead.
@@ -193,13 +195,22 @@ class Result:
 
     def fragments(self) -> dict:
         """The chips at the end (analysis.fragments): main_body_label, main_body_area, and per chip
-        label, particles, area (m^2) and centroid (m), largest first."""
+        label, particles, area (m^2), centroid (m), displacement (m, since the state after settling)
+        and in_place (cracked free but not moved off), largest first."""
         return self._fragments
 
     @property
     def main_body_label(self) -> int:
-        """Fragment label of the block the chips came off (the particles' `Snapshot.fragment`)."""
+        """Fragment label of the block the chips came off, at the end (the particles' last
+        `Snapshot.fragment`; an earlier snapshot numbers its fragments otherwise, and
+        `on_chips(k)` gives its chips). Where cracks cut the fixed edges apart, the main body is
+        every fragment holding a fixed particle, and this the one holding the most."""
         return self._fragments["main_body_label"]
+
+    def on_chips(self, snapshot: int = -1) -> np.ndarray:
+        """Per particle, whether it is on a chip (a fragment holding no fixed particle) in the
+        `snapshot`-th snapshot (the last by default), (N,) bool: ParaView's chip flag."""
+        return analysis.on_chips(self.snapshots[snapshot].fragment, self.fixed)
 
     @property
     def fragment_areas(self) -> np.ndarray:
@@ -270,6 +281,9 @@ class Result:
             "fragment_area_median_m2": float(np.median(areas)) if len(areas) else None,
             "fragment_area_d50_m2": analysis.area_median(areas),
             "fragments_of_one_grain": int((self._fragments["particles"] == 1).sum()),
+            # Cracked free where they lie, not moved off: the first touch's damage, mostly.
+            "fragments_in_place": int(self._fragments["in_place"].sum()),
+            "fragment_area_in_place_m2": float(areas[self._fragments["in_place"]].sum()),
             "fragment_area_mean_m2": float(areas.mean()) if len(areas) else None,
             "fragment_area_largest_m2": float(areas[0]) if len(areas) else None,
             "cut_distance_m": self.cut_distance,
@@ -284,8 +298,8 @@ class Result:
 
     def tables(self) -> dict[str, dict[str, np.ndarray]]:
         """The CSV tables `save` writes, as columns: {"force_history": {"time_s": ..., ...},
-        "cracks": ..., "fragments": ...}, each named and in the units of its file (engaged and peak
-        are 0/1), so `pandas.DataFrame(result.tables()["cracks"])` is cracks.csv without the file."""
+        "cracks": ..., "fragments": ...}, each named and in the units of its file (engaged, peak
+        and in_place are 0/1), so `pandas.DataFrame(result.tables()["cracks"])` is cracks.csv without the file."""
         # + 0.0: the untouched tool's force is the negated empty sum, -0.0, which a file would print.
         f, c, chips = self.tool_force + 0.0, self.cracks, self.fragments()
         peak = np.zeros(len(self.time), int)
@@ -295,7 +309,8 @@ class Result:
                               "fy_n_per_m": f[:, 1], "engaged": self.engaged.astype(int), "peak": peak},
             "cracks": {**crack_columns(c), "distance_m": self.crack_distance},
             "fragments": {"label": chips["label"], "particles": chips["particles"], "area_m2": chips["area"],
-                          "centroid_x_m": chips["centroid"][:, 0], "centroid_y_m": chips["centroid"][:, 1]},
+                          "centroid_x_m": chips["centroid"][:, 0], "centroid_y_m": chips["centroid"][:, 1],
+                          "displacement_m": chips["displacement"], "in_place": chips["in_place"].astype(int)},
         }
 
     def save(self, directory, *, figures: bool = True, snapshots: bool = True, overwrite: bool = False):

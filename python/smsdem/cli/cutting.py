@@ -195,7 +195,8 @@ def add_cutting(commands) -> None:
     cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 100mD (default the paper's 1e-15 m^2)")
     _add_threads(cut)
     cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
-    cut.add_argument("--dry", action="store_true", help="no pore fluid: the DEM alone, at 0 MPa")
+    cut.add_argument("--dry", action="store_true",
+                     help="no pore fluid: the DEM alone, at 0 MPa (the paper's 0 MPa case is --pressure 0, with its pore water)")
     cut.add_argument("--snapshot-interval", help="simulated time between the VTK snapshots, e.g. 1ms (default the paper's 5ms)")
     _add_folder(cut, "result folder (default runs/cut)",
                 metavar="DIR", help="go on with the run in DIR from its last checkpoint")
