@@ -181,6 +181,18 @@ def test_the_state_figures_draw_the_snapshot_asked_for():
     assert plot.chips(r, snapshot=0).axes[0].get_title().startswith("Chips (0)")
 
 
+def test_particles_draws_one_s_own_values_of_the_snapshot_asked_for():
+    r = synthetic_result()
+    speed = np.hypot(*r.snapshots[-1].velocities.T) + np.arange(len(r.radii))
+    fig = plot.particles(r, speed, label="speed (m/s)", snapshot=-1)
+    coll = fig.axes[0].collections[0]
+    assert np.array_equal(coll.get_array(), speed), "every particle in view, in order"
+    assert fig.axes[1].get_ylabel() == "speed (m/s)" and "at 10.0 mm of cut" in fig.axes[0].get_title()
+    assert len(plot.particles(r).axes) == 1, "grey, without a colorbar"
+    with pytest.raises(ValueError, match=r"^values: one per particle, \(200,\), got the shape \(3,\)"):
+        plot.particles(r, [1.0, 2.0, 3.0])
+
+
 def test_chips_colours_main_body_grey():
     r = synthetic_result()
     coll = plot.chips(r).axes[0].collections[0]

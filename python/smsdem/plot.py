@@ -288,6 +288,25 @@ def pore_pressure(r, depths: float = 6.0, *, snapshot: int = -1, ax=None) -> Fig
     return fig
 
 
+def particles(r, values=None, *, snapshot: int = -1, label: str = "", cmap: str = "viridis", ax=None) -> Figure:
+    """The particles of the ``snapshot``-th of ``r.snapshots`` (the last by default) as true-size
+    disks over the block and the cutter, coloured by ``values`` (one per particle, in any unit,
+    which ``label`` names on the colorbar), or grey without them: the block the run's figures
+    draw, with a quantity of one's own, e.g. the excess pore pressure
+    ``snap.pore_pressure - r.case["ambient_pressure_pa"]``."""
+    snap = r.snapshots[snapshot]
+    fig, ax = _figure((8.0, 5.0), ax=ax)
+    if values is not None:
+        values = np.asarray(values, dtype=float)
+        if values.shape != (len(r.radii),):
+            raise ValueError(f"values: one per particle, ({len(r.radii)},), got the shape {values.shape}")
+    coll = _draw_particles(ax, r, snap, values=values, cmap=cmap, window=_block_window(r, snap))
+    if values is not None:
+        fig.colorbar(coll, ax=ax, label=label, shrink=0.85)
+    ax.set_title(_title(r, label or "Particles", snap))
+    return fig
+
+
 def boundary(r, *, snapshot: int = -1, ax=None) -> Figure:
     """Particles with the fluid-boundary ones highlighted (paper Fig. 8), in the ``snapshot``-th of
     ``r.snapshots`` (the last by default). Needs a wet run."""
