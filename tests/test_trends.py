@@ -90,6 +90,7 @@ def test_zero_shear_cracks_give_nan_ratio(tmp_path):
     ax = trends.crack_ratio_figure(sweep_rows(zero_shear=True)).axes[0]
     black = ax.get_lines()[0].get_ydata()
     assert np.isnan(black[0]) and black[1] == pytest.approx(90 / 15)
+    assert ax.get_legend_handles_labels()[1][0] == "black (no shear crack at 0 MPa)", "the gap named"
     assert len(trends.draw(sweep_rows(zero_shear=True), tmp_path)) == 3
 
 

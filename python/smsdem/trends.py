@@ -203,12 +203,16 @@ def _legend(fig, ax, fontsize=8) -> None:
 
 def crack_ratio_figure(rows, x: Axis = PRESSURE) -> Figure:
     """Tensile/shear crack ratio against `x`, one line per rock (paper Fig. 14). A run with no
-    shear cracks has ratio nan (a gap in the line)."""
+    shear cracks has no ratio: a gap in the line, which its legend entry names ("no shear crack
+    at 0 MPa")."""
     fig, ax = _axes("Tensile / shear crack ratio", "tensile / shear cracks", x)
     for rock, rs in _by_line(rows, x).items():
         t, s = _column(rs, "cracks_tensile"), _column(rs, "cracks_shear")
         ratio = np.divide(t, s, out=np.full_like(t, np.nan), where=s > 0)
-        ax.plot(_column(rs, x.key, x.scale), ratio, "o-", label=rock)
+        p = _column(rs, x.key, x.scale)
+        gaps = [f"{v:g}" for v in p[(s == 0) & np.isfinite(p)]]
+        where = f" (no shear crack at {', '.join(gaps)}{' ' + x.unit if x.unit else ''})" if gaps else ""
+        ax.plot(p, ratio, "o-", label=rock + where)
     _legend(fig, ax)
     return fig
 

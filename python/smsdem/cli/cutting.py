@@ -27,7 +27,8 @@ def _report(result, out, again: str) -> None:
     diffusion = f" ({steps} diffusion steps an update)" if steps > 1 else ""
     print(f"cut {s['cut_distance_m'] * 1e3:.1f} mm{state}: mean force {kn(s['mean_force_n_per_m'])}, mean peak "
           f"{kn(s['mean_peak_force_n_per_m'])} ({s['peaks']} peaks), cracks {s['cracks_tensile']} tensile / "
-          f"{s['cracks_shear']} shear, {s['fragments']} chips; {s['particles']} particles, "
+          f"{s['cracks_shear']} shear, {s['fragments']} chips ({s['fragments_in_place']} cracked free in place); "
+          f"{s['particles']} particles, "
           f"{'dry' if s['backend'] == 'none' else 'fluid on ' + s['backend']}{diffusion}; wrote {out}")
     band = s["case"].get("cutting_theory_n_per_m")
     if band is not None:
