@@ -116,3 +116,13 @@ def test_a_gpu_fault_mid_run_goes_on_on_the_cpu_with_a_warning(block):
         gpu.step(100)
     assert gpu.backend == "cpu" and gpu.steps == cpu.steps
     np.testing.assert_allclose(gpu.pore_pressure, cpu.pore_pressure, rtol=0, atol=1e-9 * AMBIENT)
+
+
+def test_finding_the_adapter_prints_nothing():
+    # Mesa's device-select layer looked for a display and printed "XDG_RUNTIME_DIR is invalid"
+    # twice per process (each case of a sweep) where there is none; smsdem ranks the adapters itself.
+    require_gpu()
+    env = {k: v for k, v in os.environ.items() if k not in ("XDG_RUNTIME_DIR", "NODEVICE_SELECT", "WAYLAND_DISPLAY", "DISPLAY")}
+    done = subprocess.run([sys.executable, "-c", "import smsdem; print(smsdem.backend.adapter()[0])"], env=env,
+                          capture_output=True, text=True, check=True)
+    assert done.stdout.strip() and done.stderr == ""

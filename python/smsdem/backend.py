@@ -32,6 +32,11 @@ def check(backend) -> str:
 def adapter() -> tuple[str, bool]:
     """The adapter the GPU path would use and whether it is a software device; ValueError says why
     there is none."""
+    # Mesa's implicit device-select layer orders the devices for a display, and looking for one
+    # prints "XDG_RUNTIME_DIR is invalid" twice on a machine without (every case of a sweep did).
+    # smsdem ranks the adapters itself (a hardware GPU first), so the layer has nothing to do; the
+    # Vulkan loader skips it under NODEVICE_SELECT=1, read when the process's one instance is made.
+    os.environ.setdefault("NODEVICE_SELECT", "1")
     return _core.gpu_adapter()
 
 
