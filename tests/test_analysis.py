@@ -92,8 +92,7 @@ def test_a_chip_cracked_free_where_it_lies_is_in_place_and_one_pushed_off_is_not
     assert f["label"].tolist() == [2, 4], "a label no particle holds is no chip"
     # The chip's grains moved 5 and 1 mm, weighted by their areas 4:1.
     assert f["displacement"] == pytest.approx([(4 * 5e-3 + 1e-3) / 5, 0.5e-3])
-    assert f["in_place"].tolist() == [False, True]
-    assert analysis.IN_PLACE_RADII * radii.mean() == pytest.approx(0.6e-3)
+    assert f["in_place"].tolist() == [False, True]  # 0.5 mm is under half the mean radius, 1.2 mm
 
 
 def test_fragment_labels_refuse_a_pair_outside_the_particles():

@@ -289,7 +289,7 @@ def test_pressures_and_platen_speeds_without_units_are_refused_before_packing(ar
     (["--inclination", "20"], "smsdem cut: inclination, tip_angle: the clearance face would dip 10.0 degrees"),
     (["--tip-angle", "1.05"], "smsdem cut: tip_angle: 1.05 degrees is thinner than any cutter"),
     (["--speed", "1000"], "smsdem cut: speed: 1000 m/s is faster than any cutter (at most 100 m/s"),
-    (["--speed", "0.00001"], "smsdem cut: speed: 1e-05 m/s is slower than a run can cut (at least 0.0001 m/s"),
+    (["--speed", "0.00001"], "smsdem cut: speed: 1e-05 m/s is slower than smsdem cuts (at least 0.0001 m/s"),
 ])
 def test_a_cutter_that_cannot_cut_the_block_is_refused_before_packing(argv, message, tmp_path, no_packing):
     with pytest.raises(SystemExit) as e:

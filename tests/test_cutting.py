@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import smsdem as sd
+from smsdem import analysis
 from smsdem.cutting import Snapshot
 from conftest import assert_plain
 
@@ -104,7 +105,9 @@ def test_the_main_body_and_chips_partition_the_particles(cut):
     for label, moved in zip(f["label"], f["displacement"]):
         on = r.snapshots[-1].fragment == label
         assert moved == pytest.approx(np.average(np.hypot(*(end[on] - start[on]).T), weights=r.radii[on] ** 2))
-    assert np.array_equal(f["in_place"], f["displacement"] < 0.5 * r.radii.mean())
+    # The main body moves far less than the threshold of in place: what it measures is the chips'.
+    body = ~r.on_chips()
+    assert np.hypot(*(end[body] - start[body]).T).max() < 0.01 * analysis.IN_PLACE_RADII * r.radii.mean()
     assert 0 < f["in_place"].sum() < len(f["label"]), "the tool pushes some chips off, and leaves cracked ones in place"
     s = r.summary()
     assert s["fragments_in_place"] == f["in_place"].sum()
@@ -127,6 +130,7 @@ def test_a_result_folder_round_trips(cut, tmp_path):
     # The rock as run, all of it, read back from the file: a preset's micro parameters and lab values.
     rock = sd.Rock.from_dict(json.loads((out / "summary.json").read_text())["case"]["rock_parameters"])
     assert rock == sd.BLACK and rock.bond == sd.BLACK.bond and rock.macro == sd.BLACK.macro
+    assert back.case["seed"] == 3, "the packing's"
     assert back.summary() == r.summary()
     for name in ("time", "distance", "tool_force", "cracks", "radii", "fixed", "bond_pairs"):
         assert np.array_equal(getattr(back, name), getattr(r, name)), name

@@ -34,7 +34,7 @@ def test_mohr_coulomb_fit_recovers_the_papers_black_sample():
     assert fit.cohesion_pa == pytest.approx(c, rel=1e-9)
     assert fit.friction_angle_deg == pytest.approx(32.19, rel=1e-9)
     assert fit.ucs_pa == pytest.approx(33.73e6, rel=1e-3)
-    assert_plain(dataclasses.asdict(fit), "fit")
+    assert_plain(dataclasses.asdict(fit), "fit")  # polyfit's numpy floats, whose repr is np.float64(...)
     # Both samples' Table 2 cohesions are the line of slope phi through their UCS, to four digits.
     assert strength.mohr_coulomb_cohesion(33.73e6, 32.19) == pytest.approx(9.31e6, rel=5e-4)
     assert strength.mohr_coulomb_cohesion(20.57e6, 29.67) == pytest.approx(5.98e6, rel=5e-4)
@@ -70,6 +70,17 @@ def test_uniaxial_compression_rises_peaks_and_fails(compression):
     assert {"ucs_pa", "young_modulus_pa", "poisson_ratio", "young_modulus_gauge_pa", "poisson_ratio_gauge", "cracks_tensile",
             "cracks_shear"} <= set(s)
     assert_plain(s)
+
+
+def test_a_biaxial_summary_holds_python_numbers(monkeypatch):
+    # Not the loading under test: each test's "curve" peaks at 3 MPa plus four times its confinement,
+    # the envelope's values numpy's polyfit gives.
+    monkeypatch.setattr(lab, "_biaxial_one", lambda spec, s, *a: lab.BiaxialCurve(*[np.zeros(2)] * 7)._replace(
+        axial_stress=np.array([0.0, 3e6 + 4 * s])))
+    spec = sd.Specimen.rectangle(0.006, 0.006, sd.BLACK, seed=1)
+    s = lab.biaxial(sd.BLACK, (2e6, 5e6), specimen=spec).summary()
+    assert_plain(s)
+    assert s["friction_angle_deg"] == pytest.approx(math.degrees(math.asin(3 / 5))) and s["envelope_ucs_pa"] == pytest.approx(3e6)
 
 
 def test_the_lateral_strain_is_the_bands_widening_whatever_its_drift_rotation_or_one_grain_doing():

@@ -189,8 +189,12 @@ def test_particles_draws_one_s_own_values_of_the_snapshot_asked_for():
     assert np.array_equal(coll.get_array(), speed), "every particle in view, in order"
     assert fig.axes[1].get_ylabel() == "speed (m/s)" and "at 10.0 mm of cut" in fig.axes[0].get_title()
     assert len(plot.particles(r).axes) == 1, "grey, without a colorbar"
-    with pytest.raises(ValueError, match=r"^values: one per particle, \(200,\), got the shape \(3,\)"):
+    with pytest.raises(ValueError, match=r"^values: expected shape \(200,\), got \(3,\)"):
         plot.particles(r, [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match=r"^values: expected an array of 200 values"):
+        plot.particles(r, ["fast"] * 200)
+    with pytest.raises(ValueError, match=r"^snapshot: one of the 1 snapshots, 0 to 0 \(or -1 for the last\), got 5"):
+        plot.particles(r, snapshot=5)
 
 
 def test_chips_colours_main_body_grey():

@@ -2,6 +2,7 @@
 stops with the step and particle and keeps what it recorded."""
 
 import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -55,6 +56,14 @@ def test_bad_particle_input_names_the_parameter(contact, change, name):
     x, r = lattice_block(4, 4)
     with pytest.raises(ValueError, match=rf"^{name}\b"):
         build(contact, **change(x, r))
+
+
+def test_the_smallest_time_step_a_refusal_advises_is_taken(contact):
+    with pytest.raises(ValueError) as refused:
+        build(contact, dt=1e-14)
+    least = float(re.search(r"give at least (\S+) s$", str(refused.value)).group(1))
+    assert build(contact, dt=least).dt == least
+    assert least == pytest.approx(1e-4 * build(contact).critical_dt, rel=1e-15)
 
 
 def test_bond_pairs_past_the_particle_count_are_refused(contact, bond):

@@ -38,6 +38,15 @@ def whole(name: str, value, minimum: int = 1, what: str = "") -> int:
     return int(value)
 
 
+def item(name: str, value, items: list, what: str):
+    """items[value], `value` a whole number from -len(items) (Python's negative indices: -1 the
+    last) to len(items) - 1; `what` names the items."""
+    n = len(items)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or not -n <= value < n:
+        raise ValueError(f"{name}: one of the {n} {what}, 0 to {n - 1} (or -1 for the last), got {value!r}")
+    return items[int(value)]
+
+
 def flag(name: str, value) -> bool:
     """A bool (numpy's too). Anything else is refused: bool("false") and bool("no") are True."""
     if not isinstance(value, (bool, np.bool_)):

@@ -89,8 +89,10 @@ def on_chips(labels: np.ndarray, fixed: np.ndarray) -> np.ndarray:
 
 
 #: A chip whose grains moved on average less than this fraction of the packing's mean grain radius
-#: since the cut began is "in place": cracked free but not yet moved off. Elastic motion under the
-#: tool is a tenth of a radius or less (strains of 1e-3 over the block); a pushed chip moves far more.
+#: since the cut began is "in place": cracked free, and shifted in its socket, but not carried off.
+#: The main body moves some 1e-3 radii or less (a review's dry and wet cuts), so every chip has
+#: moved; there is no natural gap in how far (a wet cut had 13 of 31 chips between 0.25 and 1
+#: radius), so the count depends on this choice, and fragments.csv gives each chip's displacement.
 IN_PLACE_RADII = 0.5
 
 
@@ -103,7 +105,8 @@ def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, position
     the sum of its disks' areas) and centroid (m, area-weighted), largest first. With `start`, the
     particles' positions when the cut began ((N, 2) m), also each chip's displacement (m, the
     area-weighted mean of its grains' distances from there) and in_place (it moved less than
-    IN_PLACE_RADII of the mean grain radius: cracks cut it free where it lies).
+    IN_PLACE_RADII of the mean grain radius: cracks cut it free where it lies, and it is still
+    there). Removed area counts these chips as it counts the others.
     """
     labels = np.asarray(labels)
     area = np.pi * np.asarray(radii) ** 2

@@ -351,7 +351,7 @@ def calibrate(
             trial = {"trial": k, **factors, **got, "worst_relative_error": worst}
             history.append(trial)
             if log:
-                log.write(json.dumps(trial) + "\n")
+                log.write(json.dumps(json_ready(trial), allow_nan=False) + "\n")  # a NaN or inf: null
                 log.flush()
             if progress:
                 print(f"{_describe(k, got)}, worst error {100 * worst:5.1f} %", flush=True)

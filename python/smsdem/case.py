@@ -80,7 +80,7 @@ class Case:
         Ambient (gauge) water pressure, Pa: 0 (a dry case must have 0: the pressure acts through
         the pore water) or 1 kPa to 200 MPa (less is refused as MPa typed for Pa, more as no sea's).
     speed : float or str
-        Cutting speed, m/s.
+        Cutting speed, m/s, from 1e-4 to 100 (the paper's 1).
     scale : float or str
         Shrinks the block (300 x 120 mm, unless `width` or `height` is given), the cutting depth
         (15 mm) and the default distance by this factor, dimensionless in (0, 1]; the particle

@@ -110,6 +110,7 @@ class CuttingCase:
             # All of the rock as run, a rock file's table (Rock.from_dict reads it): a preset's name
             # alone would not say which micro parameters a later version's preset replaced.
             "rock_parameters": specimen.rock.to_dict(),
+            "seed": specimen.seed,  # the packing's; None for a specimen not packed by smsdem
             "ambient_pressure_pa": check.number("ambient_pressure", ambient_pressure, "Pa"),
             "width_m": float(np.ptp(outline[:, 0])),
             "height_m": float(np.ptp(outline[:, 1])),

@@ -43,19 +43,24 @@ _SNAPSHOT_ARRAYS = ("positions", "velocities", "pore_pressure", "boundary", "fra
 
 
 def write_json(path: Path, data: dict) -> None:
-    """Write atomically: a run killed mid-write leaves the old file or the new one, never half."""
+    """Write `data` JSON-ready (json_ready: no NaN tokens, which JSON readers other than Python's
+    refuse) and atomically: a run killed mid-write leaves the old file or the new one, never half."""
     tmp = path.with_suffix(path.suffix + ".tmp")
     tmp.write_text(_json_text(data))
     tmp.replace(path)
 
 
 def json_ready(v):
-    """A JSON-ready copy of `v`: numpy scalars and arrays as Python numbers and lists, NaN and
-    infinities as None (JSON has neither), in dicts, lists and tuples too."""
+    """A JSON-ready copy of `v`: numpy scalars and arrays as Python numbers, strings and lists, NaN
+    and infinities as None (JSON has neither), in dicts, lists and tuples too."""
     if isinstance(v, dict):
         return {k: json_ready(x) for k, x in v.items()}
+    if isinstance(v, np.ndarray) and v.ndim == 0:
+        return json_ready(v.item())
     if isinstance(v, (list, tuple, np.ndarray)):
         return [json_ready(x) for x in v]
+    if isinstance(v, np.str_):
+        return str(v)
     if isinstance(v, (bool, np.bool_)):
         return bool(v)
     if isinstance(v, (float, np.floating)):
@@ -66,7 +71,7 @@ def json_ready(v):
 
 
 def _json_text(data: dict) -> str:
-    return json.dumps(data, indent=2) + "\n"
+    return json.dumps(json_ready(data), indent=2, allow_nan=False) + "\n"
 
 
 def make_room_for_run(out: Path, name: str, *, overwrite: bool, resume: str, replace: str) -> None:

@@ -23,6 +23,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
+from . import _validate as check
+
 MM = 1e3  # m -> mm
 KN = 1e-3  # N/m -> kN/m
 MPA = 1e-6  # Pa -> MPa
@@ -272,7 +274,7 @@ def pore_pressure(r, depths: float = 6.0, *, snapshot: int = -1, ax=None) -> Fig
     """Particles near the cutter tip coloured by gauge pore pressure (MPa; the ambient's at rest),
     in a window ``depths`` cutting depths wide around the tip, with a colorbar (paper Fig. 10), in
     the ``snapshot``-th of ``r.snapshots`` (the last by default). Needs a wet run."""
-    snap = r.snapshots[snapshot]
+    snap = check.item("snapshot", snapshot, r.snapshots, "snapshots")
     if snap.pore_pressure is None:
         raise ValueError("pore_pressure: the run was dry (snapshot.pore_pressure is None)")
     fig, ax = _figure((7.0, 6.0), ax=ax)
@@ -294,12 +296,10 @@ def particles(r, values=None, *, snapshot: int = -1, label: str = "", cmap: str 
     which ``label`` names on the colorbar), or grey without them: the block the run's figures
     draw, with a quantity of one's own, e.g. the excess pore pressure
     ``snap.pore_pressure - r.case["ambient_pressure_pa"]``."""
-    snap = r.snapshots[snapshot]
-    fig, ax = _figure((8.0, 5.0), ax=ax)
+    snap = check.item("snapshot", snapshot, r.snapshots, "snapshots")
     if values is not None:
-        values = np.asarray(values, dtype=float)
-        if values.shape != (len(r.radii),):
-            raise ValueError(f"values: one per particle, ({len(r.radii)},), got the shape {values.shape}")
+        values = check.per_particle("values", values, len(r.radii))
+    fig, ax = _figure((8.0, 5.0), ax=ax)
     coll = _draw_particles(ax, r, snap, values=values, cmap=cmap, window=_block_window(r, snap))
     if values is not None:
         fig.colorbar(coll, ax=ax, label=label, shrink=0.85)
@@ -310,7 +310,7 @@ def particles(r, values=None, *, snapshot: int = -1, label: str = "", cmap: str 
 def boundary(r, *, snapshot: int = -1, ax=None) -> Figure:
     """Particles with the fluid-boundary ones highlighted (paper Fig. 8), in the ``snapshot``-th of
     ``r.snapshots`` (the last by default). Needs a wet run."""
-    snap = r.snapshots[snapshot]
+    snap = check.item("snapshot", snapshot, r.snapshots, "snapshots")
     if snap.boundary is None:
         raise ValueError("boundary: the snapshot has no boundary flags (dry run)")
     fig, ax = _figure((8.0, 5.0), ax=ax)
@@ -329,7 +329,7 @@ def chips(r, *, snapshot: int = -1, ax=None) -> Figure:
     run's chip count, a piece holding a fixed particle (a stretch of the fixed base torn from the
     rest) is no chip."""
     fig, ax = _figure((8.0, 5.0), ax=ax)
-    snap = r.snapshots[snapshot]
+    snap = check.item("snapshot", snapshot, r.snapshots, "snapshots")
     labels = np.asarray(snap.fragment)
     chip = r.on_chips(snapshot)
     _, rank = np.unique(labels[chip], return_inverse=True)

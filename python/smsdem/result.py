@@ -24,7 +24,8 @@ class Result:
     case : dict
         The case: rock (its name), rock_parameters (all of the rock as run, the table of a rock
         file: `Rock.from_dict(result.case["rock_parameters"])` is the rock, micro parameters and
-        lab values), ambient_pressure_pa, width_m, height_m, depth_m, speed_m_per_s, angles,
+        lab values), seed (the packing's), ambient_pressure_pa, width_m, height_m, depth_m,
+        speed_m_per_s, angles,
         engage_distance_m (cut distance from which the cut counts as engaged),
         cutting_theory_n_per_m (Nishimatsu's and Evans's peak force, N/m, for this tool in the dry
         rock, from its lab values; None for a rock without them), ...
@@ -210,7 +211,7 @@ class Result:
     def on_chips(self, snapshot: int = -1) -> np.ndarray:
         """Per particle, whether it is on a chip (a fragment holding no fixed particle) in the
         `snapshot`-th snapshot (the last by default), (N,) bool: ParaView's chip flag."""
-        return analysis.on_chips(self.snapshots[snapshot].fragment, self.fixed)
+        return analysis.on_chips(check.item("snapshot", snapshot, self.snapshots, "snapshots").fragment, self.fixed)
 
     @property
     def fragment_areas(self) -> np.ndarray:
@@ -281,7 +282,7 @@ class Result:
             "fragment_area_median_m2": float(np.median(areas)) if len(areas) else None,
             "fragment_area_d50_m2": analysis.area_median(areas),
             "fragments_of_one_grain": int((self._fragments["particles"] == 1).sum()),
-            # Cracked free where they lie, not moved off: the first touch's damage, mostly.
+            # Cracked free where they lie and still there (counted in removed_area_m2 too).
             "fragments_in_place": int(self._fragments["in_place"].sum()),
             "fragment_area_in_place_m2": float(areas[self._fragments["in_place"]].sum()),
             "fragment_area_mean_m2": float(areas.mean()) if len(areas) else None,

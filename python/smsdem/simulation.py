@@ -73,7 +73,8 @@ class Simulation:
         snapshot_interval : float
             Simulated time between snapshots of the state, s (the paper: 0.005 s).
         dt : float, optional
-            Time step, s; default 0.8 times the critical estimate.
+            Time step, s; default 0.8 times the critical estimate. One above the estimate, or under
+            1e-4 of it, is refused.
         threads : int, optional
             Worker threads; default rayon's pool (RAYON_NUM_THREADS or all cores), or one thread
             for fewer than 1,300 particles, where that is faster.
@@ -162,7 +163,8 @@ class Simulation:
             Which bonds are soft: "either" (touching a soft particle; physics.md's reading of the paper)
             or "both" (joining two soft particles).
         dt : float, s, optional
-            Time step; default 0.8 times the critical estimate. A larger one than the estimate is refused.
+            Time step; default 0.8 times the critical estimate. One above the estimate, or under 1e-4 of it
+            (ten thousand steps where one would do), is refused.
         skin : float, m, optional
             Verlet skin; default a quarter of the smallest radius.
         record_interval : int

@@ -54,7 +54,7 @@ class Cutter:
     depth : float
         Cutting depth below the rock surface, m.
     speed : float
-        Cutting speed, m/s.
+        Cutting speed, m/s, from 1e-4 to 100 (the paper's 1).
     friction : float
         Coulomb friction coefficient between the cutter and the particles, dimensionless.
     face_length : float, optional
@@ -82,7 +82,7 @@ class Cutter:
                              f"m/s; the paper's is 1); smsdem takes SI units ({self.speed:g} mm/s is "
                              f"{self.speed * 1e-3:g} m/s)")
         if self.speed < MIN_CUTTING_SPEED:
-            raise ValueError(f"cutter.speed: {self.speed:g} m/s is slower than a run can cut (at least {MIN_CUTTING_SPEED:g} "
+            raise ValueError(f"cutter.speed: {self.speed:g} m/s is slower than smsdem cuts (at least {MIN_CUTTING_SPEED:g} "
                              f"m/s: a 10 mm cut at it is 100 s of the rock's time, some 1e9 time steps; the paper's "
                              f"is 1 m/s)")
         if self.tip_angle < MIN_TIP_ANGLE:

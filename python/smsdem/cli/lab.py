@@ -19,10 +19,11 @@ def _lab_ucs(args) -> int:
         args.rock, width=args.width, height=args.height, seed=args.seed, **platen_keyword(args.platen_speed),
         progress=not args.quiet,
     )
-    s = result.summary()
     save(result, out)
-    print(f"UCS {s['ucs_pa'] / 1e6:.2f} MPa, E {s['young_modulus_pa'] / 1e9:.2f} GPa, nu {s['poisson_ratio']:.3f} "
-          f"(between the specimen's gauge bands {s['young_modulus_gauge_pa'] / 1e9:.2f} GPa, {s['poisson_ratio_gauge']:.3f}); "
+    # From the result, not its summary, where a value the gauges could not read (NaN) is None.
+    r = result
+    print(f"UCS {r.ucs_pa / 1e6:.2f} MPa, E {r.young_modulus_pa / 1e9:.2f} GPa, nu {r.poisson_ratio:.3f} "
+          f"(between the specimen's gauge bands {r.young_modulus_gauge_pa / 1e9:.2f} GPa, {r.poisson_ratio_gauge:.3f}); "
           f"wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
 

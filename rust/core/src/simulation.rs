@@ -259,7 +259,7 @@ impl Simulation {
                         "dt",
                         format!(
                             "{dt:.4e} s is under {MIN_DT_FRACTION:e} of the critical time step {:.4e} s: over ten thousand \
-                             steps where one would do; give at least {:.4e} s",
+                             steps where one would do; give at least {:e} s",
                             sim.critical_dt,
                             MIN_DT_FRACTION * sim.critical_dt
                         ),
