@@ -402,3 +402,20 @@ def test_a_sweep_file_s_along_is_refused_naming_the_file_before_any_work(tmp_pat
     with pytest.raises(SystemExit, match=rf"^smsdem sweep: {cases}: along: one of pressure, depth, .* got 'deph'$"):
         main(["sweep", str(cases), "--out", str(tmp_path / "out")])
     assert not (tmp_path / "out").exists()
+
+
+def test_a_ctrl_c_in_the_packing_and_a_failed_write_end_in_one_line(tmp_path, monkeypatch, capsys):
+    def interrupted(*args, **kw):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("smsdem.specimen.Specimen.pack", interrupted)
+    assert main(["cut", "--scale", "0.05", "--quiet", "--out", str(tmp_path / "a")]) == 130
+    assert capsys.readouterr().err == "smsdem cut: stopped; nothing more was saved\n"
+    assert not (tmp_path / "a").exists(), "the run never began: no folder claims it"
+
+    def full_disk(*args, **kw):
+        raise OSError(28, "No space left on device", str(tmp_path / "b" / "result.npz"))
+
+    monkeypatch.setattr("smsdem.specimen.Specimen.pack", full_disk)
+    with pytest.raises(SystemExit, match=rf"^smsdem cut: {tmp_path / 'b' / 'result.npz'}: No space left on device$"):
+        main(["cut", "--scale", "0.05", "--quiet", "--out", str(tmp_path / "b")])

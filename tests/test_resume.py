@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import smsdem as sd
+from conftest import require_gpu
 
 CASE = ["--scale", "0.1", "--distance", "8mm", "--pressure", "10MPa"]
 # Everything but the timings must agree.
@@ -85,9 +86,8 @@ def test_a_default_distance_is_saved_rounded_and_a_folder_saved_unrounded_still_
         dataclasses.replace(case, distance=0.021).check_run_in(tmp_path)
 
 
-def test_a_folder_resumes_on_another_thread_count_to_the_same_numbers(tmp_path, monkeypatch):
-    case = sd.Case(rock="black", scale=0.05, distance=0.002, threads=2, backend="cpu")
-    straight = case.run(tmp_path / "straight", progress=False).summary()
+def interrupted_cut(case, out, monkeypatch):
+    """`case` run into `out` and stopped by a Ctrl-C midway through its cut."""
     step, calls = sd.Simulation.step, {"n": 0}
 
     def interrupted_step(self, n=1):
@@ -97,14 +97,73 @@ def test_a_folder_resumes_on_another_thread_count_to_the_same_numbers(tmp_path, 
         step(self, n)
 
     monkeypatch.setattr(sd.Simulation, "step", interrupted_step)
-    stopped = case.run(tmp_path / "switched", progress=False, checkpoint_every=0.05)
-    assert stopped.run["interrupted"] and 0 < stopped.cut_distance < 0.002
+    stopped = case.run(out, progress=False, checkpoint_every=0.05)
+    assert stopped.run["interrupted"] and 0 < stopped.cut_distance < case.distance
     monkeypatch.setattr(sd.Simulation, "step", step)
+
+
+def test_a_folder_resumes_on_another_thread_count_to_the_same_numbers(tmp_path, monkeypatch):
+    case = sd.Case(rock="black", scale=0.05, distance=0.002, threads=2, backend="cpu")
+    straight = case.run(tmp_path / "straight", progress=False).summary()
+    interrupted_cut(case, tmp_path / "switched", monkeypatch)
     # Gone on with on the default pool (here one thread: the block is small): the same numbers.
     resumed = dataclasses.replace(case, threads=None).run(tmp_path / "switched", progress=False, resume=True)
     assert json.loads((tmp_path / "switched" / "case.json").read_text())["threads"] is None
     assert {k: v for k, v in resumed.summary().items() if k not in TIMINGS} == \
         {k: v for k, v in straight.items() if k not in TIMINGS}
+
+
+def test_a_folder_resumes_on_the_backend_asked_for(tmp_path, monkeypatch):
+    require_gpu()
+    case = sd.Case(rock="black", scale=0.05, distance=0.002, backend="cpu")
+    interrupted_cut(case, tmp_path / "run", monkeypatch)
+    resumed = dataclasses.replace(case, backend="gpu").run(tmp_path / "run", progress=False, resume=True)
+    assert resumed.run["backend"].startswith("gpu: "), "the checkpoint's cpu was kept while case.json said gpu"
+
+
+def test_a_sigterm_stops_a_cut_as_ctrl_c_does_with_its_records_saved(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.Popen(smsdem("cut", *CASE, "--checkpoint-every", "0.2s", "--quiet", "--out", str(out)),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    while not (out / "checkpoint.npz").exists() and proc.poll() is None:  # the cut has begun
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    said, _ = proc.communicate()
+    assert proc.returncode == 130, "stopped and saved, as by Ctrl-C: not killed"
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["interrupted"] and summary["steps"] > 0 and "--resume" in said
+    assert sd.Result.load(out).run["interrupted"]
+
+
+def test_two_runs_into_one_folder_at_once_the_second_is_refused(tmp_path):
+    from smsdem import io
+
+    io.claim_folder(tmp_path / "run", "out", {"seed": 1})
+    # The second looked before the first had claimed the folder (make_room_for_run found it empty).
+    with pytest.raises(ValueError, match=r"^out: another run began in .*run at the same time"):
+        io.claim_folder(tmp_path / "run", "out", {"seed": 2})
+    assert json.loads((tmp_path / "run" / "case.json").read_text()) == {"seed": 1}
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["case.json"], "no temporary file left"
+    (tmp_path / "file").write_text("")
+    with pytest.raises(ValueError, match=r"^out: cannot write into .*file/run \(Not a directory\)"):
+        io.claim_folder(tmp_path / "file" / "run", "out", {})
+
+
+def test_a_checkpoint_that_cannot_be_written_warns_and_the_run_goes_on(tmp_path, monkeypatch):
+    def full_disk(self, path):
+        raise OSError(28, "No space left on device", str(path))
+
+    monkeypatch.setattr(sd.Simulation, "save_checkpoint", full_disk)
+    case = sd.Case(scale=0.05, distance=0.001, dry=True)
+    with pytest.warns(RuntimeWarning, match=r"^could not write the checkpoint and records into .* \(No space left on device: "):
+        result = case.run(tmp_path / "run", progress=False, checkpoint_every=0.01)
+    assert not result.run["interrupted"] and sd.Result.load(tmp_path / "run").cut_distance == result.cut_distance
+
+
+def test_a_broken_case_file_is_named(tmp_path):
+    (tmp_path / "case.json").write_text('{"seed": ')
+    with pytest.raises(ValueError, match=rf"^{tmp_path / 'case.json'}: not a case this smsdem reads \("):
+        sd.Case.from_folder(tmp_path)
 
 
 def test_resuming_a_folder_without_a_checkpoint_warns_at_once_and_a_sweep_s_new_cases_do_not(tmp_path):

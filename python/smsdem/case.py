@@ -285,7 +285,7 @@ class Case:
         checkpoint (or starts afresh, with a warning, when there is none yet) and gives the
         numbers the uninterrupted run would have given."""
         from .errors import DivergenceError
-        from .io import make_room_for_run, write_json
+        from .io import claim_folder, make_room_for_run, release_folder, write_json
         from .simulation import Simulation
 
         # Before the packing, which takes minutes.
@@ -299,21 +299,28 @@ class Case:
         elif out is not None:
             make_room_for_run(out, "out", overwrite=overwrite, resume=", resume=True to go on with it,",
                               replace="overwrite=True")
+        claimed = out is not None and not (out / CASE_FILE).exists()
+        made = claim_folder(out, "out", asdict(self)) if claimed else None
         sim = None
         if resume and checkpoint is not None and not checkpoint.exists():
             # Said at once: a mistyped folder is seen before the run's minutes or hours, not after.
             warnings.warn(f"no checkpoint in {out}: the run starts afresh", RuntimeWarning, stacklevel=2)
         if resume and checkpoint is not None and checkpoint.exists():
-            sim = Simulation.load_checkpoint(checkpoint)
-            sim._engine.set_threads(self.threads)  # this machine's count: the numbers do not depend on it
+            # This machine's threads and backend: the numbers do not depend on them.
+            sim = Simulation.load_checkpoint(checkpoint, backend=self.backend)
+            sim._engine.set_threads(self.threads)
         if sim is None:
-            specimen = self.specimen(progress=progress)
             try:
+                specimen = self.specimen(progress=progress)
                 sim = Simulation(specimen, self.cutter(), fluid=self.fluid(), ambient_pressure=self.pressure,
                                  snapshot_interval=self.snapshot_interval, threads=self.threads, backend=self.backend)
-            except ValueError as e:
-                # The core names the fluid's field (too fast a drainage for the packing's time step); the case's is this.
-                raise ValueError(str(e).replace("fluid.permeability:", "permeability:", 1)) from None
+            except BaseException as e:  # the run never began (its input refused, a Ctrl-C): the folder as it was
+                if claimed:
+                    release_folder(out, made)
+                if isinstance(e, ValueError):
+                    # The core names the fluid's field (too fast a drainage for the packing's time step); the case's is this.
+                    raise ValueError(str(e).replace("fluid.permeability:", "permeability:", 1)) from None
+                raise
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
             write_json(out / CASE_FILE, asdict(self))
@@ -337,7 +344,10 @@ class Case:
         path = Path(out) / CASE_FILE
         if not path.exists():
             raise ValueError(f"{out}: no {CASE_FILE} here; is it a folder a case was run into?")
-        return cls.from_mapping(json.loads(path.read_text()))
+        try:
+            return cls.from_mapping(json.loads(path.read_text()))
+        except ValueError as e:  # a broken file, or a case this smsdem refuses
+            raise ValueError(f"{path}: not a case this smsdem reads ({e})") from None
 
     def differences(self, out) -> list[str]:
         """How the case run in `out` (its case.json) differs from this one, a "field X there, Y
@@ -365,9 +375,14 @@ class Case:
         """The checkpoint and the records so far, so a run killed from here on loses nothing more."""
         from .result import Result
 
-        sim.save_checkpoint(out / CHECKPOINT)
-        partial = Result.from_simulation(sim, sim._case, interrupted=True, error=None, now=True)
-        self._save(partial, out, figures=False)
+        try:
+            sim.save_checkpoint(out / CHECKPOINT)
+            partial = Result.from_simulation(sim, sim._case, interrupted=True, error=None, now=True)
+            self._save(partial, out, figures=False)
+        except OSError as e:  # a full disk, say: the run goes on, and tries again at the next flush
+            warnings.warn(f"could not write the checkpoint and records into {out} ({e.strerror}: {e.filename}); the run "
+                          f"goes on, its records in memory, and tries again in {sim._case.flush_every:g} s", RuntimeWarning,
+                          stacklevel=2)
 
     def _save(self, result, out, *, figures: bool = True) -> Path:
         from .io import save

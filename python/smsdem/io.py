@@ -95,6 +95,46 @@ def make_room_for_run(out: Path, name: str, *, overwrite: bool, resume: str, rep
             shutil.rmtree(out / folder, ignore_errors=True)
 
 
+def claim_folder(out: Path, name: str, case: dict) -> Path | None:
+    """Make `out` this run's before any work: write its case.json there only if none is, in one
+    step (written beside it, then linked: a link fails where the name exists), so of two runs
+    started into one folder at once the second is refused, not mixed with the first (make_room_for_run
+    looks before either has written). A folder that cannot be written is refused here too, naming
+    the parameter `name`, not after the packing's minutes. Returns the outermost folder it made,
+    None if `out` was there (release_folder undoes the claim)."""
+    tmp = out / f"case.json.{os.getpid()}.tmp"
+    missing = [f for f in (out, *out.parents) if not f.exists()]
+    made = missing[-1] if missing else None
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        tmp.write_text(_json_text(case))
+        os.link(tmp, out / "case.json")
+    except FileExistsError as e:
+        if e.filename2 is None:  # `out` is a file: mkdir's, not the link's
+            raise ValueError(f"{name}: cannot write into {out} ({e.strerror})") from None
+        raise ValueError(f"{name}: another run began in {out} at the same time (its case.json appeared after this "
+                         "one looked); give another folder") from None
+    except OSError as e:
+        raise ValueError(f"{name}: cannot write into {out} ({e.strerror})") from None
+    finally:
+        with contextlib.suppress(OSError):  # none there, or `out` no folder
+            tmp.unlink()
+    return made
+
+
+def release_folder(out: Path, made: Path | None) -> None:
+    """Undo claim_folder, which made the folders up to `made`, where the run never began (its
+    input refused after the packing, a Ctrl-C in it): the folders as they were, so the same
+    command may be given again."""
+    (out / "case.json").unlink(missing_ok=True)
+    if made is not None:
+        for folder in (out, *out.parents):
+            with contextlib.suppress(OSError):  # something else was put in it meanwhile
+                folder.rmdir()
+            if folder == made:
+                break
+
+
 #: What tells one run from another in its summary: what it was asked, how far it went and its wall
 #: time, never equal for two runs. Not the numbers derived from its records, which a later smsdem
 #: may derive otherwise (a warning more) for the same run.

@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import argparse
 import re
+import signal
 import sys
+import threading
 import warnings
 
 from .. import __version__
@@ -63,6 +65,10 @@ def main(argv: list[str] | None = None) -> int:
     if run is None:
         parser.print_help(sys.stdout)
         return 0
+    command = " ".join(filter(None, (args.command, getattr(args, "test", None))))
+    # A batch scheduler's (SLURM's) polite kill stops a run as Ctrl-C does: it saves what it
+    # recorded, where the default would end the process with nothing since the last checkpoint.
+    terminate = signal.signal(signal.SIGTERM, _as_interrupt) if threading.current_thread() is threading.main_thread() else None
     try:
         with warnings.catch_warnings():
             warnings.showwarning = show_warning
@@ -70,5 +76,17 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as e:
         # A value refused (the error names it and its unit; a cut's, at the latest when its
         # simulation is built, before any step): one line, as argparse's own refusals.
-        command = " ".join(filter(None, (args.command, getattr(args, "test", None))))
         raise SystemExit(f"smsdem {command}: {e}") from None
+    except OSError as e:  # a full disk, a folder taken away mid-run: the file and why, not a traceback
+        raise SystemExit(f"smsdem {command}: {e.filename}: {e.strerror}" if e.filename else f"smsdem {command}: {e}") from None
+    except KeyboardInterrupt:
+        # Where no run saves what it recorded: in the packing, or a second Ctrl-C while it saves.
+        print(f"smsdem {command}: stopped; nothing more was saved", file=sys.stderr)
+        return 130
+    finally:
+        if terminate is not None:
+            signal.signal(signal.SIGTERM, terminate)
+
+
+def _as_interrupt(signum, frame):
+    raise KeyboardInterrupt(f"signal {signum}")
