@@ -232,6 +232,9 @@ def test_case_run_from_python_refuses_an_earlier_run_as_the_cli_does(tmp_path, n
     (out / "case.json").write_text("{}")
     (out / "figures" / "forces.png").write_text("")
     (out / "notes.txt").write_text("mine")
+    # What writes killed midway leave: each file is written beside itself, then renamed.
+    for leftover in ("summary.json.tmp", "force_history.csv.tmp", "checkpoint.npz.tmp.npz", "case.json.123.tmp"):
+        (out / leftover).write_text("")
     with pytest.raises(ValueError, match=rf"^out: {out} holds an earlier run \(case.json\); give another folder, "
                                          r"resume=True to go on with it, or overwrite=True to replace it$"):
         Case(scale=0.05).run(out, progress=False)

@@ -36,7 +36,9 @@ from .cutting import Snapshot
 _RUN_MARKERS = ("summary.json", "case.json", "checkpoint.npz", "trials.jsonl")
 _RUN_FILES = (*_RUN_MARKERS, "result.npz", "force_history.csv", "cracks.csv", "fragments.csv", "snapshots.pvd", "curve.csv",
               "rock.json")
-_RUN_PATTERNS = ("curve_*Pa.csv", "cracks_*Pa.csv")
+#: The lab tests' per-confinement files, and the temporary names a write killed midway leaves
+#: (each file is written beside itself, then renamed).
+_RUN_PATTERNS = ("curve_*Pa.csv", "cracks_*Pa.csv", "*.json.tmp", "*.csv.tmp", "*.pvd.tmp", "*.npz.tmp.npz", "case.json.*.tmp")
 _RUN_FOLDERS = ("figures", "snapshots")
 
 _SNAPSHOT_ARRAYS = ("positions", "velocities", "pore_pressure", "boundary", "fragment", "bond_intact", "cutter")
