@@ -338,6 +338,11 @@ def test_resuming_a_finished_run_says_so_and_runs_nothing(tmp_path, capsys):
         main(["cut", "--resume", str(out), "--out", str(tmp_path / "elsewhere")])
     assert not (tmp_path / "elsewhere").exists()
     assert main(["cut", "--resume", str(out), "--out", str(out)]) == 0
+    # Where it runs may change on resuming (the numbers do not depend on it); what it runs may not.
+    assert main(["cut", "--resume", str(out), "--threads", "1", "--backend", "cpu"]) == 0
+    with pytest.raises(SystemExit, match=r"^smsdem cut: --resume DIR goes on with the case run into DIR; give no other "
+                                         r"case options than where it runs \(--threads, --backend\)$"):
+        main(["cut", "--resume", str(out), "--seed", "2"])
     # A case file names the case: the same one is complete, another is refused, not resumed as the old.
     case = json.loads((out / "case.json").read_text())
     toml = tmp_path / "case.toml"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import shlex
 import sys
 import tomllib
@@ -89,19 +90,22 @@ def _redraw(args) -> int:
 
 
 def _cut(args) -> int:
-    from ..case import Case
+    from ..case import WHERE_IT_RUNS, Case
 
     given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "width", "height", "distance", "depth",
                                            "tip_angle", "inclination", "tool_friction", "seed", "permeability", "threads",
                                            "backend", "snapshot_interval")}
     if args.resume is not None:
+        # Where it runs may change (the numbers do not depend on it); what it runs may not.
+        where = {k: given.pop(k) for k in WHERE_IT_RUNS if given[k] is not None}
         if any(v is not None for v in given.values()) or args.dry or args.overwrite:
-            raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options")
+            raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options "
+                             f"than where it runs ({', '.join('--' + k for k in WHERE_IT_RUNS)})")
         if args.out is not None and Path(args.out).resolve() != Path(args.resume).resolve():
             raise SystemExit(f"smsdem cut: --resume {args.resume} goes on writing into {args.resume}; give no --out "
                              f"(to keep the run as it is, copy the folder and resume the copy)")
         try:
-            case = Case.from_folder(args.resume)
+            case = dataclasses.replace(Case.from_folder(args.resume), **where)
         except ValueError as e:
             raise SystemExit(f"smsdem cut: --resume: {e}")
         return _run_case(case, Path(args.resume), args, f"smsdem cut --resume {shlex.quote(args.resume)}")
