@@ -1,5 +1,6 @@
 import json
 import re
+import shutil
 import subprocess
 import sys
 
@@ -235,6 +236,7 @@ def test_case_run_from_python_refuses_an_earlier_run_as_the_cli_does(tmp_path, n
     # What writes killed midway leave: each file is written beside itself, then renamed.
     for leftover in ("summary.json.tmp", "force_history.csv.tmp", "checkpoint.npz.tmp.npz", "case.json.123.tmp"):
         (out / leftover).write_text("")
+    (out / "notes.json.tmp").write_text("mine too")  # no run's file: kept
     with pytest.raises(ValueError, match=rf"^out: {out} holds an earlier run \(case.json\); give another folder, "
                                          r"resume=True to go on with it, or overwrite=True to replace it$"):
         Case(scale=0.05).run(out, progress=False)
@@ -242,7 +244,7 @@ def test_case_run_from_python_refuses_an_earlier_run_as_the_cli_does(tmp_path, n
     # Replaced: that run's files go before the packing, what the user put there stays.
     with pytest.raises(AssertionError, match="a specimen was packed"):
         Case(scale=0.05).run(out, progress=False, overwrite=True)
-    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+    assert sorted(p.name for p in out.iterdir()) == ["notes.json.tmp", "notes.txt"]
 
 
 def test_an_out_that_cannot_be_made_is_refused_in_one_line_and_a_refused_run_makes_none(tmp_path, no_packing):
@@ -354,6 +356,22 @@ def test_resuming_a_finished_run_says_so_and_runs_nothing(tmp_path, capsys):
                                          r"there, 0\.001 here\); go on with it as it was"):
         main(["run", str(toml), "--resume", "--out", str(out)])
     assert (out / "summary.json").stat().st_mtime_ns == stamp
+
+
+def test_the_same_command_begins_again_a_run_killed_in_its_packing(tmp_path):
+    out = tmp_path / "run"
+
+    def killed_in_its_packing():  # all a SIGKILL there leaves: the run's claim on the folder
+        for f in out.iterdir():
+            if f.name != "case.json":
+                shutil.rmtree(f) if f.is_dir() else f.unlink()
+
+    assert main(["cut", *TINY, "--quiet", "--out", str(out)]) == 0
+    killed_in_its_packing()
+    assert main(["cut", *TINY, "--quiet", "--out", str(out)]) == 0
+    killed_in_its_packing()
+    with pytest.raises(SystemExit, match=r"holds an earlier run \(case\.json\); give another folder, go on with it"):
+        main(["cut", *TINY, "--seed", "2", "--quiet", "--out", str(out)])
 
 
 def test_resuming_without_a_checkpoint_says_the_run_starts_afresh(tmp_path, capsys):

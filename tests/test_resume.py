@@ -149,21 +149,61 @@ def test_two_runs_into_one_folder_at_once_the_second_is_refused(tmp_path):
         io.claim_folder(tmp_path / "file" / "run", "out", {})
 
 
+def test_a_folder_claimed_without_links_is_claimed_once_still(tmp_path, monkeypatch):
+    import errno
+    import os
+
+    from smsdem import io
+
+    def no_links(src, dst):
+        raise OSError(errno.EPERM, "Operation not permitted", str(src), None, str(dst))
+
+    monkeypatch.setattr(os, "link", no_links)  # FAT, some network mounts
+    io.claim_folder(tmp_path / "run", "out", {"seed": 1})
+    with pytest.raises(ValueError, match=r"^out: another run began in .*run at the same time"):
+        io.claim_folder(tmp_path / "run", "out", {"seed": 2})
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["case.json"]
+
+
+def test_a_run_killed_in_its_packing_begins_again_by_the_same_command_and_no_other(tmp_path):
+    case = sd.Case(scale=0.05, distance=0.0005, dry=True)
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "case.json").write_text(json.dumps(dataclasses.asdict(case)))  # all a SIGKILL in the packing leaves
+    with pytest.raises(ValueError, match=r"^out: .* holds an earlier run \(case\.json\)"):
+        dataclasses.replace(case, seed=2).run(out, progress=False)
+    assert not case.run(out, progress=False).run["interrupted"]
+
+
+def test_a_result_that_cannot_be_saved_says_its_checkpoint_goes_on(tmp_path, monkeypatch):
+    from smsdem import io
+
+    def full_disk(result, out, **kw):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(io, "save", full_disk)
+    case = sd.Case(scale=0.05, distance=0.0005, dry=True)
+    with pytest.raises(OSError, match=r"No space left on device: the result could not be saved into .*run; its last "
+                                      r"checkpoint there is whole: make room and resume the run"):
+        case.run(tmp_path / "run", progress=False, checkpoint_every=1e-3)
+
+
 def test_a_checkpoint_that_cannot_be_written_warns_and_the_run_goes_on(tmp_path, monkeypatch):
     def full_disk(self, path):
         raise OSError(28, "No space left on device", str(path))
 
     monkeypatch.setattr(sd.Simulation, "save_checkpoint", full_disk)
     case = sd.Case(scale=0.05, distance=0.001, dry=True)
-    with pytest.warns(RuntimeWarning, match=r"^could not write the checkpoint and records into .* \(No space left on device: "):
+    with pytest.warns(RuntimeWarning, match=r"^could not write the checkpoint and records into .* \(No space left on device\); the run goes on"):
         result = case.run(tmp_path / "run", progress=False, checkpoint_every=0.01)
     assert not result.run["interrupted"] and sd.Result.load(tmp_path / "run").cut_distance == result.cut_distance
 
 
 def test_a_broken_case_file_is_named(tmp_path):
-    (tmp_path / "case.json").write_text('{"seed": ')
-    with pytest.raises(ValueError, match=rf"^{tmp_path / 'case.json'}: not a case this smsdem reads \("):
-        sd.Case.from_folder(tmp_path)
+    for broken in ('{"seed": ', "[]", "null"):
+        (tmp_path / "case.json").write_text(broken)
+        with pytest.raises(ValueError, match=rf"^{tmp_path / 'case.json'}: not a case this smsdem reads \("):
+            sd.Case.from_folder(tmp_path)
 
 
 def test_resuming_a_folder_without_a_checkpoint_warns_at_once_and_a_sweep_s_new_cases_do_not(tmp_path):
@@ -189,3 +229,21 @@ def test_a_checkpoint_taken_during_a_cut_carries_the_wall_time_spent_so_far(tmp_
     # The packing is outside the cut's wall time; the cut itself is most of it.
     assert 0.0 < carried <= result.run["wall_time_s"] < whole
     assert carried > 0.5 * result.run["wall_time_s"]
+
+
+def test_a_sigterm_to_a_sweep_stops_its_running_cases_which_save_and_resume(tmp_path):
+    spec = tmp_path / "cases.toml"
+    spec.write_text('[base]\nscale = 0.2\ndistance = "10mm"\nbackend = "cpu"\n[product]\npressure = ["0MPa", "10MPa"]\n')
+    out = tmp_path / "sweep"
+    cmd = smsdem("sweep", str(spec), "--out", str(out), "--workers", "2", "--quiet")
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    while len(list(out.glob("*/checkpoint.npz"))) < 2 and proc.poll() is None:  # both cases cutting
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)  # to the sweep alone, as `kill PID` sends it
+    _, said = proc.communicate()
+    assert proc.returncode == 130 and "smsdem sweep: stopped; the same command goes on from" in said
+    cases = [f for f in out.iterdir() if (f / "case.json").exists()]
+    # Each case stopped and saved its records, where the sweep used to wait for both to finish.
+    assert len(cases) == 2 and all(json.loads((f / "summary.json").read_text())["interrupted"] for f in cases)
+    subprocess.run(cmd, check=True, capture_output=True)  # goes on where it stopped
+    assert not any(json.loads((f / "summary.json").read_text())["interrupted"] for f in cases)

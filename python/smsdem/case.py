@@ -8,6 +8,7 @@ import dataclasses
 import json
 import tomllib
 import warnings
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
@@ -238,6 +239,8 @@ class Case:
     @classmethod
     def from_mapping(cls, values: dict) -> "Case":
         """A case from a mapping of the field names (unknown keys are refused, naming them)."""
+        if not isinstance(values, Mapping):
+            raise ValueError(f"case: a table of a Case's fields, got {type(values).__name__}")
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(values) - known)
         if unknown:
@@ -285,8 +288,7 @@ class Case:
         checkpoint (or starts afresh, with a warning, when there is none yet) and gives the
         numbers the uninterrupted run would have given."""
         from .errors import DivergenceError
-        from .io import claim_folder, make_room_for_run, release_folder, write_json
-        from .simulation import Simulation
+        from .io import claim_folder, make_room_for_run, only_claimed, release_folder, write_json
 
         # Before the packing, which takes minutes.
         every = check.positive("checkpoint_every", checkpoint_every, "s")
@@ -296,31 +298,21 @@ class Case:
         checkpoint = None if out is None else out / CHECKPOINT
         if resume and out is not None:
             self.check_run_in(out)
-        elif out is not None:
+        elif out is not None and (overwrite or not only_claimed(out) or self.differences(out)):
+            # (A folder holding only this case's claim is a run of it killed in its packing: begun again.)
             make_room_for_run(out, "out", overwrite=overwrite, resume=", resume=True to go on with it,",
                               replace="overwrite=True")
         claimed = out is not None and not (out / CASE_FILE).exists()
         made = claim_folder(out, "out", asdict(self)) if claimed else None
-        sim = None
         if resume and checkpoint is not None and not checkpoint.exists():
             # Said at once: a mistyped folder is seen before the run's minutes or hours, not after.
             warnings.warn(f"no checkpoint in {out}: the run starts afresh", RuntimeWarning, stacklevel=2)
-        if resume and checkpoint is not None and checkpoint.exists():
-            # This machine's threads and backend: the numbers do not depend on them.
-            sim = Simulation.load_checkpoint(checkpoint, backend=self.backend)
-            sim._engine.set_threads(self.threads)
-        if sim is None:
-            try:
-                specimen = self.specimen(progress=progress)
-                sim = Simulation(specimen, self.cutter(), fluid=self.fluid(), ambient_pressure=self.pressure,
-                                 snapshot_interval=self.snapshot_interval, threads=self.threads, backend=self.backend)
-            except BaseException as e:  # the run never began (its input refused, a Ctrl-C): the folder as it was
-                if claimed:
-                    release_folder(out, made)
-                if isinstance(e, ValueError):
-                    # The core names the fluid's field (too fast a drainage for the packing's time step); the case's is this.
-                    raise ValueError(str(e).replace("fluid.permeability:", "permeability:", 1)) from None
-                raise
+        try:
+            sim = self._simulation(checkpoint if resume else None, progress)
+        except BaseException:  # the run never began (its input refused, a Ctrl-C): the folder as it was
+            if claimed:
+                release_folder(out, made)
+            raise
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
             write_json(out / CASE_FILE, asdict(self))
@@ -335,8 +327,30 @@ class Case:
                 e.checkpoint = checkpoint
             raise
         if out is not None:
-            self._save(result, out)
+            try:
+                self._save(result, out)
+            except OSError as e:  # a full disk: the last checkpoint is whole, and goes on from where it was
+                raise OSError(e.errno, f"{e.strerror}: the result could not be saved into {out}; its last checkpoint "
+                                       f"there is whole: make room and resume the run (Case.run(resume=True), smsdem cut "
+                                       f"--resume {out})") from None
         return result
+
+    def _simulation(self, checkpoint: Path | None, progress: bool):
+        """The Simulation to run: gone on with from `checkpoint` where there is one (on this
+        machine's threads and backend: the numbers do not depend on them), else packed afresh."""
+        from .simulation import Simulation
+
+        if checkpoint is not None and checkpoint.exists():
+            sim = Simulation.load_checkpoint(checkpoint, backend=self.backend)
+            sim._engine.set_threads(self.threads)
+            return sim
+        specimen = self.specimen(progress=progress)
+        try:
+            return Simulation(specimen, self.cutter(), fluid=self.fluid(), ambient_pressure=self.pressure,
+                              snapshot_interval=self.snapshot_interval, threads=self.threads, backend=self.backend)
+        except ValueError as e:
+            # The core names the fluid's field (too fast a drainage for the packing's time step); the case's is this.
+            raise ValueError(str(e).replace("fluid.permeability:", "permeability:", 1)) from None
 
     @classmethod
     def from_folder(cls, out) -> "Case":
@@ -380,7 +394,7 @@ class Case:
             partial = Result.from_simulation(sim, sim._case, interrupted=True, error=None, now=True)
             self._save(partial, out, figures=False)
         except OSError as e:  # a full disk, say: the run goes on, and tries again at the next flush
-            warnings.warn(f"could not write the checkpoint and records into {out} ({e.strerror}: {e.filename}); the run "
+            warnings.warn(f"could not write the checkpoint and records into {out} ({e.strerror}); the run "
                           f"goes on, its records in memory, and tries again in {sim._case.flush_every:g} s", RuntimeWarning,
                           stacklevel=2)
 

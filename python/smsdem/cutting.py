@@ -234,6 +234,11 @@ class CuttingCase:
         interrupted; a divergence raises with the Result so far attached."""
         from .result import Result
 
+        # What the records' summary needs, imported before the cut: a Ctrl-C or SIGTERM landing in
+        # an import (the first checkpoint's) leaves the module half made, and the save that
+        # follows failed on it.
+        import scipy.signal  # noqa: F401
+
         self.running_since = clock.perf_counter()
         interrupted, error = False, None
         try:

@@ -1,6 +1,7 @@
 """Exceptions smsdem raises besides ValueError (bad input, raised before any work starts), and how
 its warnings are shown on a command's terminal."""
 
+import signal
 import sys
 
 
@@ -47,3 +48,15 @@ def show_warning(message, category, filename, lineno, file=None, line=None) -> N
     """A warning as one line of smsdem's, for `warnings.showwarning` (Python's default adds the
     source line that warned, which tells a user of the command nothing)."""
     print(f"smsdem: {message}", file=sys.stderr if file is None else file)
+
+
+class Terminated(KeyboardInterrupt):
+    """A SIGTERM (a batch scheduler's polite kill), taken as a Ctrl-C: the run stops and saves."""
+
+
+def stop_as_ctrl_c(signum, frame):
+    """SIGTERM's handler: stop the run as Ctrl-C does, so that it saves what it recorded (the
+    default would end the process with nothing since the last checkpoint). A second SIGTERM,
+    which a sweep forwards to workers that may have had theirs, is ignored: it would stop the save."""
+    signal.signal(signum, signal.SIG_IGN)
+    raise Terminated(f"signal {signum}")

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import errno
 import json
 import os
 import re
@@ -36,20 +37,34 @@ from .cutting import Snapshot
 _RUN_MARKERS = ("summary.json", "case.json", "checkpoint.npz", "trials.jsonl")
 _RUN_FILES = (*_RUN_MARKERS, "result.npz", "force_history.csv", "cracks.csv", "fragments.csv", "snapshots.pvd", "curve.csv",
               "rock.json")
-#: The lab tests' per-confinement files, and the temporary names a write killed midway leaves
-#: (each file is written beside itself, then renamed).
-_RUN_PATTERNS = ("curve_*Pa.csv", "cracks_*Pa.csv", "*.json.tmp", "*.csv.tmp", "*.pvd.tmp", "*.npz.tmp.npz", "case.json.*.tmp")
+#: The lab tests' per-confinement files, and the names a write killed midway leaves beside a run's
+#: file (_beside, _create), those only: a user's notes.json.tmp is not the run's.
+_RUN_PATTERNS = ("curve_*Pa.csv", "cracks_*Pa.csv", "curve_*Pa.csv.tmp", "cracks_*Pa.csv.tmp", "case.json.*.tmp",
+                 *(f"{name}.tmp" for name in _RUN_FILES), *(f"{name}.tmp.npz" for name in _RUN_FILES if name.endswith(".npz")))
 _RUN_FOLDERS = ("figures", "snapshots")
 
 _SNAPSHOT_ARRAYS = ("positions", "velocities", "pore_pressure", "boundary", "fragment", "bond_intact", "cutter")
 
 
+@contextlib.contextmanager
+def _beside(path: Path, suffix: str = ".tmp"):
+    """A name beside `path` to write, renamed to `path` once written: a run killed mid-write leaves
+    the old file or the new one, never half. A write that fails (a full disk) removes its part."""
+    tmp = path.with_name(path.name + suffix)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
 def write_json(path: Path, data: dict) -> None:
     """Write `data` JSON-ready (json_ready: no NaN tokens, which JSON readers other than Python's
-    refuse) and atomically: a run killed mid-write leaves the old file or the new one, never half."""
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(_json_text(data))
-    tmp.replace(path)
+    refuse), atomically (_beside)."""
+    with _beside(path) as tmp:
+        tmp.write_text(_json_text(data))
 
 
 def json_ready(v):
@@ -97,38 +112,61 @@ def make_room_for_run(out: Path, name: str, *, overwrite: bool, resume: str, rep
             shutil.rmtree(out / folder, ignore_errors=True)
 
 
+def only_claimed(out: Path) -> bool:
+    """Whether `out` holds a case's claim (its case.json) and nothing a run wrote after it: what a
+    run killed in its packing leaves."""
+    return (out / "case.json").exists() and not any((out / f).exists() for f in _RUN_FILES if f != "case.json")
+
+
 def claim_folder(out: Path, name: str, case: dict) -> Path | None:
     """Make `out` this run's before any work: write its case.json there only if none is, in one
-    step (written beside it, then linked: a link fails where the name exists), so of two runs
-    started into one folder at once the second is refused, not mixed with the first (make_room_for_run
-    looks before either has written). A folder that cannot be written is refused here too, naming
-    the parameter `name`, not after the packing's minutes. Returns the outermost folder it made,
-    None if `out` was there (release_folder undoes the claim)."""
-    tmp = out / f"case.json.{os.getpid()}.tmp"
+    step, so of two runs started into one folder at once the second is refused, not mixed with the
+    first (make_room_for_run looks before either has written). A folder that cannot be written is
+    refused here too, naming the parameter `name`, not after the packing's minutes. Returns the
+    outermost folder it made, None if `out` was there (release_folder undoes the claim)."""
     missing = [f for f in (out, *out.parents) if not f.exists()]
     made = missing[-1] if missing else None
     try:
         out.mkdir(parents=True, exist_ok=True)
-        tmp.write_text(_json_text(case))
-        os.link(tmp, out / "case.json")
+        _create(out / "case.json", _json_text(case))
     except FileExistsError as e:
-        if e.filename2 is None:  # `out` is a file: mkdir's, not the link's
+        release_folder(out, made, claimed=False)
+        if e.filename2 is None and Path(e.filename) != out / "case.json":  # `out` is a file: mkdir's
             raise ValueError(f"{name}: cannot write into {out} ({e.strerror})") from None
         raise ValueError(f"{name}: another run began in {out} at the same time (its case.json appeared after this "
                          "one looked); give another folder") from None
     except OSError as e:
+        release_folder(out, made, claimed=False)
         raise ValueError(f"{name}: cannot write into {out} ({e.strerror})") from None
-    finally:
-        with contextlib.suppress(OSError):  # none there, or `out` no folder
-            tmp.unlink()
     return made
 
 
-def release_folder(out: Path, made: Path | None) -> None:
-    """Undo claim_folder, which made the folders up to `made`, where the run never began (its
-    input refused after the packing, a Ctrl-C in it): the folders as they were, so the same
-    command may be given again."""
-    (out / "case.json").unlink(missing_ok=True)
+def _create(path: Path, text: str) -> None:
+    """Write `path`, which must not exist (FileExistsError), whole: written beside it, then linked
+    (a link fails where the name exists). Where the file system has no links (FAT, some network
+    mounts), created exclusively and written."""
+    tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text)
+        os.link(tmp, path)
+    except FileExistsError:
+        raise
+    except OSError as e:
+        if e.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EXDEV, errno.ENOSYS, errno.EMLINK):
+            raise
+        with open(path, "x") as f:
+            f.write(text)
+    finally:
+        with contextlib.suppress(OSError):  # none there, or no folder to hold it
+            tmp.unlink()
+
+
+def release_folder(out: Path, made: Path | None, *, claimed: bool = True) -> None:
+    """Undo claim_folder, which made the folders up to `made` (and, if `claimed`, wrote case.json),
+    where the run never began (its input refused after the packing, a Ctrl-C in it): the folders as
+    they were, so the same command may be given again."""
+    if claimed:
+        (out / "case.json").unlink(missing_ok=True)
     if made is not None:
         for folder in (out, *out.parents):
             with contextlib.suppress(OSError):  # something else was put in it meanwhile
@@ -158,13 +196,11 @@ def replace_other_run(out: Path, result, overwrite: bool) -> None:
 
 
 def write_csv(path: Path, header: list[str], columns: list) -> None:
-    """One column per entry of `columns` (equal lengths), atomically."""
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    with open(tmp, "w", newline="") as f:
+    """One column per entry of `columns` (equal lengths), atomically (_beside)."""
+    with _beside(path) as tmp, open(tmp, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
         w.writerows(zip(*[np.asarray(c).tolist() for c in columns]))
-    tmp.replace(path)
 
 
 def save(result, directory, *, figures: bool = True, snapshots: bool = True) -> Path:
@@ -279,10 +315,9 @@ def reading_npz(path: Path, what: str):
 
 
 def write_npz(path: Path, arrays: dict) -> None:
-    """Compressed .npz, atomically."""
-    tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez_compressed(tmp, **arrays)
-    os.replace(tmp, path)
+    """Compressed .npz, atomically (_beside; numpy would add .npz to another name)."""
+    with _beside(path, ".tmp.npz") as tmp:
+        np.savez_compressed(tmp, **arrays)
 
 
 def _save_arrays(result, path: Path) -> None:

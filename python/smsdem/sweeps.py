@@ -14,12 +14,14 @@ case ends, so an interrupted sweep leaves the table of what it finished.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import csv
 import itertools
 import json
 import multiprocessing
 import os
 import re
+import signal
 import traceback
 import warnings
 from dataclasses import asdict, dataclass, field
@@ -27,7 +29,7 @@ from pathlib import Path
 
 from . import _validate as check
 from .case import CASE_FILE, Case, beside, finished, same_value
-from .errors import DivergenceError, show_warning
+from .errors import DivergenceError, Terminated, show_warning, stop_as_ctrl_c
 from .io import write_json
 
 TABLE = "sweep.csv"
@@ -293,6 +295,17 @@ def _worker_start(threads: int) -> None:
     command shows its own (the case's are in sweep.csv too)."""
     os.environ["RAYON_NUM_THREADS"] = str(threads)
     warnings.showwarning = show_warning
+    signal.signal(signal.SIGTERM, stop_as_ctrl_c)  # a scheduler's kill of the job: the case saves its records
+
+
+def _terminate_workers(pool) -> None:
+    """Pass a SIGTERM on to each worker of our `pool`, whose case then saves and stops, as a
+    Ctrl-C at the terminal (which reaches the whole process group) does: a SIGTERM to the sweep
+    alone would otherwise wait, in the pool's shutdown, for every running case to finish. A
+    worker that had one already ignores this one (stop_as_ctrl_c)."""
+    for process in list((getattr(pool, "_processes", None) or {}).values()):  # the pool's own map of its workers
+        with contextlib.suppress(OSError):  # gone already
+            os.kill(process.pid, signal.SIGTERM)
 
 
 def as_executor(executor):
@@ -428,6 +441,10 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
                     (out / name).mkdir(parents=True, exist_ok=True)
                     write_json(out / name / FAILURE, {"error": error, "attempts": attempts[name]})
                     record(name, "failed", error=error)
+    except Terminated:
+        if own and pool:
+            _terminate_workers(pool[0])
+        raise
     finally:
         if own and pool:
             pool[0].shutdown(wait=True, cancel_futures=True)

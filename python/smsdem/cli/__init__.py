@@ -11,7 +11,7 @@ import threading
 import warnings
 
 from .. import __version__
-from ..errors import show_warning
+from ..errors import show_warning, stop_as_ctrl_c
 from .cutting import add_cutting
 from .lab import add_calibrate, add_lab
 
@@ -66,9 +66,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help(sys.stdout)
         return 0
     command = " ".join(filter(None, (args.command, getattr(args, "test", None))))
-    # A batch scheduler's (SLURM's) polite kill stops a run as Ctrl-C does: it saves what it
-    # recorded, where the default would end the process with nothing since the last checkpoint.
-    terminate = signal.signal(signal.SIGTERM, _as_interrupt) if threading.current_thread() is threading.main_thread() else None
+    # A batch scheduler's (SLURM's) polite kill stops a run as Ctrl-C does.
+    terminate = signal.signal(signal.SIGTERM, stop_as_ctrl_c) if threading.current_thread() is threading.main_thread() else None
     try:
         with warnings.catch_warnings():
             warnings.showwarning = show_warning
@@ -86,7 +85,3 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         if terminate is not None:
             signal.signal(signal.SIGTERM, terminate)
-
-
-def _as_interrupt(signum, frame):
-    raise KeyboardInterrupt(f"signal {signum}")

@@ -115,7 +115,8 @@ def _cut(args) -> int:
         values.update(dry=True, pressure=given["pressure"] or 0.0)
     out = args.out or "runs/cut"
     again = f"smsdem cut --resume {shlex.quote(str(out))}"
-    return _run_case(Case.from_mapping(values), result_folder(out, overwrite=args.overwrite, resume=again), args, again)
+    case = Case.from_mapping(values)
+    return _run_case(case, _room(case, out, args, again), args, again)
 
 
 def _run(args) -> int:
@@ -127,7 +128,16 @@ def _run(args) -> int:
         raise SystemExit(f"smsdem run: {args.case}: {e}")
     out = args.out or Path("runs") / Path(args.case).stem
     again = f"smsdem run {shlex.quote(args.case)} --out {shlex.quote(str(out))} --resume"
-    return _run_case(case, result_folder(out, overwrite=None if args.resume else args.overwrite, resume=again), args, again)
+    return _run_case(case, _room(case, out, args, again), args, again)
+
+
+def _room(case, out, args, again: str) -> Path:
+    """The folder `case` runs into, where an earlier run is refused (with --overwrite, removed),
+    but for this case's own claim, left by a run of it killed in its packing: begun again."""
+    from ..io import only_claimed
+
+    begun_again = not args.overwrite and only_claimed(Path(out)) and not case.differences(out)
+    return result_folder(out, overwrite=None if args.resume or begun_again else args.overwrite, resume=again)
 
 
 def _paper(args) -> int:
