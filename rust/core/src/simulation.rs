@@ -15,16 +15,9 @@ use crate::pool::{self, thread_pool, MAX_THREADS};
 use crate::record::{Crack, Energy, WallHistory};
 use crate::state::{Bond, Contact, Particles};
 use crate::step::StageTimes;
-use crate::timestep::critical_time_step;
+use crate::timestep::{critical_time_step, time_step};
 use crate::validate;
 use crate::wall::{Wall, WallCandidate, WallContact};
-
-/// Fraction of the critical time step used when the user gives none.
-pub const DEFAULT_SAFETY: f64 = 0.8;
-
-/// The smallest fraction of the critical time step a given `dt` may be: below it a run takes over
-/// ten thousand steps where one would do, and its step counts outgrow what a run can take.
-pub const MIN_DT_FRACTION: f64 = 1e-4;
 
 /// Settings of a simulation, all in SI units.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -240,34 +233,7 @@ impl Simulation {
         sim.refuse_shared_centres()?;
         sim.load_initial_overlaps();
         sim.critical_dt = critical_time_step(&sim.particles, &sim.contacts, &sim.bonds, &sim.config.contact);
-        sim.dt = match sim.config.dt {
-            None => DEFAULT_SAFETY * sim.critical_dt,
-            Some(dt) => {
-                validate::positive("dt", "s", dt)?;
-                if dt > sim.critical_dt {
-                    return Err(Error::invalid(
-                        "dt",
-                        format!(
-                            "{dt:.4e} s is above the critical time step {:.4e} s (min sqrt(m/k) over the particles, set by \
-                             the density, the radii and the contact and bond stiffnesses): the run would diverge",
-                            sim.critical_dt
-                        ),
-                    ));
-                }
-                if dt < MIN_DT_FRACTION * sim.critical_dt {
-                    return Err(Error::invalid(
-                        "dt",
-                        format!(
-                            "{dt:.4e} s is under {MIN_DT_FRACTION:e} of the critical time step {:.4e} s: over ten thousand \
-                             steps where one would do; give at least {:e} s",
-                            sim.critical_dt,
-                            MIN_DT_FRACTION * sim.critical_dt
-                        ),
-                    ));
-                }
-                dt
-            }
-        };
+        sim.dt = time_step(sim.config.dt, sim.critical_dt)?;
         sim.ledger.kinetic = sim.initial_kinetic_energy();
         if let Some(fluid) = sim.config.fluid {
             let (ambient, porosity) = (sim.config.ambient_pressure, sim.config.porosity);

@@ -6,8 +6,44 @@
 //! cutter is about to meet, still gets a safe, finite step.
 
 use crate::contact::linear::{pair_stiffness, wall_stiffness, LinearContact};
+use crate::error::Error;
 use crate::kinematics::disk_pair_frame;
 use crate::state::{Bond, Contact, Particles};
+use crate::validate;
+
+/// Fraction of the critical time step used when the user gives none.
+pub const DEFAULT_SAFETY: f64 = 0.8;
+
+/// The smallest fraction of the critical time step a given `dt` may be: below it a run takes over
+/// ten thousand steps where one would do, and its step counts outgrow what a run can take.
+pub const MIN_DT_FRACTION: f64 = 1e-4;
+
+/// The time step a run takes, s: `given`, checked against the `critical` estimate (above it the run
+/// would diverge; under MIN_DT_FRACTION of it, it would crawl), or DEFAULT_SAFETY of the estimate.
+pub fn time_step(given: Option<f64>, critical: f64) -> Result<f64, Error> {
+    let Some(dt) = given else { return Ok(DEFAULT_SAFETY * critical) };
+    validate::positive("dt", "s", dt)?;
+    if dt > critical {
+        return Err(Error::invalid(
+            "dt",
+            format!(
+                "{dt:.4e} s is above the critical time step {critical:.4e} s (min sqrt(m/k) over the particles, set by the \
+                 density, the radii and the contact and bond stiffnesses): the run would diverge"
+            ),
+        ));
+    }
+    if dt < MIN_DT_FRACTION * critical {
+        return Err(Error::invalid(
+            "dt",
+            format!(
+                "{dt:.4e} s is under {MIN_DT_FRACTION:e} of the critical time step {critical:.4e} s: over ten thousand steps \
+                 where one would do; give at least {:e} s",
+                MIN_DT_FRACTION * critical
+            ),
+        ));
+    }
+    Ok(dt)
+}
 
 /// The critical time step estimate, s.
 pub fn critical_time_step(p: &Particles, contacts: &[Contact], bonds: &[Bond], law: &LinearContact) -> f64 {
