@@ -382,6 +382,31 @@ def test_a_diverged_cut_raises_with_its_records_and_the_case_saves_them(monkeypa
     assert 0 < before.steps < saved["steps"]
 
 
+def test_a_divergence_whose_records_cannot_be_saved_is_still_the_divergence(monkeypatch, tmp_path):
+    from smsdem import io
+    from smsdem.case import Case
+    from smsdem.simulation import Simulation
+
+    real_step = Simulation.step
+
+    def diverging_step(self, n=1):
+        if self._case is not None and self.steps > 0:  # past the packing's own simulations
+            raise sd.DivergenceError("particle 7 left the domain", step=self.steps, time=self.time, particle=7)
+        real_step(self, n)
+
+    def full_disk(result, out, **kw):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(Simulation, "step", diverging_step)
+    monkeypatch.setattr(io, "save", full_disk)
+    with pytest.raises(sd.DivergenceError, match="particle 7 left the domain") as e:
+        Case(scale=0.05, distance=0.001, dry=True).run(tmp_path / "run", progress=False)
+    assert e.value.__notes__ == [f"its records could not be saved into {tmp_path / 'run'} (No space left on device); "
+                                 "they are in the error's result (e.result.save elsewhere), and its last checkpoint "
+                                 "there is from before the bad step"]
+    assert e.value.result.run["error"] == "particle 7 left the domain"  # in memory, to save elsewhere
+
+
 def test_a_folder_flushed_mid_run_holds_the_chips_of_its_cracks(monkeypatch, tmp_path):
     from smsdem.case import Case
     from smsdem.simulation import Simulation

@@ -160,9 +160,10 @@ def test_a_divergence_in_a_worker_process_comes_back_as_itself_not_as_a_dead_wor
 
     e = DivergenceError("diverged at step 7", 7, 1e-6, 3)
     e.checkpoint, e.result = Path("run/checkpoint.npz"), object()
+    e.add_note("its records could not be saved")
     back = pickle.loads(pickle.dumps(e))
-    assert (str(back), back.step, back.time, back.particle, back.checkpoint, back.result) == \
-        ("diverged at step 7", 7, 1e-6, 3, Path("run/checkpoint.npz"), None)
+    assert (str(back), back.step, back.time, back.particle, back.checkpoint, back.result, back.__notes__) == \
+        ("diverged at step 7", 7, 1e-6, 3, Path("run/checkpoint.npz"), None, ["its records could not be saved"])
     with cf.ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
         raised = pool.submit(exec, "from smsdem.errors import DivergenceError\nraise DivergenceError('x', 1, 2.0, 3)")
         assert isinstance(raised.exception(timeout=120), DivergenceError) and raised.exception().particle == 3

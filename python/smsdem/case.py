@@ -323,8 +323,13 @@ class Case:
         except DivergenceError as e:
             if out is not None:
                 # checkpoint.npz stays the last one flushed: the state from before the bad step.
-                self._save(e.result, out)
                 e.checkpoint = checkpoint
+                try:
+                    self._save(e.result, out)
+                except OSError as failed:  # a full disk: the divergence is still what the user must see
+                    e.add_note(f"its records could not be saved into {out} ({failed.strerror or failed}); "
+                               f"they are in the error's result (e.result.save elsewhere), and its last "
+                               f"checkpoint there is from before the bad step")
             raise
         if out is not None:
             try:

@@ -34,13 +34,17 @@ class DivergenceError(RuntimeError):
     def __reduce__(self):
         # Sent back from a sweep's worker process: the exception's own arguments are the message
         # alone, so the default pickle could not rebuild it, and the pool took the worker for dead.
-        # The result stays behind (its folder holds it); the checkpoint's path comes along.
-        return _rebuilt_divergence, (str(self), self.step, self.time, self.particle, self.checkpoint)
+        # The result stays behind (its folder holds it); the checkpoint's path and the notes (a
+        # save that failed) come along.
+        notes = getattr(self, "__notes__", None)
+        return _rebuilt_divergence, (str(self), self.step, self.time, self.particle, self.checkpoint, notes)
 
 
-def _rebuilt_divergence(message: str, step: int, time: float, particle: int, checkpoint) -> DivergenceError:
+def _rebuilt_divergence(message: str, step: int, time: float, particle: int, checkpoint, notes=None) -> DivergenceError:
     error = DivergenceError(message, step, time, particle)
     error.checkpoint = checkpoint
+    for note in notes or ():
+        error.add_note(note)
     return error
 
 

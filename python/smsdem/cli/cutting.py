@@ -59,7 +59,8 @@ def _run_case(case, out, args, again: str) -> int:
                           checkpoint_every=quantity("--checkpoint-every", args.checkpoint_every, "s"))
     except DivergenceError as e:
         before = f", and {e.checkpoint} holds the state from before it" if e.checkpoint else ""
-        print(f"smsdem: the run diverged: {e}; the records up to then are in {out}{before}", file=sys.stderr)
+        kept = "; ".join(getattr(e, "__notes__", ())) or f"the records up to then are in {out}{before}"
+        print(f"smsdem: the run diverged: {e}; {kept}", file=sys.stderr)
         return 4
     _report(result, out, again)
     return 130 if result.run["interrupted"] else 0
