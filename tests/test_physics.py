@@ -76,10 +76,11 @@ def test_one_and_two_threads_give_bit_identical_results():
     assert a.energy == b.energy
 
 
-@pytest.mark.parametrize("skin", [1e-7, 2 * R])
+@pytest.mark.parametrize("skin", [1e-7, 1.8 * R])
 def test_the_verlet_skin_changes_the_speed_not_the_bits(skin):
     # The fast path (the default skin, R/4: lists rebuilt now and then) against a list rebuilt
-    # about every step (0.1 um) and one holding every pair within a diameter: a pair the list
+    # about every step (0.1 um) and one holding every pair within a diameter (the radii are 0.9 R
+    # to R; a skin over the largest diameter is refused): a pair the list
     # misses would exert no force, which no energy ledger sees; pairs listed but apart add +0.
     a, b = _cut(1), _cut(1, skin)
     _assert_same_run(a, b)

@@ -105,6 +105,8 @@ def test_a_modulus_in_gpa_by_mistake_gets_a_hint():
     (lambda c: build(c, density=3.05), r"^density: 3\.05 kg/m\^3 is no rock's density .*3\.05 g/cm\^3 is 3050"),
     (lambda c: build(c, density=True), r"^density: expected a number"),
     (lambda c: build(c, threads=10**6), r"^threads: 1000000 is more than 1024"),
+    # A skin in mm given as m lists every pair of a block (24,000 grains: 3e8 pairs, out of memory).
+    (lambda c: build(c, skin=0.25), r"^skin: 2\.5e-1 m is more than the largest grain's diameter, 2e-3 m"),
     (lambda c: sd.PoreFluid(boundary=["count"]), r"^fluid\.boundary: "),
     (lambda c: sd.PoreFluid(interval=2.0), r"^fluid\.interval: a whole number >= 1 of DEM steps, got 2\.0"),
     (lambda c: sd.Specimen.rectangle(0.01, 0.01, "black", seed=[1, 2]), r"^seed: a whole number >= 0"),

@@ -166,7 +166,7 @@ class Simulation:
             Time step; default 0.8 times the critical estimate. One above the estimate, or under 1e-4 of it
             (ten thousand steps where one would do), is refused.
         skin : float, m, optional
-            Verlet skin; default a quarter of the smallest radius.
+            Verlet skin; default a quarter of the smallest radius; at most the largest diameter.
         record_interval : int
             Steps per record of the wall force histories (each the mean over the interval).
         threads : int, optional

@@ -154,6 +154,20 @@ fn check_particles(p: &ParticleInput) -> Result<(), Error> {
     Ok(())
 }
 
+/// A Verlet skin over the largest grain's diameter lists pairs more than a grain apart: the list
+/// grows with the skin squared (every pair of the domain at its size, out of memory) and saves few
+/// rebuilds, as a grain moves that far in hundreds of steps.
+fn check_skin(skin: Option<f64>, radius: &[f64]) -> Result<(), Error> {
+    let largest = 2.0 * radius.iter().cloned().fold(0.0, f64::max);
+    match skin {
+        Some(s) if s > largest => Err(Error::invalid(
+            "skin",
+            format!("{s:e} m is more than the largest grain's diameter, {largest:e} m: the pair list would hold pairs that far apart"),
+        )),
+        _ => Ok(()),
+    }
+}
+
 fn install_bonds(input: &BondInput, law: Option<&ParallelBond>, p: &Particles) -> Result<Vec<Bond>, Error> {
     let pairs = validate::bond_pairs(&input.pairs, p.len())?;
     if pairs.is_empty() {
@@ -192,6 +206,7 @@ impl Simulation {
     pub fn new(config: Config, input: ParticleInput, bonds: BondInput) -> Result<Self, Error> {
         check_config(&config)?;
         check_particles(&input)?;
+        check_skin(config.skin, &input.radius)?;
         let n = input.position.len();
         let particles = Particles::new(
             input.position,
