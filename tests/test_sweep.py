@@ -366,3 +366,20 @@ def test_a_script_that_sweeps_without_the_main_guard_is_told_why_its_workers_die
     with open(tmp_path / "out" / "sweep.csv", newline="") as f:
         (row,) = csv.DictReader(f)
     assert row["status"] == "failed" and 'outside `if __name__ == "__main__":`' in row["error"]
+
+
+def test_a_ctrl_c_between_cases_leaves_an_idle_worker_waiting_and_quiet(capfd):
+    # A Ctrl-C reaches every process of the terminal's group: an idle worker raised it in the
+    # pool's queue, printed multiprocessing's traceback and died, breaking the pool.
+    with local_executor(1) as pool:
+        first = pool.submit(os.getpid).result(timeout=120)  # that worker exits (a fresh one per case)
+        deadline = time.monotonic() + 60
+        while not [p for p in pool._processes.values() if p.pid != first] and time.monotonic() < deadline:
+            time.sleep(0.1)
+        idle = [p.pid for p in pool._processes.values() if p.pid != first]
+        assert idle, "no worker waiting for the next case"
+        time.sleep(1)  # past its start-up: waiting in the queue
+        os.kill(idle[0], signal.SIGINT)
+        time.sleep(1)
+        assert pool.submit(os.getpid).result(timeout=120) == idle[0]
+    assert "KeyboardInterrupt" not in capfd.readouterr().err

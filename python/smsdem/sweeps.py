@@ -270,8 +270,8 @@ def local_executor(workers: int | None = None, threads: int | None = None) -> cf
     _check_not_starting_a_worker("local_executor")
     workers = check.whole("workers", workers) if workers is not None else os.cpu_count() or 1
     threads = check.whole("threads", threads) if threads is not None else max(1, (os.cpu_count() or 1) // workers)
-    return cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                                  max_tasks_per_child=1, initializer=_worker_start, initargs=(threads,))
+    return _Workers(max_workers=workers, mp_context=multiprocessing.get_context("spawn"), max_tasks_per_child=1,
+                    initializer=_worker_start, initargs=(threads,))
 
 
 #: Said of a worker that died, in sweep.csv: the likeliest causes, the last the one a new user meets.
@@ -295,7 +295,33 @@ def _worker_start(threads: int) -> None:
     command shows its own (the case's are in sweep.csv too)."""
     os.environ["RAYON_NUM_THREADS"] = str(threads)
     warnings.showwarning = show_warning
-    signal.signal(signal.SIGTERM, stop_as_ctrl_c)  # a scheduler's kill of the job: the case saves its records
+    _idle()
+
+
+def _idle() -> None:
+    """A worker waiting for a case: a Ctrl-C (which reaches the whole process group) is the
+    sweep's to answer, and a SIGTERM ends the worker; either, raised in the pool's queue, printed a
+    traceback of multiprocessing's internals."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def _busy(fn, *args, **kwargs):
+    """`fn` in a worker, which stops it at a Ctrl-C or a SIGTERM (a scheduler's kill of the job):
+    a case saves its records."""
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, stop_as_ctrl_c)
+    try:
+        return fn(*args, **kwargs)
+    finally:
+        _idle()
+
+
+class _Workers(cf.ProcessPoolExecutor):
+    """local_executor's pool: its workers answer signals while they run a task (_busy) alone."""
+
+    def submit(self, fn, /, *args, **kwargs):
+        return super().submit(_busy, fn, *args, **kwargs)
 
 
 def _terminate_workers(pool) -> None:
