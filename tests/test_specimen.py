@@ -39,6 +39,16 @@ def test_soft_fraction_and_mixed_bonds(block):
     np.testing.assert_array_equal(sim.soft, block.soft)
 
 
+def test_a_rock_of_one_s_own_laws_has_hard_bonds_unless_it_asks_for_mixed_ones():
+    # A PFC user's rock, given its laws alone, had the paper's 40 % soft grains: two bonds in
+    # three 20 times weaker, its UCS 14 times under the same rock's without them.
+    mine = sd.Rock(name="mine", density=2700.0, contact=sd.PAPER_BLACK.contact, bond=sd.PAPER_BLACK.bond)
+    block = sd.Specimen.rectangle(0.012, 0.012, mine, seed=3)
+    assert mine.soft_fraction == 0 and not block.soft.any() and len(block.bond_pairs) > 0
+    assert not sd.mixed_bonds.soft_bonds(block.bond_pairs, block.soft, mine.soft_rule).any()
+    assert sd.PAPER_BLACK.soft_fraction == 0.4  # the paper's rocks keep their mixed bonds
+
+
 def test_disk_specimen_stays_inside_its_circle():
     disk = sd.Specimen.disk(0.012, sd.PAPER_BLACK, seed=1)
     reach = np.linalg.norm(disk.positions, axis=1) + disk.radii

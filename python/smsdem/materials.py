@@ -205,7 +205,9 @@ class Rock:
     r_min, r_max : float
         Particle radii are uniform in [r_min, r_max], m.
     soft_fraction : float
-        Fraction of particles that are soft (the paper's mixed bonds: 0.4), dimensionless.
+        Fraction of particles that are soft, dimensionless; default 0, every bond hard. The paper's
+        mixed bonds are 0.4 (PAPER_BLACK, PAPER_WHITE), the calibrated presets' 0.6: with the
+        default soft_factor and rule, 0.4 makes about two bonds in three 20 times weaker.
     soft_factor : float
         Strength factor of a soft bond (the paper: 0.05), dimensionless, in (0, 1].
     soft_rule : str
@@ -231,7 +233,7 @@ class Rock:
     bond: ParallelBond
     r_min: float = 0.5e-3
     r_max: float = 0.75e-3
-    soft_fraction: float = 0.4
+    soft_fraction: float = 0.0
     soft_factor: float = 0.05
     soft_rule: str = "either"
     bond_gap: float = 2.5e-5
@@ -364,6 +366,7 @@ PAPER_BLACK = Rock(
     density=3050.0,
     contact=LinearContact(modulus=3.5e9, stiffness_ratio=1.0, friction=0.5),
     bond=ParallelBond(modulus=34e9, tensile_strength=13.4e6, cohesion=9.8e6, stiffness_ratio=1.0),
+    soft_fraction=0.4,
 )
 
 #: The paper's Table 3 micro parameters for the white SMS sample, as printed.
@@ -372,6 +375,7 @@ PAPER_WHITE = Rock(
     density=3150.0,
     contact=LinearContact(modulus=1.2e9, stiffness_ratio=0.8, friction=0.5),
     bond=ParallelBond(modulus=5e9, tensile_strength=7.8e6, cohesion=6.8e6, stiffness_ratio=0.8),
+    soft_fraction=0.4,
 )
 
 #: The paper's Table 2, the lab values of its two SMS samples (Pa and degrees), named as a Rock's
