@@ -95,3 +95,13 @@ def test_the_packing_shows_its_stage_when_asked_and_packs_the_same(capsys):
     assert out.endswith(" disks: relieving their overlaps   \n")
     with pytest.raises(ValueError, match=r"^progress: true or false, got 'yes'"):
         sd.Specimen.rectangle(0.012, 0.006, "black", progress="yes")
+
+
+def test_a_bond_gap_of_zero_bonds_every_touching_pair_of_a_lattice():
+    # Touching in exact arithmetic, a lattice's neighbours fell either side of touching by
+    # rounding: a gap of 0 bonded 82 of 261 pairs (a user review).
+    x = sd.hexagonal_lattice(10, 10, 1e-3)
+    sim = sd.Simulation.from_particles(x, np.full(len(x), 1e-3), density=2700.0, contact=sd.PAPER_BLACK.contact,
+                                       bond=sd.PAPER_BLACK.bond, bond_gap=0.0)
+    d = np.linalg.norm(x[:, None] - x[None], axis=-1)
+    assert len(sim.bonds) == np.count_nonzero(np.triu(np.isclose(d, 2e-3, rtol=1e-12), 1)) == 261

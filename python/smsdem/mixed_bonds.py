@@ -10,12 +10,23 @@ from . import _validate as check
 from .materials import ParallelBond
 
 
+#: Pairs within this fraction of the smallest radius of touching count as touching: a lattice's
+#: neighbours, |d| = R_i + R_j exactly, fall either side of it by rounding, and a bond gap of 0
+#: bonded a third of them.
+TOUCHING = 1e-9
+
+
+def within_gap(x: np.ndarray, r: np.ndarray, gap: float) -> np.ndarray:
+    """Every pair (i < j) whose surface gap is below `gap` (m), or which touches. (m, 2) int."""
+    return _core.pairs_within(x, r, gap + TOUCHING * float(np.min(r)))
+
+
 def bond_pairs(x: np.ndarray, r: np.ndarray, bond: ParallelBond | None, pairs, gap) -> np.ndarray:
     """The pairs to bond: `pairs` as given, or every pair whose surface gap (m) is below `gap`."""
     if pairs is not None and gap is not None:
         raise ValueError("bond_pairs, bond_gap: give one or the other, not both")
     if gap is not None:
-        found = _core.pairs_within(x, r, check.non_negative("bond_gap", gap, "m"))
+        found = within_gap(x, r, check.non_negative("bond_gap", gap, "m"))
     elif pairs is not None:
         found = check.index_pairs("bond_pairs", pairs)
     elif bond is not None:

@@ -8,6 +8,7 @@ import numpy as np
 
 from . import _validate as check
 from .materials import Rock, rock_named
+from .mixed_bonds import within_gap
 from .progress import StatusLine
 
 
@@ -145,9 +146,7 @@ def _relieve_overlap(x, r, outline, max_overlap, steps, threads):
 def contact_counts(x, r, outline, gap: float) -> np.ndarray:
     """Contacts of each particle within a surface gap `gap` (m): its neighbours, and each side of the
     container `outline` it touches, as PFC counts them to find floaters. (n,) int."""
-    from . import _core
-
-    pairs = _core.pairs_within(x, r, gap)
+    pairs = within_gap(x, r, gap)
     counts = np.bincount(pairs.ravel(), minlength=len(x))
     for a, b in zip(outline, np.roll(outline, -1, axis=0)):
         edge = b - a
@@ -281,8 +280,6 @@ class Specimen:
         """Pack the convex polygon `outline` (m) with `seed` (as `rectangle`), eliminate floaters (`eliminate_floaters`), mark
         the soft particles, list the particles in `spatial_order` and bond every pair closer than
         the rock's bond gap."""
-        from . import _core
-
         rock = rock_named(rock)
         outline = check.points("outline", outline)
         x, r = pack_polygon(outline, rock.r_min, rock.r_max, seed=seed, **packing)
@@ -297,7 +294,7 @@ class Specimen:
             positions=x,
             radii=r,
             soft=soft,
-            bond_pairs=_core.pairs_within(x, r, rock.bond_gap),
+            bond_pairs=within_gap(x, r, rock.bond_gap),
             outline=outline,
             porosity=1.0 - float(np.pi * (r**2).sum() / area),
             locked_in_stress=_mean_contact_stress(x, r, rock.contact.modulus, area),
