@@ -120,6 +120,10 @@ def test_cli_writes_the_ucs_summary(tmp_path):
     assert s["ucs_pa"] > 0 and s["young_modulus_pa"] > 0 and 0 < s["poisson_ratio"] < 0.5
     # What it takes to run the test again: the rock, the specimen's size and its packing's seed.
     assert (s["rock"], s["width_m"], s["height_m"], s["seed"]) == (sd.PAPER_BLACK.name, pytest.approx(0.0125), pytest.approx(0.025), 1)
+    # The whole rock as run, as a cut's summary holds it: a preset's name alone would not say what
+    # a later version changed, nor a rock file's which file.
+    assert sd.Rock.from_dict(s["rock_parameters"]) == sd.PAPER_BLACK and s["version"] == sd.__version__
+    assert s["damping"] == 0.7 and 0 < s["locked_in_stress_pa"] < 1e-4 * sd.PAPER_BLACK.contact.modulus
     assert (tmp_path / "curve.csv").read_text().startswith("axial_strain,lateral_strain,axial_stress_pa")
     _assert_pngs(tmp_path / "figures", "curve", "cracks")
     # The crack log, one row a broken bond, as a cut's cracks.csv has it: the summary's counts.

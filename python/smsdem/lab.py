@@ -19,7 +19,8 @@ from . import gauges
 from .jaws import add_jaws, box_centre
 from .io import json_ready
 from .lab_files import SavedToFolder
-from .lab_loading import check_loading, load_to_failure, packing_extent, platens, rectangle_packer, specimen_for, specimen_size
+from .lab_loading import (about_specimen, check_loading, load_to_failure, packing_extent, platens, rectangle_packer,
+                          specimen_for, specimen_size)
 from .materials import Rock
 from .specimen import LAB_DAMPING, Specimen
 from .strength import MohrCoulomb, brazilian_tensile_strength, mohr_coulomb_fit
@@ -60,10 +61,8 @@ class CompressionResult(SavedToFolder):
         """The derived values, as `smsdem lab ucs` writes them to summary.json."""
         return json_ready({
             "test": "uniaxial compression",
-            "rock": self.specimen.rock.name,
+            **about_specimen(self.specimen),
             **packing_extent(self.specimen),
-            "particles": len(self.specimen),
-            "porosity": self.specimen.porosity,
             "platen_speed_m_per_s": self.platen_speed,
             "ucs_pa": self.ucs_pa,
             "young_modulus_pa": self.young_modulus_pa,
@@ -155,9 +154,7 @@ class BrazilianResult(SavedToFolder):
         """The derived values, as `smsdem lab brazilian` writes them to summary.json."""
         return json_ready({
             "test": "Brazilian",
-            "rock": self.specimen.rock.name,
-            "particles": len(self.specimen),
-            "porosity": self.specimen.porosity,
+            **about_specimen(self.specimen),
             "diameter_m": self.diameter,
             "seed": self.specimen.seed,
             "platen_speed_m_per_s": self.platen_speed,
@@ -271,10 +268,8 @@ class BiaxialResult(SavedToFolder):
         """The derived values, as `smsdem lab biaxial` writes them to summary.json."""
         return json_ready({
             "test": "biaxial",
-            "rock": self.specimen.rock.name,
+            **about_specimen(self.specimen),
             **packing_extent(self.specimen),
-            "particles": len(self.specimen),
-            "porosity": self.specimen.porosity,
             "platen_speed_m_per_s": self.platen_speed,
             "confining_pa": self.confining_pa,
             "peak_stress_pa": self.peak_stress_pa,

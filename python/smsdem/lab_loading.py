@@ -9,7 +9,20 @@ import numpy as np
 from . import _validate as check
 from .materials import Rock, rock_named
 from .progress import StatusLine
-from .specimen import Specimen
+from .specimen import LAB_DAMPING, Specimen
+
+
+def about_specimen(specimen: Specimen) -> dict:
+    """What a lab summary says of its specimen, to run the test again and to read it: the rock as
+    run (its name, and every parameter as a rock file holds them, as a cut's summary does), the
+    grains, the porosity (2D), the mean stress the packing locked in (Pa: it grows with the
+    contact modulus, and a test's curve starts from it), the local damping every lab test runs with,
+    and smsdem's version."""
+    from . import __version__
+
+    return {"rock": specimen.rock.name, "rock_parameters": specimen.rock.to_dict(), "particles": len(specimen),
+            "porosity": specimen.porosity, "locked_in_stress_pa": specimen.locked_in_stress, "damping": LAB_DAMPING,
+            "version": __version__}
 
 
 def packing_extent(specimen: Specimen) -> dict:
