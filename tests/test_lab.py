@@ -481,3 +481,17 @@ def test_a_search_that_only_moves_away_returns_its_start_and_says_so(monkeypatch
     assert worst[0] < worst[1] < worst[2] and result.best_trial == 0 and result.achieved["ucs_pa"] == 30e6
     assert result.message.startswith("missed ucs_pa by -33.3 %") and "; no trial improved on the start (worst errors " \
         f"{', '.join(f'{100 * w:.0f}' for w in worst)} %), which is returned" in result.message
+
+
+def test_elastic_values_read_on_a_cracking_specimen_are_said_to_be_so():
+    # A user's stiff rock with weak soft bonds: a quarter of its bonds broke before half the peak,
+    # and its Poisson's ratio came out 2.9, in a summary that said nothing.
+    weak = sd.Rock(name="weak", density=2700.0, contact=sd.LinearContact(modulus=25e9, stiffness_ratio=1.5),
+                   bond=sd.ParallelBond(modulus=25e9, tensile_strength=30e6, cohesion=60e6, stiffness_ratio=1.5,
+                                        friction_angle=30.0), soft_fraction=0.4)
+    with pytest.warns(RuntimeWarning, match=r"^\d+ of the specimen's \d+ bonds \(\d+ %\) had broken by half the peak"):
+        u = lab.uniaxial_compression(weak, width=0.0125, height=0.025, seed=0)
+    assert not -1 < u.poisson_ratio < 1
+    assert any(w.startswith("poisson_ratio ") for w in u.summary()["warnings"])
+    sound = lab.uniaxial_compression(sd.PAPER_BLACK, width=0.0125, height=0.025, seed=1)
+    assert sound.summary()["warnings"] == [] and 0 < sound.poisson_ratio < 0.5

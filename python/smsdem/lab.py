@@ -9,6 +9,7 @@ strength).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -16,6 +17,7 @@ import numpy as np
 
 from . import _validate as check
 from . import gauges
+from .backend import callers_level
 from .jaws import add_jaws, box_centre
 from .io import json_ready
 from .lab_files import SavedToFolder
@@ -57,6 +59,23 @@ class CompressionResult(SavedToFolder):
     specimen: Specimen = field(repr=False)
     cracks: np.ndarray = field(repr=False)
 
+    def warnings(self) -> list[str]:
+        """Where the elastic values are not the rock's: the specimen had cracked by half the peak,
+        where E and nu are read (a stiff rock's locked-in stress, or weak bonds), or a Poisson's
+        ratio lies outside the (-1, 1) of an elastic 2D solid."""
+        told = []
+        half, bonds = _half_peak(self.axial_stress), len(self.specimen.bond_pairs)
+        broken = int(self.cracks_tensile[half] + self.cracks_shear[half])
+        if bonds and broken > CRACKED_BY_HALF_PEAK * bonds:
+            told.append(f"{broken} of the specimen's {bonds} bonds ({100 * broken / bonds:.0f} %) had broken by half the "
+                        "peak, where E and nu are read: they are a cracking specimen's, not the rock's elastic values")
+        for name in ("poisson_ratio", "poisson_ratio_gauge"):
+            nu = getattr(self, name)
+            if not -1.0 < nu < 1.0:
+                told.append(f"{name} {nu:.3g} is outside (-1, 1), where an elastic 2D solid's lies: the specimen "
+                            "was widening as it cracked")
+        return told
+
     def summary(self) -> dict:
         """The derived values, as `smsdem lab ucs` writes them to summary.json."""
         return json_ready({
@@ -71,7 +90,18 @@ class CompressionResult(SavedToFolder):
             "poisson_ratio_gauge": self.poisson_ratio_gauge,
             "cracks_tensile": int(self.cracks_tensile[-1]) if len(self.cracks_tensile) else 0,
             "cracks_shear": int(self.cracks_shear[-1]) if len(self.cracks_shear) else 0,
+            "warnings": self.warnings(),
         })
+
+
+#: More than this fraction of the bonds broken by half the peak, the secant E and nu read there
+#: are a cracking specimen's (the presets' paper-size specimens have 2-3 % broken there).
+CRACKED_BY_HALF_PEAK = 0.1
+
+
+def _half_peak(stress: np.ndarray) -> int:
+    """The first record at half the peak stress, where the secant E and nu are read."""
+    return int(np.argmax(stress >= 0.5 * stress.max()))
 
 
 def uniaxial_compression(
@@ -113,9 +143,8 @@ def uniaxial_compression(
     chunk = max(1, round(0.01 * gap0 / speed / records / sim.dt))
     strain, stress, extra, tensile, shear = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
     lateral, gauged = extra.T
-    peak = float(stress.max())
-    half = int(np.argmax(stress >= 0.5 * peak))
-    return CompressionResult(
+    peak, half = float(stress.max()), _half_peak(stress)
+    result = CompressionResult(
         axial_strain=strain,
         gauge_strain=gauged,
         lateral_strain=lateral,
@@ -131,6 +160,9 @@ def uniaxial_compression(
         specimen=spec,
         cracks=sim.cracks,
     )
+    for told in result.warnings():
+        warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
+    return result
 
 
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
