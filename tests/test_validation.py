@@ -89,6 +89,7 @@ def test_bond_pairs_past_the_particle_count_are_refused(contact, bond):
         (lambda: sd.ParallelBond(modulus=34e9, tensile_strength=13.4, cohesion=9.8e6), "bond.tensile_strength"),
         (lambda: sd.ParallelBond(modulus=34e9, tensile_strength=13.4e6, cohesion=-1), "bond.cohesion"),
         (lambda: sd.ParallelBond(modulus=34e9, tensile_strength=1e6, cohesion=1e6, friction_angle=90), "bond.friction_angle"),
+        (lambda: sd.ParallelBond(modulus=34e9, tensile_strength=1e6, cohesion=1e6, moment_factor=2.0), "bond.moment_factor"),
     ],
 )
 def test_bad_laws_are_refused_when_built(make, name):

@@ -65,7 +65,8 @@ class ParallelBond:
     radius_multiplier : float
         lambda, dimensionless.
     moment_factor : float
-        beta, the weight of the bending moment in the tensile stress, dimensionless.
+        beta, the weight of the bending moment in the tensile stress, dimensionless, in [0, 1]
+        (PFC's pb_mcf).
     """
 
     modulus: float
@@ -84,7 +85,7 @@ class ParallelBond:
         set_(self, "stiffness_ratio", check.positive("bond.stiffness_ratio", self.stiffness_ratio, "-"))
         set_(self, "friction_angle", check.in_range("bond.friction_angle", self.friction_angle, 0.0, 90.0, "degrees"))
         set_(self, "radius_multiplier", check.positive("bond.radius_multiplier", self.radius_multiplier, "-"))
-        set_(self, "moment_factor", check.non_negative("bond.moment_factor", self.moment_factor, "-"))
+        set_(self, "moment_factor", check.in_range("bond.moment_factor", self.moment_factor, 0.0, 1.0, "-", hi_open=False))
 
     @property
     def tan_friction(self) -> float:
@@ -191,6 +192,14 @@ class PoreFluid:
 SEAWATER = PoreFluid()
 
 
+#: PFC2D's linearpbond property names, and the rock file's keys that hold them (the same laws:
+#: kn = A E*/L, kbn = Eb*/L, strengths as stresses; physics.md section 1).
+PFC_NAMES = {"emod": "contact.modulus", "kratio": "contact.stiffness_ratio", "fric": "contact.friction",
+             "pb_emod": "bond.modulus", "pb_kratio": "bond.stiffness_ratio", "pb_ten": "bond.tensile_strength",
+             "pb_coh": "bond.cohesion", "pb_fa": "bond.friction_angle (degrees)", "pb_rmul": "bond.radius_multiplier",
+             "pb_mcf": "bond.moment_factor", "dens": "density"}
+
+
 @dataclass(frozen=True)
 class Rock:
     """A bonded-particle rock: its laws, density, grain sizes and mixed-bond model.
@@ -276,15 +285,25 @@ class Rock:
         if isinstance(measured, Mapping) and isinstance(values.get("macro"), Mapping) and values["macro"]:
             values["macro"] = _LabValues(values["macro"])
             values["macro"].micro = _micro(cls.from_dict({"name": "", **measured}, f"{source}: {MEASURED_WITH}"))
-        for key, law in (("", cls), ("contact.", LinearContact), ("bond.", ParallelBond)):
+        tables = (("", cls), ("contact.", LinearContact), ("bond.", ParallelBond))
+        unknown, known = [], []
+        for key, law in tables:  # every table's unknown keys at once
+            given = values if not key else values.get(key[:-1])
+            if not isinstance(given, Mapping):
+                break  # refused below, by name
+            extra = sorted(set(given) - {f.name for f in fields(law)})
+            if extra:
+                unknown += [key + k for k in extra]
+                known += [key + f.name for f in fields(law)]
+        if unknown:
+            pfc = [f"{k} is {PFC_NAMES[k.rsplit('.', 1)[-1]]}" for k in unknown if k.rsplit(".", 1)[-1] in PFC_NAMES]
+            said = f"; PFC's names: {', '.join(pfc)}" if pfc else ""
+            raise ValueError(f"{source}: unknown keys {', '.join(unknown)} (known: {', '.join(known)}){said}")
+        for key, law in tables:
             given = values if not key else values.get(key[:-1])
             if key and not isinstance(given, Mapping):
                 raise ValueError(f"{source}: {key[:-1]} must be a table of the {law.__name__}'s fields "
                                  f"({', '.join(f.name for f in fields(law))}), got {given!r}")
-            unknown = sorted(set(given) - {f.name for f in fields(law)})
-            if unknown:
-                raise ValueError(f"{source}: unknown keys {', '.join(key + k for k in unknown)} (known: "
-                                 f"{', '.join(key + f.name for f in fields(law))})")
             missing = [f.name for f in fields(law) if f.name not in given and f.default is MISSING
                        and f.default_factory is MISSING]
             if missing:

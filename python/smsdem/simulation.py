@@ -164,7 +164,9 @@ class Simulation:
             or "both" (joining two soft particles).
         dt : float, s, optional
             Time step; default 0.8 times the critical estimate. One above the estimate, or under 1e-4 of it
-            (ten thousand steps where one would do), is refused.
+            (ten thousand steps where one would do), is refused. Fixed for the run (PFC estimates it
+            every cycle); the estimate counts a wall contact on every disk. Near it, a collision's
+            restitution under local damping is off by tens of per cent: 0.1 of it checks one.
         skin : float, m, optional
             Verlet skin; default a quarter of the smallest radius; at most the largest diameter.
         record_interval : int
@@ -419,7 +421,9 @@ class Simulation:
     @property
     def bonds(self) -> np.ndarray:
         """One record per bond, sorted by (i, j) with i < j: i, j, intact, normal_force (N/m, tension
-        positive), shear_force (N/m), moment (N m/m)."""
+        positive), shear_force (N/m, on j along s, the unit normal from i to j turned 90 degrees
+        counter-clockwise; on i the opposite), moment (N m/m, on j; on i the opposite): the last
+        force pass's loads, incremental as PFC's (from the positions before the step's move)."""
         return structured(BOND_DTYPE, self._engine.bonds())
 
     @property

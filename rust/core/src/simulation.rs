@@ -108,6 +108,9 @@ fn check_config(c: &Config) -> Result<(), Error> {
         validate::positive("bond.stiffness_ratio", "-", b.stiffness_ratio)?;
         validate::positive("bond.radius_multiplier", "-", b.radius_multiplier)?;
         validate::non_negative("bond.moment_factor", "-", b.moment_factor)?;
+        if b.moment_factor > 1.0 {
+            return Err(Error::invalid("bond.moment_factor", format!("must be in [0, 1] (-), got {}", b.moment_factor)));
+        }
         validate::non_negative("bond.friction_angle", "tan of the angle", b.tan_friction)?;
     }
     if !(c.damping >= 0.0 && c.damping < 1.0) {
