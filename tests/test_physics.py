@@ -23,6 +23,40 @@ def test_head_on_collision_restitution(alpha):
     assert e == pytest.approx(np.sqrt((1 - alpha) / (1 + alpha)), rel=0.01)
 
 
+def test_the_contacts_are_every_touching_pair_and_their_loads_sum_to_the_forces():
+    # Fixed disks pressed into one another: the positions the force pass saw are these. Each
+    # contact pushes j by kn overlap along n (kn = 2 min(R) t E* / (R_i + R_j)) and by its shear along
+    # s, and i by the opposite; summed, they are every particle's resultant, torques included.
+    rng = np.random.default_rng(5)
+    x = sd.hexagonal_lattice(12, 10, R) * 0.995 + rng.normal(0.0, 0.002 * R, (120, 2))
+    r = R * (1.0 - 0.05 * rng.random(len(x)))
+    contact = sd.LinearContact(modulus=1e9, stiffness_ratio=2.0)
+    sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fixed=np.ones(len(x), bool))
+    sim.step(1)
+    c = sim.contacts
+    d = x[c["j"]] - x[c["i"]]
+    dist = np.linalg.norm(d, axis=1)
+    overlap = r[c["i"]] + r[c["j"]] - dist
+    assert (overlap > 0).all() and len(c) == np.count_nonzero(np.triu(np.linalg.norm(x[:, None] - x[None], axis=-1)
+                                                                       < r[:, None] + r[None], 1))
+    kn = 2 * np.minimum(r[c["i"]], r[c["j"]]) * contact.modulus / (r[c["i"]] + r[c["j"]])
+    np.testing.assert_allclose(c["normal_force"], kn * overlap, rtol=1e-12)
+    n = d / dist[:, None]
+    s = np.stack([-n[:, 1], n[:, 0]], axis=1)
+    on_j = c["normal_force"][:, None] * n + c["shear_force"][:, None] * s
+    total = np.zeros_like(x)
+    np.add.at(total, c["j"], on_j)
+    np.add.at(total, c["i"], -on_j)
+    np.testing.assert_allclose(sim.forces, total, rtol=1e-12, atol=1e-12 * np.abs(total).max())
+    # The shear's sign: j slid along s = +y past i resists it, -ks v dt a step while it sticks.
+    pair = sd.Simulation.from_particles([[0.0, 0.0], [1.99 * R, 0.0]], [R, R], density=DENSITY, contact=contact,
+                                        fixed=[True, True], velocities=[[0.0, 0.0], [0.0, 1e-3]])
+    pair.step(10)
+    (shear,) = pair.contacts["shear_force"]
+    ks = 2 * R * contact.modulus / (2 * R) / contact.stiffness_ratio
+    assert shear == pytest.approx(-ks * 1e-3 * pair.dt * 10, rel=1e-3)
+
+
 def test_the_critical_step_is_sqrt_m_over_k_of_the_stiffest_mode():
     # physics.md section 1: dt = min(sqrt(m / k_tran), sqrt(I / k_rot)), each disk also counted as
     # touching a wall (kn = 2E, ks = kn / kratio; t = 1 m). By hand, for disks of radius R:

@@ -9,6 +9,7 @@ BOND_DTYPE = np.dtype(
     [("i", np.int64), ("j", np.int64), ("intact", np.bool_),
      ("normal_force", np.float64), ("shear_force", np.float64), ("moment", np.float64)]
 )
+CONTACT_DTYPE = np.dtype([("i", np.int64), ("j", np.int64), ("normal_force", np.float64), ("shear_force", np.float64)])
 CRACK_DTYPE = np.dtype(
     [("time", np.float64), ("step", np.int64), ("x", np.float64), ("y", np.float64), ("mode", "U7"),
      ("i", np.int64), ("j", np.int64), ("nx", np.float64), ("ny", np.float64)]

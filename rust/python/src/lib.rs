@@ -252,6 +252,17 @@ impl Engine {
         Ok(d)
     }
 
+    /// Contact arrays of the touching pairs (normal force > 0): i, j, normal_force, shear_force.
+    fn contacts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c: Vec<_> = self.sim.contacts().iter().filter(|c| c.normal > 0.0).collect();
+        let d = PyDict::new(py);
+        d.set_item("i", vec_out(py, c.iter().map(|c| c.i as i64).collect()))?;
+        d.set_item("j", vec_out(py, c.iter().map(|c| c.j as i64).collect()))?;
+        d.set_item("normal_force", vec_out(py, c.iter().map(|c| c.normal).collect()))?;
+        d.set_item("shear_force", vec_out(py, c.iter().map(|c| c.shear).collect()))?;
+        Ok(d)
+    }
+
     /// Fragment label of each particle: connected components of the intact bonds now.
     fn fragments<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
         let b = self.sim.bonds();
