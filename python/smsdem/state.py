@@ -111,8 +111,9 @@ class State:
 
     @property
     def cracks(self) -> np.ndarray:
-        """The crack log, one record per broken bond: time (s), step, x, y (m), mode ("tensile" or
-        "shear"), i, j, and the bond normal nx, ny."""
+        """The crack log, one record per broken bond: time (s) and step (0 the first) of the step
+        whose force pass broke it, at its start, x, y (m), mode ("tensile" or "shear"), i, j, and
+        the bond normal nx, ny."""
         c = self._engine.cracks()
         c["mode"] = np.where(c.pop("tensile"), "tensile", "shear")
         return structured(CRACK_DTYPE, c)
