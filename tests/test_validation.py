@@ -108,6 +108,8 @@ def test_a_modulus_in_gpa_by_mistake_gets_a_hint():
     (lambda c: build(c, threads=10**6), r"^threads: 1000000 is more than 1024"),
     # A skin in mm given as m lists every pair of a block (24,000 grains: 3e8 pairs, out of memory).
     (lambda c: build(c, skin=0.25), r"^skin: 2\.5e-1 m is more than the largest grain's diameter, 2e-3 m"),
+    (lambda c: build(c, bond=sd.PAPER_BLACK.bond, bond_gap=0.3),
+     r"^bond_gap: 0\.3 m is more than the largest grain's diameter \(0\.002 m\)$"),
     (lambda c: sd.PoreFluid(boundary=["count"]), r"^fluid\.boundary: "),
     (lambda c: sd.PoreFluid(interval=2.0), r"^fluid\.interval: a whole number >= 1 of DEM steps, got 2\.0"),
     (lambda c: sd.Specimen.rectangle(0.01, 0.01, "black", seed=[1, 2]), r"^seed: a whole number >= 0"),

@@ -26,7 +26,12 @@ def bond_pairs(x: np.ndarray, r: np.ndarray, bond: ParallelBond | None, pairs, g
     if pairs is not None and gap is not None:
         raise ValueError("bond_pairs, bond_gap: give one or the other, not both")
     if gap is not None:
-        found = within_gap(x, r, check.non_negative("bond_gap", gap, "m"))
+        gap = check.non_negative("bond_gap", gap, "m")
+        if len(r) and 0.0 < 2.0 * float(np.max(r)) < gap:  # (radii not positive: the core names them)
+            # Past a grain's diameter a bond joins grains with others between them, and the list
+            # grows with the gap squared (0.3 for 0.3 mm: every pair of a block).
+            raise ValueError(f"bond_gap: {gap:g} m is more than the largest grain's diameter ({2 * float(np.max(r)):g} m)")
+        found = within_gap(x, r, gap)
     elif pairs is not None:
         found = check.index_pairs("bond_pairs", pairs)
     elif bond is not None:
