@@ -3,6 +3,7 @@ stops with the step and particle and keeps what it recorded."""
 
 import dataclasses
 import re
+import warnings
 
 import numpy as np
 import pytest
@@ -95,6 +96,17 @@ def test_bond_pairs_past_the_particle_count_are_refused(contact, bond):
 def test_bad_laws_are_refused_when_built(make, name):
     with pytest.raises(ValueError, match=rf"^{name}"):
         make()
+
+
+def test_a_bond_friction_angle_in_radians_by_mistake_warns():
+    # PFC's pb_fa is in degrees too, but a script's math.radians(30) was taken as half a degree.
+    with pytest.warns(RuntimeWarning, match=r"^bond\.friction_angle: 0\.523599 degrees, which as radians would be 30 "
+                                            r"degrees: the angle is taken in degrees$"):
+        sd.ParallelBond(modulus=34e9, tensile_strength=1e6, cohesion=1e6, friction_angle=np.radians(30))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for angle in (0.0, 20.8):
+            sd.ParallelBond(modulus=34e9, tensile_strength=1e6, cohesion=1e6, friction_angle=angle)
 
 
 def test_a_modulus_in_gpa_by_mistake_gets_a_hint():

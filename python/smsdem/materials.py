@@ -84,6 +84,10 @@ class ParallelBond:
         set_(self, "cohesion", check.pascals("bond.cohesion", self.cohesion, allow_zero=True))
         set_(self, "stiffness_ratio", check.positive("bond.stiffness_ratio", self.stiffness_ratio, "-"))
         set_(self, "friction_angle", check.in_range("bond.friction_angle", self.friction_angle, 0.0, 90.0, "degrees"))
+        if 0.0 < self.friction_angle < math.pi / 2:  # a bond's is 0 or tens of degrees; in radians, under pi/2
+            warnings.warn(f"bond.friction_angle: {self.friction_angle:g} degrees, which as radians would be "
+                          f"{math.degrees(self.friction_angle):.3g} degrees: the angle is taken in degrees",
+                          RuntimeWarning, stacklevel=callers_level())
         set_(self, "radius_multiplier", check.positive("bond.radius_multiplier", self.radius_multiplier, "-"))
         set_(self, "moment_factor", check.in_range("bond.moment_factor", self.moment_factor, 0.0, 1.0, "-", hi_open=False))
 
