@@ -6,6 +6,8 @@ import math
 import re
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
 from unittest import mock
 
 import numpy as np
@@ -108,6 +110,26 @@ def test_the_lateral_strain_is_the_bands_widening_whatever_its_drift_rotation_or
 def _assert_pngs(folder, *names):
     for name in names:
         assert (folder / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+
+
+def test_the_folder_holds_the_specimen_as_the_test_left_it(compression, tmp_path):
+    # For ParaView: the grains where they ended, each one's displacement, the bonds no crack broke,
+    # and the cracks; a PFC user looks at the failed specimen, not at the packing.
+    out = compression.save(tmp_path / "ucs")
+    spec, end = compression.specimen, compression.positions_at_end
+    positions, _, fields = sd.vtk.read_particles(out / "snapshots" / "particles_end.vtp")
+    np.testing.assert_array_equal(positions, end)
+    moved = fields["displacement_m"]
+    np.testing.assert_array_equal(moved, end - spec.positions)
+    top, bottom = spec.positions[:, 1] > 0.9 * 0.025, spec.positions[:, 1] < 0.1 * 0.025
+    assert moved[top, 1].mean() < 0 < moved[bottom, 1].mean(), "the platens closed on the specimen"
+    bonds = sd.vtk.read_polydata(out / "snapshots" / "bonds_end.vtp")["cell_data"]["bond"]
+    broken = {(int(i), int(j)) for i, j in zip(compression.cracks["i"], compression.cracks["j"])}
+    assert len(bonds) == len(spec.bond_pairs) - len(compression.cracks) > 0
+    assert not broken & {tuple(map(int, spec.bond_pairs[k])) for k in bonds}
+    cracks = sd.vtk.read_polydata(out / "snapshots" / "cracks_end.vtp")
+    assert len(cracks["points"]) == len(compression.cracks)
+    assert (out / "snapshots.pvd").is_file()
 
 
 def test_cli_writes_the_ucs_summary(tmp_path):
@@ -235,6 +257,10 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
         assert np.argmax(volumetric) < np.argmax(stress) and volumetric[-1] < 0 < volumetric.max()
         compaction.append(volumetric.max())
     assert compaction[1] > compaction[0]
+    # Each confinement's failed specimen for ParaView: its own collection, intact bonds and cracks.
+    for sigma3 in (2, 5):
+        parts = {Path(d.get("file")).name for d in ET.parse(tmp_path / f"snapshots_{sigma3}MPa.pvd").iter("DataSet")}
+        assert parts == {f"particles_{sigma3}MPa.vtp", f"bonds_{sigma3}MPa.vtp", f"cracks_{sigma3}MPa.vtp"}
 
 
 def test_calibration_records_every_trial_and_names_what_it_missed(tmp_path):

@@ -40,6 +40,7 @@ _RUN_FILES = (*_RUN_MARKERS, "result.npz", "force_history.csv", "cracks.csv", "f
 #: The lab tests' per-confinement files, and the names a write killed midway leaves beside a run's
 #: file (_beside, _create), those only: a user's notes.json.tmp is not the run's.
 _RUN_PATTERNS = ("curve_*Pa.csv", "cracks_*Pa.csv", "curve_*Pa.csv.tmp", "cracks_*Pa.csv.tmp", "case.json.*.tmp",
+                 "snapshots_*Pa.pvd", "snapshots_*Pa.pvd.tmp",
                  *(f"{name}.tmp" for name in _RUN_FILES), *(f"{name}.tmp.npz" for name in _RUN_FILES if name.endswith(".npz")))
 _RUN_FOLDERS = ("figures", "snapshots")
 
@@ -246,20 +247,30 @@ def _save_snapshots(result, out: Path) -> None:
                    "chip": result.on_chips(k), "soft": result.soft, "fixed": result.fixed}
         if s.pore_pressure is not None:
             fields_.update(pore_pressure_pa=s.pore_pressure, boundary=s.boundary)
-        names = [f"particles_{k:04d}.vtp", f"bonds_{k:04d}.vtp", f"cracks_{k:04d}.vtp", f"cutter_{k:04d}.vtp"]
-        vtk.write_particles(folder / names[0], s.positions, result.radii, fields_, when)
-        # The intact bonds alone: a broken one drawn between its grains, flown apart, crosses the block.
-        intact = np.flatnonzero(s.bond_intact)
-        vtk.write_bonds(folder / names[1], s.positions, result.bond_pairs[intact], {"bond": intact}, when)
-        so_far = c[c["time"] <= s.time]
-        vtk.write_cracks(folder / names[2], np.column_stack([so_far["x"], so_far["y"]]),
-                         {"tensile": so_far["mode"] == "tensile", "time_s": so_far["time"], "step": so_far["step"],
-                          "normal": np.column_stack([so_far["nx"], so_far["ny"]])}, when)
-        vtk.write_polygon(folder / names[3], s.cutter, when)
+        names = write_state(folder, f"{k:04d}", s.positions, result.radii, fields_, result.bond_pairs, s.bond_intact,
+                            c[c["time"] <= s.time], when)
+        names.append(f"cutter_{k:04d}.vtp")
+        vtk.write_polygon(folder / names[-1], s.cutter, when)
         entries += [(s.time, part, f"snapshots/{name}") for part, name in enumerate(names)]
     # Those of an earlier, longer result saved here would lie beside these as if of this run.
     _remove_snapshots(folder, keep=len(result.snapshots))
     vtk.write_collection(out / "snapshots.pvd", entries)
+
+
+def write_state(folder: Path, tag: str, positions, radii, fields: dict, bond_pairs, bond_intact, cracks,
+                when: dict) -> list[str]:
+    """One state for ParaView in `folder`: particles_<tag>.vtp (with `fields`), bonds_<tag>.vtp
+    (the intact bonds) and cracks_<tag>.vtp (`cracks`, Simulation.cracks rows), each with the
+    FieldData `when`. Returns the files' names."""
+    names = [f"particles_{tag}.vtp", f"bonds_{tag}.vtp", f"cracks_{tag}.vtp"]
+    vtk.write_particles(folder / names[0], positions, radii, fields, when)
+    # The intact bonds alone: a broken one drawn between its grains, flown apart, crosses the block.
+    intact = np.flatnonzero(bond_intact)
+    vtk.write_bonds(folder / names[1], positions, np.asarray(bond_pairs)[intact], {"bond": intact}, when)
+    vtk.write_cracks(folder / names[2], np.column_stack([cracks["x"], cracks["y"]]),
+                     {"tensile": cracks["mode"] == "tensile", "time_s": cracks["time"], "step": cracks["step"],
+                      "normal": np.column_stack([cracks["nx"], cracks["ny"]])}, when)
+    return names
 
 
 def _remove_snapshots(folder: Path, keep: int) -> None:

@@ -41,7 +41,8 @@ class CompressionResult(SavedToFolder):
     calibrated), poisson_ratio (lateral over axial strain there); young_modulus_gauge_pa and
     poisson_ratio_gauge, the same from the gauge strain: the rock itself, without the compliance of
     the platens' contacts and the specimen's ends (docs/decisions.md); platen_speed (m/s, the
-    closing speed of the two platens together); cracks, the crack log (Simulation.cracks).
+    closing speed of the two platens together); cracks, the crack log (Simulation.cracks);
+    positions_at_end, the particles' centres when the test stopped, (n, 2) m.
     """
 
     axial_strain: np.ndarray = field(repr=False)  # its repr: the numbers, not the curves
@@ -58,6 +59,7 @@ class CompressionResult(SavedToFolder):
     platen_speed: float
     specimen: Specimen = field(repr=False)
     cracks: np.ndarray = field(repr=False)
+    positions_at_end: np.ndarray = field(repr=False)
 
     def warnings(self) -> list[str]:
         """Where the elastic values are not the rock's: the specimen had cracked by half the peak,
@@ -159,6 +161,7 @@ def uniaxial_compression(
         platen_speed=speed,
         specimen=spec,
         cracks=sim.cracks,
+        positions_at_end=sim.positions,
     )
     for told in result.warnings():
         warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
@@ -169,7 +172,8 @@ def uniaxial_compression(
 class BrazilianResult(SavedToFolder):
     """A virtual Brazilian test: jaw closure (m) and force (N per metre of thickness) per record,
     cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa; jaw_ratio is the jaws'
-    radius over the disk's (None: flat platens); cracks, the crack log (Simulation.cracks)."""
+    radius over the disk's (None: flat platens); cracks, the crack log (Simulation.cracks);
+    positions_at_end, the particles' centres when the test stopped, (n, 2) m."""
 
     closure: np.ndarray = field(repr=False)  # its repr: the numbers, not the curves
     force: np.ndarray = field(repr=False)
@@ -181,6 +185,7 @@ class BrazilianResult(SavedToFolder):
     jaw_ratio: float | None
     specimen: Specimen = field(repr=False)
     cracks: np.ndarray = field(repr=False)
+    positions_at_end: np.ndarray = field(repr=False)
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab brazilian` writes them to summary.json."""
@@ -260,6 +265,7 @@ def brazilian(
         jaw_ratio=jaw_ratio,
         specimen=spec,
         cracks=sim.cracks,
+        positions_at_end=sim.positions,
     )
 
 
@@ -267,7 +273,8 @@ class BiaxialCurve(NamedTuple):
     """One biaxial test's curves, an entry per record from the consolidated specimen: axial strain
     (shortening positive, from the platens' closure), axial stress Pa, confining stress held Pa,
     cumulative tensile and shear cracks, lateral strain (widening positive, from the side walls');
-    cracks, the crack log of the test, consolidation included (Simulation.cracks)."""
+    cracks, the crack log of the test, consolidation included (Simulation.cracks); positions_at_end,
+    the particles' centres when it stopped, (n, 2) m."""
 
     axial_strain: np.ndarray
     axial_stress: np.ndarray
@@ -276,6 +283,7 @@ class BiaxialCurve(NamedTuple):
     cracks_shear: np.ndarray
     lateral_strain: np.ndarray
     cracks: np.ndarray
+    positions_at_end: np.ndarray | None = None
 
 
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
@@ -382,7 +390,7 @@ def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: flo
         return closed / h0, axial, lateral
 
     loaded = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
-    return BiaxialCurve(*loaded, lateral_strain=np.array(widened), cracks=sim.cracks)
+    return BiaxialCurve(*loaded, lateral_strain=np.array(widened), cracks=sim.cracks, positions_at_end=sim.positions)
 
 
 def biaxial(

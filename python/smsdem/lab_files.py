@@ -2,15 +2,21 @@
 curves and crack logs as CSV (pandas.read_csv, numpy.genfromtxt) and its figures/.
 
 Strains are fractions (shortening, widening and compaction positive), stresses Pa, forces N/m;
-the crack logs have a cut's cracks.csv columns. A biaxial result writes each confinement's files,
-named by its confining stress: curve_2MPa.csv, cracks_2MPa.csv, figures/cracks_2MPa.png.
+the crack logs have a cut's cracks.csv columns. The specimen as the test left it is
+snapshots.pvd for ParaView (snapshots/particles_end.vtp with each grain's displacement_m,
+bonds_end.vtp, the bonds still intact, and cracks_end.vtp). A biaxial result writes each
+confinement's files, named by its confining stress: curve_2MPa.csv, cracks_2MPa.csv,
+figures/cracks_2MPa.png, snapshots_2MPa.pvd.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from .io import make_room_for_run, write_csv, write_json
+import numpy as np
+
+from . import vtk
+from .io import make_room_for_run, write_csv, write_json, write_state
 from .records import crack_columns
 
 #: The uniaxial curve's columns; the biaxial curves take them in this order, then their own.
@@ -51,6 +57,35 @@ def crack_logs(result) -> dict:
     return {"cracks.csv": result.cracks}
 
 
+def ends(result) -> dict[str, tuple]:
+    """Where each test of a lab result left its specimen: tag -> (centres at the end (n, 2) m,
+    crack log)."""
+    from .lab import BiaxialResult
+
+    if isinstance(result, BiaxialResult):
+        return {confinement(s3): (c.positions_at_end, c.cracks) for s3, c in zip(result.confining_pa, result.curves)}
+    return {"end": (result.positions_at_end, result.cracks)}
+
+
+def intact_at_end(bond_pairs: np.ndarray, cracks: np.ndarray) -> np.ndarray:
+    """Which of the specimen's bonds (i < j) no crack of the log broke, (m,) bool."""
+    n = int(bond_pairs.max()) + 1 if len(bond_pairs) else 0
+    return ~np.isin(bond_pairs[:, 0] * n + bond_pairs[:, 1], cracks["i"] * n + cracks["j"])
+
+
+def _save_ends(result, out: Path) -> None:
+    spec = result.specimen
+    (out / "snapshots").mkdir(exist_ok=True)
+    for tag, (x, cracks) in ends(result).items():
+        if x is None:
+            continue
+        fields = {"displacement_m": x - spec.positions, "soft": spec.soft}
+        names = write_state(out / "snapshots", tag, x, spec.radii, fields, spec.bond_pairs,
+                            intact_at_end(spec.bond_pairs, cracks), cracks, {})
+        pvd = "snapshots.pvd" if tag == "end" else f"snapshots_{tag}.pvd"
+        vtk.write_collection(out / pvd, [(0.0, part, f"snapshots/{name}") for part, name in enumerate(names)])
+
+
 class SavedToFolder:
     """What a lab result can do with its folder."""
 
@@ -75,6 +110,7 @@ def save(result, out, *, overwrite: bool = False, figures: bool = True) -> Path:
     for name, log in crack_logs(result).items():
         columns = crack_columns(log)
         write_csv(out / name, list(columns), list(columns.values()))
+    _save_ends(result, out)
     write_json(out / "summary.json", result.summary())
     if figures:
         save_lab_figures(result, out / "figures")
