@@ -294,21 +294,52 @@ def test_an_empty_result_summarises_without_numbers_it_does_not_have():
     assert s["fragments"] == 3 and s["tensile_shear_ratio"] is None
 
 
-def test_a_first_touch_that_cracks_more_than_halfway_down_the_block_is_told():
-    def result(crack_y):
+def test_cracks_further_down_than_a_cut_s_are_told_before_the_cut_engaged_and_in_it():
+    def result(crack_y, advance=0.001, depth=None):
         r = _result_with()
         r.case.update(engage_distance_m=0.003, height_m=0.01)
+        if depth is not None:
+            r.case["depth_m"] = depth
         r.time, r.distance, r.tool_force = np.array([0.0, 1.0]), np.array([0.0, 0.01]), np.zeros((2, 2))  # s, m: 1 cm/s
         r.cracks = np.zeros(1, sd.records.CRACK_DTYPE)
-        r.cracks["time"], r.cracks["y"] = 0.1, crack_y  # s (1 mm of advance), m
+        r.cracks["time"], r.cracks["y"] = advance / 0.01, crack_y  # s (at `advance` m), m
         r.initial_positions[:, 1] = 0.01 - 1e-3  # the top grains' centres, one radius below the surface
         return r
 
-    assert result(crack_y=0.006).startup_warning() is None  # 4 mm down a 10 mm block
-    told = result(crack_y=0.004).startup_warning()
-    assert told.startswith("the tool's first touch cracked the block 6.0 mm deep (of its 10.0 mm) before the cut "
-                           "engaged (1 crack)")
+    assert result(crack_y=0.006).reach_warning() is None  # 4 mm down a 10 mm block
+    told = result(crack_y=0.004).reach_warning()
+    assert told.startswith("the tool's first touch cracked the block 6.0 mm deep before the cut engaged (1 crack), in "
+                           "a block 10.0 mm tall: a cut's cracks stay within 3 cutting depths of the surface")
     assert result(crack_y=0.004).summary()["startup_crack_depth_m"] == pytest.approx(0.006)
+    # A cut 1 mm deep: 4 mm down is 4 cutting depths, too far for a cut's damage in any block.
+    assert result(crack_y=0.006, depth=0.001).reach_warning().startswith(
+        "the tool's first touch cracked the block 4.0 mm deep (4.0 cutting depths) before the cut engaged")
+    assert result(crack_y=0.0075, depth=0.001).reach_warning() is None  # 2.5 depths
+    # The same crack once the cut has engaged (at 5 mm of advance): a tall block no longer hides it.
+    engaged = result(crack_y=0.006, advance=0.005, depth=0.001)
+    assert engaged.reach_warning().startswith("the engaged cut's cracks reach 4.0 mm down (4.0 cutting depths), in a block")
+    assert engaged.summary()["engaged_crack_depth_m"] == pytest.approx(0.004)
+    assert engaged.summary()["cracks_before_engagement"] == 0
+
+
+def test_force_peaks_closer_than_a_grain_apart_are_told_to_be_ripples():
+    def result(wavelength):
+        r = _result_with()  # grains 2 mm across
+        r.distance = np.linspace(0.0, 0.02, 2001)  # m: 10 um a record, engaged from 0
+        r.time = r.distance / 1.0
+        r.tool_force = np.zeros((len(r.distance), 2))
+        r.tool_force[:, 0] = 1e4 * (1.0 + np.sin(2 * np.pi * r.distance / wavelength))  # N/m
+        return r
+
+    ripples = result(0.0005)  # 40 peaks in 20 mm: one per half millimetre
+    assert len(ripples.peaks) == 40
+    assert ripples.peaks_warning() == (
+        "the force has 40 peaks in 20.0 mm of engaged cut, more than one per grain diameter (2.00 mm): most are "
+        "grains' ripples, not chips breaking off, and the mean peak force counts them (scipy.signal.find_peaks on the "
+        "engaged Fx records with prominence >= 0.5 times the mean cutting force, 10 kN/m)")
+    assert ripples.peaks_warning() in ripples.summary()["warnings"]
+    chips = result(0.005)  # one peak every 5 mm, 2.5 grains
+    assert len(chips.peaks) == 4 and chips.peaks_warning() is None
 
 
 def test_a_finished_cut_too_short_to_engage_says_where_it_would():

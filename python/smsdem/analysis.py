@@ -44,6 +44,18 @@ def force_peaks(fx: np.ndarray, mask: np.ndarray, prominence: float = PEAK_PROMI
     return where[peaks].astype(np.int64)
 
 
+#: Cracks reaching further below the surface than this many cutting depths are not a cut's damage:
+#: on the paper's block at 0 MPa the deepest crack of each 10 mm of cut lies 1.1-2.7 depths down
+#: (benchmarks/crack-reach.json), where a reduced block cracks through to its base (7-8 depths).
+CUT_REACH_DEPTHS = 3.0
+
+
+def deepest_crack(crack_y: np.ndarray, surface: float, which: np.ndarray) -> float:
+    """How far below the rock's `surface` (its top, y in m) the deepest of the cracks `which`
+    ((n,) bool) lies, m; nan without any."""
+    return float(surface - np.min(np.asarray(crack_y)[which])) if np.any(which) else float("nan")
+
+
 def startup_damage(crack_distance: np.ndarray, crack_y: np.ndarray, engage_distance: float,
                    surface: float) -> tuple[int, float]:
     """The cracks that formed before the cut engaged (the tool's advance, `crack_distance` m, short
@@ -52,8 +64,7 @@ def startup_damage(crack_distance: np.ndarray, crack_y: np.ndarray, engage_dista
     grain at its tip, and can break the block far from the cut (benchmarks/RESULTS.md, "The first
     touch cracks the block"): these are the numbers that show it."""
     before = np.asarray(crack_distance) < engage_distance
-    depth = float(surface - np.min(np.asarray(crack_y)[before])) if before.any() else float("nan")
-    return int(before.sum()), depth
+    return int(before.sum()), deepest_crack(crack_y, surface, before)
 
 
 def cumulative_cracks(cracks: np.ndarray, times: np.ndarray) -> dict[str, np.ndarray]:

@@ -80,12 +80,16 @@ class Case:
     pressure : float or str
         Ambient (gauge) water pressure, Pa: 0 (a dry case must have 0: the pressure acts through
         the pore water) or 1 kPa to 200 MPa (less is refused as MPa typed for Pa, more as no sea's).
+        At the paper's permeability the cut zone stays undrained, and its suction confines it: the
+        force rises several times more with the pressure than the paper's (README, "What it finds").
     speed : float or str
         Cutting speed, m/s, from 1e-4 to 100 (the paper's 1).
     scale : float or str
         Shrinks the block (300 x 120 mm, unless `width` or `height` is given), the cutting depth
         (15 mm) and the default distance by this factor, dimensionless in (0, 1]; the particle
-        sizes stay the rock's. 1 is the paper's geometry.
+        sizes stay the rock's. 1 is the paper's geometry, and the one whose forces and specific
+        energy a design can quote: a reduced block, its cut a few grains deep, cracks through
+        (every run's warnings say so).
     width, height : float or str, optional
         The block's size, m, each at least four diameters of the rock's largest disks and at most
         MAX_BLOCK (1 m); default the paper's 300 and 120 mm times `scale` (a value equal to that

@@ -166,7 +166,7 @@ def force_history(r, *, ax=None) -> Figure:
     d = np.asarray(r.distance) * MM
     f = np.asarray(r.tool_force) * KN
     ax.plot(d, f[:, 0], color="tab:blue", lw=0.8, label="$F_x$ (cutting)")
-    ax.plot(d, f[:, 1], color="tab:orange", lw=0.8, label="$F_y$ (normal)")
+    ax.plot(d, f[:, 1], color="tab:orange", lw=0.8, label="$F_y$ (normal; the thrust is $-F_y$)")
     peaks = np.asarray(r.peaks, dtype=int)
     if peaks.size:
         ax.plot(d[peaks], f[peaks, 0], "v", color="tab:red", ms=4, label=f"peaks ({peaks.size})")
@@ -234,7 +234,8 @@ def cumulative_cracks(r, *, ax=None) -> Figure:
                               ("total", np.ones(len(modes), dtype=bool), "k")):
         xs = np.concatenate([[d[0]], np.sort(at[sel]), [d[-1]]]) * MM
         ys = np.concatenate([[0], np.arange(1, sel.sum() + 1), [sel.sum()]])
-        ax.step(xs, ys, where="post", color=colour, label=f"{name} ({int(sel.sum())})")
+        # The total dashed: where every crack is tensile it lies on the tensile line, and hid it.
+        ax.step(xs, ys, where="post", color=colour, ls="--" if name == "total" else "-", label=f"{name} ({int(sel.sum())})")
     _mark_engagement(ax, r)
     ax.set_xlabel("cut distance (mm)")
     ax.set_ylabel("cumulative cracks")

@@ -138,6 +138,13 @@ class Result:
         e = self.engaged
         return float(self.tool_force[e, 0].max()) if e.any() else float("nan")
 
+    @property
+    def max_force_before_engagement(self) -> float:
+        """The largest Fx before the cut engaged, N/m (nan without records): the tool's first
+        touch of intact rock, which max_force leaves out."""
+        before = ~self.engaged
+        return float(self.tool_force[before, 0].max()) if before.any() else float("nan")
+
     # -- cracks, fragments, energy ----------------------------------------------------------------
 
     def crack_counts(self) -> dict[str, np.ndarray]:
@@ -151,30 +158,64 @@ class Result:
             return np.zeros(len(self.cracks))
         return np.interp(self.cracks["time"], self.time, self.distance)
 
+    @property
+    def _surface(self) -> float:
+        """The rock's top before the cut, y in m."""
+        return float((self.initial_positions[:, 1] + self.radii).max())
+
     def startup_damage(self) -> tuple[int, float]:
         """Cracks formed before the cut engaged, and how deep below the rock's surface the deepest
         of them lies, m (nan without any): analysis.startup_damage."""
-        surface = float((self.initial_positions[:, 1] + self.radii).max())
-        return analysis.startup_damage(self.crack_distance, self.cracks["y"], self.case["engage_distance_m"], surface)
+        return analysis.startup_damage(self.crack_distance, self.cracks["y"], self.case["engage_distance_m"], self._surface)
 
-    def startup_warning(self) -> str | None:
-        """What to tell the user when the cracks of the tool's first touch reach more than halfway
-        down the block (then the cut that follows is of rock already broken), else None."""
-        cracks, depth = self.startup_damage()
-        height = self.case["height_m"]
-        if not depth > 0.5 * height:
+    def engaged_crack_depth(self) -> float:
+        """How deep below the rock's surface the deepest crack formed in the engaged cut lies, m
+        (nan without any)."""
+        after = self.crack_distance >= self.case["engage_distance_m"]
+        return analysis.deepest_crack(self.cracks["y"], self._surface, after)
+
+    def reach_warning(self) -> str | None:
+        """What to tell the user when the cracks reach further down than a cut's do: more than
+        analysis.CUT_REACH_DEPTHS cutting depths below the surface, or halfway down the block,
+        before the cut engaged (the tool's first touch) or in it; else None."""
+        cracks, before = self.startup_damage()
+        after, height, depth = self.engaged_crack_depth(), self.case["height_m"], self.case.get("depth_m", 0.0)
+        limit = min(0.5 * height, analysis.CUT_REACH_DEPTHS * depth) if depth > 0 else 0.5 * height
+        depths = (lambda d: f" ({d / depth:.1f} cutting depths)") if depth > 0 else (lambda d: "")
+        told = []
+        if before > limit:
+            told.append(f"the tool's first touch cracked the block {before * 1e3:.1f} mm deep{depths(before)} before the cut "
+                        f"engaged ({cracks} {'crack' if cracks == 1 else 'cracks'})")
+        if after > limit:
+            told.append(f"the engaged cut's cracks reach {after * 1e3:.1f} mm down{depths(after)}")
+        if not told:
             return None
-        return (f"the tool's first touch cracked the block {depth * 1e3:.1f} mm deep (of its {height * 1e3:.1f} mm) "
-                f"before the cut engaged ({cracks} {'crack' if cracks == 1 else 'cracks'}): the cut that follows is of rock already broken, and "
-                f"the crack counts, chips and specific energy include that damage (benchmarks/RESULTS.md, "
-                f"\"The first touch cracks the block\")")
+        return (f"{' and '.join(told)}, in a block {height * 1e3:.1f} mm tall: a cut's cracks stay within "
+                f"{analysis.CUT_REACH_DEPTHS:g} cutting depths of the surface, so the rock was broken far below the "
+                f"groove, and the forces, crack counts, chips and specific energy are not those of a cut of intact rock "
+                f"(benchmarks/RESULTS.md, \"The first touch cracks the block\")")
+
+    def peaks_warning(self) -> str | None:
+        """What to tell the user when the force peaks come more often than one per grain diameter
+        of advance: most are then ripples of grains, not chips breaking off, and the mean peak force
+        counts them (their prominence is relative to the mean force, small where the tool mostly
+        pushes rubble); else None."""
+        e = self.engaged
+        length = float(self.distance[e][-1] - self.distance[e][0]) if e.sum() > 1 else 0.0
+        grain = 2.0 * float(self.radii.mean()) if len(self.radii) else 0.0
+        n = len(self.peaks)
+        if not (length > 0 and grain > 0 and n * grain > length):
+            return None
+        return (f"the force has {n} peaks in {length * 1e3:.1f} mm of engaged cut, more than one per grain diameter "
+                f"({grain * 1e3:.2f} mm): most are grains' ripples, not chips breaking off, and the mean peak force "
+                f"counts them ({analysis.PEAK_METHOD}, {self.mean_force / 1e3:.3g} kN/m)")
 
     def warnings(self) -> list[str]:
         """What to know before quoting this run's numbers, one sentence each (empty when nothing):
         a finished cut too short to engage, which has no forces to average, or engaged over less
-        than its cutting depth, and a first touch that cracked more than halfway down the block
-        (startup_warning); a cut shallower than the rock's mean grain, whose forces are those of
-        single grains scraped off."""
+        than its cutting depth; cracks that reach further down than a cut's (reach_warning); force
+        peaks closer than a grain apart (peaks_warning); a cut shallower than the rock's mean grain,
+        whose forces are those of single grains scraped off."""
         told = []
         engage, depth = self.case["engage_distance_m"], self.case.get("depth_m", 0.0)
         finished = not self.run.get("interrupted")
@@ -186,8 +227,9 @@ class Result:
             told.append(f"the forces are averaged over {(self.cut_distance - engage) * 1e3:.2f} mm of engaged cut (from "
                         f"{engage * 1e3:.2f} mm of advance), less than the cutting depth of {depth * 1e3:.2f} mm: the "
                         f"means are of a moment of one chip's cycle, not of the cut; cut further")
-        if (startup := self.startup_warning()) is not None:
-            told.append(startup)
+        for warning in (self.reach_warning(), self.peaks_warning()):
+            if warning is not None:
+                told.append(warning)
         grain = 2.0 * float(self.radii.mean()) if len(self.radii) else 0.0
         if "depth_m" in self.case and depth < grain:  # a result built from arrays alone may have none
             told.append(f"the cutting depth of {depth * 1e3:.3g} mm is less than the rock's mean grain ({grain * 1e3:.3g} mm "
@@ -278,6 +320,8 @@ class Result:
             "tensile_shear_ratio": analysis.tensile_shear_ratio(tensile, shear),
             "cracks_before_engagement": startup[0],
             "startup_crack_depth_m": startup[1],
+            "engaged_crack_depth_m": self.engaged_crack_depth(),
+            "max_force_before_engagement_n_per_m": self.max_force_before_engagement,
             "fragments": int(len(areas)),
             "fragment_area_median_m2": float(np.median(areas)) if len(areas) else None,
             "fragment_area_d50_m2": analysis.area_median(areas),

@@ -198,7 +198,8 @@ def add_cutting(commands) -> None:
                                                        "(.json as smsdem calibrate writes it, or .toml)")
     cut.add_argument("--pressure", help="ambient water pressure, e.g. 20MPa (default 20MPa)")
     cut.add_argument("--speed", help="cutting speed, e.g. 1m/s (default 1)")
-    cut.add_argument("--scale", help="the paper's 300 x 120 mm block and 15 mm depth shrunk by this (default 0.2)")
+    cut.add_argument("--scale", help="the paper's 300 x 120 mm block and 15 mm depth shrunk by this (default 0.2, a "
+                                     "demonstration: 1, about an hour, gives forces to quote)")
     cut.add_argument("--width", help="the block's width, e.g. 400mm (default 300 mm times the scale)")
     cut.add_argument("--height", help="the block's height, e.g. 240mm (default 120 mm times the scale; held at its base)")
     cut.add_argument("--distance", help="how far to cut, e.g. 100mm (default 0.1 m times the scale)")
