@@ -166,8 +166,10 @@ class Simulation(State):
         dt : float, s, optional
             Time step; default 0.8 times the critical estimate. One above the estimate, or under 1e-4 of it
             (ten thousand steps where one would do), is refused. Fixed for the run (PFC estimates it
-            every cycle); the estimate counts a wall contact on every disk. Near it, a collision's
-            restitution under local damping is off by tens of per cent: 0.1 of it checks one.
+            every cycle): the estimate sums each disk's contacts and bonds when it is built, and a
+            wall contact on every disk, so a loose assembly that packs tighter later may need a
+            smaller one (a divergence says so). Near it, a collision's restitution under local
+            damping is off by tens of per cent: 0.1 of it checks one.
         skin : float, m, optional
             Verlet skin; default a quarter of the smallest radius; at most the largest diameter.
         record_interval : int
