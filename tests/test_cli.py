@@ -153,6 +153,7 @@ def test_a_cut_too_short_to_engage_says_how_far_to_cut(tmp_path, capsys):
     assert s["warnings"][0].startswith("no forces to average")
     assert (f"{s['fragments']} chips ({s['fragments_in_place']} cracked free in place); {s['particles']} particles, fluid on "
             in said.out), "the report line"
+    assert "mean force -, mean peak - (0 peaks), thrust (-Fy) -, specific energy " in said.out, "no forces, said as -"
     (shallow,) = s["warnings"][1:]  # scale 0.05: 0.75 mm deep, under a grain of 1-1.5 mm
     assert re.fullmatch(r"the cutting depth of 0.75 mm is less than the rock's mean grain \(1\.2\d mm across\): the tool "
                         r"scrapes single grains, and the forces are not those of a cut of the rock", shallow)

@@ -72,6 +72,8 @@ def test_a_rock_file_in_toml_takes_units_and_the_laws_as_tables(tmp_path):
     ('density = 2700\n[contact]\nemod = 25e9\n[bond]\npb_emod = 25e9\npb_ten = 3e7\npb_coh = 6e7\n',
      r"unknown keys contact\.emod, bond\.pb_coh, bond\.pb_emod, bond\.pb_ten \(known: .*\); PFC's names: contact\.emod "
      r"is contact\.modulus, bond\.pb_coh is bond\.cohesion, bond\.pb_emod is bond\.modulus, bond\.pb_ten is bond\.tensile_strength$"),
+    # A table that is not one still lets the others' names be listed.
+    ('density = 2700\ncontact = 3\n[bond]\npb_ten = 3e7\n', r"unknown keys bond\.pb_ten \(known: .*\); PFC's names: bond\.pb_ten is"),
     (MINE.replace('"1.4GPa"', "1.4"), r"bad\.toml: contact\.modulus: 1\.4 Pa is implausibly small"),
     ("density = [", r"^rock: cannot read the rock file .*bad\.toml"),
 ])

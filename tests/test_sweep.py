@@ -7,6 +7,7 @@ import csv
 import dataclasses
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -368,6 +369,12 @@ def test_a_script_that_sweeps_without_the_main_guard_is_told_why_its_workers_die
     assert row["status"] == "failed" and 'outside `if __name__ == "__main__":`' in row["error"]
 
 
+def _ignores_sigint(pid: int) -> bool:
+    """Whether process `pid` ignores SIGINT (Linux's SigIgn mask, bit 2 for signal 2)."""
+    status = Path(f"/proc/{pid}/status").read_text()
+    return bool(int(re.search(r"^SigIgn:\s*([0-9a-f]+)$", status, re.M).group(1), 16) & (1 << (signal.SIGINT - 1)))
+
+
 def test_a_ctrl_c_between_cases_leaves_an_idle_worker_waiting_and_quiet(capfd):
     # A Ctrl-C reaches every process of the terminal's group: an idle worker raised it in the
     # pool's queue, printed multiprocessing's traceback and died, breaking the pool.
@@ -378,8 +385,25 @@ def test_a_ctrl_c_between_cases_leaves_an_idle_worker_waiting_and_quiet(capfd):
             time.sleep(0.1)
         idle = [p.pid for p in pool._processes.values() if p.pid != first]
         assert idle, "no worker waiting for the next case"
-        time.sleep(1)  # past its start-up: waiting in the queue
+        while not _ignores_sigint(idle[0]) and time.monotonic() < deadline:  # past its start-up, waiting
+            time.sleep(0.05)
         os.kill(idle[0], signal.SIGINT)
         time.sleep(1)
         assert pool.submit(os.getpid).result(timeout=120) == idle[0]
     assert "KeyboardInterrupt" not in capfd.readouterr().err
+
+
+def _pid_then_sleep(path: str) -> None:
+    Path(path).write_text(str(os.getpid()))
+    time.sleep(60)
+
+
+def test_a_ctrl_c_stops_a_worker_s_running_task(tmp_path):
+    # Its case saves its records and stops, as a run at the terminal does.
+    with local_executor(1) as pool:
+        task = pool.submit(_pid_then_sleep, str(tmp_path / "pid"))
+        deadline = time.monotonic() + 60
+        while not (tmp_path / "pid").exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        os.kill(int((tmp_path / "pid").read_text()), signal.SIGINT)
+        assert isinstance(task.exception(timeout=30), KeyboardInterrupt)

@@ -121,7 +121,9 @@ def test_a_modulus_in_gpa_by_mistake_gets_a_hint():
     # A skin in mm given as m lists every pair of a block (24,000 grains: 3e8 pairs, out of memory).
     (lambda c: build(c, skin=0.25), r"^skin: 2\.5e-1 m is more than the largest grain's diameter, 2e-3 m"),
     (lambda c: build(c, bond=sd.PAPER_BLACK.bond, bond_gap=0.3),
-     r"^bond_gap: 0\.3 m is more than the largest grain's diameter \(0\.002 m\)$"),
+     r"^bond_gap: 0\.3 m is more than the largest grain's diameter \(0\.002 m\); smsdem takes SI units"),
+    (lambda c: build(c, positions=np.zeros((0, 2)), radii=np.zeros(0), bond=sd.PAPER_BLACK.bond, bond_gap=0.0),
+     r"^positions: at least one particle is needed"),
     (lambda c: sd.PoreFluid(boundary=["count"]), r"^fluid\.boundary: "),
     (lambda c: sd.PoreFluid(interval=2.0), r"^fluid\.interval: a whole number >= 1 of DEM steps, got 2\.0"),
     (lambda c: sd.Specimen.rectangle(0.01, 0.01, "black", seed=[1, 2]), r"^seed: a whole number >= 0"),
@@ -131,7 +133,8 @@ def test_a_modulus_in_gpa_by_mistake_gets_a_hint():
     (lambda c: sd.Cutter.wedge(depth=2.25), r"^cutter\.depth: 2\.25 m is no cutting depth .*\(2\.25 mm is 0\.00225 m\)$"),
     # A review's rock file: 0.3 for 0.3 mm bonded every grain to every other (29,403 bonds for 243).
     (lambda c: dataclasses.replace(sd.BLACK, bond_gap=0.3, macro={}),
-     r"^bond_gap: 0\.3 m is more than a grain's diameter \(0\.0015 m\); smsdem takes SI units \(0\.3 mm is 0\.0003 m\)$"),
+     r"^bond_gap: 0\.3 m is more than the largest grain's diameter \(0\.0015 m\); smsdem takes SI units \(0\.3 mm is "
+     r"0\.0003 m\)$"),
 ])
 def test_input_found_by_the_constructor_properties_is_refused_naming_it(contact, make, message):
     """Each of these once ran (a bool as 1 kg/m^3), hung (a million threads) or raised the wrong error."""

@@ -76,6 +76,16 @@ def small_length(name: str, value, what: str) -> float:
     return v
 
 
+def gap_within_a_grain(name: str, gap: float, diameter: float) -> float:
+    """A bond gap (m) of at most the largest grain's `diameter` (m): past it a bond joins grains
+    with others between them, and their list grows with the gap squared (0.3 for 0.3 mm bonds
+    every pair of a block)."""
+    if gap > diameter > 0:
+        raise ValueError(f"{name}: {gap:g} m is more than the largest grain's diameter ({diameter:g} m); smsdem takes "
+                         f"SI units ({gap:g} mm is {gap * 1e-3:g} m)")
+    return gap
+
+
 def positive(name: str, value, unit: str) -> float:
     v = number(name, value, unit)
     if v <= 0:

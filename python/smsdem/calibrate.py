@@ -172,7 +172,8 @@ class Calibration:
 
 
 def _compression(rock: Rock, specimen: Specimen, platen_speed: float | None) -> dict:
-    u = uniaxial_compression(rock, specimen=dataclasses.replace(specimen, rock=rock), **platen_keyword(platen_speed))
+    u = uniaxial_compression(rock, specimen=dataclasses.replace(specimen, rock=rock), **platen_keyword(platen_speed),
+                             warn=False)
     return {"ucs_pa": u.ucs_pa, "young_modulus_pa": u.young_modulus_pa}
 
 

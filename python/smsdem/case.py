@@ -87,9 +87,9 @@ class Case:
     scale : float or str
         Shrinks the block (300 x 120 mm, unless `width` or `height` is given), the cutting depth
         (15 mm) and the default distance by this factor, dimensionless in (0, 1]; the particle
-        sizes stay the rock's. 1 is the paper's geometry, and the one whose forces and specific
-        energy a design can quote: a reduced block, its cut a few grains deep, cracks through
-        (every run's warnings say so).
+        sizes stay the rock's. 1 is the paper's geometry (1-3 hours a case on two cores), the one
+        to tabulate: a reduced block, its cut a few grains deep, cracks through to its base. Every
+        run's warnings say which of its numbers hold.
     width, height : float or str, optional
         The block's size, m, each at least four diameters of the rock's largest disks and at most
         MAX_BLOCK (1 m); default the paper's 300 and 120 mm times `scale` (a value equal to that
@@ -326,14 +326,14 @@ class Case:
             result = sim.resume(progress=progress) if sim._case.goal is not None else sim.run(distance=self.distance, progress=progress)
         except DivergenceError as e:
             if out is not None:
-                # checkpoint.npz stays the last one flushed: the state from before the bad step.
-                e.checkpoint = checkpoint
+                # checkpoint.npz stays the last one flushed: the state from before the bad step
+                # (none where every flush failed, on a full disk).
+                e.checkpoint = checkpoint if checkpoint.exists() else None
                 try:
                     self._save(e.result, out)
-                except OSError as failed:  # a full disk: the divergence is still what the user must see
-                    e.add_note(f"its records could not be saved into {out} ({failed.strerror or failed}); "
-                               f"they are in the error's result (e.result.save elsewhere), and its last "
-                               f"checkpoint there is from before the bad step")
+                except Exception as failed:  # a full disk, a figure: the divergence is still what to see
+                    kept = f"; {e.checkpoint} holds the state from before it" if e.checkpoint else ""
+                    e.add_note(f"its records could not be saved into {out} ({type(failed).__name__}: {failed}){kept}")
             raise
         if out is not None:
             try:

@@ -21,7 +21,7 @@ from .backend import callers_level
 from .jaws import add_jaws, box_centre
 from .io import json_ready
 from .lab_files import SavedToFolder
-from .lab_loading import (about_specimen, check_loading, load_to_failure, packing_extent, platens, rectangle_packer,
+from .lab_loading import (what_ran, check_loading, load_to_failure, packing_extent, platens, rectangle_packer,
                           specimen_for, specimen_size)
 from .materials import Rock
 from .specimen import LAB_DAMPING, Specimen
@@ -59,7 +59,7 @@ class CompressionResult(SavedToFolder):
     platen_speed: float
     specimen: Specimen = field(repr=False)
     cracks: np.ndarray = field(repr=False)
-    positions_at_end: np.ndarray = field(repr=False)
+    positions_at_end: np.ndarray | None = field(default=None, repr=False)
 
     def warnings(self) -> list[str]:
         """Where the elastic values are not the rock's: the specimen had cracked by half the peak,
@@ -73,7 +73,7 @@ class CompressionResult(SavedToFolder):
                         "peak, where E and nu are read: they are a cracking specimen's, not the rock's elastic values")
         for name in ("poisson_ratio", "poisson_ratio_gauge"):
             nu = getattr(self, name)
-            if not -1.0 < nu < 1.0:
+            if np.isfinite(nu) and not -1.0 < nu < 1.0:  # (not finite: no strain to read it by, None in the summary)
                 told.append(f"{name} {nu:.3g} is outside (-1, 1), where an elastic 2D solid's lies: the specimen "
                             "was widening as it cracked")
         return told
@@ -82,7 +82,7 @@ class CompressionResult(SavedToFolder):
         """The derived values, as `smsdem lab ucs` writes them to summary.json."""
         return json_ready({
             "test": "uniaxial compression",
-            **about_specimen(self.specimen),
+            **what_ran(self.specimen),
             **packing_extent(self.specimen),
             "platen_speed_m_per_s": self.platen_speed,
             "ucs_pa": self.ucs_pa,
@@ -118,6 +118,7 @@ def uniaxial_compression(
     records: int = 400,
     specimen: Specimen | None = None,
     progress: bool = False,
+    warn: bool = True,
 ) -> CompressionResult:
     """Compress a `width` x `height` (m, each at most 1) specimen of `rock` between two rigid frictionless platens
     closing at `platen_speed` (m/s, both together, at most MAX_PLATEN_SPEED; at the default, halving
@@ -125,8 +126,10 @@ def uniaxial_compression(
     its peak or the strain reaches `max_strain`. The paper's specimen is 25 x 50 mm (the default).
     `records` sets the expected number of curve points up to a strain of 1 %. A packed `specimen`
     of `rock` is loaded instead of packing one (then `width`, `height` and `seed` are not used).
-    `progress` shows a status line (strain, stress, peak, cracks) as it loads."""
+    `progress` shows a status line (strain, stress, peak, cracks) as it loads; `warn` says the
+    result's warnings() as RuntimeWarnings (a calibration's trials, which read E alone, do not)."""
     speed, stop_fraction, max_strain = check_loading(platen_speed, stop_fraction, max_strain, records)
+    warn = check.flag("warn", warn)
     spec = specimen_for(rock, specimen, rectangle_packer(width, height, seed))
     x0, r = spec.positions, spec.radii
     sim = spec.simulation(damping=LAB_DAMPING)
@@ -163,7 +166,7 @@ def uniaxial_compression(
         cracks=sim.cracks,
         positions_at_end=sim.positions,
     )
-    for told in result.warnings():
+    for told in result.warnings() if warn else ():
         warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
     return result
 
@@ -185,13 +188,13 @@ class BrazilianResult(SavedToFolder):
     jaw_ratio: float | None
     specimen: Specimen = field(repr=False)
     cracks: np.ndarray = field(repr=False)
-    positions_at_end: np.ndarray = field(repr=False)
+    positions_at_end: np.ndarray | None = field(default=None, repr=False)
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab brazilian` writes them to summary.json."""
         return json_ready({
             "test": "Brazilian",
-            **about_specimen(self.specimen),
+            **what_ran(self.specimen),
             "diameter_m": self.diameter,
             "seed": self.specimen.seed,
             "platen_speed_m_per_s": self.platen_speed,
@@ -308,7 +311,7 @@ class BiaxialResult(SavedToFolder):
         """The derived values, as `smsdem lab biaxial` writes them to summary.json."""
         return json_ready({
             "test": "biaxial",
-            **about_specimen(self.specimen),
+            **what_ran(self.specimen),
             **packing_extent(self.specimen),
             "platen_speed_m_per_s": self.platen_speed,
             "confining_pa": self.confining_pa,

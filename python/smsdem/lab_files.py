@@ -64,7 +64,7 @@ def ends(result) -> dict[str, tuple]:
 
     if isinstance(result, BiaxialResult):
         return {confinement(s3): (c.positions_at_end, c.cracks) for s3, c in zip(result.confining_pa, result.curves)}
-    return {"end": (result.positions_at_end, result.cracks)}
+    return {"end": (getattr(result, "positions_at_end", None), result.cracks)}  # (None: a result kept from before)
 
 
 def intact_at_end(bond_pairs: np.ndarray, cracks: np.ndarray) -> np.ndarray:
@@ -75,10 +75,10 @@ def intact_at_end(bond_pairs: np.ndarray, cracks: np.ndarray) -> np.ndarray:
 
 def _save_ends(result, out: Path) -> None:
     spec = result.specimen
-    (out / "snapshots").mkdir(exist_ok=True)
     for tag, (x, cracks) in ends(result).items():
         if x is None:
             continue
+        (out / "snapshots").mkdir(exist_ok=True)
         fields = {"displacement_m": x - spec.positions, "soft": spec.soft}
         names = write_state(out / "snapshots", tag, x, spec.radii, fields, spec.bond_pairs,
                             intact_at_end(spec.bond_pairs, cracks), cracks, {})

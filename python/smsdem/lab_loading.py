@@ -12,8 +12,8 @@ from .progress import StatusLine
 from .specimen import LAB_DAMPING, Specimen
 
 
-def about_specimen(specimen: Specimen) -> dict:
-    """What a lab summary says of its specimen, to run the test again and to read it: the rock as
+def what_ran(specimen: Specimen) -> dict:
+    """What a lab summary says of what ran, to run the test again and to read it: the rock as
     run (its name, and every parameter as a rock file holds them, as a cut's summary does), the
     grains, the porosity (2D), the mean stress the packing locked in (Pa: it grows with the
     contact modulus, and a test's curve starts from it), the local damping every lab test runs with,

@@ -261,11 +261,8 @@ class Rock:
             raise ValueError(f"r_max: must be >= r_min ({self.r_min} m), got {self.r_max} m")
         set_(self, "soft_fraction", check.in_range("soft_fraction", self.soft_fraction, 0.0, 1.0, "-", hi_open=False))
         set_(self, "soft_factor", check.in_range("soft_factor", self.soft_factor, 0.0, 1.0, "-", lo_open=True, hi_open=False))
-        set_(self, "bond_gap", check.non_negative("bond_gap", self.bond_gap, "m"))
-        if self.bond_gap > 2.0 * self.r_max:
-            # Past a grain's diameter a bond joins grains with others between them.
-            raise ValueError(f"bond_gap: {self.bond_gap:g} m is more than a grain's diameter ({2 * self.r_max:g} m); "
-                             f"smsdem takes SI units ({self.bond_gap:g} mm is {self.bond_gap * 1e-3:g} m)")
+        set_(self, "bond_gap", check.gap_within_a_grain("bond_gap", check.non_negative("bond_gap", self.bond_gap, "m"),
+                                                        2.0 * self.r_max))
         if self.soft_rule not in ("either", "both"):
             raise ValueError(f'soft_rule: "either" or "both", got {self.soft_rule!r}')
         set_(self, "macro", _LabValues.of(self))
@@ -294,7 +291,7 @@ class Rock:
         for key, law in tables:  # every table's unknown keys at once
             given = values if not key else values.get(key[:-1])
             if not isinstance(given, Mapping):
-                break  # refused below, by name
+                continue  # refused below, by name
             extra = sorted(set(given) - {f.name for f in fields(law)})
             if extra:
                 unknown += [key + k for k in extra]

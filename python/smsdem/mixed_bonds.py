@@ -18,7 +18,7 @@ TOUCHING = 1e-9
 
 def within_gap(x: np.ndarray, r: np.ndarray, gap: float) -> np.ndarray:
     """Every pair (i < j) whose surface gap is below `gap` (m), or which touches. (m, 2) int."""
-    return _core.pairs_within(x, r, gap + TOUCHING * float(np.min(r)))
+    return _core.pairs_within(x, r, gap + TOUCHING * float(np.min(r)) if len(r) else gap)  # (none: the core names it)
 
 
 def bond_pairs(x: np.ndarray, r: np.ndarray, bond: ParallelBond | None, pairs, gap) -> np.ndarray:
@@ -27,10 +27,7 @@ def bond_pairs(x: np.ndarray, r: np.ndarray, bond: ParallelBond | None, pairs, g
         raise ValueError("bond_pairs, bond_gap: give one or the other, not both")
     if gap is not None:
         gap = check.non_negative("bond_gap", gap, "m")
-        if len(r) and 0.0 < 2.0 * float(np.max(r)) < gap:  # (radii not positive: the core names them)
-            # Past a grain's diameter a bond joins grains with others between them, and the list
-            # grows with the gap squared (0.3 for 0.3 mm: every pair of a block).
-            raise ValueError(f"bond_gap: {gap:g} m is more than the largest grain's diameter ({2 * float(np.max(r)):g} m)")
+        check.gap_within_a_grain("bond_gap", gap, 2.0 * float(np.max(r)) if len(r) else 0.0)
         found = within_gap(x, r, gap)
     elif pairs is not None:
         found = check.index_pairs("bond_pairs", pairs)

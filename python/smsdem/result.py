@@ -159,6 +159,11 @@ class Result:
         return np.interp(self.cracks["time"], self.time, self.distance)
 
     @property
+    def _mean_grain(self) -> float:
+        """The rock's mean grain diameter, m (0 without grains)."""
+        return 2.0 * float(self.radii.mean()) if len(self.radii) else 0.0
+
+    @property
     def _surface(self) -> float:
         """The rock's top before the cut, y in m."""
         return float((self.initial_positions[:, 1] + self.radii).max())
@@ -175,12 +180,15 @@ class Result:
         return analysis.deepest_crack(self.cracks["y"], self._surface, after)
 
     def reach_warning(self) -> str | None:
-        """What to tell the user when the cracks reach further down than a cut's do: more than
-        analysis.CUT_REACH_DEPTHS cutting depths below the surface, or halfway down the block,
-        before the cut engaged (the tool's first touch) or in it; else None."""
+        """What to tell the user when the cracks reach further down than a cut's, before the cut
+        engaged (the tool's first touch) or in it: more than analysis.CUT_REACH_DEPTHS cutting
+        depths below the surface (then the crack counts, chips and specific energy hold rock broken
+        far below the groove), or halfway down the block (then its size and fixed base shape the
+        forces too); else None."""
         cracks, before = self.startup_damage()
         after, height, depth = self.engaged_crack_depth(), self.case["height_m"], self.case.get("depth_m", 0.0)
-        limit = min(0.5 * height, analysis.CUT_REACH_DEPTHS * depth) if depth > 0 else 0.5 * height
+        half = 0.5 * height
+        limit = min(half, analysis.CUT_REACH_DEPTHS * depth) if depth > 0 else half
         depths = (lambda d: f" ({d / depth:.1f} cutting depths)") if depth > 0 else (lambda d: "")
         told = []
         if before > limit:
@@ -190,10 +198,14 @@ class Result:
             told.append(f"the engaged cut's cracks reach {after * 1e3:.1f} mm down{depths(after)}")
         if not told:
             return None
-        return (f"{' and '.join(told)}, in a block {height * 1e3:.1f} mm tall: a cut's cracks stay within "
-                f"{analysis.CUT_REACH_DEPTHS:g} cutting depths of the surface, so the rock was broken far below the "
-                f"groove, and the forces, crack counts, chips and specific energy are not those of a cut of intact rock "
-                f"(benchmarks/RESULTS.md, \"The first touch cracks the block\")")
+        broken = "the crack counts, chips and specific energy hold rock broken far below the groove"
+        if before > half or after > half:
+            why = f"more than halfway down it, towards its fixed base: the block's size shapes the forces too, and {broken}"
+        else:
+            why = (f"deeper than the {analysis.CUT_REACH_DEPTHS:g} cutting depths a cut's cracks reach on the paper's "
+                   f"block at 0 MPa: {broken}")
+        return (f"{' and '.join(told)}, in a block {height * 1e3:.1f} mm tall: {why} (benchmarks/RESULTS.md, \"The first "
+                f"touch cracks the block\")")
 
     def peaks_warning(self) -> str | None:
         """What to tell the user when the force peaks come more often than one per grain diameter
@@ -202,7 +214,7 @@ class Result:
         pushes rubble); else None."""
         e = self.engaged
         length = float(self.distance[e][-1] - self.distance[e][0]) if e.sum() > 1 else 0.0
-        grain = 2.0 * float(self.radii.mean()) if len(self.radii) else 0.0
+        grain = self._mean_grain
         n = len(self.peaks)
         if not (length > 0 and grain > 0 and n * grain > length):
             return None
@@ -230,7 +242,7 @@ class Result:
         for warning in (self.reach_warning(), self.peaks_warning()):
             if warning is not None:
                 told.append(warning)
-        grain = 2.0 * float(self.radii.mean()) if len(self.radii) else 0.0
+        grain = self._mean_grain
         if "depth_m" in self.case and depth < grain:  # a result built from arrays alone may have none
             told.append(f"the cutting depth of {depth * 1e3:.3g} mm is less than the rock's mean grain ({grain * 1e3:.3g} mm "
                         f"across): the tool scrapes single grains, and the forces are not those of a cut of the rock")

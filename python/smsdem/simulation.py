@@ -168,8 +168,8 @@ class Simulation(State):
             (ten thousand steps where one would do), is refused. Fixed for the run (PFC estimates it
             every cycle): the estimate sums each disk's contacts and bonds when it is built, and a
             wall contact on every disk, so a loose assembly that packs tighter later may need a
-            smaller one (a divergence says so). Near it, a collision's restitution under local
-            damping is off by tens of per cent: 0.1 of it checks one.
+            smaller one (a divergence says so). At 0.8 of it a collision's restitution under local
+            damping 0.7 is off by about 40 % (0.1: 1 %); at 0.1 of it, under 1 % at any damping.
         skin : float, m, optional
             Verlet skin; default a quarter of the smallest radius; at most the largest diameter.
         record_interval : int

@@ -301,20 +301,23 @@ def _worker_start(threads: int) -> None:
 def _idle() -> None:
     """A worker waiting for a case: a Ctrl-C (which reaches the whole process group) is the
     sweep's to answer, and a SIGTERM ends the worker; either, raised in the pool's queue, printed a
-    traceback of multiprocessing's internals."""
+    traceback of multiprocessing's internals. (A worker still importing smsdem, the half second
+    after a case ends and its replacement starts, answers a Ctrl-C as Python does.)"""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def _busy(fn, *args, **kwargs):
     """`fn` in a worker, which stops it at a Ctrl-C or a SIGTERM (a scheduler's kill of the job):
-    a case saves its records."""
+    a case saves its records. Done, the worker ignores both while it sends its result back, and
+    then ends (a fresh worker a task)."""
     signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, stop_as_ctrl_c)
     try:
         return fn(*args, **kwargs)
     finally:
-        _idle()
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
 
 
 class _Workers(cf.ProcessPoolExecutor):
@@ -425,7 +428,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
         rows[name] = _row(name, todo[name], status, attempts[name], error, summary)
         write_table(out / TABLE, [rows[k] for k in todo if k in rows])
         if progress:
-            what = f"failed: {error.splitlines()[-1]}" if error else status
+            what = f"failed: {error.splitlines()[0]}" if error else status  # (a note follows the error's line)
             print(f"[{len(rows)}/{len(todo)}] {name}: {what}", flush=True)
 
     try:

@@ -63,6 +63,7 @@ def _run_case(case, out, args, again: str) -> int:
                           checkpoint_every=quantity("--checkpoint-every", args.checkpoint_every, "s"))
     except DivergenceError as e:
         before = f", and {e.checkpoint} holds the state from before it" if e.checkpoint else ""
+        # A note says the records could not be saved, and where the state from before it is.
         kept = "; ".join(getattr(e, "__notes__", ())) or f"the records up to then are in {out}{before}"
         print(f"smsdem: the run diverged: {e}; {kept}", file=sys.stderr)
         return 4
@@ -202,8 +203,8 @@ def add_cutting(commands) -> None:
                                                        "(.json as smsdem calibrate writes it, or .toml)")
     cut.add_argument("--pressure", help="ambient water pressure, e.g. 20MPa (default 20MPa)")
     cut.add_argument("--speed", help="cutting speed, e.g. 1m/s (default 1)")
-    cut.add_argument("--scale", help="the paper's 300 x 120 mm block and 15 mm depth shrunk by this (default 0.2, a "
-                                     "demonstration: 1, about an hour, gives forces to quote)")
+    cut.add_argument("--scale", help="the paper's 300 x 120 mm block and 15 mm depth shrunk by this (default 0.2, to "
+                                     "try a setup: its block cracks through; 1, 1-3 hours, is the case to tabulate)")
     cut.add_argument("--width", help="the block's width, e.g. 400mm (default 300 mm times the scale)")
     cut.add_argument("--height", help="the block's height, e.g. 240mm (default 120 mm times the scale; held at its base)")
     cut.add_argument("--distance", help="how far to cut, e.g. 100mm (default 0.1 m times the scale)")

@@ -214,3 +214,19 @@ fn a_free_bond_breaking_releases_the_energy_the_leapfrog_stored_and_no_more() {
         assert!((e.balance() / e0 - 1.0).abs() < 1e-9, "at {dt_fraction} of the critical step: {e:?}, initially {e0:.9e} J/m");
     }
 }
+
+#[test]
+fn a_moment_factor_over_one_and_a_skin_over_a_diameter_are_refused_naming_them() {
+    // PFC's pb_mcf lies in [0, 1]; a skin of 0.25 for 0.25 mm would list every pair of a block.
+    let particles = || ParticleInput { position: vec![[0.0, 0.0], [2.0 * R, 0.0]], radius: vec![R, R], ..Default::default() };
+    let name_of = |c: Config| match Simulation::new(c, particles(), BondInput::default()) {
+        Err(smsdem_core::Error::InvalidParameter { name, .. }) => name,
+        other => panic!("expected a refusal, got {:?}", other.map(|_| ())),
+    };
+    let bond = ParallelBond { moment_factor: 1.5, ..bond_law(MODULUS, 1.0) };
+    assert_eq!(name_of(config(contact(1e9), Some(bond), 0.0)), "bond.moment_factor");
+    let wide = Config { skin: Some(0.25), ..config(contact(1e9), None, 0.0) };
+    assert_eq!(name_of(wide), "skin");
+    let diameter = Config { skin: Some(2.0 * R), ..config(contact(1e9), None, 0.0) };
+    assert!(Simulation::new(diameter, particles(), BondInput::default()).is_ok(), "a skin of one diameter is taken");
+}
