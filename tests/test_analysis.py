@@ -1,12 +1,13 @@
 """The analysis of a cut's records, on hand-built inputs with known answers: the force peaks of a
 saw tooth, the tool's work, the specific energy, the damage before engagement, fragments of a
-bond graph, the median chip and the cumulative cracks (physics.md section 5)."""
+bond graph, the median chip, the cumulative cracks and where the work went (physics.md section 5)."""
 
 import numpy as np
 import pytest
 
 import smsdem as sd
 from smsdem import analysis
+from conftest import DENSITY, R
 
 
 def saw_tooth(teeth: int, per_tooth: int = 50, peak: float = 10e3):
@@ -120,3 +121,39 @@ def test_cumulative_cracks_count_by_mode():
 
 
 # -- the cutting case ----------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.4])
+def test_a_wall_striking_a_free_disk_puts_its_work_into_the_disk_and_the_damping(alpha):
+    # A rigid wall at v = 0.1 m/s bounces a disk at rest off it. The local damping scales the
+    # contact force by 1 - alpha while the force and the disk's velocity agree (throughout), a
+    # softer spring in the wall's frame: the disk still leaves at 2 v, with the impulse 2 m v,
+    # which takes the wall's force an impulse 2 m v / (1 - alpha). The wall's work is v times that,
+    # 2 m v^2 / (1 - alpha): the disk keeps 1 - alpha of it, the damping takes alpha, no other sink any.
+    contact = sd.LinearContact(modulus=1e8, friction=0.0)
+    probe = sd.Simulation.from_particles([[0.0, 0.0]], [R], density=DENSITY, contact=contact)
+    # A twentieth of the critical step: the leapfrog's ledger closes to about 1e-4 of the work.
+    sim = sd.Simulation.from_particles([[0.0, 0.0]], [R], density=DENSITY, contact=contact, damping=alpha,
+                                       dt=probe.critical_dt / 20)
+    sim.add_wall([[-R - 1e-6, -2 * R], [-R - 1e-6, 2 * R]], velocity=(0.1, 0.0))
+    sim.run(2e-4)
+    e = sim.energy
+    shares = analysis.work_shares(e)
+    assert sim.velocities[0, 0] == pytest.approx(0.2, rel=1e-3)
+    assert e["boundary_work"] == pytest.approx(2 * sim.masses[0] * 0.1**2 / (1 - alpha), rel=1e-3)
+    assert shares["damping"] == pytest.approx(alpha, abs=1e-3)
+    assert shares["stored"] * e["boundary_work"] == pytest.approx(e["kinetic"], rel=1e-9)
+    assert shares["stored"] == pytest.approx(1 - alpha, abs=1e-3)
+    assert shares["friction"] == shares["bond_break"] == shares["pore_water"] == 0.0
+    assert abs(shares["ledger_balance"]) < 1e-3
+
+
+def test_the_pore_water_s_share_is_the_work_done_against_its_pressure():
+    # The core books the pressure's work on the grains (fluid_work): the water took its negative.
+    ledger = {"kinetic": 1.0, "strain_contact": 2.0, "strain_bond": 0.0, "damping": 30.0, "friction": 40.0,
+              "bond_break": 2.0, "boundary_work": 100.0, "fluid_work": -26.0, "balance": 1.0}
+    shares = analysis.work_shares(ledger)
+    assert shares == pytest.approx({"damping": 0.30, "friction": 0.40, "bond_break": 0.02, "pore_water": 0.26,
+                                    "stored": 0.03, "ledger_balance": 0.01})
+    assert sum(shares[k] for k in analysis.WORK_SINKS) == pytest.approx(1.0 + shares["ledger_balance"])
+    assert analysis.work_shares({**ledger, "boundary_work": 0.0}) is None and analysis.work_shares(None) is None

@@ -50,6 +50,10 @@ def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut, block)
     # clear of it): what a cutting head's specific energy divides by.
     groove = 0.002 * (s["cut_distance_m"] - block.rock.r_max)
     assert s["specific_energy_groove_j_per_m3"] == pytest.approx(e["boundary_work"] / groove, rel=1e-3)
+    # Where that work went: a dry cut's pore water takes none, each dissipation a share of its own.
+    shares = s["tool_work_shares"]
+    assert shares == analysis.work_shares(e) and shares["pore_water"] == 0.0
+    assert min(shares["damping"], shares["friction"], shares["bond_break"]) > 0
     assert s["backend"] == "none" and s["particles"] == len(sim)
     assert s["case"]["fluid"] is None and s["case"]["porosity"] == block.porosity
     # The largest engaged force bounds every peak and the mean.

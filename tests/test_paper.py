@@ -77,7 +77,7 @@ def test_the_report_states_the_trends_the_fits_and_the_theory(tmp_path):
     # 55 of each run's 110-113 cracks before the engagement.
     assert ("- The tool's first touch: in 2 of 8 runs its cracks reached more than halfway down the block before "
             "the cut engaged, and 49% of all the cracks formed before then. There the intact rock held") in text
-    for name in ("crack_ratio_vs_pressure", "force_vs_pressure", "specific_energy_vs_pressure"):
+    for name in ("crack_ratio_vs_pressure", "force_vs_pressure", "specific_energy_vs_pressure", "work_shares_vs_pressure"):
         assert (tmp_path / "figures" / f"{name}.png").is_file()
 
 

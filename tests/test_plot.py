@@ -8,7 +8,7 @@ import pytest
 from smsdem import analysis, plot
 
 RUN_FIGURES = ["force_history", "cracks", "cumulative_cracks", "fragment_sizes", "pore_pressure",
-               "boundary", "chips"]
+               "boundary", "chips", "work_budget"]
 CRACK_DTYPE = [("time", "f8"), ("step", "i8"), ("x", "f8"), ("y", "f8"), ("mode", "U7"),
                ("i", "i8"), ("j", "i8"), ("nx", "f8"), ("ny", "f8")]
 
@@ -60,9 +60,14 @@ def synthetic_result(*, wet=True, n_cracks=(4, 3), chips=True):
         cracks=cr, radii=radii, initial_positions=x.copy(), soft=np.zeros(n, bool), fixed=x[:, 1] == 0.0,
         snapshots=[snap], bond_pairs=np.column_stack([np.arange(n - 1), np.arange(1, n)]),
         fragment_areas=areas, main_body_label=0,
+        # A wet cut's ledger: the tool's 100 J/m went mostly to friction and the pore water.
+        run={"energy_j_per_m": {"kinetic": 0.5, "strain_contact": 1.0, "strain_bond": 0.5, "damping": 20.0,
+                                "friction": 50.0, "bond_break": 3.0, "boundary_work": 100.0, "fluid_work": -25.0,
+                                "balance": 0.0}},
         case={"rock": "black", "ambient_pressure_pa": 20e6, "speed_m_per_s": 0.1, "depth_m": 2e-3,
               "engage_distance_m": 3e-3})
     r.on_chips = lambda k=-1: analysis.on_chips(r.snapshots[k].fragment, r.fixed)  # as Result's
+    r.work_shares = lambda: analysis.work_shares(r.run["energy_j_per_m"])
     return r
 
 
@@ -74,7 +79,7 @@ def assert_pngs(paths, names):
         assert len(data) > 5000, p
 
 
-def test_save_figures_writes_all_seven(tmp_path):
+def test_save_figures_writes_all_eight(tmp_path):
     out = tmp_path / "figs" / "nested"
     paths = plot.save_figures(synthetic_result(), out)
     assert_pngs(paths, RUN_FIGURES)
@@ -87,7 +92,7 @@ def test_every_figure_draws_into_a_grid_of_axes_it_is_given():
 
     r = synthetic_result()
     draw = [plot.force_history, plot.cracks, plot.cumulative_cracks, plot.fragment_sizes, plot.pore_pressure,
-            plot.boundary, plot.chips]
+            plot.boundary, plot.chips, plot.work_budget]
     grid = Figure(figsize=(14, 10))
     axes = grid.subplots(3, 3).ravel()
     for f, ax in zip(draw, axes):
@@ -222,3 +227,17 @@ def test_fit_label_and_degenerate_fits():
     assert plot.fit_label(-0.5, -2.0) == "y = -0.50x - 2.00"
     assert np.isnan(plot.fit_line([1.0], [2.0])[0])
     assert plot.fit_line([0, 1, 2, np.nan], [1, 3, 5, 9]) == pytest.approx((2.0, 1.0))
+
+
+def test_the_work_budget_shows_each_sink_s_energy_and_share():
+    r = synthetic_result()
+    ax = plot.work_budget(r).axes[0]
+    # The bars are in kJ/m: the pore water took 25 of the tool's 100 J/m, 25 %.
+    widths = {label.get_text(): bar.get_width() for label, bar in zip(ax.get_yticklabels(), ax.patches)}
+    assert widths["pore water (grains' work on it)"] == pytest.approx(0.025)
+    assert widths["friction (contacts, tool)"] == pytest.approx(0.050)
+    shares = [t.get_text().strip() for t in ax.texts]
+    assert shares == ["20.0%", "50.0%", "3.0%", "25.0%", "2.0%"]
+    assert "of the 0.1 kJ/m done on the rock" in ax.get_xlabel()
+    r.run = {"energy_j_per_m": {"boundary_work": 0.0}}
+    assert [t.get_text() for t in plot.work_budget(r).axes[0].texts] == ["no work done on the rock"]

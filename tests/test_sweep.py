@@ -283,7 +283,8 @@ def test_the_sweep_command_runs_a_sweep_file_and_goes_on_from_where_it_stopped(t
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "1"]) == 0
     assert f"2 of 2 cases done; wrote {out / 'sweep.csv'} and the trends against the pressure in {out / 'figures'}/" \
         in capsys.readouterr().out
-    figures = ["crack_ratio_vs_pressure.png", "force_vs_pressure.png", "specific_energy_vs_pressure.png"]
+    figures = ["crack_ratio_vs_pressure.png", "force_vs_pressure.png", "specific_energy_vs_pressure.png",
+               "work_shares_vs_pressure.png"]
     assert sorted(p.name for p in (out / "figures").iterdir()) == figures
     # Drawn again from the case folders; along a field the cases do not vary, left as they are.
     for p in (out / "figures").iterdir():

@@ -32,14 +32,17 @@ def sweep_rows(zero_shear=False):
                          "mean_force_n_per_m": (a * p + b) * 1e3,
                          "mean_peak_force_n_per_m": (2 * a * p + b + 10) * 1e3,
                          "specific_energy_j_per_m3": (3 + 0.1 * p) * 1e6,
-                         "cracks_tensile": 100 - 2 * p, "cracks_shear": 0 if zero_shear and p == 0 else 10 + p})
+                         "cracks_tensile": 100 - 2 * p, "cracks_shear": 0 if zero_shear and p == 0 else 10 + p,
+                         # The pore water takes a growing share of the work, the damping a falling one.
+                         "work_share_damping": 0.6 - 0.02 * p, "work_share_friction": 0.3, "work_share_bond_break": 0.02,
+                         "work_share_pore_water": 0.02 * p, "work_share_stored": 0.08})
     return rows
 
 
-def test_the_pressure_trends_are_three_files_with_line_fits(tmp_path):
+def test_the_pressure_trends_are_four_files_with_line_fits(tmp_path):
     paths = trends.draw(sweep_rows(), tmp_path / "sweep")
     assert [p.name for p in paths] == ["crack_ratio_vs_pressure.png", "force_vs_pressure.png",
-                                       "specific_energy_vs_pressure.png"]
+                                       "specific_energy_vs_pressure.png", "work_shares_vs_pressure.png"]
     for p in paths:
         assert p.read_bytes().startswith(b"\x89PNG") and p.stat().st_size > 5000
     fig = trends.force_trend_figure(sweep_rows())
@@ -54,6 +57,18 @@ def test_the_pressure_trends_are_three_files_with_line_fits(tmp_path):
     assert "white, mean force fit: y = 0.80x + 30.00 (kN/m, x in MPa)" in texts
     fits = [tuple(map(float, m.groups())) for t in texts if (m := re.search(r"fit: y = (\S+)x \+ (\S+) ", t))]
     assert len(fits) == 4
+
+
+def test_the_work_shares_are_a_line_per_sink_and_rock_in_percent():
+    fig = trends.work_shares_figure(sweep_rows())
+    lines = {bars.get_label(): bars.lines[0] for bars in fig.axes[0].containers}
+    assert len(lines) == 10, "five sinks for each of two rocks"
+    water = lines["black, pore water (grains' work on it)"]
+    assert list(water.get_xdata()) == [0.0, 5.0, 10.0, 20.0] and list(water.get_ydata()) == pytest.approx([0, 10, 20, 40])
+    damping, white = lines["black, local damping"], lines["white, local damping"]
+    assert list(damping.get_color()) == list(white.get_color()) and damping.get_linestyle() != white.get_linestyle()
+    old = [{k: v for k, v in r.items() if not k.startswith("work_share_")} for r in sweep_rows()]
+    assert [t.get_text() for t in trends.work_shares_figure(old).axes[0].texts] == ["the runs' summaries give no work shares"]
 
 
 def test_the_trend_figures_draw_the_spread_over_seeds_as_error_bars():
@@ -91,7 +106,7 @@ def test_zero_shear_cracks_give_nan_ratio(tmp_path):
     black = ax.get_lines()[0].get_ydata()
     assert np.isnan(black[0]) and black[1] == pytest.approx(90 / 15)
     assert ax.get_legend_handles_labels()[1][0] == "black (no shear crack at 0 MPa)", "the gap named"
-    assert len(trends.draw(sweep_rows(zero_shear=True), tmp_path)) == 3
+    assert len(trends.draw(sweep_rows(zero_shear=True), tmp_path)) == len(trends.STEMS)
 
 
 def test_a_sweep_s_lines_are_the_rocks_and_what_else_varies_averaged_over_the_seeds():
@@ -136,7 +151,8 @@ def test_at_one_pressure_a_sweep_s_trends_run_along_what_it_varies(field, values
 def test_a_sweep_of_seeds_alone_has_no_trend_and_its_figures_go_when_rerun_so(tmp_path):
     rows = [swept(small(p), 1.0 + p / 1e6) for p in (0.0, 10e6)]
     assert [p.name for p in trend_figures(rows, tmp_path)] == \
-        ["crack_ratio_vs_pressure.png", "force_vs_pressure.png", "specific_energy_vs_pressure.png"]
+        ["crack_ratio_vs_pressure.png", "force_vs_pressure.png", "specific_energy_vs_pressure.png",
+         "work_shares_vs_pressure.png"]
     (tmp_path / "mine.png").write_text("a person's own")
     seeds = [swept(small(10e6, seed=seed), 1.0) for seed in (1, 2)]
     assert along_what_varies(seeds) == (None, []) and trend_figures(seeds, tmp_path) == []
@@ -144,7 +160,8 @@ def test_a_sweep_of_seeds_alone_has_no_trend_and_its_figures_go_when_rerun_so(tm
     depths = [swept(small(10e6, depth=d), d * 1e3) for d in (0.5e-3, 1e-3)]
     assert [p.name for p in trend_figures(depths, tmp_path)][1] == "force_vs_depth.png"
     assert sorted(p.name for p in tmp_path.iterdir()) == \
-        ["crack_ratio_vs_depth.png", "force_vs_depth.png", "mine.png", "specific_energy_vs_depth.png"]
+        ["crack_ratio_vs_depth.png", "force_vs_depth.png", "mine.png", "specific_energy_vs_depth.png",
+         "work_shares_vs_depth.png"]
 
 
 def test_a_sweep_of_the_scale_alone_runs_along_the_scale_in_one_line_though_depth_and_distance_follow_it():

@@ -169,3 +169,27 @@ def specific_energy(work: float, removed_area: float) -> float:
     piece the cut removed, those of its first touch included, so the work is the whole cut's too
     (docs/decisions.md)."""
     return work / removed_area if removed_area > 0 else float("nan")
+
+#: Where the work done on the rock goes, as the energy ledger (Simulation.energy) books it: the
+#: ledger's entries summed into each sink, the pore water's being the work the grains did
+#: against its pressure (the negated fluid_work).
+WORK_SINKS = {
+    "damping": ("damping",),
+    "friction": ("friction",),
+    "bond_break": ("bond_break",),
+    "pore_water": ("fluid_work",),
+    "stored": ("kinetic", "strain_contact", "strain_bond"),
+}
+
+
+def work_shares(ledger: dict | None) -> dict | None:
+    """Each WORK_SINKS sink's share of the work supplied to the rock (the ledger's boundary_work:
+    in a cut, the tool's work), dimensionless, and ledger_balance, the ledger's balance over that
+    work: the sinks sum to 1 + ledger_balance, the balance being the energy the packing stored
+    before any work was done, plus the ledger's error. None without a ledger or work supplied."""
+    supplied = (ledger or {}).get("boundary_work", 0.0)
+    if not supplied > 0:
+        return None
+    sign = {"fluid_work": -1.0}  # fluid_work is the pressure's work on the grains: the water took its negative
+    shares = {sink: sum(sign.get(k, 1.0) * ledger[k] for k in keys) / supplied for sink, keys in WORK_SINKS.items()}
+    return {**shares, "ledger_balance": ledger["balance"] / supplied}

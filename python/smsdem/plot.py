@@ -271,6 +271,35 @@ def fragment_sizes(r, bins: int = 20, *, ax=None) -> Figure:
     return fig
 
 
+#: The sinks of the work done on the rock (analysis.WORK_SINKS) as the figures name them.
+WORK_SINK_LABELS = {"damping": "local damping", "friction": "friction (contacts, tool)",
+                    "bond_break": "bonds breaking", "pore_water": "pore water (grains' work on it)",
+                    "stored": "stored at the end (kinetic, strain)"}
+
+
+def work_budget(r, *, ax=None) -> Figure:
+    """Where the tool's work went: the energy ledger's sinks (r.work_shares()) as bars of kJ/m,
+    each with its share of the work done on the rock. A run without a ledger says so."""
+    fig, ax = _figure((7.0, 3.5), ax=ax)
+    shares = r.work_shares()
+    ax.set_title(_title(r, "Where the tool's work went"))
+    if shares is None:
+        ax.text(0.5, 0.5, "no work done on the rock", ha="center", va="center", transform=ax.transAxes, fontsize=14)
+        ax.set_axis_off()
+        return fig
+    supplied = r.run["energy_j_per_m"]["boundary_work"]
+    names = list(WORK_SINK_LABELS)
+    work = np.array([shares[k] for k in names]) * supplied * KN
+    bars = ax.barh(range(len(names)), work, color=_TAB20[0: 2 * len(names): 2])
+    ax.bar_label(bars, labels=[f" {shares[k]:.1%}" for k in names], fontsize=8)
+    ax.set_yticks(range(len(names)), [WORK_SINK_LABELS[k] for k in names], fontsize=8)
+    ax.invert_yaxis()
+    ax.margins(x=0.15)
+    ax.set_xlabel(f"energy (kJ/m) of the {supplied * KN:.3g} kJ/m done on the rock "
+                  f"(ledger balance {shares['ledger_balance']:+.2%})")
+    return fig
+
+
 def pore_pressure(r, depths: float = 6.0, *, snapshot: int = -1, ax=None) -> Figure:
     """Particles near the cutter tip coloured by gauge pore pressure (MPa; the ambient's at rest),
     in a window ``depths`` cutting depths wide around the tip, with a colorbar (paper Fig. 10), in
@@ -348,7 +377,7 @@ def chips(r, *, snapshot: int = -1, ax=None) -> Figure:
 
 _RUN_FIGURES = {"force_history": force_history, "cracks": cracks, "cumulative_cracks": cumulative_cracks,
                 "fragment_sizes": fragment_sizes, "pore_pressure": pore_pressure, "boundary": boundary,
-                "chips": chips}
+                "chips": chips, "work_budget": work_budget}
 
 
 def _save(fig: Figure, path: Path) -> Path:
@@ -363,15 +392,16 @@ def _save(fig: Figure, path: Path) -> Path:
 def save_figures(r, out_dir) -> list[Path]:
     """Write every figure of one cutting result as ``<name>.png`` (150 dpi) into ``out_dir``.
 
-    Names: force_history, cracks, cumulative_cracks, fragment_sizes, pore_pressure, boundary, chips.
+    Names: force_history, cracks, cumulative_cracks, fragment_sizes, pore_pressure, boundary, chips,
+    work_budget.
     pore_pressure and boundary are skipped on a dry run (final ``snapshot.pore_pressure is None``);
     boundary is also skipped when the snapshot has no boundary flags. A skipped figure already in
     ``out_dir`` is removed. ``r`` needs: time (n,) s,
     distance (n,) m, tool_force (n, 2) N/m, peaks (int indices), mean_force and mean_peak_force N/m,
     cracks (structured: time, x, y, mode, i, j, nx, ny), radii (N,) m, snapshots[-1] with positions
     (N, 2) m, pore_pressure (N,) Pa or None, boundary (N,) bool or None, fragment (N,) int and cutter
-    (k, 2) m, initial_positions (N, 2) m, fragment_areas (c,) m^2, main_body_label and case {rock,
-    ambient_pressure_pa, depth_m, engage_distance_m}.
+    (k, 2) m, initial_positions (N, 2) m, fragment_areas (c,) m^2, main_body_label, work_shares() and
+    run["energy_j_per_m"], and case {rock, ambient_pressure_pa, depth_m, engage_distance_m}.
     Returns the paths written, in the order above.
     """
     out = Path(out_dir)

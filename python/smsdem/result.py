@@ -305,6 +305,14 @@ class Result:
         clearance = self.case.get("engage_distance_m", depth) - depth  # the tip starts this far from the block
         return analysis.specific_energy(self.tool_work, depth * max(self.cut_distance - clearance, 0.0))
 
+    def work_shares(self) -> dict | None:
+        """Where the work done on the rock went, as shares of it (analysis.work_shares of the
+        run's energy ledger, run["energy_j_per_m"]): damping, friction, bond_break, pore_water,
+        stored and ledger_balance, dimensionless; None for a run without a ledger. In a cut the
+        work is the tool's (tool_work, within the ledger's time-step error), so the specific
+        energy splits as these shares do."""
+        return analysis.work_shares(self.run.get("energy_j_per_m"))
+
     @property
     def positions(self) -> np.ndarray:
         """Final positions, (N, 2) m."""
@@ -326,6 +334,7 @@ class Result:
             "specific_energy_j_per_m3": self.specific_energy(),
             "specific_energy_groove_j_per_m3": self.specific_energy_groove(),
             "tool_work_j_per_m": self.tool_work,
+            "tool_work_shares": self.work_shares(),
             "removed_area_m2": self.removed_area,
             "cracks_tensile": tensile,
             "cracks_shear": shear,

@@ -28,6 +28,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import _validate as check
+from .analysis import WORK_SINKS
 from .case import CASE_FILE, Case, beside, finished, same_value
 from .errors import DivergenceError, Terminated, show_warning, stop_as_ctrl_c
 from .io import write_json
@@ -220,6 +221,7 @@ def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict
         summary["run_backend"] = summary.pop("backend")
     numbers = {k: v for k, v in summary.items() if isinstance(v, (int, float, str, bool)) or v is None}
     numbers.update(theory_columns(summary))  # None for a failed case
+    numbers.update(share_columns(summary))
     # What the case's defaults (None) stand for, and the rake angle the inclination and tip angle
     # give: what a study reads.
     width, height = case.block
@@ -234,6 +236,13 @@ def theory_columns(summary: dict) -> dict:
     column each beside the forces: theory_nishimatsu_n_per_m, theory_evans_n_per_m (None without)."""
     theory = (summary.get("case") or {}).get("cutting_theory_n_per_m") or {}
     return {f"theory_{k}_n_per_m": theory.get(k) for k in ("nishimatsu", "evans")}
+
+
+def share_columns(summary: dict) -> dict:
+    """Where a run's work went (its tool_work_shares), a column each: work_share_damping, ...,
+    work_share_ledger_balance (None without)."""
+    shares = summary.get("tool_work_shares") or {}
+    return {f"work_share_{k}": shares.get(k) for k in (*WORK_SINKS, "ledger_balance")}
 
 
 def _attempts_in(table: Path) -> dict[str, int]:

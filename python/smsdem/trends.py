@@ -11,9 +11,10 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from .analysis import WORK_SINKS
 from .case import PAPER_DEPTH, PAPER_DISTANCE, PAPER_HEIGHT, PAPER_WIDTH, Case, same_value
 from .materials import SEAWATER
-from .plot import _TAB20, KN, MPA, THEORY_STYLES, _figure, _save, fit_label, fit_line
+from .plot import _TAB20, KN, MPA, THEORY_STYLES, WORK_SINK_LABELS, _figure, _save, fit_label, fit_line
 
 
 @dataclass(frozen=True)
@@ -36,7 +37,7 @@ class Axis:
 PRESSURE = Axis("ambient_pressure_pa", "pressure", "ambient pressure (MPa)", MPA)
 
 #: The figures `draw` writes, as <stem>_vs_<axis name>.png.
-STEMS = ("crack_ratio", "force", "specific_energy")
+STEMS = ("crack_ratio", "force", "specific_energy", "work_shares")
 
 #: What a sweep's trends may run along, by the case field each stands for, in the order they are
 #: chosen (`along_what_varies`). The rake angle stands for the inclination; a tip angle varied
@@ -65,7 +66,7 @@ _SHOWN = {"pressure": ("MPa", MPA), "depth": ("mm", 1e3), "distance": ("mm", 1e3
 AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_per_m3", "specific_energy_groove_j_per_m3",
             "cracks_tensile", "cracks_shear",
             "tensile_shear_ratio", "fragments", "fragments_of_one_grain", "fragment_area_d50_m2",
-            "theory_nishimatsu_n_per_m", "theory_evans_n_per_m")
+            "theory_nishimatsu_n_per_m", "theory_evans_n_per_m", *(f"work_share_{k}" for k in WORK_SINKS))
 
 
 def mean_rows(rows, x: str = "ambient_pressure_pa") -> list[dict]:
@@ -273,14 +274,40 @@ def specific_energy_figure(rows, x: Axis = PRESSURE) -> Figure:
     return fig
 
 
-_FIGURES = dict(zip(STEMS, (crack_ratio_figure, force_trend_figure, specific_energy_figure)))
+#: One line style per rock (or line) in the work shares' figure, whose colours are the sinks'.
+_LINE_STYLES = ("o-", "s--", "^:", "D-.")
+
+
+def work_shares_figure(rows, x: Axis = PRESSURE) -> Figure:
+    """Where the tool's work went against `x`: each sink's share of it (%, the rows'
+    work_share_<sink>: local damping, friction, bonds breaking, the pore water, stored), one colour
+    per sink and one line style per rock, with error bars of one standard deviation over the
+    packing seeds where the rows carry them. Rows saved before the shares were reported draw none
+    (the figure says so)."""
+    fig, ax = _axes("Where the tool's work went", "share of the tool's work (%)", x)
+    if not any(r.get(f"work_share_{sink}") is not None for r in rows for sink in WORK_SINKS):
+        ax.text(0.5, 0.5, "the runs' summaries give no work shares", ha="center", va="center", transform=ax.transAxes)
+        return fig
+    for k, (rock, rs) in enumerate(_by_line(rows, x).items()):
+        for c, sink in enumerate(WORK_SINKS):
+            key = f"work_share_{sink}"
+            if any(r.get(key) is not None for r in rs):
+                ax.errorbar(_column(rs, x.key, x.scale), _column(rs, key, 100.0), yerr=_spread(rs, key, 100.0),
+                            fmt=_LINE_STYLES[k % len(_LINE_STYLES)], color=_TAB20[(2 * c) % len(_TAB20)], capsize=3,
+                            label=f"{rock}, {WORK_SINK_LABELS[sink]}")
+    _legend(fig, ax)
+    return fig
+
+
+_FIGURES = dict(zip(STEMS, (crack_ratio_figure, force_trend_figure, specific_energy_figure, work_shares_figure)))
 
 
 def draw(rows, out_dir, x: Axis = PRESSURE) -> list[Path]:
     """Write the trend figures against `x` into ``out_dir``: crack_ratio_vs_<x>.png,
-    force_vs_<x>.png and specific_energy_vs_<x>.png (150 dpi). ``rows`` are dicts with rock (the
-    line), x.key, mean_force_n_per_m, mean_peak_force_n_per_m, specific_energy_j_per_m3,
-    cracks_tensile and cracks_shear (SI). Returns the paths written."""
+    force_vs_<x>.png, specific_energy_vs_<x>.png and work_shares_vs_<x>.png (150 dpi). ``rows``
+    are dicts with rock (the line), x.key, mean_force_n_per_m, mean_peak_force_n_per_m,
+    specific_energy_j_per_m3, cracks_tensile, cracks_shear and work_share_<sink> (SI). Returns the
+    paths written."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     return [_save(figure(rows, x), out / f"{stem}_vs_{x.name}.png") for stem, figure in _FIGURES.items()]
