@@ -52,7 +52,7 @@ def main():
         assert s["fragments"] > 0 and s["specific_energy_j_per_m3"] > 0, "cutting must remove rock"
         # Every joule supplied (by the tool, and by the water) is found stored or dissipated.
         supplied = e["boundary_work"] + abs(e["fluid_work"])
-        assert abs(e["balance"]) < 0.01 * supplied, e
+        assert abs(e["balance"]) < 1e-3 * supplied, e  # to the step's discrete work, 6e-5 measured
 
 
 if __name__ == "__main__":

@@ -38,7 +38,8 @@ def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut, block)
     assert np.all(np.diff(counts["total"]) >= 0)
     assert s["cut_distance_m"] == pytest.approx(0.004, rel=1e-3)
     e = r.run["energy_j_per_m"]
-    assert e["boundary_work"] > 0 and abs(e["balance"]) < 0.01 * e["boundary_work"], e
+    # Closed as the core's own cut closes it (rust/core/tests/conservation.rs): 1.9e-4 measured here.
+    assert e["boundary_work"] > 0 and abs(e["balance"]) < 1e-3 * e["boundary_work"], e
     # The tool moves along x alone, so its work is the integral of Fx over its advance; each record
     # is its force's mean over the record's stretch of cut, so the sum of Fx times each stretch is
     # that integral (to the steps' discretisation, about 1e-4 here). The core's ledger sums the

@@ -78,11 +78,14 @@ def test_undrained_compression_raises_pressure_by_alpha_m_eps(contact, backend):
         fluid=sd.PoreFluid(permeability=0.0), backend=backend,
     )
     sim.run(5e-4)
-    eps_v = (1 - rate * sim.time) ** 2 - 1  # about -1e-3
+    # The block's area is A0 (1 - rate t)^2, so its strain rate is -2 rate / (1 - rate t), and the
+    # pressure integrates -M (alpha 1) times it: p = -M ln(A / A0) = -2 M ln(1 - rate t), about
+    # 2 MPa (the small-strain -M eps_v is 5e-4 off). Exact on the lattice's interior but for the
+    # rounding and the half step at which the fluid reads the velocities (1e-7 of the rate).
     inside = ~sim.boundary
     assert inside.sum() > 150
-    np.testing.assert_allclose(sim.pore_pressure[inside], -2e9 * eps_v, rtol=0.01)
-    assert sim.strain_rate[inside] == pytest.approx(-2 * rate, rel=0.01)
+    np.testing.assert_allclose(sim.pore_pressure[inside], -2 * 2e9 * np.log(1 - rate * sim.time), rtol=1e-6)
+    np.testing.assert_allclose(sim.strain_rate[inside], -2 * rate / (1 - rate * sim.time), rtol=1e-6)
 
 
 def test_a_kernel_too_small_for_the_particles_is_refused(contact):

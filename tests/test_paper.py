@@ -1,4 +1,4 @@
-"""Rock-cutting theory against its closed forms, and the study's report from known rows."""
+"""Rock-cutting theory against its closed forms worked by hand, and the study's report from known rows."""
 
 import pytest
 
@@ -8,6 +8,16 @@ from smsdem import paper, theory, trends
 def test_nishimatsu_reduces_to_2cd_over_n_plus_1_for_a_frictionless_vertical_tool():
     # phi = alpha = psi = 0: F = 2 c d / (n + 1) with n = 11.3.
     assert theory.nishimatsu(10e6, 0.0, 0.01, 0.0, 0.0) == pytest.approx(2 * 10e6 * 0.01 / 12.3)
+
+
+def test_nishimatsu_at_angles_worked_by_hand():
+    # phi = 60, alpha = 30, psi = 0: cos(phi) = 1/2, cos(psi - alpha) = sqrt(3)/2,
+    # sin(phi - alpha + psi) = 1/2 and n + 1 = 12.3 - 5.4 = 6.9, so F = sqrt(3) c d / 6.9.
+    assert theory.nishimatsu(10e6, 60.0, 0.01, 30.0, 0.0) == pytest.approx(3**0.5 * 10e6 * 0.01 / 6.9, rel=1e-12)
+    # phi = 30, alpha = 0, psi = 30: cos(phi) = cos(psi - alpha) = sin(phi - alpha + psi) = sqrt(3)/2,
+    # so F = 2 c d (3/4) / (12.3 (1 - sqrt(3)/2)).
+    assert theory.nishimatsu(10e6, 30.0, 0.01, 0.0, 30.0) == pytest.approx(
+        1.5 * 10e6 * 0.01 / (12.3 * (1 - 3**0.5 / 2)), rel=1e-12)
 
 
 def test_nishimatsu_grows_with_friction_and_depth():

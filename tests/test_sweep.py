@@ -15,6 +15,7 @@ import threading
 import time
 from pathlib import Path
 
+import distributed  # a test extra (pyproject's [test]): missing, this file fails, it does not skip
 import numpy as np
 import pytest
 
@@ -24,7 +25,6 @@ from smsdem.io import write_json
 from smsdem.sweeps import case_name, expand, local_executor, sweep
 from smsdem.trends import AVERAGED
 
-distributed = pytest.importorskip("distributed")
 
 #: Numbers that must agree exactly between a sweep and the same case run alone (same seed, one thread).
 SAME = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "cracks_tensile", "cracks_shear", "fragments", "steps")

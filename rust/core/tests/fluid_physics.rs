@@ -79,13 +79,16 @@ fn undrained_compression_raises_pressure_by_alpha_m_eps(backend: Backend) {
     let fluid = PoreFluid { biot_coefficient: 0.6, ..pore_fluid(0.0) };
     let mut sim = simulate(backend, wet(fluid, 0.0, 1e9), particles, BondInput::default());
     sim.step((5e-4 / sim.dt()).round() as u64).unwrap();
-    let eps_v = (1.0 - rate * sim.time()).powi(2) - 1.0; // area change of the block, about -1e-3
-    let expected = -0.6 * 2e9 * eps_v; // -alpha_B M eps_v with alpha_B = 0.6, M = 2 GPa
+    // The block's area is A0 (1 - rate t)^2: the pressure integrates -alpha_B M times its strain
+    // rate, -2 rate / (1 - rate t), to -alpha_B M ln(A / A0) (alpha_B = 0.6, M = 2 GPa), about
+    // 1.2 MPa; the small-strain -alpha_B M eps_v is 5e-4 off it. Exact on the lattice's interior
+    // but for the rounding and the half step at which the fluid reads the velocities.
+    let expected = -0.6 * 2e9 * 2.0 * (1.0 - rate * sim.time()).ln();
     let f = sim.fluid().unwrap();
     let inside = interior(&sim);
     assert!(inside.len() > 300);
     for k in inside {
-        assert!((f.pressure[k] / expected - 1.0).abs() < 0.01, "particle {k}: {:.4e} Pa, expected {expected:.4e}", f.pressure[k]);
+        assert!((f.pressure[k] / expected - 1.0).abs() < 1e-6, "particle {k}: {:.6e} Pa, expected {expected:.6e}", f.pressure[k]);
     }
 }
 
@@ -100,8 +103,9 @@ fn slab(xi: f64, a: f64, d: f64, t: f64) -> f64 {
 
 /// The largest interior errors of a fixed block of permeability `k` (m^2) draining from 2 to 1 MPa
 /// against Terzaghi's series, at sqrt(D t) of 3.6, 5 and 7 h, updated every `interval` steps;
-/// with its number of explicit steps per update.
-fn consolidation(backend: Backend, k: f64, interval: u64) -> (Vec<(f64, f64)>, u32) {
+/// with its number of explicit steps per update and, at each time, the interior excesses as
+/// fractions of the initial one.
+fn consolidation(backend: Backend, k: f64, interval: u64) -> (Vec<(f64, f64)>, u32, Vec<Vec<f64>>) {
     let (x, _) = hex_block(40, 25, R);
     let n = x.len();
     let particles = ParticleInput { radius: vec![R; n], fixed: Some(vec![true; n]), position: x.clone(), ..Default::default() };
@@ -115,7 +119,7 @@ fn consolidation(backend: Backend, k: f64, interval: u64) -> (Vec<(f64, f64)>, u
     // Drained at the centre lines of the boundary particles.
     let (lo, hi) = smsdem_core::neighbor::grid::bounding_box(&x);
     let (a, b) = (hi[0] - lo[0], hi[1] - lo[1]);
-    let mut errors = Vec::new();
+    let (mut errors, mut fields) = (Vec::new(), Vec::new());
     // From sqrt(D t) = 3.6 h on: before, the drainage front is narrower than the kernel can resolve
     // and the free surface drains as if half a radius further out (4 % off at sqrt(D t) = 2.3 h).
     for t in [5e-3, 1e-2, 2e-2].map(|t| t * 2.5e-15 / k) {
@@ -129,8 +133,9 @@ fn consolidation(backend: Backend, k: f64, interval: u64) -> (Vec<(f64, f64)>, u
             })
             .fold(0.0, f64::max);
         errors.push((sim.time(), worst));
+        fields.push(interior(&sim).iter().map(|&k| (f.pressure[k] - 1e6) / 1e6).collect());
     }
-    (errors, sim.fluid().unwrap().substeps())
+    (errors, sim.fluid().unwrap().substeps(), fields)
 }
 
 /// D = M k / mu = 5e-3 m^2/s: one explicit step a DEM step uses 16 % of the diffusion's limit.
@@ -143,14 +148,14 @@ fn assert_terzaghi(errors: &[(f64, f64)]) {
 }
 
 fn drained_block_consolidates_as_terzaghi(backend: Backend) {
-    let (errors, substeps) = consolidation(backend, DRAINING, 1);
+    let (errors, substeps, _) = consolidation(backend, DRAINING, 1);
     assert_eq!(substeps, 1);
     assert_terzaghi(&errors);
 }
 
 fn a_ten_times_more_permeable_block_consolidates_as_terzaghi_in_sub_steps(backend: Backend) {
     // One step would use 1.6 times the diffusion's limit: the update takes four.
-    let (errors, substeps) = consolidation(backend, 10.0 * DRAINING, 1);
+    let (errors, substeps, _) = consolidation(backend, 10.0 * DRAINING, 1);
     assert_eq!(substeps, 4);
     assert_terzaghi(&errors);
 }
@@ -184,12 +189,15 @@ fn fluid_sub_cycling_leaves_consolidation_unchanged(backend: Backend) {
     // The block does not deform, so updating the fluid every 3 or 10 steps with 3 or 10 times the
     // step changes only the explicit integration error of the diffusion; every 10 takes 4 explicit
     // steps an update.
-    let (every, _) = consolidation(backend, DRAINING, 1);
+    let (_, _, every) = consolidation(backend, DRAINING, 1);
     for interval in [3, 10] {
-        let (errors, substeps) = consolidation(backend, DRAINING, interval);
+        let (errors, substeps, fields) = consolidation(backend, DRAINING, interval);
         assert_eq!(substeps, if interval == 3 { 1 } else { 4 });
-        for ((t, a), (_, b)) in every.iter().zip(errors) {
-            assert!((a - b).abs() < 0.005, "every {interval} steps, at t = {t:.2e} s: {a:.4} vs {b:.4}");
+        assert_terzaghi(&errors);
+        // The same pressures, particle by particle, to half a percent of the initial excess.
+        for ((t, _), (a, b)) in errors.iter().zip(every.iter().zip(&fields)) {
+            let apart = a.iter().zip(b).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+            assert!(apart < 0.005, "every {interval} steps, at t = {t:.2e} s the excess differs by {apart:.4} of the initial");
         }
     }
 }
@@ -212,7 +220,9 @@ fn cavitation_clamps_suction_at_the_vapour_pressure(backend: Backend) {
     assert_eq!(low, CAVITATION_PRESSURE);
     let free = dilated(backend, false);
     let low = free.fluid().unwrap().pressure.iter().cloned().fold(f64::INFINITY, f64::min);
-    assert!(low < -10e6, "without the clamp the suction follows -alpha M eps_v: {low:.3e} Pa");
+    // Unclamped, the interior follows -M ln(A / A0) = -2 M ln(1 + rate t), about -20 MPa.
+    let expected = -2.0 * 2e9 * (1.0 + 5.0 * free.time()).ln();
+    assert!((low / expected - 1.0).abs() < 1e-6, "without the clamp the suction is {low:.6e} Pa, not {expected:.6e}");
 }
 
 /// A bonded block pulled outwards by its outer row; returns the lowest interior p - p0 (Pa).
@@ -267,7 +277,8 @@ fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back(back
     assert!(drained < 0.2 * squeezed, "the excess must drain: {squeezed:.3e} -> {drained:.3e} Pa");
     let e = sim.energy();
     assert!(pushing > 0.0 && e.fluid_work != 0.0, "the pore pressure must push the particles: {e:?}");
-    assert!(e.balance().abs() < 0.01 * e.boundary_work, "ledger with the fluid's work: {e:?}");
+    // Closed as the dry ledger is (tests/conservation.rs), the fluid's work in it: 4.3e-4 measured.
+    assert!(e.balance().abs() < 1e-3 * e.boundary_work, "ledger with the fluid's work: {e:?}");
 }
 
 /// A free bonded block, undrained, with its interior sucked `suction` (Pa) below the ambient 20 MPa;
