@@ -124,9 +124,13 @@ def test_a_case_takes_the_rocks_permeability_in_m2_or_darcies():
         Case(scale=0.1, dry=True, permeability=1e-15)
     with pytest.raises(ValueError, match=r"^permeability: unknown unit 'mm' for a quantity in m\^2"):
         Case(scale=0.1, permeability="1mm")
+    # More than any rock's, 100 m^2 for 100 mD: refused as the case is made, with the unit meant.
+    with pytest.raises(ValueError, match=r'^permeability: 100 m\^2 is more than any rock.s permeability .*100 mD is '
+                                         r'9.87e-14 m\^2, or give it as text: "100mD"'):
+        Case(scale=0.1, permeability=100)
     # Too fast a drainage for the time step is found once the block is packed; named as the case names it.
-    with pytest.raises(ValueError, match=r"^permeability: k = 1.000e-6 m\^2 .* more than the 1000 allowed"):
-        Case(scale=0.05, permeability=1e-6, backend="cpu").run(progress=False)
+    with pytest.raises(ValueError, match=r"^permeability: k = 1.000e-8 m\^2 .* more than the 1000 allowed"):
+        Case(scale=0.05, permeability=1e-8, backend="cpu").run(progress=False)
 
 
 def _shaken_wet_block(interval: int, fixed=None):

@@ -321,3 +321,16 @@ def test_elastic_values_read_on_a_cracking_specimen_are_said_to_be_so():
     assert any(w.startswith("poisson_ratio ") for w in u.summary()["warnings"])
     sound = lab.uniaxial_compression(sd.PAPER_BLACK, width=0.0125, height=0.025, seed=1)
     assert sound.summary()["warnings"] == [] and 0 < sound.poisson_ratio < 0.5
+
+
+def test_a_test_stopped_at_its_max_strain_before_the_specimen_failed_says_its_strength_is_a_lower_bound():
+    # Closed by 0.02 % and compressed by 0.1 %: BLACK's small disk and specimen hold more (about
+    # 4 MPa at some 0.1 % of closure, and 27 MPa at 0.5 % of strain).
+    with pytest.warns(RuntimeWarning, match=r"^the disk had not failed when the platens' closure reached the test's "
+                                            r"max_strain: the tensile strength is of the largest force it held, a lower bound"):
+        t = lab.brazilian(sd.BLACK, diameter=0.0125, seed=1, max_strain=2e-4)
+    assert not t.failed and t.summary()["warnings"] == t.warnings()
+    with pytest.warns(RuntimeWarning, match=r"^the specimen had not failed .*: ucs_pa is the largest stress it held"):
+        u = lab.uniaxial_compression(sd.BLACK, width=0.0125, height=0.025, seed=1, max_strain=1e-3)
+    assert not u.failed and u.axial_stress[-1] == u.ucs_pa, "still rising when it stopped"
+    assert lab.brazilian(sd.BLACK, diameter=0.0125, seed=1).summary()["warnings"] == []

@@ -50,6 +50,15 @@ def test_readme_sweep_example_names_columns_the_table_has(tmp_path):
     assert {c.strip(' "') for c in columns.split(",")} <= set(row)
 
 
+def test_readme_lab_example_runs(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    scope = {}
+    exec(compile(_block("lab.uniaxial_compression("), "README.md", "exec"), scope)
+    # BLACK's calibrated values, Table 2's 33.73 MPa, 9.85 GPa and 3.84 MPa, within one packing's scatter.
+    assert 20e6 < scope["ucs"].ucs_pa < 45e6 and 1.5e6 < scope["disk"].tensile_strength_pa < 8e6
+    assert (tmp_path / "runs" / "ucs-py" / "summary.json").is_file()
+
+
 def test_the_citation_file_names_the_version_installed():
     text = (ROOT / "CITATION.cff").read_text()
     assert re.search(r'^version: "([^"]+)"$', text, re.M).group(1) == sd.__version__

@@ -66,6 +66,14 @@ def test_a_specimen_too_small_for_the_grains_is_refused_naming_the_dimension():
         sd.Specimen.pack(sd.specimen.rectangle_outline(0.004, 0.02), sd.PAPER_BLACK)
 
 
+def test_a_misspelt_packing_keyword_is_told_as_the_specimen_s_with_those_it_takes():
+    with pytest.raises(TypeError, match=r"^unexpected keyword argument 'sed': a specimen takes seed and the packing's "
+                                        r"porosity, stages, "):
+        sd.Specimen.rectangle(0.01, 0.01, sd.BLACK, sed=1)
+    with pytest.raises(TypeError, match=r"^unexpected keyword arguments 'poro', 'r_min'"):
+        sd.Specimen.disk(0.01, sd.BLACK, poro=0.1, r_min=1e-4)
+
+
 def test_a_rock_is_a_preset_or_its_name():
     by_name = sd.Specimen.rectangle(0.012, 0.006, "black", seed=3)
     assert by_name.rock is sd.BLACK

@@ -256,6 +256,11 @@ def test_a_range_open_at_zero_says_so(make, message):
     (lambda c: sd.lab.brazilian(sd.BLACK, platen_speed=25), r"^platen_speed: 25 m/s is faster than a quasi-static test"),
     (lambda c: sd.lab.uniaxial_compression(sd.BLACK, platen_speed=2.0), r"^platen_speed: 2 m/s is faster"),
     (lambda c: sd.lab.biaxial(sd.BLACK, platen_speed=50), r"^platen_speed: 50 m/s .*50 mm/s is 0\.05 m/s"),
+    # A strength is typed in MPa, not GPa: that hint alone.
+    (lambda c: sd.ParallelBond(modulus=1e9, tensile_strength=110, cohesion=1e6),
+     r"^bond.tensile_strength: 110 Pa is implausibly small for rock; smsdem takes SI units \(110 MPa is 110e6\)$"),
+    (lambda c: sd.calibrate.Targets(ucs_pa=34e6, tensile_strength_pa=4e6, young_modulus_pa=9.8),
+     r"^young_modulus_pa: 9.8 Pa is implausibly small .*\(9.8 GPa is 9.8e9, 9.8 MPa is 9.8e6\)$"),
 ])
 def test_a_pressure_or_platen_speed_typed_in_other_units_is_refused_with_a_hint(contact, make, message):
     # 20 for 20 MPa ran at 20 Pa, and 25 for 25 mm/s closed the platens at 25 m/s.

@@ -64,3 +64,8 @@ def __getattr__(name: str):
 
         return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module 'smsdem' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    # The lazy modules too: a notebook's completion offers sd.lab and sd.plot before their import.
+    return sorted({*globals(), *_LAZY})

@@ -132,6 +132,21 @@ def water_pressure(name: str, value) -> float:
     return v
 
 
+#: The highest permeability taken, m^2: clean gravel's is about 1e-7 m^2, and no rock drains faster.
+MAX_PERMEABILITY = 1e-7
+
+
+def permeability(name: str, value) -> float:
+    """An intrinsic permeability in m^2: 0 (undrained) up to MAX_PERMEABILITY; more is almost
+    surely given in millidarcy or darcy as m^2."""
+    v = non_negative(name, value, "m^2")
+    if v > MAX_PERMEABILITY:
+        raise ValueError(f"{name}: {v:g} m^2 is more than any rock's permeability (clean gravel's is about "
+                         f"{MAX_PERMEABILITY:g} m^2); smsdem takes SI units ({v:g} mD is {v * UNITS['m^2']['mD']:.3g} m^2, "
+                         f"or give it as text: \"{v:g}mD\")")
+    return v
+
+
 def density(name: str, value) -> float:
     """A particle density in kg/m^3, refusing values no rock has: under 100 is almost surely given
     in g/cm^3, over 30,000 is heavier than any mineral."""

@@ -88,7 +88,9 @@ class Targets:
         set_ = object.__setattr__
         for name in ("ucs_pa", "tensile_strength_pa", "young_modulus_pa", "cohesion_pa"):
             if getattr(self, name) is not None:
-                set_(self, name, check.pascals(name, getattr(self, name)))
+                # A strength typed in MPa, a modulus in GPa: the likelier slip named first.
+                meant = ("GPa", "MPa") if name == "young_modulus_pa" else ("MPa",)
+                set_(self, name, check.pascals(name, getattr(self, name), meant=meant))
         if self.tensile_strength_pa is not None and self.ucs_pa is not None and self.tensile_strength_pa >= self.ucs_pa:
             # Rocks are 5 to 20 times weaker in tension: the two given the other way round.
             raise ValueError(f"tensile_strength_pa: {self.tensile_strength_pa:g} Pa is not below the UCS "

@@ -120,7 +120,8 @@ class Case:
         stays undrained while the tool passes. Above about 1e-12 m^2 each fluid update takes several
         explicit diffusion steps (reported as the run's diffusion_substeps: 2 at 1e-12, 11 at
         1e-11), each costing about a fifth of the update; a case that would need more than 1,000
-        (above about 1e-9 m^2) is refused: run it dry.
+        (above about 1e-9 m^2) is refused once packed: run it dry. More than 1e-7 m^2, no rock's
+        (a number of millidarcy given as m^2), is refused as the case is made.
     snapshot_interval : float or str
         Simulated time between snapshots, s.
     threads : int, optional
@@ -204,7 +205,7 @@ class Case:
                              f"{width:.4g} m wide block; at most about {reach:.4g} m")
         check.positive("snapshot_interval", self.snapshot_interval, "s")
         if self.permeability is not None:
-            check.non_negative("permeability", self.permeability, "m^2")
+            check.permeability("permeability", self.permeability)
             if self.dry:
                 raise ValueError("permeability: a dry case has no pore fluid; give one or the other")
             if same_value(self.permeability, SEAWATER.permeability):

@@ -42,7 +42,8 @@ class CompressionResult(SavedToFolder):
     poisson_ratio_gauge, the same from the gauge strain: the rock itself, without the compliance of
     the platens' contacts and the specimen's ends (docs/decisions.md); platen_speed (m/s, the
     closing speed of the two platens together); cracks, the crack log (Simulation.cracks);
-    positions_at_end, the particles' centres when the test stopped, (n, 2) m.
+    positions_at_end, the particles' centres when the test stopped, (n, 2) m; failed, whether it
+    stopped at the specimen's failure, before its max_strain (else ucs_pa is a lower bound).
     """
 
     axial_strain: np.ndarray = field(repr=False)  # its repr: the numbers, not the curves
@@ -60,12 +61,14 @@ class CompressionResult(SavedToFolder):
     specimen: Specimen = field(repr=False)
     cracks: np.ndarray = field(repr=False)
     positions_at_end: np.ndarray | None = field(default=None, repr=False)
+    failed: bool = True
 
     def warnings(self) -> list[str]:
-        """Where the elastic values are not the rock's: the specimen had cracked by half the peak,
-        where E and nu are read (a stiff rock's locked-in stress, or weak bonds), or a Poisson's
-        ratio lies outside the (-1, 1) of an elastic 2D solid."""
-        told = []
+        """Where the values are not the rock's: the specimen had not failed when the test
+        stopped, or had cracked by half the peak, where E and nu are read (a stiff rock's
+        locked-in stress, or weak bonds), or a Poisson's ratio lies outside the (-1, 1) of an
+        elastic 2D solid."""
+        told = [] if self.failed else [_UNFAILED.format(what="the specimen", strength="ucs_pa is the largest stress it held")]
         half, bonds = _half_peak(self.axial_stress), len(self.specimen.bond_pairs)
         broken = int(self.cracks_tensile[half] + self.cracks_shear[half])
         if bonds and broken > CRACKED_BY_HALF_PEAK * bonds:
@@ -95,6 +98,10 @@ class CompressionResult(SavedToFolder):
             "warnings": self.warnings(),
         })
 
+
+#: What a test that reached its max_strain says (what failed, what its strength then is).
+_UNFAILED = ("{what} had not failed when the platens' closure reached the test's max_strain: {strength}, a lower "
+             "bound of the rock's strength; load it further (a larger max_strain)")
 
 #: More than this fraction of the bonds broken by half the peak, the secant E and nu read there
 #: are a cracking specimen's (the presets' paper-size specimens have 2-3 % broken there).
@@ -165,6 +172,7 @@ def uniaxial_compression(
         specimen=spec,
         cracks=sim.cracks,
         positions_at_end=sim.positions,
+        failed=bool(strain[-1] < max_strain),
     )
     for told in result.warnings() if warn else ():
         warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
@@ -176,7 +184,10 @@ class BrazilianResult(SavedToFolder):
     """A virtual Brazilian test: jaw closure (m) and force (N per metre of thickness) per record,
     cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa; jaw_ratio is the jaws'
     radius over the disk's (None: flat platens); cracks, the crack log (Simulation.cracks);
-    positions_at_end, the particles' centres when the test stopped, (n, 2) m."""
+    positions_at_end, the particles' centres when the test stopped, (n, 2) m; failed, whether the
+    disk split before the jaws closed by max_strain of its diameter (else the strength is a lower
+    bound). diameter is the gap between the jaws' contacts as packed, m: the disk's extent, within
+    a grain of the diameter asked for, and the D of the tensile strength."""
 
     closure: np.ndarray = field(repr=False)  # its repr: the numbers, not the curves
     force: np.ndarray = field(repr=False)
@@ -189,6 +200,12 @@ class BrazilianResult(SavedToFolder):
     specimen: Specimen = field(repr=False)
     cracks: np.ndarray = field(repr=False)
     positions_at_end: np.ndarray | None = field(default=None, repr=False)
+    failed: bool = True
+
+    def warnings(self) -> list[str]:
+        """Where the tensile strength is not the rock's: the disk had not split when the test stopped."""
+        return [] if self.failed else [_UNFAILED.format(what="the disk", strength="the tensile strength is of the "
+                                                                                  "largest force it held")]
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab brazilian` writes them to summary.json."""
@@ -203,6 +220,7 @@ class BrazilianResult(SavedToFolder):
             "tensile_strength_pa": self.tensile_strength_pa,
             "cracks_tensile": int(self.cracks_tensile[-1]),
             "cracks_shear": int(self.cracks_shear[-1]),
+            "warnings": self.warnings(),
         })
 
 
@@ -218,6 +236,7 @@ def brazilian(
     records: int = 400,
     specimen: Specimen | None = None,
     progress: bool = False,
+    warn: bool = True,
 ) -> BrazilianResult:
     """Split a disk of `diameter` (m, at most 1; the paper's 25 mm by default) of `rock` between the ISRM's
     curved jaws, of `jaw_ratio` times the disk's radius (dimensionless; 1.5, ISRM 1978) and
@@ -236,8 +255,10 @@ def brazilian(
     (benchmarks/RESULTS.md, "The Brazilian test between curved jaws"). The tensile strength is
     the paper's Eq. 2 with the peak force per metre, 2 F / (pi D). A packed `specimen` of `rock`
     is split instead of packing one (then `diameter` and `seed` are not used). `progress` shows a
-    status line (the closure over the diameter, force, peak, cracks) as it loads."""
+    status line (the closure over the diameter, force, peak, cracks) as it loads; `warn` says the
+    result's warnings() as RuntimeWarnings."""
     speed, stop_fraction, max_strain = check_loading(platen_speed, stop_fraction, max_strain, records)
+    warn = check.flag("warn", warn)
     jaw_ratio = None if jaw_ratio is None else check.positive("jaw_ratio", jaw_ratio, "-")
     if jaw_ratio is not None and not jaw_ratio > 1.0:
         raise ValueError(f"jaw_ratio: the jaws must be wider than the disk, a radius ratio > 1, got {jaw_ratio}")
@@ -256,8 +277,9 @@ def brazilian(
     def split(cracks) -> bool:
         return bool((np.hypot(cracks["x"] - centre[0], cracks["y"] - centre[1]) < 0.25 * gap0).any())
 
-    _, force, closure, tensile, shear = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress, split, "N/m")
-    return BrazilianResult(
+    strain, force, closure, tensile, shear = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress, split,
+                                                             "N/m")
+    result = BrazilianResult(
         closure=closure,
         force=force,
         cracks_tensile=tensile,
@@ -269,7 +291,11 @@ def brazilian(
         specimen=spec,
         cracks=sim.cracks,
         positions_at_end=sim.positions,
+        failed=bool(strain[-1] < max_strain),
     )
+    for told in result.warnings() if warn else ():
+        warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
+    return result
 
 
 class BiaxialCurve(NamedTuple):

@@ -80,8 +80,9 @@ class ParallelBond:
     def __post_init__(self):
         set_ = object.__setattr__
         set_(self, "modulus", check.pascals("bond.modulus", self.modulus))
-        set_(self, "tensile_strength", check.pascals("bond.tensile_strength", self.tensile_strength, allow_zero=True))
-        set_(self, "cohesion", check.pascals("bond.cohesion", self.cohesion, allow_zero=True))
+        strength = dict(allow_zero=True, meant=("MPa",))  # a strength typed in MPa, not GPa
+        set_(self, "tensile_strength", check.pascals("bond.tensile_strength", self.tensile_strength, **strength))
+        set_(self, "cohesion", check.pascals("bond.cohesion", self.cohesion, **strength))
         set_(self, "stiffness_ratio", check.positive("bond.stiffness_ratio", self.stiffness_ratio, "-"))
         set_(self, "friction_angle", check.in_range("bond.friction_angle", self.friction_angle, 0.0, 90.0, "degrees"))
         if 0.0 < self.friction_angle < math.pi / 2:  # a bond's is 0 or tens of degrees; in radians, under pi/2
@@ -116,7 +117,8 @@ class PoreFluid:
         per fluid update would use more than half of its stability limit (for the presets' grains
         at the cutting case's step, k above about 9e-13), a Simulation integrates each update in
         as many equal steps as keep each within it (Simulation.diffusion_substeps; the fluid's
-        cost grows with them), and refuses a k that would need more than 1,000.
+        cost grows with them), and refuses a k that would need more than 1,000. Above 1e-7 m^2,
+        no rock's, k is refused here (almost surely millidarcy given as m^2).
     viscosity : float
         Dynamic viscosity of the water mu, Pa s.
     biot_coefficient : float
@@ -159,7 +161,7 @@ class PoreFluid:
     def __post_init__(self):
         set_ = object.__setattr__
         set_(self, "biot_modulus", check.pascals("fluid.biot_modulus", self.biot_modulus))
-        set_(self, "permeability", check.non_negative("fluid.permeability", self.permeability, "m^2"))
+        set_(self, "permeability", check.permeability("fluid.permeability", self.permeability))
         set_(self, "viscosity", check.positive("fluid.viscosity", self.viscosity, "Pa s"))
         set_(self, "biot_coefficient", check.in_range("fluid.biot_coefficient", self.biot_coefficient, 0.0, 1.0, "-", hi_open=False))
         set_(self, "smoothing_length", check.positive("fluid.smoothing_length", self.smoothing_length, "m"))

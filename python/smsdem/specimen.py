@@ -233,6 +233,19 @@ def pack_rectangle(width: float, height: float, r_min: float, r_max: float, **kw
     return pack_polygon(rectangle_outline(width, height), r_min, r_max, **kw)
 
 
+def _check_packing_keywords(packing: dict) -> None:
+    """Refuses a keyword `pack_polygon` does not take, naming those it does: a misspelt `seed=`
+    would otherwise be told as pack_polygon's, a function the caller never called."""
+    import inspect
+
+    taken = [k for k, p in inspect.signature(pack_polygon).parameters.items()
+             if p.kind is p.KEYWORD_ONLY and k != "seed"]
+    unknown = [k for k in packing if k not in taken]
+    if unknown:
+        raise TypeError(f"unexpected keyword argument{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))}: "
+                        f"a specimen takes seed and the packing's {', '.join(taken)}")
+
+
 #: PFC local damping of the quasi-static lab tests (physics.md section 1): high, so the specimen
 #: follows the platens without ringing; the cut's is smsdem.cutting.CUTTING_DAMPING.
 LAB_DAMPING = 0.7
@@ -282,6 +295,7 @@ class Specimen:
         the rock's bond gap."""
         rock = rock_named(rock)
         outline = check.points("outline", outline)
+        _check_packing_keywords(packing)
         x, r = pack_polygon(outline, rock.r_min, rock.r_max, seed=seed, **packing)
         x, r = eliminate_floaters(x, r, outline, rock.bond_gap, rock.r_max, threads=packing.get("threads"))
         soft = np.random.default_rng([seed, 1]).random(len(x)) < rock.soft_fraction
