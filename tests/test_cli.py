@@ -292,6 +292,7 @@ def test_pressures_and_platen_speeds_without_units_are_refused_before_packing(ar
     (["--height", "2mm"], "smsdem cut: height: 2 mm is under four diameters of the black rock's largest disks"),
     (["--width", "25mm"], "smsdem cut: distance: cutting 0.02 m would bring the tool to the fixed right edge of the 0.025 m"),
     (["--tool-friction", "-0.1"], "smsdem cut: tool_friction: must be >= 0 (-)"),
+    (["--damping", "1"], "smsdem cut: damping: must be in [0, 1) (-), got 1.0"),
     (["--inclination", "20"], "smsdem cut: inclination, tip_angle: the clearance face would dip 10.0 degrees"),
     (["--tip-angle", "1.05"], "smsdem cut: tip_angle: 1.05 degrees is thinner than any cutter"),
     (["--speed", "1000"], "smsdem cut: speed: 1000 m/s is faster than any cutter (at most 100 m/s"),
@@ -306,7 +307,7 @@ def test_a_cutter_that_cannot_cut_the_block_is_refused_before_packing(argv, mess
 def test_the_cutters_depth_angles_and_friction_reach_the_run(tmp_path, capsys):
     out = tmp_path / "run"
     argv = ["--scale", "0.1", "--distance", "3mm", "--dry", "--depth", "2mm", "--tip-angle", "50deg", "--inclination", "40",
-            "--tool-friction", "0.2", "--width", "25mm", "--height", "15mm", "--snapshot-interval", "1ms", "--quiet"]
+            "--tool-friction", "0.2", "--damping", "0.2", "--width", "25mm", "--height", "15mm", "--snapshot-interval", "1ms", "--quiet"]
     assert main(["cut", *argv, "--out", str(out)]) == 0
     said = capsys.readouterr()
     assert " mm |" not in said.err and "smsdem: black" not in said.out, "--quiet: no progress bar, no case line"
@@ -314,10 +315,12 @@ def test_the_cutters_depth_angles_and_friction_reach_the_run(tmp_path, capsys):
     assert len(set(frames)) == 4, "settled, then every 1 ms of the 3 ms that 3 mm take at 1 m/s, the last the end"
     s = json.loads((out / "summary.json").read_text())["case"]
     assert (s["width_m"], s["height_m"]) == pytest.approx((0.025, 0.015), abs=1e-3)  # to a grain: the packed block
-    assert (s["depth_m"], s["tip_angle_deg"], s["inclination_deg"], s["tool_friction"]) == (0.002, 50.0, 40.0, 0.2)
+    assert (s["depth_m"], s["tip_angle_deg"], s["inclination_deg"], s["tool_friction"], s["damping"]) == \
+        (0.002, 50.0, 40.0, 0.2, 0.2)
     assert s["rake_angle_deg"] == 90 - 40 - 50 / 2
     request = json.loads((out / "case.json").read_text())
-    assert (request["depth"], request["tip_angle"], request["inclination"], request["tool_friction"]) == (0.002, 50, 40, 0.2)
+    assert (request["depth"], request["tip_angle"], request["inclination"], request["tool_friction"], request["damping"]) == \
+        (0.002, 50, 40, 0.2, 0.2)
 
 
 def test_a_checkpoint_interval_of_zero_is_refused_before_packing(tmp_path, no_packing):

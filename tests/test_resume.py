@@ -231,6 +231,18 @@ def test_a_checkpoint_taken_during_a_cut_carries_the_wall_time_spent_so_far(tmp_
     assert carried > 0.5 * result.run["wall_time_s"]
 
 
+def test_a_case_s_own_damping_reaches_the_engine_its_summary_and_its_checkpoint(tmp_path):
+    # Undamped, the local damping takes none of the tool's work; at the default 0.1 it takes some.
+    case = sd.Case(scale=0.1, distance=0.002, dry=True, damping=0.0, threads=1)
+    undamped = case.run(tmp_path / "run", progress=False, checkpoint_every=0.05)
+    assert undamped.case["damping"] == 0.0 and undamped.summary()["tool_work_shares"]["damping"] == 0.0
+    assert sd.Simulation.load_checkpoint(tmp_path / "run" / "checkpoint.npz")._case.description["damping"] == 0.0
+    assert sd.Case.from_folder(tmp_path / "run") == case
+    damped = dataclasses.replace(case, damping=None).run(progress=False)
+    assert damped.case["damping"] == 0.1 and damped.summary()["tool_work_shares"]["damping"] > 0.05
+    assert dataclasses.replace(case, damping=0.1).damping is None, "the default's, as if left out"
+
+
 def test_a_sigterm_to_a_sweep_stops_its_running_cases_which_save_and_resume(tmp_path):
     spec = tmp_path / "cases.toml"
     spec.write_text('[base]\nscale = 0.2\ndistance = "10mm"\nbackend = "cpu"\n[product]\npressure = ["0MPa", "10MPa"]\n')

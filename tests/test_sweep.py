@@ -250,6 +250,8 @@ def test_a_case_s_folder_names_the_cutter_only_where_it_is_not_the_paper_s():
     # The paper's permeability given is the default: one folder, not a second run of the same case.
     assert Case(scale=0.2, permeability="1e-15m^2").permeability is None
     assert case_name(Case(scale=0.2, permeability="1mD")) == "black-0MPa-1mps-scale0.2-20mm-seed1-k9.86923e-16"
+    assert case_name(Case(scale=0.2, damping=0.05)) == "black-0MPa-1mps-scale0.2-20mm-seed1-damp0.05"
+    assert case_name(Case(scale=0.2, damping=0.1)) == case_name(Case(scale=0.2)), "the default damping"
 
 
 def test_a_sweep_file_expands_to_its_product_and_explicit_cases():

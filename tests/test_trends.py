@@ -134,6 +134,7 @@ def test_a_sweep_s_lines_are_the_rocks_and_what_else_varies_averaged_over_the_se
     ("speed", (0.5, 2.0), "speed", "speed_m_per_s", (0.5, 2.0)),
     ("tip_angle", (50.0, 70.0), "tip_angle", "tip_angle_deg", (50.0, 70.0)),
     ("tool_friction", (0.0, 0.5), "tool_friction", "tool_friction", (0.0, 0.5)),
+    ("damping", (None, 0.3), "damping", "damping", (0.1, 0.3)),  # None: CUTTING_DAMPING
     ("height", (None, 0.012), "height", "height_m", (0.006, 0.012)),  # None: the paper's 120 mm times the scale
     ("width", (None, 0.02), "width", "width_m", (0.015, 0.02)),
 ])

@@ -15,7 +15,7 @@ from pathlib import Path
 from ._core import MAX_THREADS
 from . import _validate as check
 from . import backend as backends
-from .cutting import check_depth, max_cut
+from .cutting import CUTTING_DAMPING, check_depth, max_cut
 from .materials import ROCKS, SEAWATER, Rock, rock_named
 from .specimen import MIN_SPAN_RADII
 from .units import quantity
@@ -108,6 +108,11 @@ class Case:
         clearance angle inclination - tip_angle / 2 (15).
     tool_friction : float
         Coulomb friction between the cutter and the particles, dimensionless.
+    damping : float, optional
+        PFC local damping of the particles' motion, dimensionless in [0, 1); default
+        cutting.CUTTING_DAMPING, 0.1 (a value equal to it is kept as None, the default). It takes
+        part of the tool's work (at 0 MPa two thirds of it: the run's tool_work_shares), and so of
+        the specific energy.
     seed : int
         Packing seed.
     dry : bool
@@ -141,6 +146,7 @@ class Case:
     tip_angle: float = 60.0
     inclination: float = 45.0
     tool_friction: float = 0.5
+    damping: float | None = None
     seed: int = 1
     dry: bool = False
     permeability: float | None = None
@@ -191,6 +197,10 @@ class Case:
         width, height = self.block
         check_depth("depth", self.depth, height)
         set_(self, "tool_friction", check.non_negative("tool_friction", self.tool_friction, "-"))
+        if self.damping is not None:
+            set_(self, "damping", check.in_range("damping", self.damping, 0.0, 1.0, "-"))
+            if same_value(self.damping, CUTTING_DAMPING):
+                set_(self, "damping", None)  # the default's, as if left out: one folder and case.json
         try:
             cutter = self.cutter()
         except ValueError as e:
@@ -357,7 +367,8 @@ class Case:
         specimen = self.specimen(progress=progress)
         try:
             return Simulation(specimen, self.cutter(), fluid=self.fluid(), ambient_pressure=self.pressure,
-                              snapshot_interval=self.snapshot_interval, threads=self.threads, backend=self.backend)
+                              damping=self.damping, snapshot_interval=self.snapshot_interval, threads=self.threads,
+                              backend=self.backend)
         except ValueError as e:
             # The core names the fluid's field (too fast a drainage for the packing's time step); the case's is this.
             raise ValueError(str(e).replace("fluid.permeability:", "permeability:", 1)) from None

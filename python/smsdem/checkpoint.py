@@ -43,6 +43,7 @@ def save(sim, path) -> Path:
             "seed": specimen.seed,
             "cutter": asdict(case.cutter), "settle": case.settle, "record_spacing": case.record_spacing,
             "snapshot_interval": case.snapshot_interval, "ambient_pressure": case.description["ambient_pressure_pa"],
+            "damping": case.description["damping"],
             "snapshots": len(case.snapshots), "wall_time": case.elapsed(),
             "settled_at": case.settled_at, "goal": case.goal,
         }
@@ -83,7 +84,7 @@ def load(path, backend: str | None = None):
 def _cutting_case(meta: dict, z, sim):
     """The CuttingCase of a checkpoint: rebuilt from its specimen and cutter (which fix the cutter's
     start, the fixed particles and the reach), then given back its snapshots and schedule."""
-    from .cutting import CuttingCase
+    from .cutting import CUTTING_DAMPING, CuttingCase
     from .specimen import Specimen
     from .tools import Cutter
 
@@ -92,7 +93,7 @@ def _cutting_case(meta: dict, z, sim):
                         **{name: z[f"specimen_{name}"] for name in _SPECIMEN_ARRAYS})
     case = CuttingCase(specimen, Cutter(**meta["cutter"]), settle=meta["settle"], record_spacing=meta["record_spacing"],
                        snapshot_interval=meta["snapshot_interval"], ambient_pressure=meta["ambient_pressure"],
-                       fluid=sim.fluid)
+                       fluid=sim.fluid, damping=meta.get("damping", CUTTING_DAMPING))  # a Case's, before it was saved
     case.tool = sim.walls[0]
     case.snapshots = read_snapshots(z, meta["snapshots"])
     case.wall_time, case.settled_at, case.goal = meta["wall_time"], meta["settled_at"], meta["goal"]

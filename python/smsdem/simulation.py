@@ -66,7 +66,8 @@ class Simulation(State):
             Where the pore-pressure passes run: "auto" (a hardware GPU if there is one, else the
             CPU), "cpu" or "gpu" (any adapter, lavapipe included); smsdem.backend explains.
         damping : float, optional
-            PFC local damping, dimensionless; default CUTTING_DAMPING (0.1).
+            PFC local damping, dimensionless in [0, 1); default CUTTING_DAMPING (0.1). The run's
+            summary gives it (case's damping).
         settle : float
             Simulated time, s, the rock settles with the cutter at rest before the cut starts.
         record_spacing : float
@@ -87,10 +88,12 @@ class Simulation(State):
         if cutter is None:
             raise ValueError("cutter: a cutting simulation needs a smsdem.Cutter (Simulation.from_particles builds others)")
         check.instance("fluid", fluid, PoreFluid, optional=True)  # before the case, which describes it
+        damping = check.in_range("damping", CUTTING_DAMPING if damping is None else damping, 0.0, 1.0, "-")
         case = CuttingCase(specimen, cutter, settle=settle, record_spacing=record_spacing,
-                           snapshot_interval=snapshot_interval, ambient_pressure=ambient_pressure, fluid=fluid)
+                           snapshot_interval=snapshot_interval, ambient_pressure=ambient_pressure, fluid=fluid,
+                           damping=damping)
         built = specimen.simulation(
-            fixed=case.fixed, damping=CUTTING_DAMPING if damping is None else damping, fluid=fluid,
+            fixed=case.fixed, damping=damping, fluid=fluid,
             ambient_pressure=ambient_pressure, porosity=specimen.porosity if fluid is not None else None, dt=dt,
             threads=threads, backend=backend,
         )

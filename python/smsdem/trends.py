@@ -13,6 +13,7 @@ from matplotlib.figure import Figure
 
 from .analysis import WORK_SINKS
 from .case import PAPER_DEPTH, PAPER_DISTANCE, PAPER_HEIGHT, PAPER_WIDTH, Case, same_value
+from .cutting import CUTTING_DAMPING
 from .materials import SEAWATER
 from .plot import _TAB20, KN, MPA, THEORY_STYLES, WORK_SINK_LABELS, _figure, _save, fit_label, fit_line
 
@@ -49,6 +50,7 @@ SWEEP_AXES = {
     "inclination": Axis("rake_angle_deg", "rake_angle", "rake angle (deg)"),
     "tip_angle": Axis("tip_angle_deg", "tip_angle", "tip angle (deg)"),
     "tool_friction": Axis("tool_friction", "tool_friction", "tool friction coefficient"),
+    "damping": Axis("damping", "damping", "local damping"),
     "permeability": Axis("permeability_m2", "permeability", "permeability (m$^2$)", log=True),
     "height": Axis("height_m", "height", "block height (mm)", 1e3),
     "width": Axis("width_m", "width", "block width (mm)", 1e3),
@@ -89,7 +91,7 @@ def mean_rows(rows, x: str = "ambient_pressure_pa") -> list[dict]:
 
 
 #: What a case field left out (None) stands for in a sweep row `r`.
-_DEFAULTS = {"permeability": lambda r: SEAWATER.permeability, "width": lambda r: PAPER_WIDTH * r["scale"],
+_DEFAULTS = {"permeability": lambda r: SEAWATER.permeability, "damping": lambda r: CUTTING_DAMPING, "width": lambda r: PAPER_WIDTH * r["scale"],
              "height": lambda r: PAPER_HEIGHT * r["scale"]}
 
 
@@ -102,7 +104,8 @@ def _along(r: dict) -> dict:
     """The axes' columns of a sweep row (SI)."""
     # The rake angle, block size and permeability are sweep.csv's own columns (sweeps._row).
     return {"ambient_pressure_pa": r["pressure"], "depth_m": r["depth"], "speed_m_per_s": r["speed"],
-            "tip_angle_deg": r["tip_angle"], "tool_friction": r["tool_friction"], "scale": r["scale"]}
+            "tip_angle_deg": r["tip_angle"], "tool_friction": r["tool_friction"], "scale": r["scale"],
+            "damping": _value(r, "damping")}
 
 
 def _identity(r: dict) -> dict:

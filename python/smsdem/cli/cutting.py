@@ -99,7 +99,8 @@ def _cut(args) -> int:
     from ..case import WHERE_IT_RUNS, Case
 
     given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "width", "height", "distance", "depth",
-                                           "tip_angle", "inclination", "tool_friction", "seed", "permeability", "threads",
+                                           "tip_angle", "inclination", "tool_friction", "damping", "seed", "permeability",
+                                           "threads",
                                            "backend", "snapshot_interval")}
     if args.resume is not None:
         # Where it runs may change (the numbers do not depend on it); what it runs may not.
@@ -213,6 +214,8 @@ def add_cutting(commands) -> None:
     cut.add_argument("--inclination", help="the wedge's axis against the surface, degrees (default 45: "
                                            "rake = 90 - inclination - tip/2 = 15)")
     cut.add_argument("--tool-friction", type=float, help="Coulomb friction between the tool and the rock (default 0.5)")
+    cut.add_argument("--damping", type=float, help="PFC local damping in [0, 1) (default 0.1; it takes part of the "
+                                                   "tool's work: the summary's tool_work_shares)")
     cut.add_argument("--seed", type=int, help="packing seed (default 1)")
     cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 100mD (default the paper's 1e-15 m^2)")
     _add_threads(cut)
@@ -224,7 +227,7 @@ def add_cutting(commands) -> None:
                 metavar="DIR", help="go on with the run in DIR from its last checkpoint")
     cut.set_defaults(run=_cut)
     run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, width, height, distance, depth, "
-                                           "tip_angle, inclination, tool_friction, seed, dry, permeability, "
+                                           "tip_angle, inclination, tool_friction, damping, seed, dry, permeability, "
                                            "snapshot_interval, threads, backend)",
                               description="The keys are smsdem.Case's, and so are the defaults of those left out: the "
                                           "black rock at 0 Pa, 1 m/s, scale 1 (the paper's 300 x 120 mm block, about an "
