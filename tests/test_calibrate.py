@@ -189,7 +189,7 @@ def test_lab_values_takes_a_rock_s_name_and_counts_its_tests_as_they_end(monkeyp
     monkeypatch.setattr(cal, "_peaks", lambda rock, s, speed, confining: {"peak_stress_pa": [30e6 + 4 * c for c in confining]})
     got = cal.lab_values("black", seeds=(1,), width=0.0125, height=0.025, diameter=0.0125, confining=(2e6, 5e6),
                          progress=True)
-    said = capsys.readouterr().out
+    said = capsys.readouterr().err
     # One uniaxial test, four disks and two biaxial tests.
     assert "lab tests of black: 7 of 7 done" in said and "lab tests of black: 1 of 7 done" in said
     assert (got["ucs_pa"], got["tensile_strength_pa"]) == (30e6, 3e6)

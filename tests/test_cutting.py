@@ -446,5 +446,5 @@ def test_progress_written_to_a_log_file_is_lines_not_one_line_of_carriage_return
     line.show("strain 2e-3")
     line.end()
     out, err = capsys.readouterr()
-    assert "\r" not in err and [row[:18] for row in err.splitlines()][-1] == "cut 2.00/2.00 mm |"
-    assert out == "strain 1e-3\nstrain 2e-3\n"
+    assert "\r" not in err and [row[:18] for row in err.splitlines()][-3] == "cut 2.00/2.00 mm |"
+    assert err.endswith("\nstrain 1e-3\nstrain 2e-3\n") and out == "", "progress on stderr, as the bar's"

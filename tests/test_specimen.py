@@ -96,7 +96,7 @@ def test_the_packing_shows_its_stage_when_asked_and_packs_the_same(capsys):
     quiet = sd.Specimen.rectangle(0.012, 0.006, "black", seed=3)
     capsys.readouterr()
     shown = sd.Specimen.rectangle(0.012, 0.006, "black", seed=3, progress=True)
-    out = capsys.readouterr().out
+    out = capsys.readouterr().err  # progress on stderr
     np.testing.assert_array_equal(shown.positions, quiet.positions)
     # Not a terminal: the first line and the last, then the line ended.
     assert out.startswith("packing ") and " disks: growing them, stage 1 of 8\n" in out

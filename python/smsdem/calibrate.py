@@ -253,7 +253,7 @@ def lab_values(rock: Rock | str, *, seeds=(0, 1, 2), disk_seeds=None, width: flo
     default): friction_angle_deg, cohesion_pa (Table 2's kind) and envelope_cohesion_pa. The tests
     run side by side, on threads here (one a core) or on `executor` (a process pool that forks its
     workers is refused, see smsdem.sweeps.as_executor). `rock` is a Rock, a name in
-    smsdem.materials.ROCKS or a rock file (materials.rock_named); `progress` counts the tests on stdout as they end (minutes at the
+    smsdem.materials.ROCKS or a rock file (materials.rock_named); `progress` counts the tests on stderr as they end (minutes at the
     paper's sizes)."""
     rock = rock_named(rock)
     progress = check.flag("progress", progress)

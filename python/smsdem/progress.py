@@ -60,26 +60,27 @@ class _Lines:
 
 
 class StatusLine:
-    """A test's progress on stdout: one line rewritten in place on a terminal; elsewhere (a log
-    file, a batch job) a line of its own at most every LOG_EVERY seconds, and the last one."""
+    """A packing's or a test's progress on stderr, as the cut's bar is (stdout holds what a run
+    gives): one line rewritten in place on a terminal; elsewhere (a log file, a batch job) a line
+    of its own at most every LOG_EVERY seconds, and the last one."""
 
     def __init__(self):
-        self.terminal = _in_place(sys.stdout)
+        self.terminal = _in_place(sys.stderr)
         self.shown, self.text, self.printed = -math.inf, "", ""
 
     def show(self, text: str) -> None:
         self.text = text
         if self.terminal:
-            print(f"\r{text}", end="", flush=True)
+            print(f"\r{text}", end="", file=sys.stderr, flush=True)
         elif time.monotonic() - self.shown >= LOG_EVERY:
             self._print()
 
     def end(self) -> None:
         if self.terminal:
-            print()
+            print(file=sys.stderr)
         elif self.text != self.printed:
             self._print()
 
     def _print(self) -> None:
-        print(self.text, flush=True)
+        print(self.text, file=sys.stderr, flush=True)
         self.shown, self.printed = time.monotonic(), self.text
