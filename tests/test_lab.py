@@ -202,7 +202,7 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     assert repr(r).startswith("BrazilianResult(tensile_strength_pa=") and len(repr(r)) < 200, "its numbers, not its curves"
     subprocess.run(
         [sys.executable, "-m", "smsdem", "lab", "brazilian", "--rock", "paper-black", "--out", str(tmp_path), "--diameter", "0.0125",
-         "--seed", "1", "--quiet"],
+         "--seed", "1", "--threads", "2", "--quiet"],
         check=True, capture_output=True,
     )
     s = json.loads((tmp_path / "summary.json").read_text())
@@ -334,3 +334,11 @@ def test_a_test_stopped_at_its_max_strain_before_the_specimen_failed_says_its_st
         u = lab.uniaxial_compression(sd.BLACK, width=0.0125, height=0.025, seed=1, max_strain=1e-3)
     assert not u.failed and u.axial_stress[-1] == u.ucs_pa, "still rising when it stopped"
     assert lab.brazilian(sd.BLACK, diameter=0.0125, seed=1).summary()["warnings"] == []
+
+
+def test_a_lab_test_gives_the_same_numbers_on_one_thread_or_two():
+    one, two = (lab.brazilian(sd.BLACK, diameter=0.0125, seed=1, threads=n) for n in (1, 2))
+    assert np.array_equal(one.force, two.force) and np.array_equal(one.specimen.positions, two.specimen.positions)
+    assert one.tensile_strength_pa == two.tensile_strength_pa
+    with pytest.raises(ValueError, match=r"^threads: "):
+        lab.uniaxial_compression(sd.BLACK, width=0.0125, height=0.025, threads=0)

@@ -126,6 +126,7 @@ def uniaxial_compression(
     specimen: Specimen | None = None,
     progress: bool = False,
     warn: bool = True,
+    threads: int | None = None,
 ) -> CompressionResult:
     """Compress a `width` x `height` (m, each at most 1) specimen of `rock` between two rigid frictionless platens
     closing at `platen_speed` (m/s, both together, at most MAX_PLATEN_SPEED; at the default, halving
@@ -134,12 +135,14 @@ def uniaxial_compression(
     `records` sets the expected number of curve points up to a strain of 1 %. A packed `specimen`
     of `rock` is loaded instead of packing one (then `width`, `height` and `seed` are not used).
     `progress` shows a status line (strain, stress, peak, cracks) as it loads; `warn` says the
-    result's warnings() as RuntimeWarnings (a calibration's trials, which read E alone, do not)."""
+    result's warnings() as RuntimeWarnings (a calibration's trials, which read E alone, do not).
+    `threads` sets the worker threads of the packing and the test (None: Simulation's default, one for a
+    small specimen; the numbers do not depend on it)."""
     speed, stop_fraction, max_strain = check_loading(platen_speed, stop_fraction, max_strain, records)
     warn = check.flag("warn", warn)
-    spec = specimen_for(rock, specimen, rectangle_packer(width, height, seed))
+    spec = specimen_for(rock, specimen, rectangle_packer(width, height, seed, threads))
     x0, r = spec.positions, spec.radii
-    sim = spec.simulation(damping=LAB_DAMPING)
+    sim = spec.simulation(damping=LAB_DAMPING, threads=threads)
     bottom, top, gap0 = platens(sim, x0, r, speed)
     y_mid, band = (x0[:, 1] - r).min() + 0.5 * gap0, 0.25 * gap0
     w0 = gauges.width_at_mid_height(x0, r, y_mid, band)
@@ -237,6 +240,7 @@ def brazilian(
     specimen: Specimen | None = None,
     progress: bool = False,
     warn: bool = True,
+    threads: int | None = None,
 ) -> BrazilianResult:
     """Split a disk of `diameter` (m, at most 1; the paper's 25 mm by default) of `rock` between the ISRM's
     curved jaws, of `jaw_ratio` times the disk's radius (dimensionless; 1.5, ISRM 1978) and
@@ -256,14 +260,16 @@ def brazilian(
     the paper's Eq. 2 with the peak force per metre, 2 F / (pi D). A packed `specimen` of `rock`
     is split instead of packing one (then `diameter` and `seed` are not used). `progress` shows a
     status line (the closure over the diameter, force, peak, cracks) as it loads; `warn` says the
-    result's warnings() as RuntimeWarnings."""
+    result's warnings() as RuntimeWarnings. `threads` sets the worker threads of the packing and the test (None: Simulation's default, one for a
+    small specimen; the numbers do not depend on it)."""
     speed, stop_fraction, max_strain = check_loading(platen_speed, stop_fraction, max_strain, records)
     warn = check.flag("warn", warn)
     jaw_ratio = None if jaw_ratio is None else check.positive("jaw_ratio", jaw_ratio, "-")
     if jaw_ratio is not None and not jaw_ratio > 1.0:
         raise ValueError(f"jaw_ratio: the jaws must be wider than the disk, a radius ratio > 1, got {jaw_ratio}")
-    spec = specimen_for(rock, specimen, lambda rock: Specimen.disk(specimen_size("diameter", diameter), rock, seed=seed))
-    sim = spec.simulation(damping=LAB_DAMPING)
+    spec = specimen_for(rock, specimen,
+                        lambda rock: Specimen.disk(specimen_size("diameter", diameter), rock, seed=seed, threads=threads))
+    sim = spec.simulation(damping=LAB_DAMPING, threads=threads)
     x, r = spec.positions, spec.radii
     bottom, top, gap0 = platens(sim, x, r, speed) if jaw_ratio is None else add_jaws(sim, x, r, speed, jaw_ratio)
 
@@ -377,8 +383,8 @@ class _Servo:
 
 
 def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: float, max_strain: float,
-                 records: int, progress: bool):
-    sim = spec.simulation(damping=LAB_DAMPING)
+                 records: int, progress: bool, threads: int | None):
+    sim = spec.simulation(damping=LAB_DAMPING, threads=threads)
     x, r = spec.positions, spec.radii
     lo, hi = (x - r[:, None]).min(axis=0), (x + r[:, None]).max(axis=0)
     span = hi - lo
@@ -435,6 +441,7 @@ def biaxial(
     records: int = 2000,
     specimen: Specimen | None = None,
     progress: bool = False,
+    threads: int | None = None,
 ) -> BiaxialResult:
     """Biaxial compression of a `width` x `height` (m, each at most 1) specimen at each confining stress (Pa, one or a list; the
     paper's 2, 5, 8 and 10 MPa by default): rigid frictionless walls servo-controlled to it
@@ -443,13 +450,14 @@ def biaxial(
     Mohr-Coulomb envelope (`mohr_coulomb_fit`; None when it cannot be fitted). The servo acts at
     every record: `records` per 1 % of strain. A packed `specimen` of `rock` is loaded instead of
     packing one (then `width`, `height` and `seed` are not used). `progress` shows a status line
-    (strain, stress, peak, cracks) as each test loads."""
+    (strain, stress, peak, cracks) as each test loads. `threads` sets the worker threads of the packing and the test (None: Simulation's default, one for a
+    small specimen; the numbers do not depend on it)."""
     speed, stop_fraction, max_strain = check_loading(platen_speed, stop_fraction, max_strain, records)
     confining = check.confining_stresses(confining)
     if not confining:
         raise ValueError("confining: give at least one confining stress (Pa)")
-    spec = specimen_for(rock, specimen, rectangle_packer(width, height, seed))
-    curves = [_biaxial_one(spec, s, speed, stop_fraction, max_strain, records, progress) for s in confining]
+    spec = specimen_for(rock, specimen, rectangle_packer(width, height, seed, threads))
+    curves = [_biaxial_one(spec, s, speed, stop_fraction, max_strain, records, progress, threads) for s in confining]
     peaks = [float(c.axial_stress.max()) for c in curves]
     try:
         fit = mohr_coulomb_fit(confining, peaks)

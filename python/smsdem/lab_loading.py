@@ -108,9 +108,11 @@ def specimen_size(name: str, value: float) -> float:
     return v
 
 
-def rectangle_packer(width: float, height: float, seed: int):
-    """What `specimen_for` packs when no specimen is given: a `width` x `height` (m) rectangle."""
-    return lambda rock: Specimen.rectangle(specimen_size("width", width), specimen_size("height", height), rock, seed=seed)
+def rectangle_packer(width: float, height: float, seed: int, threads: int | None = None):
+    """What `specimen_for` packs when no specimen is given: a `width` x `height` (m) rectangle, on
+    `threads` worker threads (None: the Simulation's default)."""
+    return lambda rock: Specimen.rectangle(specimen_size("width", width), specimen_size("height", height), rock, seed=seed,
+                                           threads=threads)
 
 
 def check_loading(platen_speed: float, stop_fraction: float, max_strain: float, records: int) -> tuple[float, float, float]:

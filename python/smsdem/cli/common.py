@@ -53,6 +53,22 @@ def add_overwrite(parser) -> None:
                         help="replace an earlier run in the result folder (refused without this: its results would be lost)")
 
 
+def _thread_count(text: str) -> int:
+    """--threads: a whole number of at least one (left out, all cores)."""
+    try:
+        count = int(text)
+    except ValueError:
+        count = 0
+    if count < 1:
+        raise argparse.ArgumentTypeError(f"a whole number >= 1 (leave it out for all cores), got {text!r}")
+    return count
+
+
+def add_threads(parser, what: str = "a block") -> None:
+    parser.add_argument("--threads", type=_thread_count,
+                        help=f"worker threads (default all cores; one for {what} under 1,300 particles)")
+
+
 def add_workers(parser, what: str, default: int | None = 1, told: str = "1: here") -> None:
     """--workers (`default` None: the core count, as `told`) and --scheduler."""
     parser.add_argument("--workers", type=int, default=default, help=f"local processes ({what}; default {told})")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import shlex
 import sys
@@ -12,7 +11,7 @@ from pathlib import Path
 from .. import _validate as check
 from ..backend import BACKENDS
 from ..units import quantity
-from .common import add_overwrite, add_workers, executor_for, result_folder, rock_argument, workers_option
+from .common import add_overwrite, add_threads, add_workers, executor_for, result_folder, rock_argument, workers_option
 
 #: The built-in reduced case `smsdem cut` runs with no arguments: the black sample at 20 MPa, the
 #: paper's geometry at a fifth of its size (60 x 24 mm, 3 mm deep), 20 mm of cut (a few minutes).
@@ -170,22 +169,6 @@ def _paper(args) -> int:
     return 0
 
 
-def _thread_count(text: str) -> int:
-    """--threads: a whole number of at least one (left out, all cores)."""
-    try:
-        count = int(text)
-    except ValueError:
-        count = 0
-    if count < 1:
-        raise argparse.ArgumentTypeError(f"a whole number >= 1 (leave it out for all cores), got {text!r}")
-    return count
-
-
-def _add_threads(parser) -> None:
-    parser.add_argument("--threads", type=_thread_count,
-                        help="worker threads (default all cores; one for a block under 1,300 particles)")
-
-
 def _add_folder(parser, out: str, **resume) -> None:
     """A single run's folder options: --out (its help `out`), --resume (`resume` its argparse
     keywords), --overwrite and --checkpoint-every."""
@@ -218,7 +201,7 @@ def add_cutting(commands) -> None:
                                                    "tool's work: the summary's tool_work_shares)")
     cut.add_argument("--seed", type=int, help="packing seed (default 1)")
     cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 100mD (default the paper's 1e-15 m^2)")
-    _add_threads(cut)
+    add_threads(cut)
     cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
     cut.add_argument("--dry", action="store_true",
                      help="no pore fluid: the DEM alone, at 0 MPa (the paper's 0 MPa case is --pressure 0, with its pore water)")
@@ -250,7 +233,7 @@ def add_cutting(commands) -> None:
     paper.add_argument("--out", default="runs/paper", help="folder for the eight runs and report.md (default runs/paper)")
     paper.add_argument("--seeds", default="1", help="packing seeds, comma-separated (default 1); several give the "
                                                     "report's means over seeds and their spread")
-    _add_threads(paper)
+    add_threads(paper)
     paper.add_argument("--backend", choices=BACKENDS, default="auto", help="where the pore-pressure passes run (default auto)")
     paper.add_argument("--quiet", action="store_true", help="no progress bars")
     paper.add_argument("--reference", help="folder of a full-geometry black run at 0 MPa (benchmarks/cutting.py) "

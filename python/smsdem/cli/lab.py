@@ -6,8 +6,8 @@ import argparse
 
 from ..io import write_json as _write_json
 from ..lab_files import save
-from .common import (add_overwrite, add_workers, executor_for, result_folder, rock_argument, si_value, stresses,
-                     workers_option)
+from .common import (add_overwrite, add_threads, add_workers, executor_for, result_folder, rock_argument, si_value,
+                     stresses, workers_option)
 
 
 def _lab_ucs(args) -> int:
@@ -17,7 +17,7 @@ def _lab_ucs(args) -> int:
     out = result_folder(args.out, overwrite=args.overwrite)
     result = uniaxial_compression(
         args.rock, width=args.width, height=args.height, seed=args.seed, **platen_keyword(args.platen_speed),
-        progress=not args.quiet,
+        progress=not args.quiet, threads=args.threads,
     )
     save(result, out)
     # From the result, not its summary, where a value the gauges could not read (NaN) is None.
@@ -44,7 +44,7 @@ def _lab_brazilian(args) -> int:
 
     out = result_folder(args.out, overwrite=args.overwrite)
     result = brazilian(args.rock, diameter=args.diameter, seed=args.seed, jaw_ratio=args.jaw_ratio,
-                       **platen_keyword(args.platen_speed), progress=not args.quiet)
+                       **platen_keyword(args.platen_speed), progress=not args.quiet, threads=args.threads)
     save(result, out)
     print(f"tensile strength {result.tensile_strength_pa / 1e6:.3f} MPa; wrote {out / 'summary.json'}, {out / 'curve.csv'} and figures/")
     return 0
@@ -57,7 +57,7 @@ def _lab_biaxial(args) -> int:
     confining = stresses("lab biaxial", args.confining)
     out = result_folder(args.out, overwrite=args.overwrite)
     result = biaxial(args.rock, confining, width=args.width, height=args.height, seed=args.seed,
-                     **platen_keyword(args.platen_speed), progress=not args.quiet)
+                     **platen_keyword(args.platen_speed), progress=not args.quiet, threads=args.threads)
     s = result.summary()
     save(result, out)
     peaks = ", ".join(f"{p / 1e6:.2f}" for p in s["peak_stress_pa"])
@@ -131,6 +131,7 @@ def _common(parser) -> None:
                         help="closing speed of the platens, m/s or e.g. 25mm/s (default: the test's own, 0.025 for ucs and brazilian, "
                              "0.05 for biaxial)")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
+    add_threads(parser, "a specimen")
     add_overwrite(parser)
 
 
