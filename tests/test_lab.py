@@ -291,8 +291,18 @@ def test_a_load_drop_with_no_bond_broken_is_settling_not_failure():
     # The load falls below half at the third record with no crack (a particle slipping under a platen),
     # rises past it, and falls again once bonds break: the test stops only at the second drop.
     sim = _ScriptedTest(loads=[1.0, 2.0, 0.8, 3.0, 4.0, 1.5, 9.0], cracks=[0, 0, 0, 0, 2, 5, 5])
-    strain, load, _, tensile, _ = lab_loading.load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False)
-    assert list(load) == [1.0, 2.0, 0.8, 3.0, 4.0, 1.5] and load.max() == 4.0 and tensile[-1] == 5
+    (strain, load, _, tensile, _), failed = lab_loading.load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False)
+    assert list(load) == [1.0, 2.0, 0.8, 3.0, 4.0, 1.5] and load.max() == 4.0 and tensile[-1] == 5 and failed
+
+
+def test_a_test_reaching_its_max_strain_has_not_failed_unless_it_failed_on_that_record():
+    # Strain 1e-4 a record: the max_strain of 5e-4 is reached at the fifth.
+    rising = _ScriptedTest(loads=[1.0, 2.0, 3.0, 4.0, 5.0, 6.0], cracks=[0, 0, 0, 1, 1, 1])
+    (_, load, _, _, _), failed = lab_loading.load_to_failure(rising, 1, rising.measure, 0.5, 5e-4, False)
+    assert list(load) == [1.0, 2.0, 3.0, 4.0, 5.0] and not failed
+    broken = _ScriptedTest(loads=[1.0, 2.0, 3.0, 4.0, 1.0, 6.0], cracks=[0, 0, 0, 1, 3, 3])
+    (_, load, _, _, _), failed = lab_loading.load_to_failure(broken, 1, broken.measure, 0.5, 5e-4, False)
+    assert list(load) == [1.0, 2.0, 3.0, 4.0, 1.0] and failed, "the drop on the last record is the failure"
 
 
 def test_a_brazilian_drop_with_bonds_broken_only_under_a_jaw_is_seating_not_the_split():
@@ -305,8 +315,8 @@ def test_a_brazilian_drop_with_bonds_broken_only_under_a_jaw_is_seating_not_the_
     def split(cracks):
         return bool((np.hypot(cracks["x"], cracks["y"]) < 0.25 * 0.025).any())
 
-    strain, load, _, tensile, _ = lab_loading.load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False, split)
-    assert list(load) == [1.0, 2.0, 0.5, 3.0, 4.0, 1.0] and tensile[-1] == 4
+    (strain, load, _, tensile, _), failed = lab_loading.load_to_failure(sim, 1, sim.measure, 0.5, 1.0, False, split)
+    assert list(load) == [1.0, 2.0, 0.5, 3.0, 4.0, 1.0] and tensile[-1] == 4 and failed
 
 
 def test_elastic_values_read_on_a_cracking_specimen_are_said_to_be_so():

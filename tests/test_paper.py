@@ -42,7 +42,8 @@ def test_a_cut_s_case_holds_the_theory_for_its_own_tool_and_a_rock_without_lab_v
 
     def band(rock, cutter):
         block = sd.Specimen.rectangle(0.012, 0.006, rock, seed=1)
-        case = CuttingCase(block, cutter, settle=0.0, record_spacing=1e-4, snapshot_interval=1e-3, ambient_pressure=0.0)
+        case = CuttingCase(block, cutter, settle=0.0, record_spacing=1e-4, snapshot_interval=1e-3, ambient_pressure=0.0,
+                           damping=0.1)
         return case.description["cutting_theory_n_per_m"]
 
     cutter = sd.Cutter.wedge(tip_angle=50, inclination=40, depth=0.001, friction=0.2)  # rake 25 deg

@@ -5,7 +5,8 @@ from pathlib import Path
 
 import smsdem as sd
 from smsdem.case import Case
-from smsdem.sweeps import TABLE, SweepResult, _row
+from smsdem.sweep_rows import row
+from smsdem.sweeps import TABLE, SweepResult
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
@@ -46,8 +47,8 @@ def test_readme_sweep_example_sweeps_only_in_the_process_run_as_a_script(tmp_pat
 def test_readme_sweep_example_names_columns_the_table_has(tmp_path):
     columns = re.search(r"dataframe\(\)\[\[(.*?)\]\]", _block("sd.sweep(")).group(1)
     case = Case(scale=0.05, distance=0.0005, threads=1, backend="cpu")
-    row = _row("a", case, "done", 1, None, case.run(tmp_path, progress=False).summary())
-    assert {c.strip(' "') for c in columns.split(",")} <= set(row)
+    table_row = row("a", case, "done", 1, None, case.run(tmp_path, progress=False).summary())
+    assert {c.strip(' "') for c in columns.split(",")} <= set(table_row)
 
 
 def test_readme_lab_example_runs(tmp_path, monkeypatch):

@@ -10,7 +10,8 @@ import pytest
 
 from smsdem import trends
 from smsdem.case import Case
-from smsdem.sweeps import _row, case_name, trend_figures
+from smsdem.sweep_rows import row as sweep_row
+from smsdem.sweeps import case_name, trend_figures
 from smsdem.trends import AVERAGED, along_what_varies, check_along
 
 
@@ -20,7 +21,7 @@ def small(pressure=0.0, **kw):
 
 def swept(case, value, status="done"):
     """A sweep.csv row of `case` whose summary numbers are all `value`."""
-    return _row(case_name(case), case, status, 1, None if status == "done" else "it broke",
+    return sweep_row(case_name(case), case, status, 1, None if status == "done" else "it broke",
                 {key: value for key in AVERAGED} if status == "done" else None)
 
 
@@ -57,6 +58,16 @@ def test_the_pressure_trends_are_four_files_with_line_fits(tmp_path):
     assert "white, mean force fit: y = 0.80x + 30.00 (kN/m, x in MPa)" in texts
     fits = [tuple(map(float, m.groups())) for t in texts if (m := re.search(r"fit: y = (\S+)x \+ (\S+) ", t))]
     assert len(fits) == 4
+
+
+def test_a_sweep_row_has_the_work_shares_of_a_summary_saved_before_it_gave_them_and_the_damping_run():
+    # An older summary has the energy ledger alone: its row's shares come from it.
+    ledger = {"kinetic": 1.0, "strain_contact": 0.0, "strain_bond": 0.0, "damping": 60.0, "friction": 30.0,
+              "bond_break": 2.0, "boundary_work": 100.0, "fluid_work": -7.0, "balance": 0.0}
+    old = sweep_row("a", small(), "done", 1, None, {"energy_j_per_m": ledger})
+    assert (old["work_share_damping"], old["work_share_pore_water"]) == pytest.approx((0.6, 0.07))
+    assert "tool_work_shares" not in sweep_row("b", small(), "failed", 1, "it broke", None), "a column per share"
+    assert old["local_damping"] == 0.1 and sweep_row("c", small(damping=0.3), "done", 1, None, {})["local_damping"] == 0.3
 
 
 def test_the_work_shares_are_a_line_per_sink_and_rock_in_percent():

@@ -138,12 +138,14 @@ MAX_PERMEABILITY = 1e-7
 
 def permeability(name: str, value) -> float:
     """An intrinsic permeability in m^2: 0 (undrained) up to MAX_PERMEABILITY; more is almost
-    surely given in millidarcy or darcy as m^2."""
+    surely millidarcy given as m^2."""
     v = non_negative(name, value, "m^2")
     if v > MAX_PERMEABILITY:
+        # A number of millidarcy is 1e-3 or more; just over the bound, a slip of the exponent.
+        hint = (f"; smsdem takes SI units ({v:g} mD is {v * UNITS['m^2']['mD']:.3g} m^2, or give it as text: "
+                f"\"{v:g}mD\")" if v >= 1e-3 else "")
         raise ValueError(f"{name}: {v:g} m^2 is more than any rock's permeability (clean gravel's is about "
-                         f"{MAX_PERMEABILITY:g} m^2); smsdem takes SI units ({v:g} mD is {v * UNITS['m^2']['mD']:.3g} m^2, "
-                         f"or give it as text: \"{v:g}mD\")")
+                         f"{MAX_PERMEABILITY:g} m^2){hint}")
     return v
 
 

@@ -170,6 +170,7 @@ def specific_energy(work: float, removed_area: float) -> float:
     (docs/decisions.md)."""
     return work / removed_area if removed_area > 0 else float("nan")
 
+
 #: Where the work done on the rock goes, as the energy ledger (Simulation.energy) books it: the
 #: ledger's entries summed into each sink, the pore water's being the work the grains did
 #: against its pressure (the negated fluid_work).

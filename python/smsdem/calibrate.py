@@ -180,7 +180,7 @@ def _compression(rock: Rock, specimen: Specimen, platen_speed: float | None) -> 
 
 
 def _splitting(rock: Rock, disk: Specimen, platen_speed: float | None) -> dict:
-    t = brazilian(rock, specimen=dataclasses.replace(disk, rock=rock), **platen_keyword(platen_speed))
+    t = brazilian(rock, specimen=dataclasses.replace(disk, rock=rock), **platen_keyword(platen_speed), warn=False)
     return {"tensile_strength_pa": t.tensile_strength_pa}
 
 

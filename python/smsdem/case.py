@@ -111,7 +111,7 @@ class Case:
     damping : float, optional
         PFC local damping of the particles' motion, dimensionless in [0, 1); default
         cutting.CUTTING_DAMPING, 0.1 (a value equal to it is kept as None, the default). It takes
-        part of the tool's work (at 0 MPa two thirds of it: the run's tool_work_shares), and so of
+        part of the tool's work (at 0 MPa half to two thirds of it: the run's tool_work_shares), and so of
         the specific energy.
     seed : int
         Packing seed.

@@ -84,7 +84,7 @@ def load(path, backend: str | None = None):
 def _cutting_case(meta: dict, z, sim):
     """The CuttingCase of a checkpoint: rebuilt from its specimen and cutter (which fix the cutter's
     start, the fixed particles and the reach), then given back its snapshots and schedule."""
-    from .cutting import CUTTING_DAMPING, CuttingCase
+    from .cutting import CuttingCase
     from .specimen import Specimen
     from .tools import Cutter
 
@@ -93,7 +93,8 @@ def _cutting_case(meta: dict, z, sim):
                         **{name: z[f"specimen_{name}"] for name in _SPECIMEN_ARRAYS})
     case = CuttingCase(specimen, Cutter(**meta["cutter"]), settle=meta["settle"], record_spacing=meta["record_spacing"],
                        snapshot_interval=meta["snapshot_interval"], ambient_pressure=meta["ambient_pressure"],
-                       fluid=sim.fluid, damping=meta.get("damping", CUTTING_DAMPING))  # a Case's, before it was saved
+                       # None: not recorded (a checkpoint saved before it was), unknown for a Simulation of its own.
+                       fluid=sim.fluid, damping=meta.get("damping"))
     case.tool = sim.walls[0]
     case.snapshots = read_snapshots(z, meta["snapshots"])
     case.wall_time, case.settled_at, case.goal = meta["wall_time"], meta["settled_at"], meta["goal"]

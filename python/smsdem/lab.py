@@ -43,7 +43,8 @@ class CompressionResult(SavedToFolder):
     the platens' contacts and the specimen's ends (docs/decisions.md); platen_speed (m/s, the
     closing speed of the two platens together); cracks, the crack log (Simulation.cracks);
     positions_at_end, the particles' centres when the test stopped, (n, 2) m; failed, whether it
-    stopped at the specimen's failure, before its max_strain (else ucs_pa is a lower bound).
+    stopped at the specimen's failure, not at its max_strain (where still at its peak, ucs_pa is a
+    lower bound of the strength).
     """
 
     axial_strain: np.ndarray = field(repr=False)  # its repr: the numbers, not the curves
@@ -64,11 +65,13 @@ class CompressionResult(SavedToFolder):
     failed: bool = True
 
     def warnings(self) -> list[str]:
-        """Where the values are not the rock's: the specimen had not failed when the test
-        stopped, or had cracked by half the peak, where E and nu are read (a stiff rock's
+        """Where the values are not the rock's: the specimen was still at its peak stress when the
+        test stopped at its max_strain, or had cracked by half the peak, where E and nu are read (a stiff rock's
         locked-in stress, or weak bonds), or a Poisson's ratio lies outside the (-1, 1) of an
         elastic 2D solid."""
-        told = [] if self.failed else [_UNFAILED.format(what="the specimen", strength="ucs_pa is the largest stress it held")]
+        # Stopped at max_strain while softening past its peak, the peak is the strength still.
+        rising = not self.failed and self.axial_stress[-1] >= STILL_AT_PEAK * self.ucs_pa
+        told = [_UNFAILED.format(what="the specimen", strength="ucs_pa is the largest stress it held")] if rising else []
         half, bonds = _half_peak(self.axial_stress), len(self.specimen.bond_pairs)
         broken = int(self.cracks_tensile[half] + self.cracks_shear[half])
         if bonds and broken > CRACKED_BY_HALF_PEAK * bonds:
@@ -102,6 +105,10 @@ class CompressionResult(SavedToFolder):
 #: What a test that reached its max_strain says (what failed, what its strength then is).
 _UNFAILED = ("{what} had not failed when the platens' closure reached the test's max_strain: {strength}, a lower "
              "bound of the rock's strength; load it further (a larger max_strain)")
+
+#: A test that stopped at its max_strain with its load at least this fraction of its peak was still
+#: holding it: its strength is not yet reached.
+STILL_AT_PEAK = 0.99
 
 #: More than this fraction of the bonds broken by half the peak, the secant E and nu read there
 #: are a cracking specimen's (the presets' paper-size specimens have 2-3 % broken there).
@@ -156,7 +163,8 @@ def uniaxial_compression(
         return strain, stress, (gauges.lateral_strain(x, x0, middle), gauges.gauge_strain(x, x0, gauge))
 
     chunk = max(1, round(0.01 * gap0 / speed / records / sim.dt))
-    strain, stress, extra, tensile, shear = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    (strain, stress, extra, tensile, shear), failed = load_to_failure(sim, chunk, measure, stop_fraction, max_strain,
+                                                                      progress)
     lateral, gauged = extra.T
     peak, half = float(stress.max()), _half_peak(stress)
     result = CompressionResult(
@@ -175,7 +183,7 @@ def uniaxial_compression(
         specimen=spec,
         cracks=sim.cracks,
         positions_at_end=sim.positions,
-        failed=bool(strain[-1] < max_strain),
+        failed=failed,
     )
     for told in result.warnings() if warn else ():
         warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
@@ -283,8 +291,8 @@ def brazilian(
     def split(cracks) -> bool:
         return bool((np.hypot(cracks["x"] - centre[0], cracks["y"] - centre[1]) < 0.25 * gap0).any())
 
-    strain, force, closure, tensile, shear = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress, split,
-                                                             "N/m")
+    (_, force, closure, tensile, shear), failed = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress,
+                                                                  split, "N/m")
     result = BrazilianResult(
         closure=closure,
         force=force,
@@ -297,7 +305,7 @@ def brazilian(
         specimen=spec,
         cracks=sim.cracks,
         positions_at_end=sim.positions,
-        failed=bool(strain[-1] < max_strain),
+        failed=failed,
     )
     for told in result.warnings() if warn else ():
         warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
@@ -424,7 +432,7 @@ def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: flo
         closed = walls["bottom"].displacement[1] - walls["top"].displacement[1] - closed0
         return closed / h0, axial, lateral
 
-    loaded = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
+    loaded, _ = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)  # its peak is read either way
     return BiaxialCurve(*loaded, lateral_strain=np.array(widened), cracks=sim.cracks, positions_at_end=sim.positions)
 
 

@@ -49,8 +49,9 @@ def load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: 
     `max_strain`: a drop before any bond breaks is particles settling under a platen (a slowly
     loaded disk does it), not failure. With `is_failure`, a drop counts only where
     `is_failure(cracks)` says the bonds broken since the peak (Simulation.cracks rows) are the
-    specimen's failure, not a local one. Returns the records as arrays: strain, load, extra,
-    cumulative tensile and shear cracks."""
+    specimen's failure, not a local one. Returns the records as arrays (strain, load, extra,
+    cumulative tensile and shear cracks) and whether the test stopped at the specimen's failure
+    (else at max_strain)."""
     rows, peak, cracks_at_peak = [], 0.0, 0
     line = StatusLine() if progress else None
     while True:
@@ -65,11 +66,12 @@ def load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: 
         if line is not None:
             line.show(f"strain {strain:.2e}  load {load:10.4g} {unit}  peak {peak:10.4g} {unit}  cracks {count}")
         dropped = count > 0 and load < stop_fraction * peak
-        if dropped and (is_failure is None or is_failure(cracks[cracks_at_peak:])) or strain >= max_strain:
+        failed = dropped and (is_failure is None or is_failure(cracks[cracks_at_peak:]))
+        if failed or strain >= max_strain:
             break
     if line is not None:
         line.end()
-    return [np.array(column) for column in zip(*rows)]
+    return [np.array(column) for column in zip(*rows)], failed
 
 
 def platen_keyword(platen_speed: float | None) -> dict:

@@ -17,7 +17,8 @@ from . import _validate as check
 from .case import PAPER_DEPTH, Case
 from .materials import BLACK, TABLE_2
 from .result import Result
-from .sweeps import sweep, theory_columns
+from .sweep_rows import theory_columns
+from .sweeps import sweep
 
 PRESSURES_MPA = (0, 10, 20, 30)
 ROCK_NAMES = ("black", "white")

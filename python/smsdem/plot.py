@@ -279,7 +279,8 @@ WORK_SINK_LABELS = {"damping": "local damping", "friction": "friction (contacts,
 
 def work_budget(r, *, ax=None) -> Figure:
     """Where the tool's work went: the energy ledger's sinks (r.work_shares()) as bars of kJ/m,
-    each with its share of the work done on the rock. A run without a ledger says so."""
+    each with its share of the work done on the rock. A run with no work done on the rock (none
+    booked: no ledger, or no cut yet) says so."""
     fig, ax = _figure((7.0, 3.5), ax=ax)
     shares = r.work_shares()
     ax.set_title(_title(r, "Where the tool's work went"))

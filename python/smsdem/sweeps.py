@@ -28,10 +28,10 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import _validate as check
-from .analysis import WORK_SINKS
 from .case import CASE_FILE, Case, beside, finished, same_value
 from .errors import DivergenceError, Terminated, show_warning, stop_as_ctrl_c
 from .io import write_json
+from .sweep_rows import row
 
 TABLE = "sweep.csv"
 FAILURE = "failed.json"
@@ -158,7 +158,7 @@ class InProcess(cf.Executor):
 
 def trend_figures(rows, out_dir, along: str | None = None) -> list[Path]:
     """The trend figures (the paper's Figs. 14, 16 and 19: the crack ratio, the forces and the
-    specific energy) of a sweep's finished cases against `along` or what they vary
+    specific energy; and where the tool's work went) of a sweep's finished cases against `along` or what they vary
     (trends.along_what_varies) into `out_dir`; none when they do not vary it, or nothing but the
     seed. Those an earlier run of the sweep drew there against another axis are removed, but for
     an `along` the cases do not vary, which leaves them as they are and warns. Returns the paths
@@ -186,7 +186,7 @@ def redraw(out, along: str | None = None) -> list[Path]:
         raise ValueError(f"{out}: no {TABLE} here; is it a sweep's folder?") from None
     if along is None and (out / SETTINGS).exists():
         along = json.loads((out / SETTINGS).read_text()).get("along")
-    rows = [_row(name, Case.from_folder(out / name), "done", 0, None, summary) for name in names
+    rows = [row(name, Case.from_folder(out / name), "done", 0, None, summary) for name in names
             if (out / name / CASE_FILE).exists() and (summary := finished(out / name)) is not None]
     if not rows:
         raise ValueError(f"{out}: no finished case yet; nothing to draw")
@@ -212,39 +212,6 @@ class SweepResult:
         except ImportError:
             raise ImportError("SweepResult.dataframe needs pandas: pip install pandas (or read sweep.csv)") from None
         return pd.DataFrame(self.rows)
-
-
-def _row(name: str, case: Case, status: str, attempts: int, error, summary: dict | None) -> dict:
-    summary = dict(summary or {})
-    # One cell: what the run warned of, sentence after sentence (the CSV has no lists).
-    summary["warnings"] = " ".join(summary.get("warnings", []))
-    # Where the fluid ran ("cpu", "gpu: ...", "none"), beside the case's backend, which it would replace.
-    if "backend" in summary:
-        summary["run_backend"] = summary.pop("backend")
-    numbers = {k: v for k, v in summary.items() if isinstance(v, (int, float, str, bool)) or v is None}
-    numbers.update(theory_columns(summary))  # None for a failed case
-    numbers.update(share_columns(summary))
-    # What the case's defaults (None) stand for, and the rake angle the inclination and tip angle
-    # give: what a study reads.
-    width, height = case.block
-    derived = {"width_m": width, "height_m": height, "permeability_m2": None if case.dry else case.fluid().permeability,
-               "rake_angle_deg": case.cutter().rake_angle}
-    return {"case": name, "status": status, "attempts": attempts, "error": error, **asdict(case), "rock": case.rock_name,
-            **derived, **numbers}
-
-
-def theory_columns(summary: dict) -> dict:
-    """Cutting theory for a run's tool in the dry rock (its case's cutting_theory_n_per_m), a
-    column each beside the forces: theory_nishimatsu_n_per_m, theory_evans_n_per_m (None without)."""
-    theory = (summary.get("case") or {}).get("cutting_theory_n_per_m") or {}
-    return {f"theory_{k}_n_per_m": theory.get(k) for k in ("nishimatsu", "evans")}
-
-
-def share_columns(summary: dict) -> dict:
-    """Where a run's work went (its tool_work_shares), a column each: work_share_damping, ...,
-    work_share_ledger_balance (None without)."""
-    shares = summary.get("tool_work_shares") or {}
-    return {f"work_share_{k}": shares.get(k) for k in (*WORK_SINKS, "ledger_balance")}
 
 
 def _attempts_in(table: Path) -> dict[str, int]:
@@ -436,7 +403,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
         running[future] = name
 
     def record(name, status, error=None, summary=None):
-        rows[name] = _row(name, todo[name], status, attempts[name], error, summary)
+        rows[name] = row(name, todo[name], status, attempts[name], error, summary)
         write_table(out / TABLE, [rows[k] for k in todo if k in rows])
         if progress:
             what = f"failed: {error.splitlines()[0]}" if error else status  # (a note follows the error's line)

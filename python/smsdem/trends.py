@@ -91,8 +91,8 @@ def mean_rows(rows, x: str = "ambient_pressure_pa") -> list[dict]:
 
 
 #: What a case field left out (None) stands for in a sweep row `r`.
-_DEFAULTS = {"permeability": lambda r: SEAWATER.permeability, "damping": lambda r: CUTTING_DAMPING, "width": lambda r: PAPER_WIDTH * r["scale"],
-             "height": lambda r: PAPER_HEIGHT * r["scale"]}
+_DEFAULTS = {"permeability": lambda r: SEAWATER.permeability, "damping": lambda r: CUTTING_DAMPING,
+             "width": lambda r: PAPER_WIDTH * r["scale"], "height": lambda r: PAPER_HEIGHT * r["scale"]}
 
 
 def _value(r: dict, key: str):
@@ -102,7 +102,7 @@ def _value(r: dict, key: str):
 
 def _along(r: dict) -> dict:
     """The axes' columns of a sweep row (SI)."""
-    # The rake angle, block size and permeability are sweep.csv's own columns (sweeps._row).
+    # The rake angle, block size and permeability are sweep.csv's own columns (sweep_rows.row).
     return {"ambient_pressure_pa": r["pressure"], "depth_m": r["depth"], "speed_m_per_s": r["speed"],
             "tip_angle_deg": r["tip_angle"], "tool_friction": r["tool_friction"], "scale": r["scale"],
             "damping": _value(r, "damping")}
@@ -285,8 +285,8 @@ def work_shares_figure(rows, x: Axis = PRESSURE) -> Figure:
     """Where the tool's work went against `x`: each sink's share of it (%, the rows'
     work_share_<sink>: local damping, friction, bonds breaking, the pore water, stored), one colour
     per sink and one line style per rock, with error bars of one standard deviation over the
-    packing seeds where the rows carry them. Rows saved before the shares were reported draw none
-    (the figure says so)."""
+    packing seeds where the rows carry them. Rows without any (a table written before the shares
+    were reported) draw none: the figure says so."""
     fig, ax = _axes("Where the tool's work went", "share of the tool's work (%)", x)
     if not any(r.get(f"work_share_{sink}") is not None for r in rows for sink in WORK_SINKS):
         ax.text(0.5, 0.5, "the runs' summaries give no work shares", ha="center", va="center", transform=ax.transAxes)

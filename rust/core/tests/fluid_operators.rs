@@ -65,14 +65,14 @@ fn consistent_laplacian_of_r_squared_is_four() {
     }
     // The paper's Eq. 11 is the plain sum sum_j V_j (p_j - p_i) F s_ij, without physics.md's factor
     // 2. For this field the support's symmetry cancels the linear part of p_j - p_i, leaving
-    // sum_j V_j F s_ij r^2: the consistent operator's normaliser, exactly, which the lattice sum puts
-    // near 1.93, half of 4 less its bias (physics.md).
+    // sum_j V_j F s_ij r^2: the consistent operator's normaliser, exactly; the lattice's sum puts
+    // it at 1.93, half of 4 less the lattice's bias (physics.md).
     state.fluid.diffusion = smsdem_core::fluid::pressure::Diffusion::Paper;
     let paper = state.fields(&x, &vec![[0.0; 2]; x.len()]);
     for &k in &inside {
         let f = paper[k];
         assert!((f.laplacian / f.normaliser - 1.0).abs() < 1e-9, "paper's operator at {k}: {} of {}", f.laplacian, f.normaliser);
-        assert_eq!(f.normaliser, fields[k].normaliser, "the same weights");
+        assert!((f.laplacian / 1.93 - 1.0).abs() < 0.02, "paper's operator at {k}: {}, physics.md's 1.93", f.laplacian);
     }
 }
 

@@ -202,8 +202,11 @@ fn fluid_sub_cycling_leaves_consolidation_unchanged(backend: Backend) {
     }
 }
 
+/// The stretch rate of the dilated block, 1/s in each direction: eps_v = +2 rate t = +1e-2 after 1 ms.
+const DILATION_RATE: f64 = 5.0;
+
 fn dilated(backend: Backend, cavitation: bool) -> Simulation {
-    let rate = 5.0; // eps_v = +2 rate t = +1e-2 after 1 ms
+    let rate = DILATION_RATE;
     let x0 = hex_lattice(30, 20, R);
     let c = centre(&x0);
     let particles = fixed_lattice(30, 20, R, |q| [rate * (q[0] - c[0]), rate * (q[1] - c[1])]);
@@ -221,7 +224,7 @@ fn cavitation_clamps_suction_at_the_vapour_pressure(backend: Backend) {
     let free = dilated(backend, false);
     let low = free.fluid().unwrap().pressure.iter().cloned().fold(f64::INFINITY, f64::min);
     // Unclamped, the interior follows -M ln(A / A0) = -2 M ln(1 + rate t), about -20 MPa.
-    let expected = -2.0 * 2e9 * (1.0 + 5.0 * free.time()).ln();
+    let expected = -2.0 * 2e9 * (1.0 + DILATION_RATE * free.time()).ln();
     assert!((low / expected - 1.0).abs() < 1e-6, "without the clamp the suction is {low:.6e} Pa, not {expected:.6e}");
 }
 
