@@ -154,6 +154,7 @@ def test_a_cut_too_short_to_engage_says_how_far_to_cut(tmp_path, capsys):
     assert (f"{s['fragments']} chips ({s['fragments_in_place']} cracked free in place); {s['particles']} particles, fluid on "
             in said.out), "the report line"
     assert "mean force -, mean peak - (0 peaks), thrust (-Fy) -, specific energy " in said.out, "no forces, said as -"
+    assert s["tool_work_shares"] is None and "the local damping took" not in said.out, "the tool never touched the rock"
     (shallow,) = s["warnings"][1:]  # scale 0.05: 0.75 mm deep, under a grain of 1-1.5 mm
     assert re.fullmatch(r"the cutting depth of 0.75 mm is less than the rock's mean grain \(1\.2\d mm across\): the tool "
                         r"scrapes single grains, and the forces are not those of a cut of the rock", shallow)
@@ -311,6 +312,8 @@ def test_the_cutters_depth_angles_and_friction_reach_the_run(tmp_path, capsys):
     assert main(["cut", *argv, "--out", str(out)]) == 0
     said = capsys.readouterr()
     assert " mm |" not in said.err and "smsdem: black" not in said.out, "--quiet: no progress bar, no case line"
+    damping = round(100 * json.loads((out / "summary.json").read_text())["tool_work_shares"]["damping"])
+    assert f"; the local damping took {damping} % of the work), cracks " in said.out, "the damping's share of SE"
     frames = re.findall(r'timestep="([^"]+)"', (out / "snapshots.pvd").read_text())
     assert len(set(frames)) == 4, "settled, then every 1 ms of the 3 ms that 3 mm take at 1 m/s, the last the end"
     s = json.loads((out / "summary.json").read_text())["case"]

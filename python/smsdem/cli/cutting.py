@@ -27,9 +27,12 @@ def _report(result, out, again: str) -> None:
     diffusion = f" ({steps} diffusion steps an update)" if steps > 1 else ""
     mj = lambda v: "-" if v is None else f"{v / 1e6:.3g} MJ/m^3"  # noqa: E731
     thrust = "-" if s["mean_normal_force_n_per_m"] is None else kn(-s["mean_normal_force_n_per_m"])
+    shares = s.get("tool_work_shares")
+    # The damping's share of SE: at 0 MPa it is most of it (README, "What it finds").
+    damped = "" if shares is None else f"; the local damping took {100 * shares['damping']:.0f} % of the work"
     print(f"cut {s['cut_distance_m'] * 1e3:.1f} mm{state}: mean force {kn(s['mean_force_n_per_m'])}, mean peak "
           f"{kn(s['mean_peak_force_n_per_m'])} ({s['peaks']} peaks), thrust (-Fy) {thrust}, specific energy "
-          f"{mj(s['specific_energy_j_per_m3'])} (per the groove {mj(s['specific_energy_groove_j_per_m3'])}), "
+          f"{mj(s['specific_energy_j_per_m3'])} (per the groove {mj(s['specific_energy_groove_j_per_m3'])}{damped}), "
           f"cracks {s['cracks_tensile']} tensile / "
           f"{s['cracks_shear']} shear, {s['fragments']} chips ({s['fragments_in_place']} cracked free in place); "
           f"{s['particles']} particles, "
