@@ -213,3 +213,41 @@ def test_a_search_that_only_moves_away_returns_its_start_and_says_so(monkeypatch
     assert worst[0] < worst[1] < worst[2] and result.best_trial == 0 and result.achieved["ucs_pa"] == 30e6
     assert result.message.startswith("missed ucs_pa by -33.3 %") and "; no trial improved on the start (worst errors " \
         f"{', '.join(f'{100 * w:.0f}' for w in worst)} %), which is returned" in result.message
+
+
+def test_a_strength_only_bounded_from_below_holds_its_lever_and_is_never_taken_as_met(monkeypatch):
+    import functools
+
+    from smsdem import calibrate as cal
+
+    # A uniaxial test stopped at 0.1 % of strain, still rising (BLACK's small specimen fails near 0.5 %).
+    monkeypatch.setattr(cal, "uniaxial_compression", functools.partial(lab.uniaxial_compression, max_strain=1e-3))
+    spec = sd.Specimen.rectangle(0.0125, 0.025, sd.BLACK, seed=1)
+    bounded = cal._compression(sd.BLACK, spec, None)
+    assert bounded["lower_bounds"] == ["ucs_pa"] and bounded["ucs_pa"] > 0
+    wanted = {"ucs_pa": 30e6, "tensile_strength_pa": 3e6, "young_modulus_pa": 10e9}
+    for ucs, strength_moves in ((20e6, False), (45e6, True)):  # the bound below the target, then above it
+        factors = {"stiffness": 1.0, "strength": 1.0, "tension": 1.0}
+        got = {"ucs_pa": ucs, "tensile_strength_pa": 1e6, "young_modulus_pa": 10e9, "lower_bounds": ["ucs_pa"]}
+        cal._step(factors, [{**factors, **got}], wanted)
+        assert factors["tension"] == 1.0, "T/UCS is not known with the UCS bounded"
+        assert (factors["strength"] == pytest.approx((30 / 45) ** cal.DAMPING)) if strength_moves else (factors["strength"] == 1.0)
+
+    # Every value on its target, the first trial's UCS only bounded: the search goes on (the levers
+    # held, the same rock again), and ranks the trial measured whole first.
+    calls = []
+
+    def measure(rock, specimens, disks, platen_speed, confining, executor, status=None):
+        calls.append(rock)
+        return {"young_modulus_pa": 10e9, "ucs_pa": 30e6, "tensile_strength_pa": 3e6,
+                "lower_bounds": ["ucs_pa"] if len(calls) == 1 else []}
+
+    monkeypatch.setattr(cal, "_measure", measure)
+    monkeypatch.setattr(cal, "Specimen", mock.Mock())
+    targets = cal.Targets(ucs_pa=30e6, tensile_strength_pa=3e6, young_modulus_pa=10e9)
+    result = cal.calibrate(sd.BLACK, targets, trials=3, progress=False)
+    assert len(result.trials) == 2 and result.best_trial == 1 and result.message == "all targets met"
+    assert calls[0] == calls[1], "nothing to move"
+    calls.clear()
+    first = cal.calibrate(sd.BLACK, targets, trials=1, progress=False)
+    assert first.message.startswith("targets not known to be met; trial 0's ucs_pa is a lower bound: some of its tests")

@@ -13,7 +13,7 @@ import pytest
 
 import smsdem as sd
 from conftest import assert_plain
-from smsdem import gauges, jaws, lab, lab_loading, strength
+from smsdem import gauges, jaws, lab, lab_biaxial, lab_loading, strength
 
 
 def test_lab_data_formulas():
@@ -75,7 +75,7 @@ def test_uniaxial_compression_rises_peaks_and_fails(compression):
 def test_a_biaxial_summary_holds_python_numbers(monkeypatch):
     # Not the loading under test: each test's "curve" peaks at 3 MPa plus four times its confinement,
     # the envelope's values numpy's polyfit gives.
-    monkeypatch.setattr(lab, "_biaxial_one", lambda spec, s, *a: lab.BiaxialCurve(*[np.zeros(2)] * 7)._replace(
+    monkeypatch.setattr(lab_biaxial, "_biaxial_one", lambda spec, s, *a: lab.BiaxialCurve(*[np.zeros(2)] * 7)._replace(
         axial_stress=np.array([0.0, 3e6 + 4 * s])))
     spec = sd.Specimen.rectangle(0.006, 0.006, sd.BLACK, seed=1)
     s = lab.biaxial(sd.BLACK, (2e6, 5e6), specimen=spec).summary()
@@ -212,9 +212,11 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     # The crack log the figure draws is the test's: its count is the curve's last.
     assert len(r.cracks) == r.cracks_tensile[-1] + r.cracks_shear[-1]
     # From Python, the folder the CLI wrote, its packing's seed included.
-    mine = r.save(tmp_path / "py", figures=False)
+    mine = r.save(tmp_path / "py", figures=False, snapshots=False)
     for name in ("curve.csv", "cracks.csv"):
         assert (mine / name).read_text() == (tmp_path / name).read_text(), name
+    assert (tmp_path / "snapshots.pvd").is_file() and not (mine / "snapshots.pvd").exists()
+    assert not (mine / "snapshots").exists() and not (mine / "figures").exists()
     assert json.loads((mine / "summary.json").read_text()) == s and s["seed"] == 1
     with pytest.raises(ValueError, match=r"^out: .* holds an earlier run \(summary\.json\); give another folder or overwrite=True"):
         r.save(mine)
@@ -230,6 +232,7 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
     s = json.loads((tmp_path / "summary.json").read_text())
     low, high = s["peak_stress_pa"]
     assert high > low > 2e6, "confinement strengthens the rock"
+    assert s["failed"] == [True, True] and s["warnings"] == [], "each stopped past its peak, not at max_strain"
     assert s["friction_angle_deg"] > 0 and s["envelope_cohesion_pa"] > 0
     fit = strength.mohr_coulomb_fit([2e6, 5e6], [low, high])
     assert s["envelope_cohesion_pa"] == pytest.approx(fit.cohesion_pa)
@@ -343,7 +346,14 @@ def test_a_test_stopped_at_its_max_strain_before_the_specimen_failed_says_its_st
     with pytest.warns(RuntimeWarning, match=r"^the specimen had not failed .*: ucs_pa is the largest stress it held"):
         u = lab.uniaxial_compression(sd.BLACK, width=0.0125, height=0.025, seed=1, max_strain=1e-3)
     assert not u.failed and u.axial_stress[-1] == u.ucs_pa, "still rising when it stopped"
-    assert lab.brazilian(sd.BLACK, diameter=0.0125, seed=1).summary()["warnings"] == []
+    assert t.strength_is_lower_bound and u.strength_is_lower_bound
+    with pytest.warns(RuntimeWarning, match=r"^the specimen at 2 MPa confinement had not failed .*: its peak_stress_pa is "
+                                            r"the largest stress it held \(and the envelope fitted through it\), a lower"):
+        b = lab.biaxial(sd.BLACK, (2e6,), width=0.0125, height=0.025, seed=1, max_strain=1e-3)
+    assert b.lower_bounds == [2e6] and b.summary()["failed"] == [False] and b.summary()["warnings"] == b.warnings()
+    assert b.curves[0].axial_stress[-1] == b.peak_stress_pa[0], "still rising when it stopped"
+    sound = lab.brazilian(sd.BLACK, diameter=0.0125, seed=1)
+    assert sound.summary()["warnings"] == [] and not sound.strength_is_lower_bound
 
 
 def test_a_lab_test_gives_the_same_numbers_on_one_thread_or_two():

@@ -5,7 +5,10 @@ bond moduli together, the UCS with the bond strengths together, and the ratio of
 UCS with the ratio of the bond tensile strength to its cohesion. Each trial runs the uniaxial
 compression and the Brazilian test and moves every factor part of the way (the measured ratio to
 the power 0.7) towards its fixed point, since the measurements are noisy; the tension factor is
-kept within [0.2, 5] of the start. Every trial is recorded.
+kept within [0.2, 5] of the start. Every trial is recorded. A test that stops at its max_strain
+still at its peak gives a lower bound of the strength only: a trial holding one is never taken as
+meeting the targets, ranks below every trial measured whole, and holds the levers the bound leaves
+without a direction.
 
 T/UCS does not always follow the bond tensile strength: where the bonds of the uniaxial specimen
 break in tension too, lowering it weakens both tests alike, and the ratio is set by the packing's
@@ -173,20 +176,25 @@ class Calibration:
         })
 
 
+# Each test gives its values and, under "lower_bounds", the names of those that are only lower
+# bounds of the rock's: the test stopped at its max_strain still at its peak.
 def _compression(rock: Rock, specimen: Specimen, platen_speed: float | None) -> dict:
     u = uniaxial_compression(rock, specimen=dataclasses.replace(specimen, rock=rock), **platen_keyword(platen_speed),
                              warn=False)
-    return {"ucs_pa": u.ucs_pa, "young_modulus_pa": u.young_modulus_pa}
+    return {"ucs_pa": u.ucs_pa, "young_modulus_pa": u.young_modulus_pa,
+            "lower_bounds": ["ucs_pa"] if u.strength_is_lower_bound else []}
 
 
 def _splitting(rock: Rock, disk: Specimen, platen_speed: float | None) -> dict:
     t = brazilian(rock, specimen=dataclasses.replace(disk, rock=rock), **platen_keyword(platen_speed), warn=False)
-    return {"tensile_strength_pa": t.tensile_strength_pa}
+    return {"tensile_strength_pa": t.tensile_strength_pa,
+            "lower_bounds": ["tensile_strength_pa"] if t.strength_is_lower_bound else []}
 
 
 def _peaks(rock: Rock, specimen: Specimen, platen_speed: float | None, confining=()) -> dict:
-    b = biaxial(rock, confining, specimen=dataclasses.replace(specimen, rock=rock), **platen_keyword(platen_speed))
-    return {"peak_stress_pa": b.peak_stress_pa}
+    b = biaxial(rock, confining, specimen=dataclasses.replace(specimen, rock=rock), **platen_keyword(platen_speed),
+                warn=False)
+    return {"peak_stress_pa": b.peak_stress_pa, "lower_bounds": ["friction_angle_deg"] if b.lower_bounds else []}
 
 
 #: The values of each lab test that a trial averages over its specimens.
@@ -201,7 +209,9 @@ def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining
     threads here, one a core. The UCS, E and tensile strength are the means over the specimens, as
     a lab's are; the envelope is one Mohr-Coulomb fit through every specimen's peaks (the slope and
     intercept of the mean peaks), NaN when none fits. A `status` (progress.StatusLine) counts the
-    tests as they end, in order."""
+    tests as they end, in order. lower_bounds names the values of those that are lower bounds
+    (a test of the mean stopped at its max_strain still at its peak; friction_angle_deg: a biaxial
+    peak), in the order of _AVERAGED."""
     jobs = [(_compression, s) for s in specimens] + [(_splitting, d) for d in disks]
     # One job a biaxial test, the longest of a trial's, so that side by side they share out evenly;
     # in the order (specimen, stress) the envelope's fit reads their peaks in.
@@ -239,6 +249,8 @@ def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining
             got["friction_angle_deg"] = got["envelope_cohesion_pa"] = math.nan
         # Table 2's cohesion: the line of slope phi through the uniaxial strength.
         got["cohesion_pa"] = mohr_coulomb_cohesion(got["ucs_pa"], got["friction_angle_deg"])
+    bounded = {key for part in parts for key in part.get("lower_bounds", ())}
+    got["lower_bounds"] = [key for key in (*_AVERAGED, "friction_angle_deg") if key in bounded]
     return got
 
 
@@ -277,7 +289,14 @@ def _describe(k: int, got: dict) -> str:
             f"E {got['young_modulus_pa'] / 1e9:6.2f} GPa")
     if "friction_angle_deg" in got:
         line += f", c {got['cohesion_pa'] / 1e6:6.2f} MPa, phi {got['friction_angle_deg']:5.1f} deg"
+    if got.get("lower_bounds"):
+        line += f" (lower bounds: {', '.join(got['lower_bounds'])})"
     return line
+
+
+def _lower_bounds(got: dict) -> list[str]:
+    """The values of a trial that are lower bounds (_measure's lower_bounds; none from a stand-in)."""
+    return got.get("lower_bounds", [])
 
 
 def calibrate(
@@ -358,9 +377,11 @@ def calibrate(
                 log.flush()
             if progress:
                 print(f"{_describe(k, got)}, worst error {100 * worst:5.1f} %", flush=True)
-            if best is None or worst < best[0]:
+            # A trial with a value only bounded is neither met nor better than one measured whole.
+            bounded = bool(_lower_bounds(got))
+            if best is None or (bounded, worst) < (bool(_lower_bounds(best[2])), best[0]):
                 best = (worst, rock, got, errors, k)
-            if worst <= tolerance:
+            if worst <= tolerance and not bounded:
                 break
             _step(factors, history, wanted)
     finally:
@@ -369,6 +390,13 @@ def calibrate(
     worst, rock, got, errors, best_trial = best
     missed = [f"{key} by {100 * e:+.1f} %" for key, e in errors.items() if abs(e) > tolerance]
     message = "all targets met" if not missed else "missed " + ", ".join(missed)
+    if _lower_bounds(got):
+        bounds = _lower_bounds(got)
+        message = ("targets not known to be met" if not missed else message) + (
+            f"; trial {best_trial}'s {', '.join(bounds)} {'is a lower bound' if len(bounds) == 1 else 'are lower bounds'}"
+            f": some of its tests stopped at "
+            f"their max_strain still at their peak, so the rock holds more than they say (its failure strain is "
+            f"beyond the tests' max_strain: a stiffer rock, higher contact and bond moduli, fails within it)")
     response = tension_response(history)
     if missed and response is not None and response < TENSION_RESPONSE_MIN:
         message += (f"; the tension factor was held at {factors['tension']:.3g}: T/UCS responds to it by only {response:.2f} "
@@ -407,16 +435,22 @@ def _step(factors: dict, history: list[dict], wanted: dict) -> None:
     """Move each lever of `factors` part of the way to its fixed point from the last trial of
     `history`, in place: E and the UCS are taken to scale in proportion with their factors, T/UCS
     with the tension factor to the power of its measured response (1 until measured; the lever
-    held below TENSION_RESPONSE_MIN), and phi to follow phi_b one to one."""
+    held below TENSION_RESPONSE_MIN), and phi to follow phi_b one to one. Where a value is only a
+    lower bound (_measure's lower_bounds), the value itself may lie on either side of the target:
+    the strength lever is held where the UCS's bound lies below it, the tension lever where T or
+    the UCS is bounded, phi_b where a biaxial peak is."""
     got = history[-1]
+    bounded = _lower_bounds(got)
     factors["stiffness"] *= (wanted["young_modulus_pa"] / got["young_modulus_pa"]) ** DAMPING
-    factors["strength"] *= (wanted["ucs_pa"] / got["ucs_pa"]) ** DAMPING
+    if "ucs_pa" not in bounded or got["ucs_pa"] > wanted["ucs_pa"]:
+        factors["strength"] *= (wanted["ucs_pa"] / got["ucs_pa"]) ** DAMPING
     response = tension_response(history)
-    if response is None or response >= TENSION_RESPONSE_MIN:
+    ratio_known = not {"ucs_pa", "tensile_strength_pa"} & set(bounded)  # a bound of either leaves T/UCS unknown
+    if ratio_known and (response is None or response >= TENSION_RESPONSE_MIN):
         move = (_t_over_ucs(wanted) / _t_over_ucs(got)) ** (DAMPING / (response or 1.0))
         move = min(max(move, 1.0 / TENSION_STEP_MAX), TENSION_STEP_MAX)
         factors["tension"] = min(max(factors["tension"] * move, 0.2), 5.0)
-    if "bond_friction_angle" in factors and not math.isnan(got["friction_angle_deg"]):
+    if "bond_friction_angle" in factors and not math.isnan(got["friction_angle_deg"]) and "friction_angle_deg" not in bounded:
         lo, hi = BOND_FRICTION_RANGE
         moved = factors["bond_friction_angle"] + DAMPING * (wanted["friction_angle_deg"] - got["friction_angle_deg"])
         factors["bond_friction_angle"] = min(max(moved, lo), hi)

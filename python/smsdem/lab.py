@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
 import numpy as np
 
@@ -21,11 +20,11 @@ from .backend import callers_level
 from .jaws import add_jaws, box_centre
 from .io import json_ready
 from .lab_files import SavedToFolder
-from .lab_loading import (what_ran, check_loading, load_to_failure, packing_extent, platens, rectangle_packer,
-                          specimen_for, specimen_size)
+from .lab_loading import (UNFAILED, what_ran, check_loading, load_to_failure, packing_extent, platens,
+                          rectangle_packer, specimen_for, specimen_size, still_at_peak)
 from .materials import Rock
 from .specimen import LAB_DAMPING, Specimen
-from .strength import MohrCoulomb, brazilian_tensile_strength, mohr_coulomb_fit
+from .strength import brazilian_tensile_strength
 
 
 @dataclass(frozen=True, eq=False)  # arrays: `==` is identity
@@ -64,14 +63,19 @@ class CompressionResult(SavedToFolder):
     positions_at_end: np.ndarray | None = field(default=None, repr=False)
     failed: bool = True
 
+    @property
+    def strength_is_lower_bound(self) -> bool:
+        """Whether ucs_pa is a lower bound of the strength: the test stopped at its max_strain
+        still at its peak stress (lab_loading.still_at_peak)."""
+        return still_at_peak(self.failed, self.axial_stress)
+
     def warnings(self) -> list[str]:
         """Where the values are not the rock's: the specimen was still at its peak stress when the
         test stopped at its max_strain, or had cracked by half the peak, where E and nu are read (a stiff rock's
         locked-in stress, or weak bonds), or a Poisson's ratio lies outside the (-1, 1) of an
         elastic 2D solid."""
-        # Stopped at max_strain while softening past its peak, the peak is the strength still.
-        rising = not self.failed and self.axial_stress[-1] >= STILL_AT_PEAK * self.ucs_pa
-        told = [_UNFAILED.format(what="the specimen", strength="ucs_pa is the largest stress it held")] if rising else []
+        told = ([UNFAILED.format(what="the specimen", strength="ucs_pa is the largest stress it held")]
+                if self.strength_is_lower_bound else [])
         half, bonds = _half_peak(self.axial_stress), len(self.specimen.bond_pairs)
         broken = int(self.cracks_tensile[half] + self.cracks_shear[half])
         if bonds and broken > CRACKED_BY_HALF_PEAK * bonds:
@@ -101,14 +105,6 @@ class CompressionResult(SavedToFolder):
             "warnings": self.warnings(),
         })
 
-
-#: What a test that reached its max_strain says (what failed, what its strength then is).
-_UNFAILED = ("{what} had not failed when the platens' closure reached the test's max_strain: {strength}, a lower "
-             "bound of the rock's strength; load it further (a larger max_strain)")
-
-#: A test that stopped at its max_strain with its load at least this fraction of its peak was still
-#: holding it: its strength is not yet reached.
-STILL_AT_PEAK = 0.99
 
 #: More than this fraction of the bonds broken by half the peak, the secant E and nu read there
 #: are a cracking specimen's (the presets' paper-size specimens have 2-3 % broken there).
@@ -213,9 +209,14 @@ class BrazilianResult(SavedToFolder):
     positions_at_end: np.ndarray | None = field(default=None, repr=False)
     failed: bool = True
 
+    @property
+    def strength_is_lower_bound(self) -> bool:
+        """Whether tensile_strength_pa is a lower bound: the disk had not split when the test stopped."""
+        return not self.failed
+
     def warnings(self) -> list[str]:
         """Where the tensile strength is not the rock's: the disk had not split when the test stopped."""
-        return [] if self.failed else [_UNFAILED.format(what="the disk", strength="the tensile strength is of the "
+        return [] if self.failed else [UNFAILED.format(what="the disk", strength="the tensile strength is of the "
                                                                                   "largest force it held")]
 
     def summary(self) -> dict:
@@ -312,164 +313,5 @@ def brazilian(
     return result
 
 
-class BiaxialCurve(NamedTuple):
-    """One biaxial test's curves, an entry per record from the consolidated specimen: axial strain
-    (shortening positive, from the platens' closure), axial stress Pa, confining stress held Pa,
-    cumulative tensile and shear cracks, lateral strain (widening positive, from the side walls');
-    cracks, the crack log of the test, consolidation included (Simulation.cracks); positions_at_end,
-    the particles' centres when it stopped, (n, 2) m."""
-
-    axial_strain: np.ndarray
-    axial_stress: np.ndarray
-    confining_stress: np.ndarray
-    cracks_tensile: np.ndarray
-    cracks_shear: np.ndarray
-    lateral_strain: np.ndarray
-    cracks: np.ndarray
-    positions_at_end: np.ndarray | None = None
-
-
-@dataclass(frozen=True, eq=False)  # arrays: `==` is identity
-class BiaxialResult(SavedToFolder):
-    """Virtual biaxial tests at several confining stresses: each one's peak axial stress, its curves
-    (a BiaxialCurve each), and the Mohr-Coulomb envelope through the peaks; platen_speed (m/s, the
-    closing speed of the two platens together). `volumetric_strain` gives the dilatancy."""
-
-    confining_pa: list
-    peak_stress_pa: list
-    curves: list = field(repr=False)
-    fit: MohrCoulomb | None
-    platen_speed: float
-    specimen: Specimen = field(repr=False)
-
-    def volumetric_strain(self, k: int) -> np.ndarray:
-        """The `k`-th test's area strain, compression positive (axial less lateral strain, 2D):
-        it rises while the specimen compacts and falls where it dilates as it cracks."""
-        return self.curves[k].axial_strain - self.curves[k].lateral_strain
-
-    def summary(self) -> dict:
-        """The derived values, as `smsdem lab biaxial` writes them to summary.json."""
-        return json_ready({
-            "test": "biaxial",
-            **what_ran(self.specimen),
-            **packing_extent(self.specimen),
-            "platen_speed_m_per_s": self.platen_speed,
-            "confining_pa": self.confining_pa,
-            "peak_stress_pa": self.peak_stress_pa,
-            # Each test's cracks when it stopped, in the order of confining_pa.
-            "cracks_tensile": [int(c.cracks_tensile[-1]) if len(c.cracks_tensile) else 0 for c in self.curves],
-            "cracks_shear": [int(c.cracks_shear[-1]) if len(c.cracks_shear) else 0 for c in self.curves],
-            # The envelope's own intercept: Table 2's cohesion is the line of slope phi through the
-            # uniaxial test's strength instead (mohr_coulomb_cohesion), as `calibrate` reports it.
-            "envelope_cohesion_pa": None if self.fit is None else self.fit.cohesion_pa,
-            "envelope_ucs_pa": None if self.fit is None else self.fit.ucs_pa,
-            "friction_angle_deg": None if self.fit is None else self.fit.friction_angle_deg,
-        })
-
-
-class _Servo:
-    """Moves a wall normal to itself so that the stress on it approaches a target (PFC's servo).
-
-    The gain would remove the whole error in one update if the wall's contacts (stiffness E*/r_mean
-    per unit length) were the only compliance; the specimen behind them is softer, so it removes
-    less and never overshoots: v = (sigma - target) r_mean / (E* steps dt), outwards when over-stressed.
-    An integral term (a fifth of the gain) carries the steady motion a dilating specimen needs, so
-    that the stress does not lag behind the target while the platens load."""
-
-    def __init__(self, wall, outward: np.ndarray, gain: float):
-        self.wall, self.outward, self.gain = wall, outward, gain
-        self.drift = 0.0
-
-    def stress(self, length: float) -> float:
-        return float(np.dot(self.wall.force, self.outward)) / length
-
-    def update(self, target: float, length: float, limit: float) -> float:
-        error = self.stress(length) - target
-        self.drift = float(np.clip(self.drift + 0.2 * self.gain * error, -limit, limit))
-        self.wall.velocity = self.outward * float(np.clip(self.drift + self.gain * error, -limit, limit))
-        return error
-
-
-def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: float, max_strain: float,
-                 records: int, progress: bool, threads: int | None):
-    sim = spec.simulation(damping=LAB_DAMPING, threads=threads)
-    x, r = spec.positions, spec.radii
-    lo, hi = (x - r[:, None]).min(axis=0), (x + r[:, None]).max(axis=0)
-    span = hi - lo
-    walls = {
-        "bottom": sim.add_wall([[lo[0] - span[0], lo[1]], [hi[0] + span[0], lo[1]]], friction=0.0),
-        "top": sim.add_wall([[lo[0] - span[0], hi[1]], [hi[0] + span[0], hi[1]]], friction=0.0),
-        "left": sim.add_wall([[lo[0], lo[1] - span[1]], [lo[0], hi[1] + span[1]]], friction=0.0),
-        "right": sim.add_wall([[hi[0], lo[1] - span[1]], [hi[0], hi[1] + span[1]]], friction=0.0),
-    }
-    outward = {"bottom": np.array([0.0, -1.0]), "top": np.array([0.0, 1.0]),
-               "left": np.array([-1.0, 0.0]), "right": np.array([1.0, 0.0])}
-    chunk = max(1, round(0.01 * span[1] / speed / records / sim.dt))
-    gain = float(r.mean()) / (spec.rock.contact.modulus * chunk * sim.dt)
-    servos = {k: _Servo(w, outward[k], gain) for k, w in walls.items()}
-    size = lambda: (span[0] + walls["right"].displacement[0] - walls["left"].displacement[0],
-                    span[1] + walls["top"].displacement[1] - walls["bottom"].displacement[1])
-    # Consolidate: all four walls servo to the confining stress.
-    for _ in range(2000):
-        w, h = size()
-        errors = [servos[k].update(sigma3, h if k in ("left", "right") else w, 10 * speed) for k in servos]
-        sim.step(chunk)
-        if max(abs(e) for e in errors) < 0.01 * sigma3:
-            break
-    # Load: the platens close at `speed`; the side walls hold the confining stress.
-    walls["bottom"].velocity, walls["top"].velocity = (0.0, 0.5 * speed), (0.0, -0.5 * speed)
-    w0, h0 = size()
-    closed0 = walls["bottom"].displacement[1] - walls["top"].displacement[1]
-    widened = []
-
-    def measure():
-        w, h = size()
-        widened.append((w - w0) / w0)
-        lateral = 0.5 * (servos["left"].stress(h) + servos["right"].stress(h))
-        for k in ("left", "right"):
-            servos[k].update(sigma3, h, 10 * speed)
-        axial = 0.5 * (servos["top"].stress(w) + servos["bottom"].stress(w))
-        closed = walls["bottom"].displacement[1] - walls["top"].displacement[1] - closed0
-        return closed / h0, axial, lateral
-
-    loaded, _ = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)  # its peak is read either way
-    return BiaxialCurve(*loaded, lateral_strain=np.array(widened), cracks=sim.cracks, positions_at_end=sim.positions)
-
-
-def biaxial(
-    rock: Rock,
-    confining=(2e6, 5e6, 8e6, 10e6),
-    *,
-    width: float = 0.025,
-    height: float = 0.05,
-    seed: int = 0,
-    platen_speed: float = 0.05,
-    stop_fraction: float = 0.8,
-    max_strain: float = 0.03,
-    records: int = 2000,
-    specimen: Specimen | None = None,
-    progress: bool = False,
-    threads: int | None = None,
-) -> BiaxialResult:
-    """Biaxial compression of a `width` x `height` (m, each at most 1) specimen at each confining stress (Pa, one or a list; the
-    paper's 2, 5, 8 and 10 MPa by default): rigid frictionless walls servo-controlled to it
-    consolidate the specimen, then the platens close at `platen_speed` (m/s) while the side walls hold
-    it, until the axial stress falls below `stop_fraction` of its peak. The peaks give the
-    Mohr-Coulomb envelope (`mohr_coulomb_fit`; None when it cannot be fitted). The servo acts at
-    every record: `records` per 1 % of strain. A packed `specimen` of `rock` is loaded instead of
-    packing one (then `width`, `height` and `seed` are not used). `progress` shows a status line
-    (strain, stress, peak, cracks) as each test loads. `threads` sets the worker threads of the packing and the test (None: Simulation's default, one for a
-    small specimen; the numbers do not depend on it)."""
-    speed, stop_fraction, max_strain = check_loading(platen_speed, stop_fraction, max_strain, records)
-    confining = check.confining_stresses(confining)
-    if not confining:
-        raise ValueError("confining: give at least one confining stress (Pa)")
-    spec = specimen_for(rock, specimen, rectangle_packer(width, height, seed, threads))
-    curves = [_biaxial_one(spec, s, speed, stop_fraction, max_strain, records, progress, threads) for s in confining]
-    peaks = [float(c.axial_stress.max()) for c in curves]
-    try:
-        fit = mohr_coulomb_fit(confining, peaks)
-    except ValueError:
-        fit = None
-    return BiaxialResult(confining_pa=confining, peak_stress_pa=peaks, curves=curves, fit=fit, platen_speed=speed,
-                         specimen=spec)
+# The biaxial test is lab_biaxial's; smsdem.lab is where a user finds all three.
+from .lab_biaxial import BiaxialCurve, BiaxialResult, biaxial  # noqa: E402, F401

@@ -89,20 +89,24 @@ def _save_ends(result, out: Path) -> None:
 class SavedToFolder:
     """What a lab result can do with its folder."""
 
-    def save(self, out, *, overwrite: bool = False, figures: bool = True) -> Path:
+    def save(self, out, *, overwrite: bool = False, figures: bool = True, snapshots: bool = True) -> Path:
         """Write the folder `smsdem lab` writes into `out`: summary.json, the curves and crack logs as
-        CSV, figures/ (an earlier run there is refused unless `overwrite`)."""
-        return save(self, out, overwrite=overwrite, figures=figures)
+        CSV, figures/ (unless not `figures`) and the specimen at the end for ParaView (unless not
+        `snapshots`); an earlier run there is refused unless `overwrite`."""
+        return save(self, out, overwrite=overwrite, figures=figures, snapshots=snapshots)
 
 
-def save(result, out, *, overwrite: bool = False, figures: bool = True) -> Path:
+def save(result, out, *, overwrite: bool = False, figures: bool = True, snapshots: bool = True) -> Path:
     """Write `result`'s folder into `out` (a folder holding an earlier run is refused unless
-    `overwrite`, which removes that run's files first). Returns the folder's Path."""
+    `overwrite`, which removes that run's files first), its figures/ only if `figures` and its
+    snapshots (the specimen at the end, .pvd and snapshots/) only if `snapshots`: a calibration's
+    many tests need the numbers alone. Returns the folder's Path."""
     from . import _validate as check
     from .lab_figures import save_lab_figures
 
     out = Path(out)
     files = curves(result)  # refuses what is no lab result before anything is touched
+    figures, snapshots = check.flag("figures", figures), check.flag("snapshots", snapshots)
     make_room_for_run(out, "out", overwrite=check.flag("overwrite", overwrite), resume="", replace="overwrite=True")
     out.mkdir(parents=True, exist_ok=True)
     for name, (header, columns) in files.items():
@@ -110,7 +114,8 @@ def save(result, out, *, overwrite: bool = False, figures: bool = True) -> Path:
     for name, log in crack_logs(result).items():
         columns = crack_columns(log)
         write_csv(out / name, list(columns), list(columns.values()))
-    _save_ends(result, out)
+    if snapshots:
+        _save_ends(result, out)
     write_json(out / "summary.json", result.summary())
     if figures:
         save_lab_figures(result, out / "figures")

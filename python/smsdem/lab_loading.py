@@ -74,6 +74,22 @@ def load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: 
     return [np.array(column) for column in zip(*rows)], failed
 
 
+#: What a test that reached its max_strain says (what failed, what its strength then is).
+UNFAILED = ("{what} had not failed when the platens' closure reached the test's max_strain: {strength}, a lower "
+            "bound of the rock's strength; load it further (a larger max_strain)")
+
+#: A test that stopped at its max_strain with its load at least this fraction of its peak was still
+#: holding it: its strength is not yet reached.
+STILL_AT_PEAK = 0.99
+
+
+def still_at_peak(failed: bool, load: np.ndarray) -> bool:
+    """Whether a compression test's peak is a lower bound of the strength: it stopped at its
+    max_strain, not failed, with the last of its `load` records within STILL_AT_PEAK of the peak
+    (one stopped while softening past its peak has its strength, failed or not)."""
+    return not failed and bool(load[-1] >= STILL_AT_PEAK * load.max())
+
+
 def platen_keyword(platen_speed: float | None) -> dict:
     """`platen_speed` (m/s) as a keyword for a test, or none when None: the test's own default."""
     return {} if platen_speed is None else {"platen_speed": platen_speed}
