@@ -146,7 +146,7 @@ def test_a_cut_too_short_to_engage_says_how_far_to_cut(tmp_path, capsys):
     assert engage > 0.5e-3
     said = capsys.readouterr()
     assert (f"smsdem: no forces to average: the cut engages (the tool in the rock to its full depth) at {engage * 1e3:.2f} "
-            "mm of advance and this run cut 0.50 mm; cut further\n") in said.err
+            "mm of advance and this run cuts 0.50 mm; cut further\n") in said.err
     # Said before the packing: what runs, and where.
     assert said.out.startswith(f"smsdem: black at 20 MPa, a 15 x 6 mm block (scale 0.05), cut 0.75 mm deep over 0.5 mm "
                                f"at 1 m/s, into {tmp_path / 'run'}\n")

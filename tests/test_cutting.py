@@ -448,3 +448,21 @@ def test_progress_written_to_a_log_file_is_lines_not_one_line_of_carriage_return
     out, err = capsys.readouterr()
     assert "\r" not in err and [row[:18] for row in err.splitlines()][-3] == "cut 2.00/2.00 mm |"
     assert err.endswith("\nstrain 1e-3\nstrain 2e-3\n") and out == "", "progress on stderr, as the bar's"
+
+
+def test_a_cut_too_short_to_engage_is_said_before_it_runs_and_once(monkeypatch):
+    from smsdem import cutting
+    from smsdem.case import Case
+
+    case = Case(scale=0.05, distance=0.0005, dry=True, threads=1)
+    # Stopped (as by Ctrl-C) as the cut starts: what was said came before the cut, not from its end.
+    monkeypatch.setattr(cutting.CuttingCase, "_cut", lambda self, sim, steps, progress: (_ for _ in ()).throw(KeyboardInterrupt))
+    with pytest.warns(RuntimeWarning, match=r"^no forces to average: the cut engages .* this run cuts 0\.50 mm; cut further$"):
+        stopped = case.run(progress=False)
+    assert stopped.run["interrupted"] and not any(w.startswith("no forces") for w in stopped.warnings())
+    monkeypatch.undo()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default")  # Python's: once per place and text
+        done = case.run(progress=False)
+    said = [str(w.message) for w in caught if str(w.message).startswith("no forces to average")]
+    assert said == done.warnings()[:1], "before and after in the same words: shown once"

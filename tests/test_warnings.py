@@ -87,7 +87,7 @@ def test_a_finished_cut_too_short_to_engage_says_where_it_would():
     r.case.update(engage_distance_m=0.004, height_m=0.01)
     r.time, r.distance, r.tool_force = np.array([0.0, 1.0]), np.array([0.0, 0.002]), np.ones((2, 2))  # s, m, N/m
     told = ["no forces to average: the cut engages (the tool in the rock to its full depth) at 4.00 mm of advance "
-            "and this run cut 2.00 mm; cut further"]
+            "and this run cuts 2.00 mm; cut further"]
     assert r.warnings() == told and r.summary()["warnings"] == told
     r.run["interrupted"] = True  # stopped early: it may yet go on, and says it was interrupted
     assert r.warnings() == []

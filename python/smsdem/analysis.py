@@ -23,6 +23,21 @@ def engaged(distance: np.ndarray, engage_distance: float) -> np.ndarray:
     return np.asarray(distance) >= engage_distance
 
 
+def engagement_warning(cut: float, engage: float, depth: float, engaged: bool) -> str | None:
+    """What to know of a cut of `cut` m that engages at `engage` m of advance, `depth` m deep:
+    `engaged` False, it has no forces to average; engaged over less than its depth, its means are
+    of a moment of one chip's cycle (a chip forms over about a cutting depth of advance); else None.
+    Said before a cut (of the distance planned) and after it (in its result's warnings), alike."""
+    if not engaged:
+        return (f"no forces to average: the cut engages (the tool in the rock to its full depth) at {engage * 1e3:.2f} "
+                f"mm of advance and this run cuts {cut * 1e3:.2f} mm; cut further")
+    if cut - engage < depth:
+        return (f"the forces are averaged over {(cut - engage) * 1e3:.2f} mm of engaged cut (from {engage * 1e3:.2f} mm "
+                f"of advance), less than the cutting depth of {depth * 1e3:.2f} mm: the means are of a moment of one "
+                f"chip's cycle, not of the cut; cut further")
+    return None
+
+
 def mean_force(fx: np.ndarray, mask: np.ndarray) -> float:
     """Mean of the cutting force `fx` (N/m) over the records in `mask`; nan if there are none."""
     return float(np.mean(fx[mask])) if np.any(mask) else float("nan")

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as check
-from . import theory
+from . import analysis, theory
 from .backend import callers_level
 from .errors import DivergenceError
 from .progress import cut_bar
@@ -198,6 +198,12 @@ class CuttingCase:
             duration = d / self.cutter.speed
         duration = check.non_negative("duration", duration, "s")
         steps = math.ceil(duration / sim.dt - 1e-9)
+        # Said now, not only at the end of the minutes or hours it takes (the same words: shown once).
+        planned = self.distance() + steps * sim.dt * self.cutter.speed
+        short = analysis.engagement_warning(planned, self.engage_distance, self.cutter.depth,
+                                            planned >= self.engage_distance)
+        if short is not None:
+            warnings.warn(short, RuntimeWarning, stacklevel=callers_level())
         settling = self.settle_steps(sim) if self.settled_at is None else 0
         if steps + settling > LONG_CUT_STEPS:
             settle = f", after {settling:.3g} steps of settling" if settling else ""

@@ -230,15 +230,9 @@ class Result:
         whose forces are those of single grains scraped off."""
         told = []
         engage, depth = self.case["engage_distance_m"], self.case.get("depth_m", 0.0)
-        finished = not self.run.get("interrupted")
-        if not self.engaged.any() and finished:
-            told.append(f"no forces to average: the cut engages (the tool in the rock to its full depth) at "
-                        f"{engage * 1e3:.2f} mm of advance and this run cut {self.cut_distance * 1e3:.2f} mm; cut further")
-        elif finished and self.cut_distance - engage < depth:
-            # A chip forms over about a cutting depth of advance: a shorter mean is of one moment of it.
-            told.append(f"the forces are averaged over {(self.cut_distance - engage) * 1e3:.2f} mm of engaged cut (from "
-                        f"{engage * 1e3:.2f} mm of advance), less than the cutting depth of {depth * 1e3:.2f} mm: the "
-                        f"means are of a moment of one chip's cycle, not of the cut; cut further")
+        short = analysis.engagement_warning(self.cut_distance, engage, depth, bool(self.engaged.any()))
+        if short is not None and not self.run.get("interrupted"):  # (stopped early, it may yet go on)
+            told.append(short)
         for warning in (self.reach_warning(), self.peaks_warning()):
             if warning is not None:
                 told.append(warning)
