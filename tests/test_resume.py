@@ -238,13 +238,14 @@ def test_a_case_s_own_damping_reaches_the_engine_its_summary_and_its_checkpoint(
     assert undamped.case["damping"] == 0.0 and undamped.summary()["tool_work_shares"]["damping"] == 0.0
     assert sd.Simulation.load_checkpoint(tmp_path / "run" / "checkpoint.npz")._case.description["damping"] == 0.0
     assert sd.Case.from_folder(tmp_path / "run") == case
-    # A checkpoint saved before it kept the damping says it is not recorded, not the default.
+    # A checkpoint saved before its meta kept the damping has it from the engine's state, not the default.
     with np.load(tmp_path / "run" / "checkpoint.npz") as z:
         arrays = dict(z)
     meta = json.loads(str(arrays["meta"]))
     del meta["case"]["damping"]
     np.savez(tmp_path / "old.npz", **{**arrays, "meta": np.array(json.dumps(meta))})
-    assert sd.Simulation.load_checkpoint(tmp_path / "old.npz")._case.description["damping"] is None
+    old = sd.Simulation.load_checkpoint(tmp_path / "old.npz")
+    assert old._case.description["damping"] == 0.0 == old.damping
     damped = dataclasses.replace(case, damping=None).run(progress=False)
     assert damped.case["damping"] == 0.1 and damped.summary()["tool_work_shares"]["damping"] > 0.05
     assert dataclasses.replace(case, damping=0.1).damping is None, "the default's, as if left out"

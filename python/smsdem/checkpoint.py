@@ -93,8 +93,8 @@ def _cutting_case(meta: dict, z, sim):
                         **{name: z[f"specimen_{name}"] for name in _SPECIMEN_ARRAYS})
     case = CuttingCase(specimen, Cutter(**meta["cutter"]), settle=meta["settle"], record_spacing=meta["record_spacing"],
                        snapshot_interval=meta["snapshot_interval"], ambient_pressure=meta["ambient_pressure"],
-                       # None: not recorded (a checkpoint saved before it was), unknown for a Simulation of its own.
-                       fluid=sim.fluid, damping=meta.get("damping"))
+                       # A checkpoint saved before its meta held the damping has it in the engine's state.
+                       fluid=sim.fluid, damping=meta.get("damping", sim.damping))
     case.tool = sim.walls[0]
     case.snapshots = read_snapshots(z, meta["snapshots"])
     case.wall_time, case.settled_at, case.goal = meta["wall_time"], meta["settled_at"], meta["goal"]

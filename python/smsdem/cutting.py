@@ -87,7 +87,7 @@ class CuttingCase:
     starts, the fixed particles, the record and snapshot schedules, and the case description."""
 
     def __init__(self, specimen, cutter: Cutter, *, settle: float, record_spacing: float, snapshot_interval: float,
-                 ambient_pressure: float, damping: float | None, fluid=None):
+                 ambient_pressure: float, damping: float, fluid=None):
         self.specimen = specimen
         self.cutter = check.instance("cutter", cutter, Cutter)
         self.settle = check.non_negative("settle", settle, "s")
@@ -124,7 +124,7 @@ class CuttingCase:
             "cutting_theory_n_per_m": theory.for_cut(specimen.rock.macro, cutter.depth, cutter.rake_angle, cutter.friction),
             "engage_distance_m": self.engage_distance,
             "settle_s": self.settle,
-            "damping": damping,  # PFC's local damping, which takes part of the tool's work; None: not recorded
+            "damping": damping,  # PFC's local damping, which takes part of the tool's work
             "porosity": specimen.porosity,
             # The pore water's constants (None when dry): what the run's pressures followed.
             "fluid": None if fluid is None else fluid.description(),

@@ -299,6 +299,11 @@ class Simulation(State):
         return self._engine.backend
 
     @property
+    def damping(self) -> float:
+        """PFC's local damping coefficient alpha this simulation runs with, dimensionless in [0, 1)."""
+        return self._engine.damping
+
+    @property
     def diffusion_substeps(self) -> int | None:
         """Explicit steps each fluid update integrates the pore pressure in (None without a fluid):
         1, unless the rock drains too fast for one step to stay stable (PoreFluid's permeability)."""

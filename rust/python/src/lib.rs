@@ -154,6 +154,12 @@ impl Engine {
         self.sim.fluid().map(|f| f.substeps())
     }
 
+    /// PFC's local damping coefficient alpha, dimensionless (in every checkpoint's state).
+    #[getter]
+    fn damping(&self) -> f64 {
+        self.sim.config().damping
+    }
+
     #[getter]
     fn time(&self) -> f64 {
         self.sim.time()
