@@ -1,8 +1,10 @@
 """Nothing computed is lost: a `smsdem cut` killed (SIGKILL) at random moments leaves a folder that
 loads, and resuming it gives the summary of the run that was never killed."""
 
+import contextlib
 import dataclasses
 import json
+import os
 import random
 import signal
 import subprocess
@@ -267,3 +269,37 @@ def test_a_sigterm_to_a_sweep_stops_its_running_cases_which_save_and_resume(tmp_
     assert len(cases) == 2 and all(json.loads((f / "summary.json").read_text())["interrupted"] for f in cases)
     subprocess.run(cmd, check=True, capture_output=True)  # goes on where it stopped
     assert not any(json.loads((f / "summary.json").read_text())["interrupted"] for f in cases)
+
+
+def test_a_sweep_killed_outright_stops_its_running_cases_which_save(tmp_path):
+    spec = tmp_path / "cases.toml"
+    spec.write_text('[base]\nscale = 0.2\ndistance = "20mm"\nbackend = "cpu"\n[product]\npressure = ["0MPa", "10MPa"]\n')
+    out = tmp_path / "sweep"
+    # Its own session: whatever is left of it is killed at the end, whatever the outcome.
+    proc = subprocess.Popen(smsdem("sweep", str(spec), "--out", str(out), "--workers", "2", "--quiet"),  # processes
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        while len(list(out.glob("*/checkpoint.npz"))) < 2 and proc.poll() is None:  # both cutting (minutes of it)
+            time.sleep(0.05)
+        assert proc.poll() is None, "the sweep was running"
+        proc.kill()  # SIGKILL: the sweep says nothing to its workers
+        proc.wait()
+        deadline = time.monotonic() + 60.0
+        while _any_left(proc.pid) and time.monotonic() < deadline:  # the workers, saving
+            time.sleep(0.1)
+        assert not _any_left(proc.pid), "the workers ended"
+        saved = [json.loads((f.parent / "summary.json").read_text()) for f in out.glob("*/figures")]  # a save's
+        # Each worker stopped when its sweep died, saving what it had cut, not the 20 mm.
+        assert len(saved) == 2 and all(s["interrupted"] and s["cut_distance_m"] < 0.02 for s in saved)
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+
+
+def _any_left(group: int) -> bool:
+    """Whether any process of the process group `group` is still running."""
+    try:
+        os.killpg(group, 0)
+    except ProcessLookupError:
+        return False
+    return True

@@ -22,6 +22,7 @@ import multiprocessing
 import os
 import re
 import signal
+import sys
 import traceback
 import warnings
 from dataclasses import asdict, dataclass, field
@@ -249,7 +250,7 @@ def local_executor(workers: int | None = None, threads: int | None = None) -> cf
     workers = check.whole("workers", workers) if workers is not None else os.cpu_count() or 1
     threads = check.whole("threads", threads) if threads is not None else max(1, (os.cpu_count() or 1) // workers)
     return _Workers(max_workers=workers, mp_context=multiprocessing.get_context("spawn"), max_tasks_per_child=1,
-                    initializer=_worker_start, initargs=(threads,))
+                    initializer=_worker_start, initargs=(threads, os.getpid()))
 
 
 #: Said of a worker that died, in sweep.csv: the likeliest causes, the last the one a new user meets.
@@ -268,12 +269,31 @@ def _check_not_starting_a_worker(what: str) -> None:
                            "imports the script again")
 
 
-def _worker_start(threads: int) -> None:
-    """In a worker, before any case: its share of the cores, and each warning one line, as the
-    command shows its own (the case's are in sweep.csv too)."""
+def _worker_start(threads: int, sweep: int) -> None:
+    """In a worker, before any case: its share of the cores, each warning one line, as the
+    command shows its own (the case's are in sweep.csv too), and an end with the `sweep`'s
+    process (its pid)."""
     os.environ["RAYON_NUM_THREADS"] = str(threads)
     warnings.showwarning = show_warning
     _idle()
+    _end_with(sweep)
+
+
+#: Linux's prctl option that sends the calling process a signal when its parent dies.
+_PR_SET_PDEATHSIG = 1
+
+
+def _end_with(sweep: int) -> None:
+    """On Linux, a SIGTERM to this worker when the `sweep` that spawned it dies (a SIGKILL, the
+    out-of-memory killer): its case saves and stops as at a SIGTERM to the sweep, where it would
+    otherwise cut on for hours into a folder nothing watches. (Elsewhere, it runs its case out.)"""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    if os.getppid() != sweep:  # died before the line above: no signal comes now
+        os.kill(os.getpid(), signal.SIGTERM)
 
 
 def _idle() -> None:
