@@ -462,7 +462,7 @@ def test_a_cut_too_short_to_engage_is_said_before_it_runs_and_once(monkeypatch):
     assert stopped.run["interrupted"] and not any(w.startswith("no forces") for w in stopped.warnings())
     monkeypatch.undo()
     with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("default")  # Python's: once per place and text
+        warnings.simplefilter("always")  # not Python's once per place, which a filter set anywhere resets
         done = case.run(progress=False)
     said = [str(w.message) for w in caught if str(w.message).startswith("no forces to average")]
-    assert said == done.warnings()[:1], "before and after in the same words: shown once"
+    assert said == done.warnings()[:1], "said before, not again after"

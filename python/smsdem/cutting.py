@@ -141,6 +141,8 @@ class CuttingCase:
         # checkpoint and the records so far, for a case run into a folder).
         self.flush = None
         self.flush_every = 600.0
+        # What the cut in progress said as it started, which its end does not say again.
+        self.said: set[str] = set()
 
     def start(self, sim) -> None:
         """Place the cutter (at rest) and set the record interval for `sim`'s time step."""
@@ -198,10 +200,11 @@ class CuttingCase:
             duration = d / self.cutter.speed
         duration = check.non_negative("duration", duration, "s")
         steps = math.ceil(duration / sim.dt - 1e-9)
-        # Said now, not only at the end of the minutes or hours it takes (the same words: shown once).
+        # Said now, not only at the end of the minutes or hours it takes (and not again there).
         planned = self.distance() + steps * sim.dt * self.cutter.speed
         short = analysis.engagement_warning(planned, self.engage_distance, self.cutter.depth,
                                             planned >= self.engage_distance)
+        self.said = set() if short is None else {short}
         if short is not None:
             warnings.warn(short, RuntimeWarning, stacklevel=callers_level())
         settling = self.settle_steps(sim) if self.settled_at is None else 0
@@ -260,7 +263,8 @@ class CuttingCase:
         self.snapshot(sim, end=not interrupted and error is None)
         result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
         for told in result.warnings():
-            warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
+            if told not in self.said:  # (Python's once per place forgets, as soon as a module sets a filter)
+                warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
         if error is not None:
             error.result = result
             raise error
