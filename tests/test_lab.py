@@ -342,10 +342,11 @@ def test_a_test_stopped_at_its_max_strain_before_the_specimen_failed_says_its_st
     with pytest.warns(RuntimeWarning, match=r"^the disk had not failed when the platens' closure reached the test's "
                                             r"max_strain: the tensile strength is of the largest force it held, a lower bound"):
         t = lab.brazilian(sd.BLACK, diameter=0.0125, seed=1, max_strain=2e-4)
-    assert not t.failed and t.summary()["warnings"] == t.warnings()
+    assert not t.failed and t.summary()["warnings"] == t.warnings() and t.summary()["failed"] is False
     with pytest.warns(RuntimeWarning, match=r"^the specimen had not failed .*: ucs_pa is the largest stress it held"):
         u = lab.uniaxial_compression(sd.BLACK, width=0.0125, height=0.025, seed=1, max_strain=1e-3)
     assert not u.failed and u.axial_stress[-1] == u.ucs_pa, "still rising when it stopped"
+    assert u.summary()["failed"] is False
     assert t.strength_is_lower_bound and u.strength_is_lower_bound
     with pytest.warns(RuntimeWarning, match=r"^the specimen at 2 MPa confinement had not failed .*: its peak_stress_pa is "
                                             r"the largest stress it held \(and the envelope fitted through it\), a lower"):
@@ -353,7 +354,7 @@ def test_a_test_stopped_at_its_max_strain_before_the_specimen_failed_says_its_st
     assert b.lower_bounds == [2e6] and b.summary()["failed"] == [False] and b.summary()["warnings"] == b.warnings()
     assert b.curves[0].axial_stress[-1] == b.peak_stress_pa[0], "still rising when it stopped"
     sound = lab.brazilian(sd.BLACK, diameter=0.0125, seed=1)
-    assert sound.summary()["warnings"] == [] and not sound.strength_is_lower_bound
+    assert sound.summary()["warnings"] == [] and sound.summary()["failed"] and not sound.strength_is_lower_bound
 
 
 def test_a_lab_test_gives_the_same_numbers_on_one_thread_or_two():

@@ -241,3 +241,16 @@ def test_the_work_budget_shows_each_sink_s_energy_and_share():
     assert "of the 0.1 kJ/m done on the rock" in ax.get_xlabel()
     r.run = {"energy_j_per_m": {"boundary_work": 0.0}}
     assert [t.get_text() for t in plot.work_budget(r).axes[0].texts] == ["no work done on the rock"]
+
+
+def test_the_chip_sizes_cumulative_by_area_crosses_a_half_at_the_d50():
+    from smsdem import analysis
+
+    r = synthetic_result()
+    by_number, by_area = plot.fragment_sizes(r).axes[1].get_lines()
+    areas = np.sort(np.asarray(r.fragment_areas)) * 1e6  # mm^2
+    assert by_number.get_label() == "by number" and by_area.get_label().startswith("by area")
+    x, y = by_area.get_data()
+    # The first chip size at which half the removed area lies in chips no larger: the summary's d50.
+    assert x[np.argmax(y >= 0.5)] == pytest.approx(analysis.area_median(r.fragment_areas) * 1e6)
+    assert y[-1] == pytest.approx(1.0) and list(x[1:]) == pytest.approx(list(areas))

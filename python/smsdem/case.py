@@ -78,8 +78,8 @@ class Case:
         Rock.save write it, or .toml) or a table of a Rock's fields; the Case keeps it as a Rock,
         and case.json holds all of it.
     pressure : float or str
-        Ambient (gauge) water pressure, Pa: 0 (a dry case must have 0: the pressure acts through
-        the pore water) or 1 kPa to 200 MPa (less is refused as MPa typed for Pa, more as no sea's).
+        Ambient (gauge) water pressure, Pa: 0 (the default, atmospheric: `smsdem cut`'s is 20 MPa;
+        a dry case must have 0: the pressure acts through the pore water) or 1 kPa to 200 MPa (less is refused as MPa typed for Pa, more as no sea's).
         At the paper's permeability the cut zone stays undrained, and its suction confines it: the
         force rises several times more with the pressure than the paper's (README, "What it finds").
     speed : float or str
@@ -87,7 +87,8 @@ class Case:
     scale : float or str
         Shrinks the block (300 x 120 mm, unless `width` or `height` is given), the cutting depth
         (15 mm) and the default distance by this factor, dimensionless in (0, 1]; the particle
-        sizes stay the rock's. 1 is the paper's geometry (1-3 hours a case on two cores), the one
+        sizes stay the rock's. 1 (the default; `smsdem cut`'s is 0.2) is the paper's geometry
+        (1-3 hours a case on two cores), the one
         to tabulate: a reduced block, its cut a few grains deep, cracks through to its base. Every
         run's warnings say which of its numbers hold.
     width, height : float or str, optional

@@ -245,8 +245,10 @@ def cumulative_cracks(r, *, ax=None) -> Figure:
 
 
 def fragment_sizes(r, bins: int = 20, *, ax=None) -> Figure:
-    """Histogram of chip areas (mm^2, log-spaced bins) with the cumulative fraction of chips by
-    number on a twin axis (paper Fig. 18). With no chips the figure says so."""
+    """Histogram of chip areas (mm^2, log-spaced bins) with, on a twin axis, the cumulative
+    fraction of chips no larger by number and by area (a sieve's mass passing; the summary's
+    fragment_area_d50_m2 is where it crosses a half) (paper Fig. 18). With no chips the figure
+    says so."""
     fig, ax = _figure(ax=ax)
     a = np.asarray(r.fragment_areas, dtype=float) * MM**2
     a = a[np.isfinite(a) & (a > 0)]
@@ -264,10 +266,13 @@ def fragment_sizes(r, bins: int = 20, *, ax=None) -> Figure:
     ax.set_ylabel(f"number of chips (of {a.size})")
     ax2 = ax.twinx()
     s = np.sort(a)
-    ax2.step(np.concatenate([[lo], s]), np.concatenate([[0.0], np.arange(1, s.size + 1) / s.size]),
-             where="post", color="tab:red")
+    for passing, style, label in ((np.arange(1, s.size + 1) / s.size, ":", "by number"),
+                                  (np.cumsum(s) / s.sum(), "-", "by area (a sieve's mass passing)")):
+        ax2.step(np.concatenate([[lo], s]), np.concatenate([[0.0], passing]), where="post", color="tab:red", ls=style,
+                 label=label)
     ax2.set_ylim(0, 1.02)
-    ax2.set_ylabel("cumulative fraction", color="tab:red")
+    ax2.set_ylabel("cumulative fraction of chips no larger", color="tab:red")
+    ax2.legend(loc="center right", fontsize=8)
     return fig
 
 
