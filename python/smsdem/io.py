@@ -246,7 +246,9 @@ def _save_snapshots(result, out: Path) -> None:
         fields_ = {"velocity_m_per_s": s.velocities, "fragment": s.fragment,
                    "chip": result.on_chips(k), "soft": result.soft, "fixed": result.fixed}
         if s.pore_pressure is not None:
-            fields_.update(pore_pressure_pa=s.pore_pressure, boundary=s.boundary)
+            # The excess too: what ParaView colours a cut's suction and compression by, the ambient's 0.
+            fields_.update(pore_pressure_pa=s.pore_pressure, boundary=s.boundary,
+                           excess_pore_pressure_pa=s.pore_pressure - result.case["ambient_pressure_pa"])
         names = write_state(folder, f"{k:04d}", s.positions, result.radii, fields_, result.bond_pairs, s.bond_intact,
                             c[c["time"] <= s.time], when)
         names.append(f"cutter_{k:04d}.vtp")
