@@ -232,7 +232,8 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
     s = json.loads((tmp_path / "summary.json").read_text())
     low, high = s["peak_stress_pa"]
     assert high > low > 2e6, "confinement strengthens the rock"
-    assert s["failed"] == [True, True] and s["warnings"] == [], "each stopped past its peak, not at max_strain"
+    assert s["failed"] == [True, True], "each stopped past its peak, not at max_strain"
+    assert len(s["warnings"]) == 1 and s["warnings"][0].startswith("the specimen is 10 grains across"), "its size alone"
     assert s["friction_angle_deg"] > 0 and s["envelope_cohesion_pa"] > 0
     fit = strength.mohr_coulomb_fit([2e6, 5e6], [low, high])
     assert s["envelope_cohesion_pa"] == pytest.approx(fit.cohesion_pa)
@@ -333,7 +334,14 @@ def test_elastic_values_read_on_a_cracking_specimen_are_said_to_be_so():
     assert not -1 < u.poisson_ratio < 1
     assert any(w.startswith("poisson_ratio ") for w in u.summary()["warnings"])
     sound = lab.uniaxial_compression(sd.PAPER_BLACK, width=0.0125, height=0.025, seed=1)
-    assert sound.summary()["warnings"] == [] and 0 < sound.poisson_ratio < 0.5
+    assert sound.summary()["warnings"] == [lab_loading.size_warning(sound.specimen)] and 0 < sound.poisson_ratio < 0.5
+
+
+def test_a_compression_specimen_few_grains_across_says_it_is_weaker_than_the_paper_s():
+    small = sd.Specimen.rectangle(0.0125, 0.025, sd.BLACK, seed=1)
+    told = lab_loading.size_warning(small)
+    assert told.startswith("the specimen is 10 grains across (12.5 mm of 1.2") and "weaker and softer" in told
+    assert lab_loading.size_warning(sd.Specimen.rectangle(0.025, 0.05, sd.BLACK, seed=1)) is None, "the paper's, 20 across"
 
 
 def test_a_test_stopped_at_its_max_strain_before_the_specimen_failed_says_its_strength_is_a_lower_bound():

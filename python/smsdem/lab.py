@@ -21,7 +21,7 @@ from .jaws import add_jaws, box_centre
 from .io import json_ready
 from .lab_files import SavedToFolder
 from .lab_loading import (UNFAILED, what_ran, check_loading, load_to_failure, packing_extent, platens,
-                          rectangle_packer, specimen_for, specimen_size, still_at_peak)
+                          rectangle_packer, size_warning, specimen_for, specimen_size, still_at_peak)
 from .materials import Rock
 from .specimen import LAB_DAMPING, Specimen
 from .strength import brazilian_tensile_strength
@@ -71,11 +71,13 @@ class CompressionResult(SavedToFolder):
 
     def warnings(self) -> list[str]:
         """Where the values are not the rock's: the specimen was still at its peak stress when the
-        test stopped at its max_strain, or had cracked by half the peak, where E and nu are read (a stiff rock's
-        locked-in stress, or weak bonds), or a Poisson's ratio lies outside the (-1, 1) of an
-        elastic 2D solid."""
+        test stopped at its max_strain, is few grains across (lab_loading.size_warning), or had
+        cracked by half the peak, where E and nu are read (a stiff rock's locked-in stress, or
+        weak bonds), or a Poisson's ratio lies outside the (-1, 1) of an elastic 2D solid."""
         told = ([UNFAILED.format(what="the specimen", strength="ucs_pa is the largest stress it held")]
                 if self.strength_is_lower_bound else [])
+        if (small := size_warning(self.specimen)) is not None:
+            told.append(small)
         half, bonds = _half_peak(self.axial_stress), len(self.specimen.bond_pairs)
         broken = int(self.cracks_tensile[half] + self.cracks_shear[half])
         if bonds and broken > CRACKED_BY_HALF_PEAK * bonds:

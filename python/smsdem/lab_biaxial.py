@@ -17,7 +17,7 @@ from .backend import callers_level
 from .io import json_ready
 from .lab_files import SavedToFolder
 from .lab_loading import (UNFAILED, what_ran, check_loading, load_to_failure, packing_extent, rectangle_packer,
-                          specimen_for, still_at_peak)
+                          size_warning, specimen_for, still_at_peak)
 from .materials import Rock
 from .specimen import LAB_DAMPING, Specimen
 from .strength import MohrCoulomb, mohr_coulomb_fit
@@ -68,13 +68,15 @@ class BiaxialResult(SavedToFolder):
 
     def warnings(self) -> list[str]:
         """Where the peaks are not the rock's strengths: a test stopped at its max_strain still at its
-        peak stress, which then bounds the envelope through it too."""
+        peak stress, which then bounds the envelope through it too; a specimen few grains across
+        (lab_loading.size_warning)."""
+        told = [] if (small := size_warning(self.specimen)) is None else [small]
         if not self.lower_bounds:
-            return []
+            return told
         at = ", ".join(f"{s3 / 1e6:g}" for s3 in self.lower_bounds)
         return [UNFAILED.format(what=f"the specimen at {at} MPa confinement",
                                 strength="its peak_stress_pa is the largest stress it held (and the envelope "
-                                         "fitted through it)")]
+                                         "fitted through it)"), *told]
 
     def summary(self) -> dict:
         """The derived values, as `smsdem lab biaxial` writes them to summary.json."""

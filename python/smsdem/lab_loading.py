@@ -31,6 +31,26 @@ def packing_extent(specimen: Specimen) -> dict:
     return {"width_m": width, "height_m": height, "seed": specimen.seed}
 
 
+#: A compression specimen fewer mean grain diameters across than this is weaker and softer in
+#: this model than the paper's 25 mm one (about twenty across), on which the presets are
+#: calibrated: BLACK at 12.5 x 25 mm, ten across, has its UCS and platens' E about 30 % under
+#: (benchmarks/RESULTS.md, "Young's modulus between the platens and inside the specimen").
+FEW_GRAINS_ACROSS = 15
+
+
+def size_warning(specimen: Specimen) -> str | None:
+    """What a compression test on `specimen` says of its size where it is fewer than
+    FEW_GRAINS_ACROSS mean grains across, else None."""
+    width = float(np.ptp(specimen.outline[:, 0]))
+    grain = 2.0 * float(np.mean(specimen.radii))
+    if width >= FEW_GRAINS_ACROSS * grain:
+        return None
+    return (f"the specimen is {width / grain:.0f} grains across ({width * 1e3:.3g} mm of {grain * 1e3:.2f} mm grains): "
+            f"one under {FEW_GRAINS_ACROSS} across is weaker and softer in this model than the paper's 25 mm one, on "
+            f"which the presets are calibrated (BLACK at 12.5 mm: UCS and E about 30 % under); compare it with lab values "
+            f"of the paper's size, or test the paper's")
+
+
 def platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
     """Two frictionless horizontal platens touching the specimen's bottom and top, closing at `speed`
     (m/s, both together). Returns (bottom, top, initial gap in m)."""
