@@ -353,7 +353,8 @@ def test_one_confining_stress_is_taken_as_one_not_as_the_characters_of_its_text(
     # Not the loading under test: each test's "curve" peaks at three times its confining stress.
     monkeypatch.setattr(lab_biaxial, "_biaxial_one", lambda spec, s, *a: lab.BiaxialCurve(*[np.zeros(2)] * 7)._replace(
         axial_stress=np.array([0.0, 3 * s])))
-    monkeypatch.setattr(lab_biaxial, "specimen_for", lambda *a: None)
+    spec = sd.Specimen.rectangle(0.006, 0.006, sd.BLACK, seed=1)  # packed once, for all of them
+    monkeypatch.setattr(lab_biaxial, "specimen_for", lambda *a: spec)
     assert lab.biaxial(sd.BLACK, confining="2MPa").confining_pa == [2e6]
     assert lab.biaxial(sd.BLACK, confining=5e6).peak_stress_pa == [15e6]
     with pytest.raises(ValueError, match=r"^confining: 2 Pa is implausibly small for a confining stress"):
