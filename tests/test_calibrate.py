@@ -251,3 +251,14 @@ def test_a_strength_only_bounded_from_below_holds_its_lever_and_is_never_taken_a
     calls.clear()
     first = cal.calibrate(sd.BLACK, targets, trials=1, progress=False)
     assert first.message.startswith("targets not known to be met; trial 0's ucs_pa is a lower bound: some of its tests")
+
+
+def test_lab_values_are_set_beside_a_rock_s_own_lab_data_as_relative_errors():
+    from smsdem.calibrate import Targets
+
+    mine = Targets(ucs_pa=35e6, tensile_strength_pa=3.8e6, young_modulus_pa=10e9, friction_angle_deg=30.0)
+    got = {"ucs_pa": 28e6, "tensile_strength_pa": 3.8e6, "young_modulus_pa": 11e9, "friction_angle_deg": float("nan")}
+    assert mine.relative_errors(got) == pytest.approx({"ucs_pa": -0.2, "tensile_strength_pa": 0.0, "young_modulus_pa": 0.1,
+                                                        "friction_angle_deg": math.inf})
+    with pytest.raises(ValueError, match=r"^got: no friction_angle_deg among the values given \(ucs_pa, "):
+        mine.relative_errors({k: v for k, v in got.items() if k != "friction_angle_deg"})

@@ -109,6 +109,17 @@ class Targets:
         """The targets given, by name."""
         return {k: v for k, v in dataclasses.asdict(self).items() if v is not None}
 
+    def relative_errors(self, got: dict) -> dict:
+        """How far lab values `got` (as lab_values or a calibration trial gives them, keys such as
+        ucs_pa) lie from each target given: got / target - 1, dimensionless (+0.1: 10 % above);
+        infinite for a value that could not be measured (NaN). A rock's own lab data against a
+        model's: `targets.relative_errors(lab_values(rock))`."""
+        missing = [k for k in self.wanted() if k not in got]
+        if missing:
+            raise ValueError(f"got: no {', '.join(missing)} among the values given ({', '.join(got) or 'none'}); "
+                             f"lab_values measures them (an envelope's with confining stresses)")
+        return {key: _relative_error(got[key], wanted) for key, wanted in self.wanted().items()}
+
     @classmethod
     def from_toml(cls, path) -> "Targets":
         """Targets from a TOML file with keys ucs_pa, tensile_strength_pa, young_modulus_pa and
@@ -368,7 +379,7 @@ def calibrate(
             rock = _scaled(start, **factors)
             got = _measure(rock, rectangles, disks, platen_speed, confining if envelope else (), executor,
                            StatusLine() if progress else None)
-            errors = {key: _relative_error(got[key], wanted[key]) for key in wanted}
+            errors = targets.relative_errors(got)
             worst = max(abs(e) for e in errors.values())
             trial = {"trial": k, **factors, **got, "worst_relative_error": worst}
             history.append(trial)
