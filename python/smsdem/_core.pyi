@@ -92,6 +92,9 @@ class Engine:
 def pairs_within(
     positions: npt.NDArray[np.float64], radii: npt.NDArray[np.float64], gap: float
 ) -> npt.NDArray[np.int64]: ...
+def locked_in_stress(
+    positions: npt.NDArray[np.float64], radii: npt.NDArray[np.float64], modulus: float, area: float
+) -> float: ...
 def components(
     n: int, pairs: npt.NDArray[np.int64], intact: npt.NDArray[np.bool_]
 ) -> npt.NDArray[np.int64]: ...

@@ -293,6 +293,8 @@ class Specimen:
         """Pack the convex polygon `outline` (m) with `seed` (as `rectangle`), eliminate floaters (`eliminate_floaters`), mark
         the soft particles, list the particles in `spatial_order` and bond every pair closer than
         the rock's bond gap."""
+        from . import _core
+
         rock = rock_named(rock)
         outline = check.points("outline", outline)
         _check_packing_keywords(packing)
@@ -311,7 +313,7 @@ class Specimen:
             bond_pairs=within_gap(x, r, rock.bond_gap),
             outline=outline,
             porosity=1.0 - float(np.pi * (r**2).sum() / area),
-            locked_in_stress=_mean_contact_stress(x, r, rock.contact.modulus, area),
+            locked_in_stress=_core.locked_in_stress(x, r, rock.contact.modulus, area),  # the contact law's own
             seed=int(seed),
         )
 
@@ -336,14 +338,3 @@ class Specimen:
             bond_pairs=self.bond_pairs, soft=self.soft, soft_factor=rock.soft_factor, soft_rule=rock.soft_rule, fixed=fixed,
             damping=damping, **kw,
         )
-
-
-def _mean_contact_stress(x: np.ndarray, r: np.ndarray, modulus: float, area: float) -> float:
-    """Mean normal stress of the overlapping contacts, (1/2A) sum Fn d, with kn = 2 min(R) E*/(R_i + R_j), Pa."""
-    from . import _core
-
-    p = _core.pairs_within(x, r, 0.0)
-    d = np.linalg.norm(x[p[:, 0]] - x[p[:, 1]], axis=1)
-    rsum = r[p[:, 0]] + r[p[:, 1]]
-    kn = 2.0 * np.minimum(r[p[:, 0]], r[p[:, 1]]) * modulus / rsum
-    return float((kn * (rsum - d) * d).sum() / (2.0 * area))

@@ -1,7 +1,7 @@
 //! Conversions between Python's values (numpy arrays, dicts, exceptions) and the core's types.
 
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -71,4 +71,14 @@ pub(crate) fn pore_fluid(d: &Bound<'_, PyDict>) -> PyResult<core::fluid::PoreFlu
         interval: get("interval")?.extract()?,
         boundary_force: get("boundary_force")?.extract()?,
     })
+}
+
+/// The centres (m) and radii (m) of disks given as arrays, one radius per centre.
+pub(crate) fn disks(positions: &PyReadonlyArray2<'_, f64>, radii: &PyReadonlyArray1<'_, f64>) -> PyResult<(Vec<[f64; 2]>, Vec<f64>)> {
+    let x = points(positions, "positions")?;
+    let r = radii.as_array().to_vec();
+    if r.len() != x.len() {
+        return Err(PyValueError::new_err("radii: one radius per position"));
+    }
+    Ok((x, r))
 }

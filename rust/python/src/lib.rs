@@ -11,7 +11,7 @@ use pyo3::types::{PyBytes, PyDict};
 use smsdem_core as core;
 
 mod convert;
-use convert::{points, points_out, pore_fluid, to_py, vec_out};
+use convert::{disks, points, points_out, pore_fluid, to_py, vec_out};
 
 /// The engine: one simulation of the core. Use `smsdem.Simulation`, which validates and documents.
 #[pyclass(module = "smsdem._core")]
@@ -413,14 +413,24 @@ fn pairs_within<'py>(
     radii: PyReadonlyArray1<'_, f64>,
     gap: f64,
 ) -> PyResult<Bound<'py, PyArray2<i64>>> {
-    let x = points(&positions, "positions")?;
-    let r = radii.as_array().to_vec();
-    if r.len() != x.len() {
-        return Err(PyValueError::new_err("radii: one radius per position"));
-    }
+    let (x, r) = disks(&positions, &radii)?;
     let pairs = py.detach(|| core::neighbor::grid::pairs_within(&x, &r, gap));
     let flat: Vec<i64> = pairs.iter().flatten().map(|&k| k as i64).collect();
     Ok(Array2::from_shape_vec((pairs.len(), 2), flat).expect("m x 2 indices").into_pyarray(py))
+}
+
+/// Mean normal stress (Pa) the overlaps of disks at `positions` (m) with `radii` (m) lock in over
+/// `area` (m^2), their contacts of effective modulus `modulus` (Pa): the linear law's virial.
+#[pyfunction]
+fn locked_in_stress(
+    py: Python<'_>,
+    positions: PyReadonlyArray2<'_, f64>,
+    radii: PyReadonlyArray1<'_, f64>,
+    modulus: f64,
+    area: f64,
+) -> PyResult<f64> {
+    let (x, r) = disks(&positions, &radii)?;
+    Ok(py.detach(|| core::contact::linear::locked_in_stress(modulus, &x, &r, area)))
 }
 
 /// Connected components of `n` particles joined by the `pairs` ((m, 2) indices) whose `intact`
@@ -470,6 +480,7 @@ fn _panic(message: &str) {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Engine>()?;
     m.add_function(wrap_pyfunction!(pairs_within, m)?)?;
+    m.add_function(wrap_pyfunction!(locked_in_stress, m)?)?;
     m.add_function(wrap_pyfunction!(components, m)?)?;
     m.add_function(wrap_pyfunction!(gpu_adapter, m)?)?;
     m.add_function(wrap_pyfunction!(_panic, m)?)?;

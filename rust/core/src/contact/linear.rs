@@ -1,6 +1,8 @@
 //! Linear contact with Coulomb friction and incremental shear (PFC "linear" model; physics.md
-//! section 1, "Linear contact"). Pure functions of one pair; the loops are in `forces`.
+//! section 1, "Linear contact"). Pure functions of one pair, and the stress a packing's overlaps
+//! lock in; the step's loops are in `forces`.
 
+use crate::neighbor::grid::pairs_within;
 use crate::state::THICKNESS;
 
 /// Deformability and friction of the linear contact (the user's `LinearContact`).
@@ -18,8 +20,30 @@ pub struct LinearContact {
 /// L = R_i + R_j; ks = kn / kratio.
 #[inline]
 pub fn pair_stiffness(c: &LinearContact, ri: f64, rj: f64) -> (f64, f64) {
-    let kn = 2.0 * ri.min(rj) * THICKNESS * c.modulus / (ri + rj);
+    let kn = normal_stiffness(c.modulus, ri, rj);
     (kn, kn / c.stiffness_ratio)
+}
+
+/// Normal stiffness kn = A E*/L of a disk-disk contact of effective modulus `modulus` (Pa), N/m.
+#[inline]
+pub fn normal_stiffness(modulus: f64, ri: f64, rj: f64) -> f64 {
+    2.0 * ri.min(rj) * THICKNESS * modulus / (ri + rj)
+}
+
+/// Mean normal stress (Pa) the overlaps of a packing of disks (`positions` m, `radii` m) lock in
+/// over its `area` (m^2): (1/2A) sum Fn d over the overlapping pairs, Fn = kn overlap the linear
+/// law's force at the distance d between their centres (the contact forces' virial, per unit
+/// thickness). What a specimen starts its test from.
+pub fn locked_in_stress(modulus: f64, positions: &[[f64; 2]], radii: &[f64], area: f64) -> f64 {
+    let virial: f64 = pairs_within(positions, radii, 0.0)
+        .iter()
+        .map(|&[i, j]| {
+            let (i, j) = (i as usize, j as usize);
+            let d = (positions[j][0] - positions[i][0]).hypot(positions[j][1] - positions[i][1]);
+            normal_stiffness(modulus, radii[i], radii[j]) * (radii[i] + radii[j] - d) * d
+        })
+        .sum();
+    virial / (2.0 * area * THICKNESS)
 }
 
 /// Normal and shear stiffness of a disk-wall contact, N/m: A = 2 R t, L = R, so kn = 2 E* t
@@ -87,6 +111,17 @@ mod tests {
         assert!((kn - 2e-3 * 1e9 / 4e-3).abs() < 1e-6);
         assert_eq!(ks, kn / 2.0);
         assert_eq!(wall_stiffness(&c).0, 2e9);
+    }
+
+    #[test]
+    fn a_packing_locks_in_the_virial_of_its_overlaps() {
+        // Two disks of 1 and 3 mm overlapping by 1 um, a third clear of both: one contact of
+        // kn = 2 (1 mm) 1 GPa / 4 mm = 5e8 N/m pushing 500 N/m over 3.999 mm, in 1 cm^2.
+        let x = [[0.0, 0.0], [3.999e-3, 0.0], [0.0, 1e-2]];
+        let r = [1e-3, 3e-3, 1e-3];
+        let want = 5e8 * 1e-6 * 3.999e-3 / (2.0 * 1e-4);
+        assert!((locked_in_stress(1e9, &x, &r, 1e-4) - want).abs() < 1e-12 * want);
+        assert_eq!(locked_in_stress(1e9, &x[..1], &r[..1], 1e-4), 0.0, "no pair, no stress");
     }
 
     #[test]
