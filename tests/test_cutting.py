@@ -83,6 +83,13 @@ def test_snapshots_follow_the_cut(cut):
     assert times == sorted(times) and len(times) >= 3
     assert r.snapshots[0].distance == 0.0  # after settling, before the cut
     assert r.snapshots[-1].distance == pytest.approx(r.cut_distance)
+    # Picked by the cut's distance or time: the nearest snapshot.
+    k = len(r.snapshots) // 2
+    near = r.snapshots[k].distance + 0.2 * (r.snapshots[k + 1].distance - r.snapshots[k].distance)
+    assert r.snapshot_index(distance=near) == k == r.snapshot_index(time=r.snapshots[k].time)
+    assert r.snapshot_index(distance=1.0) == len(r.snapshots) - 1 and r.snapshot_index(time=0.0) == 0
+    with pytest.raises(ValueError, match=r"^snapshot_index: give distance \(m\) or time \(s\)$"):
+        r.snapshot_index()
 
 
 def test_a_cut_ending_a_step_after_a_scheduled_snapshot_ends_with_one_frame_not_two(block):

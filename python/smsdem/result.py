@@ -256,6 +256,20 @@ class Result:
         every fragment holding a fixed particle, and this the one holding the most."""
         return self._fragments["main_body_label"]
 
+    def snapshot_index(self, *, distance: float | None = None, time: float | None = None) -> int:
+        """The index into `snapshots` of the one nearest `distance` (m of cut) or `time` (s), for
+        the figures' `snapshot=`: the paper's pore-pressure field at 10 mm is
+        ``plot.pore_pressure(r, snapshot=r.snapshot_index(distance=0.01))``."""
+        if (distance is None) == (time is None):
+            raise ValueError("snapshot_index: give distance (m) or time (s)")
+        if not self.snapshots:
+            raise ValueError("snapshot_index: this result has no snapshots")
+        if distance is not None:
+            at, want = [s.distance for s in self.snapshots], check.number("distance", distance, "m")
+        else:
+            at, want = [s.time for s in self.snapshots], check.number("time", time, "s")
+        return int(np.argmin(np.abs(np.asarray(at) - want)))
+
     def on_chips(self, snapshot: int = -1) -> np.ndarray:
         """Per particle, whether it is on a chip (a fragment holding no fixed particle) in the
         `snapshot`-th snapshot (the last by default), (N,) bool: ParaView's chip flag."""
