@@ -224,33 +224,43 @@ def test_a_strength_only_bounded_from_below_holds_its_lever_and_is_never_taken_a
     monkeypatch.setattr(cal, "uniaxial_compression", functools.partial(lab.uniaxial_compression, max_strain=1e-3))
     spec = sd.Specimen.rectangle(0.0125, 0.025, sd.BLACK, seed=1)
     bounded = cal._compression(sd.BLACK, spec, None)
-    assert bounded["lower_bounds"] == ["ucs_pa"] and bounded["ucs_pa"] > 0
+    assert bounded["bounded"] == ["ucs_pa"] and bounded["ucs_pa"] > 0
     wanted = {"ucs_pa": 30e6, "tensile_strength_pa": 3e6, "young_modulus_pa": 10e9}
     for ucs, strength_moves in ((20e6, False), (45e6, True)):  # the bound below the target, then above it
         factors = {"stiffness": 1.0, "strength": 1.0, "tension": 1.0}
-        got = {"ucs_pa": ucs, "tensile_strength_pa": 1e6, "young_modulus_pa": 10e9, "lower_bounds": ["ucs_pa"]}
+        got = {"ucs_pa": ucs, "tensile_strength_pa": 1e6, "young_modulus_pa": 10e9, "bounded": ["ucs_pa"]}
         cal._step(factors, [{**factors, **got}], wanted)
         assert factors["tension"] == 1.0, "T/UCS is not known with the UCS bounded"
         assert (factors["strength"] == pytest.approx((30 / 45) ** cal.DAMPING)) if strength_moves else (factors["strength"] == 1.0)
+    # Nor does a bounded trial measure the tension lever's response.
+    whole = {"tension": 1.0, "ucs_pa": 30e6, "tensile_strength_pa": 3e6}
+    assert cal.tension_response([whole, {**whole, "tension": 0.5, "tensile_strength_pa": 1e6, "bounded": ["ucs_pa"]}]) is None
+    assert cal.tension_response([{**whole, "bounded": ["tensile_strength_pa"]}, {**whole, "tension": 0.5}]) is None
 
-    # Every value on its target, the first trial's UCS only bounded: the search goes on (the levers
-    # held, the same rock again), and ranks the trial measured whole first.
-    calls = []
-
+    # A rock too soft to fail within the tests' strain: its UCS only bounded until the stiffness
+    # lever brings E up, the bounded trials never taken as met, though their UCS is the target's.
     def measure(rock, specimens, disks, platen_speed, confining, executor, status=None):
-        calls.append(rock)
-        return {"young_modulus_pa": 10e9, "ucs_pa": 30e6, "tensile_strength_pa": 3e6,
-                "lower_bounds": ["ucs_pa"] if len(calls) == 1 else []}
+        young = 5e9 * rock.contact.modulus / sd.BLACK.contact.modulus
+        return {"young_modulus_pa": young, "ucs_pa": 30e6 * rock.bond.cohesion / sd.BLACK.bond.cohesion,
+                "tensile_strength_pa": 3e6 * rock.bond.tensile_strength / sd.BLACK.bond.tensile_strength,
+                "bounded": ["ucs_pa"] if young < 8e9 else []}
 
     monkeypatch.setattr(cal, "_measure", measure)
     monkeypatch.setattr(cal, "Specimen", mock.Mock())
     targets = cal.Targets(ucs_pa=30e6, tensile_strength_pa=3e6, young_modulus_pa=10e9)
-    result = cal.calibrate(sd.BLACK, targets, trials=3, progress=False)
-    assert len(result.trials) == 2 and result.best_trial == 1 and result.message == "all targets met"
-    assert calls[0] == calls[1], "nothing to move"
-    calls.clear()
+    result = cal.calibrate(sd.BLACK, targets, trials=8, progress=False)
+    assert result.trials[0]["bounded"] == ["ucs_pa"] and result.trials[1]["strength"] == 1.0, "held"
+    assert result.message == "all targets met" and not result.achieved["bounded"] and result.best_trial > 0
     first = cal.calibrate(sd.BLACK, targets, trials=1, progress=False)
-    assert first.message.startswith("targets not known to be met; trial 0's ucs_pa is a lower bound: some of its tests")
+    assert first.message.startswith("missed young_modulus_pa by -50.0 %; trial 0's ucs_pa is only bounded: some of its")
+
+    # Every lever held (E on its target, the UCS bounded below its own): the next trial would repeat
+    # this one, and the search says so rather than spend its trials.
+    monkeypatch.setattr(cal, "_measure", lambda rock, *a, **kw: {"young_modulus_pa": 10e9, "ucs_pa": 20e6,
+                                                                 "tensile_strength_pa": 2e6, "bounded": ["ucs_pa"]})
+    stuck = cal.calibrate(sd.BLACK, targets, trials=5, progress=False)
+    assert len(stuck.trials) == 1 and "; the search stopped at trial 0: every lever was held" in stuck.message
+    assert "no trial improved" not in stuck.message
 
 
 def test_lab_values_are_set_beside_a_rock_s_own_lab_data_as_relative_errors():

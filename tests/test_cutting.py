@@ -88,8 +88,11 @@ def test_snapshots_follow_the_cut(cut):
     near = r.snapshots[k].distance + 0.2 * (r.snapshots[k + 1].distance - r.snapshots[k].distance)
     assert r.snapshot_index(distance=near) == k == r.snapshot_index(time=r.snapshots[k].time)
     assert r.snapshot_index(distance=1.0) == len(r.snapshots) - 1 and r.snapshot_index(time=0.0) == 0
-    with pytest.raises(ValueError, match=r"^snapshot_index: give distance \(m\) or time \(s\)$"):
-        r.snapshot_index()
+    for both in ({}, {"distance": 0.001, "time": 0.001}):
+        with pytest.raises(ValueError, match=r"^snapshot_index: give distance \(m\) or time \(s\)$"):
+            r.snapshot_index(**both)
+    with pytest.raises(ValueError, match=r"^distance: "):
+        r.snapshot_index(distance=float("nan"))
 
 
 def test_a_cut_ending_a_step_after_a_scheduled_snapshot_ends_with_one_frame_not_two(block):

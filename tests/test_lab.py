@@ -359,7 +359,7 @@ def test_a_test_stopped_at_its_max_strain_before_the_specimen_failed_says_its_st
     with pytest.warns(RuntimeWarning, match=r"^the specimen at 2 MPa confinement had not failed .*: its peak_stress_pa is "
                                             r"the largest stress it held \(and the envelope fitted through it\), a lower"):
         b = lab.biaxial(sd.BLACK, (2e6,), width=0.0125, height=0.025, seed=1, max_strain=1e-3)
-    assert b.lower_bounds == [2e6] and b.summary()["failed"] == [False] and b.summary()["warnings"] == b.warnings()
+    assert b.lower_bound_confining_pa == [2e6] and b.summary()["failed"] == [False] and b.summary()["warnings"] == b.warnings()
     assert b.curves[0].axial_stress[-1] == b.peak_stress_pa[0], "still rising when it stopped"
     sound = lab.brazilian(sd.BLACK, diameter=0.0125, seed=1)
     assert sound.summary()["warnings"] == [] and sound.summary()["failed"] and not sound.strength_is_lower_bound

@@ -10,6 +10,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -240,11 +241,11 @@ def test_a_case_s_own_damping_reaches_the_engine_its_summary_and_its_checkpoint(
     assert undamped.case["damping"] == 0.0 and undamped.summary()["tool_work_shares"]["damping"] == 0.0
     assert sd.Simulation.load_checkpoint(tmp_path / "run" / "checkpoint.npz")._case.description["damping"] == 0.0
     assert sd.Case.from_folder(tmp_path / "run") == case
-    # A checkpoint saved before its meta kept the damping has it from the engine's state, not the default.
+    # From the engine's state, whatever the meta says (older ones: nothing, or null).
     with np.load(tmp_path / "run" / "checkpoint.npz") as z:
         arrays = dict(z)
     meta = json.loads(str(arrays["meta"]))
-    del meta["case"]["damping"]
+    meta["case"]["damping"] = None
     np.savez(tmp_path / "old.npz", **{**arrays, "meta": np.array(json.dumps(meta))})
     old = sd.Simulation.load_checkpoint(tmp_path / "old.npz")
     assert old._case.description["damping"] == 0.0 == old.damping
@@ -271,6 +272,7 @@ def test_a_sigterm_to_a_sweep_stops_its_running_cases_which_save_and_resume(tmp_
     assert not any(json.loads((f / "summary.json").read_text())["interrupted"] for f in cases)
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="Linux's parent-death signal")
 def test_a_sweep_killed_outright_stops_its_running_cases_which_save(tmp_path):
     spec = tmp_path / "cases.toml"
     spec.write_text('[base]\nscale = 0.2\ndistance = "20mm"\nbackend = "cpu"\n[product]\npressure = ["0MPa", "10MPa"]\n')
@@ -297,9 +299,13 @@ def test_a_sweep_killed_outright_stops_its_running_cases_which_save(tmp_path):
 
 
 def _any_left(group: int) -> bool:
-    """Whether any process of the process group `group` is still running."""
-    try:
-        os.killpg(group, 0)
-    except ProcessLookupError:
-        return False
-    return True
+    """Whether any process of the process group `group` is still running (a zombie, ended but not
+    yet reaped by whatever adopted it, is not)."""
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()  # after the command, which may hold spaces
+        except (OSError, IndexError):
+            continue  # ended meanwhile
+        if int(fields[2]) == group and fields[0] != "Z":
+            return True
+    return False

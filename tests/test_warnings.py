@@ -105,3 +105,4 @@ def test_a_finished_cut_too_short_to_engage_says_where_it_would():
     r.case["depth_m"], r.distance[-1] = 0.0015, 0.006
     assert r.warnings() == ["the cutting depth of 1.5 mm is less than the rock's mean grain (2 mm across): the tool "
                             "scrapes single grains, and the forces are not those of a cut of the rock"]
+

@@ -23,12 +23,13 @@ def engaged(distance: np.ndarray, engage_distance: float) -> np.ndarray:
     return np.asarray(distance) >= engage_distance
 
 
-def engagement_warning(cut: float, engage: float, depth: float, engaged: bool) -> str | None:
+def engagement_warning(cut: float, engage: float, depth: float, reached: bool) -> str | None:
     """What to know of a cut of `cut` m that engages at `engage` m of advance, `depth` m deep:
-    `engaged` False, it has no forces to average; engaged over less than its depth, its means are
-    of a moment of one chip's cycle (a chip forms over about a cutting depth of advance); else None.
-    Said before a cut (of the distance planned) and after it (in its result's warnings), alike."""
-    if not engaged:
+    not `reached` (no record of the engaged cut), it has no forces to average; engaged over less
+    than its depth, its means are of a moment of one chip's cycle (a chip forms over about a
+    cutting depth of advance); else None. Said before a cut (of the distance planned) and after it
+    (in its result's warnings), alike."""
+    if not reached:
         return (f"no forces to average: the cut engages (the tool in the rock to its full depth) at {engage * 1e3:.2f} "
                 f"mm of advance and this run cuts {cut * 1e3:.2f} mm; cut further")
     if cut - engage < depth:

@@ -187,29 +187,32 @@ class Calibration:
         })
 
 
-# Each test gives its values and, under "lower_bounds", the names of those that are only lower
-# bounds of the rock's: the test stopped at its max_strain still at its peak.
+# Each test gives its values and, under "bounded", the names of those it only bounds: it stopped at
+# its max_strain still at its peak (a UCS or tensile strength is then a lower bound of the rock's;
+# an envelope through such a peak is off in a direction unknown).
 def _compression(rock: Rock, specimen: Specimen, platen_speed: float | None) -> dict:
     u = uniaxial_compression(rock, specimen=dataclasses.replace(specimen, rock=rock), **platen_keyword(platen_speed),
                              warn=False)
     return {"ucs_pa": u.ucs_pa, "young_modulus_pa": u.young_modulus_pa,
-            "lower_bounds": ["ucs_pa"] if u.strength_is_lower_bound else []}
+            "bounded": ["ucs_pa"] if u.strength_is_lower_bound else []}
 
 
 def _splitting(rock: Rock, disk: Specimen, platen_speed: float | None) -> dict:
     t = brazilian(rock, specimen=dataclasses.replace(disk, rock=rock), **platen_keyword(platen_speed), warn=False)
     return {"tensile_strength_pa": t.tensile_strength_pa,
-            "lower_bounds": ["tensile_strength_pa"] if t.strength_is_lower_bound else []}
+            "bounded": ["tensile_strength_pa"] if t.strength_is_lower_bound else []}
 
 
 def _peaks(rock: Rock, specimen: Specimen, platen_speed: float | None, confining=()) -> dict:
     b = biaxial(rock, confining, specimen=dataclasses.replace(specimen, rock=rock), **platen_keyword(platen_speed),
                 warn=False)
-    return {"peak_stress_pa": b.peak_stress_pa, "lower_bounds": ["friction_angle_deg"] if b.lower_bounds else []}
+    return {"peak_stress_pa": b.peak_stress_pa, "bounded": ["friction_angle_deg"] if b.lower_bound_confining_pa else []}
 
 
 #: The values of each lab test that a trial averages over its specimens.
 _AVERAGED = ("ucs_pa", "young_modulus_pa", "tensile_strength_pa")
+#: The values a trial's tests may only bound (_measure's bounded), in the order it names them.
+_BOUNDED = ("ucs_pa", "tensile_strength_pa", "friction_angle_deg", "cohesion_pa", "envelope_cohesion_pa")
 #: What a calibrated rock keeps of its trial's values as its Rock.macro.
 MACRO = (*_AVERAGED, "friction_angle_deg", "cohesion_pa", "envelope_cohesion_pa")
 
@@ -220,9 +223,10 @@ def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining
     threads here, one a core. The UCS, E and tensile strength are the means over the specimens, as
     a lab's are; the envelope is one Mohr-Coulomb fit through every specimen's peaks (the slope and
     intercept of the mean peaks), NaN when none fits. A `status` (progress.StatusLine) counts the
-    tests as they end, in order. lower_bounds names the values of those that are lower bounds
-    (a test of the mean stopped at its max_strain still at its peak; friction_angle_deg: a biaxial
-    peak), in the order of _AVERAGED."""
+    tests as they end, in order. bounded names the values its tests only bound, in the order of
+    _BOUNDED: a test of the mean stopped at its max_strain still at its peak (ucs_pa and
+    tensile_strength_pa are then lower bounds), and the envelope's values through such a peak or
+    UCS, off in a direction unknown."""
     jobs = [(_compression, s) for s in specimens] + [(_splitting, d) for d in disks]
     # One job a biaxial test, the longest of a trial's, so that side by side they share out evenly;
     # in the order (specimen, stress) the envelope's fit reads their peaks in.
@@ -260,8 +264,12 @@ def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining
             got["friction_angle_deg"] = got["envelope_cohesion_pa"] = math.nan
         # Table 2's cohesion: the line of slope phi through the uniaxial strength.
         got["cohesion_pa"] = mohr_coulomb_cohesion(got["ucs_pa"], got["friction_angle_deg"])
-    bounded = {key for part in parts for key in part.get("lower_bounds", ())}
-    got["lower_bounds"] = [key for key in (*_AVERAGED, "friction_angle_deg") if key in bounded]
+    bounded = {key for part in parts for key in part.get("bounded", ())}
+    if confining and bounded & {"ucs_pa", "friction_angle_deg"}:
+        bounded.add("cohesion_pa")  # Table 2's, through the UCS with the envelope's slope
+    if "friction_angle_deg" in bounded:
+        bounded.add("envelope_cohesion_pa")
+    got["bounded"] = [key for key in _BOUNDED if key in bounded]
     return got
 
 
@@ -290,9 +298,10 @@ def lab_values(rock: Rock | str, *, seeds=(0, 1, 2), disk_seeds=None, width: flo
     return _measure(rock, specimens, disks, platen_speed, tuple(confining), executor, StatusLine() if progress else None)
 
 
-def _relative_error(got: float, wanted: float) -> float:
-    """got / wanted - 1, infinite for a value that could not be measured (NaN)."""
-    return math.inf if math.isnan(got) else got / wanted - 1.0
+def _relative_error(got: float | None, wanted: float) -> float:
+    """got / wanted - 1, infinite for a value that could not be measured (NaN; None, as a trial's
+    JSON line holds it)."""
+    return math.inf if got is None or math.isnan(got) else got / wanted - 1.0
 
 
 def _describe(k: int, got: dict) -> str:
@@ -300,14 +309,14 @@ def _describe(k: int, got: dict) -> str:
             f"E {got['young_modulus_pa'] / 1e9:6.2f} GPa")
     if "friction_angle_deg" in got:
         line += f", c {got['cohesion_pa'] / 1e6:6.2f} MPa, phi {got['friction_angle_deg']:5.1f} deg"
-    if got.get("lower_bounds"):
-        line += f" (lower bounds: {', '.join(got['lower_bounds'])})"
+    if _bounded(got):
+        line += f" (only bounded: {', '.join(_bounded(got))})"
     return line
 
 
-def _lower_bounds(got: dict) -> list[str]:
-    """The values of a trial that are lower bounds (_measure's lower_bounds; none from a stand-in)."""
-    return got.get("lower_bounds", [])
+def _bounded(got: dict) -> list[str]:
+    """The values of a trial its tests only bound (_measure's bounded; none from a stand-in)."""
+    return got.get("bounded", [])
 
 
 def calibrate(
@@ -370,7 +379,7 @@ def calibrate(
              "diameter_m": diameter, "seeds": [seed + k for k in range(specimens)],
              "disk_seeds": [seed + k for k in range(len(disks))], "confining_pa": confining if envelope else [],
              "platen_speed_m_per_s": platen_speed}
-    history, best = [], None
+    history, best, stalled = [], None, False
     if record:
         Path(record).parent.mkdir(parents=True, exist_ok=True)  # only now: refused input leaves no folder
     log = open(record, "a") if record else None
@@ -389,31 +398,38 @@ def calibrate(
             if progress:
                 print(f"{_describe(k, got)}, worst error {100 * worst:5.1f} %", flush=True)
             # A trial with a value only bounded is neither met nor better than one measured whole.
-            bounded = bool(_lower_bounds(got))
-            if best is None or (bounded, worst) < (bool(_lower_bounds(best[2])), best[0]):
+            rank = (bool(_bounded(got)), worst)
+            if best is None or rank < (bool(_bounded(best[2])), best[0]):
                 best = (worst, rock, got, errors, k)
-            if worst <= tolerance and not bounded:
+            if worst <= tolerance and not _bounded(got):
                 break
+            before = dict(factors)
             _step(factors, history, wanted)
+            if factors == before:  # every lever held: the next trial would be this one again
+                stalled = True
+                break
     finally:
         if log:
             log.close()
     worst, rock, got, errors, best_trial = best
     missed = [f"{key} by {100 * e:+.1f} %" for key, e in errors.items() if abs(e) > tolerance]
     message = "all targets met" if not missed else "missed " + ", ".join(missed)
-    if _lower_bounds(got):
-        bounds = _lower_bounds(got)
+    if _bounded(got):
+        bounds = _bounded(got)
         message = ("targets not known to be met" if not missed else message) + (
-            f"; trial {best_trial}'s {', '.join(bounds)} {'is a lower bound' if len(bounds) == 1 else 'are lower bounds'}"
-            f": some of its tests stopped at "
-            f"their max_strain still at their peak, so the rock holds more than they say (its failure strain is "
-            f"beyond the tests' max_strain: a stiffer rock, higher contact and bond moduli, fails within it)")
+            f"; trial {best_trial}'s {', '.join(bounds)} {'is' if len(bounds) == 1 else 'are'} only bounded: some of its "
+            f"tests stopped at their max_strain still at their peak (a UCS or tensile strength is then a lower bound, "
+            f"an envelope through such a peak off in a direction unknown): the rock's failure strain lies beyond the "
+            f"tests', as where its moduli are far below the target's")
+    if stalled:
+        message += (f"; the search stopped at trial {len(history) - 1}: every lever was held (a value only bounded "
+                    f"says nothing of which way to move it), and the next trial would have repeated it")
     response = tension_response(history)
     if missed and response is not None and response < TENSION_RESPONSE_MIN:
         message += (f"; the tension factor was held at {factors['tension']:.3g}: T/UCS responds to it by only {response:.2f} "
                     f"(d ln(T/UCS) / d ln(bond tensile strength)), so the bond tensile strength does not set T/UCS here; "
                     f"the packing's structure does: the bond gap (Rock.bond_gap, m; a wider one raises UCS/T)")
-    if missed and best_trial == 0 and len(history) > 1:
+    if missed and best_trial == 0 and len(history) > 1 and not stalled:
         worsts = ", ".join(f"{100 * t['worst_relative_error']:.0f}" for t in history)
         message += (f"; no trial improved on the start (worst errors {worsts} %), which is returned: the lab values "
                     f"did not follow the levers, as where one packing's scatter (specimens, disks) outweighs their "
@@ -432,9 +448,15 @@ def tension_response(history: list[dict]) -> float | None:
     """d ln(T/UCS) / d ln(tension factor) between the last trial of `history` and the latest one
     before it whose tension factor differs by at least TENSION_MOVE_MIN in its logarithm and whose
     bond friction angle (when searched) by at most TENSION_PHI_B_STEADY; None before there are two
-    such trials."""
+    such trials. A trial whose T or UCS is only bounded (_measure's bounded) measures no response."""
+
+    def measured(trial: dict) -> bool:
+        return not {"ucs_pa", "tensile_strength_pa"} & set(_bounded(trial))
+
     last = history[-1]
-    for earlier in reversed(history[:-1]):
+    if not measured(last):
+        return None
+    for earlier in filter(measured, reversed(history[:-1])):
         moved = math.log(last["tension"] / earlier["tension"])
         steady = abs(last.get("bond_friction_angle", 0.0) - earlier.get("bond_friction_angle", 0.0)) <= TENSION_PHI_B_STEADY
         if abs(moved) >= TENSION_MOVE_MIN and steady:
@@ -446,12 +468,12 @@ def _step(factors: dict, history: list[dict], wanted: dict) -> None:
     """Move each lever of `factors` part of the way to its fixed point from the last trial of
     `history`, in place: E and the UCS are taken to scale in proportion with their factors, T/UCS
     with the tension factor to the power of its measured response (1 until measured; the lever
-    held below TENSION_RESPONSE_MIN), and phi to follow phi_b one to one. Where a value is only a
-    lower bound (_measure's lower_bounds), the value itself may lie on either side of the target:
-    the strength lever is held where the UCS's bound lies below it, the tension lever where T or
-    the UCS is bounded, phi_b where a biaxial peak is."""
+    held below TENSION_RESPONSE_MIN), and phi to follow phi_b one to one. Where a value is only
+    bounded (_measure's bounded), it may lie on either side of the target: the strength lever is
+    held where the UCS's lower bound lies below it, the tension lever where T or the UCS is
+    bounded, phi_b where the friction angle is."""
     got = history[-1]
-    bounded = _lower_bounds(got)
+    bounded = _bounded(got)
     factors["stiffness"] *= (wanted["young_modulus_pa"] / got["young_modulus_pa"]) ** DAMPING
     if "ucs_pa" not in bounded or got["ucs_pa"] > wanted["ucs_pa"]:
         factors["strength"] *= (wanted["ucs_pa"] / got["ucs_pa"]) ** DAMPING

@@ -43,7 +43,6 @@ def save(sim, path) -> Path:
             "seed": specimen.seed,
             "cutter": asdict(case.cutter), "settle": case.settle, "record_spacing": case.record_spacing,
             "snapshot_interval": case.snapshot_interval, "ambient_pressure": case.description["ambient_pressure_pa"],
-            "damping": case.description["damping"],
             "snapshots": len(case.snapshots), "wall_time": case.elapsed(),
             "settled_at": case.settled_at, "goal": case.goal,
         }
@@ -93,8 +92,7 @@ def _cutting_case(meta: dict, z, sim):
                         **{name: z[f"specimen_{name}"] for name in _SPECIMEN_ARRAYS})
     case = CuttingCase(specimen, Cutter(**meta["cutter"]), settle=meta["settle"], record_spacing=meta["record_spacing"],
                        snapshot_interval=meta["snapshot_interval"], ambient_pressure=meta["ambient_pressure"],
-                       # A checkpoint saved before its meta held the damping has it in the engine's state.
-                       fluid=sim.fluid, damping=meta.get("damping", sim.damping))
+                       fluid=sim.fluid, damping=sim.damping)  # the engine's own, in its state
     case.tool = sim.walls[0]
     case.snapshots = read_snapshots(z, meta["snapshots"])
     case.wall_time, case.settled_at, case.goal = meta["wall_time"], meta["settled_at"], meta["goal"]

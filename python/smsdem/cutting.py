@@ -141,8 +141,8 @@ class CuttingCase:
         # checkpoint and the records so far, for a case run into a folder).
         self.flush = None
         self.flush_every = 600.0
-        # What the cut in progress said as it started, which its end does not say again.
-        self.said: set[str] = set()
+        # Whether the cut in progress said as it started that it is too short (its end does not again).
+        self.foretold_short = False
 
     def start(self, sim) -> None:
         """Place the cutter (at rest) and set the record interval for `sim`'s time step."""
@@ -200,13 +200,7 @@ class CuttingCase:
             duration = d / self.cutter.speed
         duration = check.non_negative("duration", duration, "s")
         steps = math.ceil(duration / sim.dt - 1e-9)
-        # Said now, not only at the end of the minutes or hours it takes (and not again there).
-        planned = self.distance() + steps * sim.dt * self.cutter.speed
-        short = analysis.engagement_warning(planned, self.engage_distance, self.cutter.depth,
-                                            planned >= self.engage_distance)
-        self.said = set() if short is None else {short}
-        if short is not None:
-            warnings.warn(short, RuntimeWarning, stacklevel=callers_level())
+        self.foretell(sim, steps)
         settling = self.settle_steps(sim) if self.settled_at is None else 0
         if steps + settling > LONG_CUT_STEPS:
             settle = f", after {settling:.3g} steps of settling" if settling else ""
@@ -215,6 +209,18 @@ class CuttingCase:
                           f"on two cores); the paper cuts at high speed, and smsdem's default is 1 m/s", RuntimeWarning,
                           stacklevel=callers_level())
         return steps
+
+    def foretell(self, sim, steps: int) -> None:
+        """Say now whether a cut of `steps` more steps is too short to engage, or engaged over less
+        than its depth (analysis.engagement_warning), not only at the end of the minutes or hours
+        it takes; its end then says neither again (the two judge it alike but for the record
+        spacing, which can put the last record just short of the engagement)."""
+        planned = self.distance() + steps * sim.dt * self.cutter.speed
+        short = analysis.engagement_warning(planned, self.engage_distance, self.cutter.depth,
+                                            planned >= self.engage_distance)
+        self.foretold_short = short is not None
+        if short is not None:
+            warnings.warn(short, RuntimeWarning, stacklevel=callers_level())
 
     def settle_steps(self, sim) -> int:
         return math.ceil(self.settle / sim.dt - 1e-9)
@@ -237,6 +243,7 @@ class CuttingCase:
         """Go on with the cut a checkpoint was taken in, to the step it was aiming at."""
         if self.goal is None:
             raise ValueError("resume: this simulation has no cut in progress to resume; use run(distance=...)")
+        self.foretell(sim, self.goal - sim.steps)
         return self._drive(sim, lambda: None, progress)
 
     def _drive(self, sim, plan, progress):
@@ -263,7 +270,8 @@ class CuttingCase:
         self.snapshot(sim, end=not interrupted and error is None)
         result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
         for told in result.warnings():
-            if told not in self.said:  # (Python's once per place forgets, as soon as a module sets a filter)
+            # (Python's own once per place forgets as soon as any module sets a warnings filter.)
+            if not (self.foretold_short and told == result.engagement_warning()):
                 warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
         if error is not None:
             error.result = result

@@ -9,19 +9,18 @@ strength).
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import _validate as check
 from . import gauges
-from .backend import callers_level
 from .jaws import add_jaws, box_centre
 from .io import json_ready
+from .lab_biaxial import BiaxialCurve, BiaxialResult, biaxial  # noqa: F401 (smsdem.lab holds all three tests)
 from .lab_files import SavedToFolder
 from .lab_loading import (UNFAILED, what_ran, check_loading, load_to_failure, packing_extent, platens,
-                          rectangle_packer, size_warning, specimen_for, specimen_size, still_at_peak)
+                          rectangle_packer, say, size_warning, specimen_for, specimen_size, still_at_peak)
 from .materials import Rock
 from .specimen import LAB_DAMPING, Specimen
 from .strength import brazilian_tensile_strength
@@ -184,8 +183,7 @@ def uniaxial_compression(
         positions_at_end=sim.positions,
         failed=failed,
     )
-    for told in result.warnings() if warn else ():
-        warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
+    say(result, warn)
     return result
 
 
@@ -214,7 +212,9 @@ class BrazilianResult(SavedToFolder):
 
     @property
     def strength_is_lower_bound(self) -> bool:
-        """Whether tensile_strength_pa is a lower bound: the disk had not split when the test stopped."""
+        """Whether tensile_strength_pa is a lower bound: the disk had not split when the test stopped,
+        whatever its load did (a drop before the split is the disk seating under the jaws, which
+        the loading goes on past; lab_loading.load_to_failure)."""
         return not self.failed
 
     def warnings(self) -> list[str]:
@@ -312,10 +312,5 @@ def brazilian(
         positions_at_end=sim.positions,
         failed=failed,
     )
-    for told in result.warnings() if warn else ():
-        warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
+    say(result, warn)
     return result
-
-
-# The biaxial test is lab_biaxial's; smsdem.lab is where a user finds all three.
-from .lab_biaxial import BiaxialCurve, BiaxialResult, biaxial  # noqa: E402, F401

@@ -6,18 +6,16 @@ servo) while the platens close, the peaks of several confinements giving the Moh
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
 from . import _validate as check
-from .backend import callers_level
 from .io import json_ready
 from .lab_files import SavedToFolder
 from .lab_loading import (UNFAILED, what_ran, check_loading, load_to_failure, packing_extent, rectangle_packer,
-                          size_warning, specimen_for, still_at_peak)
+                          say, size_warning, specimen_for, still_at_peak)
 from .materials import Rock
 from .specimen import LAB_DAMPING, Specimen
 from .strength import MohrCoulomb, mohr_coulomb_fit
@@ -61,7 +59,7 @@ class BiaxialResult(SavedToFolder):
         return self.curves[k].axial_strain - self.curves[k].lateral_strain
 
     @property
-    def lower_bounds(self) -> list[float]:
+    def lower_bound_confining_pa(self) -> list[float]:
         """The confining stresses (Pa) whose peak is a lower bound of the strength there: the test
         stopped at its max_strain still at its peak stress (lab_loading.still_at_peak)."""
         return [s3 for s3, c in zip(self.confining_pa, self.curves) if still_at_peak(c.failed, c.axial_stress)]
@@ -71,9 +69,9 @@ class BiaxialResult(SavedToFolder):
         peak stress, which then bounds the envelope through it too; a specimen few grains across
         (lab_loading.size_warning)."""
         told = [] if (small := size_warning(self.specimen)) is None else [small]
-        if not self.lower_bounds:
+        if not self.lower_bound_confining_pa:
             return told
-        at = ", ".join(f"{s3 / 1e6:g}" for s3 in self.lower_bounds)
+        at = ", ".join(f"{s3 / 1e6:g}" for s3 in self.lower_bound_confining_pa)
         return [UNFAILED.format(what=f"the specimen at {at} MPa confinement",
                                 strength="its peak_stress_pa is the largest stress it held (and the envelope "
                                          "fitted through it)"), *told]
@@ -210,6 +208,5 @@ def biaxial(
         fit = None
     result = BiaxialResult(confining_pa=confining, peak_stress_pa=peaks, curves=curves, fit=fit, platen_speed=speed,
                            specimen=spec)
-    for told in result.warnings() if warn else ():
-        warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
+    say(result, warn)
     return result

@@ -4,9 +4,12 @@ loading inputs, in SI units."""
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from . import _validate as check
+from .backend import callers_level
 from .materials import Rock, rock_named
 from .progress import StatusLine
 from .specimen import LAB_DAMPING, Specimen
@@ -34,7 +37,8 @@ def packing_extent(specimen: Specimen) -> dict:
 #: A compression specimen fewer mean grain diameters across than this is weaker and softer in
 #: this model than the paper's 25 mm one (about twenty across), on which the presets are
 #: calibrated: BLACK at 12.5 x 25 mm, ten across, has its UCS and platens' E about 30 % under
-#: (benchmarks/RESULTS.md, "Young's modulus between the platens and inside the specimen").
+#: (benchmarks/RESULTS.md, "Young's modulus between the platens and inside the specimen"); its
+#: biaxial peaks are read on the same specimens.
 FEW_GRAINS_ACROSS = 15
 
 
@@ -47,8 +51,8 @@ def size_warning(specimen: Specimen) -> str | None:
         return None
     return (f"the specimen is {width / grain:.0f} grains across ({width * 1e3:.3g} mm of {grain * 1e3:.2f} mm grains): "
             f"one under {FEW_GRAINS_ACROSS} across is weaker and softer in this model than the paper's 25 mm one, on "
-            f"which the presets are calibrated (BLACK at 12.5 mm: UCS and E about 30 % under); compare it with lab values "
-            f"of the paper's size, or test the paper's")
+            f"which the presets are calibrated (BLACK at 12.5 mm: its UCS and E about 30 % under); compare its strength "
+            f"and stiffness with lab values of the paper's size, or test the paper's")
 
 
 def platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
@@ -106,8 +110,15 @@ STILL_AT_PEAK = 0.99
 def still_at_peak(failed: bool, load: np.ndarray) -> bool:
     """Whether a compression test's peak is a lower bound of the strength: it stopped at its
     max_strain, not failed, with the last of its `load` records within STILL_AT_PEAK of the peak
-    (one stopped while softening past its peak has its strength, failed or not)."""
-    return not failed and bool(load[-1] >= STILL_AT_PEAK * load.max())
+    (one stopped while softening past its peak has its strength, failed or not); no records, no
+    peak to bound."""
+    return not failed and len(load) > 0 and bool(load[-1] >= STILL_AT_PEAK * load.max())
+
+
+def say(result, warn: bool) -> None:
+    """A lab test's `result.warnings()` as RuntimeWarnings at the caller's line, where `warn`."""
+    for told in result.warnings() if warn else ():
+        warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
 
 
 def platen_keyword(platen_speed: float | None) -> dict:

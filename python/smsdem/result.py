@@ -222,6 +222,14 @@ class Result:
                 f"({grain * 1e3:.2f} mm): most are grains' ripples, not chips breaking off, and the mean peak force "
                 f"counts them ({analysis.PEAK_METHOD}, {self.mean_force / 1e3:.3g} kN/m)")
 
+    def engagement_warning(self) -> str | None:
+        """A finished cut too short to engage, or engaged over less than its depth, says so
+        (analysis.engagement_warning); None otherwise, and for an interrupted one, which may yet go on."""
+        if self.run.get("interrupted"):
+            return None
+        return analysis.engagement_warning(self.cut_distance, self.case["engage_distance_m"],
+                                           self.case.get("depth_m", 0.0), bool(self.engaged.any()))
+
     def warnings(self) -> list[str]:
         """What to know before quoting this run's numbers, one sentence each (empty when nothing):
         a finished cut too short to engage, which has no forces to average, or engaged over less
@@ -229,11 +237,8 @@ class Result:
         peaks closer than a grain apart (peaks_warning); a cut shallower than the rock's mean grain,
         whose forces are those of single grains scraped off."""
         told = []
-        engage, depth = self.case["engage_distance_m"], self.case.get("depth_m", 0.0)
-        short = analysis.engagement_warning(self.cut_distance, engage, depth, bool(self.engaged.any()))
-        if short is not None and not self.run.get("interrupted"):  # (stopped early, it may yet go on)
-            told.append(short)
-        for warning in (self.reach_warning(), self.peaks_warning()):
+        depth = self.case.get("depth_m", 0.0)
+        for warning in (self.engagement_warning(), self.reach_warning(), self.peaks_warning()):
             if warning is not None:
                 told.append(warning)
         grain = self._mean_grain
@@ -262,8 +267,6 @@ class Result:
         ``plot.pore_pressure(r, snapshot=r.snapshot_index(distance=0.01))``."""
         if (distance is None) == (time is None):
             raise ValueError("snapshot_index: give distance (m) or time (s)")
-        if not self.snapshots:
-            raise ValueError("snapshot_index: this result has no snapshots")
         if distance is not None:
             at, want = [s.distance for s in self.snapshots], check.number("distance", distance, "m")
         else:

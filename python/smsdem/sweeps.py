@@ -286,12 +286,23 @@ _PR_SET_PDEATHSIG = 1
 def _end_with(sweep: int) -> None:
     """On Linux, a SIGTERM to this worker when the `sweep` that spawned it dies (a SIGKILL, the
     out-of-memory killer): its case saves and stops as at a SIGTERM to the sweep, where it would
-    otherwise cut on for hours into a folder nothing watches. (Elsewhere, it runs its case out.)"""
+    otherwise cut on for hours into a folder nothing watches. (Elsewhere, or where prctl is not to
+    be had, it runs its case out.)
+
+    The signal comes when the thread that spawned the worker ends, not only the process: the
+    pool's first workers are spawned by the thread that submits, the replacements (a fresh worker
+    a case) by the pool's manager thread, and CPython's manager thread ends only once it has joined
+    every worker (at shutdown, or after killing them in a broken pool)."""
     if not sys.platform.startswith("linux"):
         return
     import ctypes
 
-    ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM) != 0:
+            return
+    except (OSError, AttributeError):
+        return
     if os.getppid() != sweep:  # died before the line above: no signal comes now
         os.kill(os.getpid(), signal.SIGTERM)
 

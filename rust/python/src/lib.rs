@@ -430,7 +430,7 @@ fn locked_in_stress(
     area: f64,
 ) -> PyResult<f64> {
     let (x, r) = disks(&positions, &radii)?;
-    Ok(py.detach(|| core::contact::linear::locked_in_stress(modulus, &x, &r, area)))
+    Ok(py.detach(|| core::contact::linear::locked_in_stress(&x, &r, modulus, area)))
 }
 
 /// Connected components of `n` particles joined by the `pairs` ((m, 2) indices) whose `intact`

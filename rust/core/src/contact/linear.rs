@@ -34,7 +34,7 @@ pub fn normal_stiffness(modulus: f64, ri: f64, rj: f64) -> f64 {
 /// over its `area` (m^2): (1/2A) sum Fn d over the overlapping pairs, Fn = kn overlap the linear
 /// law's force at the distance d between their centres (the contact forces' virial, per unit
 /// thickness). What a specimen starts its test from.
-pub fn locked_in_stress(modulus: f64, positions: &[[f64; 2]], radii: &[f64], area: f64) -> f64 {
+pub fn locked_in_stress(positions: &[[f64; 2]], radii: &[f64], modulus: f64, area: f64) -> f64 {
     let virial: f64 = pairs_within(positions, radii, 0.0)
         .iter()
         .map(|&[i, j]| {
@@ -120,8 +120,8 @@ mod tests {
         let x = [[0.0, 0.0], [3.999e-3, 0.0], [0.0, 1e-2]];
         let r = [1e-3, 3e-3, 1e-3];
         let want = 5e8 * 1e-6 * 3.999e-3 / (2.0 * 1e-4);
-        assert!((locked_in_stress(1e9, &x, &r, 1e-4) - want).abs() < 1e-12 * want);
-        assert_eq!(locked_in_stress(1e9, &x[..1], &r[..1], 1e-4), 0.0, "no pair, no stress");
+        assert!((locked_in_stress(&x, &r, 1e9, 1e-4) - want).abs() < 1e-12 * want);
+        assert_eq!(locked_in_stress(&x[..1], &r[..1], 1e9, 1e-4), 0.0, "no pair, no stress");
     }
 
     #[test]
