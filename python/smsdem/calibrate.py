@@ -444,19 +444,20 @@ def _t_over_ucs(values: dict) -> float:
     return values["tensile_strength_pa"] / values["ucs_pa"]
 
 
+def _ratio_measured(trial: dict) -> bool:
+    """Whether a trial measured T/UCS: neither is only bounded (a bound of either leaves it unknown)."""
+    return not {"ucs_pa", "tensile_strength_pa"} & set(_bounded(trial))
+
+
 def tension_response(history: list[dict]) -> float | None:
     """d ln(T/UCS) / d ln(tension factor) between the last trial of `history` and the latest one
     before it whose tension factor differs by at least TENSION_MOVE_MIN in its logarithm and whose
     bond friction angle (when searched) by at most TENSION_PHI_B_STEADY; None before there are two
     such trials. A trial whose T or UCS is only bounded (_measure's bounded) measures no response."""
-
-    def measured(trial: dict) -> bool:
-        return not {"ucs_pa", "tensile_strength_pa"} & set(_bounded(trial))
-
     last = history[-1]
-    if not measured(last):
+    if not _ratio_measured(last):
         return None
-    for earlier in filter(measured, reversed(history[:-1])):
+    for earlier in filter(_ratio_measured, reversed(history[:-1])):
         moved = math.log(last["tension"] / earlier["tension"])
         steady = abs(last.get("bond_friction_angle", 0.0) - earlier.get("bond_friction_angle", 0.0)) <= TENSION_PHI_B_STEADY
         if abs(moved) >= TENSION_MOVE_MIN and steady:
@@ -478,8 +479,7 @@ def _step(factors: dict, history: list[dict], wanted: dict) -> None:
     if "ucs_pa" not in bounded or got["ucs_pa"] > wanted["ucs_pa"]:
         factors["strength"] *= (wanted["ucs_pa"] / got["ucs_pa"]) ** DAMPING
     response = tension_response(history)
-    ratio_known = not {"ucs_pa", "tensile_strength_pa"} & set(bounded)  # a bound of either leaves T/UCS unknown
-    if ratio_known and (response is None or response >= TENSION_RESPONSE_MIN):
+    if _ratio_measured(got) and (response is None or response >= TENSION_RESPONSE_MIN):
         move = (_t_over_ucs(wanted) / _t_over_ucs(got)) ** (DAMPING / (response or 1.0))
         move = min(max(move, 1.0 / TENSION_STEP_MAX), TENSION_STEP_MAX)
         factors["tension"] = min(max(factors["tension"] * move, 0.2), 5.0)

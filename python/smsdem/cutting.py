@@ -269,9 +269,11 @@ class CuttingCase:
             self.wall_time, self.running_since = self.elapsed(), None
         self.snapshot(sim, end=not interrupted and error is None)
         result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
+        # Not again what was foretold (Python's own once per place forgets as soon as any module
+        # sets a warnings filter).
+        foretold = result.engagement_warning() if self.foretold_short else None
         for told in result.warnings():
-            # (Python's own once per place forgets as soon as any module sets a warnings filter.)
-            if not (self.foretold_short and told == result.engagement_warning()):
+            if told != foretold:
                 warnings.warn(told, RuntimeWarning, stacklevel=callers_level())
         if error is not None:
             error.result = result
