@@ -227,6 +227,19 @@ def test_a_folder_holding_an_earlier_run_is_refused_before_any_work_unless_overw
     assert sorted(p.name for p in lab.iterdir()) == []
 
 
+def test_the_lab_tests_and_calibrate_write_into_runs_by_default_as_a_cut_does(tmp_path, monkeypatch, no_packing):
+    # Their default folders, each holding an earlier run: refused by name before any work.
+    monkeypatch.chdir(tmp_path)
+    targets = tmp_path / "targets.toml"
+    targets.write_text("ucs_pa = 33.73e6\ntensile_strength_pa = 3.84e6\nyoung_modulus_pa = 9.85e9\n")
+    for argv, folder in ((["lab", "ucs"], "ucs"), (["lab", "brazilian"], "brazilian"), (["lab", "biaxial"], "biaxial"),
+                         (["calibrate", "--targets", str(targets)], "calibrate")):
+        (tmp_path / "runs" / folder).mkdir(parents=True)
+        (tmp_path / "runs" / folder / "summary.json").write_text("{}")
+        with pytest.raises(SystemExit, match=rf"^smsdem {argv[0]}.*: --out: runs/{folder} holds an earlier run"):
+            main(argv)
+
+
 def test_case_run_from_python_refuses_an_earlier_run_as_the_cli_does(tmp_path, no_packing):
     from smsdem.case import Case
 

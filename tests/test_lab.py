@@ -3,6 +3,7 @@
 import dataclasses
 import json
 import math
+import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -344,12 +345,14 @@ def test_a_compression_specimen_few_grains_across_says_it_is_weaker_than_the_pap
     assert lab_loading.size_warning(sd.Specimen.rectangle(0.025, 0.05, sd.BLACK, seed=1)) is None, "the paper's, 20 across"
 
 
-def test_a_test_stopped_at_its_max_strain_before_the_specimen_failed_says_its_strength_is_a_lower_bound():
+def test_a_test_stopped_at_its_max_strain_before_the_specimen_failed_says_its_strength_is_a_lower_bound(capsys):
     # Closed by 0.02 % and compressed by 0.1 %: BLACK's small disk and specimen hold more (about
     # 4 MPa at some 0.1 % of closure, and 27 MPa at 0.5 % of strain).
     with pytest.warns(RuntimeWarning, match=r"^the disk had not failed when the platens' closure reached the test's "
                                             r"max_strain: the tensile strength is of the largest force it held, a lower bound"):
-        t = lab.brazilian(sd.BLACK, diameter=0.0125, seed=1, max_strain=2e-4)
+        t = lab.brazilian(sd.BLACK, diameter=0.0125, seed=1, max_strain=2e-4, progress=True)
+    # Its progress line names what it measures: the jaws' closure over their first gap, a force per metre.
+    assert re.search(r"^closure/gap 2\.\d\de-04  load .* N/m  peak .* N/m  cracks \d+$", capsys.readouterr().err, re.M)
     assert not t.failed and t.summary()["warnings"] == t.warnings() and t.summary()["failed"] is False
     with pytest.warns(RuntimeWarning, match=r"^the specimen had not failed .*: ucs_pa is the largest stress it held"):
         u = lab.uniaxial_compression(sd.BLACK, width=0.0125, height=0.025, seed=1, max_strain=1e-3)

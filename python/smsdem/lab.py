@@ -297,7 +297,7 @@ def brazilian(
         return bool((np.hypot(cracks["x"] - centre[0], cracks["y"] - centre[1]) < 0.25 * gap0).any())
 
     (_, force, closure, tensile, shear), failed = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress,
-                                                                  split, "N/m")
+                                                                  split, "N/m", "closure/gap")
     result = BrazilianResult(
         closure=closure,
         force=force,

@@ -67,13 +67,14 @@ def platens(sim, x: np.ndarray, r: np.ndarray, speed: float):
 
 
 def load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: float, progress: bool,
-                     is_failure=None, unit: str = "Pa"):
+                     is_failure=None, unit: str = "Pa", strain_name: str = "strain"):
     """Steps `chunk` steps at a time; `measure()` gives (strain, load in `unit`, extra) after each. Stops when
     the load has fallen below `stop_fraction` of its peak with bonds broken, or the strain reached
     `max_strain`: a drop before any bond breaks is particles settling under a platen (a slowly
     loaded disk does it), not failure. With `is_failure`, a drop counts only where
     `is_failure(cracks)` says the bonds broken since the peak (Simulation.cracks rows) are the
-    specimen's failure, not a local one. Returns the records as arrays (strain, load, extra,
+    specimen's failure, not a local one. `unit` and `strain_name` name the load and the strain on
+    the progress line. Returns the records as arrays (strain, load, extra,
     cumulative tensile and shear cracks) and whether the test stopped at the specimen's failure
     (else at max_strain)."""
     rows, peak, cracks_at_peak = [], 0.0, 0
@@ -88,7 +89,7 @@ def load_to_failure(sim, chunk: int, measure, stop_fraction: float, max_strain: 
         if load > peak:
             peak, cracks_at_peak = load, count
         if line is not None:
-            line.show(f"strain {strain:.2e}  load {load:10.4g} {unit}  peak {peak:10.4g} {unit}  cracks {count}")
+            line.show(f"{strain_name} {strain:.2e}  load {load:10.4g} {unit}  peak {peak:10.4g} {unit}  cracks {count}")
         dropped = count > 0 and load < stop_fraction * peak
         failed = dropped and (is_failure is None or is_failure(cracks[cracks_at_peak:]))
         if failed or strain >= max_strain:

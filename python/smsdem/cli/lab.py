@@ -96,8 +96,9 @@ def add_calibrate(commands) -> None:
     cal = commands.add_parser("calibrate", help="search micro parameters that meet lab targets (UCS, tensile, E, c, phi)")
     cal.add_argument("--targets", required=True, help="TOML file with ucs_pa, tensile_strength_pa, young_modulus_pa "
                                                       "and optionally cohesion_pa, friction_angle_deg")
-    cal.add_argument("--out", required=True, help="folder for summary.json, trials.jsonl (one line a trial) and rock.json "
-                                                  "(the best rock, for --rock)")
+    cal.add_argument("--out", default="runs/calibrate",
+                     help="folder for summary.json, trials.jsonl (one line a trial) and rock.json (the best rock, for "
+                          "--rock; default runs/calibrate)")
     cal.add_argument("--start", type=rock_argument, default="paper-black",
                      help="the rock whose parameters the search starts from: a preset or a rock file (default "
                           "paper-black: Table 3 as printed)")
@@ -120,12 +121,13 @@ def add_calibrate(commands) -> None:
     cal.set_defaults(run=_calibrate)
 
 
-def _common(parser) -> None:
+def _common(parser, test: str) -> None:
     parser.add_argument("--rock", type=rock_argument, default="black",
                         help="black, white: calibrated to the paper's Table 2 (UCS, tensile strength, E, c, phi); "
                              "paper-black, paper-white: Table 3 as printed; or a rock file (.json as smsdem calibrate "
                              "writes it, or .toml)")
-    parser.add_argument("--out", required=True, help="folder for summary.json, the curves (CSV) and figures/")
+    parser.add_argument("--out", default=f"runs/{test}",
+                        help=f"folder for summary.json, the curves (CSV) and figures/ (default runs/{test})")
     parser.add_argument("--seed", type=int, default=0, help="packing seed (default 0)")
     parser.add_argument("--platen-speed", type=si_value("m/s"),
                         help="closing speed of the platens, m/s or e.g. 25mm/s (default: the test's own, 0.025 for ucs and brazilian, "
@@ -139,18 +141,18 @@ def add_lab(commands) -> None:
     lab = commands.add_parser("lab", help="virtual lab tests on a bonded specimen")
     tests = lab.add_subparsers(title="tests", metavar="TEST", required=True, dest="test")
     ucs = tests.add_parser("ucs", help="uniaxial compression between rigid platens: UCS, E, nu")
-    _common(ucs)
+    _common(ucs, "ucs")
     ucs.add_argument("--width", type=si_value("m"), default=0.025, help="specimen width, m or e.g. 25mm (default: the paper's 0.025)")
     ucs.add_argument("--height", type=si_value("m"), default=0.05, help="specimen height, m or e.g. 50mm (default: the paper's 0.05)")
     ucs.set_defaults(run=_lab_ucs)
     bi = tests.add_parser("biaxial", help="biaxial compression with servo-controlled confinement: peaks, phi, the envelope's c")
-    _common(bi)
+    _common(bi, "biaxial")
     bi.add_argument("--confining", default="2e6,5e6,8e6,10e6", help="confining stresses, Pa or e.g. 2MPa, comma-separated (default 2, 5, 8 and 10 MPa)")
     bi.add_argument("--width", type=si_value("m"), default=0.025, help="specimen width, m or e.g. 25mm (default: the paper's 0.025)")
     bi.add_argument("--height", type=si_value("m"), default=0.05, help="specimen height, m or e.g. 50mm (default: the paper's 0.05)")
     bi.set_defaults(run=_lab_biaxial)
     split = tests.add_parser("brazilian", help="Brazilian disk between the ISRM's curved jaws: tensile strength 2F/(pi D t)")
-    _common(split)
+    _common(split, "brazilian")
     split.add_argument("--diameter", type=si_value("m"), default=0.025, help="disk diameter, m or e.g. 25mm (default: the paper's 0.025)")
     split.add_argument("--jaw-ratio", type=_jaw_ratio, default=1.5,
                        help="radius of the curved jaws over the disk's (default: the ISRM's 1.5), or 'flat' for flat platens")
