@@ -360,10 +360,10 @@ def test_resuming_a_finished_run_says_so_and_runs_nothing(tmp_path, capsys):
         main(["cut", "--resume", str(out), "--out", str(tmp_path / "elsewhere")])
     assert not (tmp_path / "elsewhere").exists()
     assert main(["cut", "--resume", str(out), "--out", str(out)]) == 0
-    # Where it runs may change on resuming (the numbers do not depend on it); what it runs may not.
+    # Where it runs may change on resuming (the numbers do not depend on it), and how far it cuts; what it runs may not.
     assert main(["cut", "--resume", str(out), "--threads", "1", "--backend", "cpu"]) == 0
     with pytest.raises(SystemExit, match=r"^smsdem cut: --resume DIR goes on with the case run into DIR; give no other "
-                                         r"case options than where it runs \(--threads, --backend\)$"):
+                                         r"case options than where it runs \(--threads, --backend\) and a longer --distance$"):
         main(["cut", "--resume", str(out), "--seed", "2"])
     # A case file names the case: the same one is complete, another is refused, not resumed as the old.
     case = json.loads((out / "case.json").read_text())
@@ -371,9 +371,14 @@ def test_resuming_a_finished_run_says_so_and_runs_nothing(tmp_path, capsys):
     toml.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in case.items() if v is not None))
     assert main(["run", str(toml), "--resume", "--out", str(out)]) == 0
     assert "already complete" in capsys.readouterr().out
-    toml.write_text(toml.read_text().replace("distance = 0.0005", "distance = 0.001"))
+    ran = toml.read_text()
+    toml.write_text(ran.replace("distance = 0.0005", "distance = 0.001").replace("seed = 1", "seed = 2"))
     with pytest.raises(SystemExit, match=rf"^smsdem run: resume: {out} holds a run of another case \(distance 0\.0005 "
-                                         r"there, 0\.001 here\); go on with it as it was"):
+                                         r"there, 0\.001 here; seed 1 there, 2 here\); go on with it as it was"):
+        main(["run", str(toml), "--resume", "--out", str(out)])
+    toml.write_text(ran.replace("distance = 0.0005", "distance = 0.0002"))
+    with pytest.raises(SystemExit, match=rf"^smsdem run: resume: {out} was cut over 0\.0005 m; a run goes on from there "
+                                         r"to that distance or further, not back to 0\.0002 m"):
         main(["run", str(toml), "--resume", "--out", str(out)])
     assert (out / "summary.json").stat().st_mtime_ns == stamp
 

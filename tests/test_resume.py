@@ -85,8 +85,34 @@ def test_a_default_distance_is_saved_rounded_and_a_folder_saved_unrounded_still_
     assert earlier["distance"] != 0.02
     (tmp_path / "case.json").write_text(json.dumps(earlier))
     case.check_run_in(tmp_path)
-    with pytest.raises(ValueError, match=r"holds a run of another case \(distance 0\.020000000000000004 there, 0\.021 here\)"):
-        dataclasses.replace(case, distance=0.021).check_run_in(tmp_path)
+    with pytest.raises(ValueError, match=r"was cut over 0\.02 m; a run goes on from there to that distance or further, "
+                                         r"not back to 0\.019 m"):
+        dataclasses.replace(case, distance=0.019).check_run_in(tmp_path)
+    with pytest.raises(ValueError, match=r"holds a run of another case \(distance 0\.020000000000000004 there, 0\.021 "
+                                         r"here; seed 1 there, 2 here\)"):
+        dataclasses.replace(case, distance=0.021, seed=2).check_run_in(tmp_path)
+
+
+def test_a_finished_cut_resumed_with_a_longer_distance_gives_the_longer_cut_s_numbers(tmp_path):
+    from smsdem.cli import main
+
+    short = ["--scale", "0.05", "--distance", "2mm", "--pressure", "10MPa", "--backend", "cpu", "--quiet"]
+    straight = sd.Case(scale=0.05, distance=0.004, pressure=10e6, rock="black", backend="cpu").run(tmp_path / "straight",
+                                                                                                 progress=False)
+    assert main(["cut", *short, "--out", str(tmp_path / "run")]) == 0
+    with np.load(tmp_path / "run" / "checkpoint.npz") as z:  # the end's state, not the last flush's
+        assert json.loads(str(z["meta"]))["case"]["goal"] == sd.Result.load(tmp_path / "run").run["steps"]
+    with pytest.raises(SystemExit, match=r"not back to 0\.001 m"):
+        main(["cut", "--resume", str(tmp_path / "run"), "--distance", "1mm"])
+    assert main(["cut", "--resume", str(tmp_path / "run"), "--distance", "4mm", "--quiet"]) == 0
+    further = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert further["case"]["request"]["distance"] == 0.004
+    assert {k: v for k, v in further.items() if k not in TIMINGS} == \
+        {k: v for k, v in straight.summary().items() if k not in TIMINGS}
+    # From Python: the finished folder's checkpoint goes on from the end of its cut.
+    sim = sd.Simulation.load_checkpoint(tmp_path / "run" / "checkpoint.npz")
+    more = sim.run(distance=0.001, progress=False)
+    assert more.distance[0] < 1e-4 and 0.0049 < more.cut_distance < 0.0051
 
 
 def interrupted_cut(case, out, monkeypatch):
@@ -221,17 +247,21 @@ def test_resuming_a_folder_without_a_checkpoint_warns_at_once_and_a_sweep_s_new_
     assert not [w for w in told if "no checkpoint" in str(w.message)]
 
 
-def test_a_checkpoint_taken_during_a_cut_carries_the_wall_time_spent_so_far(tmp_path):
-    # Flushed every 50 ms: the last checkpoint is from near the cut's end, not its start.
+def test_a_checkpoint_taken_during_a_cut_carries_the_wall_time_spent_so_far(tmp_path, monkeypatch):
+    def carried(out):
+        with np.load(out / "checkpoint.npz") as z:
+            return json.loads(str(z["meta"]))["case"]["wall_time"]
+
     case = sd.Case(scale=0.1, distance=0.002, pressure=0.0, dry=True)
     begun = time.perf_counter()
-    result = case.run(tmp_path / "run", progress=False, checkpoint_every=0.05)
+    result = case.run(tmp_path / "run", progress=False)
     whole = time.perf_counter() - begun
-    with np.load(tmp_path / "run" / "checkpoint.npz") as z:
-        carried = json.loads(str(z["meta"]))["case"]["wall_time"]
-    # The packing is outside the cut's wall time; the cut itself is most of it.
-    assert 0.0 < carried <= result.run["wall_time_s"] < whole
-    assert carried > 0.5 * result.run["wall_time_s"]
+    # The end's checkpoint carries the whole cut's; the packing is outside it.
+    assert 0.0 < carried(tmp_path / "run") == result.run["wall_time_s"] < whole
+    # Flushed every 50 ms and stopped midway: the last checkpoint's is a part of the time it ran.
+    interrupted_cut(case, tmp_path / "stopped", monkeypatch)
+    stopped = sd.Result.load(tmp_path / "stopped").run["wall_time_s"]
+    assert 0.0 < carried(tmp_path / "stopped") < stopped
 
 
 def test_a_case_s_own_damping_reaches_the_engine_its_summary_and_its_checkpoint(tmp_path):

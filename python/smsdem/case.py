@@ -300,9 +300,11 @@ class Case:
         (remove its files first).
 
         With `out`, every `checkpoint_every` seconds of wall time the run writes out/checkpoint.npz
-        and the records so far (a folder that Result.load reads); `resume` continues from that
-        checkpoint (or starts afresh, with a warning, when there is none yet) and gives the
-        numbers the uninterrupted run would have given."""
+        and the records so far (a folder that Result.load reads), and the checkpoint again when
+        the cut reaches its distance; `resume` continues from that checkpoint (or starts afresh,
+        with a warning, when there is none yet) and gives the numbers the uninterrupted run would
+        have given. Resumed with a longer `distance` (the case otherwise the one run there), a
+        finished cut goes on from its end to the numbers a run of that distance gives."""
         from .errors import DivergenceError
         from .io import claim_folder, make_room_for_run, only_claimed, release_folder, write_json
 
@@ -312,8 +314,10 @@ class Case:
         resume, overwrite = check.flag("resume", resume), check.flag("overwrite", overwrite)
         out = None if out is None else Path(out)
         checkpoint = None if out is None else out / CHECKPOINT
+        further = False
         if resume and out is not None:
             self.check_run_in(out)
+            further = self.extends(out)
         elif out is not None and (overwrite or not only_claimed(out) or self.differences(out)):
             # (A folder holding only this case's claim is a run of it killed in its packing: begun again.)
             make_room_for_run(out, "out", overwrite=overwrite, resume=", resume=True to go on with it,",
@@ -325,6 +329,8 @@ class Case:
             warnings.warn(f"no checkpoint in {out}: the run starts afresh", RuntimeWarning, stacklevel=2)
         try:
             sim = self._simulation(checkpoint if resume else None, progress)
+            if further and sim._case.goal is not None:
+                sim._case.extend_to(sim, self.distance)
         except BaseException:  # the run never began (its input refused, a Ctrl-C): the folder as it was
             if claimed:
                 release_folder(out, made)
@@ -334,6 +340,7 @@ class Case:
             write_json(out / CASE_FILE, asdict(self))
             sim._case.flush = lambda s: self._flush(s, out)
             sim._case.flush_every = every
+            sim._case.at_goal = lambda s: self._keep_end(s, out)
         try:
             result = sim.resume(progress=progress) if sim._case.goal is not None else sim.run(distance=self.distance, progress=progress)
         except DivergenceError as e:
@@ -389,23 +396,35 @@ class Case:
         """How the case run in `out` (its case.json) differs from this one, a "field X there, Y
         here" each; none where no case was run there. Where it runs (WHERE_IT_RUNS) is no
         difference: the numbers do not depend on it."""
-        path = Path(out) / CASE_FILE
-        if not path.exists():
-            return []
-        try:
-            before = asdict(Case.from_mapping(json.loads(path.read_text())))
-        except ValueError as e:  # a broken file, or a case this smsdem refuses
-            raise ValueError(f"{path}: not a case this smsdem reads ({e})") from None
-        return _changes(before, asdict(self))
+        there = _case_in(out)
+        return [] if there is None else _changes(asdict(there), asdict(self))
+
+    def extends(self, out) -> bool:
+        """Whether this case is the one run in `out` cut further: the same case but for a longer
+        distance, which resuming there cuts on to (giving the numbers a run of that distance from
+        the start gives)."""
+        there = _case_in(out)
+        return there is not None and self.distance > there.distance and self._same_cut_as(there)
 
     def check_run_in(self, out) -> None:
         """Refuse to go on in `out` with another case than the one run there (its case.json): the
-        run would go on with the checkpoint's case while the folder named this one."""
-        changed = self.differences(out)
-        if changed:
-            raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it "
-                             f"was (smsdem cut --resume {out}, or smsdem run with its case file and --resume) or run this case "
-                             "into another folder")
+        run would go on with the checkpoint's case while the folder named this one. The same case
+        cut further (`extends`) goes on; one cut shorter is refused, as its cut has run past it."""
+        there = _case_in(out)
+        changed = [] if there is None else _changes(asdict(there), asdict(self))
+        if not changed or self.distance > there.distance and self._same_cut_as(there):
+            return
+        if self._same_cut_as(there):
+            raise ValueError(f"resume: {out} was cut over {there.distance:g} m; a run goes on from there to that "
+                             f"distance or further, not back to {self.distance:g} m (run the shorter cut into another "
+                             "folder)")
+        raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it "
+                         f"was (smsdem cut --resume {out}, or smsdem run with its case file and --resume), cut it "
+                         "further (a longer distance), or run this case into another folder")
+
+    def _same_cut_as(self, other: "Case") -> bool:
+        """The same case as `other` but perhaps for its distance."""
+        return not _changes(asdict(other), asdict(dataclasses.replace(self, distance=other.distance)))
 
     def _flush(self, sim, out: Path) -> None:
         """The checkpoint and the records so far, so a run killed from here on loses nothing more."""
@@ -420,11 +439,24 @@ class Case:
                           f"goes on, its records in memory, and tries again in {sim._case.flush_every:g} s", RuntimeWarning,
                           stacklevel=2)
 
+    def _keep_end(self, sim, out: Path) -> None:
+        """The checkpoint of the cut at its distance: what a longer cut of this case goes on from."""
+        try:
+            sim.save_checkpoint(out / CHECKPOINT)
+        except OSError as e:  # a full disk: the result's own save then says so
+            warnings.warn(f"could not write the end's checkpoint into {out} ({e.strerror}); a longer cut of "
+                          "this case goes on from the last one", RuntimeWarning, stacklevel=2)
+
     def _save(self, result, out, *, figures: bool = True) -> Path:
         from .io import save
 
         result.case["request"] = asdict(self)
         return save(result, out, figures=figures, snapshots=figures)  # into its own folder: its case.json stays
+
+
+def _case_in(out) -> Case | None:
+    """The case run in `out` (Case.from_folder), None where none was."""
+    return Case.from_folder(out) if (Path(out) / CASE_FILE).exists() else None
 
 
 def _changes(before: dict, now: dict, prefix: str = "") -> list[str]:

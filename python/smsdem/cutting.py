@@ -61,6 +61,11 @@ class Snapshot:
     cutter: np.ndarray
 
 
+def _steps_in(duration: float, dt: float) -> int:
+    """The whole steps of `dt` (s) that take `duration` (s), rounded up but for rounding's dust."""
+    return math.ceil(duration / dt - 1e-9)
+
+
 def fixed_edges(positions: np.ndarray, outline: np.ndarray, r_max: float) -> np.ndarray:
     """The particles held in the cutting case: centres within FIXED_LAYER r_max of the right or
     bottom edge of the block's `outline` (m). (N,) bool."""
@@ -141,6 +146,9 @@ class CuttingCase:
         # checkpoint and the records so far, for a case run into a folder).
         self.flush = None
         self.flush_every = 600.0
+        # Called with the simulation when a cut reaches its goal, before its end snapshot (the
+        # end's checkpoint, which a longer cut goes on from as the uninterrupted one would).
+        self.at_goal = None
         # Whether the cut in progress said as it started that it is too short (its end does not again).
         self.foretold_short = False
 
@@ -199,7 +207,7 @@ class CuttingCase:
                                  f"to the fixed right edge; at most {self.max_distance:.4g} m in all for this block")
             duration = d / self.cutter.speed
         duration = check.non_negative("duration", duration, "s")
-        steps = math.ceil(duration / sim.dt - 1e-9)
+        steps = _steps_in(duration, sim.dt)
         self.foretell(sim, steps)
         settling = self.settle_steps(sim) if self.settled_at is None else 0
         if steps + settling > LONG_CUT_STEPS:
@@ -209,6 +217,16 @@ class CuttingCase:
                           f"on two cores); the paper cuts at high speed, and smsdem's default is 1 m/s", RuntimeWarning,
                           stacklevel=callers_level())
         return steps
+
+    def extend_to(self, sim, distance: float) -> None:
+        """Aim the cut in progress at `distance` (m) from where it settled, past where it was
+        aiming: at the step a cut of that distance run from the start ends at, so that it gives
+        that cut's numbers."""
+        goal = round(self.settled_at / sim.dt) + _steps_in(distance / self.cutter.speed, sim.dt)
+        if goal < self.goal:
+            raise ValueError(f"distance: {distance:g} m is shorter than the cut in progress; it goes on to its own "
+                             "distance or further")
+        self.goal = goal
 
     def foretell(self, sim, steps: int) -> None:
         """Say now whether a cut of `steps` more steps is too short to engage, or engaged over less
@@ -223,7 +241,7 @@ class CuttingCase:
             warnings.warn(short, RuntimeWarning, stacklevel=callers_level())
 
     def settle_steps(self, sim) -> int:
-        return math.ceil(self.settle / sim.dt - 1e-9)
+        return _steps_in(self.settle, sim.dt)
 
     def run(self, sim, distance, duration, progress):
         """Settle (first call), then cut `distance` (m) or for `duration` (s); returns a Result."""
@@ -267,6 +285,8 @@ class CuttingCase:
             error = e
         finally:
             self.wall_time, self.running_since = self.elapsed(), None
+        if not interrupted and error is None and self.at_goal is not None:
+            self.at_goal(sim)
         self.snapshot(sim, end=not interrupted and error is None)
         result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
         # Not again what was foretold (Python's own once per place forgets as soon as any module

@@ -50,7 +50,7 @@ def _run_case(case, out, args, again: str) -> int:
 
     if args.resume:
         case.check_run_in(out)
-        if finished(out) is not None:
+        if finished(out) is not None and not case.extends(out):
             print(f"smsdem: the run in {out} is already complete; nothing to resume")
             return 0
     if not args.quiet:
@@ -105,11 +105,12 @@ def _cut(args) -> int:
                                            "threads",
                                            "backend", "snapshot_interval")}
     if args.resume is not None:
-        # Where it runs may change (the numbers do not depend on it); what it runs may not.
-        where = {k: given.pop(k) for k in WHERE_IT_RUNS if given[k] is not None}
+        # Where it runs may change (the numbers do not depend on it), and how far it cuts (on from
+        # where it ended); what it runs may not.
+        where = {k: given.pop(k) for k in (*WHERE_IT_RUNS, "distance") if given[k] is not None}
         if any(v is not None for v in given.values()) or args.dry or args.overwrite:
             raise SystemExit("smsdem cut: --resume DIR goes on with the case run into DIR; give no other case options "
-                             f"than where it runs ({', '.join('--' + k for k in WHERE_IT_RUNS)})")
+                             f"than where it runs ({', '.join('--' + k for k in WHERE_IT_RUNS)}) and a longer --distance")
         if args.out is not None and Path(args.out).resolve() != Path(args.resume).resolve():
             raise SystemExit(f"smsdem cut: --resume {args.resume} goes on writing into {args.resume}; give no --out "
                              f"(to keep the run as it is, copy the folder and resume the copy)")
@@ -210,7 +211,8 @@ def add_cutting(commands) -> None:
                      help="no pore fluid: the DEM alone, at 0 MPa (the paper's 0 MPa case is --pressure 0, with its pore water)")
     cut.add_argument("--snapshot-interval", help="simulated time between the VTK snapshots, e.g. 1ms (default the paper's 5ms)")
     _add_folder(cut, "result folder (default runs/cut)",
-                metavar="DIR", help="go on with the run in DIR from its last checkpoint")
+                metavar="DIR", help="go on with the run in DIR from its last checkpoint (with a longer --distance: "
+                                    "cut it further)")
     cut.set_defaults(run=_cut)
     run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, width, height, distance, depth, "
                                            "tip_angle, inclination, tool_friction, damping, seed, dry, permeability, "
