@@ -139,15 +139,15 @@ def test_a_sweep_s_lines_are_the_rocks_and_what_else_varies_averaged_over_the_se
 
 
 @pytest.mark.parametrize("field, values, name, key, along", [
-    ("depth", (0.5e-3, 1e-3), "depth", "depth_m", (0.5e-3, 1e-3)),
-    ("inclination", (40.0, 45.0), "rake_angle", "rake_angle_deg", (20.0, 15.0)),  # 90 - inclination - 60 / 2
-    ("permeability", (None, 1e-13), "permeability", "permeability_m2", (1e-15, 1e-13)),  # None: SEAWATER's
-    ("speed", (0.5, 2.0), "speed", "speed_m_per_s", (0.5, 2.0)),
-    ("tip_angle", (50.0, 70.0), "tip_angle", "tip_angle_deg", (50.0, 70.0)),
-    ("tool_friction", (0.0, 0.5), "tool_friction", "tool_friction", (0.0, 0.5)),
-    ("damping", (None, 0.3), "damping", "damping", (0.1, 0.3)),  # None: CUTTING_DAMPING
-    ("height", (None, 0.012), "height", "height_m", (0.006, 0.012)),  # None: the paper's 120 mm times the scale
-    ("width", (None, 0.02), "width", "width_m", (0.015, 0.02)),
+    ("depth", (0.5e-3, 1e-3, 1.5e-3), "depth", "depth_m", (0.5e-3, 1e-3, 1.5e-3)),
+    ("inclination", (40.0, 45.0, 50.0), "rake_angle", "rake_angle_deg", (20.0, 15.0, 10.0)),  # 90 - inclination - 60 / 2
+    ("permeability", (None, 1e-14, 1e-13), "permeability", "permeability_m2", (1e-15, 1e-14, 1e-13)),  # None: SEAWATER's
+    ("speed", (0.5, 1.0, 2.0), "speed", "speed_m_per_s", (0.5, 1.0, 2.0)),
+    ("tip_angle", (50.0, 60.0, 70.0), "tip_angle", "tip_angle_deg", (50.0, 60.0, 70.0)),
+    ("tool_friction", (0.0, 0.25, 0.5), "tool_friction", "tool_friction", (0.0, 0.25, 0.5)),
+    ("damping", (None, 0.3, 0.5), "damping", "damping", (0.1, 0.3, 0.5)),  # None: CUTTING_DAMPING
+    ("height", (None, 0.012, 0.018), "height", "height_m", (0.006, 0.012, 0.018)),  # None: the paper's 120 mm times the scale
+    ("width", (None, 0.02, 0.025), "width", "width_m", (0.015, 0.02, 0.025)),
 ])
 def test_at_one_pressure_a_sweep_s_trends_run_along_what_it_varies(field, values, name, key, along):
     rows = [swept(dataclasses.replace(small(10e6), **{field: v}), float(k)) for k, v in enumerate(values)]
@@ -156,8 +156,12 @@ def test_at_one_pressure_a_sweep_s_trends_run_along_what_it_varies(field, values
     assert {m["rock"] for m in means} == {"black"}
     fig = trends.force_trend_figure(means, axis)
     assert fig.axes[0].get_xscale() == ("log" if axis.log else "linear")
-    fits = [t.get_text() for t in fig.axes[0].get_legend().get_texts() if " fit: y =" in t.get_text()]
-    assert len(fits) == (0 if axis.log else 2), "no straight line through a logarithmic axis"
+
+    def fits(figure):
+        return [t.get_text() for t in figure.axes[0].get_legend().get_texts() if " fit: y =" in t.get_text()]
+
+    assert len(fits(fig)) == (0 if axis.log else 2), "no straight line through a logarithmic axis"
+    assert fits(trends.force_trend_figure(means[:2], axis)) == [], "two points fit any line: no fit through them"
 
 
 def test_a_sweep_of_seeds_alone_has_no_trend_and_its_figures_go_when_rerun_so(tmp_path):

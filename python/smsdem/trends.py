@@ -224,7 +224,7 @@ def crack_ratio_figure(rows, x: Axis = PRESSURE) -> Figure:
 def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
     """Mean force and mean peak force (kN/m) against `x` per rock, each with a dashed
     least-squares line whose equation "y = a x + b" is its legend entry (paper Fig. 16; none on a
-    logarithmic axis); error bars of one standard deviation over the packing seeds where the rows
+    logarithmic axis, nor through fewer than three points); error bars of one standard deviation over the packing seeds where the rows
     carry them; and, where they carry cutting theory for their tool in the dry rock
     (theory_nishimatsu_n_per_m, theory_evans_n_per_m), those as dotted and dash-dotted lines in
     each line's colour, left out of the axis' range (Evans's, with the tool's friction, may lie far
@@ -239,7 +239,8 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
             f = _column(rs, key, KN)
             ax.errorbar(p, f, yerr=_spread(rs, key, KN), fmt=marker, color=colour, capsize=3, label=f"{rock}, {name}")
             a, b = fit_line(p, f)
-            if np.isfinite(a) and not x.log:
+            # Two points fit any line: a fit says something from three.
+            if np.isfinite(a) and not x.log and len(np.unique(p[np.isfinite(p) & np.isfinite(f)])) >= 3:
                 xs = np.array([np.nanmin(p), np.nanmax(p)])
                 # Which line the fit is of, and its units: the colour alone does not say.
                 units = f"kN/m, x in {x.unit}" if x.unit else "kN/m"
