@@ -233,6 +233,19 @@ def test_a_case_of_an_unknown_rock_names_the_presets_and_rock_files():
         sd.Case(rock="granite")
     with pytest.raises(ValueError, match=r"^rock: no rock file granite\.toml$"):
         sd.Case(rock="granite.toml")
+    with pytest.raises(ValueError, match=r"got 'Black' \(did you mean 'black'\? the names are lower case\)$"):
+        sd.Case(rock="Black")
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: sd.Case(depth=3), r"^depth: 3 m is no cutting depth \(at most 0\.1 m taken\); smsdem takes SI units "
+                               r"\(3 mm is 0\.003 m\)$"),
+    (lambda: sd.Case(scale=0.2, distance=20), r"^distance: cutting 20\.0 m would bring the tool .* at most about 0\.05325 m; "
+                                              r"smsdem takes SI units \(20 mm is 0\.02 m\)$"),
+])
+def test_a_case_s_length_in_mm_given_as_m_is_said_to_be(make, message):
+    with pytest.raises(ValueError, match=message):
+        make()
 
 
 @pytest.mark.parametrize("make, message", [

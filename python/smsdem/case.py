@@ -177,7 +177,7 @@ class Case:
         check.positive("distance", self.distance, "m")
         if self.depth is None:
             set_(self, "depth", self.paper_depth)
-        check.positive("depth", self.depth, "m")
+        check.small_length("depth", self.depth, "cutting depth")
         r_max = self.material.r_max
         for name, how, paper in (("height", "high", PAPER_HEIGHT), ("width", "wide", PAPER_WIDTH)):
             size = getattr(self, name)
@@ -212,8 +212,9 @@ class Case:
         # The block's left face is at x = 0 and the tip starts one largest radius clear of it.
         reach = max_cut(width, -r_max, self.depth, r_max)
         if self.distance > reach:
+            mm = f"; smsdem takes SI units ({self.distance:g} mm is {self.distance * 1e-3:g} m)" if self.distance > MAX_BLOCK else ""
             raise ValueError(f"distance: cutting {self.distance} m would bring the tool to the fixed right edge of the "
-                             f"{width:.4g} m wide block; at most about {reach:.4g} m")
+                             f"{width:.4g} m wide block; at most about {reach:.4g} m{mm}")
         check.positive("snapshot_interval", self.snapshot_interval, "s")
         if self.permeability is not None:
             check.permeability("permeability", self.permeability)

@@ -485,5 +485,6 @@ def rock_named(rock) -> Rock:
         if not Path(rock).is_file():
             raise ValueError(f"rock: no rock file {rock}")
         return Rock.load(rock)
+    meant = f" (did you mean {rock.lower()!r}? the names are lower case)" if isinstance(rock, str) and rock.lower() in ROCKS else ""
     raise ValueError(f"rock: one of {', '.join(sorted(ROCKS))}, a rock file (.json or .toml, as smsdem calibrate "
-                     f"writes) or a smsdem.Rock, got {rock!r}")
+                     f"writes) or a smsdem.Rock, got {rock!r}{meant}")
