@@ -19,6 +19,7 @@ import distributed  # a test extra (pyproject's [test]): missing, this file fail
 import numpy as np
 import pytest
 
+import smsdem as sd
 from smsdem import sweeps
 from smsdem.case import Case
 from smsdem.io import write_json
@@ -83,6 +84,18 @@ def test_a_failing_case_is_retried_recorded_and_stops_nothing_and_a_rerun_skips_
     assert table.set_index("case").loc["good-10", "mean_force_n_per_m"] == pytest.approx(rows["good-10"]["mean_force_n_per_m"])
     history = pd.read_csv(tmp_path / "good-0" / "force_history.csv")
     assert list(history.columns) == ["time_s", "distance_m", "fx_n_per_m", "fy_n_per_m", "engaged", "peak"] and len(history) > 0
+    # The folder read back: the finished cases' rows as the sweep gave them, the failed one's as its table holds it.
+    loaded = sd.SweepResult.load(tmp_path)
+    assert [r["case"] for r in loaded.rows] == ["good-0", "bad", "good-10"] and loaded.failed == ["bad"]
+    assert {k: v for k, v in loaded.rows[2].items()} == rows["good-10"]
+    assert loaded.rows[1]["status"] == "failed" and 'backend: "gpu" was asked for' in loaded.rows[1]["error"]
+    assert loaded.result("good-10").mean_force == rows["good-10"]["mean_force_n_per_m"]
+    with pytest.raises(ValueError, match=r"^result: no case 'good-20' in "):
+        loaded.result("good-20")
+    with pytest.raises(ValueError, match=r"no sweep\.csv here; is it a sweep's folder\?$"):
+        sd.SweepResult.load(tmp_path / "good-0")
+    (tmp_path / "good-0" / "summary.json").unlink()  # its folder no longer holds its finished run
+    assert sd.SweepResult.load(tmp_path).rows[0]["status"] == "unfinished"
 
 
 def test_a_case_that_fails_by_chance_is_retried_and_one_that_would_fail_again_is_not(tmp_path, monkeypatch):

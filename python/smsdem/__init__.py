@@ -11,7 +11,7 @@ arrays in SI units (text with units is taken too: "20MPa", "3mm"). A cut in a fe
 Where to look: Case (a cutting run as the paper sets it up, its fields the CLI's options),
 Simulation, Specimen and Cutter (any case of one's own), Result (forces, cracks, chips, specific
 energy), smsdem.lab (UCS, Brazilian and biaxial tests), smsdem.calibrate (micro parameters for
-lab targets), sweep (many cases on local processes or a Dask cluster), smsdem.theory (Nishimatsu,
+lab targets), sweep (many cases on local processes or a Dask cluster; SweepResult.load reads a sweep's folder back), smsdem.theory (Nishimatsu,
 Evans). The command line is `smsdem --help`; docs/physics.md has every equation, and the README
 what the model gets right and where it departs from the paper.
 """
@@ -26,7 +26,7 @@ from .tools import Cutter
 from .wall import Wall
 from .specimen import Specimen, hexagonal_lattice
 from .case import Case
-from .sweeps import sweep
+from .sweeps import SweepResult, sweep
 
 __version__ = _core.CORE_VERSION
 
@@ -46,6 +46,7 @@ __all__ = [
     "Simulation",
     "Snapshot",
     "Specimen",
+    "SweepResult",
     "WHITE",
     "Wall",
     "hexagonal_lattice",

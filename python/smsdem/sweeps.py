@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
-import csv
 import itertools
 import json
 import multiprocessing
@@ -25,21 +24,18 @@ import signal
 import sys
 import traceback
 import warnings
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from pathlib import Path
 
 from . import _validate as check
 from .case import CASE_FILE, Case, beside, finished, same_value
 from .errors import DivergenceError, Terminated, show_warning, stop_as_ctrl_c
 from .io import write_json
-from .sweep_rows import row
+from .sweep_rows import FIGURES, TABLE, SweepResult, attempts_in, row, write_table
 
-TABLE = "sweep.csv"
 FAILURE = "failed.json"
 #: How the sweep's figures were asked for (its `along`), so that `redraw` draws them as they were.
 SETTINGS = "sweep.json"
-#: The folder of a sweep's trend figures, beside its cases' folders.
-FIGURES = "figures"
 
 
 def case_name(case: Case) -> str:
@@ -176,69 +172,16 @@ def trend_figures(rows, out_dir, along: str | None = None) -> list[Path]:
 
 def redraw(out, along: str | None = None) -> list[Path]:
     """The trend figures of the sweep run into `out` drawn again (`trend_figures`) from the case
-    folders its sweep.csv names, their case.json and finished summaries: against `along`, by
-    default the field the sweep was asked along (sweep.json), if any. A sweep with no finished
-    case yet is refused, its figures left as they are."""
+    folders its sweep.csv names, their case.json and finished summaries (SweepResult.load):
+    against `along`, by default the field the sweep was asked along (sweep.json), if any. A sweep
+    with no finished case yet is refused, its figures left as they are."""
     out = Path(out)
-    try:
-        with open(out / TABLE, newline="") as f:
-            names = [row["case"] for row in csv.DictReader(f)]
-    except OSError:
-        raise ValueError(f"{out}: no {TABLE} here; is it a sweep's folder?") from None
+    rows = [r for r in SweepResult.load(out).rows if r["status"] == "done"]
     if along is None and (out / SETTINGS).exists():
         along = json.loads((out / SETTINGS).read_text()).get("along")
-    rows = [row(name, Case.from_folder(out / name), "done", 0, None, summary) for name in names
-            if (out / name / CASE_FILE).exists() and (summary := finished(out / name)) is not None]
     if not rows:
         raise ValueError(f"{out}: no finished case yet; nothing to draw")
     return trend_figures(rows, out / FIGURES, along)
-
-
-@dataclass
-class SweepResult:
-    """One row per case: its folder name, status ("done" or "failed"), attempts (None for a case
-    found finished that no earlier sweep.csv lists), error, the case's parameters and its summary
-    numbers."""
-
-    rows: list[dict]
-    table: Path
-    failed: list[str] = field(default_factory=list)
-    #: The trend figures drawn (`trend_figures`): none unless the finished cases vary more than the seed.
-    figures: list[Path] = field(default_factory=list)
-
-    def dataframe(self):
-        """The rows as a pandas DataFrame (pandas must be installed)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise ImportError("SweepResult.dataframe needs pandas: pip install pandas (or read sweep.csv)") from None
-        return pd.DataFrame(self.rows)
-
-
-def _attempts_in(table: Path) -> dict[str, int]:
-    """Each case's attempts as an earlier run of the sweep recorded them in `table` (none if absent)."""
-    try:
-        with open(table, newline="") as f:
-            return {r["case"]: int(r["attempts"]) for r in csv.DictReader(f) if (r.get("attempts") or "").isdigit()}
-    except OSError:
-        return {}
-
-
-def write_table(path: Path, rows: list[dict]) -> None:
-    """`rows` as CSV (the union of their keys, in first-seen order), atomically. Text cells have
-    their commas as semicolons and their line breaks as spaces: numpy.genfromtxt, which knows no
-    quoting, reads the file as pandas does."""
-    header = list(dict.fromkeys(k for r in rows for k in r))
-    tmp = path.with_suffix(".csv.tmp")
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, header)
-        w.writeheader()
-        w.writerows({k: _plain(v) for k, v in r.items()} for r in rows)
-    tmp.replace(path)
-
-
-def _plain(value):
-    return " ".join(value.replace(",", ";").splitlines()) if isinstance(value, str) else value
 
 
 def local_executor(workers: int | None = None, threads: int | None = None) -> cf.Executor:
@@ -414,7 +357,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     pool: list[cf.Executor] = []
     rows: dict[str, dict] = {}
     attempts = dict.fromkeys(todo, 0)
-    tried_before = _attempts_in(out / TABLE)
+    tried_before = attempts_in(out / TABLE)
     running = {}
 
     def submit(name):
