@@ -286,7 +286,10 @@ class CuttingCase:
         finally:
             self.wall_time, self.running_since = self.elapsed(), None
         if not interrupted and error is None and self.at_goal is not None:
-            self.at_goal(sim)
+            try:
+                self.at_goal(sim)
+            except KeyboardInterrupt:  # while writing it: saved as stopped, to go on from the last flush
+                interrupted = True
         self.snapshot(sim, end=not interrupted and error is None)
         result = Result.from_simulation(sim, self, interrupted=interrupted, error=None if error is None else str(error))
         # Not again what was foretold (Python's own once per place forgets as soon as any module
