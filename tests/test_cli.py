@@ -377,7 +377,7 @@ def test_resuming_a_finished_run_says_so_and_runs_nothing(tmp_path, capsys):
                                          r"there, 0\.001 here; seed 1 there, 2 here\); go on with it as it was"):
         main(["run", str(toml), "--resume", "--out", str(out)])
     toml.write_text(ran.replace("distance = 0.0005", "distance = 0.0002"))
-    with pytest.raises(SystemExit, match=rf"^smsdem run: resume: {out} was cut over 0\.0005 m; a run goes on from there "
+    with pytest.raises(SystemExit, match=rf"^smsdem run: resume: {out} was run to cut 0\.0005 m; a run goes on from there "
                                          r"to that distance or further, not back to 0\.0002 m"):
         main(["run", str(toml), "--resume", "--out", str(out)])
     assert (out / "summary.json").stat().st_mtime_ns == stamp

@@ -85,7 +85,7 @@ def test_a_default_distance_is_saved_rounded_and_a_folder_saved_unrounded_still_
     assert earlier["distance"] != 0.02
     (tmp_path / "case.json").write_text(json.dumps(earlier))
     case.check_run_in(tmp_path)
-    with pytest.raises(ValueError, match=r"was cut over 0\.02 m; a run goes on from there to that distance or further, "
+    with pytest.raises(ValueError, match=r"was run to cut 0\.02 m; a run goes on from there to that distance or further, "
                                          r"not back to 0\.019 m"):
         dataclasses.replace(case, distance=0.019).check_run_in(tmp_path)
     with pytest.raises(ValueError, match=r"holds a run of another case \(distance 0\.020000000000000004 there, 0\.021 "

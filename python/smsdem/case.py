@@ -315,14 +315,13 @@ class Case:
         resume, overwrite = check.flag("resume", resume), check.flag("overwrite", overwrite)
         out = None if out is None else Path(out)
         checkpoint = None if out is None else out / CHECKPOINT
-        further = False
         if resume and out is not None:
             self.check_run_in(out)
-            further = self.extends(out)
         elif out is not None and (overwrite or not only_claimed(out) or self.differences(out)):
             # (A folder holding only this case's claim is a run of it killed in its packing: begun again.)
             make_room_for_run(out, "out", overwrite=overwrite, resume=", resume=True to go on with it,",
                               replace="overwrite=True")
+        ended = resume and out is not None and finished(out) is not None
         claimed = out is not None and not (out / CASE_FILE).exists()
         made = claim_folder(out, "out", asdict(self)) if claimed else None
         if resume and checkpoint is not None and not checkpoint.exists():
@@ -330,8 +329,10 @@ class Case:
             warnings.warn(f"no checkpoint in {out}: the run starts afresh", RuntimeWarning, stacklevel=2)
         try:
             sim = self._simulation(checkpoint if resume else None, progress)
-            if further and sim._case.goal is not None:
-                sim._case.extend_to(sim, self.distance)
+            if resume and sim._case.goal is not None:
+                # Aimed by this case's distance, not by case.json's, which a run stopped as it began
+                # to cut further has left saying the longer distance beside a checkpoint short of it.
+                self._aim(sim, checkpoint, ended)
         except BaseException:  # the run never began (its input refused, a Ctrl-C): the folder as it was
             if claimed:
                 release_folder(out, made)
@@ -405,23 +406,36 @@ class Case:
         distance, which resuming there cuts on to (giving the numbers a run of that distance from
         the start gives)."""
         there = _case_in(out)
-        return there is not None and self.distance > there.distance and self._same_cut_as(there)
+        return there is not None and self._further_than(there.distance) and self._same_cut_as(there)
+
+    def done_in(self, out) -> bool:
+        """Whether `out` holds this case run to its end: a finished summary (case.finished) of a
+        cut as long as this one's (its request's distance, not case.json's, which a run stopped
+        as it began to cut further has left saying the longer one)."""
+        summary = finished(Path(out))
+        if summary is None:
+            return False
+        request = (summary.get("case") or {}).get("request")
+        return not self._further_than(request["distance"]) if request else not self.extends(out)
 
     def check_run_in(self, out) -> None:
         """Refuse to go on in `out` with another case than the one run there (its case.json): the
         run would go on with the checkpoint's case while the folder named this one. The same case
         cut further (`extends`) goes on; one cut shorter is refused, as its cut has run past it."""
         there = _case_in(out)
-        changed = [] if there is None else _changes(asdict(there), asdict(self))
-        if not changed or self.distance > there.distance and self._same_cut_as(there):
+        if there is None or not _changes(asdict(there), asdict(self)) or self.extends(out):
             return
         if self._same_cut_as(there):
-            raise ValueError(f"resume: {out} was cut over {there.distance:g} m; a run goes on from there to that "
+            raise ValueError(f"resume: {out} was run to cut {there.distance:g} m; a run goes on from there to that "
                              f"distance or further, not back to {self.distance:g} m (run the shorter cut into another "
                              "folder)")
-        raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it "
-                         f"was (smsdem cut --resume {out}, or smsdem run with its case file and --resume), cut it "
-                         "further (a longer distance), or run this case into another folder")
+        raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(_changes(asdict(there), asdict(self)))}); "
+                         f"go on with it as it was (smsdem cut --resume {out}, or smsdem run with its case file and "
+                         "--resume), cut it further (a longer distance), or run this case into another folder")
+
+    def _further_than(self, distance: float) -> bool:
+        """Whether this case cuts further than `distance` (m), not equal to it to 12 digits."""
+        return self.distance > distance and not same_value(self.distance, float(distance))
 
     def _same_cut_as(self, other: "Case") -> bool:
         """The same case as `other` but perhaps for its distance."""
@@ -439,6 +453,17 @@ class Case:
             warnings.warn(f"could not write the checkpoint and records into {out} ({e.strerror}); the run "
                           f"goes on, its records in memory, and tries again in {sim._case.flush_every:g} s", RuntimeWarning,
                           stacklevel=2)
+
+    def _aim(self, sim, checkpoint: Path, ended: bool) -> None:
+        """Aim a resumed cut at this case's distance, which is its checkpoint's or longer. Where a
+        finished cut goes further from a checkpoint short of its end (a folder saved before the
+        end's state was kept), say that the cut it ran is run again."""
+        case, goal = sim._case, sim._case.goal
+        case.extend_to(sim, self.distance)
+        if ended and case.goal > goal > sim.steps:
+            warnings.warn(f"resume: {checkpoint} holds the cut at {case.distance() * 1e3:.3g} mm, short of the end of the "
+                          "cut run there (saved before the end's state was kept): the longer cut goes on from there, to "
+                          "the same numbers, in more time", RuntimeWarning, stacklevel=3)
 
     def _keep_end(self, sim, out: Path) -> None:
         """The checkpoint of the cut at its distance: what a longer cut of this case goes on from."""

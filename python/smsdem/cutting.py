@@ -219,14 +219,10 @@ class CuttingCase:
         return steps
 
     def extend_to(self, sim, distance: float) -> None:
-        """Aim the cut in progress at `distance` (m) from where it settled, past where it was
-        aiming: at the step a cut of that distance run from the start ends at, so that it gives
-        that cut's numbers."""
-        goal = round(self.settled_at / sim.dt) + _steps_in(distance / self.cutter.speed, sim.dt)
-        if goal < self.goal:
-            raise ValueError(f"distance: {distance:g} m is shorter than the cut in progress; it goes on to its own "
-                             "distance or further")
-        self.goal = goal
+        """Aim the cut in progress at `distance` (m) from where it settled, where that is past where
+        it was aiming: at the step a cut of that distance run from the start ends at, so that it
+        gives that cut's numbers. A distance it already aims at, or short of it, leaves it so."""
+        self.goal = max(self.goal, round(self.settled_at / sim.dt) + _steps_in(distance / self.cutter.speed, sim.dt))
 
     def foretell(self, sim, steps: int) -> None:
         """Say now whether a cut of `steps` more steps is too short to engage, or engaged over less

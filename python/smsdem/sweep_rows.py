@@ -59,9 +59,9 @@ def share_columns(summary: dict) -> dict:
 
 @dataclass
 class SweepResult:
-    """One row per case: its folder name, status ("done" or "failed"), attempts (None for a case
-    found finished that no earlier sweep.csv lists), error, the case's parameters and its summary
-    numbers."""
+    """One row per case: its folder name, status ("done" or "failed"; read back by `load`, also
+    "unfinished"), attempts (None for a case found finished that no earlier sweep.csv lists),
+    error, the case's parameters and its summary numbers."""
 
     rows: list[dict]
     table: Path

@@ -45,12 +45,11 @@ def _report(result, out, again: str) -> None:
 
 def _run_case(case, out, args, again: str) -> int:
     """Run `case` into `out`; `again` is the command that resumes it there."""
-    from ..case import finished
     from ..errors import DivergenceError
 
     if args.resume:
         case.check_run_in(out)
-        if finished(out) is not None and not case.extends(out):
+        if case.done_in(out):
             print(f"smsdem: the run in {out} is already complete; nothing to resume")
             return 0
     if not args.quiet:
