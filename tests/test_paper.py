@@ -69,7 +69,8 @@ def _rows(slope_black=1.5):
                 "tensile_shear_ratio": (100 + k) / 10, "fragments": 5 + k, "fragments_of_one_grain": 2, "fragment_area_d50_m2": 1e-5 / (1 + k),
                 # The first touch cracks the 24 mm block 20 mm down at 30 MPa, 6 mm at the others.
                 "cracks_before_engagement": 55, "startup_crack_depth_m": 0.020 if p == 30 else 0.006,
-                "case": {"height_m": 0.024},
+                "case": {"height_m": 0.024, "damping": 0.1},
+                "tool_work_shares": {"damping": 0.6 if p == 0 else 0.2},
             })
     return rows
 
@@ -88,6 +89,9 @@ def test_the_report_states_the_trends_the_fits_and_the_theory(tmp_path):
     # 55 of each run's 110-113 cracks before the engagement.
     assert ("- The tool's first touch: in 2 of 8 runs its cracks reached more than halfway down the block before "
             "the cut engaged, and 49% of all the cracks formed before then. There the intact rock held") in text
+    # The damping the runs took, and its share of the work at 0 MPa (0.6 in both rocks' rows).
+    assert "- The local damping: 0.1 in these runs (the cut's default 0.1, physics.md's; the paper gives none" in text
+    assert "it took 60% of the tool's work at 0 MPa. It moves the pressure effect" in text
     for name in ("crack_ratio_vs_pressure", "force_vs_pressure", "specific_energy_vs_pressure", "work_shares_vs_pressure"):
         assert (tmp_path / "figures" / f"{name}.png").is_file()
 

@@ -167,11 +167,24 @@ def _startup(runs) -> str:
             "(benchmarks/RESULTS.md, \"The first touch cracks the block\").")
 
 
+def _damping(runs) -> str:
+    """The local damping the study's `runs` (one summary row each) ran at, the share of the tool's
+    work it took at 0 MPa, and what it does to the pressure effect."""
+    dampings = sorted({r["case"].get("damping") for r in runs} - {None})
+    at_zero = [r["tool_work_shares"]["damping"] for r in runs if r["ambient_pressure_pa"] == 0 and r.get("tool_work_shares")]
+    ran = f"{', '.join(f'{d:g}' for d in dampings)} in these runs" if dampings else "not recorded in these runs"
+    took = f"; it took {sum(at_zero) / len(at_zero):.0%} of the tool's work at 0 MPa" if at_zero else ""
+    return (f"- The local damping: {ran} (the cut's default 0.1, physics.md's; the paper gives none, PFC's default is "
+            f"0.7){took}. It moves the pressure effect: on the paper's block the effect falls as the damping rises, and "
+            "at the damping that meets the paper's 0 MPa force (0.4) it is still about three times the paper's "
+            "(benchmarks/RESULTS.md, \"What the local damping takes\"; `smsdem cut --damping`).")
+
+
 def _disagreements(rows, scale, seeds, runs) -> list[str]:
     """Where this model departs from the paper, with the numbers of this study (`rows` the means
     over seeds, `runs` every run) and the reasons known."""
     by = {(r["rock"], round(r["ambient_pressure_pa"] / 1e6)): r for r in rows}
-    lines = [_startup(runs)]
+    lines = [_startup(runs), _damping(runs)]
     for rock in ROCK_NAMES:
         a, b = PAPER_FITS[rock]
         paper_rise = (a * 30 + b) / b
