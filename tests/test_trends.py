@@ -138,6 +138,25 @@ def test_a_sweep_s_lines_are_the_rocks_and_what_else_varies_averaged_over_the_se
     assert m["mean_force_n_per_m_std"] == pytest.approx(1e3 / 2 ** 0.5)
 
 
+def test_a_point_whose_block_the_first_touch_broke_is_drawn_hollow_and_said_to_be():
+    rows = sweep_rows()
+    for r in rows:  # the 24 mm blocks: black's at 20 MPa cracked 20 mm down, the others 6 mm
+        r.update(height_m=0.024, startup_crack_depth_m=0.020 if (r["rock"], r["ambient_pressure_pa"]) == ("black", 20e6) else 0.006,
+                 folder=f"{r['rock']}-{r['ambient_pressure_pa']:g}")
+    means = trends.mean_rows(rows)
+    assert [m["broken_by_first_touch"] for m in means] == [0, 0, 0, 1, 0, 0, 0, 0]
+    ax = trends.force_trend_figure(means).legends[0]
+    texts = [t.get_text() for t in ax.get_texts()]
+    assert texts.count("hollow: the first touch cracked the block over halfway down") == 1
+    from matplotlib.colors import same_color
+
+    def hollow(fig):
+        return [list(line.get_xdata()) for line in fig.axes[0].lines if same_color(line.get_markerfacecolor(), "white")]
+
+    assert hollow(trends.force_trend_figure(means)) == [[20.0], [20.0]], "black's mean and mean peak at 20 MPa"
+    assert hollow(trends.force_trend_figure(sweep_rows())) == []
+
+
 @pytest.mark.parametrize("field, values, name, key, along", [
     ("depth", (0.5e-3, 1e-3, 1.5e-3), "depth", "depth_m", (0.5e-3, 1e-3, 1.5e-3)),
     ("inclination", (40.0, 45.0, 50.0), "rake_angle", "rake_angle_deg", (20.0, 15.0, 10.0)),  # 90 - inclination - 60 / 2

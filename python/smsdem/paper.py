@@ -154,7 +154,7 @@ def _table(rows, scale) -> list[str]:
 def _startup(runs) -> str:
     """How many of the study's `runs` (one summary row each) the tool's first touch cracked more than
     halfway down before the cut engaged, and the share of all cracks that formed before then."""
-    through = sum((r["startup_crack_depth_m"] or 0.0) > 0.5 * r["case"]["height_m"] for r in runs)
+    through = sum(map(trends.broken_by_first_touch, runs))
     cracks = sum(r["cracks_tensile"] + r["cracks_shear"] for r in runs)
     share = sum(r["cracks_before_engagement"] for r in runs) / cracks if cracks else 0.0
     told = (f"- The tool's first touch: in {through} of {len(runs)} runs its cracks reached more than halfway down "

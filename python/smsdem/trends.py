@@ -80,7 +80,8 @@ def mean_rows(rows, x: str = "ambient_pressure_pa") -> list[dict]:
         groups.setdefault((r["rock"], r[x]), []).append(r)
     means = []
     for (rock, value), group in groups.items():
-        row = {"rock": rock, x: value, "seeds": [r.get("seed") for r in group], "folder": group[0]["folder"]}
+        row = {"rock": rock, x: value, "seeds": [r.get("seed") for r in group], "folder": group[0]["folder"],
+               "broken_by_first_touch": sum(map(broken_by_first_touch, group))}
         for key in AVERAGED:
             values = [r.get(key) for r in group]  # a summary saved before a value was added has none
             missing = any(v is None for v in values)
@@ -88,6 +89,17 @@ def mean_rows(rows, x: str = "ambient_pressure_pa") -> list[dict]:
             row[f"{key}_std"] = None if missing or len(values) < 2 else float(np.std(values, ddof=1))
         means.append(row)
     return means
+
+
+def broken_by_first_touch(r: dict) -> bool:
+    """Whether run `r` (a sweep row, or a summary) had its block cracked more than halfway down by
+    the tool's first touch before the cut engaged (startup_crack_depth_m against the block's
+    height_m): the forces that follow are a broken block's, not the intact rock's
+    (benchmarks/RESULTS.md, "The first touch cracks the block")."""
+    case = r.get("case")  # a summary's description of its case; a sweep row's is its folder's name
+    height = r.get("height_m", case.get("height_m") if isinstance(case, dict) else None)
+    depth = r.get("startup_crack_depth_m")
+    return depth is not None and height is not None and float(depth) > 0.5 * float(height)
 
 
 #: What a case field left out (None) stands for in a sweep row `r`.
@@ -228,16 +240,24 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
     carry them; and, where they carry cutting theory for their tool in the dry rock
     (theory_nishimatsu_n_per_m, theory_evans_n_per_m), those as dotted and dash-dotted lines in
     each line's colour, left out of the axis' range (Evans's, with the tool's friction, may lie far
-    above the forces: its legend entry then gives its range)."""
+    above the forces: its legend entry then gives its range). A point whose runs' first touch
+    cracked the block more than halfway down (any of its seeds: the rows' broken_by_first_touch) is
+    hollow, its forces a broken block's, and the legend says so."""
     fig, ax = _axes("Cutting force", "force (kN/m)", x)
     lines = _by_line(rows, x)
+    broken_said = False
     for k, (rock, rs) in enumerate(lines.items()):
         p = _column(rs, x.key, x.scale)
+        broken = np.array([bool(r.get("broken_by_first_touch", broken_by_first_touch(r))) for r in rs])
         for key, name, marker, shade in (("mean_force_n_per_m", "mean force", "o", 0),
                                          ("mean_peak_force_n_per_m", "mean peak force", "s", 1)):
             colour = _TAB20[(2 * k + shade) % len(_TAB20)]
             f = _column(rs, key, KN)
             ax.errorbar(p, f, yerr=_spread(rs, key, KN), fmt=marker, color=colour, capsize=3, label=f"{rock}, {name}")
+            if broken.any():
+                label = None if broken_said else "hollow: the first touch cracked the block over halfway down"
+                ax.plot(p[broken], f[broken], marker, ls="none", mfc="white", color=colour, zorder=3, label=label)
+                broken_said = True
             a, b = fit_line(p, f)
             # Two points fit any line: a fit says something from three.
             if np.isfinite(a) and not x.log and len(np.unique(p[np.isfinite(p) & np.isfinite(f)])) >= 3:
