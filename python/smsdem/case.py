@@ -405,8 +405,7 @@ class Case:
         """Whether this case is the one run in `out` cut further: the same case but for a longer
         distance, which resuming there cuts on to (giving the numbers a run of that distance from
         the start gives)."""
-        there = _case_in(out)
-        return there is not None and self._further_than(there.distance) and self._same_cut_as(there)
+        return self._extends(_case_in(out))
 
     def done_in(self, out) -> bool:
         """Whether `out` holds this case run to its end: a finished summary (case.finished) of a
@@ -423,22 +422,24 @@ class Case:
         run would go on with the checkpoint's case while the folder named this one. The same case
         cut further (`extends`) goes on; one cut shorter is refused, as its cut has run past it."""
         there = _case_in(out)
-        if there is None or not _changes(asdict(there), asdict(self)) or self.extends(out):
+        changed = [] if there is None else _changes(asdict(there), asdict(self))
+        if not changed or self._extends(there):
             return
         if self._same_cut_as(there):
             raise ValueError(f"resume: {out} was run to cut {there.distance:g} m; a run goes on from there to that "
                              f"distance or further, not back to {self.distance:g} m (run the shorter cut into another "
                              "folder)")
-        raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(_changes(asdict(there), asdict(self)))}); "
-                         f"go on with it as it was (smsdem cut --resume {out}, or smsdem run with its case file and "
-                         "--resume), cut it further (a longer distance), or run this case into another folder")
+        raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it was "
+                         f"(smsdem cut --resume {out}, or smsdem run with its case file and --resume), cut it further "
+                         "(a longer distance), or run this case into another folder")
 
-    def _further_than(self, distance: float) -> bool:
-        """Whether this case cuts further than `distance` (m), not equal to it to 12 digits."""
+    def _extends(self, there: "Case | None") -> bool:  # `there`: the case run in a folder
+        return there is not None and self._further_than(there.distance) and self._same_cut_as(there)
+
+    def _further_than(self, distance: float) -> bool:  # m; not equal to it to 12 digits
         return self.distance > distance and not same_value(self.distance, float(distance))
 
-    def _same_cut_as(self, other: "Case") -> bool:
-        """The same case as `other` but perhaps for its distance."""
+    def _same_cut_as(self, other: "Case") -> bool:  # but perhaps for its distance
         return not _changes(asdict(other), asdict(dataclasses.replace(self, distance=other.distance)))
 
     def _flush(self, sim, out: Path) -> None:

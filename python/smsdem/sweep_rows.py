@@ -86,11 +86,10 @@ class SweepResult:
         for r in listed:
             name = r["case"]
             summary = finished(out / name) if (out / name / CASE_FILE).exists() else None
-            attempts = int(r["attempts"]) if (r.get("attempts") or "").isdigit() else None
             if summary is None:
                 rows.append({**r, "status": "failed" if r.get("status") == "failed" else "unfinished"})
             else:
-                rows.append(row(name, Case.from_folder(out / name), "done", attempts, None, summary))
+                rows.append(row(name, Case.from_folder(out / name), "done", _attempts(r), None, summary))
         return cls(rows=rows, table=out / TABLE, failed=[r["case"] for r in rows if r["status"] == "failed"],
                    figures=sorted((out / FIGURES).glob("*_vs_*.png")))
 
@@ -115,9 +114,14 @@ def attempts_in(table: Path) -> dict[str, int]:
     """Each case's attempts as an earlier run of the sweep recorded them in `table` (none if absent)."""
     try:
         with open(table, newline="") as f:
-            return {r["case"]: int(r["attempts"]) for r in csv.DictReader(f) if (r.get("attempts") or "").isdigit()}
+            return {r["case"]: n for r in csv.DictReader(f) if (n := _attempts(r)) is not None}
     except OSError:
         return {}
+
+
+def _attempts(r: dict) -> int | None:
+    """A sweep.csv row's attempts, None where it records none."""
+    return int(r["attempts"]) if (r.get("attempts") or "").isdigit() else None
 
 
 def write_table(path: Path, rows: list[dict]) -> None:

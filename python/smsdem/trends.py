@@ -73,8 +73,8 @@ AVERAGED = ("mean_force_n_per_m", "mean_peak_force_n_per_m", "specific_energy_j_
 
 def mean_rows(rows, x: str = "ambient_pressure_pa") -> list[dict]:
     """One row per rock (or line) and value of `x`: each AVERAGED value's mean over the seeds
-    (None where a seed has none), with its sample standard deviation under <key>_std and the seeds
-    under "seeds"."""
+    (None where a seed has none), with its sample standard deviation under <key>_std, the seeds
+    under "seeds" and how many of them the first touch broke under "broken_by_first_touch"."""
     groups: dict = {}
     for r in rows:
         groups.setdefault((r["rock"], r[x]), []).append(r)
@@ -236,8 +236,8 @@ def crack_ratio_figure(rows, x: Axis = PRESSURE) -> Figure:
 def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
     """Mean force and mean peak force (kN/m) against `x` per rock, each with a dashed
     least-squares line whose equation "y = a x + b" is its legend entry (paper Fig. 16; none on a
-    logarithmic axis, nor through fewer than three points); error bars of one standard deviation over the packing seeds where the rows
-    carry them; and, where they carry cutting theory for their tool in the dry rock
+    logarithmic axis, nor through fewer than three values); error bars of one standard deviation
+    over the packing seeds where the rows carry them; and, where they carry cutting theory for their tool in the dry rock
     (theory_nishimatsu_n_per_m, theory_evans_n_per_m), those as dotted and dash-dotted lines in
     each line's colour, left out of the axis' range (Evans's, with the tool's friction, may lie far
     above the forces: its legend entry then gives its range). A point whose runs' first touch
@@ -248,7 +248,9 @@ def force_trend_figure(rows, x: Axis = PRESSURE) -> Figure:
     broken_said = False
     for k, (rock, rs) in enumerate(lines.items()):
         p = _column(rs, x.key, x.scale)
-        broken = np.array([bool(r.get("broken_by_first_touch", broken_by_first_touch(r))) for r in rs])
+        # Means carry it (mean_rows); rows of single runs are judged here.
+        broken = np.array([bool(r["broken_by_first_touch"] if "broken_by_first_touch" in r else broken_by_first_touch(r))
+                           for r in rs])
         for key, name, marker, shade in (("mean_force_n_per_m", "mean force", "o", 0),
                                          ("mean_peak_force_n_per_m", "mean peak force", "s", 1)):
             colour = _TAB20[(2 * k + shade) % len(_TAB20)]
