@@ -342,14 +342,13 @@ def _any_left(group: int) -> bool:
 
 
 def test_a_ctrl_c_while_the_end_s_checkpoint_is_written_saves_the_cut_as_stopped_and_it_resumes(tmp_path, monkeypatch):
-    from smsdem.case import Case
+    from smsdem import case_folder
 
     case = sd.Case(scale=0.05, distance=0.001, dry=True, threads=1)
     straight = case.run(tmp_path / "straight", progress=False).summary()
-    keep_end = Case._keep_end
-    monkeypatch.setattr(Case, "_keep_end", lambda self, sim, out: (_ for _ in ()).throw(KeyboardInterrupt))
+    monkeypatch.setattr(case_folder, "keep_end", lambda sim, out: (_ for _ in ()).throw(KeyboardInterrupt))
     stopped = case.run(tmp_path / "run", progress=False)
     assert stopped.run["interrupted"] and json.loads((tmp_path / "run" / "summary.json").read_text())["interrupted"]
-    monkeypatch.setattr(Case, "_keep_end", keep_end)
+    monkeypatch.undo()
     resumed = case.run(tmp_path / "run", progress=False, resume=True).summary()
     assert {k: v for k, v in resumed.items() if k not in TIMINGS} == {k: v for k, v in straight.items() if k not in TIMINGS}

@@ -15,6 +15,8 @@ from pathlib import Path
 from ._core import MAX_THREADS
 from . import _validate as check
 from . import backend as backends
+from . import case_folder as folders
+from .case_folder import CASE_FILE, CHECKPOINT, finished, same_value
 from .cutting import CUTTING_DAMPING, check_depth, max_cut
 from .materials import ROCKS, SEAWATER, Rock, rock_named
 from .specimen import MIN_SPAN_RADII
@@ -27,16 +29,9 @@ PAPER_DISTANCE = 0.1
 #: The largest block side taken, m: the paper's block is 0.3 m wide, and 1 m holds a million grains.
 MAX_BLOCK = 1.0
 
-#: What a case run into a folder leaves there besides the result: its request and its checkpoint.
-CASE_FILE, CHECKPOINT = "case.json", "checkpoint.npz"
-
 _UNITS = {"pressure": "Pa", "speed": "m/s", "scale": "-", "width": "m", "height": "m", "distance": "m", "depth": "m",
           "snapshot_interval": "s",
           "permeability": "m^2"}
-
-
-#: The case fields that say where a case runs, not what it computes: a run may go on with others.
-WHERE_IT_RUNS = ("threads", "backend")
 
 
 def beside(values: dict, folder: Path) -> dict:
@@ -45,24 +40,6 @@ def beside(values: dict, folder: Path) -> dict:
     if isinstance(rock, str) and Path(rock).suffix.lower() in (".json", ".toml"):
         return {**values, "rock": str(folder / rock)}
     return values
-
-
-def same_value(a, b) -> bool:
-    """Case values equal, floats to the 12 digits a default distance is rounded to (it was saved
-    unrounded before)."""
-    if isinstance(a, float) and isinstance(b, float):
-        return f"{a:.12g}" == f"{b:.12g}"
-    return a == b
-
-
-def finished(folder: Path) -> dict | None:
-    """The summary of a case run to its end into `folder`, else None (none run there, or one
-    interrupted, whose summary says so, or diverged)."""
-    try:
-        s = json.loads((folder / "summary.json").read_text())
-    except (OSError, ValueError):
-        return None
-    return None if s.get("interrupted", True) or s.get("error") else s
 
 
 @dataclass(frozen=True)
@@ -332,7 +309,7 @@ class Case:
             if resume and sim._case.goal is not None:
                 # Aimed by this case's distance, not by case.json's, which a run stopped as it began
                 # to cut further has left saying the longer distance beside a checkpoint short of it.
-                self._aim(sim, checkpoint, ended)
+                folders.aim(self, sim, checkpoint, ended)
         except BaseException:  # the run never began (its input refused, a Ctrl-C): the folder as it was
             if claimed:
                 release_folder(out, made)
@@ -340,9 +317,9 @@ class Case:
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
             write_json(out / CASE_FILE, asdict(self))
-            sim._case.flush = lambda s: self._flush(s, out)
+            sim._case.flush = lambda s: folders.flush(self, s, out)
             sim._case.flush_every = every
-            sim._case.at_goal = lambda s: self._keep_end(s, out)
+            sim._case.at_goal = lambda s: folders.keep_end(s, out)
         try:
             result = sim.resume(progress=progress) if sim._case.goal is not None else sim.run(distance=self.distance, progress=progress)
         except DivergenceError as e:
@@ -351,14 +328,14 @@ class Case:
                 # (none where every flush failed, on a full disk).
                 e.checkpoint = checkpoint if checkpoint.exists() else None
                 try:
-                    self._save(e.result, out)
+                    folders.save(self, e.result, out)
                 except Exception as failed:  # a full disk, a figure: the divergence is still what to see
                     kept = f"; {e.checkpoint} holds the state from before it" if e.checkpoint else ""
                     e.add_note(f"its records could not be saved into {out} ({type(failed).__name__}: {failed}){kept}")
             raise
         if out is not None:
             try:
-                self._save(result, out)
+                folders.save(self, result, out)
             except OSError as e:  # a full disk: the last checkpoint is whole, and goes on from where it was
                 raise OSError(e.errno, f"{e.strerror}: the result could not be saved into {out}; its last checkpoint "
                                        f"there is whole: make room and resume the run (Case.run(resume=True), smsdem cut "
@@ -398,104 +375,22 @@ class Case:
         """How the case run in `out` (its case.json) differs from this one, a "field X there, Y
         here" each; none where no case was run there. Where it runs (WHERE_IT_RUNS) is no
         difference: the numbers do not depend on it."""
-        there = _case_in(out)
-        return [] if there is None else _changes(asdict(there), asdict(self))
+        return folders.differences(self, out)
 
     def extends(self, out) -> bool:
         """Whether this case is the one run in `out` cut further: the same case but for a longer
         distance, which resuming there cuts on to (giving the numbers a run of that distance from
         the start gives)."""
-        return self._extends(_case_in(out))
+        return folders.extends(self, folders.case_in(out))
 
     def done_in(self, out) -> bool:
-        """Whether `out` holds this case run to its end: a finished summary (case.finished) of a
-        cut as long as this one's (its request's distance, not case.json's, which a run stopped
-        as it began to cut further has left saying the longer one)."""
-        summary = finished(Path(out))
-        if summary is None:
-            return False
-        request = (summary.get("case") or {}).get("request")
-        return not self._further_than(request["distance"]) if request else not self.extends(out)
+        """Whether `out` holds this case run to its end: a finished summary (case_folder.finished)
+        of a cut as long as this one's (its request's distance, not case.json's, which a run
+        stopped as it began to cut further has left saying the longer one)."""
+        return folders.done_in(self, out)
 
     def check_run_in(self, out) -> None:
         """Refuse to go on in `out` with another case than the one run there (its case.json): the
         run would go on with the checkpoint's case while the folder named this one. The same case
         cut further (`extends`) goes on; one cut shorter is refused, as its cut has run past it."""
-        there = _case_in(out)
-        changed = [] if there is None else _changes(asdict(there), asdict(self))
-        if not changed or self._extends(there):
-            return
-        if self._same_cut_as(there):
-            raise ValueError(f"resume: {out} was run to cut {there.distance:g} m; a run goes on from there to that "
-                             f"distance or further, not back to {self.distance:g} m (run the shorter cut into another "
-                             "folder)")
-        raise ValueError(f"resume: {out} holds a run of another case ({'; '.join(changed)}); go on with it as it was "
-                         f"(smsdem cut --resume {out}, or smsdem run with its case file and --resume), cut it further "
-                         "(a longer distance), or run this case into another folder")
-
-    def _extends(self, there: "Case | None") -> bool:  # `there`: the case run in a folder
-        return there is not None and self._further_than(there.distance) and self._same_cut_as(there)
-
-    def _further_than(self, distance: float) -> bool:  # m; not equal to it to 12 digits
-        return self.distance > distance and not same_value(self.distance, float(distance))
-
-    def _same_cut_as(self, other: "Case") -> bool:  # but perhaps for its distance
-        return not _changes(asdict(other), asdict(dataclasses.replace(self, distance=other.distance)))
-
-    def _flush(self, sim, out: Path) -> None:
-        """The checkpoint and the records so far, so a run killed from here on loses nothing more."""
-        from .result import Result
-
-        try:
-            sim.save_checkpoint(out / CHECKPOINT)
-            partial = Result.from_simulation(sim, sim._case, interrupted=True, error=None, now=True)
-            self._save(partial, out, figures=False)
-        except OSError as e:  # a full disk, say: the run goes on, and tries again at the next flush
-            warnings.warn(f"could not write the checkpoint and records into {out} ({e.strerror}); the run "
-                          f"goes on, its records in memory, and tries again in {sim._case.flush_every:g} s", RuntimeWarning,
-                          stacklevel=2)
-
-    def _aim(self, sim, checkpoint: Path, ended: bool) -> None:
-        """Aim a resumed cut at this case's distance, which is its checkpoint's or longer. Where a
-        finished cut goes further from a checkpoint short of its end (a folder saved before the
-        end's state was kept), say that the cut it ran is run again."""
-        case, goal = sim._case, sim._case.goal
-        case.extend_to(sim, self.distance)
-        if ended and case.goal > goal > sim.steps:
-            warnings.warn(f"resume: {checkpoint} holds the cut at {case.distance() * 1e3:.3g} mm, short of the end of the "
-                          "cut run there (saved before the end's state was kept): the longer cut goes on from there, to "
-                          "the same numbers, in more time", RuntimeWarning, stacklevel=3)
-
-    def _keep_end(self, sim, out: Path) -> None:
-        """The checkpoint of the cut at its distance: what a longer cut of this case goes on from."""
-        try:
-            sim.save_checkpoint(out / CHECKPOINT)
-        except OSError as e:  # a full disk: the result's own save then says so
-            warnings.warn(f"could not write the end's checkpoint into {out} ({e.strerror}); a longer cut of "
-                          "this case goes on from the last one", RuntimeWarning, stacklevel=2)
-
-    def _save(self, result, out, *, figures: bool = True) -> Path:
-        from .io import save
-
-        result.case["request"] = asdict(self)
-        return save(result, out, figures=figures, snapshots=figures)  # into its own folder: its case.json stays
-
-
-def _case_in(out) -> Case | None:
-    """The case run in `out` (Case.from_folder), None where none was."""
-    return Case.from_folder(out) if (Path(out) / CASE_FILE).exists() else None
-
-
-def _changes(before: dict, now: dict, prefix: str = "") -> list[str]:
-    """"field X there, Y here" for each field of `now` that differs from `before`'s, an own rock's
-    field by field (rock.bond.cohesion ...). Its lab values (macro) are not what a case computes."""
-    out = []
-    for k, v in now.items():
-        was = before.get(k)
-        if k == "macro" or prefix == "" and k in WHERE_IT_RUNS:
-            continue
-        if isinstance(v, dict) and isinstance(was, dict):
-            out += _changes(was, v, f"{prefix}{k}.")
-        elif not same_value(was, v):
-            out.append(f"{prefix}{k} {was!r} there, {v!r} here")
-    return out
+        folders.check_resume(self, out)

@@ -323,7 +323,8 @@ class CuttingCase:
                 if since_snapshot == per_snapshot:
                     self.snapshot(sim)
                     since_snapshot = 0
-                if self.flush is not None and clock.perf_counter() - flushed >= self.flush_every:
+                # Not after the last chunk: the end's checkpoint (at_goal) and result follow at once.
+                if self.flush is not None and done < steps and clock.perf_counter() - flushed >= self.flush_every:
                     self.flush(sim)
                     flushed = clock.perf_counter()
                 if bar is not None:

@@ -9,7 +9,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from .analysis import WORK_SINKS, work_shares
-from .case import CASE_FILE, Case, finished
+from .case import Case
+from .case_folder import CASE_FILE, finished
 from .cutting import CUTTING_DAMPING
 
 TABLE = "sweep.csv"

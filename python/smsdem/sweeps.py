@@ -28,7 +28,8 @@ from dataclasses import asdict
 from pathlib import Path
 
 from . import _validate as check
-from .case import CASE_FILE, Case, beside, finished, same_value
+from .case import Case, beside
+from .case_folder import CASE_FILE, finished, same_value
 from .errors import DivergenceError, Terminated, show_warning, stop_as_ctrl_c
 from .io import write_json
 from .sweep_rows import FIGURES, TABLE, SweepResult, attempts_in, row, write_table

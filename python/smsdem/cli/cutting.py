@@ -97,7 +97,8 @@ def _redraw(args) -> int:
 
 
 def _cut(args) -> int:
-    from ..case import WHERE_IT_RUNS, Case
+    from ..case import Case
+    from ..case_folder import WHERE_IT_RUNS
 
     given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "width", "height", "distance", "depth",
                                            "tip_angle", "inclination", "tool_friction", "damping", "seed", "permeability",
