@@ -165,6 +165,22 @@ def test_a_folder_run_for_another_case_is_refused_before_the_sweep_runs_anything
         sweep({"a": dry}, tmp_path, workers=1, progress=False)
 
 
+def test_a_case_named_again_with_a_longer_distance_is_cut_further_to_the_straight_run_s_numbers(tmp_path, monkeypatch):
+    short = dataclasses.replace(small(0.0), distance=0.001)
+    sweep({"a": short}, tmp_path / "sweep", workers=1, progress=False, figures=False)
+    longer = dataclasses.replace(short, distance=0.002)
+    monkeypatch.setattr(Case, "specimen", lambda *a, **k: pytest.fail("packed afresh: not gone on from the cut's end"))
+    (row,) = sweep({"a": longer}, tmp_path / "sweep", workers=1, progress=False, figures=False).rows
+    monkeypatch.undo()
+    straight = longer.run(tmp_path / "straight", progress=False).summary()
+    assert row["status"] == "done" and row["distance"] == 0.002
+    assert {k: row[k] for k in SAME} == {k: straight[k] for k in SAME}
+    # Back to the shorter one: the folder's cut has run past it.
+    with pytest.raises(ValueError, match=r"^out: folders hold runs of other cases than these: .*/a \(distance 0\.002 "
+                                         r"there, 0\.001 here\)"):
+        sweep({"a": short}, tmp_path / "sweep", workers=1, progress=False, figures=False)
+
+
 def test_a_divergence_in_a_worker_process_comes_back_as_itself_not_as_a_dead_worker():
     import concurrent.futures as cf
     import multiprocessing

@@ -312,7 +312,9 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     "pressure": "30MPa"}; or a mapping of folder names to either) into `out`/<name>/ and collect
     one table, `out`/sweep.csv, and the trend figures against what the finished cases vary (the
     pressure, else the depth, speed, rake angle, ...; or the case field `along`, e.g. "depth") in
-    `out`/figures/ (`trend_figures`; not if `figures` is False).
+    `out`/figures/ (`trend_figures`; not if `figures` is False). Run again into the same `out`,
+    it skips the cases finished there and goes on with the others; a case given a longer
+    distance under the name of one cut there (a mapping's name) is cut further from its end.
 
     Parameters
     ----------
@@ -349,7 +351,9 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     inline = own and workers == 1
     given = None if own else as_executor(executor)  # a forking pool refused before anything is written
     out = Path(out)
-    clashes = [f"{out / name} ({'; '.join(d)})" for name, case in todo.items() if (d := case.differences(out / name))]
+    # (The same case cut further goes on from the end of the cut there, as Case.run's resume does.)
+    clashes = [f"{out / name} ({'; '.join(d)})" for name, case in todo.items()
+               if (d := case.differences(out / name)) and not case.extends(out / name)]
     if clashes:
         raise ValueError(f"out: folders hold runs of other cases than these: {', '.join(clashes)}; run into another "
                          "folder, or remove those")
@@ -387,7 +391,7 @@ def sweep(cases, out, *, executor=None, workers: int | None = None, retries: int
     try:
         pending = []
         for name in todo:
-            summary = finished(out / name)
+            summary = finished(out / name) if todo[name].done_in(out / name) else None
             if summary is not None:
                 attempts[name] = tried_before.get(name)  # not run now: its count is the run's that finished it
                 record(name, "done", summary=summary)
