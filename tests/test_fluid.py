@@ -88,6 +88,26 @@ def test_undrained_compression_raises_pressure_by_alpha_m_eps(contact, backend):
     np.testing.assert_allclose(sim.strain_rate[inside], -2 * rate / (1 - rate * sim.time), rtol=1e-6)
 
 
+def test_undrained_dilation_sucks_the_pressure_down_to_the_cavitation_floor_and_no_further(contact, backend):
+    from smsdem.materials import CAVITATION_PRESSURE
+
+    x, r = lattice_block(24, 16, radius=R)
+    c = 0.5 * (x.min(axis=0) + x.max(axis=0))
+
+    def dilated(cavitation):
+        sim = sd.Simulation.from_particles(
+            x, r, density=DENSITY, contact=contact, fixed=np.ones(len(x), bool), velocities=1.0 * (x - c),
+            fluid=sd.PoreFluid(permeability=0.0, cavitation=cavitation), ambient_pressure=1e6, backend=backend,
+        )
+        sim.run(5e-4)  # undrained, -2 M ln(1 + rate t): 2 MPa of suction, more than the 1.1 MPa the water holds
+        return sim.pore_pressure[~sim.boundary], sim.time
+
+    assert (dilated(True)[0] == CAVITATION_PRESSURE).all()
+    free, t = dilated(False)
+    np.testing.assert_allclose(free, 1e6 - 2 * 2e9 * np.log(1 + 1.0 * t), rtol=1e-6)
+    assert CAVITATION_PRESSURE == pytest.approx(2.34e3 - 101.325e3)  # water's vapour pressure at 20 C, gauge
+
+
 def test_a_kernel_too_small_for_the_particles_is_refused(contact):
     x, r = lattice_block(10, 10, radius=2e-3)
     with pytest.raises(ValueError, match=r"^fluid.smoothing_length: h = 1.400e-3 m leaves a typical particle 0 kernel neighbours"):

@@ -5,6 +5,7 @@ import numpy.typing as npt
 
 CORE_VERSION: str
 MAX_THREADS: int
+CAVITATION_PRESSURE: float
 
 class Engine:
     def __init__(

@@ -14,6 +14,7 @@ from dataclasses import MISSING, asdict, dataclass, field, fields
 from pathlib import Path
 
 from . import _validate as check
+from . import _core
 from .backend import callers_level
 
 
@@ -100,6 +101,10 @@ class ParallelBond:
 
 _BOUNDARY_DEFAULT_THRESHOLD = {"divergence": 1.5, "count": 0.75}
 
+#: Gauge pressure at which the pore water cavitates, Pa (-0.099 MPa: the vapour pressure less the
+#: atmosphere's): the floor of a fluid with `cavitation`, however high the ambient pressure.
+CAVITATION_PRESSURE: float = _core.CAVITATION_PRESSURE
+
 
 @dataclass(frozen=True)
 class PoreFluid:
@@ -126,7 +131,7 @@ class PoreFluid:
     smoothing_length : float
         Kernel smoothing length h, m (Wendland C2, support 2h); the paper's 1.4 mm.
     cavitation : bool
-        Clamp the pressure at the vapour pressure (about -0.099 MPa gauge).
+        Clamp the pressure at the vapour pressure (CAVITATION_PRESSURE, -0.099 MPa gauge).
     boundary : str
         Free-surface rule: "divergence" (position divergence below `boundary_threshold`, 1.5 by
         default) or "count" (fewer than `boundary_threshold`, 0.75 by default, times the typical

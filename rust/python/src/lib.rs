@@ -486,5 +486,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_panic, m)?)?;
     m.add("CORE_VERSION", env!("CARGO_PKG_VERSION"))?;
     m.add("MAX_THREADS", smsdem_core::pool::MAX_THREADS)?;
+    m.add("CAVITATION_PRESSURE", smsdem_core::fluid::CAVITATION_PRESSURE)?;
     Ok(())
 }
