@@ -157,8 +157,8 @@ def test_a_friction_angle_target_adds_biaxial_tests_and_the_cohesion_table_2_der
     alone = [lab.uniaxial_compression(sd.BLACK, width=0.0125, height=0.025, seed=k).ucs_pa for k in (1, 2)]
     assert trial["ucs_pa_by_specimen"] == alone and trial["ucs_pa"] == pytest.approx(sum(alone) / 2)
     # The tensile strength is the mean over DISKS_PER_SPECIMEN disks a specimen (seeds 1 to 8), each as alone.
-    assert trial["tensile_strength_pa_by_specimen"][-1] == lab.brazilian(sd.BLACK, diameter=0.0125, seed=8).tensile_strength_pa
-    assert len(trial["tensile_strength_pa_by_specimen"]) == 2 * DISKS_PER_SPECIMEN
+    assert trial["tensile_strength_pa_by_disk"][-1] == lab.brazilian(sd.BLACK, diameter=0.0125, seed=8).tensile_strength_pa
+    assert len(trial["tensile_strength_pa_by_disk"]) == 2 * DISKS_PER_SPECIMEN
     # The search starts from the rock's own bond friction angle.
     assert trial["bond_friction_angle"] == sd.BLACK.bond.friction_angle == result.rock.bond.friction_angle
     assert 0 < trial["friction_angle_deg"] < 90 and trial["envelope_cohesion_pa"] > 0

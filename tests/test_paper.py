@@ -52,10 +52,14 @@ def test_a_cut_s_case_holds_the_theory_for_its_own_tool_and_a_rock_without_lab_v
         "nishimatsu": theory.nishimatsu(m["cohesion_pa"], m["friction_angle_deg"], 0.001, 25.0, psi),
         "evans": theory.evans(m["tensile_strength_pa"], 0.001, 25.0, psi)}
     assert band(sd.PAPER_BLACK, cutter) is None  # Table 3 as printed: never measured as a preset
-    # Outside the formulas: Evans's chip angle (90 - rake) / 2 + psi at 90 degrees (1 - sin = 0).
-    assert theory.for_cut(m, 0.001, rake_angle=0.0, tool_friction=1.0) is None
-    assert theory.for_cut({**m, "friction_angle_deg": float("nan")}, 0.001, 15.0, 0.5) is None
-    assert theory.for_cut(m, 0.001, rake_angle=0.0, tool_friction=0.9) is not None
+    # Outside Evans's formula: its chip angle (90 - rake) / 2 + psi at 90 degrees (1 - sin = 0).
+    assert theory.for_cut(m, 0.001, rake_angle=0.0, tool_friction=1.0).keys() == {"nishimatsu"}
+    assert theory.for_cut(m, 0.001, rake_angle=0.0, tool_friction=0.9).keys() == {"nishimatsu", "evans"}
+    # Each from the lab values it takes: a rock with a tensile strength alone (as a calibration
+    # to UCS, tensile strength and E leaves it) has Evans's.
+    assert theory.for_cut({**m, "friction_angle_deg": float("nan")}, 0.001, 15.0, 0.5).keys() == {"evans"}
+    assert theory.for_cut({"tensile_strength_pa": 4e6}, 0.001, 15.0, 0.5) == {"evans": theory.evans(4e6, 0.001, 15.0, math.degrees(math.atan(0.5)))}
+    assert theory.for_cut({"ucs_pa": 35e6}, 0.001, 15.0, 0.5) is None
 
 
 def _rows(slope_black=1.5):
@@ -111,6 +115,7 @@ def test_the_report_says_so_when_a_trend_is_missing(tmp_path):
 
 
 def test_an_interrupted_study_stops_and_goes_on_where_it_stopped(tmp_path, monkeypatch):
+    from smsdem import case_folder
     from smsdem.case import Case
 
     calls = []
@@ -121,7 +126,7 @@ def test_an_interrupted_study_stops_and_goes_on_where_it_stopped(tmp_path, monke
         result = real_run(self, out, **kw)
         if len(calls) == 2:  # the second case is interrupted (Ctrl-C)
             result.run["interrupted"] = True
-            self._save(result, out, figures=False)
+            case_folder.save(self, result, out, figures=False)
         return result
 
     monkeypatch.setattr(Case, "run", run)
@@ -172,5 +177,5 @@ def test_nishimatsu_s_exponent_bounds_the_rake_angles_it_is_given_for():
     import smsdem as sd
 
     # n + 1 = 12.3 - 0.18 alpha reaches 0 at 68.3 degrees: past it the force would turn negative.
-    assert theory.for_cut(sd.BLACK.macro, 0.001, rake_angle=68.0, tool_friction=0.0) is not None
-    assert theory.for_cut(sd.BLACK.macro, 0.001, rake_angle=70.0, tool_friction=0.0) is None
+    assert "nishimatsu" in theory.for_cut(sd.BLACK.macro, 0.001, rake_angle=68.0, tool_friction=0.0)
+    assert theory.for_cut(sd.BLACK.macro, 0.001, rake_angle=70.0, tool_friction=0.0).keys() == {"evans"}

@@ -3,6 +3,7 @@ case.json, so that a calibrated rock is cut and tested as the presets are."""
 
 import dataclasses
 import json
+import re
 import subprocess
 import sys
 
@@ -137,10 +138,19 @@ def test_the_cli_tests_and_cuts_a_rock_file_and_calibrate_writes_one(tmp_path):
     targets = tmp_path / "targets.toml"
     targets.write_text('ucs_pa = "45MPa"\ntensile_strength_pa = "4.5MPa"\nyoung_modulus_pa = "12GPa"\n')
     done = run("calibrate", "--targets", str(targets), "--start", str(tmp_path / "mine.toml"), "--trials", "1",
-               "--width", "12.5mm", "--height", "25mm", "--diameter", "12.5mm", "--disks", "1", "--out", str(tmp_path / "cal"))
+               "--width", "12.5mm", "--height", "25mm", "--diameter", "12.5mm", "--disks", "1", "--name", "mine, fitted",
+               "--out", str(tmp_path / "cal"))
     assert done.returncode in (0, 3), done.stderr  # 3: a target missed, as one trial may
     s = json.loads((tmp_path / "cal" / "summary.json").read_text())
     calibrated = sd.Rock.load(tmp_path / "cal" / s["rock_file"])
+    assert calibrated.name == "mine, fitted"
+    # Its lab values hold a tensile strength but no envelope: Evans's formula for its cuts, and why not Nishimatsu's.
+    done = run("cut", "--rock", str(tmp_path / "cal" / "rock.json"), "--scale", "0.05", "--distance", "1mm", "--out",
+               str(tmp_path / "cut-fitted"))
+    assert done.returncode == 0, done.stderr
+    theory = next(line for line in done.stdout.splitlines() if line.startswith("cutting theory"))
+    assert re.search(r": Evans \d+\.\d\d kN/m; left out Nishimatsu's: the rock's lab values \(Rock.macro\) hold no cohesion "
+                     r"and friction angle", theory), theory
     assert calibrated.bond.modulus == s["bond_modulus_pa"] and calibrated.macro["ucs_pa"] == s["achieved"]["ucs_pa"]
     assert (s["start"], s["best_trial"], s["seeds"], s["disk_seeds"], s["width_m"]) == ("mine (a 45 MPa sulfide)", 0, [0], [0], 0.0125)
     assert s["targets"] == {"ucs_pa": 45e6, "tensile_strength_pa": 4.5e6, "young_modulus_pa": 12e9}

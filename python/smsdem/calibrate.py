@@ -253,8 +253,8 @@ def _measure(rock: Rock, specimens, disks, platen_speed: float | None, confining
     for key in _AVERAGED:
         each = [part[key] for part in parts if key in part]
         got[key] = sum(each) / len(each)
-        if len(each) > 1:
-            got[f"{key}_by_specimen"] = each
+        if len(each) > 1:  # (the tensile strength's are the Brazilian disks', the others' the specimens')
+            got[f"{key}_by_{'disk' if key == 'tensile_strength_pa' else 'specimen'}"] = each
     if confining:
         peaks = [p for part in parts if "peak_stress_pa" in part for p in part["peak_stress_pa"]]
         try:
@@ -342,7 +342,8 @@ def calibrate(
     of `start` (a Rock, a name in smsdem.materials.ROCKS or a rock file, materials.rock_named) until its virtual UCS, tensile
     strength, Young's modulus and the targets' cohesion and
     friction angle, when given, are within `tolerance` (relative) of `targets`, or `trials` trials
-    are spent. The specimens (`width` x `height` m) are packed once, as many as `specimens`, with
+    are spent; the rest of `start` (its density, grain sizes, porosity, share of soft bonds) is
+    kept. The specimens (`width` x `height` m) are packed once, as many as `specimens`, with
     seeds `seed`, `seed` + 1, ..., and the Brazilian disks (of `diameter` m) likewise, as many as
     `disks` (DISKS_PER_SPECIMEN per specimen by default: one disk's tensile strength scatters by
     about 40 %); every trial averages over them (one packing's strength can be a quarter off

@@ -33,19 +33,19 @@ def evans(tensile_strength: float, depth: float, rake_angle: float, tool_frictio
 
 
 def for_cut(macro: dict, depth: float, rake_angle: float, tool_friction: float) -> dict | None:
-    """Both formulas for a cut `depth` (m) deep by a wedge of `rake_angle` (degrees) and Coulomb
+    """The formulas for a cut `depth` (m) deep by a wedge of `rake_angle` (degrees) and Coulomb
     `tool_friction` (dimensionless; psi = atan of it) in a rock whose lab values are `macro`
-    (smsdem.Rock.macro: cohesion_pa, friction_angle_deg, tensile_strength_pa): N/m, the dry
-    rock's; None for a rock without them, or where the tool lies outside either formula (its chip
-    angle theta, or phi - alpha + psi, at 90 degrees or more, |psi - alpha| as well, or a rake
-    angle past 68.3 degrees, where Nishimatsu's n + 1 = 12.3 - 0.18 alpha reaches 0). The pore
-    pressure is in neither formula."""
-    keys = ("cohesion_pa", "friction_angle_deg", "tensile_strength_pa")
-    if not all(math.isfinite(macro.get(k, math.nan)) for k in keys):
-        return None
-    c, phi, tensile = (macro[k] for k in keys)
+    (smsdem.Rock.macro), N/m, the dry rock's: Nishimatsu's where it holds cohesion_pa and
+    friction_angle_deg, Evans's where it holds tensile_strength_pa; each left out where the tool
+    lies outside it (Evans's chip angle theta at 90 degrees or more; for Nishimatsu's, phi - alpha
+    + psi or |psi - alpha| at 90 or more, or a rake angle past 68.3 degrees, where its n + 1 =
+    12.3 - 0.18 alpha reaches 0). None where neither is left. The pore pressure is in neither."""
+    c, phi, tensile = (macro.get(k, math.nan) for k in ("cohesion_pa", "friction_angle_deg", "tensile_strength_pa"))
     psi = math.degrees(math.atan(tool_friction))
-    theta = 0.5 * (90.0 - rake_angle) + psi
-    if max(theta, phi - rake_angle + psi, abs(psi - rake_angle)) >= 90.0 or 12.3 - 0.18 * rake_angle <= 0.0:
-        return None
-    return {"nishimatsu": nishimatsu(c, phi, depth, rake_angle, psi), "evans": evans(tensile, depth, rake_angle, psi)}
+    out = {}
+    if (math.isfinite(c) and math.isfinite(phi) and max(phi - rake_angle + psi, abs(psi - rake_angle)) < 90.0
+            and 12.3 - 0.18 * rake_angle > 0.0):
+        out["nishimatsu"] = nishimatsu(c, phi, depth, rake_angle, psi)
+    if math.isfinite(tensile) and 0.5 * (90.0 - rake_angle) + psi < 90.0:
+        out["evans"] = evans(tensile, depth, rake_angle, psi)
+    return out or None

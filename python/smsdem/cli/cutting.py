@@ -32,15 +32,20 @@ def _report(result, out, again: str) -> None:
     damped = "" if shares is None else f"; the local damping took {100 * shares['damping']:.0f} % of the work"
     print(f"cut {s['cut_distance_m'] * 1e3:.1f} mm{state}: mean force {kn(s['mean_force_n_per_m'])}, mean peak "
           f"{kn(s['mean_peak_force_n_per_m'])} ({s['peaks']} peaks), thrust (-Fy) {thrust}, specific energy "
-          f"{mj(s['specific_energy_j_per_m3'])} (per the groove {mj(s['specific_energy_groove_j_per_m3'])}{damped}), "
+          f"{mj(s['specific_energy_groove_j_per_m3'])} per the groove ({mj(s['specific_energy_j_per_m3'])} per the chips' "
+          f"area, the paper's{damped}), "
           f"cracks {s['cracks_tensile']} tensile / "
           f"{s['cracks_shear']} shear, {s['fragments']} chips ({s['fragments_in_place']} cracked free in place); "
           f"{s['particles']} particles, "
           f"{'dry' if s['backend'] == 'none' else 'fluid on ' + s['backend']}{diffusion}; wrote {out}")
-    band = s["case"].get("cutting_theory_n_per_m")
-    if band is not None:
-        print(f"cutting theory for this tool in the dry rock (its lab values): Nishimatsu {kn(band['nishimatsu'])}, "
-              f"Evans {kn(band['evans'])}")
+    band = s["case"].get("cutting_theory_n_per_m") or {}
+    # Said where left out: a calibrated rock's lab values may lack what a formula takes.
+    takes = {"nishimatsu": "cohesion and friction angle", "evans": "tensile strength"}
+    missing = [f"{k.capitalize()}'s: the rock's lab values (Rock.macro) hold no {what} (smsdem.calibrate.lab_values "
+               "measures them), or the tool lies outside its formula" for k, what in takes.items() if k not in band]
+    given = ", ".join(f"{k.capitalize()} {kn(v)}" for k, v in band.items())
+    print(f"cutting theory for this tool in the dry rock (its lab values): {given or 'none'}"
+          + (f"; left out {'; '.join(missing)}" if missing else ""))
 
 
 def _run_case(case, out, args, again: str) -> int:

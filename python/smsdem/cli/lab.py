@@ -83,17 +83,23 @@ def _calibrate(args) -> int:
     with executor_for("calibrate", args.scheduler, workers_option(args, "calibrate")) as executor:
         result = calibrate(args.start, targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
                            specimens=args.specimens, disks=args.disks, confining=confining, width=args.width,
-                           height=args.height, diameter=args.diameter, record=out / "trials.jsonl",
+                           height=args.height, diameter=args.diameter, record=out / "trials.jsonl", name=args.name,
                            progress=not args.quiet, executor=executor)
     result.rock.save(out / "rock.json")
     _write_json(out / "summary.json", {**result.summary(), "rock_file": "rock.json"})
     print(f"{result.message}; wrote {out / 'summary.json'}, {out / 'trials.jsonl'} and the best rock as "
           f"{out / 'rock.json'} (--rock {out / 'rock.json'})")
+    if args.specimens == 1 and not args.quiet:
+        # One packing's strength can be a quarter off another's: met on one, a target may be missed on the next.
+        print(f"note: each trial measured one packing (--specimens 1); check the rock on others (smsdem lab ucs --rock "
+              f"{out / 'rock.json'} --seed 7, or smsdem.calibrate.lab_values), or calibrate with --specimens 3")
     return 0 if result.message == "all targets met" else 3
 
 
 def add_calibrate(commands) -> None:
-    cal = commands.add_parser("calibrate", help="search micro parameters that meet lab targets (UCS, tensile, E, c, phi)")
+    cal = commands.add_parser("calibrate", help="search micro parameters that meet lab targets (UCS, tensile, E, c, phi)",
+                              epilog="Exit status 0 when the best trial meets every target within --tolerance, 3 when it "
+                                     "misses one (its rock is written all the same).")
     cal.add_argument("--targets", required=True, help="TOML file with ucs_pa, tensile_strength_pa, young_modulus_pa "
                                                       "and optionally cohesion_pa, friction_angle_deg")
     cal.add_argument("--out", default="runs/calibrate",
@@ -101,7 +107,9 @@ def add_calibrate(commands) -> None:
                           "--rock; default runs/calibrate)")
     cal.add_argument("--start", type=rock_argument, default="paper-black",
                      help="the rock whose parameters the search starts from: a preset or a rock file (default "
-                          "paper-black: Table 3 as printed)")
+                          "paper-black: Table 3 as printed); the search moves its moduli and bond strengths (and bond "
+                          "friction angle, for a friction-angle target), and keeps the rest (density, grain sizes, porosity, soft share): give one with the rock's density")
+    cal.add_argument("--name", help="the calibrated rock's name (default the start's, with ', calibrated')")
     cal.add_argument("--width", type=si_value("m"), default=0.025, help="the UCS and biaxial specimens' width, m or e.g. 25mm (default 25 mm)")
     cal.add_argument("--height", type=si_value("m"), default=0.05, help="their height (default 50 mm)")
     cal.add_argument("--diameter", type=si_value("m"), default=0.025, help="the Brazilian disks' diameter (default 25 mm)")
@@ -109,7 +117,8 @@ def add_calibrate(commands) -> None:
     cal.add_argument("--tolerance", type=float, default=0.05, help="relative error accepted on every target (default 0.05)")
     cal.add_argument("--seed", type=int, default=0, help="packing seed (of the first specimen; default 0)")
     cal.add_argument("--specimens", type=int, default=1,
-                     help="packings (seeds seed, seed + 1, ...) each trial averages over, as a lab does (default 1)")
+                     help="packings (seeds seed, seed + 1, ...) each trial averages over, as a lab does (default 1; "
+                          "one packing's strength can be a quarter off another's: 3 for a rock to use)")
     cal.add_argument("--disks", type=int, default=None,
                      help="Brazilian disks (seeds seed, seed + 1, ...) each trial averages over (default 4 per specimen: "
                           "one disk's tensile strength scatters by about 40 %%)")
