@@ -233,7 +233,7 @@ def test_biaxial_holds_its_confinement_and_fits_mohr_coulomb(tmp_path):
     s = json.loads((tmp_path / "summary.json").read_text())
     low, high = s["peak_stress_pa"]
     assert high > low > 2e6, "confinement strengthens the rock"
-    assert s["failed"] == [True, True], "each stopped past its peak, not at max_strain"
+    assert s["specimen_failed"] == [True, True], "each stopped past its peak, not at max_strain"
     assert len(s["warnings"]) == 1 and s["warnings"][0].startswith("the specimen is 10 grains across"), "its size alone"
     assert s["friction_angle_deg"] > 0 and s["envelope_cohesion_pa"] > 0
     fit = strength.mohr_coulomb_fit([2e6, 5e6], [low, high])
@@ -353,19 +353,19 @@ def test_a_test_stopped_at_its_max_strain_before_the_specimen_failed_says_its_st
         t = lab.brazilian(sd.BLACK, diameter=0.0125, seed=1, max_strain=2e-4, progress=True)
     # Its progress line names what it measures: the jaws' closure over their first gap, a force per metre.
     assert re.search(r"^closure/gap 2\.\d\de-04  load .* N/m  peak .* N/m  cracks \d+$", capsys.readouterr().err, re.M)
-    assert not t.failed and t.summary()["warnings"] == t.warnings() and t.summary()["failed"] is False
+    assert not t.failed and t.summary()["warnings"] == t.warnings() and t.summary()["specimen_failed"] is False
     with pytest.warns(RuntimeWarning, match=r"^the specimen had not failed .*: ucs_pa is the largest stress it held"):
         u = lab.uniaxial_compression(sd.BLACK, width=0.0125, height=0.025, seed=1, max_strain=1e-3)
     assert not u.failed and u.axial_stress[-1] == u.ucs_pa, "still rising when it stopped"
-    assert u.summary()["failed"] is False
+    assert u.summary()["specimen_failed"] is False
     assert t.strength_is_lower_bound and u.strength_is_lower_bound
     with pytest.warns(RuntimeWarning, match=r"^the specimen at 2 MPa confinement had not failed .*: its peak_stress_pa is "
                                             r"the largest stress it held \(and the envelope fitted through it\), a lower"):
         b = lab.biaxial(sd.BLACK, (2e6,), width=0.0125, height=0.025, seed=1, max_strain=1e-3)
-    assert b.lower_bound_confining_pa == [2e6] and b.summary()["failed"] == [False] and b.summary()["warnings"] == b.warnings()
+    assert b.lower_bound_confining_pa == [2e6] and b.summary()["specimen_failed"] == [False] and b.summary()["warnings"] == b.warnings()
     assert b.curves[0].axial_stress[-1] == b.peak_stress_pa[0], "still rising when it stopped"
     sound = lab.brazilian(sd.BLACK, diameter=0.0125, seed=1)
-    assert sound.summary()["warnings"] == [] and sound.summary()["failed"] and not sound.strength_is_lower_bound
+    assert sound.summary()["warnings"] == [] and sound.summary()["specimen_failed"] and not sound.strength_is_lower_bound
 
 
 def test_a_lab_test_gives_the_same_numbers_on_one_thread_or_two():

@@ -103,7 +103,7 @@ class CompressionResult(SavedToFolder):
             "poisson_ratio_gauge": self.poisson_ratio_gauge,
             "cracks_tensile": int(self.cracks_tensile[-1]) if len(self.cracks_tensile) else 0,
             "cracks_shear": int(self.cracks_shear[-1]) if len(self.cracks_shear) else 0,
-            "failed": bool(self.failed),  # else it stopped at its max_strain
+            "specimen_failed": bool(self.failed),  # past its peak; else it stopped at its max_strain
             "warnings": self.warnings(),
         })
 
@@ -235,7 +235,7 @@ class BrazilianResult(SavedToFolder):
             "tensile_strength_pa": self.tensile_strength_pa,
             "cracks_tensile": int(self.cracks_tensile[-1]),
             "cracks_shear": int(self.cracks_shear[-1]),
-            "failed": bool(self.failed),  # else it stopped at its max_strain
+            "specimen_failed": bool(self.failed),  # past its peak; else it stopped at its max_strain
             "warnings": self.warnings(),
         })
 

@@ -85,7 +85,7 @@ class BiaxialResult(SavedToFolder):
             "platen_speed_m_per_s": self.platen_speed,
             "confining_pa": self.confining_pa,
             "peak_stress_pa": self.peak_stress_pa,
-            "failed": [bool(c.failed) for c in self.curves],  # in the order of confining_pa
+            "specimen_failed": [bool(c.failed) for c in self.curves],  # in the order of confining_pa
             # Each test's cracks when it stopped, in the order of confining_pa.
             "cracks_tensile": [int(c.cracks_tensile[-1]) if len(c.cracks_tensile) else 0 for c in self.curves],
             "cracks_shear": [int(c.cracks_shear[-1]) if len(c.cracks_shear) else 0 for c in self.curves],
