@@ -60,6 +60,9 @@ def test_a_cut_s_case_holds_the_theory_for_its_own_tool_and_a_rock_without_lab_v
     assert theory.for_cut({**m, "friction_angle_deg": float("nan")}, 0.001, 15.0, 0.5).keys() == {"evans"}
     assert theory.for_cut({"tensile_strength_pa": 4e6}, 0.001, 15.0, 0.5) == {"evans": theory.evans(4e6, 0.001, 15.0, math.degrees(math.atan(0.5)))}
     assert theory.for_cut({"ucs_pa": 35e6}, 0.001, 15.0, 0.5) is None
+    assert theory.left_out({"tensile_strength_pa": 4e6}, 15.0, 0.5) == {
+        "nishimatsu": "the rock's lab values (Rock.macro) hold no cohesion_pa or friction_angle_deg"}
+    assert theory.left_out(m, 0.0, 1.0).keys() == {"evans"} and theory.left_out(m, 15.0, 0.5) == {}
 
 
 def _rows(slope_black=1.5):

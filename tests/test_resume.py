@@ -217,6 +217,18 @@ def test_a_result_that_cannot_be_saved_says_its_checkpoint_goes_on(tmp_path, mon
         case.run(tmp_path / "run", progress=False, checkpoint_every=1e-3)
 
 
+def test_no_flush_follows_the_last_chunk_whose_end_is_written_at_once(tmp_path, monkeypatch):
+    from smsdem import case_folder
+
+    flushed, real_flush = [], case_folder.flush
+    monkeypatch.setattr(case_folder, "flush", lambda case, sim, out: flushed.append(sim.steps) or real_flush(case, sim, out))
+    result = sd.Case(scale=0.05, distance=0.001, dry=True, threads=1).run(tmp_path / "run", progress=False,
+                                                                           checkpoint_every=1e-9)
+    # One at the start and one after every chunk but the last: the end's checkpoint is the end's state.
+    assert len(flushed) > 2 and flushed[-1] < result.run["steps"]
+    assert sd.Simulation.load_checkpoint(tmp_path / "run" / "checkpoint.npz").steps == result.run["steps"]
+
+
 def test_a_checkpoint_that_cannot_be_written_warns_and_the_run_goes_on(tmp_path, monkeypatch):
     def full_disk(self, path):
         raise OSError(28, "No space left on device", str(path))

@@ -149,8 +149,8 @@ def test_the_cli_tests_and_cuts_a_rock_file_and_calibrate_writes_one(tmp_path):
                str(tmp_path / "cut-fitted"))
     assert done.returncode == 0, done.stderr
     theory = next(line for line in done.stdout.splitlines() if line.startswith("cutting theory"))
-    assert re.search(r": Evans \d+\.\d\d kN/m; left out Nishimatsu's: the rock's lab values \(Rock.macro\) hold no cohesion "
-                     r"and friction angle", theory), theory
+    assert re.search(r": Evans \d+\.\d\d kN/m; left out Nishimatsu's: the rock's lab values \(Rock.macro\) hold no "
+                     r"cohesion_pa or friction_angle_deg \(smsdem.calibrate.lab_values measures them\)$", theory), theory
     assert calibrated.bond.modulus == s["bond_modulus_pa"] and calibrated.macro["ucs_pa"] == s["achieved"]["ucs_pa"]
     assert (s["start"], s["best_trial"], s["seeds"], s["disk_seeds"], s["width_m"]) == ("mine (a 45 MPa sulfide)", 0, [0], [0], 0.0125)
     assert s["targets"] == {"ucs_pa": 45e6, "tensile_strength_pa": 4.5e6, "young_modulus_pa": 12e9}

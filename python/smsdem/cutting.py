@@ -143,7 +143,8 @@ class CuttingCase:
         # The step the cut in progress aims at (what a resumed run goes on to).
         self.goal: int | None = None
         # Called with the simulation every `flush_every` seconds of wall time during a cut (a
-        # checkpoint and the records so far, for a case run into a folder).
+        # checkpoint and the records so far, for a case run into a folder), but not after its
+        # last chunk: Case.run sets `at_goal` beside it, and the end's checkpoint and result follow.
         self.flush = None
         self.flush_every = 600.0
         # Called with the simulation when a cut reaches its goal, before its end snapshot (the

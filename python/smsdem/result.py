@@ -28,7 +28,8 @@ class Result:
         speed_m_per_s, angles,
         engage_distance_m (cut distance from which the cut counts as engaged),
         cutting_theory_n_per_m (Nishimatsu's and Evans's peak force, N/m, for this tool in the dry
-        rock, from its lab values; None for a rock without them), ...
+        rock, from its lab values: each where they hold what it takes and the tool lies inside its
+        formula, theory.for_cut; None for neither), ...
     time, distance : (n,) s, m
         Simulated time and the tool's advance: records while the rock settles (at distance 0),
         then one per `record_spacing` of cut.

@@ -86,11 +86,13 @@ class SweepResult:
         rows = []
         for r in listed:
             name = r["case"]
-            summary = finished(out / name) if (out / name / CASE_FILE).exists() else None
+            case = Case.from_folder(out / name) if (out / name / CASE_FILE).exists() else None
+            # (done_in: a case being cut further has a finished summary of the shorter cut a while.)
+            summary = finished(out / name) if case is not None and case.done_in(out / name) else None
             if summary is None:
                 rows.append({**r, "status": "failed" if r.get("status") == "failed" else "unfinished"})
             else:
-                rows.append(row(name, Case.from_folder(out / name), "done", _attempts(r), None, summary))
+                rows.append(row(name, case, "done", _attempts(r), None, summary))
         return cls(rows=rows, table=out / TABLE, failed=[r["case"] for r in rows if r["status"] == "failed"],
                    figures=sorted((out / FIGURES).glob("*_vs_*.png")))
 

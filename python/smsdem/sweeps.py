@@ -2,7 +2,8 @@
 `concurrent.futures.Executor`: a local pool of spawned processes by default, or a Dask cluster
 (`dask.distributed.Client`, or its executor) for several machines.
 
-A sweep can always be run again: a case whose folder holds a finished summary is skipped, an
+A sweep can always be run again: a case whose folder holds it run to its end is skipped
+(Case.done_in), one named again with a longer distance is cut further from its end, an
 interrupted one resumes from its checkpoint (`Case.run(resume=True)`), and a case that fails is
 retried (unless its input was bad or it diverged: that would recur), then recorded as failed with
 its error while the others go on. A folder holding a run of another case than the one of its name

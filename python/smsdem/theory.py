@@ -32,20 +32,42 @@ def evans(tensile_strength: float, depth: float, rake_angle: float, tool_frictio
     return 2 * tensile_strength * depth * math.sin(theta) / (1 - math.sin(theta))
 
 
+#: The lab values (Rock.macro keys) each formula takes.
+TAKES = {"nishimatsu": ("cohesion_pa", "friction_angle_deg"), "evans": ("tensile_strength_pa",)}
+
+
+def left_out(macro: dict, rake_angle: float, tool_friction: float) -> dict[str, str]:
+    """Why `for_cut` leaves a formula out, for each it leaves out: the rock's lab values `macro`
+    lack what it takes (TAKES), or the tool lies outside it (Evans's chip angle theta = (90 -
+    alpha) / 2 + psi at 90 degrees or more; for Nishimatsu's, phi - alpha + psi or |psi - alpha| at
+    90 or more, or a rake angle past 68.3 degrees, where its n + 1 = 12.3 - 0.18 alpha reaches 0).
+    Angles in degrees, `tool_friction` dimensionless (psi = atan of it)."""
+    psi = math.degrees(math.atan(tool_friction))
+    why = {}
+    for name, keys in TAKES.items():
+        lacking = [k for k in keys if not math.isfinite(macro.get(k, math.nan))]
+        if lacking:
+            why[name] = f"the rock's lab values (Rock.macro) hold no {' or '.join(lacking)}"
+        elif name == "evans" and 0.5 * (90.0 - rake_angle) + psi >= 90.0:
+            why[name] = "the tool lies outside it (its chip angle (90 - rake) / 2 + atan(mu) at 90 degrees or more)"
+        elif name == "nishimatsu" and (max(macro["friction_angle_deg"] - rake_angle + psi, abs(psi - rake_angle)) >= 90.0
+                                       or 12.3 - 0.18 * rake_angle <= 0.0):
+            why[name] = "the tool lies outside it (phi - rake + atan(mu) or |atan(mu) - rake| at 90 degrees or more, or a rake past 68.3)"
+    return why
+
+
 def for_cut(macro: dict, depth: float, rake_angle: float, tool_friction: float) -> dict | None:
     """The formulas for a cut `depth` (m) deep by a wedge of `rake_angle` (degrees) and Coulomb
     `tool_friction` (dimensionless; psi = atan of it) in a rock whose lab values are `macro`
     (smsdem.Rock.macro), N/m, the dry rock's: Nishimatsu's where it holds cohesion_pa and
-    friction_angle_deg, Evans's where it holds tensile_strength_pa; each left out where the tool
-    lies outside it (Evans's chip angle theta at 90 degrees or more; for Nishimatsu's, phi - alpha
-    + psi or |psi - alpha| at 90 or more, or a rake angle past 68.3 degrees, where its n + 1 =
-    12.3 - 0.18 alpha reaches 0). None where neither is left. The pore pressure is in neither."""
-    c, phi, tensile = (macro.get(k, math.nan) for k in ("cohesion_pa", "friction_angle_deg", "tensile_strength_pa"))
+    friction_angle_deg, Evans's where it holds tensile_strength_pa, each where the tool lies
+    inside it (`left_out` says why one is not). None where neither is left. The pore pressure is
+    in neither."""
+    why = left_out(macro, rake_angle, tool_friction)
     psi = math.degrees(math.atan(tool_friction))
     out = {}
-    if (math.isfinite(c) and math.isfinite(phi) and max(phi - rake_angle + psi, abs(psi - rake_angle)) < 90.0
-            and 12.3 - 0.18 * rake_angle > 0.0):
-        out["nishimatsu"] = nishimatsu(c, phi, depth, rake_angle, psi)
-    if math.isfinite(tensile) and 0.5 * (90.0 - rake_angle) + psi < 90.0:
-        out["evans"] = evans(tensile, depth, rake_angle, psi)
+    if "nishimatsu" not in why:
+        out["nishimatsu"] = nishimatsu(macro["cohesion_pa"], macro["friction_angle_deg"], depth, rake_angle, psi)
+    if "evans" not in why:
+        out["evans"] = evans(macro["tensile_strength_pa"], depth, rake_angle, psi)
     return out or None

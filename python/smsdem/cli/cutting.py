@@ -38,14 +38,26 @@ def _report(result, out, again: str) -> None:
           f"{s['cracks_shear']} shear, {s['fragments']} chips ({s['fragments_in_place']} cracked free in place); "
           f"{s['particles']} particles, "
           f"{'dry' if s['backend'] == 'none' else 'fluid on ' + s['backend']}{diffusion}; wrote {out}")
-    band = s["case"].get("cutting_theory_n_per_m") or {}
-    # Said where left out: a calibrated rock's lab values may lack what a formula takes.
-    takes = {"nishimatsu": "cohesion and friction angle", "evans": "tensile strength"}
-    missing = [f"{k.capitalize()}'s: the rock's lab values (Rock.macro) hold no {what} (smsdem.calibrate.lab_values "
-               "measures them), or the tool lies outside its formula" for k, what in takes.items() if k not in band]
+    _report_theory(s["case"], kn)
+
+
+def _report_theory(case: dict, kn) -> None:
+    """Cutting theory for the run's tool, and why a formula is left out: a calibrated rock's lab
+    values may lack what one takes."""
+    from ..theory import left_out
+
+    band = case.get("cutting_theory_n_per_m") or {}
+    macro = (case.get("rock_parameters") or {}).get("macro") or {}
+    why = left_out(macro, case["rake_angle_deg"], case["tool_friction"]) if "rake_angle_deg" in case else {}
+    if not macro:
+        print("cutting theory for this tool in the dry rock: none, the rock has no lab values (Rock.macro; "
+              "smsdem.calibrate.lab_values measures them)")
+        return
     given = ", ".join(f"{k.capitalize()} {kn(v)}" for k, v in band.items())
+    measures = " (smsdem.calibrate.lab_values measures them)" if any("lab values" in w for w in why.values()) else ""
+    left = "; ".join(f"{k.capitalize()}'s: {w}" for k, w in why.items())
     print(f"cutting theory for this tool in the dry rock (its lab values): {given or 'none'}"
-          + (f"; left out {'; '.join(missing)}" if missing else ""))
+          + (f"; left out {left}{measures}" if why else ""))
 
 
 def _run_case(case, out, args, again: str) -> int:

@@ -91,8 +91,9 @@ def _calibrate(args) -> int:
           f"{out / 'rock.json'} (--rock {out / 'rock.json'})")
     if args.specimens == 1 and not args.quiet:
         # One packing's strength can be a quarter off another's: met on one, a target may be missed on the next.
+        sizes = f"--width {args.width * 1e3:g}mm --height {args.height * 1e3:g}mm"
         print(f"note: each trial measured one packing (--specimens 1); check the rock on others (smsdem lab ucs --rock "
-              f"{out / 'rock.json'} --seed 7, or smsdem.calibrate.lab_values), or calibrate with --specimens 3")
+              f"{out / 'rock.json'} {sizes} --seed 7, or smsdem.calibrate.lab_values), or calibrate with --specimens 3")
     return 0 if result.message == "all targets met" else 3
 
 
