@@ -167,6 +167,7 @@ def test_calibrate_refuses_bad_targets_and_options_before_any_trial(tmp_path):
         (["--targets", str(tmp_path / "none.toml")], "smsdem calibrate: --targets: "),
         (["--targets", str(targets), "--confining", "2MPa,10mm"], "--confining: unknown unit 'mm'"),
         (["--targets", str(targets), "--specimens", "0"], "--specimens: at least 1, got 0"),
+        (["--targets", str(targets), "--threads", "1", "--workers", "2"], "--threads: the lab tests run here on threads only"),
     ]
     for argv, message in cases:
         with pytest.raises(SystemExit) as e:

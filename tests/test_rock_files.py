@@ -138,7 +138,7 @@ def test_the_cli_tests_and_cuts_a_rock_file_and_calibrate_writes_one(tmp_path):
     targets = tmp_path / "targets.toml"
     targets.write_text('ucs_pa = "45MPa"\ntensile_strength_pa = "4.5MPa"\nyoung_modulus_pa = "12GPa"\n')
     done = run("calibrate", "--targets", str(targets), "--start", str(tmp_path / "mine.toml"), "--trials", "1",
-               "--width", "12.5mm", "--height", "25mm", "--diameter", "12.5mm", "--disks", "1", "--name", "mine, fitted",
+               "--width", "12.5mm", "--height", "25mm", "--diameter", "12.5mm", "--disks", "1", "--name", "mine, fitted", "--threads", "1",
                "--out", str(tmp_path / "cal"))
     assert done.returncode in (0, 3), done.stderr  # 3: a target missed, as one trial may
     s = json.loads((tmp_path / "cal" / "summary.json").read_text())

@@ -53,7 +53,7 @@ def add_overwrite(parser) -> None:
                         help="replace an earlier run in the result folder (refused without this: its results would be lost)")
 
 
-def _thread_count(text: str) -> int:
+def thread_count(text: str) -> int:
     """--threads: a whole number of at least one (left out, all cores)."""
     try:
         count = int(text)
@@ -65,7 +65,7 @@ def _thread_count(text: str) -> int:
 
 
 def add_threads(parser, what: str = "a block") -> None:
-    parser.add_argument("--threads", type=_thread_count,
+    parser.add_argument("--threads", type=thread_count,
                         help=f"worker threads (default all cores; one for {what} under 1,300 particles)")
 
 

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import concurrent.futures as cf
+import contextlib
 
 from ..io import write_json as _write_json
 from ..lab_files import save
 from .common import (add_overwrite, add_threads, add_workers, executor_for, result_folder, rock_argument, si_value,
-                     stresses, workers_option)
+                     stresses, thread_count, workers_option)
 
 
 def _lab_ucs(args) -> int:
@@ -79,8 +81,15 @@ def _calibrate(args) -> int:
         raise SystemExit(f"smsdem calibrate: --specimens: at least 1, got {args.specimens}")
     if args.disks is not None and args.disks < 1:
         raise SystemExit(f"smsdem calibrate: --disks: at least 1, got {args.disks}")
+    workers = workers_option(args, "calibrate")
+    if args.threads is not None and (args.scheduler or workers != 1):
+        raise SystemExit("smsdem calibrate: --threads: the lab tests run here on threads only without --workers or "
+                         "--scheduler, whose processes take a test each")
     out = result_folder(args.out, overwrite=args.overwrite)
-    with executor_for("calibrate", args.scheduler, workers_option(args, "calibrate")) as executor:
+    # --threads: a pool of that many threads here, at most that many tests at once (one a core without it).
+    here = cf.ThreadPoolExecutor(args.threads) if args.threads is not None else contextlib.nullcontext()
+    with executor_for("calibrate", args.scheduler, workers) as pool, here as threads:
+        executor = threads or pool
         result = calibrate(args.start, targets, trials=args.trials, tolerance=args.tolerance, seed=args.seed,
                            specimens=args.specimens, disks=args.disks, confining=confining, width=args.width,
                            height=args.height, diameter=args.diameter, record=out / "trials.jsonl", name=args.name,
@@ -126,6 +135,8 @@ def add_calibrate(commands) -> None:
     cal.add_argument("--confining", default="2e6,10e6",
                      help="biaxial confining stresses for a cohesion or friction-angle target, Pa, comma-separated (default 2 and 10 MPa)")
     cal.add_argument("--quiet", action="store_true", help="no line per trial")
+    cal.add_argument("--threads", type=thread_count,
+                     help="a trial's lab tests run here at most this many at once (default one a core)")
     add_overwrite(cal)
     add_workers(cal, "each trial's lab tests side by side", told="1: here, on a thread a core")
     cal.set_defaults(run=_calibrate)
