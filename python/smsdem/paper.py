@@ -194,7 +194,9 @@ def _disagreements(rows, scale, seeds, runs) -> list[str]:
                          f"y = {a} x + {b} grows {paper_rise:.2f} times.")
     lines += [
         "- Why the pressure matters so much more here: at 0 MPa the suction a dilating cut zone can draw is capped "
-        "by cavitation at about 0.1 MPa, while at 10 MPa and more it reaches the ambient pressure; with k = 1e-15 "
+        "by cavitation at about 0.1 MPa, while by 2 MPa the cap holds under 1 % of the cut zone and from 10 MPa "
+        "none, its suction reaching half the ambient pressure and more (benchmarks/RESULTS.md, \"Between 0 and 10 "
+        "MPa\"); with k = 1e-15 "
         "m^2 the pore pressure cannot diffuse across a kernel length (about 1 ms) while the tool passes, so the "
         "cut zone stays undrained and the suction confines it (dilatancy hardening, as rock-cutting tests on "
         "impermeable rock under pressure show). Unlike the paper, free-surface particles here feel the "
