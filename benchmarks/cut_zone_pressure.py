@@ -1,9 +1,10 @@
 """How deep the pore water's suction reaches in the cut zone of saved cuts (benchmarks/RESULTS.md,
 "How deep the suction goes"): for each result folder, over its snapshots of the engaged cut, the
 particles of the block (not on chips, not fixed) within one cutting depth of the tool's tip: the
-share of them at the cavitation floor, their mean excess pore pressure over the ambient one and its
-10th and 1st percentiles (the suction's size), beside the deepest suction the water may reach
-there, CAVITATION_PRESSURE - ambient.
+share of them at the cavitation floor (or below it, for water that never cavitates:
+benchmarks/no_cavitation.py), their mean excess pore pressure over the ambient one and its 10th
+and 1st percentiles (the suction's size), beside the deepest suction the water may reach there,
+CAVITATION_PRESSURE - ambient (None without cavitation).
 
     python benchmarks/cut_zone_pressure.py FOLDER ... [--out benchmarks/cut-zone-pressure.json]
 """
@@ -29,6 +30,7 @@ def cut_zone(folder: Path) -> dict:
     result = sd.Result.load(folder)
     case = result.case
     ambient, depth = case["ambient_pressure_pa"], case["depth_m"]
+    cavitates = (case.get("fluid") or {}).get("cavitation", True)  # (a dry cut has no fluid: refused below)
     excess, at_floor = [], []
     for k, snap in enumerate(result.snapshots):
         if snap.distance < case["engage_distance_m"] or snap.pore_pressure is None:
@@ -44,7 +46,8 @@ def cut_zone(folder: Path) -> dict:
     e, f = np.concatenate(excess), np.concatenate(at_floor)
     return {"folder": str(folder), "ambient_pressure_mpa": ambient / 1e6, "damping": case.get("damping"),
             "snapshots": len(excess), "particles_sampled": int(e.size),
-            "deepest_possible_suction_mpa": (CAVITATION_PRESSURE - ambient) / 1e6,
+            "cavitation": cavitates,
+            "deepest_possible_suction_mpa": (CAVITATION_PRESSURE - ambient) / 1e6 if cavitates else None,
             "share_at_floor": float(f.mean()), "mean_excess_mpa": float(e.mean() / 1e6),
             "p10_excess_mpa": float(np.percentile(e, 10) / 1e6), "p1_excess_mpa": float(np.percentile(e, 1) / 1e6),
             "mean_force_kn_per_m": result.mean_force / 1e3, "mean_peak_force_kn_per_m": result.mean_peak_force / 1e3}
@@ -57,9 +60,10 @@ def main() -> None:
     args = parser.parse_args()
     rows = [cut_zone(f) for f in args.folders]
     for r in rows:
-        print(f"{r['ambient_pressure_mpa']:5g} MPa: at floor {100 * r['share_at_floor']:4.1f} %, excess mean "
+        print(f"{r['ambient_pressure_mpa']:5g} MPa: at or below the floor {100 * r['share_at_floor']:4.1f} %, excess mean "
               f"{r['mean_excess_mpa']:6.2f}, p10 {r['p10_excess_mpa']:6.2f}, p1 {r['p1_excess_mpa']:6.2f} MPa "
-              f"(floor {r['deepest_possible_suction_mpa']:6.2f}); mean peak {r['mean_peak_force_kn_per_m']:6.1f} kN/m")
+              f"(deepest {r['deepest_possible_suction_mpa'] or float('-inf'):6.2f}); mean peak "
+              f"{r['mean_peak_force_kn_per_m']:6.1f} kN/m")
     args.out.write_text(json.dumps({"machine": platform.node(), "smsdem": sd.__version__, "runs": rows}, indent=1) + "\n")
 
 
