@@ -31,6 +31,8 @@ def test_a_cut_resists_the_tool_breaks_bonds_and_balances_its_energy(cut, block)
     s = r.summary()
     assert_plain(s)
     assert s["mean_force_n_per_m"] > 0, "the rock must resist the tool's advance"
+    # The rake face leans back and the chip rides up it: the rock pushes the tool up (Fy < 0).
+    assert r.mean_thrust > 0 and r.mean_thrust == -s["mean_normal_force_n_per_m"]
     assert s["cracks_tensile"] + s["cracks_shear"] > 0
     # The crack evolution: by the last record, every crack the summary counts, by mode.
     counts = r.crack_counts()

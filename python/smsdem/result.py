@@ -117,8 +117,16 @@ class Result:
 
     @property
     def mean_normal_force(self) -> float:
-        """Mean Fy over the engaged cut, N/m."""
+        """Mean Fy over the engaged cut, N/m (`tool_force`: > 0 pulls the tool into the rock), so
+        negative where the rock pushes the tool up out of the cut, as it does in a cut
+        (`mean_thrust` is -Fy)."""
         return analysis.mean_force(self.tool_force[:, 1], self.engaged)
+
+    @property
+    def mean_thrust(self) -> float:
+        """Mean thrust over the engaged cut, N/m: the force pushing the tool up out of the rock,
+        -Fy, what rock-cutting papers call the normal or thrust force (positive in a cut)."""
+        return -self.mean_normal_force
 
     @property
     def peaks(self) -> np.ndarray:
@@ -357,7 +365,7 @@ class Result:
             "max_force_before_engagement_n_per_m": self.max_force_before_engagement,
             "fragments": int(len(areas)),
             "fragment_area_median_m2": float(np.median(areas)) if len(areas) else None,
-            "fragment_area_d50_m2": analysis.area_median(areas),
+            "fragment_area_d50_m2": analysis.area_d50(areas),
             "fragments_of_one_grain": int((self._fragments["particles"] == 1).sum()),
             # Cracked free where they lie and still there (counted in removed_area_m2 too).
             "fragments_in_place": int(self._fragments["in_place"].sum()),
