@@ -105,9 +105,9 @@ def test_the_area_weighted_median_chip_is_where_half_the_removed_area_lies():
     # One 12 mm^2 chip and ten 1 mm^2 grains: the plain median is a grain, d50 the chip.
     areas = np.array([12.0] + [1.0] * 10) * 1e-6
     assert np.median(areas) == 1e-6
-    assert analysis.area_median(areas) == 12e-6
-    assert analysis.area_median(np.array([1.0, 1.0, 1.0, 1.0]) * 1e-6) == 1e-6
-    assert np.isnan(analysis.area_median(np.zeros(0)))
+    assert analysis.area_d50(areas) == 12e-6
+    assert analysis.area_d50(np.array([1.0, 1.0, 1.0, 1.0]) * 1e-6) == 1e-6
+    assert np.isnan(analysis.area_d50(np.zeros(0)))
 
 
 def test_cumulative_cracks_count_by_mode():

@@ -196,6 +196,18 @@ def test_lab_values_takes_a_rock_s_name_and_counts_its_tests_as_they_end(monkeyp
     assert got["friction_angle_deg"] == pytest.approx(math.degrees(math.asin(3 / 5)))  # N_phi = 4
 
 
+def test_lab_values_refuses_a_bad_platen_speed_before_packing(monkeypatch):
+    from smsdem import calibrate as cal
+
+    def packed(*args, **kw):
+        raise AssertionError("a specimen was packed before the platen speed was checked")
+
+    monkeypatch.setattr(cal.Specimen, "rectangle", packed)
+    for bad, said in ((0.0, "platen_speed: must be > 0 (m/s), got 0.0"), (5.0, "platen_speed: 5 m/s is faster than a quasi-static")):
+        with pytest.raises(ValueError, match="^" + re.escape(said)):
+            cal.lab_values("black", platen_speed=bad)
+
+
 def test_a_search_that_only_moves_away_returns_its_start_and_says_so(monkeypatch):
     from smsdem import calibrate as cal
 

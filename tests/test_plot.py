@@ -252,5 +252,5 @@ def test_the_chip_sizes_cumulative_by_area_crosses_a_half_at_the_d50():
     assert by_number.get_label() == "by number" and by_area.get_label().startswith("by area")
     x, y = by_area.get_data()
     # The first chip size at which half the removed area lies in chips no larger: the summary's d50.
-    assert x[np.argmax(y >= 0.5)] == pytest.approx(analysis.area_median(r.fragment_areas) * 1e6)
+    assert x[np.argmax(y >= 0.5)] == pytest.approx(analysis.area_d50(r.fragment_areas) * 1e6)
     assert y[-1] == pytest.approx(1.0) and list(x[1:]) == pytest.approx(list(areas))

@@ -1,6 +1,7 @@
 """What a cutting run reports (physics.md section 5), as small pure functions of its records.
 
-Forces are per metre of thickness (N/m), areas are per metre (m^2), energies per volume (J/m^3).
+Forces and works are per metre of thickness (N/m, J/m), areas per metre (m^2), specific energies
+per volume (J/m^3); lengths and radii in m.
 """
 
 from __future__ import annotations
@@ -39,9 +40,9 @@ def engagement_warning(cut: float, engage: float, depth: float, reached: bool) -
     return None
 
 
-def mean_force(fx: np.ndarray, mask: np.ndarray) -> float:
-    """Mean of the cutting force `fx` (N/m) over the records in `mask`; nan if there are none."""
-    return float(np.mean(fx[mask])) if np.any(mask) else float("nan")
+def mean_force(force: np.ndarray, mask: np.ndarray) -> float:
+    """Mean of a force history `force` (N/m; Fx or Fy) over the records in `mask`; nan if there are none."""
+    return float(np.mean(force[mask])) if np.any(mask) else float("nan")
 
 
 def force_peaks(fx: np.ndarray, mask: np.ndarray, prominence: float = PEAK_PROMINENCE) -> np.ndarray:
@@ -125,7 +126,8 @@ IN_PLACE_RADII = 0.5
 
 def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, positions: np.ndarray,
               start: np.ndarray | None = None) -> dict:
-    """The chips of a fragment labelling: every component holding no fixed particle.
+    """The chips of a fragment labelling: every component holding no fixed particle (`radii` m,
+    `positions` (N, 2) m).
 
     Returns main_body_label (the component with the most fixed particles), main_body_area (m^2, the
     disks of every component holding a fixed particle), and per chip: label, particles, area (m^2,
@@ -159,7 +161,7 @@ def fragments(labels: np.ndarray, radii: np.ndarray, fixed: np.ndarray, position
     return out
 
 
-def area_median(areas: np.ndarray) -> float:
+def area_d50(areas: np.ndarray) -> float:
     """The area-weighted median chip size d50, m^2: half the removed area lies in chips no larger.
     Unlike the plain median, it is not swamped by the single loose grains a cut sheds; nan
     without chips."""

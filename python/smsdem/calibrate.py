@@ -285,9 +285,11 @@ def lab_values(rock: Rock | str, *, seeds=(0, 1, 2), disk_seeds=None, width: flo
     run side by side, on threads here (one a core) or on `executor` (a process pool that forks its
     workers is refused, see smsdem.sweeps.as_executor). `rock` is a Rock, a name in
     smsdem.materials.ROCKS or a rock file (materials.rock_named); `progress` counts the tests on stderr as they end (minutes at the
-    paper's sizes)."""
+    paper's sizes). The platens close at `platen_speed` (m/s), by default each test's own, as in
+    `calibrate`."""
     rock = rock_named(rock)
     progress = check.flag("progress", progress)
+    platen_speed = None if platen_speed is None else checked_platen_speed(platen_speed)
     executor = None if executor is None else as_executor(executor)
     confining = check.confining_stresses(confining)
     seeds = list(seeds)

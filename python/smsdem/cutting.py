@@ -4,7 +4,6 @@ takes snapshots and turns the records into a Result."""
 
 from __future__ import annotations
 
-import math
 import time as clock
 import warnings
 from dataclasses import dataclass
@@ -16,6 +15,7 @@ from . import analysis, theory
 from .backend import callers_level
 from .errors import DivergenceError
 from .progress import cut_bar
+from .simulation import steps_in
 from .tools import Cutter
 
 #: PFC local damping for dynamic cutting: low, so chips fly and the force history keeps its
@@ -59,11 +59,6 @@ class Snapshot:
     fragment: np.ndarray
     bond_intact: np.ndarray
     cutter: np.ndarray
-
-
-def _steps_in(duration: float, dt: float) -> int:
-    """The whole steps of `dt` (s) that take `duration` (s), rounded up but for rounding's dust."""
-    return math.ceil(duration / dt - 1e-9)
 
 
 def fixed_edges(positions: np.ndarray, outline: np.ndarray, r_max: float) -> np.ndarray:
@@ -208,7 +203,7 @@ class CuttingCase:
                                  f"to the fixed right edge; at most {self.max_distance:.4g} m in all for this block")
             duration = d / self.cutter.speed
         duration = check.non_negative("duration", duration, "s")
-        steps = _steps_in(duration, sim.dt)
+        steps = steps_in(duration, sim.dt)
         self.foretell(sim, steps)
         settling = self.settle_steps(sim) if self.settled_at is None else 0
         if steps + settling > LONG_CUT_STEPS:
@@ -223,7 +218,7 @@ class CuttingCase:
         """Aim the cut in progress at `distance` (m) from where it settled, where that is past where
         it was aiming: at the step a cut of that distance run from the start ends at, so that it
         gives that cut's numbers. A distance it already aims at, or short of it, leaves it so."""
-        self.goal = max(self.goal, round(self.settled_at / sim.dt) + _steps_in(distance / self.cutter.speed, sim.dt))
+        self.goal = max(self.goal, round(self.settled_at / sim.dt) + steps_in(distance / self.cutter.speed, sim.dt))
 
     def foretell(self, sim, steps: int) -> None:
         """Say now whether a cut of `steps` more steps is too short to engage, or engaged over less
@@ -238,7 +233,7 @@ class CuttingCase:
             warnings.warn(short, RuntimeWarning, stacklevel=callers_level())
 
     def settle_steps(self, sim) -> int:
-        return _steps_in(self.settle, sim.dt)
+        return steps_in(self.settle, sim.dt)
 
     def run(self, sim, distance, duration, progress):
         """Settle (first call), then cut `distance` (m) or for `duration` (s); returns a Result."""

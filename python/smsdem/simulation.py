@@ -26,6 +26,11 @@ _SUB_CYCLING_WARNING = (
     "(benchmarks/RESULTS.md, \"Fluid sub-cycling changes the cut\"); 1, the default, is the tested coupling")
 
 
+def steps_in(duration: float, dt: float) -> int:
+    """The whole steps of `dt` (s) that take `duration` (s), rounded up but for rounding's dust."""
+    return math.ceil(duration / dt - 1e-9)
+
+
 class Simulation(State):
     """A 2D bonded-particle DEM simulation (PFC linear contacts and parallel bonds).
 
@@ -263,7 +268,7 @@ class Simulation(State):
         if duration is None:
             raise ValueError("duration: how long to run, s")
         duration = check.non_negative("duration", duration, "s")
-        steps = math.ceil(duration / self.dt - 1e-9)
+        steps = steps_in(duration, self.dt)
         if not progress:
             self._engine.step(steps)
             return None

@@ -140,8 +140,9 @@ def _write_polydata(path, xy, cells, point_data=None, cell_data=None, scalars=No
 
 
 def write_particles(path, positions, radii, fields=None, field_data=None):
-    """One vertex per particle, with PointData "radius_m" (the active Scalars) plus `fields`, and
-    FieldData `field_data` ({name: number}, e.g. "TimeValue")."""
+    """One vertex per particle at `positions` ((N, 2) m), with PointData "radius_m" (`radii`, (N,)
+    m; the active Scalars) plus `fields`, and FieldData `field_data` ({name: number}, e.g.
+    "TimeValue")."""
     x = _points("positions", positions)
     r = np.asarray(radii, dtype=float)
     if r.shape != (len(x),):
@@ -154,8 +155,8 @@ def write_particles(path, positions, radii, fields=None, field_data=None):
 
 
 def write_bonds(path, positions, pairs, fields=None, field_data=None):
-    """One line cell per bond (pairs (m, 2) indices into positions) with CellData `fields` and
-    FieldData `field_data`."""
+    """One line cell per bond between the particles at `positions` ((N, 2) m; `pairs` (m, 2)
+    indices into them) with CellData `fields` and FieldData `field_data`."""
     x = _points("positions", positions)
     p = np.asarray(pairs)
     if p.size == 0:

@@ -111,15 +111,15 @@ pub fn pairs_within(positions: &[[f64; 2]], radii: &[f64], range: f64) -> Vec<[u
     chunks.concat()
 }
 
-/// The same list by testing every pair: the slow reference the grid is tested against.
-pub fn pairs_within_brute_force(positions: &[[f64; 2]], radii: &[f64], range: f64) -> Vec<[u32; 2]> {
-    let n = positions.len();
-    (0..n).flat_map(|i| (i + 1..n).filter(move |&j| within(positions, radii, i, j, range)).map(move |j| [i as u32, j as u32])).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The same list by testing every pair: the slow reference the grid is tested against.
+    fn pairs_within_brute_force(positions: &[[f64; 2]], radii: &[f64], range: f64) -> Vec<[u32; 2]> {
+        let n = positions.len();
+        (0..n).flat_map(|i| (i + 1..n).filter(move |&j| within(positions, radii, i, j, range)).map(move |j| [i as u32, j as u32])).collect()
+    }
 
     /// A small deterministic generator so the core needs no random-number crate.
     fn lcg(seed: &mut u64) -> f64 {
