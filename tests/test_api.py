@@ -52,8 +52,10 @@ def test_wall_pushes_particles_and_reports_its_reaction(contact):
     sim = sd.Simulation.from_particles(x, [R], density=DENSITY, contact=contact, damping=0.0)
     floor = sim.add_wall([[-0.01, 0.0], [0.01, 0.0]], velocity=(0.0, 0.1))
     sim.step(2000)
-    # The floor moving up has met the disk and pushed it up; the disk pushes the floor down.
-    assert sim.velocities[0, 1] > 0.05
+    # The floor moving up has met the disk and pushed it up; the disk pushes the floor down. An
+    # elastic bounce off a wall of infinite mass leaves at twice the wall's speed (2 % off at the
+    # default step, which resolves the contact in some twenty steps).
+    assert sim.velocities[0, 1] == pytest.approx(0.2, rel=0.03)
     assert floor.displacement[1] == pytest.approx(0.1 * sim.time)
     h = floor.history
     assert h.dtype.names == ("time", "dx", "dy", "fx", "fy")

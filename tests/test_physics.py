@@ -20,19 +20,24 @@ def test_head_on_collision_restitution(alpha):
     # Contact time is pi sqrt(m_eff/kn) ~ 2e-5 s; run well past it.
     sim.run(1e-4)
     e = (sim.velocities[1, 0] - sim.velocities[0, 0]) / 0.2
-    assert e == pytest.approx(np.sqrt((1 - alpha) / (1 + alpha)), rel=0.01)
+    # Resolved in hundreds of steps, the discrete answer is within 1e-5 of the analytic one at 0.4.
+    assert e == pytest.approx(np.sqrt((1 - alpha) / (1 + alpha)), rel=1e-4)
 
 
 def test_the_contacts_are_every_touching_pair_and_their_loads_sum_to_the_forces():
-    # Fixed disks pressed into one another: the positions the force pass saw are these. Each
-    # contact pushes j by kn overlap along n (kn = 2 min(R) t E* / (R_i + R_j)) and by its shear along
-    # s, and i by the opposite; summed, they are every particle's resultant, torques included.
+    # Fixed disks pressed into one another and spinning in place at prescribed rates: the positions
+    # the force pass saw are these. Each contact pushes j by kn overlap along n (kn = 2 min(R) t E* /
+    # (R_i + R_j)) and by its shear along s, and i by the opposite; summed, they are every
+    # particle's resultant, torques included.
     rng = np.random.default_rng(5)
     x = sd.hexagonal_lattice(12, 10, R) * 0.995 + rng.normal(0.0, 0.002 * R, (120, 2))
     r = R * (1.0 - 0.05 * rng.random(len(x)))
+    spin = rng.normal(0.0, 1.0, len(x))  # rad/s
     contact = sd.LinearContact(modulus=1e9, stiffness_ratio=2.0)
-    sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fixed=np.ones(len(x), bool))
-    sim.step(1)
+    sim = sd.Simulation.from_particles(x, r, density=DENSITY, contact=contact, fixed=np.ones(len(x), bool),
+                                       angular_velocities=spin)
+    steps = 3
+    sim.step(steps)
     c = sim.contacts
     d = x[c["j"]] - x[c["i"]]
     dist = np.linalg.norm(d, axis=1)
@@ -41,6 +46,13 @@ def test_the_contacts_are_every_touching_pair_and_their_loads_sum_to_the_forces(
                                                                        < r[:, None] + r[None], 1))
     kn = 2 * np.minimum(r[c["i"]], r[c["j"]]) * contact.modulus / (r[c["i"]] + r[c["j"]])
     np.testing.assert_allclose(c["normal_force"], kn * overlap, rtol=1e-12)
+    # The spins slide the surfaces past each other at the contact point, the middle of the overlap
+    # (arms R - overlap / 2): j's surface moves at -(w_i arm_i + w_j arm_j) along s relative to i's,
+    # and the shear spring, far from its friction cap, resists that, ks times the slip each step.
+    arm_i, arm_j = r[c["i"]] - 0.5 * overlap, r[c["j"]] - 0.5 * overlap
+    slip = -(spin[c["i"]] * arm_i + spin[c["j"]] * arm_j) * steps * sim.dt
+    np.testing.assert_allclose(c["shear_force"], -kn / contact.stiffness_ratio * slip, rtol=1e-9)
+    assert (np.abs(c["shear_force"]) < contact.friction * c["normal_force"]).all(), "under the cap, where it sticks"
     n = d / dist[:, None]
     s = np.stack([-n[:, 1], n[:, 0]], axis=1)
     on_j = c["normal_force"][:, None] * n + c["shear_force"][:, None] * s
@@ -48,6 +60,11 @@ def test_the_contacts_are_every_touching_pair_and_their_loads_sum_to_the_forces(
     np.add.at(total, c["j"], on_j)
     np.add.at(total, c["i"], -on_j)
     np.testing.assert_allclose(sim.forces, total, rtol=1e-12, atol=1e-12 * np.abs(total).max())
+    # The shear acts at the contact point: a moment -arm Fs on each disk about its own centre.
+    torque = np.zeros(len(x))
+    np.add.at(torque, c["i"], -arm_i * c["shear_force"])
+    np.add.at(torque, c["j"], -arm_j * c["shear_force"])
+    np.testing.assert_allclose(sim.torques, torque, rtol=1e-9, atol=1e-9 * np.abs(torque).max())
     # The shear's sign: j slid along s = +y past i resists it, -ks v dt a step while it sticks.
     pair = sd.Simulation.from_particles([[0.0, 0.0], [1.99 * R, 0.0]], [R, R], density=DENSITY, contact=contact,
                                         fixed=[True, True], velocities=[[0.0, 0.0], [0.0, 1e-3]])

@@ -84,10 +84,12 @@ fn a_broken_bond_carries_nothing_and_its_energy_is_booked() {
     run_until_broken(&mut sim);
     let e = sim.energy();
     assert_eq!(e.strain_bond, 0.0);
-    // The bond stored Fn^2 / (2 kn) at failure, Fn = sigma_c Ab (within one step's increment).
+    // The bond stored Fn^2 / (2 kn) at failure, Fn = sigma_c Ab within one step's increment: Fn
+    // grows linearly in time, so past its strength by at most dt / t of it, and the energy by 2 dt / t.
     let g = sim.bonds()[0].geometry;
     let stored = (STRENGTH.tensile * g.area).powi(2) / (2.0 * g.kn);
-    assert!((e.bond_break / stored - 1.0).abs() < 0.01);
+    let within = 2.0 * sim.dt() / sim.cracks()[0].time;
+    assert!(within < 1e-3 && (e.bond_break / stored - 1.0).abs() <= within, "{} of {stored}", e.bond_break);
     sim.step(10).unwrap();
     assert_eq!(sim.particles().force[1], [0.0, 0.0]);
 }

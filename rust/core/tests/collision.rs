@@ -40,7 +40,8 @@ fn collide(alpha: f64, speed: f64) -> (f64, f64) {
 #[test]
 fn undamped_collision_keeps_energy_and_lasts_half_a_period() {
     let (e, duration) = collide(0.0, 0.1);
-    assert!((e - 1.0).abs() < 1e-3, "restitution {e}");
+    // Leapfrog keeps a linear spring's energy to O(dt^2): 2e-6 off at a hundredth of the critical step.
+    assert!((e - 1.0).abs() < 2e-5, "restitution {e}");
     let m = smsdem_core::state::disk_mass(DENSITY, R);
     let kn = MODULUS; // kn = 2 min(R) t E* / (2 R)
     let expected = std::f64::consts::PI * (0.5 * m / kn).sqrt();
@@ -52,6 +53,8 @@ fn local_damping_gives_the_analytic_restitution() {
     for alpha in [0.1, 0.3, 0.5, 0.7] {
         let (e, _) = collide(alpha, 0.1);
         let expected = ((1.0 - alpha) / (1.0 + alpha)).sqrt();
-        assert!((e / expected - 1.0).abs() < 0.01, "alpha {alpha}: restitution {e}, expected {expected}");
+        // The damping's sign turns with the velocity within a step, an O(dt) error: 2e-6 at 0.1 to
+        // 1.7e-4 at 0.7, here at a hundredth of the critical step.
+        assert!((e / expected - 1.0).abs() < 5e-4, "alpha {alpha}: restitution {e}, expected {expected}");
     }
 }

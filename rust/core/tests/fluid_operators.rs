@@ -9,6 +9,8 @@ use smsdem_core::fluid::boundary::BoundaryRule;
 use smsdem_core::fluid::FluidState;
 use smsdem_core::BondInput;
 
+use std::f64::consts::PI;
+
 const R: f64 = 0.5e-3;
 const H: f64 = 1.4e-3;
 
@@ -33,20 +35,64 @@ fn lattice_fluid(cols: usize, rows: usize) -> (Vec<[f64; 2]>, Vec<f64>, FluidSta
     (x, r, state)
 }
 
+/// Wendland C2 in 2D, 1/m^2, and -(dW/dr)/r, 1/m^4, written out here from physics.md section 2
+/// (not the crate's kernel), for the lattice sums below.
+fn wendland(r: f64) -> f64 {
+    let q = r / H;
+    7.0 / (4.0 * PI * H * H) * (1.0 - 0.5 * q).powi(4) * (2.0 * q + 1.0)
+}
+fn gradient_factor(r: f64) -> f64 {
+    35.0 / (4.0 * PI * H.powi(4)) * (1.0 - 0.5 * r / H).powi(3)
+}
+
+/// The distances from one site of the hexagonal lattice of spacing 2R to every other site within
+/// the support 2h: a particle deep inside sees exactly these.
+fn lattice_shells() -> Vec<f64> {
+    let s = 2.0 * R;
+    let n = (2.0 * H / s).ceil() as i64 + 1;
+    let mut out = vec![];
+    for b in -2 * n..=2 * n {
+        for a in -2 * n..=2 * n {
+            let r = ((a as f64 + 0.5 * b as f64) * s).hypot(b as f64 * 3f64.sqrt() * R);
+            if r > 0.0 && r < 2.0 * H {
+                out.push(r);
+            }
+        }
+    }
+    out
+}
+
+/// The kernel's porosity of the lattice, 1 - sum_j pi R^2 W_ij (the particle itself included).
+fn lattice_porosity() -> f64 {
+    let solid = PI * R * R;
+    1.0 - solid * (wendland(0.0) + lattice_shells().iter().map(|&r| wendland(r)).sum::<f64>())
+}
+
+/// sum_j V_j F r^2 weighted by `s(r)`, with the interpolation volume V = pi R^2 / (1 - n0).
+fn lattice_sum(s: impl Fn(f64) -> f64) -> f64 {
+    let volume = PI * R * R / (1.0 - lattice_porosity());
+    lattice_shells().iter().map(|&r| volume * gradient_factor(r) * r * r * s(r)).sum()
+}
+
 #[test]
 fn kernel_estimate_of_the_lattice_porosity() {
     let (_, _, state) = lattice_fluid(40, 40);
-    let exact = 1.0 - std::f64::consts::PI / (2.0 * 3f64.sqrt());
-    assert!((state.porosity - exact).abs() < 0.01, "porosity {} vs {exact}", state.porosity);
+    // The median particle is deep inside, so the estimate is the lattice's kernel sum, 0.0883:
+    // near the packing's own 1 - pi / (2 sqrt 3) = 0.0931, the kernel's smoothing the difference.
+    let (sum, packing) = (lattice_porosity(), 1.0 - PI / (2.0 * 3f64.sqrt()));
+    assert!((state.porosity / sum - 1.0).abs() < 1e-9, "porosity {} vs the lattice sum {sum}", state.porosity);
+    assert!((sum - packing).abs() < 0.01, "the kernel's {sum} against the packing's {packing}");
 }
 
 #[test]
 fn interior_position_divergence_is_two() {
     let (x, _, state) = lattice_fluid(40, 40);
     let fields = state.fields(&x, &vec![[0.0; 2]; x.len()]);
+    // The lattice sum, 1.978 for h = 1.4 spacings: within 1.5 % of the continuum's 2.
+    let sum = lattice_sum(|_| 1.0);
+    assert!((sum - 2.0).abs() < 0.03, "{sum}");
     for k in deep_inside(&x) {
-        // The lattice sum is 1.978 for h = 1.4 spacings: within 1.5 % of the continuum's 2.
-        assert!((fields[k].divergence - 2.0).abs() < 0.03, "particle {k}: {}", fields[k].divergence);
+        assert!((fields[k].divergence / sum - 1.0).abs() < 1e-9, "particle {k}: {} of {sum}", fields[k].divergence);
     }
 }
 
@@ -66,13 +112,16 @@ fn consistent_laplacian_of_r_squared_is_four() {
     // The paper's Eq. 11 is the plain sum sum_j V_j (p_j - p_i) F s_ij, without physics.md's factor
     // 2. For this field the support's symmetry cancels the linear part of p_j - p_i, leaving
     // sum_j V_j F s_ij r^2: the consistent operator's normaliser, exactly; the lattice's sum puts
-    // it at 1.93, half of 4 less the lattice's bias (physics.md).
+    // it at 1.953, half of 4 less the lattice's bias and the softening s_ij = r^2 / (r^2 + 0.01 h^2)
+    // (physics.md's 1.93 is this to 1.2 %).
     state.fluid.diffusion = smsdem_core::fluid::pressure::Diffusion::Paper;
     let paper = state.fields(&x, &vec![[0.0; 2]; x.len()]);
+    let sum = lattice_sum(|r| r * r / (r * r + 0.01 * H * H));
+    assert!((sum / 1.953 - 1.0).abs() < 1e-3, "{sum}");
     for &k in &inside {
         let f = paper[k];
         assert!((f.laplacian / f.normaliser - 1.0).abs() < 1e-9, "paper's operator at {k}: {} of {}", f.laplacian, f.normaliser);
-        assert!((f.laplacian / 1.93 - 1.0).abs() < 0.02, "paper's operator at {k}: {}, physics.md's 1.93", f.laplacian);
+        assert!((f.laplacian / sum - 1.0).abs() < 1e-9, "paper's operator at {k}: {}, the lattice sum {sum}", f.laplacian);
     }
 }
 

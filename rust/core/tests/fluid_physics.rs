@@ -1,5 +1,5 @@
 //! The pore-pressure solver's physics against analytic answers (physics.md sections 2 and 7):
-//! uniform pressure exerts no force, undrained strain gives p - p0 = -alpha M eps_v, a drained
+//! a uniform excess pressure pushes no grain it surrounds, undrained strain gives p - p0 = -alpha M eps_v, a drained
 //! block consolidates as Terzaghi's series, cavitation clamps suction, and the coupling works both
 //! ways in a compressed bonded block. Every test runs on both backends (`name::cpu`, `name::gpu`):
 //! the GPU path must pass the same physics.
@@ -28,7 +28,7 @@ macro_rules! on_both_backends {
 }
 
 on_both_backends!(
-    uniform_pressure_on_a_fixed_block_pushes_nothing_and_stays,
+    a_uniform_excess_pressure_pushes_no_grain_it_surrounds,
     undrained_compression_raises_pressure_by_alpha_m_eps,
     drained_block_consolidates_as_terzaghi,
     a_ten_times_more_permeable_block_consolidates_as_terzaghi_in_sub_steps,
@@ -62,12 +62,30 @@ fn centre(x: &[[f64; 2]]) -> [f64; 2] {
     [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])]
 }
 
-fn uniform_pressure_on_a_fixed_block_pushes_nothing_and_stays(backend: Backend) {
-    let mut sim = simulate(backend, wet(pore_fluid(1e-13), 30e6, 1e9), fixed_lattice(30, 20, R, |_| [0.0; 2]), BondInput::default());
+fn a_uniform_excess_pressure_pushes_no_grain_it_surrounds(backend: Backend) {
+    // 5 MPa over the ambient in an undrained fixed block: held (no strain, no diffusion), and on a
+    // grain whose whole support holds it the gradient's sum over the centro-symmetric lattice
+    // cancels. Near the free surface, held at the ambient, it pushes the grains out.
+    let (ambient, excess) = (30e6, 5e6);
+    let mut sim = simulate(backend, wet(pore_fluid(0.0), ambient, 1e9), fixed_lattice(30, 20, R, |_| [0.0; 2]), BondInput::default());
+    let n = sim.particles().position.len();
+    sim.set_pore_pressure(vec![ambient + excess; n]).unwrap();
     sim.step(200).unwrap();
-    let f = sim.fluid().unwrap();
-    assert!(f.pressure.iter().all(|&p| p == 30e6));
-    assert!(f.force.iter().all(|&g| g == [0.0, 0.0]));
+    let (f, x) = (sim.fluid().unwrap(), &sim.particles().position);
+    let edge: Vec<usize> = (0..n).filter(|&k| f.boundary[k]).collect();
+    let h = f.fluid.smoothing_length;
+    let reach = |k: usize| edge.iter().map(|&b| (x[k][0] - x[b][0]).hypot(x[k][1] - x[b][1])).fold(f64::INFINITY, f64::min);
+    // The force a grain would feel from the excess over one side of its support: e pi R^2 / h.
+    let scale = excess * std::f64::consts::PI * R * R / h;
+    let surrounded: Vec<usize> = (0..n).filter(|&k| reach(k) >= 2.0 * h).collect();
+    assert!(surrounded.len() > 100, "{} grains", surrounded.len());
+    for &k in &surrounded {
+        assert_eq!(f.pressure[k], ambient + excess, "grain {k}");
+        assert!(f.force[k][0].hypot(f.force[k][1]) < 1e-9 * scale, "grain {k}: {:?} N/m", f.force[k]);
+    }
+    let outermost = (0..n).filter(|&k| !f.boundary[k] && reach(k) < 2.5 * R).map(|k| f.force[k][0].hypot(f.force[k][1]));
+    let pushed = outermost.fold(0.0, f64::max);
+    assert!(pushed > 0.1 * scale, "the excess pushes the grains beside the free surface: {pushed:.3e} of {scale:.3e} N/m");
 }
 
 fn undrained_compression_raises_pressure_by_alpha_m_eps(backend: Backend) {
@@ -141,23 +159,28 @@ fn consolidation(backend: Backend, k: f64, interval: u64) -> (Vec<(f64, f64)>, u
 /// D = M k / mu = 5e-3 m^2/s: one explicit step a DEM step uses 16 % of the diffusion's limit.
 const DRAINING: f64 = 2.5e-15;
 
-fn assert_terzaghi(errors: &[(f64, f64)]) {
-    for (t, worst) in errors {
-        assert!(*worst < 0.03, "at t = {t:.2e} s the largest error is {:.2} % of the initial excess", 100.0 * worst);
+/// The largest error against Terzaghi's series at each time: the worst point sits at the free
+/// surface, whose error falls as the drainage front widens (2.6, 1.4 and 0.7 % measured, the same
+/// in four sub-steps); the decay of the slowest mode below checks D itself.
+const TERZAGHI: [f64; 3] = [0.03, 0.018, 0.009];
+
+fn assert_terzaghi(errors: &[(f64, f64)], bounds: [f64; 3]) {
+    for ((t, worst), bound) in errors.iter().zip(bounds) {
+        assert!(*worst < bound, "at t = {t:.2e} s the largest error is {:.2} % of the initial excess", 100.0 * worst);
     }
 }
 
 fn drained_block_consolidates_as_terzaghi(backend: Backend) {
     let (errors, substeps, _) = consolidation(backend, DRAINING, 1);
     assert_eq!(substeps, 1);
-    assert_terzaghi(&errors);
+    assert_terzaghi(&errors, TERZAGHI);
 }
 
 fn a_ten_times_more_permeable_block_consolidates_as_terzaghi_in_sub_steps(backend: Backend) {
     // One step would use 1.6 times the diffusion's limit: the update takes four.
     let (errors, substeps, _) = consolidation(backend, 10.0 * DRAINING, 1);
     assert_eq!(substeps, 4);
-    assert_terzaghi(&errors);
+    assert_terzaghi(&errors, TERZAGHI);
 }
 
 #[test]
@@ -193,7 +216,9 @@ fn fluid_sub_cycling_leaves_consolidation_unchanged(backend: Backend) {
     for interval in [3, 10] {
         let (errors, substeps, fields) = consolidation(backend, DRAINING, interval);
         assert_eq!(substeps, if interval == 3 { 1 } else { 4 });
-        assert_terzaghi(&errors);
+        // A longer explicit step, a larger integration error where the front is steep: within the
+        // every-step bounds plus the half percent the pressures may differ by below.
+        assert_terzaghi(&errors, TERZAGHI.map(|b| b + 0.005));
         // The same pressures, particle by particle, to half a percent of the initial excess.
         for ((t, _), (a, b)) in errors.iter().zip(every.iter().zip(&fields)) {
             let apart = a.iter().zip(b).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
@@ -228,8 +253,9 @@ fn cavitation_clamps_suction_at_the_vapour_pressure(backend: Backend) {
     assert!((low / expected - 1.0).abs() < 1e-6, "without the clamp the suction is {low:.6e} Pa, not {expected:.6e}");
 }
 
-/// A bonded block pulled outwards by its outer row; returns the lowest interior p - p0 (Pa).
-fn suction_in_dilating_bonded_block(backend: Backend, ambient: f64) -> f64 {
+/// A bonded block pulled outwards by its outer row for 0.5 ms; returns the lowest and the median
+/// interior p - p0 (Pa), and the undrained answer -2 alpha M ln(1 + rate t) (Pa).
+fn suction_in_dilating_bonded_block(backend: Backend, ambient: f64) -> (f64, f64, f64) {
     let (x, outer) = hex_block(30, 21, R);
     let n = x.len();
     let c = centre(&x);
@@ -242,13 +268,18 @@ fn suction_in_dilating_bonded_block(backend: Backend, ambient: f64) -> f64 {
     let mut sim = simulate(backend, cfg, particles, bonds);
     sim.step((5e-4 / sim.dt()).round() as u64).unwrap();
     let f = sim.fluid().unwrap();
-    interior(&sim).iter().map(|&k| f.pressure[k] - ambient).fold(f64::INFINITY, f64::min)
+    let mut excess: Vec<f64> = interior(&sim).iter().map(|&k| f.pressure[k] - ambient).collect();
+    excess.sort_by(f64::total_cmp);
+    // The block's area grows as (1 + rate t)^2, and k = 1e-17 m^2 keeps it undrained (alpha 1, M 2 GPa).
+    (excess[0], excess[excess.len() / 2], -2.0 * 2e9 * (1.0 + rate * sim.time()).ln())
 }
 
 fn a_dilating_bonded_specimen_develops_suction_only_under_water_pressure(backend: Backend) {
-    let deep = suction_in_dilating_bonded_block(backend, 30e6);
-    let shallow = suction_in_dilating_bonded_block(backend, 0.0);
-    assert!(deep < -1e6, "at 30 MPa the dilating rock sucks the pore pressure down: {deep:.3e} Pa");
+    let (lowest, median, undrained) = suction_in_dilating_bonded_block(backend, 30e6);
+    // The interior lags the pulled outer row a little (its inertia): 1 % short of the undrained 4 MPa.
+    assert!((median / undrained - 1.0).abs() < 0.03, "at 30 MPa the suction is {median:.3e} Pa, undrained {undrained:.3e}");
+    assert!(lowest > -30e6, "nowhere near the floor at 30 MPa: {lowest:.3e} Pa");
+    let (shallow, _, _) = suction_in_dilating_bonded_block(backend, 0.0);
     assert_eq!(shallow, CAVITATION_PRESSURE, "at 0 MPa the same dilation's suction stops at cavitation");
 }
 
@@ -259,7 +290,11 @@ fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back(back
     let fixed = x.iter().map(|q| q[1] < R).collect();
     let particles = ParticleInput { radius: vec![R; n], fixed: Some(fixed), position: x.clone(), ..Default::default() };
     let bonds = bond_all(&x, &vec![R; n], 1e-9, BondStrength { tensile: 1e12, cohesion: 1e12 });
-    let mut cfg = wet(pore_fluid(1e-14), 10e6, 1e9); // D = 0.02 m^2/s: drains in about 0.5 ms
+    // D = M k / mu = 0.02 m^2/s in rigid grains; the skeleton's compliance slows the coupled
+    // consolidation to c = (k / mu) / (1 / M + alpha^2 / (lambda + 2 mu)) = 0.013 m^2/s (the
+    // lattice's lambda + 2 mu = sqrt(3) kn, physics.md section 7, with bond and contact 2e9 N/m), so
+    // the slowest mode of the 29 x 10.4 mm block decays in 1 / (pi^2 c (1/a^2 + 1/b^2)) = 0.77 ms.
+    let mut cfg = wet(pore_fluid(1e-14), 10e6, 1e9);
     (cfg.bond, cfg.damping) = (Some(bond_law(1e9, 1.0)), 0.7);
     let mut sim = simulate(backend, cfg, particles, bonds);
     let top = x.iter().map(|q| q[1]).fold(0.0, f64::max) + R;
@@ -277,7 +312,9 @@ fn a_compressed_saturated_block_builds_pressure_that_drains_and_pushes_back(back
     sim.step((5e-3 / sim.dt()).round() as u64).unwrap();
     let drained = mean_excess(&sim);
     assert!(squeezed > 0.5e6, "compression must raise the pore pressure: {squeezed:.3e} Pa");
-    assert!(drained < 0.2 * squeezed, "the excess must drain: {squeezed:.3e} -> {drained:.3e} Pa");
+    // 5 ms is 6.5 such times, exp(-6.5) = 1.5e-3 (1.1e-3 measured); drainage at half that rate
+    // would leave 4 %.
+    assert!(drained < 1e-2 * squeezed, "the excess must drain: {squeezed:.3e} -> {drained:.3e} Pa");
     let e = sim.energy();
     assert!(pushing > 0.0 && e.fluid_work != 0.0, "the pore pressure must push the particles: {e:?}");
     // Closed as the dry ledger is (tests/conservation.rs), the fluid's work in it: 4.3e-4 measured.
