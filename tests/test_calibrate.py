@@ -28,8 +28,10 @@ def test_calibration_records_every_trial_and_names_what_it_missed(tmp_path):
     assert result.achieved["ucs_pa"] == best["ucs_pa"]
     # The calibrated rock carries what it measured as its lab values, not its start's.
     assert result.rock.macro == {k: result.achieved[k] for k in ("ucs_pa", "young_modulus_pa", "tensile_strength_pa")}
-    # The uncalibrated start is 20 times too weak; three damped trials move the UCS most of the way.
-    assert lines[0]["ucs_pa"] < 0.1 * targets.ucs_pa < 0.5 * lines[-1]["ucs_pa"]
+    # The uncalibrated start is 20 times too weak (it is Table 3's rock); three damped trials move
+    # the UCS up at each, past half the target (two thirds of it here).
+    ucs = [t["ucs_pa"] for t in lines]
+    assert ucs[0] < 0.1 * targets.ucs_pa and ucs == sorted(ucs) and ucs[-1] > 0.5 * targets.ucs_pa, ucs
     missed = [k for k, e in result.errors.items() if abs(e) > 0.05]
     named = "all targets met" if not missed else "missed " + ", ".join(f"{k} by {100 * result.errors[k]:+.1f} %" for k in missed)
     # A miss with a tension lever that moved nothing says so too (see the held-lever test below).

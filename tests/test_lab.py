@@ -197,6 +197,12 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     r = lab.brazilian(sd.PAPER_BLACK, diameter=0.0125, seed=1)
     assert r.tensile_strength_pa == pytest.approx(2 * r.force.max() / (math.pi * r.diameter))
     assert r.force[-1] < 0.7 * r.force.max() and r.cracks_tensile[-1] > 0
+    # Split, not seated: past the peak (the jaws close at the platen speed from the start) bonds
+    # break within a quarter of the diameter of the disk's centre, where a split begins.
+    x, radii, c = r.specimen.positions, r.specimen.radii, r.cracks
+    centre = 0.5 * (np.min(x - radii[:, None], axis=0) + np.max(x + radii[:, None], axis=0))
+    after_peak = c["time"] > r.closure[np.argmax(r.force)] / r.platen_speed
+    assert (after_peak & (np.hypot(c["x"] - centre[0], c["y"] - centre[1]) < 0.25 * r.diameter)).any() and r.failed
     assert 0.0122 < r.diameter < 0.0126
     assert_plain(r.summary())
     assert r == r and r != dataclasses.replace(r) and r.specimen != dataclasses.replace(r.specimen)  # identity, not arrays
