@@ -223,6 +223,16 @@ def test_brazilian_disk_splits_at_its_peak_force(tmp_path):
     for name in ("curve.csv", "cracks.csv"):
         assert (mine / name).read_text() == (tmp_path / name).read_text(), name
     assert (tmp_path / "snapshots.pvd").is_file() and not (mine / "snapshots.pvd").exists()
+    # The specimen at the end, at the time the test stopped (its last crack at or before it), as
+    # ParaView shows a cut's frames: the collection's timestep and each file's TimeValue.
+    from smsdem import vtk
+
+    assert r.time_at_end >= r.cracks["time"].max() > 0
+    steps = re.findall(r'timestep="([^"]+)"', (tmp_path / "snapshots.pvd").read_text())
+    assert len(steps) == 3 and {float(s) for s in steps} == {r.time_at_end}
+    for kind in ("particles", "bonds", "cracks"):
+        field = vtk.read_polydata(tmp_path / "snapshots" / f"{kind}_end.vtp")["field_data"]
+        assert {k: a.tolist() for k, a in field.items()} == {"TimeValue": [r.time_at_end]}, kind
     assert not (mine / "snapshots").exists() and not (mine / "figures").exists()
     assert json.loads((mine / "summary.json").read_text()) == s and s["seed"] == 1
     with pytest.raises(ValueError, match=r"^out: .* holds an earlier run \(summary\.json\); give another folder or overwrite=True"):

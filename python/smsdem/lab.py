@@ -40,7 +40,8 @@ class CompressionResult(SavedToFolder):
     poisson_ratio_gauge, the same from the gauge strain: the rock itself, without the compliance of
     the platens' contacts and the specimen's ends (docs/decisions.md); platen_speed (m/s, the
     closing speed of the two platens together); cracks, the crack log (Simulation.cracks);
-    positions_at_end, the particles' centres when the test stopped, (n, 2) m; failed, whether it
+    positions_at_end, the particles' centres when the test stopped, (n, 2) m, and time_at_end, its
+    simulated time then, s; failed, whether it
     stopped at the specimen's failure, not at its max_strain (where still at its peak, ucs_pa is a
     lower bound of the strength).
     """
@@ -60,6 +61,7 @@ class CompressionResult(SavedToFolder):
     specimen: Specimen = field(repr=False)
     cracks: np.ndarray = field(repr=False)
     positions_at_end: np.ndarray | None = field(default=None, repr=False)
+    time_at_end: float | None = field(default=None, repr=False)
     failed: bool = True
 
     @property
@@ -181,6 +183,7 @@ def uniaxial_compression(
         specimen=spec,
         cracks=sim.cracks,
         positions_at_end=sim.positions,
+        time_at_end=sim.time,
         failed=failed,
     )
     say(result, warn)
@@ -192,8 +195,8 @@ class BrazilianResult(SavedToFolder):
     """A virtual Brazilian test: jaw closure (m) and force (N per metre of thickness) per record,
     cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa; jaw_ratio is the jaws'
     radius over the disk's (None: flat platens); cracks, the crack log (Simulation.cracks);
-    positions_at_end, the particles' centres when the test stopped, (n, 2) m; failed, whether the
-    disk split before the jaws closed by max_strain of its diameter (else the strength is a lower
+    positions_at_end, the particles' centres when the test stopped, (n, 2) m, and time_at_end, its
+    simulated time then, s; failed, whether the disk split before the jaws closed by max_strain of its diameter (else the strength is a lower
     bound). diameter is the gap between the jaws' contacts as packed, m: the disk's extent, within
     a grain of the diameter asked for, and the D of the tensile strength."""
 
@@ -208,6 +211,7 @@ class BrazilianResult(SavedToFolder):
     specimen: Specimen = field(repr=False)
     cracks: np.ndarray = field(repr=False)
     positions_at_end: np.ndarray | None = field(default=None, repr=False)
+    time_at_end: float | None = field(default=None, repr=False)
     failed: bool = True
 
     @property
@@ -310,6 +314,7 @@ def brazilian(
         specimen=spec,
         cracks=sim.cracks,
         positions_at_end=sim.positions,
+        time_at_end=sim.time,
         failed=failed,
     )
     say(result, warn)

@@ -26,7 +26,7 @@ class BiaxialCurve(NamedTuple):
     (shortening positive, from the platens' closure), axial stress Pa, confining stress held Pa,
     cumulative tensile and shear cracks, lateral strain (widening positive, from the side walls');
     cracks, the crack log of the test, consolidation included (Simulation.cracks); positions_at_end,
-    the particles' centres when it stopped, (n, 2) m; failed, whether it stopped at the specimen's
+    the particles' centres when it stopped, (n, 2) m, and time_at_end, its simulated time then, s; failed, whether it stopped at the specimen's
     failure, not at its max_strain (where still at its peak, the peak is a lower bound)."""
 
     axial_strain: np.ndarray
@@ -37,6 +37,7 @@ class BiaxialCurve(NamedTuple):
     lateral_strain: np.ndarray
     cracks: np.ndarray
     positions_at_end: np.ndarray | None = None
+    time_at_end: float | None = None
     failed: bool = True
 
 
@@ -165,7 +166,7 @@ def _biaxial_one(spec: Specimen, sigma3: float, speed: float, stop_fraction: flo
 
     loaded, failed = load_to_failure(sim, chunk, measure, stop_fraction, max_strain, progress)
     return BiaxialCurve(*loaded, lateral_strain=np.array(widened), cracks=sim.cracks, positions_at_end=sim.positions,
-                        failed=failed)
+                        time_at_end=sim.time, failed=failed)
 
 
 def biaxial(

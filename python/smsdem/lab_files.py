@@ -59,12 +59,14 @@ def crack_logs(result) -> dict:
 
 def ends(result) -> dict[str, tuple]:
     """Where each test of a lab result left its specimen: tag -> (centres at the end (n, 2) m,
-    crack log)."""
+    crack log, simulated time at the end s)."""
     from .lab import BiaxialResult
 
     if isinstance(result, BiaxialResult):
-        return {confinement(s3): (c.positions_at_end, c.cracks) for s3, c in zip(result.confining_pa, result.curves)}
-    return {"end": (getattr(result, "positions_at_end", None), result.cracks)}  # (None: a result kept from before)
+        return {confinement(s3): (c.positions_at_end, c.cracks, c.time_at_end)
+                for s3, c in zip(result.confining_pa, result.curves)}
+    # (None: a result kept from before either was recorded)
+    return {"end": (getattr(result, "positions_at_end", None), result.cracks, getattr(result, "time_at_end", None))}
 
 
 def intact_at_end(bond_pairs: np.ndarray, cracks: np.ndarray) -> np.ndarray:
@@ -75,15 +77,17 @@ def intact_at_end(bond_pairs: np.ndarray, cracks: np.ndarray) -> np.ndarray:
 
 def _save_ends(result, out: Path) -> None:
     spec = result.specimen
-    for tag, (x, cracks) in ends(result).items():
+    for tag, (x, cracks, time) in ends(result).items():
         if x is None:
             continue
         (out / "snapshots").mkdir(exist_ok=True)
         fields = {"displacement_m": x - spec.positions, "soft": spec.soft}
+        # The time ParaView shows, as a cut's snapshots carry theirs.
+        when = {} if time is None else {"TimeValue": time}
         names = write_state(out / "snapshots", tag, x, spec.radii, fields, spec.bond_pairs,
-                            intact_at_end(spec.bond_pairs, cracks), cracks, {})
+                            intact_at_end(spec.bond_pairs, cracks), cracks, when)
         pvd = "snapshots.pvd" if tag == "end" else f"snapshots_{tag}.pvd"
-        vtk.write_collection(out / pvd, [(0.0, part, f"snapshots/{name}") for part, name in enumerate(names)])
+        vtk.write_collection(out / pvd, [(time or 0.0, part, f"snapshots/{name}") for part, name in enumerate(names)])
 
 
 class SavedToFolder:
