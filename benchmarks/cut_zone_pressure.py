@@ -35,8 +35,7 @@ def cut_zone(folder: Path) -> dict:
     for k, snap in enumerate(result.snapshots):
         if snap.distance < case["engage_distance_m"] or snap.pore_pressure is None:
             continue
-        tip = snap.cutter[np.argmin(snap.cutter[:, 1])]  # the wedge's lowest vertex
-        near = np.hypot(*(snap.positions - tip).T) < depth
+        near = np.hypot(*(snap.positions - snap.tip).T) < depth
         block = near & ~result.on_chips(k) & ~result.fixed
         p = snap.pore_pressure[block]
         excess.append(p - ambient)

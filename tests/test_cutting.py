@@ -85,6 +85,10 @@ def test_snapshots_follow_the_cut(cut):
     assert times == sorted(times) and len(times) >= 3
     assert r.snapshots[0].distance == 0.0  # after settling, before the cut
     assert r.snapshots[-1].distance == pytest.approx(r.cut_distance)
+    # The tip is the wedge's lowest point, one cutting depth under the block's top, moving with the cut.
+    s0, s1 = r.snapshots[0], r.snapshots[-1]
+    assert all(np.array_equal(s.tip, s.cutter[np.argmin(s.cutter[:, 1])]) for s in r.snapshots)
+    assert s1.tip == pytest.approx(s0.tip + [r.cut_distance, 0.0], abs=1e-12)
     # Picked by the cut's distance or time: the nearest snapshot.
     k = len(r.snapshots) // 2
     near = r.snapshots[k].distance + 0.2 * (r.snapshots[k + 1].distance - r.snapshots[k].distance)

@@ -1,11 +1,13 @@
 """Figures of a cutting run (smsdem.plot) drawn from a synthetic result; no simulation needed."""
 
+import dataclasses
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from smsdem import analysis, plot
+from smsdem.cutting import Snapshot
 
 RUN_FIGURES = ["force_history", "cracks", "cumulative_cracks", "fragment_sizes", "pore_pressure",
                "boundary", "chips", "work_budget"]
@@ -49,7 +51,7 @@ def synthetic_result(*, wet=True, n_cracks=(4, 3), chips=True):
         areas = np.array([np.pi * rad**2 * (fragment == k).sum() for k in (1, 2, 3)])
 
     cutter = np.array([[4e-3, top - 1e-3], [8e-3, top - 1e-3], [8e-3, top + 5e-3], [2e-3, top + 5e-3]])
-    snap = SimpleNamespace(
+    snap = Snapshot(
         time=t[-1], distance=d[-1], positions=x, velocities=np.zeros_like(x),
         pore_pressure=(20e6 * x[:, 1] / top - 5e6) if wet else None,
         boundary=(x[:, 1] > top - rad) if wet else None,
@@ -170,7 +172,7 @@ def test_cumulative_cracks_reach_the_totals():
 def test_pore_pressure_zooms_on_the_tool_tip():
     r = synthetic_result()
     ax = plot.pore_pressure(r).axes[0]
-    tip = r.snapshots[-1].cutter[0] * 1e3  # lowest vertex, mm
+    tip = r.snapshots[-1].tip * 1e3  # mm
     half = 3 * r.case["depth_m"] * 1e3
     assert ax.get_xlim() == pytest.approx((tip[0] - half, tip[0] + half))
     assert ax.get_ylim() == pytest.approx((tip[1] - half, tip[1] + half))
@@ -179,7 +181,7 @@ def test_pore_pressure_zooms_on_the_tool_tip():
 def test_the_state_figures_draw_the_snapshot_asked_for():
     r = synthetic_result()
     start = r.snapshots[0]
-    r.snapshots = [SimpleNamespace(**{**vars(start), "distance": 0.0, "fragment": np.zeros_like(start.fragment)}), start]
+    r.snapshots = [dataclasses.replace(start, distance=0.0, fragment=np.zeros_like(start.fragment)), start]
     for draw in (plot.pore_pressure, plot.boundary, plot.chips):
         assert "at 10.0 mm of cut" in draw(r).axes[0].get_title(), draw.__name__
         assert "at 0.0 mm of cut" in draw(r, snapshot=0).axes[0].get_title(), draw.__name__

@@ -60,6 +60,11 @@ class Snapshot:
     bond_intact: np.ndarray
     cutter: np.ndarray
 
+    @property
+    def tip(self) -> np.ndarray:
+        """The cutter's tip, (2,) m: its polygon's first vertex (tools.wedge_polygon)."""
+        return self.cutter[0]
+
 
 def fixed_edges(positions: np.ndarray, outline: np.ndarray, r_max: float) -> np.ndarray:
     """The particles held in the cutting case: centres within FIXED_LAYER r_max of the right or

@@ -122,8 +122,8 @@ def _cracks(r):
 
 
 def _tip_window(r, snap, depths: float = 6.0):
-    """A square window (m) ``depths`` cutting depths wide centred on the cutter tip (lowest vertex)."""
-    tip = snap.cutter[np.argmin(snap.cutter[:, 1])]
+    """A square window (m) ``depths`` cutting depths wide centred on the cutter tip."""
+    tip = snap.tip
     h = 0.5 * depths * r.case["depth_m"]
     return (tip[0] - h, tip[0] + h, tip[1] - h, tip[1] + h)
 
