@@ -18,6 +18,7 @@ import argparse
 
 import numpy as np
 
+import paper_block_variant
 import smsdem as sd
 
 
@@ -60,14 +61,7 @@ def main() -> None:
     args = parser.parse_args()
     case = sd.Case(scale=args.scale, distance=args.distance, pressure=args.pressure, damping=0.4, seed=args.seed,
                    threads=args.threads)
-    sim = sd.Simulation(case.specimen(progress=True), case.cutter(), fluid=case.fluid(), ambient_pressure=case.pressure,
-                        damping=case.damping, snapshot_interval=case.snapshot_interval, threads=case.threads)
-    drain_cracks(sim, args.every, case.pressure)
-    result = sim.run(distance=case.distance, progress=True)
-    result.save(args.out)
-    s = result.summary()
-    print(f"mean force {s['mean_force_n_per_m'] / 1e3:.2f} kN/m, mean peak {s['mean_peak_force_n_per_m'] / 1e3:.2f} "
-          f"kN/m ({s['peaks']} peaks); wrote {args.out}")
+    paper_block_variant.cut(case, args.out, prepare=lambda sim: drain_cracks(sim, args.every, case.pressure))
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
+import paper_block_variant
 import smsdem as sd
 
 
@@ -23,14 +24,7 @@ def main() -> None:
     parser.add_argument("--damping", type=float, default=0.4)
     args = parser.parse_args()
     case = sd.Case(scale=1.0, distance=0.04, pressure=0.0, damping=args.damping, seed=args.seed, threads=args.threads)
-    fluid = dataclasses.replace(case.fluid(), cavitation=False)
-    sim = sd.Simulation(case.specimen(progress=True), case.cutter(), fluid=fluid, ambient_pressure=case.pressure,
-                        damping=case.damping, snapshot_interval=case.snapshot_interval, threads=case.threads)
-    result = sim.run(distance=case.distance, progress=True)
-    result.save(args.out)
-    s = result.summary()
-    print(f"mean force {s['mean_force_n_per_m'] / 1e3:.2f} kN/m, mean peak {s['mean_peak_force_n_per_m'] / 1e3:.2f} "
-          f"kN/m ({s['peaks']} peaks); wrote {args.out}")
+    paper_block_variant.cut(case, args.out, fluid=dataclasses.replace(case.fluid(), cavitation=False))
 
 
 if __name__ == "__main__":
