@@ -6,8 +6,9 @@ inside the block leaves its faces undrained, and only the rock's permeability (1
 water in. This bounds from above what drainage through the cracks can do to the pressure effect.
 
 The cut is `smsdem cut --scale 1 --distance 40mm --pressure P --damping 0.4` (seed 1) with the
-cracked grains' pressure set to the ambient every `--every` steps (10: 1.8 us, about the time a
-bond takes to open past its strength at the tip), outside the core (a Case has no such option).
+cracked grains' pressure set to the ambient every `--every` steps (10: 1.8 us), outside the core
+(a Case has no such option); each reset is one more fluid pass (set_pore_pressure), some 10 % of
+the run's time.
 
     python benchmarks/crack_drainage.py --pressure 10e6 --out runs/crack-drainage [--every 10] [--threads 1]
 """

@@ -196,8 +196,8 @@ class BrazilianResult(SavedToFolder):
     cumulative cracks, and the tensile strength 2 F_peak / (pi D t), Pa; jaw_ratio is the jaws'
     radius over the disk's (None: flat platens); cracks, the crack log (Simulation.cracks);
     positions_at_end, the particles' centres when the test stopped, (n, 2) m, and time_at_end, its
-    simulated time then, s; failed, whether the disk split before the jaws closed by max_strain of its diameter (else the strength is a lower
-    bound). diameter is the gap between the jaws' contacts as packed, m: the disk's extent, within
+    simulated time then, s; failed, whether the disk split before the jaws closed by max_strain of
+    its diameter (else the strength is a lower bound). diameter is the gap between the jaws' contacts as packed, m: the disk's extent, within
     a grain of the diameter asked for, and the D of the tensile strength."""
 
     closure: np.ndarray = field(repr=False)  # its repr: the numbers, not the curves

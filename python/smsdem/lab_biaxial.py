@@ -26,8 +26,9 @@ class BiaxialCurve(NamedTuple):
     (shortening positive, from the platens' closure), axial stress Pa, confining stress held Pa,
     cumulative tensile and shear cracks, lateral strain (widening positive, from the side walls');
     cracks, the crack log of the test, consolidation included (Simulation.cracks); positions_at_end,
-    the particles' centres when it stopped, (n, 2) m, and time_at_end, its simulated time then, s; failed, whether it stopped at the specimen's
-    failure, not at its max_strain (where still at its peak, the peak is a lower bound)."""
+    the particles' centres when it stopped, (n, 2) m, and time_at_end, its simulated time then,
+    s; failed, whether it stopped at the specimen's failure, not at its max_strain (where still
+    at its peak, the peak is a lower bound)."""
 
     axial_strain: np.ndarray
     axial_stress: np.ndarray
