@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 import smsdem as sd
-from smsdem.materials import CAVITATION_PRESSURE
+from smsdem.pore_fluid import CAVITATION_PRESSURE
 
 #: A particle within this of the floor is at it, Pa (the clamp sets it exactly; its neighbours' sums do not).
 AT_FLOOR = 1e3

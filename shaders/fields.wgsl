@@ -1,7 +1,8 @@
 // Stage 2, one thread per particle gathering over its kernel neighbours (the CPU's `local_fields`
 // and the pressure update of `FluidState::push`): the position divergence and the neighbour count
-// (free-surface detection), the corrected volumetric strain rate, the Laplacian, then the new
-// pressure after the first explicit step: the ambient value on the free surface, else
+// (free-surface detection; the grains of cracks open to the sea count as free surface too), the
+// corrected volumetric strain rate, the Laplacian, then the new pressure after the first explicit
+// step: the ambient value on the free surface, else
 // p + dt (D lap p - alpha_B M eps_v_dot), clamped at the cavitation pressure (the CPU's
 // `pressure::Advance`).
 
@@ -12,6 +13,7 @@
 @group(0) @binding(4) var<storage, read_write> pressure: array<f64>;
 @group(0) @binding(5) var<storage, read_write> boundary: array<u32>;
 @group(0) @binding(6) var<storage, read_write> strain_rate: array<f64>;
+@group(0) @binding(7) var<storage, read> drained: array<u32>;
 
 // tr(G M^-1), or tr(G) where M is singular (the CPU's `corrected_divergence`).
 fn corrected_divergence(g: mat2x2<f64>, m: mat2x2<f64>) -> f64 {
@@ -64,11 +66,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         normaliser += damped * r2;
     }
     let rate = corrected_divergence(g, m);
-    var free_surface = false;
+    // A grain of a crack open to the sea is held as the free surface is (the CPU's `cracks`).
+    var free_surface = drained[i] != 0u;
     if params.rule == 0u {
-        free_surface = divergence < params.threshold;
+        free_surface = free_surface || divergence < params.threshold;
     } else {
-        free_surface = f64(count) < params.threshold;
+        free_surface = free_surface || f64(count) < params.threshold;
     }
     if free_surface {
         pressure[i] = params.ambient;

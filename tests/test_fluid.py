@@ -30,6 +30,7 @@ def test_seawater_is_the_papers_fluid():
         ({"boundary": "normals"}, "fluid.boundary"),
         ({"diffusion": "fast"}, "fluid.diffusion"),
         ({"interval": 0}, "fluid.interval"),
+        ({"crack_drainage": "yes"}, "fluid.crack_drainage"),
     ],
 )
 def test_bad_fluid_parameters_are_refused(kw, name):
@@ -89,7 +90,7 @@ def test_undrained_compression_raises_pressure_by_alpha_m_eps(contact, backend):
 
 
 def test_undrained_dilation_sucks_the_pressure_down_to_the_cavitation_floor_and_no_further(contact, backend):
-    from smsdem.materials import CAVITATION_PRESSURE
+    from smsdem.pore_fluid import CAVITATION_PRESSURE
 
     x, r = lattice_block(24, 16, radius=R)
     c = 0.5 * (x.min(axis=0) + x.max(axis=0))
@@ -151,6 +152,33 @@ def test_a_case_takes_the_rocks_permeability_in_m2_or_darcies():
     # Too fast a drainage for the time step is found once the block is packed; named as the case names it.
     with pytest.raises(ValueError, match=r"^permeability: k = 1.000e-8 m\^2 .* more than the 1000 allowed"):
         Case(scale=0.05, permeability=1e-8, backend="cpu").run(progress=False)
+
+
+def test_a_case_drains_its_cracks_when_asked_and_names_its_folder_so():
+    from smsdem.case import Case
+    from smsdem.sweeps import case_name
+
+    assert not Case(scale=0.1).fluid().crack_drainage
+    drained = Case(scale=0.1, permeability=1e-13, crack_drainage=True)
+    assert drained.fluid() == sd.PoreFluid(permeability=1e-13, crack_drainage=True)
+    assert case_name(drained).endswith("-k1e-13-cracks-drained")
+    with pytest.raises(ValueError, match=r"^crack_drainage: a dry case has no pore fluid"):
+        Case(scale=0.1, dry=True, crack_drainage=True)
+
+
+def test_the_cracks_a_cut_opens_to_the_sea_are_held_at_its_pressure(backend):
+    import dataclasses
+
+    block = sd.Specimen.rectangle(0.024, 0.01, sd.BLACK, seed=3)
+    fluid = dataclasses.replace(sd.SEAWATER, crack_drainage=True)
+    sim = sd.Simulation(block, sd.Cutter.wedge(depth=0.002), fluid=fluid, ambient_pressure=20e6, backend=backend)
+    result = sim.run(distance=0.002)
+    drained = sim.drained
+    assert 0 < drained.sum() == result.summary()["drained_grains"]
+    assert result.summary()["case"]["fluid"]["crack_drainage"]
+    # Each is a grain of a broken bond, held as the free surface is, at the sea's pressure exactly.
+    assert np.isin(np.flatnonzero(drained), np.concatenate([result.cracks["i"], result.cracks["j"]])).all()
+    assert sim.boundary[drained].all() and (sim.pore_pressure[drained] == 20e6).all()
 
 
 def _shaken_wet_block(interval: int, fixed=None):

@@ -19,7 +19,8 @@ what the model gets right and where it departs from the paper.
 from . import _core, analysis, backend, records, specimen, tools
 from .errors import DivergenceError
 from .cutting import Snapshot
-from .materials import BLACK, PAPER_BLACK, PAPER_WHITE, SEAWATER, WHITE, LinearContact, ParallelBond, PoreFluid, Rock
+from .materials import BLACK, PAPER_BLACK, PAPER_WHITE, WHITE, LinearContact, ParallelBond, Rock
+from .pore_fluid import SEAWATER, PoreFluid
 from .result import Result
 from .simulation import Simulation
 from .tools import Cutter

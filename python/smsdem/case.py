@@ -18,7 +18,8 @@ from . import backend as backends
 from . import case_folder as folders
 from .case_folder import CASE_FILE, CHECKPOINT, finished, same_value
 from .cutting import CUTTING_DAMPING, check_depth, max_cut
-from .materials import ROCKS, SEAWATER, Rock, rock_named
+from .materials import ROCKS, Rock, rock_named
+from .pore_fluid import SEAWATER
 from .specimen import MIN_SPAN_RADII
 from .units import quantity
 
@@ -105,6 +106,9 @@ class Case:
         1e-11), each costing about a fifth of the update; a case that would need more than 1,000
         (above about 1e-9 m^2) is refused once packed: run it dry. More than 1e-7 m^2, no rock's
         (a number of millidarcy given as m^2), is refused as the case is made.
+    crack_drainage : bool
+        Cracks that reach the free surface fill with the water outside, at the ambient pressure
+        (smsdem.PoreFluid's crack_drainage); the default leaves them as undrained as the rock.
     snapshot_interval : float or str
         Simulated time between snapshots, s.
     threads : int, optional
@@ -128,6 +132,7 @@ class Case:
     seed: int = 1
     dry: bool = False
     permeability: float | None = None
+    crack_drainage: bool = False
     snapshot_interval: float = 5e-3
     threads: int | None = None
     backend: str = "auto"
@@ -199,6 +204,9 @@ class Case:
                 raise ValueError("permeability: a dry case has no pore fluid; give one or the other")
             if same_value(self.permeability, SEAWATER.permeability):
                 set_(self, "permeability", None)  # the default's, as if left out: one folder and case.json, not two
+        set_(self, "crack_drainage", check.flag("crack_drainage", self.crack_drainage))
+        if self.dry and self.crack_drainage:
+            raise ValueError("crack_drainage: a dry case has no pore fluid to fill its cracks; give one or the other")
         if self.dry and self.pressure != 0:
             raise ValueError(f"pressure: {self.pressure:g} Pa acts on the rock only through its pore water, and a dry "
                              "case has none; give pressure 0 or leave out dry")
@@ -258,10 +266,12 @@ class Case:
         return Specimen.rectangle(*self.block, self.material, seed=self.seed, threads=self.threads, progress=progress)
 
     def fluid(self):
-        """The pore water of the case: None when dry, else SEAWATER with the case's permeability."""
+        """The pore water of the case: None when dry, else SEAWATER with the case's permeability
+        and crack drainage."""
         if self.dry:
             return None
-        return SEAWATER if self.permeability is None else dataclasses.replace(SEAWATER, permeability=self.permeability)
+        k = SEAWATER.permeability if self.permeability is None else self.permeability
+        return dataclasses.replace(SEAWATER, permeability=k, crack_drainage=self.crack_drainage)
 
     def cutter(self):
         """The wedge this case cuts with (smsdem.Cutter: depth, angles, speed, friction)."""

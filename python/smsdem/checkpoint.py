@@ -14,7 +14,8 @@ import numpy as np
 from . import _core
 from . import backend as backends
 from .io import read_snapshots, reading_npz, snapshot_arrays, write_npz
-from .materials import LinearContact, ParallelBond, PoreFluid, Rock
+from .materials import LinearContact, ParallelBond, Rock
+from .pore_fluid import PoreFluid
 
 #: Bumped whenever the Python part of a checkpoint changes shape.
 FORMAT = 1

@@ -45,8 +45,9 @@ class Result:
     snapshots : list of Snapshot
         The state after settling, every `snapshot_interval`, and at the end.
     run : dict
-        particles, steps, dt_s, backend, diffusion_substeps, wall_time_s, stage_times_s, energy_j_per_m, interrupted,
-        error (the divergence message, or None), version.
+        particles, steps, dt_s, backend, diffusion_substeps, drained_grains (those of cracks open to the sea at
+        the end; None when dry), wall_time_s, stage_times_s, energy_j_per_m, interrupted, error (the divergence
+        message, or None), version.
     """
 
     case: dict
@@ -98,6 +99,7 @@ class Result:
             run={
                 "particles": len(sim), "steps": sim.steps, "dt_s": sim.dt, "backend": sim.backend,
                 "diffusion_substeps": sim.diffusion_substeps,
+                "drained_grains": None if sim.drained is None else int(sim.drained.sum()),
                 "wall_time_s": case.elapsed(), "stage_times_s": sim.stage_times, "energy_j_per_m": sim.energy,
                 "interrupted": interrupted, "error": error, "version": __version__,
             },

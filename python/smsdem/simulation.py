@@ -12,7 +12,8 @@ from . import _core
 from . import _validate as check
 from . import backend as backends
 from . import mixed_bonds
-from .materials import LinearContact, ParallelBond, PoreFluid
+from .materials import LinearContact, ParallelBond
+from .pore_fluid import PoreFluid
 from .records import frozen
 from .state import State
 from .wall import Wall

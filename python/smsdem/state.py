@@ -141,6 +141,13 @@ class State:
         return None if b is None else frozen(b)
 
     @property
+    def drained(self) -> np.ndarray | None:
+        """The grains held at the ambient pressure as the sea fills the cracks they border (PoreFluid's
+        crack_drainage; all False without it), (n,) bool, each also a `boundary` one; None when dry."""
+        d = self._fluid("drained")
+        return None if d is None else frozen(d)
+
+    @property
     def fluid_force(self) -> np.ndarray | None:
         """Pore-pressure coupling force on each particle, -grad p pi R^2 t, (n, 2) N/m; None when dry."""
         f = self._fluid("force")

@@ -44,7 +44,7 @@ def case_name(case: Case) -> str:
     """The folder name of a case: its parameters, e.g. black-20MPa-1mps-scale0.2-20mm-seed1, with
     -w400mm and -h240mm (the block's width and height), -depth5mm, -tip50deg, -incl40deg, -mu0.3
     (the tool's friction), -damp0.05 (the local damping) and -k1e-13 (a permeability, m^2) where
-    the case has its own, and -dry without pore fluid."""
+    the case has its own, -cracks-drained with crack drainage, and -dry without pore fluid."""
     rock = re.sub(r"[^A-Za-z0-9._-]+", "-", case.rock_name).strip("-.") or "rock"  # an own rock's name may hold anything
     name = (f"{rock}-{case.pressure / 1e6:g}MPa-{case.speed:g}mps-scale{case.scale:g}-"
             f"{case.distance * 1e3:g}mm-seed{case.seed}")
@@ -61,6 +61,8 @@ def case_name(case: Case) -> str:
         name += f"-damp{case.damping:g}"
     if case.permeability is not None:
         name += f"-k{case.permeability:g}"
+    if case.crack_drainage:
+        name += "-cracks-drained"
     return name + ("-dry" if case.dry else "")
 
 

@@ -15,7 +15,7 @@ from .analysis import WORK_SINKS
 from .case import PAPER_DEPTH, PAPER_DISTANCE, PAPER_HEIGHT, PAPER_WIDTH, Case
 from .case_folder import same_value
 from .cutting import CUTTING_DAMPING
-from .materials import SEAWATER
+from .pore_fluid import SEAWATER
 from .plot import _TAB20, KN, MPA, THEORY_STYLES, WORK_SINK_LABELS, _figure, _save, fit_label, fit_line
 
 

@@ -119,7 +119,7 @@ def _cut(args) -> int:
 
     given = {k: getattr(args, k) for k in ("rock", "pressure", "speed", "scale", "width", "height", "distance", "depth",
                                            "tip_angle", "inclination", "tool_friction", "damping", "seed", "permeability",
-                                           "threads",
+                                           "crack_drainage", "threads",
                                            "backend", "snapshot_interval")}
     if args.resume is not None:
         # Where it runs may change (the numbers do not depend on it), and how far it cuts (on from
@@ -222,6 +222,8 @@ def add_cutting(commands) -> None:
                                                    "tool's work: the summary's tool_work_shares)")
     cut.add_argument("--seed", type=int, help="packing seed (default 1)")
     cut.add_argument("--permeability", help="rock permeability, m^2 or e.g. 100mD (default the paper's 1e-15 m^2)")
+    cut.add_argument("--crack-drainage", action="store_true", default=None,
+                     help="cracks that reach the free surface fill with the sea, at its pressure (default: undrained)")
     add_threads(cut)
     cut.add_argument("--backend", choices=BACKENDS, help="where the pore-pressure passes run (default auto: a hardware GPU, else the CPU)")
     cut.add_argument("--dry", action="store_true",
@@ -233,7 +235,7 @@ def add_cutting(commands) -> None:
     cut.set_defaults(run=_cut)
     run = commands.add_parser("run", help="run a case file (TOML: rock, pressure, speed, scale, width, height, distance, depth, "
                                            "tip_angle, inclination, tool_friction, damping, seed, dry, permeability, "
-                                           "snapshot_interval, threads, backend)",
+                                           "crack_drainage, snapshot_interval, threads, backend)",
                               description="The keys are smsdem.Case's, and so are the defaults of those left out: the "
                                           "black rock at 0 Pa, 1 m/s, scale 1 (the paper's 300 x 120 mm block, about an "
                                           "hour a run), seed 1. Values take SI numbers or unit strings: pressure = \"30MPa\".")

@@ -16,8 +16,8 @@ use crate::simulation::Simulation;
 
 const MAGIC: &[u8; 8] = b"SMSDEMCK";
 /// Bumped whenever the saved state changes shape; older files are refused with their version.
-/// 2: the pore fluid keeps its number of diffusion sub-steps.
-pub const VERSION: u32 = 2;
+/// 2: the pore fluid keeps its number of diffusion sub-steps. 3: and its crack networks.
+pub const VERSION: u32 = 3;
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))

@@ -136,6 +136,9 @@ impl Simulation {
     fn log_cracks(&mut self, broken: &[u32]) {
         for &k in broken {
             let crack = self.crack_event(k as usize);
+            if let Some(fluid) = &mut self.fluid {
+                fluid.crack(crack.i, crack.j);
+            }
             self.cracks.push(crack);
             self.bonds[k as usize].load = Default::default();
         }

@@ -70,6 +70,7 @@ pub(crate) fn pore_fluid(d: &Bound<'_, PyDict>) -> PyResult<core::fluid::PoreFlu
         diffusion,
         interval: get("interval")?.extract()?,
         boundary_force: get("boundary_force")?.extract()?,
+        crack_drainage: get("crack_drainage")?.extract()?,
     })
 }
 

@@ -209,13 +209,14 @@ impl Engine {
         vec_out(py, self.sim.particles().fixed.clone())
     }
 
-    /// Pore pressure (gauge, Pa), free-surface flags, strain rate (1/s) and coupling force (N/m) on
-    /// each particle; None without a fluid.
+    /// Pore pressure (gauge, Pa), free-surface flags (of which drained: grains of cracks open to the
+    /// sea), strain rate (1/s) and coupling force (N/m) on each particle; None without a fluid.
     fn fluid<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let Some(f) = self.sim.fluid() else { return Ok(None) };
         let d = PyDict::new(py);
         d.set_item("pressure", vec_out(py, f.pressure.clone()))?;
         d.set_item("boundary", vec_out(py, f.boundary.clone()))?;
+        d.set_item("drained", vec_out(py, (0..f.boundary.len()).map(|i| f.cracks().drained(i)).collect::<Vec<bool>>()))?;
         d.set_item("strain_rate", vec_out(py, f.strain_rate.clone()))?;
         d.set_item("force", points_out(py, &f.force))?;
         d.set_item("porosity", f.porosity)?;

@@ -27,6 +27,11 @@ pub struct PoreFluid {
     /// Free-surface particles feel the pressure gradient too (the default, see `boundary`);
     /// false is the paper's rule, which gives them no coupling force.
     pub boundary_force: bool,
+    /// Cracks that reach the free surface fill with the water outside: their grains are held at
+    /// the ambient pressure (`cracks`). False (and in files written before it) is the free-surface
+    /// rule alone, which sees almost no crack.
+    #[serde(default)]
+    pub crack_drainage: bool,
 }
 
 impl PoreFluid {

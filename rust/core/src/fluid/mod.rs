@@ -7,6 +7,8 @@
 //! `PoreFluid::boundary_force` is false (boundary.rs), acts on the DEM in the next step.
 
 pub mod boundary;
+pub mod cracks;
+mod inspect;
 pub mod kernel;
 pub mod lanes;
 mod material;
@@ -20,6 +22,7 @@ use crate::gpu::GpuFluid;
 use crate::state::THICKNESS;
 use crate::validate;
 use boundary::is_boundary;
+use cracks::CrackNetwork;
 pub use material::PoreFluid;
 use neighbours::KernelPairs;
 use pressure::{laplacian, laplacian_weight, local_fields, pressure_gradient, Advance, Site, LANES};
@@ -59,8 +62,10 @@ pub struct FluidState {
     pub ambient: f64,
     /// Pore pressure (gauge) on each particle, Pa.
     pub pressure: Vec<f64>,
-    /// Free-surface flags.
+    /// Free-surface flags: the free-surface rule's, and the grains of cracks open to the sea.
     pub boundary: Vec<bool>,
+    /// The cracks and which the sea has reached (`PoreFluid::crack_drainage`).
+    pub(crate) cracks: CrackNetwork,
     /// Volumetric strain rate of the last update, 1/s.
     pub strain_rate: Vec<f64>,
     /// Coupling force on each particle, applied in the next DEM step, N/m.
@@ -166,6 +171,7 @@ impl FluidState {
             ambient,
             pressure: vec![ambient; n],
             boundary: vec![false; n],
+            cracks: CrackNetwork::new(n, fluid.crack_drainage),
             strain_rate: vec![0.0; n],
             force: vec![[0.0; 2]; n],
             volume: solid.iter().map(|v| v / (1.0 - porosity)).collect(),
@@ -248,6 +254,16 @@ impl FluidState {
         self.gpu = gpu;
     }
 
+    /// Adds the crack of the bond between grains `i` and `j`, broken this step.
+    pub fn crack(&mut self, i: u32, j: u32) {
+        self.cracks.crack(i, j);
+    }
+
+    /// The crack networks and which are drained.
+    pub fn cracks(&self) -> &CrackNetwork {
+        &self.cracks
+    }
+
     /// The kernel neighbour lists.
     pub fn kernel_pairs(&self) -> &KernelPairs {
         &self.pairs
@@ -277,6 +293,7 @@ impl FluidState {
     /// memory, a lost device), this update and the rest of the run are done on the CPU, and
     /// `take_gpu_fault` says why.
     pub fn begin_update(&mut self, x: &[[f64; 2]], radius: &[f64], elapsed: f64) {
+        self.cracks.soak(&self.boundary);
         if let Some(mut gpu) = self.gpu.take() {
             let drift2 = (0..x.len()).into_par_iter().map(|i| self.pairs.drift2(i, x[i])).reduce(|| 0.0, f64::max);
             self.pairs.update(x, drift2);
@@ -357,7 +374,7 @@ impl FluidState {
     /// force.
     fn push(&mut self, mut sites: Vec<Site>, radius: &[f64], dt: f64) {
         let f = self.fluid;
-        let (pairs, typical, ambient) = (&self.pairs, self.typical_neighbours, self.ambient);
+        let (pairs, typical, ambient, cracks) = (&self.pairs, self.typical_neighbours, self.ambient, &self.cracks);
         let (advance, later_steps) = self.advance(dt);
         let (start, listed) = pairs.lists();
         self.weights.resize(listed.len(), 0.0);
@@ -380,7 +397,8 @@ impl FluidState {
                     local_fields(first + group, &sites, pairs, f.diffusion, |e, weight, _| w[e - base] = weight)
                 };
                 for (o, local) in (group..p.len()).zip(fields) {
-                    boundary[o] = is_boundary(f.boundary, local.divergence, local.neighbours, typical);
+                    let drained = cracks.drained(first + o);
+                    boundary[o] = drained || is_boundary(f.boundary, local.divergence, local.neighbours, typical);
                     p[o] = advance.pressure(sites[first + o].p, local.laplacian, local.strain_rate, boundary[o]);
                     (rate[o], norm[o]) = (local.strain_rate, local.normaliser);
                 }
@@ -412,39 +430,8 @@ impl FluidState {
     }
 
     /// The particles as the operators read them, with velocities `v(i)`, m/s.
-    fn sites(&self, x: &[[f64; 2]], v: impl Fn(usize) -> [f64; 2] + Sync) -> Vec<Site> {
+    pub(crate) fn sites(&self, x: &[[f64; 2]], v: impl Fn(usize) -> [f64; 2] + Sync) -> Vec<Site> {
         (0..x.len()).into_par_iter().map(|i| Site { x: x[i], v: v(i), p: self.pressure[i], volume: self.volume[i] }).collect()
-    }
-
-    /// Shepard interpolation (the paper's Eq. 10) of `values` (one per particle) at every particle:
-    /// A_i = sum_j A_j V_j W_ij / sum_j V_j W_ij over the particle itself and its kernel neighbours,
-    /// with the volumes as weights (the paper's masses, at one density). Exact for a constant.
-    pub fn interpolate(&self, x: &[[f64; 2]], values: &[f64]) -> Vec<f64> {
-        let h = self.fluid.smoothing_length;
-        let w0 = kernel::wendland(0.0, h);
-        (0..x.len())
-            .into_par_iter()
-            .map(|i| {
-                let (mut sum, mut weight) = (values[i] * self.volume[i] * w0, self.volume[i] * w0);
-                for j in self.pairs.of(i) {
-                    let w = self.volume[j] * kernel::wendland(distance(x[i], x[j]), h);
-                    sum += values[j] * w;
-                    weight += w;
-                }
-                sum / weight
-            })
-            .collect()
-    }
-
-    /// The local fields of every particle for the given velocities (m/s): the operators the
-    /// update uses, for inspection and tests.
-    pub fn fields(&self, x: &[[f64; 2]], v: &[[f64; 2]]) -> Vec<pressure::LocalFields> {
-        let sites = self.sites(x, |i| v[i]);
-        let groups = (0..x.len().div_ceil(LANES)).into_par_iter();
-        let mut all: Vec<_> =
-            groups.flat_map_iter(|g| local_fields(g * LANES, &sites, &self.pairs, self.fluid.diffusion, |_, _, _| ())).collect();
-        all.truncate(x.len());
-        all
     }
 }
 
@@ -489,6 +476,6 @@ fn diffuse(
 }
 
 #[inline]
-fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
+pub(crate) fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
 }

@@ -53,6 +53,8 @@ pub struct Buffers {
     pub start: wgpu::Buffer,
     pub list: wgpu::Buffer,
     pub boundary: wgpu::Buffer,
+    /// The grains of cracks open to the sea (u32 1, else 0; `fluid::cracks`), uploaded as they grow.
+    pub drained: wgpu::Buffer,
     pub strain_rate: wgpu::Buffer,
     pub force: wgpu::Buffer,
     pub staging: wgpu::Buffer,
@@ -94,6 +96,7 @@ impl Buffers {
         let start = buffer(device, "start", 4 * (n + 1), storage);
         let list = buffer(device, "neighbours", 4 * m, storage);
         let boundary = buffer(device, "boundary", 4 * n, storage);
+        let drained = buffer(device, "drained", 4 * n, storage);
         let strain_rate = buffer(device, "strain_rate", 8 * n, storage);
         let force = buffer(device, "force", 16 * n, storage);
         let staging = buffer(device, "staging", READBACK_PER_PARTICLE * n, U::MAP_READ | U::COPY_DST);
@@ -105,7 +108,7 @@ impl Buffers {
         };
         Buffers {
             sites_group: bind(device, sites_stage, &[&params, &position, &last, &pressure, &volume, &sites]),
-            fields_group: bind(device, fields_stage, &[&params, &sites, &start, &list, &pressure, &boundary, &strain_rate]),
+            fields_group: bind(device, fields_stage, &[&params, &sites, &start, &list, &pressure, &boundary, &strain_rate, &drained]),
             gradient_group: bind(device, gradient_stage, &[&params, &sites, &start, &list, &pressure, &boundary, &area, &force]),
             diffuse_groups: [diffuse(&pressure, &next), diffuse(&next, &pressure)],
             particles,
@@ -121,6 +124,7 @@ impl Buffers {
             start,
             list,
             boundary,
+            drained,
             strain_rate,
             force,
             staging,

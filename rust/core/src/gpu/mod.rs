@@ -62,8 +62,9 @@ pub struct GpuFluid {
     buffers: Option<Buffers>,
     /// Smallest capacity to allocate (particles, neighbour entries).
     capacity: (usize, usize),
-    /// The `KernelPairs` generation the device holds.
+    /// The `KernelPairs` generation the device holds, and the `CrackNetwork` one.
     uploaded_pairs: Option<u64>,
+    uploaded_drained: Option<u64>,
     /// The host's pressures, volumes and last positions must be uploaded before the next update.
     stale: bool,
     outputs: Outputs,
@@ -91,6 +92,7 @@ impl GpuFluid {
             buffers: None,
             capacity: (particles, neighbours),
             uploaded_pairs: None,
+            uploaded_drained: None,
             stale: true,
             outputs: Outputs::default(),
             injected: false,

@@ -42,7 +42,7 @@ impl GpuFluid {
             let neighbours = (list.len() + list.len() / 4).max(self.capacity.1);
             self.check_limits(particles, neighbours)?;
             self.buffers = Some(Buffers::new(&self.ctx.device, &self.ctx.pipelines, particles, neighbours));
-            (self.stale, self.uploaded_pairs) = (true, None);
+            (self.stale, self.uploaded_pairs, self.uploaded_drained) = (true, None, None);
         }
         let (b, queue) = (self.buffers.as_ref().expect("allocated above"), &self.ctx.queue);
         if self.stale {
@@ -57,6 +57,11 @@ impl GpuFluid {
             queue.write_buffer(&b.start, 0, bytemuck::cast_slice(start));
             queue.write_buffer(&b.list, 0, bytemuck::cast_slice(list));
             self.uploaded_pairs = Some(s.pairs.generation());
+        }
+        if self.uploaded_drained != Some(s.cracks.generation()) {
+            let drained: Vec<u32> = (0..n).map(|i| s.cracks.drained(i) as u32).collect();
+            queue.write_buffer(&b.drained, 0, bytemuck::cast_slice(&drained));
+            self.uploaded_drained = Some(s.cracks.generation());
         }
         queue.write_buffer(&b.position, 0, bytemuck::cast_slice(x));
         queue.write_buffer(&b.params, 0, bytemuck::bytes_of(&params(s, n, elapsed)));

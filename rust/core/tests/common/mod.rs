@@ -83,6 +83,7 @@ pub fn pore_fluid(permeability: f64) -> smsdem_core::fluid::PoreFluid {
         diffusion: smsdem_core::fluid::pressure::Diffusion::Consistent,
         interval: 1,
         boundary_force: true,
+        crack_drainage: false,
     }
 }
 
