@@ -3,6 +3,7 @@
 //! fluid update on, a network sealed inside the rock keeps its pore pressure, and without the
 //! option a crack changes no pressure. On both backends; the GPU gives the CPU's flags in a cut.
 
+#[macro_use]
 mod common;
 use common::*;
 use smsdem_core::fluid::FluidState;
@@ -83,29 +84,7 @@ fn without_crack_drainage_a_crack_changes_no_pressure(backend: Backend) {
     assert_eq!(state.cracks().drained_count(), 0);
 }
 
-#[test]
-fn a_crack_that_reaches_the_surface_drains_and_a_sealed_one_does_not_on_the_cpu() {
-    a_crack_that_reaches_the_surface_drains_and_a_sealed_one_does_not(Backend::Cpu);
-}
-
-#[test]
-fn a_crack_that_reaches_the_surface_drains_and_a_sealed_one_does_not_on_the_gpu() {
-    if gpu_available() {
-        a_crack_that_reaches_the_surface_drains_and_a_sealed_one_does_not(Backend::Gpu);
-    }
-}
-
-#[test]
-fn without_crack_drainage_a_crack_changes_no_pressure_on_the_cpu() {
-    without_crack_drainage_a_crack_changes_no_pressure(Backend::Cpu);
-}
-
-#[test]
-fn without_crack_drainage_a_crack_changes_no_pressure_on_the_gpu() {
-    if gpu_available() {
-        without_crack_drainage_a_crack_changes_no_pressure(Backend::Gpu);
-    }
-}
+on_both_backends!(a_crack_that_reaches_the_surface_drains_and_a_sealed_one_does_not, without_crack_drainage_a_crack_changes_no_pressure);
 
 /// `cut_block` at 20 MPa (k = 1e-13 m^2) with its cracks draining.
 fn draining_cut(backend: Backend) -> smsdem_core::Simulation {

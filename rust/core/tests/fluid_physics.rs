@@ -4,28 +4,11 @@
 //! ways in a compressed bonded block. Every test runs on both backends (`name::cpu`, `name::gpu`):
 //! the GPU path must pass the same physics.
 
+#[macro_use]
 mod common;
 use common::*;
 use smsdem_core::fluid::{PoreFluid, CAVITATION_PRESSURE, DIFFUSION_MARGIN, MAX_SUBSTEPS};
 use smsdem_core::{BondInput, BondStrength, Config, ParticleInput, Simulation, Wall};
-
-/// Each named test runs twice: `name::cpu`, and `name::gpu` where an adapter exists.
-macro_rules! on_both_backends {
-    ($($name:ident),* $(,)?) => {
-        $(mod $name {
-            #[test]
-            fn cpu() {
-                super::$name(super::Backend::Cpu)
-            }
-            #[test]
-            fn gpu() {
-                if super::gpu_available() {
-                    super::$name(super::Backend::Gpu)
-                }
-            }
-        })*
-    };
-}
 
 on_both_backends!(
     a_uniform_excess_pressure_pushes_no_grain_it_surrounds,

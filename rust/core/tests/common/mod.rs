@@ -180,3 +180,22 @@ pub fn cut_block_in(threads: Option<usize>, fluid: Option<smsdem_core::fluid::Po
     sim.add_wall(smsdem_core::Wall::new(vec![[-1e-3, top - 6e-3], [-1e-3, top + 5e-3], [-20e-3, top + 5e-3]], [5.0, 0.0], 0.3).unwrap());
     sim
 }
+
+/// Each named test runs twice: `name::cpu`, and `name::gpu` where an adapter exists.
+#[allow(unused_macros)]
+macro_rules! on_both_backends {
+    ($($name:ident),* $(,)?) => {
+        $(mod $name {
+            #[test]
+            fn cpu() {
+                super::$name(super::Backend::Cpu)
+            }
+            #[test]
+            fn gpu() {
+                if super::gpu_available() {
+                    super::$name(super::Backend::Gpu)
+                }
+            }
+        })*
+    };
+}
