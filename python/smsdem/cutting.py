@@ -67,29 +67,36 @@ class Snapshot:
 
 
 def fixed_edges(positions: np.ndarray, outline: np.ndarray, r_max: float) -> np.ndarray:
-    """The particles held in the cutting case: centres within FIXED_LAYER r_max of the right or
-    bottom edge of the block's `outline` (m). (N,) bool."""
+    """The particles held in the cutting case: centres `positions` (N, 2) m within FIXED_LAYER
+    times `r_max` (the largest radius, m) of the right or bottom edge of the block's `outline` (m).
+    (N,) bool."""
     right, bottom = outline[:, 0].max(), outline[:, 1].min()
     layer = FIXED_LAYER * r_max
     return (positions[:, 0] > right - layer) | (positions[:, 1] < bottom + layer)
 
 
 def max_cut(right_edge: float, start_tip_x: float, depth: float, r_max: float) -> float:
-    """How far (m) a cutter whose tip starts at `start_tip_x` may advance before its rake face
-    comes within one cutting depth of the fixed layer at the block's `right_edge` (m)."""
+    """How far (m) a cutter whose tip starts at `start_tip_x` (m), cutting `depth` (m), may advance
+    before its rake face comes within one cutting depth of the fixed layer (FIXED_LAYER times the
+    largest radius `r_max`, m) at the block's `right_edge` (m)."""
     return right_edge - FIXED_LAYER * r_max - start_tip_x - 2.0 * depth
 
 
 def check_depth(name: str, depth: float, height: float) -> None:
-    """Refuse a cut deeper than half the block's `height` (m): the fixed base under it would take
-    the tool's thrust."""
+    """Refuse a cut `depth` (m) deeper than half the block's `height` (m), naming the parameter
+    `name`: the fixed base under it would take the tool's thrust."""
     if depth > 0.5 * height:
         raise ValueError(f"{name}: {depth:g} m is more than half the block's height ({height:.4g} m)")
 
 
 class CuttingCase:
     """Everything a Simulation needs to run a cut besides the engine: the cutter and where it
-    starts, the fixed particles, the record and snapshot schedules, and the case description."""
+    starts, the fixed particles, the record and snapshot schedules, and the case description.
+
+    `settle` is the settling time before the cut (s), `record_spacing` the tool's advance between
+    force records (m), `snapshot_interval` the simulated time between snapshots (s),
+    `ambient_pressure` the water's gauge pressure (Pa), `damping` the local damping
+    (dimensionless) and `fluid` the PoreFluid (None: dry)."""
 
     def __init__(self, specimen, cutter: Cutter, *, settle: float, record_spacing: float, snapshot_interval: float,
                  ambient_pressure: float, damping: float, fluid=None):

@@ -41,7 +41,8 @@ def jaw_face(x: np.ndarray, r: np.ndarray, centre_x: float, face_y: float, disk_
              facing: int) -> float:
     """Where the jaw of `jaw_outline` touching the disk's pole at `face_y` must touch instead (m) to
     clear every particle (centres `x`, radii `r`, m) with one just touching: a packed disk is not
-    quite round, so a particle beside the pole may reach past the jaw's face."""
+    quite round, so a particle beside the pole may reach past the jaw's face. The disk's centre is
+    at `centre_x` and its radius `disk_radius` (m); `jaw_ratio` and `facing` as `jaw_outline`'s."""
     for _ in range(4):  # a particle off the axis moves away from a sloping segment a little less than the jaw
         face_y += facing * _clearance(x, r, jaw_outline(centre_x, face_y, disk_radius, jaw_ratio, facing))
     return face_y
