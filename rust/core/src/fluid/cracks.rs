@@ -25,8 +25,10 @@ pub struct CrackNetwork {
     cracked: Vec<bool>,
     /// Per grain: held at the ambient pressure, its network being wet.
     drained: Vec<bool>,
-    /// Bumped whenever `drained` grows (the GPU uploads it then).
+    /// Bumped whenever `drained` grows, and the grains that last grew it: the GPU uploads them.
     generation: u64,
+    #[serde(skip)]
+    fresh: Vec<u32>,
 }
 
 impl CrackNetwork {
@@ -41,6 +43,7 @@ impl CrackNetwork {
             cracked: vec![false; n],
             drained: vec![false; n],
             generation: 0,
+            fresh: Vec::new(),
         }
     }
 
@@ -73,16 +76,16 @@ impl CrackNetwork {
                 self.wet[r as usize] = true;
             }
         }
-        let mut grew = false;
+        self.fresh.clear();
         for k in 0..self.open.len() {
             let g = self.open[k];
             let root = self.root(g);
             if !self.drained[g as usize] && self.wet[root as usize] {
                 self.drained[g as usize] = true;
-                grew = true;
+                self.fresh.push(g);
             }
         }
-        if grew {
+        if !self.fresh.is_empty() {
             let drained = &self.drained;
             self.open.retain(|&g| !drained[g as usize]);
             self.generation += 1;
@@ -103,6 +106,12 @@ impl CrackNetwork {
     /// Changes whenever the drained grains do.
     pub fn generation(&self) -> u64 {
         self.generation
+    }
+
+    /// The grains the last `soak` drained, which took `generation` to its value (after a
+    /// checkpoint is loaded, none).
+    pub fn fresh(&self) -> &[u32] {
+        &self.fresh
     }
 
     /// The root of `g`'s network, halving the path on the way.
@@ -147,6 +156,7 @@ mod tests {
         net.soak(&surface);
         assert_eq!(drained(&net, 10), [0, 1, 2, 5, 6]);
         assert!(net.generation() > generation);
+        assert_eq!(net.fresh(), [5, 6]);
         assert_eq!(net.drained_count(), 5);
     }
 

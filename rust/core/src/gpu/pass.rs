@@ -58,11 +58,21 @@ impl GpuFluid {
             queue.write_buffer(&b.list, 0, bytemuck::cast_slice(list));
             self.uploaded_pairs = Some(s.pairs.generation());
         }
-        if self.uploaded_drained != Some(s.cracks.generation()) {
-            let drained: Vec<u32> = (0..n).map(|i| s.cracks.drained(i) as u32).collect();
-            queue.write_buffer(&b.drained, 0, bytemuck::cast_slice(&drained));
-            self.uploaded_drained = Some(s.cracks.generation());
+        let (generation, fresh) = (s.cracks.generation(), s.cracks.fresh());
+        match self.uploaded_drained {
+            Some(g) if g == generation => {}
+            // One soak on from what the device holds: only its grains, unless they are many.
+            Some(g) if g + 1 == generation && fresh.len() < n / 16 => {
+                for &i in fresh {
+                    queue.write_buffer(&b.drained, 4 * i as u64, bytemuck::bytes_of(&1u32));
+                }
+            }
+            _ => {
+                let drained: Vec<u32> = (0..n).map(|i| s.cracks.drained(i) as u32).collect();
+                queue.write_buffer(&b.drained, 0, bytemuck::cast_slice(&drained));
+            }
         }
+        self.uploaded_drained = Some(generation);
         queue.write_buffer(&b.position, 0, bytemuck::cast_slice(x));
         queue.write_buffer(&b.params, 0, bytemuck::bytes_of(&params(s, n, elapsed)));
         if self.profile {
