@@ -65,7 +65,9 @@ class PoreFluid:
         ambient pressure, from the fluid update after it reaches the surface; a network sealed
         inside keeps its pore pressure. False (the default) is the free-surface rule alone, which
         sees almost no crack (a bond's crack opens by a fraction of a grain), so a cracked cut
-        zone stays undrained (benchmarks/RESULTS.md, "Cracks open to the sea").
+        zone stays undrained. On the paper's block at its k, drainage takes the pressure effect
+        away (the paper's rise lies between the two; benchmarks/RESULTS.md, "Cracks open to the
+        sea, in the solver").
     """
 
     biot_modulus: float = 2e9
