@@ -199,7 +199,7 @@ def _disagreements(rows, scale, seeds, runs) -> list[str]:
         "MPa\"; at 0 MPa with water that never cavitates the paper's block cuts at 1.55 times its 30 MPa force, so "
         "the pressure acts through the room it leaves the suction; the free-surface rule does not see a crack "
         "inside the rock, which stays undrained: with the cracks that reach the sea drained (crack_drainage) the "
-        "paper's block has no pressure effect left, its 10 MPa cut 0.85 times its 0 MPa cut's mean force, so the "
+        "paper's block has no pressure effect left, its 10 and 30 MPa cuts 0.85 and 0.81 times its 0 MPa cut's mean force, so the "
         "paper's rise lies between the two rules, \"Cracks open to the sea, in the solver\"); with k = 1e-15 "
         "m^2 the pore pressure cannot diffuse across a kernel length (about 1 ms) while the tool passes, so the "
         "cut zone stays undrained and the suction confines it (dilatancy hardening, as rock-cutting tests on "
